@@ -1,0 +1,360 @@
+//! From a [`Scene`] to a ready engine: validation, the initial state, thermalisation.
+
+use crate::engine::{Counters, Disk, Engine, Parts, Until, MAX_DISKS};
+use crate::error::SceneError;
+use crate::grid::Grid;
+use crate::law::{Law, Restitution};
+use crate::math::sqrt;
+use crate::random::Random;
+use crate::scene::{check_param, Arrangement, EngineOptions, Initial, Scene, Sizes};
+use crate::species::{Mono, Poly, Species};
+use crate::simulation::{Body, Simulation};
+use alloc::vec;
+use alloc::vec::Vec;
+
+/// Relative slack under which two disks closer than contact count as touching
+/// (rounding), not as overlapping.
+pub(crate) const OVERLAP_TOLERANCE: f64 = 1e-12;
+
+enum Kind {
+    Mono(Mono),
+    Poly(Poly),
+}
+
+pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
+    let [lx, ly] = scene.box_size;
+    check_param("box_size[0]", lx, lx > 0.0, "finite, > 0")?;
+    check_param("box_size[1]", ly, ly > 0.0, "finite, > 0")?;
+    let law = Law::new(scene.restitution, scene.tc)?;
+    let o = scene.options;
+    check_options(&o)?;
+
+    let (kind, pos, vel, therm) = match &scene.initial {
+        Initial::Lattice { n, sizes, arrangement, seed, kt, thermalise } => {
+            let n = *n;
+            check_count(n)?;
+            check_param("kt", *kt, *kt >= 0.0, "finite, >= 0")?;
+            check_param("thermalise", *thermalise, *thermalise >= 0.0, "finite, >= 0 collisions per particle")?;
+            let kind = lattice_species(n, sizes, lx * ly)?;
+            let dmax = match &kind {
+                Kind::Mono(m) => m.max_diameter(),
+                Kind::Poly(p) => p.max_diameter(),
+            };
+            check_box(lx, ly, dmax)?;
+            let pos = lattice_positions(n, lx, ly, dmax, *arrangement)?;
+            let masses: Vec<f64> = match &kind {
+                Kind::Mono(m) => vec![m.mass; n],
+                Kind::Poly(p) => p.mass.clone(),
+            };
+            let vel = thermal_velocities(&masses, *kt, *seed);
+            (kind, pos, vel, *thermalise)
+        }
+        Initial::Given(s) => {
+            let n = s.positions.len();
+            check_count(n)?;
+            if s.velocities.len() != n {
+                return Err(SceneError::LengthMismatch { name: "velocities", len: s.velocities.len(), expected: n });
+            }
+            let kind = match (&s.diameters, &s.masses) {
+                (None, None) => {
+                    check_param("diameter", s.diameter, s.diameter > 0.0, "finite, > 0")?;
+                    check_param("mass", s.mass, s.mass > 0.0, "finite, > 0")?;
+                    Kind::Mono(Mono::new(s.diameter, s.mass))
+                }
+                (d, m) => {
+                    let d = match d {
+                        Some(d) => d.clone(),
+                        None => {
+                            check_param("diameter", s.diameter, s.diameter > 0.0, "finite, > 0")?;
+                            vec![s.diameter; n]
+                        }
+                    };
+                    let m = match m {
+                        Some(m) => m.clone(),
+                        None => {
+                            check_param("mass", s.mass, s.mass > 0.0, "finite, > 0")?;
+                            vec![s.mass; n]
+                        }
+                    };
+                    per_disk(d, m, n)?
+                }
+            };
+            for (i, (p, v)) in s.positions.iter().zip(&s.velocities).enumerate() {
+                for (what, x) in [("position", p[0]), ("position", p[1]), ("velocity", v[0]), ("velocity", v[1])] {
+                    if !x.is_finite() {
+                        return Err(SceneError::InvalidDisk { disk: i, what, value: x });
+                    }
+                }
+                if !(p[0] >= 0.0 && p[0] < lx && p[1] >= 0.0 && p[1] < ly) {
+                    return Err(SceneError::OutsideBox { disk: i, x: p[0], y: p[1] });
+                }
+            }
+            let dmax = match &kind {
+                Kind::Mono(m) => m.max_diameter(),
+                Kind::Poly(p) => p.max_diameter(),
+            };
+            check_box(lx, ly, dmax)?;
+            (kind, s.positions.clone(), s.velocities.clone(), 0.0)
+        }
+    };
+
+    let body = match kind {
+        Kind::Mono(m) => Body::Mono(assemble(m, law, &o, lx, ly, &pos, &vel, therm)?),
+        Kind::Poly(p) => Body::Poly(assemble(p, law, &o, lx, ly, &pos, &vel, therm)?),
+    };
+    Ok(Simulation::from_body(body))
+}
+
+fn check_options(o: &EngineOptions) -> Result<(), SceneError> {
+    check_param("cell_factor", o.cell_factor, o.cell_factor >= 1.0, "finite, >= 1 (cells at least one diameter wide)")?;
+    check_param("max_cells_per_disk", o.max_cells_per_disk, o.max_cells_per_disk > 0.0, "finite, > 0")?;
+    check_param("collapse_rel", o.collapse_rel, o.collapse_rel >= 0.0, "finite, >= 0")?;
+    if o.collapse_limit == 0 {
+        return Err(SceneError::InvalidParameter { name: "collapse_limit", value: 0.0, allowed: "1 ..= 65535" });
+    }
+    Ok(())
+}
+
+fn check_count(n: usize) -> Result<(), SceneError> {
+    if n == 0 {
+        Err(SceneError::NoDisks)
+    } else if n > MAX_DISKS {
+        Err(SceneError::TooManyDisks { n, max: MAX_DISKS })
+    } else {
+        Ok(())
+    }
+}
+
+fn check_box(lx: f64, ly: f64, dmax: f64) -> Result<(), SceneError> {
+    let side = lx.min(ly);
+    if side <= dmax {
+        Err(SceneError::BoxTooSmall { side, diameter: dmax })
+    } else {
+        Ok(())
+    }
+}
+
+fn per_disk(d: Vec<f64>, m: Vec<f64>, n: usize) -> Result<Kind, SceneError> {
+    if d.len() != n {
+        return Err(SceneError::LengthMismatch { name: "diameters", len: d.len(), expected: n });
+    }
+    if m.len() != n {
+        return Err(SceneError::LengthMismatch { name: "masses", len: m.len(), expected: n });
+    }
+    for (i, &x) in d.iter().enumerate() {
+        if !(x.is_finite() && x > 0.0) {
+            return Err(SceneError::InvalidDisk { disk: i, what: "diameter", value: x });
+        }
+    }
+    for (i, &x) in m.iter().enumerate() {
+        if !(x.is_finite() && x > 0.0) {
+            return Err(SceneError::InvalidDisk { disk: i, what: "mass", value: x });
+        }
+    }
+    Ok(Kind::Poly(Poly::new(d, m)))
+}
+
+fn lattice_species(n: usize, sizes: &Sizes, area: f64) -> Result<Kind, SceneError> {
+    match sizes {
+        Sizes::Diameter { sigma, mass } => {
+            check_param("sigma", *sigma, *sigma > 0.0, "finite, > 0")?;
+            check_param("mass", *mass, *mass > 0.0, "finite, > 0")?;
+            Ok(Kind::Mono(Mono::new(*sigma, *mass)))
+        }
+        Sizes::Density { rho, mass } => {
+            check_param("rho", *rho, *rho > 0.0, "finite, > 0 (rho* = N sigma^2 / A)")?;
+            check_param("mass", *mass, *mass > 0.0, "finite, > 0")?;
+            Ok(Kind::Mono(Mono::new(sqrt(rho * area / n as f64), *mass)))
+        }
+        Sizes::PerDisk { diameters, masses } => per_disk(diameters.clone(), masses.clone(), n),
+    }
+}
+
+/// Disk centres on a regular array filling the box, row by row.
+pub(crate) fn lattice_positions(
+    n: usize,
+    lx: f64,
+    ly: f64,
+    dmax: f64,
+    arrangement: Arrangement,
+) -> Result<Vec<[f64; 2]>, SceneError> {
+    let row_height = match arrangement {
+        Arrangement::Square => 1.0,
+        Arrangement::Triangular => sqrt(3.0) / 2.0,
+    };
+    let nx = libm::ceil(sqrt(n as f64 * lx / (ly * row_height))).max(1.0) as usize;
+    let ny = n.div_ceil(nx);
+    let (ax, ay) = (lx / nx as f64, ly / ny as f64);
+    let spacing = match arrangement {
+        Arrangement::Square => ax.min(ay),
+        Arrangement::Triangular => {
+            let diag = sqrt(0.25 * ax * ax + ay * ay);
+            let wrap = if ny % 2 == 1 && ny > 1 { ay } else { f64::INFINITY };
+            ax.min(diag).min(wrap).min(if ny == 1 { ly } else { f64::INFINITY })
+        }
+    };
+    if spacing < dmax {
+        return Err(SceneError::TooDenseForLattice { spacing, diameter: dmax });
+    }
+    Ok((0..n)
+        .map(|k| {
+            let (i, j) = (k % nx, k / nx);
+            let shift = match arrangement {
+                Arrangement::Triangular if j % 2 == 1 => 0.5,
+                _ => 0.0,
+            };
+            [(i as f64 + 0.5 + shift) * ax % lx, (j as f64 + 0.5) * ay]
+        })
+        .collect())
+}
+
+/// Maxwellian velocities at temperature kT, total momentum removed, rescaled so
+/// that Σ m v² / (2 (N − 1)) = kT exactly to rounding.
+pub(crate) fn thermal_velocities(masses: &[f64], kt: f64, seed: u64) -> Vec<[f64; 2]> {
+    let n = masses.len();
+    let mut rng = Random::new(seed);
+    let mut v: Vec<[f64; 2]> = masses
+        .iter()
+        .map(|&m| {
+            let (a, b) = rng.gaussian_pair();
+            let s = sqrt(kt / m);
+            [a * s, b * s]
+        })
+        .collect();
+    let total_mass: f64 = masses.iter().sum();
+    // Two passes: the second removes what rounding left of the first.
+    for _ in 0..2 {
+        let (mut px, mut py) = (0.0, 0.0);
+        for (vi, &m) in v.iter().zip(masses) {
+            px += m * vi[0];
+            py += m * vi[1];
+        }
+        let (ux, uy) = (px / total_mass, py / total_mass);
+        for vi in v.iter_mut() {
+            vi[0] -= ux;
+            vi[1] -= uy;
+        }
+    }
+    if n >= 2 {
+        let twice_e: f64 = v.iter().zip(masses).map(|(vi, &m)| m * (vi[0] * vi[0] + vi[1] * vi[1])).sum();
+        let kt_now = twice_e / (2.0 * (n - 1) as f64);
+        if kt_now > 0.0 {
+            let s = sqrt(kt / kt_now);
+            for vi in v.iter_mut() {
+                vi[0] *= s;
+                vi[1] *= s;
+            }
+        }
+    } else {
+        v[0] = [0.0, 0.0];
+    }
+    v
+}
+
+#[allow(clippy::too_many_arguments)]
+fn assemble<S: Species>(
+    species: S,
+    law: Law,
+    o: &EngineOptions,
+    lx: f64,
+    ly: f64,
+    pos: &[[f64; 2]],
+    vel: &[[f64; 2]],
+    thermalise: f64,
+) -> Result<Engine<S>, SceneError> {
+    let n = pos.len();
+    let dmax = species.max_diameter();
+    let min_cell = dmax * o.cell_factor * (1.0 + 1e-9);
+    let max_cells = ((n as f64 * o.max_cells_per_disk) as u64).max(9);
+    let grid = Grid::new(lx, ly, min_cell, max_cells);
+    check_overlaps(&species, &grid, pos)?;
+    let disks = pos
+        .iter()
+        .zip(vel)
+        .map(|(p, v)| Disk { x: p[0], y: p[1], vx: v[0], vy: v[1], t: 0.0 })
+        .collect::<Vec<_>>();
+    let t_scale = initial_time_scale(&species, &disks);
+    let mut e = Engine::assemble(Parts {
+        species,
+        law,
+        grid,
+        disks,
+        pred: None,
+        stamp: vec![0; n],
+        burst: vec![0; n],
+        last_collision: Vec::new(),
+        cell: None,
+        now: 0.0,
+        obs: 0.0,
+        base: (0.0, 0.0),
+        events_since_rebase: 0,
+        counters: Counters::default(),
+        collapse: crate::engine::CollapseRule { rel: o.collapse_rel, limit: o.collapse_limit },
+        t_scale,
+        window_start: 0,
+        same_time_events: 0,
+    });
+    if thermalise > 0.0 {
+        let collisions = libm::round(thermalise * n as f64 / 2.0) as u64;
+        e.law = Law::new(Restitution::Elastic, 0.0).expect("elastic law is valid");
+        e.advance(Until::Collisions(collisions), u64::MAX);
+        e.law = law;
+        e.restart_clock();
+    }
+    if law.tc > 0.0 {
+        e.last_collision = vec![f64::NEG_INFINITY; n];
+    }
+    Ok(e)
+}
+
+/// σ / v_rms: the first estimate of the time between collisions, before one is measured.
+fn initial_time_scale<S: Species>(s: &S, disks: &[Disk]) -> f64 {
+    let n = disks.len() as f64;
+    let v2: f64 = disks.iter().map(|d| d.vx * d.vx + d.vy * d.vy).sum::<f64>() / n;
+    if v2 > 0.0 {
+        s.max_diameter() / sqrt(v2)
+    } else {
+        0.0
+    }
+}
+
+/// Rejects overlapping disks, in O(N) with the engine's own grid.
+fn check_overlaps<S: Species>(s: &S, grid: &Grid, pos: &[[f64; 2]]) -> Result<(), SceneError> {
+    const NIL: u32 = u32::MAX;
+    let mut head = vec![NIL; grid.cells()];
+    let mut next = vec![NIL; pos.len()];
+    let cells: Vec<(u32, u32)> = pos.iter().map(|p| (grid.column(p[0]), grid.row(p[1]))).collect();
+    for (i, &(cx, cy)) in cells.iter().enumerate() {
+        let c = grid.index(cx, cy);
+        next[i] = head[c];
+        head[c] = i as u32;
+    }
+    for (i, &(cx, cy)) in cells.iter().enumerate() {
+        for oy in -1..=1 {
+            let (ny, sy) = grid.wrap_y(cy as i32 + oy);
+            for ox in -1..=1 {
+                let (nx, sx) = grid.wrap_x(cx as i32 + ox);
+                let mut j = head[grid.index(nx, ny)];
+                while j != NIL {
+                    let ju = j as usize;
+                    if ju != i {
+                        let dx = pos[i][0] - (pos[ju][0] + sx as f64 * grid.lx);
+                        let dy = pos[i][1] - (pos[ju][1] + sy as f64 * grid.ly);
+                        let d2 = dx * dx + dy * dy;
+                        let c2 = s.contact2(i, ju);
+                        if d2 < c2 * (1.0 - OVERLAP_TOLERANCE) {
+                            return Err(SceneError::Overlap {
+                                first: i.min(ju),
+                                second: i.max(ju),
+                                distance: sqrt(d2),
+                                contact: sqrt(c2),
+                            });
+                        }
+                    }
+                    j = next[ju];
+                }
+            }
+        }
+    }
+    Ok(())
+}

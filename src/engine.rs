@@ -1,0 +1,741 @@
+//! The event loop: lazy disk states, one prediction per disk, a cell list and the
+//! calendar, processed in exact time order.
+//!
+//! Invariants (each one is what makes a rule below safe):
+//! - A disk's stored state (x, v) is valid at its own time `t`, the time of its last
+//!   event; its position at time T is x + v (T − t). A disk is moved only when it
+//!   takes part in an event (Lubachevsky 1991).
+//! - Every change of a disk's velocity or cell is followed by a new prediction for
+//!   that disk, made from its stored state; so its crossing direction can always be
+//!   recomputed from the stored state, bit for bit.
+//! - A prediction stores its partner's collision stamp. A partner that has collided
+//!   since makes the prediction stale; a stale prediction still fires no later than
+//!   the disk's true next event (it was the minimum over all candidates), and then
+//!   the disk is predicted afresh.
+//! - For every pair that will touch next, at least one of the two holds an event no
+//!   later than that contact: whoever changed velocity rescans all 3×3 cells,
+//!   whoever entered new cells scans those and keeps its still-valid collision.
+//! - The pair that has just collided recedes and cannot meet again in free flight, so
+//!   it is excluded from the two re-predictions that follow the collision: rounding
+//!   can never make it collide again at zero time.
+
+use crate::calendar::Calendar;
+use crate::grid::{pack_cell, unpack_cell, Grid};
+use crate::law::Law;
+use crate::math::two_sum;
+use crate::predict::collision_time;
+use crate::species::Species;
+use alloc::vec;
+use alloc::vec::Vec;
+
+pub(crate) const NONE: u32 = u32::MAX;
+/// Disk indices share a u32 with a 4-bit periodic-image code.
+pub(crate) const MAX_DISKS: usize = (1 << 28) - 2;
+const INF: f64 = f64::INFINITY;
+
+/// A disk's lazy state: position and velocity valid at time `t`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Disk {
+    pub x: f64,
+    pub y: f64,
+    pub vx: f64,
+    pub vy: f64,
+    pub t: f64,
+}
+
+/// A disk's earliest predicted collision (its crossing is recomputed when needed).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Prediction {
+    /// Local time of the collision, +∞ for none.
+    pub time: f64,
+    /// `(partner << 4) | image`, or `NONE`.
+    pub partner: u32,
+    /// The partner's collision stamp when this prediction was made.
+    pub stamp: u32,
+}
+
+pub(crate) const NO_PREDICTION: Prediction = Prediction { time: INF, partner: NONE, stamp: 0 };
+
+/// Packs a partner index with the periodic image (sx, sy ∈ {−1, 0, 1}) it is seen at:
+/// the partner's position as seen is its stored position + (sx·Lx, sy·Ly).
+#[inline(always)]
+pub(crate) fn pack_partner(j: u32, sx: i32, sy: i32) -> u32 {
+    (j << 4) | ((sx + 1) + 3 * (sy + 1)) as u32
+}
+#[inline(always)]
+pub(crate) fn unpack_partner(p: u32) -> (usize, i32, i32) {
+    let img = (p & 15) as i32;
+    ((p >> 4) as usize, img % 3 - 1, img / 3 - 1)
+}
+
+/// What one processed event was.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Event {
+    /// Disks `a` and `b` collided.
+    Collision {
+        /// The disk whose prediction fired.
+        a: usize,
+        /// Its partner.
+        b: usize,
+    },
+    /// A disk moved into a neighbouring cell.
+    CellCrossing {
+        /// The disk.
+        disk: usize,
+    },
+    /// A disk's predicted collision was stale (its partner had collided since); it was
+    /// predicted afresh.
+    Invalidated {
+        /// The disk.
+        disk: usize,
+    },
+}
+
+/// Event counts since the simulation was created (or since thermalisation ended).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Counters {
+    /// Collisions processed.
+    pub collisions: u64,
+    /// Cell crossings processed.
+    pub crossings: u64,
+    /// Stale predictions popped and renewed.
+    pub invalidated: u64,
+    /// Clock rebases done.
+    pub rebases: u64,
+}
+
+/// Diagnostics of a detected inelastic collapse.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CollapseInfo {
+    /// Absolute time of the collision that triggered the detection.
+    pub time: f64,
+    /// The two disks of that collision.
+    pub disks: (usize, usize),
+    /// Consecutive collisions of the burst's disk whose intervals were below the
+    /// stall threshold.
+    pub burst: u32,
+    /// The stall threshold in time units at detection.
+    pub stall_dt: f64,
+}
+
+/// Why an advance call stopped.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Outcome {
+    /// The requested time or number of collisions was reached.
+    Reached,
+    /// Inelastic collapse: the collision rate diverged. The state is consistent and
+    /// may be continued (usually into another collapse report) or inspected.
+    Collapse(CollapseInfo),
+    /// The call's event budget ran out first.
+    BudgetExhausted,
+    /// No further collision can happen (e.g. N = 1, or all disks at rest, or no
+    /// collision among the last `events` events).
+    NoCollisions {
+        /// Events processed in this call without a collision.
+        events: u64,
+    },
+    /// Time stopped progressing without collisions in a way a clock rebase could
+    /// not cure (a disk so fast that cell crossings fall below time resolution).
+    Stalled,
+}
+
+/// What an advance call aims at.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Until {
+    /// Every event up to (and including) this absolute time.
+    Time(f64),
+    /// This many more collisions.
+    Collisions(u64),
+    /// Exactly one event.
+    OneEvent,
+}
+
+/// Collapse detector settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct CollapseRule {
+    /// A collision interval is a stall when below `rel` × the gas's mean collision interval.
+    pub rel: f64,
+    /// Consecutive stalls of one disk that make a collapse.
+    pub limit: u16,
+}
+
+#[derive(Clone, Debug)]
+pub(crate) struct Engine<S: Species> {
+    pub species: S,
+    pub law: Law,
+    pub grid: Grid,
+    pub disks: Vec<Disk>,
+    pub pred: Vec<Prediction>,
+    /// Collision stamp of each disk (wrapping collision count).
+    pub stamp: Vec<u32>,
+    /// Consecutive stalled collisions of each disk (collapse detector).
+    pub burst: Vec<u16>,
+    /// Local time of each disk's last collision; allocated only when the TC model is on.
+    pub last_collision: Vec<f64>,
+    /// Packed cell of each disk.
+    pub cell: Vec<u32>,
+    /// Intrusive cell lists: `head[cell]` → first disk, `next[disk]` → following disk.
+    pub next: Vec<u32>,
+    pub head: Vec<u32>,
+    pub calendar: Calendar,
+    /// Local time of the last processed event (the clock's present).
+    pub now: f64,
+    /// Local time at which the state is observed (≥ `now`).
+    pub obs: f64,
+    /// Absolute time of local zero, as a double-double.
+    pub base: (f64, f64),
+    pub events_since_rebase: u64,
+    pub rebase_every: u64,
+    pub counters: Counters,
+    pub collapse: CollapseRule,
+    /// Mean time between two collisions of one disk, measured over the last rebase window.
+    pub t_scale: f64,
+    /// Collision count at the last rebase.
+    pub window_start: u64,
+    /// Consecutive events at one identical time (zero-progress guard).
+    pub same_time_events: u64,
+}
+
+/// The engine's state minus everything derivable (cell lists, calendar).
+pub(crate) struct Parts<S> {
+    pub species: S,
+    pub law: Law,
+    pub grid: Grid,
+    pub disks: Vec<Disk>,
+    pub pred: Option<Vec<Prediction>>,
+    pub stamp: Vec<u32>,
+    pub burst: Vec<u16>,
+    pub last_collision: Vec<f64>,
+    pub cell: Option<Vec<u32>>,
+    pub now: f64,
+    pub obs: f64,
+    pub base: (f64, f64),
+    pub events_since_rebase: u64,
+    pub counters: Counters,
+    pub collapse: CollapseRule,
+    pub t_scale: f64,
+    pub window_start: u64,
+    pub same_time_events: u64,
+}
+
+impl<S: Species> Engine<S> {
+    /// Assembles an engine. Without stored predictions and cells (a fresh scene), all
+    /// disks must be at time `now`; they are placed in cells and predicted.
+    pub fn assemble(p: Parts<S>) -> Engine<S> {
+        let n = p.disks.len();
+        let fresh = p.pred.is_none();
+        let grid = p.grid;
+        let cell = p.cell.unwrap_or_else(|| {
+            p.disks.iter().map(|d| pack_cell(grid.column(d.x), grid.row(d.y))).collect()
+        });
+        let mut e = Engine {
+            species: p.species,
+            law: p.law,
+            head: vec![NONE; grid.cells()],
+            grid,
+            pred: p.pred.unwrap_or_else(|| vec![NO_PREDICTION; n]),
+            disks: p.disks,
+            stamp: p.stamp,
+            burst: p.burst,
+            last_collision: p.last_collision,
+            cell,
+            next: vec![NONE; n],
+            calendar: Calendar::new(n),
+            now: p.now,
+            obs: p.obs,
+            base: p.base,
+            events_since_rebase: p.events_since_rebase,
+            rebase_every: (8 * n as u64).max(8192),
+            counters: p.counters,
+            collapse: p.collapse,
+            t_scale: p.t_scale,
+            window_start: p.window_start,
+            same_time_events: p.same_time_events,
+        };
+        // Cell lists in index order; list order never affects results (ties are
+        // broken by index), so a restored engine continues bit-identically.
+        for i in (0..n).rev() {
+            e.link(i);
+        }
+        if fresh {
+            for i in 0..n {
+                e.pred[i] = e.scan_all(i, NONE);
+            }
+        }
+        for i in 0..n {
+            let k = e.event_key(i);
+            e.calendar.set_key_only(i, k);
+        }
+        e.calendar.rebuild();
+        e
+    }
+
+    pub fn n(&self) -> usize {
+        self.disks.len()
+    }
+
+    // ---- cell lists -------------------------------------------------------------
+
+    fn link(&mut self, i: usize) {
+        let (cx, cy) = unpack_cell(self.cell[i]);
+        let c = self.grid.index(cx, cy);
+        self.next[i] = self.head[c];
+        self.head[c] = i as u32;
+    }
+
+    fn unlink(&mut self, i: usize) {
+        let (cx, cy) = unpack_cell(self.cell[i]);
+        let c = self.grid.index(cx, cy);
+        let me = i as u32;
+        if self.head[c] == me {
+            self.head[c] = self.next[i];
+            return;
+        }
+        let mut k = self.head[c];
+        while k != NONE {
+            let nk = self.next[k as usize];
+            if nk == me {
+                self.next[k as usize] = self.next[i];
+                return;
+            }
+            k = nk;
+        }
+        debug_assert!(false, "disk {i} missing from its cell list");
+    }
+
+    // ---- prediction ---------------------------------------------------------------
+
+    #[inline(always)]
+    fn move_to(&mut self, i: usize, t: f64) {
+        let d = &mut self.disks[i];
+        let dt = t - d.t;
+        d.x += d.vx * dt;
+        d.y += d.vy * dt;
+        d.t = t;
+    }
+
+    /// Time from the disk's own time `t` until it leaves its cell, and whether it
+    /// leaves through a vertical (x) boundary. Ties go to x.
+    #[inline(always)]
+    fn crossing(&self, i: usize) -> (f64, bool) {
+        let d = &self.disks[i];
+        let (cx, cy) = unpack_cell(self.cell[i]);
+        let g = &self.grid;
+        let tx = if d.vx > 0.0 {
+            (g.hi_x(cx) - d.x) / d.vx
+        } else if d.vx < 0.0 {
+            (g.lo_x(cx) - d.x) / d.vx
+        } else {
+            INF
+        };
+        let ty = if d.vy > 0.0 {
+            (g.hi_y(cy) - d.y) / d.vy
+        } else if d.vy < 0.0 {
+            (g.lo_y(cy) - d.y) / d.vy
+        } else {
+            INF
+        };
+        let tx = if tx > 0.0 { tx } else { 0.0 };
+        let ty = if ty > 0.0 { ty } else { 0.0 };
+        if tx <= ty {
+            (tx, true)
+        } else {
+            (ty, false)
+        }
+    }
+
+    /// The calendar key of disk i: its collision, or its crossing if earlier.
+    #[inline(always)]
+    fn event_key(&self, i: usize) -> f64 {
+        let cross = self.disks[i].t + self.crossing(i).0;
+        let coll = self.pred[i].time;
+        if coll <= cross {
+            coll
+        } else {
+            cross
+        }
+    }
+
+    /// Scans one cell (seen at image shift sx, sy) for disk i's earliest collision.
+    #[inline(always)]
+    fn scan_cell(&self, i: usize, c: usize, sx: i32, sy: i32, exclude: u32, best: &mut Prediction) {
+        let me = self.disks[i];
+        let t = me.t;
+        let shx = sx as f64 * self.grid.lx;
+        let shy = sy as f64 * self.grid.ly;
+        let mut j = self.head[c];
+        while j != NONE {
+            let o = &self.disks[j as usize];
+            let dtj = t - o.t;
+            let xj = o.x + o.vx * dtj + shx;
+            let yj = o.y + o.vy * dtj + shy;
+            let dt = collision_time(
+                me.x - xj,
+                me.y - yj,
+                me.vx - o.vx,
+                me.vy - o.vy,
+                self.species.contact2(i, j as usize),
+            );
+            if dt < INF {
+                let tc = t + dt;
+                let code = pack_partner(j, sx, sy);
+                if (tc < best.time || (tc == best.time && code < best.partner)) && code != exclude {
+                    *best = Prediction { time: tc, partner: code, stamp: self.stamp[j as usize] };
+                }
+            }
+            j = self.next[j as usize];
+        }
+    }
+
+    /// Disk i's earliest collision over its 3×3 block of cells, from its stored state.
+    fn scan_all(&self, i: usize, exclude: u32) -> Prediction {
+        let (cx, cy) = unpack_cell(self.cell[i]);
+        let mut best = NO_PREDICTION;
+        for oy in -1..=1 {
+            let (ny, sy) = self.grid.wrap_y(cy as i32 + oy);
+            for ox in -1..=1 {
+                let (nx, sx) = self.grid.wrap_x(cx as i32 + ox);
+                self.scan_cell(i, self.grid.index(nx, ny), sx, sy, exclude, &mut best);
+            }
+        }
+        best
+    }
+
+    /// Full prediction for disk i (stored at the current time), then reschedule.
+    fn predict(&mut self, i: usize, exclude: u32) {
+        self.pred[i] = self.scan_all(i, exclude);
+        let k = self.event_key(i);
+        self.calendar.schedule(i, k);
+    }
+
+    // ---- events -------------------------------------------------------------------
+
+    fn collide(&mut self, i: usize, code: u32, t: f64) -> Option<CollapseInfo> {
+        let (j, sx, sy) = unpack_partner(code);
+        let dti = t - self.disks[i].t;
+        let dtj = t - self.disks[j].t;
+        self.move_to(i, t);
+        self.move_to(j, t);
+        let (a, b) = (self.disks[i], self.disks[j]);
+        let dx = a.x - (b.x + sx as f64 * self.grid.lx);
+        let dy = a.y - (b.y + sy as f64 * self.grid.ly);
+        let gx = a.vx - b.vx;
+        let gy = a.vy - b.vy;
+        let rg = dx * gx + dy * gy;
+        let mut alpha = self.law.alpha;
+        if self.law.tc > 0.0 {
+            let tc = self.law.tc;
+            if t - self.last_collision[i] < tc || t - self.last_collision[j] < tc {
+                alpha = 1.0;
+            }
+            self.last_collision[i] = t;
+            self.last_collision[j] = t;
+        }
+        // A pair found receding at contact (a grazing touch, by rounding) exchanges nothing.
+        if rg < 0.0 {
+            let r2 = dx * dx + dy * dy;
+            let f = alpha * (rg / r2);
+            let (fi, fj) = if S::EQUAL_MASSES {
+                (f, f)
+            } else {
+                let (wi, wj) = self.species.weights(i, j);
+                (f * wi, f * wj)
+            };
+            let di = &mut self.disks[i];
+            di.vx -= fi * dx;
+            di.vy -= fi * dy;
+            let dj = &mut self.disks[j];
+            dj.vx += fj * dx;
+            dj.vy += fj * dy;
+        }
+        self.stamp[i] = self.stamp[i].wrapping_add(1);
+        self.stamp[j] = self.stamp[j].wrapping_add(1);
+        self.counters.collisions += 1;
+
+        let collapse = self.detect_collapse(i, j, dti, dtj, t);
+
+        self.predict(i, code);
+        self.predict(j, pack_partner(i as u32, -sx, -sy));
+        collapse
+    }
+
+    /// Counts consecutive collisions of each disk that came faster than the stall
+    /// threshold; a disk with `limit` of them in a row is collapsing.
+    #[inline(always)]
+    fn detect_collapse(&mut self, i: usize, j: usize, dti: f64, dtj: f64, t: f64) -> Option<CollapseInfo> {
+        let stall = self.collapse.rel * self.t_scale;
+        let mut hit = 0u16;
+        for (d, dt) in [(i, dti), (j, dtj)] {
+            let b = &mut self.burst[d];
+            if dt <= stall {
+                *b = b.saturating_add(1);
+                hit = hit.max(*b);
+            } else {
+                *b = 0;
+            }
+        }
+        if hit >= self.collapse.limit {
+            self.burst[i] = 0;
+            self.burst[j] = 0;
+            Some(CollapseInfo {
+                time: self.absolute(t),
+                disks: (i.min(j), i.max(j)),
+                burst: hit as u32,
+                stall_dt: stall,
+            })
+        } else {
+            None
+        }
+    }
+
+    fn cross(&mut self, i: usize, t: f64) {
+        let (_, through_x) = self.crossing(i);
+        self.move_to(i, t);
+        self.unlink(i);
+        let (cx, cy) = unpack_cell(self.cell[i]);
+        let d = self.disks[i];
+        let (dir, wrapped) = if through_x {
+            let dir: i32 = if d.vx > 0.0 { 1 } else { -1 };
+            let (nx, sx) = self.grid.wrap_x(cx as i32 + dir);
+            self.cell[i] = pack_cell(nx, cy);
+            self.disks[i].x -= sx as f64 * self.grid.lx;
+            (dir, sx != 0)
+        } else {
+            let dir: i32 = if d.vy > 0.0 { 1 } else { -1 };
+            let (ny, sy) = self.grid.wrap_y(cy as i32 + dir);
+            self.cell[i] = pack_cell(cx, ny);
+            self.disks[i].y -= sy as f64 * self.grid.ly;
+            (dir, sy != 0)
+        };
+        self.link(i);
+        self.counters.crossings += 1;
+
+        let p = self.pred[i];
+        let stale = p.partner != NONE && self.stamp[unpack_partner(p.partner).0] != p.stamp;
+        if wrapped || stale {
+            // The stored partner's image changes when the disk wraps around the box.
+            self.predict(i, NONE);
+            return;
+        }
+        // Only the three cells that just became adjacent are new.
+        let mut best = p;
+        let (cx, cy) = unpack_cell(self.cell[i]);
+        for o in -1..=1 {
+            let (nx, sx, ny, sy) = if through_x {
+                let (nx, sx) = self.grid.wrap_x(cx as i32 + dir);
+                let (ny, sy) = self.grid.wrap_y(cy as i32 + o);
+                (nx, sx, ny, sy)
+            } else {
+                let (nx, sx) = self.grid.wrap_x(cx as i32 + o);
+                let (ny, sy) = self.grid.wrap_y(cy as i32 + dir);
+                (nx, sx, ny, sy)
+            };
+            self.scan_cell(i, self.grid.index(nx, ny), sx, sy, NONE, &mut best);
+        }
+        self.pred[i] = best;
+        let k = self.event_key(i);
+        self.calendar.schedule(i, k);
+    }
+
+    /// Processes the earliest event.
+    fn process(&mut self, i: usize, t: f64) -> (Event, Option<CollapseInfo>) {
+        if t == self.now {
+            self.same_time_events += 1;
+        } else {
+            self.same_time_events = 0;
+        }
+        self.now = t;
+        self.events_since_rebase += 1;
+        let p = self.pred[i];
+        if p.partner != NONE && p.time == t {
+            let (j, _, _) = unpack_partner(p.partner);
+            if self.stamp[j] != p.stamp {
+                self.move_to(i, t);
+                self.predict(i, NONE);
+                self.counters.invalidated += 1;
+                return (Event::Invalidated { disk: i }, None);
+            }
+            let c = self.collide(i, p.partner, t);
+            return (Event::Collision { a: i, b: j }, c);
+        }
+        self.cross(i, t);
+        (Event::CellCrossing { disk: i }, None)
+    }
+
+    // ---- the clock ----------------------------------------------------------------
+
+    /// Absolute time of a local time.
+    #[inline]
+    pub fn absolute(&self, local: f64) -> f64 {
+        self.base.0 + (self.base.1 + local)
+    }
+
+    /// Local time of an absolute time.
+    #[inline]
+    pub fn local(&self, absolute: f64) -> f64 {
+        (absolute - self.base.0) - self.base.1
+    }
+
+    /// Moves every disk to `now` and makes `now` the new local zero, so event times
+    /// stay small and their resolution relative. Deterministic: it runs at fixed
+    /// points of the event sequence, never at the host's request.
+    pub fn rebase(&mut self) {
+        let now = self.now;
+        let n = self.n() as f64;
+        let window = self.counters.collisions - self.window_start;
+        if window > 0 && now > 0.0 {
+            self.t_scale = now * n / (2.0 * window as f64);
+        }
+        self.window_start = self.counters.collisions;
+        for d in self.disks.iter_mut() {
+            let dt = now - d.t;
+            d.x += d.vx * dt;
+            d.y += d.vy * dt;
+            d.t = 0.0;
+        }
+        for p in self.pred.iter_mut() {
+            p.time -= now;
+        }
+        for t in self.last_collision.iter_mut() {
+            *t -= now;
+        }
+        self.obs -= now;
+        let (s, e) = two_sum(self.base.0, now);
+        self.base = two_sum(s, self.base.1 + e);
+        self.now = 0.0;
+        for i in 0..self.disks.len() {
+            let k = self.event_key(i);
+            self.calendar.set_key_only(i, k);
+        }
+        self.calendar.rebuild();
+        self.events_since_rebase = 0;
+        self.counters.rebases += 1;
+    }
+
+    /// Runs events until the goal, a collapse, or the budget. Returns the outcome and
+    /// the last event processed.
+    pub fn advance(&mut self, until: Until, budget: u64) -> (Outcome, Option<Event>) {
+        let n = self.n() as u64;
+        let target_collisions = match until {
+            Until::Collisions(k) => self.counters.collisions.saturating_add(k),
+            _ => u64::MAX,
+        };
+        let quiet_limit = 1_000_000u64.max(1000 * n);
+        let stall_limit = 16 * n + 1024;
+        let mut events = 0u64;
+        let mut since_collision = 0u64;
+        let mut last = None;
+        loop {
+            if let Until::Collisions(_) = until {
+                if self.counters.collisions >= target_collisions {
+                    self.obs = self.now;
+                    return (Outcome::Reached, last);
+                }
+            }
+            if events >= budget {
+                self.obs = self.now;
+                return (Outcome::BudgetExhausted, last);
+            }
+            if self.events_since_rebase >= self.rebase_every {
+                self.rebase();
+            }
+            let i = self.calendar.first();
+            let t = self.calendar.key(i);
+            match until {
+                Until::Time(abs) => {
+                    let target = self.local(abs);
+                    if !(t <= target) {
+                        self.obs = if target > self.now { target } else { self.now };
+                        return (Outcome::Reached, last);
+                    }
+                }
+                _ => {
+                    if t == INF {
+                        self.obs = self.now;
+                        return (Outcome::NoCollisions { events }, last);
+                    }
+                }
+            }
+            let (ev, collapse) = self.process(i, t);
+            events += 1;
+            last = Some(ev);
+            if let Some(c) = collapse {
+                self.obs = self.now;
+                return (Outcome::Collapse(c), last);
+            }
+            if let Until::OneEvent = until {
+                self.obs = self.now;
+                return (Outcome::Reached, last);
+            }
+            if let Event::Collision { .. } = ev {
+                since_collision = 0;
+            } else {
+                since_collision += 1;
+                if since_collision > quiet_limit && target_collisions != u64::MAX {
+                    self.obs = self.now;
+                    return (Outcome::NoCollisions { events: since_collision }, last);
+                }
+            }
+            if self.same_time_events > stall_limit {
+                if self.now != 0.0 {
+                    self.rebase();
+                    self.same_time_events = 0;
+                } else {
+                    self.obs = self.now;
+                    return (Outcome::Stalled, last);
+                }
+            }
+        }
+    }
+
+    // ---- observation (pure) -------------------------------------------------------
+
+    /// Position of disk i at the observation time, wrapped into the box.
+    pub fn position(&self, i: usize) -> (f64, f64) {
+        let d = &self.disks[i];
+        let dt = self.obs - d.t;
+        (wrap(d.x + d.vx * dt, self.grid.lx), wrap(d.y + d.vy * dt, self.grid.ly))
+    }
+
+    /// Bytes of heap memory held by the engine's own arrays.
+    pub fn heap_bytes(&self) -> usize {
+        use core::mem::size_of;
+        let n = self.n();
+        n * (size_of::<Disk>() + size_of::<Prediction>() + 4 + 2 + 4 + 4)
+            + self.last_collision.len() * 8
+            + self.head.len() * 4
+            + self.calendar.bytes()
+    }
+}
+
+/// Wraps a coordinate that is at most one box length outside [0, l) back into it.
+#[inline]
+pub(crate) fn wrap(p: f64, l: f64) -> f64 {
+    let q = if p >= l {
+        p - l
+    } else if p < 0.0 {
+        p + l
+    } else {
+        p
+    };
+    if q >= 0.0 && q < l {
+        q
+    } else {
+        0.0
+    }
+}
+
+impl<S: Species> Engine<S> {
+    /// Makes the present time zero and clears the counters (end of thermalisation).
+    pub fn restart_clock(&mut self) {
+        self.rebase();
+        self.base = (0.0, 0.0);
+        self.obs = 0.0;
+        self.counters = Counters::default();
+        self.window_start = 0;
+        self.same_time_events = 0;
+        for b in self.burst.iter_mut() {
+            *b = 0;
+        }
+    }
+}

@@ -1,0 +1,178 @@
+//! Typed errors. Every invalid input names what is wrong and, where it applies,
+//! the offending disk.
+
+use core::fmt;
+
+/// Why a scene or a state supplied by the user was rejected.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SceneError {
+    /// N = 0.
+    NoDisks,
+    /// A scalar parameter is NaN, infinite or outside its allowed range.
+    InvalidParameter {
+        /// The parameter's name as in [`crate::Scene`].
+        name: &'static str,
+        /// The offending value.
+        value: f64,
+        /// The allowed range, in words.
+        allowed: &'static str,
+    },
+    /// An array has the wrong length.
+    LengthMismatch {
+        /// The array's name.
+        name: &'static str,
+        /// Its length.
+        len: usize,
+        /// The length expected (N, or 2N for interleaved vectors).
+        expected: usize,
+    },
+    /// A per-disk value is NaN, infinite or out of range.
+    InvalidDisk {
+        /// The disk's index.
+        disk: usize,
+        /// Which quantity (position, velocity, diameter, mass).
+        what: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A disk centre lies outside the box [0, Lx) × [0, Ly).
+    OutsideBox {
+        /// The disk's index.
+        disk: usize,
+        /// Its x coordinate.
+        x: f64,
+        /// Its y coordinate.
+        y: f64,
+    },
+    /// Two disks overlap (their centres are closer than the sum of the radii).
+    Overlap {
+        /// The lower index of the pair.
+        first: usize,
+        /// The higher index of the pair.
+        second: usize,
+        /// Their centre distance.
+        distance: f64,
+        /// The contact distance (σ₁ + σ₂)/2.
+        contact: f64,
+    },
+    /// The box is too small for a disk (side ≤ the largest diameter).
+    BoxTooSmall {
+        /// The box side that is too short.
+        side: f64,
+        /// The largest diameter.
+        diameter: f64,
+    },
+    /// The disks do not fit on the requested regular array without overlap.
+    TooDenseForLattice {
+        /// The lattice spacing that would be needed.
+        spacing: f64,
+        /// The largest diameter.
+        diameter: f64,
+    },
+    /// More disks than the engine's index type addresses.
+    TooManyDisks {
+        /// N asked for.
+        n: usize,
+        /// The largest N supported.
+        max: usize,
+    },
+}
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SceneError::NoDisks => write!(f, "a scene needs at least one disk (N >= 1)"),
+            SceneError::InvalidParameter { name, value, allowed } => {
+                write!(f, "parameter `{name}` = {value} is invalid: allowed {allowed}")
+            }
+            SceneError::LengthMismatch { name, len, expected } => {
+                write!(f, "array `{name}` has length {len}, expected {expected}")
+            }
+            SceneError::InvalidDisk { disk, what, value } => {
+                write!(f, "disk {disk}: {what} = {value} is invalid (must be finite{})",
+                    if *what == "diameter" || *what == "mass" { " and > 0" } else { "" })
+            }
+            SceneError::OutsideBox { disk, x, y } => {
+                write!(f, "disk {disk}: centre ({x}, {y}) lies outside the box")
+            }
+            SceneError::Overlap { first, second, distance, contact } => write!(
+                f,
+                "disks {first} and {second} overlap: centre distance {distance} < contact distance {contact}"
+            ),
+            SceneError::BoxTooSmall { side, diameter } => {
+                write!(f, "box side {side} is not larger than the disk diameter {diameter}")
+            }
+            SceneError::TooDenseForLattice { spacing, diameter } => write!(
+                f,
+                "disks do not fit on the regular array: spacing {spacing} < diameter {diameter}"
+            ),
+            SceneError::TooManyDisks { n, max } => {
+                write!(f, "N = {n} disks is more than the supported maximum {max}")
+            }
+        }
+    }
+}
+
+/// Why a call that drives the simulation was refused before it started.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AdvanceError {
+    /// The target time is NaN or earlier than the current time.
+    InvalidTarget {
+        /// The requested target time.
+        target: f64,
+        /// The current time.
+        now: f64,
+    },
+}
+
+impl fmt::Display for AdvanceError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            AdvanceError::InvalidTarget { target, now } => write!(
+                f,
+                "target time {target} is invalid: it must be a number not earlier than the current time {now}"
+            ),
+        }
+    }
+}
+
+/// Why a checkpoint could not be restored.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CheckpointError {
+    /// The buffer ended before the checkpoint did.
+    Truncated,
+    /// The buffer does not start with the checkpoint magic bytes.
+    BadMagic,
+    /// The checkpoint was written by an incompatible format version.
+    UnsupportedVersion(u32),
+    /// The checksum does not match: the bytes were corrupted.
+    ChecksumMismatch,
+    /// The bytes are intact but describe an impossible state.
+    Invalid(&'static str),
+    /// The state inside is well formed but not a valid scene.
+    Scene(SceneError),
+}
+
+impl fmt::Display for CheckpointError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CheckpointError::Truncated => write!(f, "checkpoint is truncated"),
+            CheckpointError::BadMagic => write!(f, "not a libgranular checkpoint (bad magic bytes)"),
+            CheckpointError::UnsupportedVersion(v) => {
+                write!(f, "checkpoint format version {v} is not supported by this build")
+            }
+            CheckpointError::ChecksumMismatch => {
+                write!(f, "checkpoint checksum mismatch: the data is corrupt")
+            }
+            CheckpointError::Invalid(why) => write!(f, "checkpoint describes an invalid state: {why}"),
+            CheckpointError::Scene(e) => write!(f, "checkpoint holds an invalid scene: {e}"),
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for SceneError {}
+#[cfg(feature = "std")]
+impl std::error::Error for AdvanceError {}
+#[cfg(feature = "std")]
+impl std::error::Error for CheckpointError {}

@@ -1,0 +1,172 @@
+//! The doubly periodic box and its cell grid.
+//!
+//! Cells are at least as wide as the largest diameter (plus a relative slack of
+//! 1e-9 so that a disk a rounding error outside its nominal cell is still found),
+//! so every possible contact partner of a disk lies in the 3×3 block of cells
+//! around it. A cell's extent is [lo, hi) with the last cell ending exactly at
+//! the box side, so cell bounds are exact and a disk on a boundary belongs to the
+//! upper cell.
+
+/// Largest number of cells along one side (cell coordinates are packed in 16 bits).
+pub(crate) const MAX_CELLS_PER_SIDE: u32 = 65_535;
+
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Grid {
+    pub lx: f64,
+    pub ly: f64,
+    pub mx: u32,
+    pub my: u32,
+    pub wx: f64,
+    pub wy: f64,
+}
+
+impl Grid {
+    /// A grid whose cells are at least `min_cell` wide, with at most `max_cells` cells.
+    pub fn new(lx: f64, ly: f64, min_cell: f64, max_cells: u64) -> Grid {
+        let fit = |l: f64| -> u32 {
+            let m = crate::math::floor(l / min_cell);
+            if m < 1.0 {
+                1
+            } else if m > MAX_CELLS_PER_SIDE as f64 {
+                MAX_CELLS_PER_SIDE
+            } else {
+                m as u32
+            }
+        };
+        let (mut mx, mut my) = (fit(lx), fit(ly));
+        // Bound memory in very dilute scenes: shrink both sides by the same factor,
+        // then trim the longer side until the cap holds.
+        let cap = max_cells.max(1);
+        if (mx as u64) * (my as u64) > cap {
+            let f = crate::math::sqrt(cap as f64 / ((mx as f64) * (my as f64)));
+            mx = ((mx as f64 * f) as u32).max(1);
+            my = ((my as f64 * f) as u32).max(1);
+            while (mx as u64) * (my as u64) > cap {
+                if mx >= my { mx -= 1 } else { my -= 1 }
+            }
+        }
+        Grid { lx, ly, mx, my, wx: lx / mx as f64, wy: ly / my as f64 }
+    }
+
+    pub fn cells(&self) -> usize {
+        self.mx as usize * self.my as usize
+    }
+
+    #[inline(always)]
+    pub fn lo_x(&self, cx: u32) -> f64 {
+        cx as f64 * self.wx
+    }
+    #[inline(always)]
+    pub fn hi_x(&self, cx: u32) -> f64 {
+        if cx + 1 == self.mx {
+            self.lx
+        } else {
+            (cx + 1) as f64 * self.wx
+        }
+    }
+    #[inline(always)]
+    pub fn lo_y(&self, cy: u32) -> f64 {
+        cy as f64 * self.wy
+    }
+    #[inline(always)]
+    pub fn hi_y(&self, cy: u32) -> f64 {
+        if cy + 1 == self.my {
+            self.ly
+        } else {
+            (cy + 1) as f64 * self.wy
+        }
+    }
+
+    /// The cell column holding coordinate x ∈ [0, lx), consistent with `lo_x`/`hi_x`.
+    pub fn column(&self, x: f64) -> u32 {
+        let mut c = crate::math::floor(x / self.wx);
+        if !(c >= 0.0) {
+            c = 0.0;
+        }
+        let mut c = (c as u32).min(self.mx - 1);
+        while c > 0 && x < self.lo_x(c) {
+            c -= 1;
+        }
+        while c + 1 < self.mx && x >= self.hi_x(c) {
+            c += 1;
+        }
+        c
+    }
+
+    /// The cell row holding coordinate y ∈ [0, ly).
+    pub fn row(&self, y: f64) -> u32 {
+        let mut c = crate::math::floor(y / self.wy);
+        if !(c >= 0.0) {
+            c = 0.0;
+        }
+        let mut c = (c as u32).min(self.my - 1);
+        while c > 0 && y < self.lo_y(c) {
+            c -= 1;
+        }
+        while c + 1 < self.my && y >= self.hi_y(c) {
+            c += 1;
+        }
+        c
+    }
+
+    /// Wraps a column index in [−1, mx] and returns it with the image shift (−1, 0, +1)
+    /// to add, in units of lx, to the positions of the disks in that cell.
+    #[inline(always)]
+    pub fn wrap_x(&self, c: i32) -> (u32, i32) {
+        if c < 0 {
+            (self.mx - 1, -1)
+        } else if c as u32 >= self.mx {
+            (0, 1)
+        } else {
+            (c as u32, 0)
+        }
+    }
+    #[inline(always)]
+    pub fn wrap_y(&self, c: i32) -> (u32, i32) {
+        if c < 0 {
+            (self.my - 1, -1)
+        } else if c as u32 >= self.my {
+            (0, 1)
+        } else {
+            (c as u32, 0)
+        }
+    }
+
+    #[inline(always)]
+    pub fn index(&self, cx: u32, cy: u32) -> usize {
+        cy as usize * self.mx as usize + cx as usize
+    }
+}
+
+/// A cell's coordinates packed into one u32 (column low, row high).
+#[inline(always)]
+pub(crate) fn pack_cell(cx: u32, cy: u32) -> u32 {
+    cx | (cy << 16)
+}
+#[inline(always)]
+pub(crate) fn unpack_cell(c: u32) -> (u32, u32) {
+    (c & 0xFFFF, c >> 16)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn boundaries_belong_to_the_upper_cell() {
+        let g = Grid::new(1.0, 1.0, 0.1, 1000);
+        assert_eq!(g.mx, 10);
+        for c in 0..g.mx {
+            assert_eq!(g.column(g.lo_x(c)), c);
+            assert_eq!(g.column(g.hi_x(c) - f64::EPSILON), c.min(g.mx - 1));
+        }
+        assert_eq!(g.hi_x(g.mx - 1), 1.0);
+    }
+
+    #[test]
+    fn dilute_boxes_are_capped() {
+        let g = Grid::new(1000.0, 1000.0, 0.001, 4096);
+        assert!(g.cells() <= 4096);
+        assert!(g.wx >= 0.001);
+    }
+}

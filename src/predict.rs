@@ -1,0 +1,58 @@
+//! When two disks in free flight touch.
+
+/// Time until two disks at relative position (dx, dy) with relative velocity
+/// (dvx, dvy) reach the squared contact distance `s2`; +∞ if never.
+///
+/// Rules (Bannerman et al., Comput. Part. Mech. 1, 191 (2014)):
+/// - a receding or sliding pair (r·v ≥ 0) never collides;
+/// - an approaching pair that is in contact or overlaps (by rounding) collides now (0);
+/// - otherwise the smaller root of |r + v t|² = s² in the cancellation-free form
+///   t = (r² − s²) / (−b + √(b² − v²(r² − s²))), b = r·v.
+#[inline(always)]
+pub(crate) fn collision_time(dx: f64, dy: f64, dvx: f64, dvy: f64, s2: f64) -> f64 {
+    let b = dx * dvx + dy * dvy;
+    if !(b < 0.0) {
+        return f64::INFINITY;
+    }
+    let d = dx * dx + dy * dy - s2;
+    if d <= 0.0 {
+        return 0.0;
+    }
+    let v2 = dvx * dvx + dvy * dvy;
+    let disc = b * b - v2 * d;
+    if !(disc > 0.0) {
+        return f64::INFINITY;
+    }
+    d / (crate::math::sqrt(disc) - b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn head_on() {
+        // Centres 3 apart, closing at speed 2, contact at distance 1: t = 1.
+        assert_eq!(collision_time(3.0, 0.0, -2.0, 0.0, 1.0), 1.0);
+    }
+
+    #[test]
+    fn receding_and_missing_pairs_never_collide() {
+        assert_eq!(collision_time(3.0, 0.0, 2.0, 0.0, 1.0), f64::INFINITY);
+        assert_eq!(collision_time(0.0, 3.0, 1.0, 0.0, 1.0), f64::INFINITY);
+        assert_eq!(collision_time(3.0, 2.0, -1.0, 0.0, 1.0), f64::INFINITY);
+    }
+
+    #[test]
+    fn overlapping_approaching_pair_collides_now() {
+        assert_eq!(collision_time(0.999, 0.0, -1.0, 0.0, 1.0), 0.0);
+        assert_eq!(collision_time(0.999, 0.0, 1.0, 0.0, 1.0), f64::INFINITY);
+    }
+
+    #[test]
+    fn root_is_accurate_for_near_contact() {
+        let d = 1.0 + 1e-12;
+        let t = collision_time(d, 0.0, -1.0, 0.0, 1.0);
+        assert!((t - 1e-12).abs() < 1e-24, "{t}");
+    }
+}

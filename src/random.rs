@@ -1,0 +1,45 @@
+//! The random stream for initial states: ChaCha20 seeded by a u64, with uniform and
+//! Gaussian variates written here (on `libm`), so the same seed gives the same
+//! bits on every platform and with every version of `rand`'s distributions.
+
+use rand_chacha::rand_core::{RngCore, SeedableRng};
+use rand_chacha::ChaCha20Rng;
+
+pub(crate) struct Random(ChaCha20Rng);
+
+impl Random {
+    pub fn new(seed: u64) -> Random {
+        Random(ChaCha20Rng::seed_from_u64(seed))
+    }
+
+    pub fn next_u64(&mut self) -> u64 {
+        self.0.next_u64()
+    }
+
+    /// Uniform on (0, 1]: 53 random bits, never 0 (safe under a logarithm).
+    pub fn uniform(&mut self) -> f64 {
+        ((self.next_u64() >> 11) + 1) as f64 * (1.0 / 9_007_199_254_740_992.0)
+    }
+
+    /// Two independent standard normal variates (Box–Muller).
+    pub fn gaussian_pair(&mut self) -> (f64, f64) {
+        let u1 = self.uniform();
+        let u2 = self.uniform();
+        let r = crate::math::sqrt(-2.0 * libm::log(u1));
+        let phi = 2.0 * core::f64::consts::PI * u2;
+        (r * libm::cos(phi), r * libm::sin(phi))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Pins the stream: an upgrade of rand_chacha that changes values must fail here.
+    #[test]
+    fn stream_is_pinned() {
+        let mut r = Random::new(42);
+        let first: [u64; 3] = [r.next_u64(), r.next_u64(), r.next_u64()];
+        assert_eq!(first, [0x6a9a_e95e_ef6d_3f0d, 0, 0], "{first:x?}");
+    }
+}

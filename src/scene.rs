@@ -1,0 +1,228 @@
+//! What to simulate: the box, the disks, the collision law and the initial state.
+
+use crate::error::SceneError;
+use crate::law::Restitution;
+use alloc::vec::Vec;
+use serde::{Deserialize, Serialize};
+
+/// How the disks' sizes and masses are given for a lattice start.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Sizes {
+    /// All disks of diameter σ and mass m.
+    Diameter {
+        /// σ.
+        sigma: f64,
+        /// m.
+        mass: f64,
+    },
+    /// All disks alike, σ from the reduced density ρ* = N σ² / A.
+    Density {
+        /// ρ*.
+        rho: f64,
+        /// m.
+        mass: f64,
+    },
+    /// One diameter and one mass per disk (a polydisperse mixture).
+    PerDisk {
+        /// Diameters, N of them.
+        diameters: Vec<f64>,
+        /// Masses, N of them.
+        masses: Vec<f64>,
+    },
+}
+
+/// The regular array of a lattice start.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Arrangement {
+    /// Square array (the paper's). Holds area fractions up to π/4 ≈ 0.785.
+    Square,
+    /// Triangular (hexagonal) array, for dense starts up to ≈ 0.9.
+    Triangular,
+}
+
+/// A state supplied by the host: positions and velocities, optionally sizes and masses.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct State {
+    /// Disk centres, inside [0, Lx) × [0, Ly).
+    pub positions: Vec<[f64; 2]>,
+    /// Velocities.
+    pub velocities: Vec<[f64; 2]>,
+    /// Per-disk diameters; `None` with `diameter` for all alike.
+    pub diameters: Option<Vec<f64>>,
+    /// Per-disk masses; `None` for `mass` for all alike.
+    pub masses: Option<Vec<f64>>,
+    /// The common diameter when `diameters` is `None`.
+    pub diameter: f64,
+    /// The common mass when `masses` is `None`.
+    pub mass: f64,
+}
+
+/// Where the disks start.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Initial {
+    /// The paper's start: a regular array, random velocities with zero total momentum
+    /// rescaled to kT, then an elastic thermalisation run.
+    Lattice {
+        /// N.
+        n: usize,
+        /// Sizes and masses.
+        sizes: Sizes,
+        /// Square or triangular array.
+        arrangement: Arrangement,
+        /// Seed of the velocity stream.
+        seed: u64,
+        /// Initial temperature kT (with zero momentum, kT = Σ m v² / (2(N − 1))).
+        kt: f64,
+        /// Elastic collisions per particle (τ_c = 2 N_col / N) run before time zero.
+        thermalise: f64,
+    },
+    /// A state given by the host, taken as it is.
+    Given(State),
+}
+
+/// Engine settings that trade speed against other costs; the defaults suit the paper.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EngineOptions {
+    /// Cell side in units of the largest diameter (≥ 1).
+    pub cell_factor: f64,
+    /// Most cells per disk (bounds memory in dilute scenes).
+    pub max_cells_per_disk: f64,
+    /// A collision interval below `collapse_rel` × the gas's mean collision interval is a stall.
+    pub collapse_rel: f64,
+    /// Consecutive stalls of one disk that make an inelastic collapse.
+    pub collapse_limit: u16,
+}
+
+impl Default for EngineOptions {
+    fn default() -> Self {
+        EngineOptions { cell_factor: 1.0, max_cells_per_disk: 4.0, collapse_rel: 1e-10, collapse_limit: 1000 }
+    }
+}
+
+/// A complete description of a simulation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Scene {
+    /// Box sides (Lx, Ly); doubly periodic.
+    pub box_size: [f64; 2],
+    /// The collision law.
+    pub restitution: Restitution,
+    /// TC model duration t_c (0 = off).
+    pub tc: f64,
+    /// The initial state.
+    pub initial: Initial,
+    /// Engine settings.
+    pub options: EngineOptions,
+}
+
+impl Scene {
+    /// N disks at reduced density ρ* in the unit box, on a square array, kT = 1,
+    /// seed 0, elastic, no thermalisation. Adjust with the builder methods.
+    pub fn lattice(n: usize, rho: f64) -> Scene {
+        Scene {
+            box_size: [1.0, 1.0],
+            restitution: Restitution::Elastic,
+            tc: 0.0,
+            initial: Initial::Lattice {
+                n,
+                sizes: Sizes::Density { rho, mass: 1.0 },
+                arrangement: Arrangement::Square,
+                seed: 0,
+                kt: 1.0,
+                thermalise: 0.0,
+            },
+            options: EngineOptions::default(),
+        }
+    }
+
+    /// The paper's scene: N = 90000, ρ* = 0.25 in the unit box (σ = 1/600), kT = 1,
+    /// thermalised for 20 collisions per particle, then r_M = 0.9.
+    pub fn paper(seed: u64) -> Scene {
+        Scene::lattice(90_000, 0.25)
+            .restitution(Restitution::MomentumExchange(0.9))
+            .seed(seed)
+            .thermalise(20.0)
+    }
+
+    /// A state given by the host.
+    pub fn given(box_size: [f64; 2], state: State) -> Scene {
+        Scene {
+            box_size,
+            restitution: Restitution::Elastic,
+            tc: 0.0,
+            initial: Initial::Given(state),
+            options: EngineOptions::default(),
+        }
+    }
+
+    /// Sets the collision law.
+    pub fn restitution(mut self, r: Restitution) -> Scene {
+        self.restitution = r;
+        self
+    }
+    /// Sets the TC model duration (0 = off).
+    pub fn tc(mut self, tc: f64) -> Scene {
+        self.tc = tc;
+        self
+    }
+    /// Sets the box sides.
+    pub fn box_size(mut self, lx: f64, ly: f64) -> Scene {
+        self.box_size = [lx, ly];
+        self
+    }
+    /// Sets the engine options.
+    pub fn options(mut self, o: EngineOptions) -> Scene {
+        self.options = o;
+        self
+    }
+    fn lattice_mut(&mut self) -> Option<(&mut u64, &mut f64, &mut f64, &mut Sizes, &mut Arrangement)> {
+        match &mut self.initial {
+            Initial::Lattice { seed, kt, thermalise, sizes, arrangement, .. } => {
+                Some((seed, kt, thermalise, sizes, arrangement))
+            }
+            Initial::Given(_) => None,
+        }
+    }
+    /// Sets the seed (lattice starts only).
+    pub fn seed(mut self, s: u64) -> Scene {
+        if let Some(l) = self.lattice_mut() {
+            *l.0 = s;
+        }
+        self
+    }
+    /// Sets the initial temperature (lattice starts only).
+    pub fn kt(mut self, kt: f64) -> Scene {
+        if let Some(l) = self.lattice_mut() {
+            *l.1 = kt;
+        }
+        self
+    }
+    /// Sets the elastic thermalisation length in collisions per particle (lattice starts only).
+    pub fn thermalise(mut self, c: f64) -> Scene {
+        if let Some(l) = self.lattice_mut() {
+            *l.2 = c;
+        }
+        self
+    }
+    /// Sets the sizes (lattice starts only).
+    pub fn sizes(mut self, s: Sizes) -> Scene {
+        if let Some(l) = self.lattice_mut() {
+            *l.3 = s;
+        }
+        self
+    }
+    /// Sets the array (lattice starts only).
+    pub fn arrangement(mut self, a: Arrangement) -> Scene {
+        if let Some(l) = self.lattice_mut() {
+            *l.4 = a;
+        }
+        self
+    }
+}
+
+pub(crate) fn check_param(name: &'static str, value: f64, ok: bool, allowed: &'static str) -> Result<(), SceneError> {
+    if value.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(SceneError::InvalidParameter { name, value, allowed })
+    }
+}

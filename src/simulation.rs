@@ -1,0 +1,290 @@
+//! The public handle: one simulation, whatever its species.
+
+use crate::engine::{Counters, Engine, Event, Outcome, Until};
+use crate::error::{AdvanceError, CheckpointError, SceneError};
+use crate::hash::StateHasher;
+use crate::law::{Law, Restitution};
+use crate::scene::Scene;
+use crate::species::{Mono, Poly, Species};
+use alloc::vec;
+use alloc::vec::Vec;
+
+/// The engine, specialised at compile time for the scene's species.
+#[derive(Clone, Debug)]
+pub(crate) enum Body {
+    Mono(Engine<Mono>),
+    Poly(Engine<Poly>),
+}
+
+macro_rules! with {
+    ($self:expr, $e:ident => $body:expr) => {
+        match &$self.body {
+            Body::Mono($e) => $body,
+            Body::Poly($e) => $body,
+        }
+    };
+}
+macro_rules! with_mut {
+    ($self:expr, $e:ident => $body:expr) => {
+        match &mut $self.body {
+            Body::Mono($e) => $body,
+            Body::Poly($e) => $body,
+        }
+    };
+}
+
+/// A running simulation of N hard disks in a doubly periodic box.
+///
+/// Every call that moves the simulation processes events in exact time order;
+/// every call that observes it is pure. The same scene gives the same bits however
+/// the calls are chunked, whenever the state is observed, and across
+/// [`checkpoint`](Simulation::checkpoint)/[`restore`](Simulation::restore).
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    pub(crate) body: Body,
+    /// Kinetic energy at time zero.
+    pub(crate) e0: f64,
+}
+
+/// What [`Simulation::step`] did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Step {
+    /// The event processed, if any.
+    pub event: Option<Event>,
+    /// `Reached` after a normal event; `Collapse` if this collision revealed an
+    /// inelastic collapse; `NoCollisions` if nothing is scheduled at all.
+    pub outcome: Outcome,
+}
+
+impl Simulation {
+    /// Builds the scene: validates it, lays out the initial state and thermalises it.
+    pub fn new(scene: &Scene) -> Result<Simulation, SceneError> {
+        crate::build::build(scene)
+    }
+
+    pub(crate) fn from_body(body: Body) -> Simulation {
+        let mut s = Simulation { body, e0: 0.0 };
+        s.e0 = s.kinetic_energy();
+        s
+    }
+
+    /// Processes exactly one event (a collision, a cell crossing, or the renewal of a
+    /// stale prediction) and says what it was.
+    pub fn step(&mut self) -> Step {
+        let (outcome, event) = with_mut!(self, e => e.advance(Until::OneEvent, u64::MAX));
+        Step { event, outcome }
+    }
+
+    /// Processes every event up to and including time `t`, and leaves the state
+    /// observable at `t`.
+    pub fn advance_to(&mut self, t: f64) -> Result<Outcome, AdvanceError> {
+        self.advance_to_bounded(t, u64::MAX)
+    }
+
+    /// As [`advance_to`](Self::advance_to), processing at most `max_events` events.
+    pub fn advance_to_bounded(&mut self, t: f64, max_events: u64) -> Result<Outcome, AdvanceError> {
+        let now = self.time();
+        if !(t.is_finite() && t >= now) {
+            return Err(AdvanceError::InvalidTarget { target: t, now });
+        }
+        Ok(with_mut!(self, e => e.advance(Until::Time(t), max_events).0))
+    }
+
+    /// Processes events until exactly `n` more collisions have happened.
+    pub fn advance_collisions(&mut self, n: u64) -> Outcome {
+        self.advance_collisions_bounded(n, u64::MAX)
+    }
+
+    /// As [`advance_collisions`](Self::advance_collisions), processing at most `max_events` events.
+    pub fn advance_collisions_bounded(&mut self, n: u64, max_events: u64) -> Outcome {
+        with_mut!(self, e => e.advance(Until::Collisions(n), max_events).0)
+    }
+
+    /// Changes the collision law from now on (e.g. after an elastic preparation).
+    pub fn set_restitution(&mut self, restitution: Restitution, tc: f64) -> Result<(), SceneError> {
+        let law = Law::new(restitution, tc)?;
+        with_mut!(self, e => {
+            e.law = law;
+            if tc > 0.0 && e.last_collision.is_empty() {
+                e.last_collision = vec![f64::NEG_INFINITY; e.n()];
+            } else if tc == 0.0 {
+                e.last_collision = Vec::new();
+            }
+        });
+        Ok(())
+    }
+
+    /// The collision law in force.
+    pub fn restitution(&self) -> Restitution {
+        with!(self, e => e.law.restitution)
+    }
+
+    /// The TC model duration in force (0 = off).
+    pub fn tc(&self) -> f64 {
+        with!(self, e => e.law.tc)
+    }
+
+    // ---- observation ----------------------------------------------------------
+
+    /// Number of disks.
+    pub fn n(&self) -> usize {
+        with!(self, e => e.n())
+    }
+
+    /// Box sides (Lx, Ly).
+    pub fn box_size(&self) -> [f64; 2] {
+        with!(self, e => [e.grid.lx, e.grid.ly])
+    }
+
+    /// Whether the disks have per-disk sizes or masses.
+    pub fn is_polydisperse(&self) -> bool {
+        matches!(self.body, Body::Poly(_))
+    }
+
+    /// The time at which the state is observed.
+    pub fn time(&self) -> f64 {
+        with!(self, e => e.absolute(e.obs))
+    }
+
+    /// Collisions since time zero.
+    pub fn collisions(&self) -> u64 {
+        with!(self, e => e.counters.collisions)
+    }
+
+    /// Event counts since time zero.
+    pub fn counters(&self) -> Counters {
+        with!(self, e => e.counters)
+    }
+
+    /// Positions at the observation time, wrapped into the box.
+    pub fn positions(&self) -> Vec<[f64; 2]> {
+        with!(self, e => (0..e.n()).map(|i| { let (x, y) = e.position(i); [x, y] }).collect())
+    }
+
+    /// Velocities (constant between events).
+    pub fn velocities(&self) -> Vec<[f64; 2]> {
+        with!(self, e => e.disks.iter().map(|d| [d.vx, d.vy]).collect())
+    }
+
+    /// Diameters.
+    pub fn diameters(&self) -> Vec<f64> {
+        with!(self, e => (0..e.n()).map(|i| e.species.diameter(i)).collect())
+    }
+
+    /// Masses.
+    pub fn masses(&self) -> Vec<f64> {
+        with!(self, e => (0..e.n()).map(|i| e.species.mass(i)).collect())
+    }
+
+    /// Total kinetic energy Σ ½ m v².
+    pub fn kinetic_energy(&self) -> f64 {
+        with!(self, e => e.disks.iter().enumerate()
+            .map(|(i, d)| 0.5 * e.species.mass(i) * (d.vx * d.vx + d.vy * d.vy)).sum())
+    }
+
+    /// Kinetic energy at time zero (after thermalisation).
+    pub fn initial_energy(&self) -> f64 {
+        self.e0
+    }
+
+    /// Total momentum Σ m v.
+    pub fn momentum(&self) -> [f64; 2] {
+        with!(self, e => {
+            let mut p = [0.0, 0.0];
+            for (i, d) in e.disks.iter().enumerate() {
+                let m = e.species.mass(i);
+                p[0] += m * d.vx;
+                p[1] += m * d.vy;
+            }
+            p
+        })
+    }
+
+    /// Heap bytes held by the engine (all its per-disk and per-cell arrays).
+    pub fn heap_bytes(&self) -> usize {
+        with!(self, e => e.heap_bytes())
+    }
+
+    /// Number of cells along each side of the cell grid.
+    pub fn cells(&self) -> [u32; 2] {
+        with!(self, e => [e.grid.mx, e.grid.my])
+    }
+
+    /// A 64-bit hash of the exact bits of the whole dynamical state: clock, counters
+    /// and, per disk, the stored position, velocity and time, prediction and stamps.
+    /// Two simulations with equal hashes continue identically.
+    pub fn state_hash(&self) -> u64 {
+        let mut h = StateHasher::new();
+        with!(self, e => {
+            h.u64(e.n() as u64);
+            h.f64(e.grid.lx);
+            h.f64(e.grid.ly);
+            h.f64(e.law.alpha);
+            h.f64(e.law.tc);
+            h.f64(e.base.0);
+            h.f64(e.base.1);
+            h.f64(e.now);
+            h.f64(e.obs);
+            h.u64(e.counters.collisions);
+            for i in 0..e.n() {
+                let d = &e.disks[i];
+                h.f64(d.x);
+                h.f64(d.y);
+                h.f64(d.vx);
+                h.f64(d.vy);
+                h.f64(d.t);
+                let p = &e.pred[i];
+                h.f64(p.time);
+                h.u64(((p.partner as u64) << 32) | p.stamp as u64);
+                h.u64(((e.stamp[i] as u64) << 32) | e.cell[i] as u64);
+                h.u64(e.species.diameter(i).to_bits() ^ e.species.mass(i).to_bits().rotate_left(17));
+            }
+            for &t in &e.last_collision {
+                h.f64(t);
+            }
+        });
+        h.finish()
+    }
+
+    /// The whole state as bytes (versioned, checksummed); see [`restore`](Self::restore).
+    pub fn checkpoint(&self) -> Vec<u8> {
+        crate::checkpoint::write(self)
+    }
+
+    /// Rebuilds a simulation from [`checkpoint`](Self::checkpoint) bytes. It continues
+    /// bit-identically to the one that wrote them. Corrupt bytes are rejected.
+    pub fn restore(bytes: &[u8]) -> Result<Simulation, CheckpointError> {
+        crate::checkpoint::read(bytes)
+    }
+}
+
+/// Serde support: a simulation serialises as its checkpoint bytes (so whatever
+/// serde format carries it, restoring goes through the same validation).
+impl serde::Serialize for Simulation {
+    fn serialize<Ser: serde::Serializer>(&self, s: Ser) -> Result<Ser::Ok, Ser::Error> {
+        s.serialize_bytes(&self.checkpoint())
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Simulation {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Simulation, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = Simulation;
+            fn expecting(&self, f: &mut core::fmt::Formatter) -> core::fmt::Result {
+                f.write_str("libgranular checkpoint bytes")
+            }
+            fn visit_bytes<E: serde::de::Error>(self, b: &[u8]) -> Result<Simulation, E> {
+                Simulation::restore(b).map_err(E::custom)
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut a: A) -> Result<Simulation, A::Error> {
+                let mut b = Vec::new();
+                while let Some(x) = a.next_element::<u8>()? {
+                    b.push(x);
+                }
+                self.visit_bytes(&b)
+            }
+        }
+        d.deserialize_bytes(V)
+    }
+}

@@ -1,0 +1,103 @@
+//! What the disks are made of: sizes and masses, specialised at compile time.
+//!
+//! The event loop is generic over [`Species`], so a monodisperse scene is
+//! compiled with constants folded in (no per-disk lookups, unit mass weights),
+//! and only a polydisperse scene pays for per-disk radii and masses.
+
+use alloc::vec::Vec;
+
+/// Per-pair geometry and mass weights, inlined into the hot loop.
+pub(crate) trait Species: Clone {
+    /// Squared contact distance ((σᵢ + σⱼ)/2)².
+    fn contact2(&self, i: usize, j: usize) -> f64;
+    /// Velocity-change weights `(wᵢ, wⱼ)` = (2mⱼ/(mᵢ+mⱼ), 2mᵢ/(mᵢ+mⱼ)); (1, 1) for equal masses.
+    fn weights(&self, i: usize, j: usize) -> (f64, f64);
+    /// Whether all masses are equal (so weights are exactly 1 and may be skipped).
+    const EQUAL_MASSES: bool;
+    /// Mass of disk i.
+    fn mass(&self, i: usize) -> f64;
+    /// Diameter of disk i.
+    fn diameter(&self, i: usize) -> f64;
+    /// The largest diameter (sets the cell size).
+    fn max_diameter(&self) -> f64;
+}
+
+/// All disks alike: one diameter, one mass.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Mono {
+    pub sigma: f64,
+    pub sigma2: f64,
+    pub mass: f64,
+}
+
+impl Mono {
+    pub fn new(sigma: f64, mass: f64) -> Self {
+        Mono { sigma, sigma2: sigma * sigma, mass }
+    }
+}
+
+impl Species for Mono {
+    #[inline(always)]
+    fn contact2(&self, _: usize, _: usize) -> f64 {
+        self.sigma2
+    }
+    #[inline(always)]
+    fn weights(&self, _: usize, _: usize) -> (f64, f64) {
+        (1.0, 1.0)
+    }
+    const EQUAL_MASSES: bool = true;
+    #[inline(always)]
+    fn mass(&self, _: usize) -> f64 {
+        self.mass
+    }
+    #[inline(always)]
+    fn diameter(&self, _: usize) -> f64 {
+        self.sigma
+    }
+    fn max_diameter(&self) -> f64 {
+        self.sigma
+    }
+}
+
+/// A mixture: per-disk diameters and masses.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Poly {
+    pub diameter: Vec<f64>,
+    pub radius: Vec<f64>,
+    pub mass: Vec<f64>,
+    pub max_diameter: f64,
+}
+
+impl Poly {
+    pub fn new(diameter: Vec<f64>, mass: Vec<f64>) -> Self {
+        let radius = diameter.iter().map(|d| 0.5 * d).collect();
+        let max_diameter = diameter.iter().copied().fold(0.0, f64::max);
+        Poly { diameter, radius, mass, max_diameter }
+    }
+}
+
+impl Species for Poly {
+    #[inline(always)]
+    fn contact2(&self, i: usize, j: usize) -> f64 {
+        let s = self.radius[i] + self.radius[j];
+        s * s
+    }
+    #[inline(always)]
+    fn weights(&self, i: usize, j: usize) -> (f64, f64) {
+        let (mi, mj) = (self.mass[i], self.mass[j]);
+        let inv = 2.0 / (mi + mj);
+        (mj * inv, mi * inv)
+    }
+    const EQUAL_MASSES: bool = false;
+    #[inline(always)]
+    fn mass(&self, i: usize) -> f64 {
+        self.mass[i]
+    }
+    #[inline(always)]
+    fn diameter(&self, i: usize) -> f64 {
+        self.diameter[i]
+    }
+    fn max_diameter(&self) -> f64 {
+        self.max_diameter
+    }
+}
