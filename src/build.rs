@@ -271,7 +271,7 @@ fn assemble<S: Species>(
     let disks = pos
         .iter()
         .zip(vel)
-        .map(|(p, v)| Disk { x: p[0], y: p[1], vx: v[0], vy: v[1], t: 0.0 })
+        .map(|(p, v)| Disk::at_rest(p[0], p[1], v[0], v[1]))
         .collect::<Vec<_>>();
     let t_scale = initial_time_scale(&species, &disks);
     let mut e = Engine::assemble(Parts {
@@ -279,8 +279,7 @@ fn assemble<S: Species>(
         law,
         grid,
         disks,
-        pred: None,
-        stamp: vec![0; n],
+        fresh: true,
         burst: vec![0; n],
         last_collision: Vec::new(),
         cell: None,

@@ -1,97 +1,321 @@
-//! The event calendar: a tournament tree with one leaf per disk.
+//! The event calendar: an O(1) calendar queue (Paul, J. Comput. Phys. 221, 615
+//! (2007)) with a small binary heap for the current bucket.
 //!
-//! Each disk owns exactly one scheduled event (its earliest prediction), so the
-//! calendar only has to find the disk with the smallest event time. A complete
-//! binary tree over P = 2^k ≥ N leaves stores the winner (disk index) of every
-//! subtree; changing one disk's time re-plays the matches on its path to the root,
-//! O(log N), and stops early as soon as a subtree's winner is unchanged.
+//! Each disk owns exactly one scheduled event, so the calendar stores one key per
+//! disk. Time is cut into buckets of equal width; events of the current bucket sit in
+//! a binary heap, events of the next `nb − 1` buckets in unsorted intrusive lists,
+//! and events beyond that horizon in an overflow list that is redistributed once
+//! per turn of the bucket ring. Bucket numbers are a monotone function of time, so
+//! the heap's minimum is always the global minimum: the order is exact.
 //!
 //! Order: smaller time first; equal times go to the lower disk index. This is the
-//! engine's documented tie-break rule for simultaneous events.
+//! engine's documented tie-break rule for simultaneous events. The order depends on
+//! the keys only, never on the calendar's internal layout (bucket width, origin),
+//! which is retuned at every rebuild.
 
 use alloc::vec;
 use alloc::vec::Vec;
 
+const NIL: u32 = u32::MAX;
+/// Tags in `prev`: a disk's location when it has no predecessor in a list.
+const TAG: u32 = 0b11 << 30;
+const IN_HEAP: u32 = 0b01 << 30;
+const LIST_HEAD: u32 = 0b10 << 30;
+const UNSCHEDULED: u32 = TAG;
+/// Marks, in `prev`, a disk whose predecessor is in the overflow list (indices < 2^28).
+const OVERFLOW_BIT: u32 = 1 << 29;
+
+/// One disk's entry: its key and its links, in one 16-byte record.
+#[derive(Clone, Copy, Debug)]
+struct Entry {
+    key: f64,
+    /// Next disk in the same bucket list.
+    next: u32,
+    /// Previous disk in the list, or a tagged location (heap position, list head slot,
+    /// unscheduled).
+    prev: u32,
+}
+
 #[derive(Clone, Debug)]
 pub(crate) struct Calendar {
-    /// Number of leaves, a power of two ≥ 2.
-    p: usize,
-    /// Event time of each leaf; padding leaves hold +∞.
-    keys: Vec<f64>,
-    /// `tree[v]` for v in 1..p: the winning leaf of the subtree at node v.
-    tree: Vec<u32>,
+    e: Vec<Entry>,
+    /// Bucket list heads; slot `nb` is the overflow list.
+    heads: Vec<u32>,
+    heap: Vec<u32>,
+    /// Number of bucket slots, a power of two.
+    nb: usize,
+    origin: f64,
+    inv_width: f64,
+    /// Bucket number feeding the heap.
+    cursor: i64,
+    /// Events in bucket lists (heap and overflow excluded).
+    listed: usize,
+    /// Events in the overflow list.
+    overflowed: usize,
 }
 
 impl Calendar {
     pub fn new(n: usize) -> Calendar {
-        let p = n.max(2).next_power_of_two();
-        let mut c = Calendar { p, keys: vec![f64::INFINITY; p], tree: vec![0; p] };
-        c.rebuild();
-        c
-    }
-
-    #[inline(always)]
-    fn winner(&self, v: usize) -> u32 {
-        if v >= self.p {
-            (v - self.p) as u32
-        } else {
-            self.tree[v]
+        let nb = (n / 2).max(2).next_power_of_two();
+        Calendar {
+            e: vec![Entry { key: f64::INFINITY, next: NIL, prev: UNSCHEDULED }; n],
+            heads: vec![NIL; nb + 1],
+            heap: Vec::new(),
+            nb,
+            origin: 0.0,
+            inv_width: 1.0,
+            cursor: 0,
+            listed: 0,
+            overflowed: 0,
         }
-    }
-
-    /// `a` goes before `b`.
-    #[inline(always)]
-    fn before(&self, a: u32, b: u32) -> bool {
-        let (ka, kb) = (self.keys[a as usize], self.keys[b as usize]);
-        ka < kb || (ka == kb && a < b)
-    }
-
-    /// Replays every match; O(P). Used after a clock rebase and on restore.
-    pub fn rebuild(&mut self) {
-        for v in (1..self.p).rev() {
-            let (l, r) = (self.winner(2 * v), self.winner(2 * v + 1));
-            self.tree[v] = if self.before(r, l) { r } else { l };
-        }
-    }
-
-    /// The disk with the earliest event.
-    #[inline(always)]
-    pub fn first(&self) -> usize {
-        self.tree[1] as usize
     }
 
     #[inline(always)]
     pub fn key(&self, i: usize) -> f64 {
-        self.keys[i]
+        self.e[i].key
     }
 
-    /// Sets the key without replaying (call `rebuild` afterwards).
+    /// Sets a key without filing it (call `rebuild` afterwards).
     #[inline(always)]
     pub fn set_key_only(&mut self, i: usize, t: f64) {
-        self.keys[i] = t;
+        self.e[i].key = t;
     }
 
-    /// Reschedules disk `i` at time `t`.
-    #[inline]
-    pub fn schedule(&mut self, i: usize, t: f64) {
-        self.keys[i] = t;
-        let me = i as u32;
-        let mut v = (self.p + i) >> 1;
-        loop {
-            let (l, r) = (self.winner(2 * v), self.winner(2 * v + 1));
-            let w = if self.before(r, l) { r } else { l };
-            let old = self.tree[v];
-            self.tree[v] = w;
-            if (w == old && old != me) || v == 1 {
-                break;
+    /// Refiles every event with the ring starting at `origin` (no key may be earlier)
+    /// and a bucket width tuned to the keys: about two events per bucket. O(N).
+    pub fn rebuild(&mut self, origin: f64) {
+        let n = self.e.len();
+        let (mut sum, mut count) = (0.0, 0usize);
+        for k in self.e.iter().map(|e| e.key) {
+            if k < f64::INFINITY {
+                sum += k - origin;
+                count += 1;
             }
-            v >>= 1;
+        }
+        // Mean time to a disk's next event, over the number of events per bucket.
+        let width = if count > 0 { 2.0 * sum / (count as f64 * count as f64) } else { 1.0 };
+        self.inv_width = if width > 0.0 && (1.0 / width).is_finite() { 1.0 / width } else { 1.0 };
+        self.origin = origin;
+        self.cursor = 0;
+        self.heap.clear();
+        for h in self.heads.iter_mut() {
+            *h = NIL;
+        }
+        self.listed = 0;
+        self.overflowed = 0;
+        for i in 0..n {
+            self.file(i);
         }
     }
 
-    /// Bytes held per leaf.
+    #[inline(always)]
+    fn bucket(&self, t: f64) -> i64 {
+        let x = (t - self.origin) * self.inv_width;
+        if x < 0.0 {
+            i64::MIN
+        } else if x < 4.0e18 {
+            x as i64
+        } else {
+            i64::MAX
+        }
+    }
+
+    #[inline(always)]
+    fn before(&self, a: u32, b: u32) -> bool {
+        let (ka, kb) = (self.e[a as usize].key, self.e[b as usize].key);
+        ka < kb || (ka == kb && a < b)
+    }
+
+    /// Files disk i by its key.
+    #[inline]
+    fn file(&mut self, i: usize) {
+        let t = self.e[i].key;
+        if t == f64::INFINITY {
+            self.e[i].prev = UNSCHEDULED;
+            return;
+        }
+        let b = self.bucket(t);
+        if b <= self.cursor {
+            self.heap_push(i as u32);
+        } else if b - self.cursor < self.nb as i64 {
+            self.list_push(i, (b as usize) & (self.nb - 1));
+            self.listed += 1;
+        } else {
+            self.list_push(i, self.nb);
+            self.overflowed += 1;
+        }
+    }
+
+    /// Takes disk i out of wherever it is filed.
+    #[inline]
+    fn unfile(&mut self, i: usize) {
+        let p = self.e[i].prev;
+        if p == UNSCHEDULED {
+            return;
+        }
+        if p & TAG == IN_HEAP {
+            self.heap_remove((p & !TAG) as usize);
+            return;
+        }
+        if self.list_unlink(i) {
+            self.overflowed -= 1;
+        } else {
+            self.listed -= 1;
+        }
+    }
+
+    #[inline]
+    fn list_push(&mut self, i: usize, slot: usize) {
+        let h = self.heads[slot];
+        self.e[i].next = h;
+        self.e[i].prev = LIST_HEAD | slot as u32;
+        if h != NIL {
+            let flag = if slot == self.nb { OVERFLOW_BIT } else { 0 };
+            self.e[h as usize].prev = i as u32 | flag;
+        }
+        self.heads[slot] = i as u32;
+    }
+
+    /// Unlinks disk i from its list; returns whether that was the overflow list.
+    #[inline]
+    fn list_unlink(&mut self, i: usize) -> bool {
+        let (p, nx) = (self.e[i].prev, self.e[i].next);
+        if nx != NIL {
+            // The successor inherits i's predecessor (or i's place as head).
+            self.e[nx as usize].prev = p;
+        }
+        self.e[i].prev = UNSCHEDULED;
+        if p & TAG == LIST_HEAD {
+            let slot = (p & !TAG) as usize;
+            self.heads[slot] = nx;
+            slot == self.nb
+        } else {
+            self.e[(p & !OVERFLOW_BIT) as usize].next = nx;
+            p & OVERFLOW_BIT != 0
+        }
+    }
+
+    /// Reschedules disk `i` at time `t` (+∞ for never).
+    #[inline]
+    pub fn schedule(&mut self, i: usize, t: f64) {
+        self.unfile(i);
+        self.e[i].key = t;
+        self.file(i);
+    }
+
+    /// The disk with the earliest event, or `None` if nothing is scheduled.
+    #[inline]
+    pub fn first(&mut self) -> Option<usize> {
+        while self.heap.is_empty() {
+            if self.listed == 0 {
+                if self.overflowed == 0 {
+                    return None;
+                }
+                // Jump the ring to just before the earliest overflow bucket.
+                let mut b = i64::MAX;
+                let mut k = self.heads[self.nb];
+                while k != NIL {
+                    b = b.min(self.bucket(self.e[k as usize].key));
+                    k = self.e[k as usize].next;
+                }
+                self.cursor = b - 1;
+                self.redistribute();
+                continue;
+            }
+            self.cursor += 1;
+            if self.cursor & (self.nb as i64 - 1) == 0 {
+                self.redistribute();
+            }
+            let slot = (self.cursor as usize) & (self.nb - 1);
+            let mut k = self.heads[slot];
+            self.heads[slot] = NIL;
+            while k != NIL {
+                let nk = self.e[k as usize].next;
+                self.listed -= 1;
+                self.heap_push(k);
+                k = nk;
+            }
+        }
+        Some(self.heap[0] as usize)
+    }
+
+    /// Moves overflow events that now fall within the ring into it.
+    fn redistribute(&mut self) {
+        let mut k = self.heads[self.nb];
+        self.heads[self.nb] = NIL;
+        self.overflowed = 0;
+        while k != NIL {
+            let nk = self.e[k as usize].next;
+            self.file(k as usize);
+            k = nk;
+        }
+    }
+
+    // ---- the heap of the current bucket ---------------------------------------
+
+    #[inline]
+    fn heap_set(&mut self, pos: usize, i: u32) {
+        self.heap[pos] = i;
+        self.e[i as usize].prev = IN_HEAP | pos as u32;
+    }
+
+    #[inline]
+    fn heap_push(&mut self, i: u32) {
+        self.heap.push(i);
+        let pos = self.heap.len() - 1;
+        self.sift_up(pos, i);
+    }
+
+    fn heap_remove(&mut self, pos: usize) {
+        let i = self.heap[pos];
+        self.e[i as usize].prev = UNSCHEDULED;
+        let last = self.heap.pop().unwrap_or(NIL);
+        if pos < self.heap.len() {
+            self.heap_set(pos, last);
+            if pos > 0 && self.before(last, self.heap[(pos - 1) / 2]) {
+                self.sift_up(pos, last);
+            } else {
+                self.sift_down(pos, last);
+            }
+        }
+    }
+
+    #[inline]
+    fn sift_up(&mut self, mut pos: usize, i: u32) {
+        while pos > 0 {
+            let parent = (pos - 1) / 2;
+            let p = self.heap[parent];
+            if !self.before(i, p) {
+                break;
+            }
+            self.heap_set(pos, p);
+            pos = parent;
+        }
+        self.heap_set(pos, i);
+    }
+
+    fn sift_down(&mut self, mut pos: usize, i: u32) {
+        let len = self.heap.len();
+        loop {
+            let l = 2 * pos + 1;
+            if l >= len {
+                break;
+            }
+            let r = l + 1;
+            let c = if r < len && self.before(self.heap[r], self.heap[l]) { r } else { l };
+            let cv = self.heap[c];
+            if !self.before(cv, i) {
+                break;
+            }
+            self.heap_set(pos, cv);
+            pos = c;
+        }
+        self.heap_set(pos, i);
+    }
+
+    /// Bytes held.
     pub fn bytes(&self) -> usize {
-        self.keys.len() * 8 + self.tree.len() * 4
+        self.e.len() * 16 + self.heads.len() * 4 + self.heap.capacity() * 4
     }
 }
 
@@ -99,34 +323,74 @@ impl Calendar {
 mod tests {
     use super::*;
 
+    fn brute_first(c: &Calendar) -> Option<usize> {
+        let mut best: Option<usize> = None;
+        for i in 0..c.e.len() {
+            if c.e[i].key < f64::INFINITY {
+                best = match best {
+                    Some(b) if !c.before(i as u32, b as u32) => Some(b),
+                    _ => Some(i),
+                };
+            }
+        }
+        best
+    }
+
     #[test]
     fn finds_minimum_with_index_tie_break() {
         let mut c = Calendar::new(5);
         for (i, t) in [3.0, 1.0, 2.0, 1.0, 5.0].iter().enumerate() {
-            c.schedule(i, *t);
+            c.set_key_only(i, *t);
         }
-        assert_eq!(c.first(), 1);
+        c.rebuild(0.0);
+        assert_eq!(c.first(), Some(1));
         c.schedule(1, 4.0);
-        assert_eq!(c.first(), 3);
+        assert_eq!(c.first(), Some(3));
         c.schedule(3, 9.0);
-        assert_eq!(c.first(), 2);
-        c.schedule(0, 0.5);
-        assert_eq!(c.first(), 0);
+        assert_eq!(c.first(), Some(2));
+        c.schedule(2, f64::INFINITY);
+        assert_eq!(c.first(), Some(0));
     }
 
+    /// A simulated event loop: pop the first, reschedule it and a random other disk
+    /// later (some far beyond the ring, some never); the order always matches a scan.
     #[test]
-    fn incremental_matches_rebuild() {
-        let n = 37;
-        let mut c = Calendar::new(n);
-        let mut x: u64 = 12345;
-        for step in 0..5000 {
-            x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            let i = (x >> 33) as usize % n;
-            let t = ((x >> 40) % 50) as f64;
-            c.schedule(i, t);
-            let mut d = c.clone();
-            d.rebuild();
-            assert_eq!(c.first(), d.first(), "step {step}");
+    fn matches_brute_force_under_an_event_loop() {
+        for &n in &[1usize, 2, 3, 37, 500] {
+            let mut c = Calendar::new(n);
+            let mut x: u64 = 12345 + n as u64;
+            let mut rnd = move || {
+                x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                x >> 11
+            };
+            for i in 0..n {
+                c.set_key_only(i, (rnd() % 1000) as f64 * 0.01);
+            }
+            c.rebuild(0.0);
+            let mut now = 0.0;
+            for step in 0..20_000 {
+                let got = c.first();
+                assert_eq!(got, brute_first(&c), "n {n} step {step}");
+                let Some(i) = got else { break };
+                let t = c.key(i);
+                assert!(t >= now);
+                now = t;
+                let r = rnd();
+                let dt = match r % 10 {
+                    0 => 0.0,
+                    1 => 1e3 * (r % 97) as f64,
+                    2 => f64::INFINITY,
+                    _ => (r % 1000) as f64 * 0.003,
+                };
+                c.schedule(i, now + dt);
+                let j = (rnd() as usize) % n;
+                if c.key(j) < f64::INFINITY || r % 3 == 0 {
+                    c.schedule(j, now + (rnd() % 500) as f64 * 0.002);
+                }
+                if step % 5000 == 4999 {
+                    c.rebuild(now);
+                }
+            }
         }
     }
 }

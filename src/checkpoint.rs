@@ -104,12 +104,12 @@ fn write_common<S: Species>(w: &mut W, e: &Engine<S>, e0: f64) {
 fn write_disks<S: Species>(w: &mut W, e: &Engine<S>) {
     for i in 0..e.n() {
         let d = e.disks[i];
-        for x in [d.x, d.y, d.vx, d.vy, d.t, e.pred[i].time] {
+        for x in [d.x, d.y, d.vx, d.vy, d.t, d.pred.time] {
             w.f64(x);
         }
-        w.u32(e.pred[i].partner);
-        w.u32(e.pred[i].stamp);
-        w.u32(e.stamp[i]);
+        w.u32(d.pred.partner);
+        w.u32(d.pred.stamp);
+        w.u32(d.stamp);
         w.u32(e.burst[i] as u32);
         w.u32(e.cell[i]);
     }
@@ -288,18 +288,16 @@ fn read_disks<S: Species>(r: &mut R, species: S, c: Common) -> Result<Engine<S>,
     invalid(lx.min(ly) > dmax, "box smaller than a disk")?;
     invalid(grid.wx >= dmax && grid.wy >= dmax, "cells narrower than a disk")?;
     let mut disks = Vec::with_capacity(n);
-    let mut pred = Vec::with_capacity(n);
-    let mut stamp = Vec::with_capacity(n);
     let mut burst = Vec::with_capacity(n);
     let mut cell = Vec::with_capacity(n);
     for _ in 0..n {
-        let d = Disk {
-            x: r.finite("position")?,
-            y: r.finite("position")?,
-            vx: r.finite("velocity")?,
-            vy: r.finite("velocity")?,
-            t: r.finite("disk time")?,
-        };
+        let mut d = Disk::at_rest(
+            r.finite("position")?,
+            r.finite("position")?,
+            r.finite("velocity")?,
+            r.finite("velocity")?,
+        );
+        d.t = r.finite("disk time")?;
         let time = r.f64()?;
         let partner = r.u32()?;
         let pstamp = r.u32()?;
@@ -325,9 +323,9 @@ fn read_disks<S: Species>(r: &mut R, species: S, c: Common) -> Result<Engine<S>,
                 && d.y <= grid.hi_y(cy) + slack_y,
             "disk outside its cell",
         )?;
+        d.pred = Prediction { time, partner, stamp: pstamp };
+        d.stamp = s;
         disks.push(d);
-        pred.push(Prediction { time, partner, stamp: pstamp });
-        stamp.push(s);
         burst.push(b as u16);
         cell.push(k);
     }
@@ -349,8 +347,7 @@ fn read_disks<S: Species>(r: &mut R, species: S, c: Common) -> Result<Engine<S>,
         law: c.law,
         grid,
         disks,
-        pred: Some(pred),
-        stamp,
+        fresh: false,
         burst,
         last_collision,
         cell: Some(cell),

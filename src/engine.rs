@@ -33,14 +33,29 @@ pub(crate) const NONE: u32 = u32::MAX;
 pub(crate) const MAX_DISKS: usize = (1 << 28) - 2;
 const INF: f64 = f64::INFINITY;
 
-/// A disk's lazy state: position and velocity valid at time `t`.
+/// Everything the event loop reads of a disk, in one 64-byte cache line: the lazy
+/// state (position and velocity valid at time `t`), its prediction, its collision
+/// stamp and its cell-list link. A neighbour scan touches one line per neighbour.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(64))]
 pub(crate) struct Disk {
     pub x: f64,
     pub y: f64,
     pub vx: f64,
     pub vy: f64,
     pub t: f64,
+    pub pred: Prediction,
+    /// Collision stamp (wrapping collision count): predictions made against this disk
+    /// remember it, and are stale once it has changed.
+    pub stamp: u32,
+    /// Next disk in the same cell, or `NONE`.
+    pub next: u32,
+}
+
+impl Disk {
+    pub fn at_rest(x: f64, y: f64, vx: f64, vy: f64) -> Disk {
+        Disk { x, y, vx, vy, t: 0.0, pred: NO_PREDICTION, stamp: 0, next: NONE }
+    }
 }
 
 /// A disk's earliest predicted collision (its crossing is recomputed when needed).
@@ -165,17 +180,13 @@ pub(crate) struct Engine<S: Species> {
     pub law: Law,
     pub grid: Grid,
     pub disks: Vec<Disk>,
-    pub pred: Vec<Prediction>,
-    /// Collision stamp of each disk (wrapping collision count).
-    pub stamp: Vec<u32>,
     /// Consecutive stalled collisions of each disk (collapse detector).
     pub burst: Vec<u16>,
     /// Local time of each disk's last collision; allocated only when the TC model is on.
     pub last_collision: Vec<f64>,
     /// Packed cell of each disk.
     pub cell: Vec<u32>,
-    /// Intrusive cell lists: `head[cell]` → first disk, `next[disk]` → following disk.
-    pub next: Vec<u32>,
+    /// Intrusive cell lists: `head[cell]` → first disk, `Disk::next` → following disk.
     pub head: Vec<u32>,
     pub calendar: Calendar,
     /// Local time of the last processed event (the clock's present).
@@ -201,9 +212,9 @@ pub(crate) struct Parts<S> {
     pub species: S,
     pub law: Law,
     pub grid: Grid,
+    /// Disks; with `fresh`, their predictions are computed here.
     pub disks: Vec<Disk>,
-    pub pred: Option<Vec<Prediction>>,
-    pub stamp: Vec<u32>,
+    pub fresh: bool,
     pub burst: Vec<u16>,
     pub last_collision: Vec<f64>,
     pub cell: Option<Vec<u32>>,
@@ -223,7 +234,7 @@ impl<S: Species> Engine<S> {
     /// disks must be at time `now`; they are placed in cells and predicted.
     pub fn assemble(p: Parts<S>) -> Engine<S> {
         let n = p.disks.len();
-        let fresh = p.pred.is_none();
+        let fresh = p.fresh;
         let grid = p.grid;
         let cell = p.cell.unwrap_or_else(|| {
             p.disks.iter().map(|d| pack_cell(grid.column(d.x), grid.row(d.y))).collect()
@@ -233,13 +244,10 @@ impl<S: Species> Engine<S> {
             law: p.law,
             head: vec![NONE; grid.cells()],
             grid,
-            pred: p.pred.unwrap_or_else(|| vec![NO_PREDICTION; n]),
             disks: p.disks,
-            stamp: p.stamp,
             burst: p.burst,
             last_collision: p.last_collision,
             cell,
-            next: vec![NONE; n],
             calendar: Calendar::new(n),
             now: p.now,
             obs: p.obs,
@@ -259,14 +267,15 @@ impl<S: Species> Engine<S> {
         }
         if fresh {
             for i in 0..n {
-                e.pred[i] = e.scan_all(i, NONE);
+                e.disks[i].pred = e.scan_all(i, NONE);
             }
         }
         for i in 0..n {
             let k = e.event_key(i);
             e.calendar.set_key_only(i, k);
         }
-        e.calendar.rebuild();
+        let origin = e.now;
+        e.calendar.rebuild(origin);
         e
     }
 
@@ -279,7 +288,7 @@ impl<S: Species> Engine<S> {
     fn link(&mut self, i: usize) {
         let (cx, cy) = unpack_cell(self.cell[i]);
         let c = self.grid.index(cx, cy);
-        self.next[i] = self.head[c];
+        self.disks[i].next = self.head[c];
         self.head[c] = i as u32;
     }
 
@@ -288,14 +297,14 @@ impl<S: Species> Engine<S> {
         let c = self.grid.index(cx, cy);
         let me = i as u32;
         if self.head[c] == me {
-            self.head[c] = self.next[i];
+            self.head[c] = self.disks[i].next;
             return;
         }
         let mut k = self.head[c];
         while k != NONE {
-            let nk = self.next[k as usize];
+            let nk = self.disks[k as usize].next;
             if nk == me {
-                self.next[k as usize] = self.next[i];
+                self.disks[k as usize].next = self.disks[i].next;
                 return;
             }
             k = nk;
@@ -348,7 +357,7 @@ impl<S: Species> Engine<S> {
     #[inline(always)]
     fn event_key(&self, i: usize) -> f64 {
         let cross = self.disks[i].t + self.crossing(i).0;
-        let coll = self.pred[i].time;
+        let coll = self.disks[i].pred.time;
         if coll <= cross {
             coll
         } else {
@@ -380,10 +389,10 @@ impl<S: Species> Engine<S> {
                 let tc = t + dt;
                 let code = pack_partner(j, sx, sy);
                 if (tc < best.time || (tc == best.time && code < best.partner)) && code != exclude {
-                    *best = Prediction { time: tc, partner: code, stamp: self.stamp[j as usize] };
+                    *best = Prediction { time: tc, partner: code, stamp: o.stamp };
                 }
             }
-            j = self.next[j as usize];
+            j = o.next;
         }
     }
 
@@ -403,7 +412,7 @@ impl<S: Species> Engine<S> {
 
     /// Full prediction for disk i (stored at the current time), then reschedule.
     fn predict(&mut self, i: usize, exclude: u32) {
-        self.pred[i] = self.scan_all(i, exclude);
+        self.disks[i].pred = self.scan_all(i, exclude);
         let k = self.event_key(i);
         self.calendar.schedule(i, k);
     }
@@ -448,8 +457,8 @@ impl<S: Species> Engine<S> {
             dj.vx += fj * dx;
             dj.vy += fj * dy;
         }
-        self.stamp[i] = self.stamp[i].wrapping_add(1);
-        self.stamp[j] = self.stamp[j].wrapping_add(1);
+        self.disks[i].stamp = self.disks[i].stamp.wrapping_add(1);
+        self.disks[j].stamp = self.disks[j].stamp.wrapping_add(1);
         self.counters.collisions += 1;
 
         let collapse = self.detect_collapse(i, j, dti, dtj, t);
@@ -510,8 +519,8 @@ impl<S: Species> Engine<S> {
         self.link(i);
         self.counters.crossings += 1;
 
-        let p = self.pred[i];
-        let stale = p.partner != NONE && self.stamp[unpack_partner(p.partner).0] != p.stamp;
+        let p = self.disks[i].pred;
+        let stale = p.partner != NONE && self.disks[unpack_partner(p.partner).0].stamp != p.stamp;
         if wrapped || stale {
             // The stored partner's image changes when the disk wraps around the box.
             self.predict(i, NONE);
@@ -532,7 +541,7 @@ impl<S: Species> Engine<S> {
             };
             self.scan_cell(i, self.grid.index(nx, ny), sx, sy, NONE, &mut best);
         }
-        self.pred[i] = best;
+        self.disks[i].pred = best;
         let k = self.event_key(i);
         self.calendar.schedule(i, k);
     }
@@ -546,10 +555,10 @@ impl<S: Species> Engine<S> {
         }
         self.now = t;
         self.events_since_rebase += 1;
-        let p = self.pred[i];
+        let p = self.disks[i].pred;
         if p.partner != NONE && p.time == t {
             let (j, _, _) = unpack_partner(p.partner);
-            if self.stamp[j] != p.stamp {
+            if self.disks[j].stamp != p.stamp {
                 self.move_to(i, t);
                 self.predict(i, NONE);
                 self.counters.invalidated += 1;
@@ -592,9 +601,7 @@ impl<S: Species> Engine<S> {
             d.x += d.vx * dt;
             d.y += d.vy * dt;
             d.t = 0.0;
-        }
-        for p in self.pred.iter_mut() {
-            p.time -= now;
+            d.pred.time -= now;
         }
         for t in self.last_collision.iter_mut() {
             *t -= now;
@@ -607,7 +614,7 @@ impl<S: Species> Engine<S> {
             let k = self.event_key(i);
             self.calendar.set_key_only(i, k);
         }
-        self.calendar.rebuild();
+        self.calendar.rebuild(0.0);
         self.events_since_rebase = 0;
         self.counters.rebases += 1;
     }
@@ -639,8 +646,11 @@ impl<S: Species> Engine<S> {
             if self.events_since_rebase >= self.rebase_every {
                 self.rebase();
             }
-            let i = self.calendar.first();
-            let t = self.calendar.key(i);
+            let next = self.calendar.first();
+            let (i, t) = match next {
+                Some(i) => (i, self.calendar.key(i)),
+                None => (0, INF),
+            };
             match until {
                 Until::Time(abs) => {
                     let target = self.local(abs);
@@ -701,7 +711,7 @@ impl<S: Species> Engine<S> {
     pub fn heap_bytes(&self) -> usize {
         use core::mem::size_of;
         let n = self.n();
-        n * (size_of::<Disk>() + size_of::<Prediction>() + 4 + 2 + 4 + 4)
+        n * (size_of::<Disk>() + 2 + 4)
             + self.last_collision.len() * 8
             + self.head.len() * 4
             + self.calendar.bytes()

@@ -233,10 +233,10 @@ impl Simulation {
                 h.f64(d.vx);
                 h.f64(d.vy);
                 h.f64(d.t);
-                let p = &e.pred[i];
+                let p = &d.pred;
                 h.f64(p.time);
                 h.u64(((p.partner as u64) << 32) | p.stamp as u64);
-                h.u64(((e.stamp[i] as u64) << 32) | e.cell[i] as u64);
+                h.u64(((d.stamp as u64) << 32) | e.cell[i] as u64);
                 h.u64(e.species.diameter(i).to_bits() ^ e.species.mass(i).to_bits().rotate_left(17));
             }
             for &t in &e.last_collision {
