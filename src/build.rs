@@ -7,8 +7,8 @@ use crate::law::{Law, Restitution};
 use crate::math::sqrt;
 use crate::random::Random;
 use crate::scene::{check_param, Arrangement, EngineOptions, Initial, Scene, Sizes};
-use crate::species::{Mono, Poly, Species};
 use crate::simulation::{Body, Simulation};
+use crate::species::{Mono, Poly, Species};
 use alloc::vec;
 use alloc::vec::Vec;
 
@@ -30,11 +30,23 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
     check_options(&o)?;
 
     let (kind, pos, vel, therm) = match &scene.initial {
-        Initial::Lattice { n, sizes, arrangement, seed, kt, thermalise } => {
+        Initial::Lattice {
+            n,
+            sizes,
+            arrangement,
+            seed,
+            kt,
+            thermalise,
+        } => {
             let n = *n;
             check_count(n)?;
             check_param("kt", *kt, *kt >= 0.0, "finite, >= 0")?;
-            check_param("thermalise", *thermalise, *thermalise >= 0.0, "finite, >= 0 collisions per particle")?;
+            check_param(
+                "thermalise",
+                *thermalise,
+                *thermalise >= 0.0,
+                "finite, >= 0 collisions per particle",
+            )?;
             let kind = lattice_species(n, sizes, lx * ly)?;
             let dmax = match &kind {
                 Kind::Mono(m) => m.max_diameter(),
@@ -53,7 +65,11 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
             let n = s.positions.len();
             check_count(n)?;
             if s.velocities.len() != n {
-                return Err(SceneError::LengthMismatch { name: "velocities", len: s.velocities.len(), expected: n });
+                return Err(SceneError::LengthMismatch {
+                    name: "velocities",
+                    len: s.velocities.len(),
+                    expected: n,
+                });
             }
             let kind = match (&s.diameters, &s.masses) {
                 (None, None) => {
@@ -80,13 +96,26 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
                 }
             };
             for (i, (p, v)) in s.positions.iter().zip(&s.velocities).enumerate() {
-                for (what, x) in [("position", p[0]), ("position", p[1]), ("velocity", v[0]), ("velocity", v[1])] {
+                for (what, x) in [
+                    ("position", p[0]),
+                    ("position", p[1]),
+                    ("velocity", v[0]),
+                    ("velocity", v[1]),
+                ] {
                     if !x.is_finite() {
-                        return Err(SceneError::InvalidDisk { disk: i, what, value: x });
+                        return Err(SceneError::InvalidDisk {
+                            disk: i,
+                            what,
+                            value: x,
+                        });
                     }
                 }
                 if !(p[0] >= 0.0 && p[0] < lx && p[1] >= 0.0 && p[1] < ly) {
-                    return Err(SceneError::OutsideBox { disk: i, x: p[0], y: p[1] });
+                    return Err(SceneError::OutsideBox {
+                        disk: i,
+                        x: p[0],
+                        y: p[1],
+                    });
                 }
             }
             let dmax = match &kind {
@@ -106,11 +135,30 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
 }
 
 fn check_options(o: &EngineOptions) -> Result<(), SceneError> {
-    check_param("cell_factor", o.cell_factor, o.cell_factor >= 1.0, "finite, >= 1 (cells at least one diameter wide)")?;
-    check_param("max_cells_per_disk", o.max_cells_per_disk, o.max_cells_per_disk > 0.0, "finite, > 0")?;
-    check_param("collapse_rel", o.collapse_rel, o.collapse_rel >= 0.0, "finite, >= 0")?;
+    check_param(
+        "cell_factor",
+        o.cell_factor,
+        o.cell_factor >= 1.0,
+        "finite, >= 1 (cells at least one diameter wide)",
+    )?;
+    check_param(
+        "max_cells_per_disk",
+        o.max_cells_per_disk,
+        o.max_cells_per_disk > 0.0,
+        "finite, > 0",
+    )?;
+    check_param(
+        "collapse_rel",
+        o.collapse_rel,
+        o.collapse_rel >= 0.0,
+        "finite, >= 0",
+    )?;
     if o.collapse_limit == 0 {
-        return Err(SceneError::InvalidParameter { name: "collapse_limit", value: 0.0, allowed: "1 ..= 65535" });
+        return Err(SceneError::InvalidParameter {
+            name: "collapse_limit",
+            value: 0.0,
+            allowed: "1 ..= 65535",
+        });
     }
     Ok(())
 }
@@ -128,7 +176,10 @@ fn check_count(n: usize) -> Result<(), SceneError> {
 fn check_box(lx: f64, ly: f64, dmax: f64) -> Result<(), SceneError> {
     let side = lx.min(ly);
     if side <= dmax {
-        Err(SceneError::BoxTooSmall { side, diameter: dmax })
+        Err(SceneError::BoxTooSmall {
+            side,
+            diameter: dmax,
+        })
     } else {
         Ok(())
     }
@@ -136,19 +187,35 @@ fn check_box(lx: f64, ly: f64, dmax: f64) -> Result<(), SceneError> {
 
 fn per_disk(d: Vec<f64>, m: Vec<f64>, n: usize) -> Result<Kind, SceneError> {
     if d.len() != n {
-        return Err(SceneError::LengthMismatch { name: "diameters", len: d.len(), expected: n });
+        return Err(SceneError::LengthMismatch {
+            name: "diameters",
+            len: d.len(),
+            expected: n,
+        });
     }
     if m.len() != n {
-        return Err(SceneError::LengthMismatch { name: "masses", len: m.len(), expected: n });
+        return Err(SceneError::LengthMismatch {
+            name: "masses",
+            len: m.len(),
+            expected: n,
+        });
     }
     for (i, &x) in d.iter().enumerate() {
         if !(x.is_finite() && x > 0.0) {
-            return Err(SceneError::InvalidDisk { disk: i, what: "diameter", value: x });
+            return Err(SceneError::InvalidDisk {
+                disk: i,
+                what: "diameter",
+                value: x,
+            });
         }
     }
     for (i, &x) in m.iter().enumerate() {
         if !(x.is_finite() && x > 0.0) {
-            return Err(SceneError::InvalidDisk { disk: i, what: "mass", value: x });
+            return Err(SceneError::InvalidDisk {
+                disk: i,
+                what: "mass",
+                value: x,
+            });
         }
     }
     Ok(Kind::Poly(Poly::new(d, m)))
@@ -162,7 +229,12 @@ fn lattice_species(n: usize, sizes: &Sizes, area: f64) -> Result<Kind, SceneErro
             Ok(Kind::Mono(Mono::new(*sigma, *mass)))
         }
         Sizes::Density { rho, mass } => {
-            check_param("rho", *rho, *rho > 0.0, "finite, > 0 (rho* = N sigma^2 / A)")?;
+            check_param(
+                "rho",
+                *rho,
+                *rho > 0.0,
+                "finite, > 0 (rho* = N sigma^2 / A)",
+            )?;
             check_param("mass", *mass, *mass > 0.0, "finite, > 0")?;
             Ok(Kind::Mono(Mono::new(sqrt(rho * area / n as f64), *mass)))
         }
@@ -189,12 +261,21 @@ pub(crate) fn lattice_positions(
         Arrangement::Square => ax.min(ay),
         Arrangement::Triangular => {
             let diag = sqrt(0.25 * ax * ax + ay * ay);
-            let wrap = if ny % 2 == 1 && ny > 1 { ay } else { f64::INFINITY };
-            ax.min(diag).min(wrap).min(if ny == 1 { ly } else { f64::INFINITY })
+            let wrap = if ny % 2 == 1 && ny > 1 {
+                ay
+            } else {
+                f64::INFINITY
+            };
+            ax.min(diag)
+                .min(wrap)
+                .min(if ny == 1 { ly } else { f64::INFINITY })
         }
     };
     if spacing < dmax {
-        return Err(SceneError::TooDenseForLattice { spacing, diameter: dmax });
+        return Err(SceneError::TooDenseForLattice {
+            spacing,
+            diameter: dmax,
+        });
     }
     Ok((0..n)
         .map(|k| {
@@ -236,7 +317,11 @@ pub(crate) fn thermal_velocities(masses: &[f64], kt: f64, seed: u64) -> Vec<[f64
         }
     }
     if n >= 2 {
-        let twice_e: f64 = v.iter().zip(masses).map(|(vi, &m)| m * (vi[0] * vi[0] + vi[1] * vi[1])).sum();
+        let twice_e: f64 = v
+            .iter()
+            .zip(masses)
+            .map(|(vi, &m)| m * (vi[0] * vi[0] + vi[1] * vi[1]))
+            .sum();
         let kt_now = twice_e / (2.0 * (n - 1) as f64);
         if kt_now > 0.0 {
             let s = sqrt(kt / kt_now);
@@ -283,12 +368,16 @@ fn assemble<S: Species>(
         burst: vec![0; n],
         last_collision: Vec::new(),
         cell: None,
+        ids: (0..n as u32).collect(),
         now: 0.0,
         obs: 0.0,
         base: (0.0, 0.0),
         events_since_rebase: 0,
         counters: Counters::default(),
-        collapse: crate::engine::CollapseRule { rel: o.collapse_rel, limit: o.collapse_limit },
+        collapse: crate::engine::CollapseRule {
+            rel: o.collapse_rel,
+            limit: o.collapse_limit,
+        },
         t_scale,
         window_start: 0,
         same_time_events: 0,
@@ -322,7 +411,10 @@ fn check_overlaps<S: Species>(s: &S, grid: &Grid, pos: &[[f64; 2]]) -> Result<()
     const NIL: u32 = u32::MAX;
     let mut head = vec![NIL; grid.cells()];
     let mut next = vec![NIL; pos.len()];
-    let cells: Vec<(u32, u32)> = pos.iter().map(|p| (grid.column(p[0]), grid.row(p[1]))).collect();
+    let cells: Vec<(u32, u32)> = pos
+        .iter()
+        .map(|p| (grid.column(p[0]), grid.row(p[1])))
+        .collect();
     for (i, &(cx, cy)) in cells.iter().enumerate() {
         let c = grid.index(cx, cy);
         next[i] = head[c];

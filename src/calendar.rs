@@ -58,7 +58,14 @@ impl Calendar {
     pub fn new(n: usize) -> Calendar {
         let nb = (n / 2).max(2).next_power_of_two();
         Calendar {
-            e: vec![Entry { key: f64::INFINITY, next: NIL, prev: UNSCHEDULED }; n],
+            e: vec![
+                Entry {
+                    key: f64::INFINITY,
+                    next: NIL,
+                    prev: UNSCHEDULED
+                };
+                n
+            ],
             heads: vec![NIL; nb + 1],
             heap: Vec::new(),
             nb,
@@ -93,8 +100,16 @@ impl Calendar {
             }
         }
         // Mean time to a disk's next event, over the number of events per bucket.
-        let width = if count > 0 { 2.0 * sum / (count as f64 * count as f64) } else { 1.0 };
-        self.inv_width = if width > 0.0 && (1.0 / width).is_finite() { 1.0 / width } else { 1.0 };
+        let width = if count > 0 {
+            2.0 * sum / (count as f64 * count as f64)
+        } else {
+            1.0
+        };
+        self.inv_width = if width > 0.0 && (1.0 / width).is_finite() {
+            1.0 / width
+        } else {
+            1.0
+        };
         self.origin = origin;
         self.cursor = 0;
         self.heap.clear();
@@ -239,6 +254,16 @@ impl Calendar {
         Some(self.heap[0] as usize)
     }
 
+    /// The disks most likely to come after the first (the heap root's children), for
+    /// prefetching; `u32::MAX` where there is none.
+    #[inline(always)]
+    pub fn upcoming(&self) -> [u32; 2] {
+        [
+            self.heap.get(1).copied().unwrap_or(NIL),
+            self.heap.get(2).copied().unwrap_or(NIL),
+        ]
+    }
+
     /// Moves overflow events that now fall within the ring into it.
     fn redistribute(&mut self) {
         let mut k = self.heads[self.nb];
@@ -302,7 +327,11 @@ impl Calendar {
                 break;
             }
             let r = l + 1;
-            let c = if r < len && self.before(self.heap[r], self.heap[l]) { r } else { l };
+            let c = if r < len && self.before(self.heap[r], self.heap[l]) {
+                r
+            } else {
+                l
+            };
             let cv = self.heap[c];
             if !self.before(cv, i) {
                 break;
@@ -360,7 +389,9 @@ mod tests {
             let mut c = Calendar::new(n);
             let mut x: u64 = 12345 + n as u64;
             let mut rnd = move || {
-                x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                x = x
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
                 x >> 11
             };
             for i in 0..n {

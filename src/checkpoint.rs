@@ -19,7 +19,7 @@ use alloc::vec::Vec;
 const MAGIC: &[u8; 8] = b"GRANULAR";
 /// Bump on any layout change.
 pub const FORMAT_VERSION: u32 = 1;
-const PER_DISK_BYTES: usize = 5 * 8 + 8 + 4 * 5;
+const PER_DISK_BYTES: usize = 5 * 8 + 8 + 4 * 6;
 
 fn checksum(bytes: &[u8]) -> u64 {
     let mut h = StateHasher::new();
@@ -96,7 +96,15 @@ fn write_common<S: Species>(w: &mut W, e: &Engine<S>, e0: f64) {
         w.f64(x);
     }
     let c = e.counters;
-    for x in [e.events_since_rebase, c.collisions, c.crossings, c.invalidated, c.rebases, e.window_start, e.same_time_events] {
+    for x in [
+        e.events_since_rebase,
+        c.collisions,
+        c.crossings,
+        c.invalidated,
+        c.rebases,
+        e.window_start,
+        e.same_time_events,
+    ] {
         w.u64(x);
     }
 }
@@ -112,6 +120,7 @@ fn write_disks<S: Species>(w: &mut W, e: &Engine<S>) {
         w.u32(d.stamp);
         w.u32(e.burst[i] as u32);
         w.u32(e.cell[i]);
+        w.u32(e.ids[i]);
     }
     w.u32(!e.last_collision.is_empty() as u32);
     for &t in &e.last_collision {
@@ -195,7 +204,10 @@ pub(crate) fn read(bytes: &[u8]) -> Result<Simulation, CheckpointError> {
             let mass = r.finite("mass")?;
             invalid(sigma > 0.0 && mass > 0.0, "diameter and mass must be > 0")?;
             let e = read_disks(&mut r, Mono::new(sigma, mass), c)?;
-            Simulation { body: Body::Mono(e), e0: c.e0 }
+            Simulation {
+                body: Body::Mono(e),
+                e0: c.e0,
+            }
         }
         1 => {
             invalid(r.left() / 16 >= n, "disk count exceeds the data")?;
@@ -207,9 +219,15 @@ pub(crate) fn read(bytes: &[u8]) -> Result<Simulation, CheckpointError> {
             for _ in 0..n {
                 m.push(r.finite("mass")?);
             }
-            invalid(d.iter().chain(&m).all(|&x| x > 0.0), "diameters and masses must be > 0")?;
+            invalid(
+                d.iter().chain(&m).all(|&x| x > 0.0),
+                "diameters and masses must be > 0",
+            )?;
             let e = read_disks(&mut r, Poly::new(d, m), c)?;
-            Simulation { body: Body::Poly(e), e0: c.e0 }
+            Simulation {
+                body: Body::Poly(e),
+                e0: c.e0,
+            }
         }
         _ => return Err(CheckpointError::Invalid("unknown species kind")),
     };
@@ -231,7 +249,10 @@ struct Common {
 
 fn read_common(r: &mut R) -> Result<Common, CheckpointError> {
     let n = r.u64()?;
-    invalid(n >= 1 && n <= crate::engine::MAX_DISKS as u64, "disk count out of range")?;
+    invalid(
+        n >= 1 && n <= crate::engine::MAX_DISKS as u64,
+        "disk count out of range",
+    )?;
     let n = n as usize;
     let lx = r.finite("box side")?;
     let ly = r.finite("box side")?;
@@ -241,7 +262,10 @@ fn read_common(r: &mut R) -> Result<Common, CheckpointError> {
         (1..=MAX_CELLS_PER_SIDE).contains(&mx) && (1..=MAX_CELLS_PER_SIDE).contains(&my),
         "cell grid out of range",
     )?;
-    invalid((mx as u64) * (my as u64) <= 16 * n as u64 + 64, "more cells than the scene can have")?;
+    invalid(
+        (mx as u64) * (my as u64) <= 16 * n as u64 + 64,
+        "more cells than the scene can have",
+    )?;
     let kind = r.u32()?;
     let value = r.f64()?;
     let restitution = match kind {
@@ -254,12 +278,18 @@ fn read_common(r: &mut R) -> Result<Common, CheckpointError> {
     let law = Law::new(restitution, tc).map_err(CheckpointError::Scene)?;
     let rel = r.finite("collapse rule")?;
     let limit = r.u32()?;
-    invalid(rel >= 0.0 && (1..=u16::MAX as u32).contains(&limit), "collapse rule out of range")?;
+    invalid(
+        rel >= 0.0 && (1..=u16::MAX as u32).contains(&limit),
+        "collapse rule out of range",
+    )?;
     let mut clock = [0.0; 6];
     for x in clock.iter_mut() {
         *x = r.finite("clock")?;
     }
-    invalid(clock[1] >= clock[0] && clock[4] >= 0.0, "clock out of order")?;
+    invalid(
+        clock[1] >= clock[0] && clock[4] >= 0.0,
+        "clock out of order",
+    )?;
     let e0 = clock[5];
     let mut counts = [0u64; 7];
     for x in counts.iter_mut() {
@@ -271,7 +301,10 @@ fn read_common(r: &mut R) -> Result<Common, CheckpointError> {
         grid_l: (lx, ly),
         grid_m: (mx, my),
         law,
-        collapse: CollapseRule { rel, limit: limit as u16 },
+        collapse: CollapseRule {
+            rel,
+            limit: limit as u16,
+        },
         clock,
         e0,
         counts,
@@ -280,16 +313,31 @@ fn read_common(r: &mut R) -> Result<Common, CheckpointError> {
 
 fn read_disks<S: Species>(r: &mut R, species: S, c: Common) -> Result<Engine<S>, CheckpointError> {
     let n = c.n;
-    invalid(r.left() / PER_DISK_BYTES >= n, "disk count exceeds the data")?;
+    invalid(
+        r.left() / PER_DISK_BYTES >= n,
+        "disk count exceeds the data",
+    )?;
     let (lx, ly) = c.grid_l;
     let (mx, my) = c.grid_m;
-    let grid = Grid { lx, ly, mx, my, wx: lx / mx as f64, wy: ly / my as f64 };
+    let grid = Grid {
+        lx,
+        ly,
+        mx,
+        my,
+        wx: lx / mx as f64,
+        wy: ly / my as f64,
+    };
     let dmax = species.max_diameter();
     invalid(lx.min(ly) > dmax, "box smaller than a disk")?;
-    invalid(grid.wx >= dmax && grid.wy >= dmax, "cells narrower than a disk")?;
+    invalid(
+        grid.wx >= dmax && grid.wy >= dmax,
+        "cells narrower than a disk",
+    )?;
     let mut disks = Vec::with_capacity(n);
     let mut burst = Vec::with_capacity(n);
     let mut cell = Vec::with_capacity(n);
+    let mut ids = Vec::with_capacity(n);
+    let mut seen = alloc::vec![false; n];
     for _ in 0..n {
         let mut d = Disk::at_rest(
             r.finite("position")?,
@@ -301,7 +349,10 @@ fn read_disks<S: Species>(r: &mut R, species: S, c: Common) -> Result<Engine<S>,
         let time = r.f64()?;
         let partner = r.u32()?;
         let pstamp = r.u32()?;
-        invalid(!time.is_nan() && time != f64::NEG_INFINITY, "prediction time")?;
+        invalid(
+            !time.is_nan() && time != f64::NEG_INFINITY,
+            "prediction time",
+        )?;
         invalid(
             partner == NONE || ((partner >> 4) as usize) < n && (partner & 15) <= 8,
             "prediction partner out of range",
@@ -323,14 +374,25 @@ fn read_disks<S: Species>(r: &mut R, species: S, c: Common) -> Result<Engine<S>,
                 && d.y <= grid.hi_y(cy) + slack_y,
             "disk outside its cell",
         )?;
-        d.pred = Prediction { time, partner, stamp: pstamp };
+        let id = r.u32()? as usize;
+        invalid(id < n && !seen[id], "disk numbers are not a permutation")?;
+        seen[id] = true;
+        ids.push(id as u32);
+        d.pred = Prediction {
+            time,
+            partner,
+            stamp: pstamp,
+        };
         d.stamp = s;
         disks.push(d);
         burst.push(b as u16);
         cell.push(k);
     }
     let has_tc = r.u32()?;
-    invalid(has_tc <= 1 && (has_tc == 1) == (c.law.tc > 0.0), "TC data does not match the law")?;
+    invalid(
+        has_tc <= 1 && (has_tc == 1) == (c.law.tc > 0.0),
+        "TC data does not match the law",
+    )?;
     let mut last_collision = Vec::new();
     if has_tc == 1 {
         invalid(r.left() / 8 >= n, "TC data truncated")?;
@@ -351,11 +413,17 @@ fn read_disks<S: Species>(r: &mut R, species: S, c: Common) -> Result<Engine<S>,
         burst,
         last_collision,
         cell: Some(cell),
+        ids,
         now,
         obs,
         base: (b0, b1),
         events_since_rebase: since,
-        counters: Counters { collisions, crossings, invalidated, rebases },
+        counters: Counters {
+            collisions,
+            crossings,
+            invalidated,
+            rebases,
+        },
         collapse: c.collapse,
         t_scale,
         window_start,

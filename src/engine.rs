@@ -54,7 +54,16 @@ pub(crate) struct Disk {
 
 impl Disk {
     pub fn at_rest(x: f64, y: f64, vx: f64, vy: f64) -> Disk {
-        Disk { x, y, vx, vy, t: 0.0, pred: NO_PREDICTION, stamp: 0, next: NONE }
+        Disk {
+            x,
+            y,
+            vx,
+            vy,
+            t: 0.0,
+            pred: NO_PREDICTION,
+            stamp: 0,
+            next: NONE,
+        }
     }
 }
 
@@ -69,7 +78,11 @@ pub(crate) struct Prediction {
     pub stamp: u32,
 }
 
-pub(crate) const NO_PREDICTION: Prediction = Prediction { time: INF, partner: NONE, stamp: 0 };
+pub(crate) const NO_PREDICTION: Prediction = Prediction {
+    time: INF,
+    partner: NONE,
+    stamp: 0,
+};
 
 /// Packs a partner index with the periodic image (sx, sy ∈ {−1, 0, 1}) it is seen at:
 /// the partner's position as seen is its stored position + (sx·Lx, sy·Ly).
@@ -186,6 +199,8 @@ pub(crate) struct Engine<S: Species> {
     pub last_collision: Vec<f64>,
     /// Packed cell of each disk.
     pub cell: Vec<u32>,
+    /// The host's number of the disk in each slot.
+    pub ids: Vec<u32>,
     /// Intrusive cell lists: `head[cell]` → first disk, `Disk::next` → following disk.
     pub head: Vec<u32>,
     pub calendar: Calendar,
@@ -218,6 +233,7 @@ pub(crate) struct Parts<S> {
     pub burst: Vec<u16>,
     pub last_collision: Vec<f64>,
     pub cell: Option<Vec<u32>>,
+    pub ids: Vec<u32>,
     pub now: f64,
     pub obs: f64,
     pub base: (f64, f64),
@@ -237,7 +253,10 @@ impl<S: Species> Engine<S> {
         let fresh = p.fresh;
         let grid = p.grid;
         let cell = p.cell.unwrap_or_else(|| {
-            p.disks.iter().map(|d| pack_cell(grid.column(d.x), grid.row(d.y))).collect()
+            p.disks
+                .iter()
+                .map(|d| pack_cell(grid.column(d.x), grid.row(d.y)))
+                .collect()
         });
         let mut e = Engine {
             species: p.species,
@@ -248,6 +267,7 @@ impl<S: Species> Engine<S> {
             burst: p.burst,
             last_collision: p.last_collision,
             cell,
+            ids: p.ids,
             calendar: Calendar::new(n),
             now: p.now,
             obs: p.obs,
@@ -389,7 +409,11 @@ impl<S: Species> Engine<S> {
                 let tc = t + dt;
                 let code = pack_partner(j, sx, sy);
                 if (tc < best.time || (tc == best.time && code < best.partner)) && code != exclude {
-                    *best = Prediction { time: tc, partner: code, stamp: o.stamp };
+                    *best = Prediction {
+                        time: tc,
+                        partner: code,
+                        stamp: o.stamp,
+                    };
                 }
             }
             j = o.next;
@@ -471,7 +495,14 @@ impl<S: Species> Engine<S> {
     /// Counts consecutive collisions of each disk that came faster than the stall
     /// threshold; a disk with `limit` of them in a row is collapsing.
     #[inline(always)]
-    fn detect_collapse(&mut self, i: usize, j: usize, dti: f64, dtj: f64, t: f64) -> Option<CollapseInfo> {
+    fn detect_collapse(
+        &mut self,
+        i: usize,
+        j: usize,
+        dti: f64,
+        dtj: f64,
+        t: f64,
+    ) -> Option<CollapseInfo> {
         let stall = self.collapse.rel * self.t_scale;
         let mut hit = 0u16;
         for (d, dt) in [(i, dti), (j, dtj)] {
@@ -519,15 +550,16 @@ impl<S: Species> Engine<S> {
         self.link(i);
         self.counters.crossings += 1;
 
-        let p = self.disks[i].pred;
-        let stale = p.partner != NONE && self.disks[unpack_partner(p.partner).0].stamp != p.stamp;
-        if wrapped || stale {
+        if wrapped {
             // The stored partner's image changes when the disk wraps around the box.
             self.predict(i, NONE);
             return;
         }
-        // Only the three cells that just became adjacent are new.
-        let mut best = p;
+        // Only the three cells that just became adjacent are new. The stored collision
+        // is kept even if it has gone stale (checking would cost a cache miss on the
+        // partner): it still fires no later than the disk's true next event, and is
+        // renewed then.
+        let mut best = self.disks[i].pred;
         let (cx, cy) = unpack_cell(self.cell[i]);
         for o in -1..=1 {
             let (nx, sx, ny, sy) = if through_x {
@@ -544,6 +576,25 @@ impl<S: Species> Engine<S> {
         self.disks[i].pred = best;
         let k = self.event_key(i);
         self.calendar.schedule(i, k);
+    }
+
+    /// Asks the memory system for the disks of the next likely events while this one
+    /// is processed. A hint only: it changes no value.
+    #[inline(always)]
+    fn prefetch_upcoming(&self) {
+        #[cfg(target_arch = "x86_64")]
+        for k in self.calendar.upcoming() {
+            if let Some(d) = self.disks.get(k as usize) {
+                // SAFETY: prefetching is a hint; it never faults, even for bad addresses,
+                // and `d` is a valid reference anyway.
+                unsafe {
+                    core::arch::x86_64::_mm_prefetch(
+                        d as *const Disk as *const i8,
+                        core::arch::x86_64::_MM_HINT_T0,
+                    )
+                }
+            }
+        }
     }
 
     /// Processes the earliest event.
@@ -610,6 +661,7 @@ impl<S: Species> Engine<S> {
         let (s, e) = two_sum(self.base.0, now);
         self.base = two_sum(s, self.base.1 + e);
         self.now = 0.0;
+        self.sort_by_cell();
         for i in 0..self.disks.len() {
             let k = self.event_key(i);
             self.calendar.set_key_only(i, k);
@@ -617,6 +669,64 @@ impl<S: Species> Engine<S> {
         self.calendar.rebuild(0.0);
         self.events_since_rebase = 0;
         self.counters.rebases += 1;
+    }
+
+    /// Renumbers the disks' slots in cell order (row-major), stable in the old order,
+    /// so that neighbours are neighbours in memory too: a 3×3 scan then reads a few
+    /// nearby cache lines instead of scattered ones. Slots are internal; the host's
+    /// disk numbers (`ids`) never change. Runs only inside a rebase, so it is part of
+    /// the deterministic event sequence.
+    fn sort_by_cell(&mut self) {
+        let n = self.n();
+        let cells = self.grid.cells();
+        let mut start = vec![0u32; cells + 1];
+        let lin: Vec<u32> = self
+            .cell
+            .iter()
+            .map(|&c| {
+                let (cx, cy) = unpack_cell(c);
+                self.grid.index(cx, cy) as u32
+            })
+            .collect();
+        for &c in &lin {
+            start[c as usize + 1] += 1;
+        }
+        for c in 0..cells {
+            start[c + 1] += start[c];
+        }
+        let mut slot_of = vec![0u32; n];
+        for (k, &c) in lin.iter().enumerate() {
+            slot_of[k] = start[c as usize];
+            start[c as usize] += 1;
+        }
+        fn permute<T: Copy>(v: &mut Vec<T>, slot_of: &[u32]) {
+            if v.is_empty() {
+                return;
+            }
+            let mut out = v.clone();
+            for (k, &s) in slot_of.iter().enumerate() {
+                out[s as usize] = v[k];
+            }
+            *v = out;
+        }
+        for d in self.disks.iter_mut() {
+            if d.pred.partner != NONE {
+                let (j, sx, sy) = unpack_partner(d.pred.partner);
+                d.pred.partner = pack_partner(slot_of[j], sx, sy);
+            }
+        }
+        permute(&mut self.disks, &slot_of);
+        permute(&mut self.burst, &slot_of);
+        permute(&mut self.last_collision, &slot_of);
+        permute(&mut self.cell, &slot_of);
+        permute(&mut self.ids, &slot_of);
+        self.species.permute(&slot_of);
+        for h in self.head.iter_mut() {
+            *h = NONE;
+        }
+        for i in (0..n).rev() {
+            self.link(i);
+        }
     }
 
     /// Runs events until the goal, a collapse, or the budget. Returns the outcome and
@@ -666,10 +776,12 @@ impl<S: Species> Engine<S> {
                     }
                 }
             }
+            self.prefetch_upcoming();
             let (ev, collapse) = self.process(i, t);
             events += 1;
-            last = Some(ev);
-            if let Some(c) = collapse {
+            last = Some(self.host_event(ev));
+            if let Some(mut c) = collapse {
+                c.disks = self.host_pair(c.disks.0, c.disks.1);
                 self.obs = self.now;
                 return (Outcome::Collapse(c), last);
             }
@@ -683,7 +795,12 @@ impl<S: Species> Engine<S> {
                 since_collision += 1;
                 if since_collision > quiet_limit && target_collisions != u64::MAX {
                     self.obs = self.now;
-                    return (Outcome::NoCollisions { events: since_collision }, last);
+                    return (
+                        Outcome::NoCollisions {
+                            events: since_collision,
+                        },
+                        last,
+                    );
                 }
             }
             if self.same_time_events > stall_limit {
@@ -700,18 +817,51 @@ impl<S: Species> Engine<S> {
 
     // ---- observation (pure) -------------------------------------------------------
 
+    /// An event in the host's disk numbers.
+    fn host_event(&self, ev: Event) -> Event {
+        match ev {
+            Event::Collision { a, b } => Event::Collision {
+                a: self.ids[a] as usize,
+                b: self.ids[b] as usize,
+            },
+            Event::CellCrossing { disk } => Event::CellCrossing {
+                disk: self.ids[disk] as usize,
+            },
+            Event::Invalidated { disk } => Event::Invalidated {
+                disk: self.ids[disk] as usize,
+            },
+        }
+    }
+
+    fn host_pair(&self, a: usize, b: usize) -> (usize, usize) {
+        let (a, b) = (self.ids[a] as usize, self.ids[b] as usize);
+        (a.min(b), a.max(b))
+    }
+
+    /// Per-disk values in the host's order.
+    pub fn in_host_order<T: Copy + Default>(&self, f: impl Fn(usize) -> T) -> Vec<T> {
+        let mut out = vec![T::default(); self.n()];
+        for (k, &id) in self.ids.iter().enumerate() {
+            out[id as usize] = f(k);
+        }
+        out
+    }
+
     /// Position of disk i at the observation time, wrapped into the box.
     pub fn position(&self, i: usize) -> (f64, f64) {
         let d = &self.disks[i];
         let dt = self.obs - d.t;
-        (wrap(d.x + d.vx * dt, self.grid.lx), wrap(d.y + d.vy * dt, self.grid.ly))
+        (
+            wrap(d.x + d.vx * dt, self.grid.lx),
+            wrap(d.y + d.vy * dt, self.grid.ly),
+        )
     }
 
     /// Bytes of heap memory held by the engine's own arrays.
     pub fn heap_bytes(&self) -> usize {
         use core::mem::size_of;
         let n = self.n();
-        n * (size_of::<Disk>() + 2 + 4)
+        n * (size_of::<Disk>() + 2 + 4 + 4)
             + self.last_collision.len() * 8
             + self.head.len() * 4
             + self.calendar.bytes()

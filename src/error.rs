@@ -157,14 +157,21 @@ impl fmt::Display for CheckpointError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             CheckpointError::Truncated => write!(f, "checkpoint is truncated"),
-            CheckpointError::BadMagic => write!(f, "not a libgranular checkpoint (bad magic bytes)"),
+            CheckpointError::BadMagic => {
+                write!(f, "not a libgranular checkpoint (bad magic bytes)")
+            }
             CheckpointError::UnsupportedVersion(v) => {
-                write!(f, "checkpoint format version {v} is not supported by this build")
+                write!(
+                    f,
+                    "checkpoint format version {v} is not supported by this build"
+                )
             }
             CheckpointError::ChecksumMismatch => {
                 write!(f, "checkpoint checksum mismatch: the data is corrupt")
             }
-            CheckpointError::Invalid(why) => write!(f, "checkpoint describes an invalid state: {why}"),
+            CheckpointError::Invalid(why) => {
+                write!(f, "checkpoint describes an invalid state: {why}")
+            }
             CheckpointError::Scene(e) => write!(f, "checkpoint holds an invalid scene: {e}"),
         }
     }

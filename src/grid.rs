@@ -42,10 +42,21 @@ impl Grid {
             mx = ((mx as f64 * f) as u32).max(1);
             my = ((my as f64 * f) as u32).max(1);
             while (mx as u64) * (my as u64) > cap {
-                if mx >= my { mx -= 1 } else { my -= 1 }
+                if mx >= my {
+                    mx -= 1
+                } else {
+                    my -= 1
+                }
             }
         }
-        Grid { lx, ly, mx, my, wx: lx / mx as f64, wy: ly / my as f64 }
+        Grid {
+            lx,
+            ly,
+            mx,
+            my,
+            wx: lx / mx as f64,
+            wy: ly / my as f64,
+        }
     }
 
     pub fn cells(&self) -> usize {

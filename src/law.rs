@@ -60,7 +60,8 @@ impl Restitution {
                     Err(SceneError::InvalidParameter {
                         name: "momentum exchange r_M",
                         value: rm,
-                        allowed: "0.5 <= r_M <= 1 (r_M < 0.5 leaves the disks overlapping: nonphysical)",
+                        allowed:
+                            "0.5 <= r_M <= 1 (r_M < 0.5 leaves the disks overlapping: nonphysical)",
                     })
                 }
             }
@@ -89,7 +90,10 @@ impl Law {
                 allowed: "finite, >= 0 (0 switches the TC model off)",
             });
         }
-        Ok(Law { restitution, alpha: restitution.alpha(), tc })
+        Ok(Law {
+            restitution,
+            alpha: restitution.alpha(),
+            tc,
+        })
     }
-
 }

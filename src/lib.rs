@@ -48,4 +48,3 @@ pub use error::{AdvanceError, CheckpointError, SceneError};
 pub use law::Restitution;
 pub use scene::{Arrangement, EngineOptions, Initial, Scene, Sizes, State};
 pub use simulation::{Simulation, Step};
-

@@ -40,6 +40,14 @@ mod tests {
     fn stream_is_pinned() {
         let mut r = Random::new(42);
         let first: [u64; 3] = [r.next_u64(), r.next_u64(), r.next_u64()];
-        assert_eq!(first, [0x8398_bc11_d7b5_4878, 0x6902_c9f9_a317_6399, 0x190a_545d_0071_67d5], "{first:x?}");
+        assert_eq!(
+            first,
+            [
+                0x8398_bc11_d7b5_4878,
+                0x6902_c9f9_a317_6399,
+                0x190a_545d_0071_67d5
+            ],
+            "{first:x?}"
+        );
     }
 }

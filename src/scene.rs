@@ -95,7 +95,12 @@ pub struct EngineOptions {
 
 impl Default for EngineOptions {
     fn default() -> Self {
-        EngineOptions { cell_factor: 1.0, max_cells_per_disk: 4.0, collapse_rel: 1e-10, collapse_limit: 1000 }
+        EngineOptions {
+            cell_factor: 1.0,
+            max_cells_per_disk: 4.0,
+            collapse_rel: 1e-10,
+            collapse_limit: 1000,
+        }
     }
 }
 
@@ -174,11 +179,18 @@ impl Scene {
         self.options = o;
         self
     }
-    fn lattice_mut(&mut self) -> Option<(&mut u64, &mut f64, &mut f64, &mut Sizes, &mut Arrangement)> {
+    fn lattice_mut(
+        &mut self,
+    ) -> Option<(&mut u64, &mut f64, &mut f64, &mut Sizes, &mut Arrangement)> {
         match &mut self.initial {
-            Initial::Lattice { seed, kt, thermalise, sizes, arrangement, .. } => {
-                Some((seed, kt, thermalise, sizes, arrangement))
-            }
+            Initial::Lattice {
+                seed,
+                kt,
+                thermalise,
+                sizes,
+                arrangement,
+                ..
+            } => Some((seed, kt, thermalise, sizes, arrangement)),
             Initial::Given(_) => None,
         }
     }
@@ -219,10 +231,19 @@ impl Scene {
     }
 }
 
-pub(crate) fn check_param(name: &'static str, value: f64, ok: bool, allowed: &'static str) -> Result<(), SceneError> {
+pub(crate) fn check_param(
+    name: &'static str,
+    value: f64,
+    ok: bool,
+    allowed: &'static str,
+) -> Result<(), SceneError> {
     if value.is_finite() && ok {
         Ok(())
     } else {
-        Err(SceneError::InvalidParameter { name, value, allowed })
+        Err(SceneError::InvalidParameter {
+            name,
+            value,
+            allowed,
+        })
     }
 }

@@ -158,22 +158,22 @@ impl Simulation {
 
     /// Positions at the observation time, wrapped into the box.
     pub fn positions(&self) -> Vec<[f64; 2]> {
-        with!(self, e => (0..e.n()).map(|i| { let (x, y) = e.position(i); [x, y] }).collect())
+        with!(self, e => e.in_host_order(|k| { let (x, y) = e.position(k); [x, y] }))
     }
 
     /// Velocities (constant between events).
     pub fn velocities(&self) -> Vec<[f64; 2]> {
-        with!(self, e => e.disks.iter().map(|d| [d.vx, d.vy]).collect())
+        with!(self, e => e.in_host_order(|k| [e.disks[k].vx, e.disks[k].vy]))
     }
 
     /// Diameters.
     pub fn diameters(&self) -> Vec<f64> {
-        with!(self, e => (0..e.n()).map(|i| e.species.diameter(i)).collect())
+        with!(self, e => e.in_host_order(|k| e.species.diameter(k)))
     }
 
     /// Masses.
     pub fn masses(&self) -> Vec<f64> {
-        with!(self, e => (0..e.n()).map(|i| e.species.mass(i)).collect())
+        with!(self, e => e.in_host_order(|k| e.species.mass(k)))
     }
 
     /// Total kinetic energy Σ ½ m v².
@@ -211,7 +211,8 @@ impl Simulation {
     }
 
     /// A 64-bit hash of the exact bits of the whole dynamical state: clock, counters
-    /// and, per disk, the stored position, velocity and time, prediction and stamps.
+    /// and, per disk slot, the stored position, velocity and time, prediction, stamps,
+    /// cell and host number.
     /// Two simulations with equal hashes continue identically.
     pub fn state_hash(&self) -> u64 {
         let mut h = StateHasher::new();
@@ -237,6 +238,7 @@ impl Simulation {
                 h.f64(p.time);
                 h.u64(((p.partner as u64) << 32) | p.stamp as u64);
                 h.u64(((d.stamp as u64) << 32) | e.cell[i] as u64);
+                h.u64(e.ids[i] as u64);
                 h.u64(e.species.diameter(i).to_bits() ^ e.species.mass(i).to_bits().rotate_left(17));
             }
             for &t in &e.last_collision {
@@ -277,7 +279,10 @@ impl<'de> serde::Deserialize<'de> for Simulation {
             fn visit_bytes<E: serde::de::Error>(self, b: &[u8]) -> Result<Simulation, E> {
                 Simulation::restore(b).map_err(E::custom)
             }
-            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut a: A) -> Result<Simulation, A::Error> {
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut a: A,
+            ) -> Result<Simulation, A::Error> {
                 let mut b = Vec::new();
                 while let Some(x) = a.next_element::<u8>()? {
                     b.push(x);

@@ -20,6 +20,15 @@ pub(crate) trait Species: Clone {
     fn diameter(&self, i: usize) -> f64;
     /// The largest diameter (sets the cell size).
     fn max_diameter(&self) -> f64;
+    /// Moves disk k's data to slot `slot_of[k]`.
+    fn permute(&mut self, slot_of: &[u32]);
+}
+
+fn permute(v: &mut [f64], slot_of: &[u32]) {
+    let old = v.to_vec();
+    for (k, &s) in slot_of.iter().enumerate() {
+        v[s as usize] = old[k];
+    }
 }
 
 /// All disks alike: one diameter, one mass.
@@ -32,7 +41,11 @@ pub(crate) struct Mono {
 
 impl Mono {
     pub fn new(sigma: f64, mass: f64) -> Self {
-        Mono { sigma, sigma2: sigma * sigma, mass }
+        Mono {
+            sigma,
+            sigma2: sigma * sigma,
+            mass,
+        }
     }
 }
 
@@ -57,6 +70,7 @@ impl Species for Mono {
     fn max_diameter(&self) -> f64 {
         self.sigma
     }
+    fn permute(&mut self, _: &[u32]) {}
 }
 
 /// A mixture: per-disk diameters and masses.
@@ -72,7 +86,12 @@ impl Poly {
     pub fn new(diameter: Vec<f64>, mass: Vec<f64>) -> Self {
         let radius = diameter.iter().map(|d| 0.5 * d).collect();
         let max_diameter = diameter.iter().copied().fold(0.0, f64::max);
-        Poly { diameter, radius, mass, max_diameter }
+        Poly {
+            diameter,
+            radius,
+            mass,
+            max_diameter,
+        }
     }
 }
 
@@ -99,5 +118,10 @@ impl Species for Poly {
     }
     fn max_diameter(&self) -> f64 {
         self.max_diameter
+    }
+    fn permute(&mut self, slot_of: &[u32]) {
+        permute(&mut self.diameter, slot_of);
+        permute(&mut self.radius, slot_of);
+        permute(&mut self.mass, slot_of);
     }
 }

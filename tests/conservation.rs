@@ -68,7 +68,12 @@ fn run_completes_the_requested_collisions() {
 fn kinetic_energy_is_conserved_to_1e12_relative() {
     let r = run();
     let rel = (r.e1 - r.e0).abs() / r.e0;
-    assert!(rel <= 1e-12, "relative energy change {rel:e} (E0 = {}, E1 = {})", r.e0, r.e1);
+    assert!(
+        rel <= 1e-12,
+        "relative energy change {rel:e} (E0 = {}, E1 = {})",
+        r.e0,
+        r.e1
+    );
 }
 
 #[test]
@@ -88,7 +93,10 @@ fn no_pair_overlaps_at_the_end_brute_force() {
     let pos = &r.positions;
     assert_eq!(pos.len(), N);
     for p in pos {
-        assert!(p[0] >= 0.0 && p[0] < lx && p[1] >= 0.0 && p[1] < ly, "position {p:?} outside the box");
+        assert!(
+            p[0] >= 0.0 && p[0] < lx && p[1] >= 0.0 && p[1] < ly,
+            "position {p:?} outside the box"
+        );
     }
     let mut worst = (f64::INFINITY, 0, 0);
     for i in 0..N {

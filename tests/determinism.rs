@@ -1,0 +1,288 @@
+//! Bit-for-bit determinism: the same scene gives the same state (compared through
+//! `state_hash`, which covers the exact bits of the whole dynamical state) however the
+//! run is chunked, whenever it is observed, and across checkpoint/restore and serde.
+//!
+//! Scenes (small, N ≤ 2000, so that each comparison takes ~10⁴ collisions):
+//! elastic; inelastic with the TC model on; polydisperse (per-disk sizes and masses).
+//! The advance_to targets are chosen so that ≥ 5000 collisions happen (asserted).
+
+use granular::{Outcome, Restitution, Scene, Simulation, Sizes};
+
+const N: usize = 2000;
+
+fn elastic() -> Scene {
+    Scene::lattice(N, 0.25).seed(9).thermalise(2.0)
+}
+
+fn inelastic_tc() -> Scene {
+    Scene::lattice(N, 0.25)
+        .seed(10)
+        .thermalise(2.0)
+        .restitution(Restitution::ContactVelocity(0.8))
+        .tc(1e-5)
+}
+
+fn polydisperse() -> Scene {
+    let sigma = 0.012;
+    let diameters: Vec<f64> = (0..N)
+        .map(|i| if i % 2 == 0 { sigma } else { 1.4 * sigma })
+        .collect();
+    let masses: Vec<f64> = diameters
+        .iter()
+        .map(|d| (d / sigma) * (d / sigma))
+        .collect();
+    Scene::lattice(N, 0.25)
+        .sizes(Sizes::PerDisk { diameters, masses })
+        .seed(12)
+        .thermalise(2.0)
+        .restitution(Restitution::MomentumExchange(0.95))
+}
+
+fn scenes() -> Vec<(&'static str, Scene)> {
+    vec![
+        ("elastic", elastic()),
+        ("inelastic TC", inelastic_tc()),
+        ("polydisperse", polydisperse()),
+    ]
+}
+
+fn sim(scene: &Scene) -> Simulation {
+    Simulation::new(scene).expect("valid scene")
+}
+
+/// Times such that ~10⁴ collisions happen by T2 (the collision rate per unit time is
+/// ~N ω/2 ≈ 10⁵ for these scenes).
+const T1: f64 = 0.07;
+const T2: f64 = 0.15;
+const A: u64 = 6_000;
+const B: u64 = 7_000;
+
+fn observe_everything(s: &Simulation) -> u64 {
+    // Each observer called twice must give the same answer (observers are pure).
+    let p = s.positions();
+    let v = s.velocities();
+    let e = s.kinetic_energy();
+    let m = s.momentum();
+    let h = s.state_hash();
+    let c = s.checkpoint();
+    let _ = (
+        s.time(),
+        s.collisions(),
+        s.counters(),
+        s.diameters(),
+        s.masses(),
+        s.initial_energy(),
+    );
+    assert_eq!(p, s.positions());
+    assert_eq!(v, s.velocities());
+    assert_eq!(e.to_bits(), s.kinetic_energy().to_bits());
+    assert_eq!(m, s.momentum());
+    assert_eq!(h, s.state_hash());
+    assert_eq!(c, s.checkpoint());
+    h
+}
+
+#[test]
+fn state_hash_distinguishes_states() {
+    // Guards the tests below against a hash that could not tell states apart.
+    let mut a = sim(&elastic());
+    let b = sim(&elastic().seed(99));
+    assert_ne!(a.state_hash(), b.state_hash());
+    let h0 = a.state_hash();
+    a.advance_collisions(1);
+    assert_ne!(a.state_hash(), h0);
+}
+
+#[test]
+fn same_scene_same_hash_across_independent_constructions() {
+    for (name, scene) in scenes() {
+        let mut a = sim(&scene);
+        let mut b = sim(&scene.clone());
+        assert_eq!(a.state_hash(), b.state_hash(), "{name}: after construction");
+        assert_eq!(a.advance_collisions(A + B), Outcome::Reached, "{name}");
+        assert_eq!(b.advance_collisions(A + B), Outcome::Reached, "{name}");
+        assert_eq!(a.state_hash(), b.state_hash(), "{name}: after the run");
+        assert_eq!(a.checkpoint(), b.checkpoint(), "{name}: checkpoint bytes");
+    }
+}
+
+#[test]
+fn advance_to_in_two_chunks_equals_one_call() {
+    for (name, scene) in scenes() {
+        let mut one = sim(&scene);
+        assert_eq!(one.advance_to(T2), Ok(Outcome::Reached), "{name}");
+        let mut two = sim(&scene);
+        assert_eq!(two.advance_to(T1), Ok(Outcome::Reached), "{name}");
+        assert!(
+            two.collisions() >= 2500,
+            "{name}: only {} collisions by T1",
+            two.collisions()
+        );
+        assert_eq!(two.advance_to(T2), Ok(Outcome::Reached), "{name}");
+        assert!(
+            one.collisions() >= 5000,
+            "{name}: only {} collisions",
+            one.collisions()
+        );
+        assert_eq!(one.time(), T2);
+        assert_eq!(two.time(), T2);
+        assert_eq!(one.state_hash(), two.state_hash(), "{name}");
+    }
+}
+
+#[test]
+fn advance_to_in_100_chunks_equals_one_call() {
+    for (name, scene) in scenes() {
+        let mut one = sim(&scene);
+        one.advance_to(T2).unwrap();
+        let mut many = sim(&scene);
+        for k in 1..=100 {
+            let t = T2 * k as f64 / 100.0;
+            assert_eq!(
+                many.advance_to(t),
+                Ok(Outcome::Reached),
+                "{name}: chunk {k}"
+            );
+            assert_eq!(many.time(), t);
+        }
+        assert_eq!(many.time(), T2);
+        assert_eq!(one.state_hash(), many.state_hash(), "{name}");
+    }
+}
+
+#[test]
+fn advance_collisions_in_two_chunks_equals_one_call() {
+    for (name, scene) in scenes() {
+        let mut one = sim(&scene);
+        assert_eq!(one.advance_collisions(A + B), Outcome::Reached, "{name}");
+        let mut two = sim(&scene);
+        assert_eq!(two.advance_collisions(A), Outcome::Reached, "{name}");
+        assert_eq!(two.collisions(), A);
+        assert_eq!(two.advance_collisions(B), Outcome::Reached, "{name}");
+        assert_eq!(two.collisions(), A + B);
+        assert_eq!(one.state_hash(), two.state_hash(), "{name}");
+    }
+}
+
+#[test]
+fn observing_between_chunks_changes_nothing() {
+    for (name, scene) in scenes() {
+        let mut quiet = sim(&scene);
+        quiet.advance_to(T1).unwrap();
+        quiet.advance_collisions(B);
+        quiet.advance_to(quiet.time() + 0.01).unwrap();
+
+        let mut watched = sim(&scene);
+        observe_everything(&watched);
+        for k in 1..=10 {
+            watched.advance_to(T1 * k as f64 / 10.0).unwrap();
+            observe_everything(&watched);
+        }
+        for _ in 0..10 {
+            watched.advance_collisions(B / 10);
+            observe_everything(&watched);
+        }
+        watched.advance_to(watched.time() + 0.01).unwrap();
+        assert_eq!(observe_everything(&watched), quiet.state_hash(), "{name}");
+    }
+}
+
+#[test]
+fn checkpoint_restore_mid_advance_to_continues_identically() {
+    for (name, scene) in scenes() {
+        let mut straight = sim(&scene);
+        straight.advance_to(T2).unwrap();
+
+        let mut first = sim(&scene);
+        first.advance_to(T1).unwrap();
+        let bytes = first.checkpoint();
+        let mut restored = Simulation::restore(&bytes).expect("own checkpoint restores");
+        assert_eq!(
+            restored.state_hash(),
+            first.state_hash(),
+            "{name}: restored state"
+        );
+        assert_eq!(restored.time(), T1);
+        assert_eq!(
+            restored.checkpoint(),
+            bytes,
+            "{name}: checkpoint of the restored state"
+        );
+        restored.advance_to(T2).unwrap();
+        first.advance_to(T2).unwrap();
+        assert_eq!(restored.state_hash(), straight.state_hash(), "{name}");
+        assert_eq!(first.state_hash(), straight.state_hash(), "{name}");
+    }
+}
+
+#[test]
+fn checkpoint_restore_mid_advance_collisions_continues_identically() {
+    for (name, scene) in scenes() {
+        let mut straight = sim(&scene);
+        straight.advance_collisions(A + B);
+
+        let mut first = sim(&scene);
+        first.advance_collisions(A);
+        let mut restored =
+            Simulation::restore(&first.checkpoint()).expect("own checkpoint restores");
+        assert_eq!(restored.advance_collisions(B), Outcome::Reached, "{name}");
+        assert_eq!(restored.collisions(), A + B);
+        assert_eq!(restored.state_hash(), straight.state_hash(), "{name}");
+        assert_eq!(
+            restored.kinetic_energy().to_bits(),
+            straight.kinetic_energy().to_bits(),
+            "{name}"
+        );
+        assert_eq!(
+            restored.initial_energy().to_bits(),
+            straight.initial_energy().to_bits(),
+            "{name}"
+        );
+    }
+}
+
+#[test]
+fn serde_json_round_trip_continues_identically() {
+    for (name, scene) in scenes() {
+        let mut straight = sim(&scene);
+        straight.advance_collisions(A + B);
+
+        let mut first = sim(&scene);
+        first.advance_collisions(A);
+        let json = serde_json::to_string(&first).expect("serialises");
+        let mut back: Simulation = serde_json::from_str(&json).expect("deserialises");
+        assert_eq!(
+            back.state_hash(),
+            first.state_hash(),
+            "{name}: after the round trip"
+        );
+        back.advance_collisions(B);
+        assert_eq!(back.state_hash(), straight.state_hash(), "{name}");
+    }
+}
+
+#[test]
+fn step_loop_to_k_collisions_equals_advance_collisions_k() {
+    const K: u64 = 5000;
+    for (name, scene) in scenes() {
+        let mut bulk = sim(&scene);
+        assert_eq!(bulk.advance_collisions(K), Outcome::Reached);
+        let mut stepped = sim(&scene);
+        let mut events = 0u64;
+        while stepped.collisions() < K {
+            let st = stepped.step();
+            assert_eq!(st.outcome, Outcome::Reached, "{name}");
+            assert!(st.event.is_some());
+            events += 1;
+        }
+        assert_eq!(stepped.collisions(), K);
+        let c = bulk.counters();
+        assert_eq!(
+            events,
+            c.collisions + c.crossings + c.invalidated,
+            "{name}: event count"
+        );
+        assert_eq!(stepped.counters(), c, "{name}");
+        assert_eq!(stepped.state_hash(), bulk.state_hash(), "{name}");
+    }
+}

@@ -1,0 +1,68 @@
+//! Equilibrium collision rate of the elastic hard-disk fluid against Enskog theory
+//! (physics.md, "Equilibrium (elastic) fluid"):
+//!   ω_E = 2 n σ g(σ) √(π kT / m),  g(σ) = (1 − 7ν/16)/(1 − ν)²  (Henderson),  ν = π ρ*/4,
+//! with kT = Σ m v² / (2 (N − 1)) (zero total momentum).
+//!
+//! Tolerance 0.5 %: at ν = 0.196 Henderson's g(σ) is within ~0.01 % of the accurate one,
+//! finite-N corrections at N = 10⁴ are O(1/N), and the statistical error of a rate measured
+//! over 10⁶ collisions is ~0.1 %; a wrong prediction rule (e.g. a missed image, a lost
+//! collision) moves the rate by far more.
+
+use granular::{Outcome, Scene, Simulation};
+use std::f64::consts::PI;
+
+fn henderson_g(nu: f64) -> f64 {
+    (1.0 - 7.0 * nu / 16.0) / ((1.0 - nu) * (1.0 - nu))
+}
+
+/// ω_E for N disks at reduced density ρ* in a box of area `area`.
+fn enskog_rate(n: usize, rho: f64, area: f64, kt: f64, m: f64) -> f64 {
+    let number_density = n as f64 / area;
+    let sigma = (rho * area / n as f64).sqrt();
+    let nu = PI * rho / 4.0;
+    2.0 * number_density * sigma * henderson_g(nu) * (PI * kt / m).sqrt()
+}
+
+#[test]
+fn paper_case_enskog_rate_is_752_6() {
+    // N = 90000, ρ* = 0.25 in the unit box (σ = 1/600), kT = m = 1.
+    let sigma = (0.25f64 / 90_000.0).sqrt();
+    assert!((sigma - 1.0 / 600.0).abs() < 1e-15);
+    let w = enskog_rate(90_000, 0.25, 1.0, 1.0, 1.0);
+    assert!((w - 752.6).abs() < 0.05, "ω_E = {w}");
+    // Mean free path λ = v̄/ω_E with the mean speed v̄ = √(π kT/(2m)): ≈ σ (physics.md).
+    let v_mean = (PI / 2.0f64).sqrt();
+    let mfp = v_mean / w;
+    assert!(
+        (mfp / sigma - 1.0).abs() < 0.1,
+        "mean free path {mfp} vs σ {sigma}"
+    );
+}
+
+#[test]
+fn elastic_collision_rate_matches_enskog_within_half_a_percent() {
+    const N: usize = 10_000;
+    const RHO: f64 = 0.25;
+    const MEASURE: u64 = 1_000_000;
+    let scene = Scene::lattice(N, RHO).seed(3).thermalise(5.0);
+    let mut sim = Simulation::new(&scene).expect("valid scene");
+    let t0 = sim.time();
+    let c0 = sim.collisions();
+    assert_eq!(sim.advance_collisions(MEASURE), Outcome::Reached);
+    let dt = sim.time() - t0;
+    let ncol = sim.collisions() - c0;
+    assert_eq!(ncol, MEASURE);
+
+    let m = sim.masses()[0];
+    let v = sim.velocities();
+    let twice_e: f64 = v.iter().map(|v| m * (v[0] * v[0] + v[1] * v[1])).sum();
+    let kt = twice_e / (2.0 * (N as f64 - 1.0));
+    let [lx, ly] = sim.box_size();
+    let measured = 2.0 * ncol as f64 / (N as f64 * dt);
+    let predicted = enskog_rate(N, RHO, lx * ly, kt, m);
+    let rel = measured / predicted - 1.0;
+    assert!(
+        rel.abs() <= 5e-3,
+        "rate {measured} vs Enskog {predicted} (relative {rel:+e}, kT = {kt})"
+    );
+}
