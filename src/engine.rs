@@ -20,7 +20,7 @@
 //!   can never make it collide again at zero time.
 
 use crate::calendar::Calendar;
-use crate::grid::{pack_cell, unpack_cell, Grid};
+use crate::grid::{pack_cell, unpack_cell, Grid, THROUGH_X};
 use crate::law::Law;
 use crate::math::two_sum;
 use crate::predict::collision_time;
@@ -373,10 +373,13 @@ impl<S: Species> Engine<S> {
         }
     }
 
-    /// The calendar key of disk i: its collision, or its crossing if earlier.
+    /// The calendar key of disk i: its collision, or its crossing if earlier. Records
+    /// the crossing's direction in the cell word, for when the crossing fires.
     #[inline(always)]
-    fn event_key(&self, i: usize) -> f64 {
-        let cross = self.disks[i].t + self.crossing(i).0;
+    fn event_key(&mut self, i: usize) -> f64 {
+        let (dt, through_x) = self.crossing(i);
+        self.cell[i] = (self.cell[i] & !THROUGH_X) | if through_x { THROUGH_X } else { 0 };
+        let cross = self.disks[i].t + dt;
         let coll = self.disks[i].pred.time;
         if coll <= cross {
             coll
@@ -424,6 +427,18 @@ impl<S: Species> Engine<S> {
     fn scan_all(&self, i: usize, exclude: u32) -> Prediction {
         let (cx, cy) = unpack_cell(self.cell[i]);
         let mut best = NO_PREDICTION;
+        let g = &self.grid;
+        if cx >= 1 && cx + 1 < g.mx && cy >= 1 && cy + 1 < g.my {
+            // Interior cell: no periodic images, plain index arithmetic.
+            let mx = g.mx as usize;
+            let centre = g.index(cx, cy);
+            for row in [centre - mx, centre, centre + mx] {
+                for c in [row - 1, row, row + 1] {
+                    self.scan_cell(i, c, 0, 0, exclude, &mut best);
+                }
+            }
+            return best;
+        }
         for oy in -1..=1 {
             let (ny, sy) = self.grid.wrap_y(cy as i32 + oy);
             for ox in -1..=1 {
@@ -529,7 +544,7 @@ impl<S: Species> Engine<S> {
     }
 
     fn cross(&mut self, i: usize, t: f64) {
-        let (_, through_x) = self.crossing(i);
+        let through_x = self.cell[i] & THROUGH_X != 0;
         self.move_to(i, t);
         self.unlink(i);
         let (cx, cy) = unpack_cell(self.cell[i]);

@@ -7,8 +7,10 @@
 //! the box side, so cell bounds are exact and a disk on a boundary belongs to the
 //! upper cell.
 
-/// Largest number of cells along one side (cell coordinates are packed in 16 bits).
-pub(crate) const MAX_CELLS_PER_SIDE: u32 = 65_535;
+/// Largest number of cells along one side (cell coordinates are packed in 16 and 15 bits).
+pub(crate) const MAX_CELLS_PER_SIDE: u32 = 32_767;
+/// Top bit of a packed cell word: the disk's next crossing is through an x boundary.
+pub(crate) const THROUGH_X: u32 = 1 << 31;
 
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Grid {
@@ -149,14 +151,14 @@ impl Grid {
     }
 }
 
-/// A cell's coordinates packed into one u32 (column low, row high).
+/// A cell's coordinates packed into one u32 (column in bits 0–15, row in 16–30).
 #[inline(always)]
 pub(crate) fn pack_cell(cx: u32, cy: u32) -> u32 {
     cx | (cy << 16)
 }
 #[inline(always)]
 pub(crate) fn unpack_cell(c: u32) -> (u32, u32) {
-    (c & 0xFFFF, c >> 16)
+    (c & 0xFFFF, (c >> 16) & 0x7FFF)
 }
 
 #[cfg(test)]
