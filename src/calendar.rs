@@ -213,6 +213,19 @@ impl Calendar {
     /// Reschedules disk `i` at time `t` (+∞ for never).
     #[inline]
     pub fn schedule(&mut self, i: usize, t: f64) {
+        let p = self.e[i].prev;
+        if p & TAG == IN_HEAP && t < f64::INFINITY && self.bucket(t) <= self.cursor {
+            // Stays in the current bucket (the common case for the disk just processed):
+            // re-sift in place instead of leaving and re-entering the heap.
+            self.e[i].key = t;
+            let pos = (p & !TAG) as usize;
+            if pos > 0 && self.before(i as u32, self.heap[(pos - 1) / 2]) {
+                self.sift_up(pos, i as u32);
+            } else {
+                self.sift_down(pos, i as u32);
+            }
+            return;
+        }
         self.unfile(i);
         self.e[i].key = t;
         self.file(i);

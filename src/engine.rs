@@ -576,6 +576,20 @@ impl<S: Species> Engine<S> {
         // renewed then.
         let mut best = self.disks[i].pred;
         let (cx, cy) = unpack_cell(self.cell[i]);
+        let g = &self.grid;
+        if cx >= 1 && cx + 1 < g.mx && cy >= 1 && cy + 1 < g.my {
+            // Interior cell: the new cells have no periodic images.
+            let mx = g.mx as isize;
+            let centre = g.index(cx, cy) as isize;
+            let (first, step) = if through_x { (centre + dir as isize, mx) } else { (centre + dir as isize * mx, 1) };
+            for c in [first - step, first, first + step] {
+                self.scan_cell(i, c as usize, 0, 0, NONE, &mut best);
+            }
+            self.disks[i].pred = best;
+            let k = self.event_key(i);
+            self.calendar.schedule(i, k);
+            return;
+        }
         for o in -1..=1 {
             let (nx, sx, ny, sy) = if through_x {
                 let (nx, sx) = self.grid.wrap_x(cx as i32 + dir);
