@@ -4,5 +4,11 @@ use granular::{Scene, Simulation};
 fn main() {
     let mut s = Simulation::new(&Scene::lattice(90_000, 0.25).seed(3)).expect("valid scene");
     s.advance_collisions(300_000);
-    println!("{:016x} {} {:016x} {:016x}", s.state_hash(), s.collisions(), s.time().to_bits(), s.kinetic_energy().to_bits());
+    println!(
+        "{:016x} {} {:016x} {:016x}",
+        s.state_hash(),
+        s.collisions(),
+        s.time().to_bits(),
+        s.kinetic_energy().to_bits()
+    );
 }

@@ -371,6 +371,7 @@ fn assemble<S: Species>(
         ids: (0..n as u32).collect(),
         now: 0.0,
         obs: 0.0,
+        obs_abs: 0.0,
         base: (0.0, 0.0),
         events_since_rebase: 0,
         counters: Counters::default(),

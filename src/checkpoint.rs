@@ -1,6 +1,8 @@
 //! Checkpoint bytes: a versioned, little-endian, checksummed image of the state.
 //!
-//! Layout: magic `GRANULAR`, format version (u32), species kind, N, the box and grid,
+//! Layout: magic `GRANULAR`, format version (u32), total length (u64) and a checksum
+//! of those three (so a truncated checkpoint is told from a corrupt one), species
+//! kind, N, the box and grid,
 //! the law, the clock and counters, the species data, then per disk the lazy state,
 //! its prediction and stamps, the TC times if the model is on, and last a 64-bit
 //! checksum of everything before it. Derivable structures (cell lists, calendar)
@@ -19,6 +21,7 @@ use alloc::vec::Vec;
 const MAGIC: &[u8; 8] = b"GRANULAR";
 /// Bump on any layout change.
 pub const FORMAT_VERSION: u32 = 1;
+const HEADER_BYTES: usize = 8 + 4 + 8 + 8;
 const PER_DISK_BYTES: usize = 5 * 8 + 8 + 4 * 6;
 
 fn checksum(bytes: &[u8]) -> u64 {
@@ -51,6 +54,8 @@ pub(crate) fn write(sim: &Simulation) -> Vec<u8> {
     let mut w = W(Vec::new());
     w.0.extend_from_slice(MAGIC);
     w.u32(FORMAT_VERSION);
+    w.u64(0); // total length, filled in below
+    w.u64(0); // header checksum, filled in below
     match &sim.body {
         Body::Mono(e) => {
             w.u32(0);
@@ -71,6 +76,11 @@ pub(crate) fn write(sim: &Simulation) -> Vec<u8> {
             write_disks(&mut w, e);
         }
     }
+    // Fill in the total length and the header's own checksum, then seal the body.
+    let total = (w.0.len() + 8) as u64;
+    w.0[12..20].copy_from_slice(&total.to_le_bytes());
+    let hs = checksum(&w.0[..20]);
+    w.0[20..28].copy_from_slice(&hs.to_le_bytes());
     let c = checksum(&w.0);
     w.u64(c);
     w.0
@@ -92,7 +102,7 @@ fn write_common<S: Species>(w: &mut W, e: &Engine<S>, e0: f64) {
     w.f64(e.law.tc);
     w.f64(e.collapse.rel);
     w.u32(e.collapse.limit as u32);
-    for x in [e.now, e.obs, e.base.0, e.base.1, e.t_scale, e0] {
+    for x in [e.now, e.obs, e.base.0, e.base.1, e.t_scale, e0, e.obs_abs] {
         w.f64(x);
     }
     let c = e.counters;
@@ -174,19 +184,38 @@ fn invalid(ok: bool, what: &'static str) -> Result<(), CheckpointError> {
 }
 
 pub(crate) fn read(bytes: &[u8]) -> Result<Simulation, CheckpointError> {
-    if bytes.len() < MAGIC.len() + 4 + 8 {
-        return Err(if bytes.starts_with(&MAGIC[..bytes.len().min(8)]) {
-            CheckpointError::Truncated
-        } else {
-            CheckpointError::BadMagic
-        });
-    }
-    if &bytes[..8] != MAGIC {
+    // The header (magic, version, total length, header checksum) tells a truncated
+    // checkpoint from a corrupt one.
+    let magic_len = bytes.len().min(MAGIC.len());
+    if bytes[..magic_len] != MAGIC[..magic_len] {
         return Err(CheckpointError::BadMagic);
+    }
+    if bytes.len() < 12 {
+        return Err(CheckpointError::Truncated);
     }
     let version = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]);
     if version != FORMAT_VERSION {
         return Err(CheckpointError::UnsupportedVersion(version));
+    }
+    if bytes.len() < HEADER_BYTES {
+        return Err(CheckpointError::Truncated);
+    }
+    let word = |at: usize| {
+        let mut a = [0u8; 8];
+        a.copy_from_slice(&bytes[at..at + 8]);
+        u64::from_le_bytes(a)
+    };
+    if checksum(&bytes[..20]) != word(20) {
+        return Err(CheckpointError::ChecksumMismatch);
+    }
+    let total = word(12);
+    if (bytes.len() as u64) < total {
+        return Err(CheckpointError::Truncated);
+    }
+    if bytes.len() as u64 != total {
+        return Err(CheckpointError::Invalid(
+            "trailing bytes after the checkpoint",
+        ));
     }
     let (body, stored) = bytes.split_at(bytes.len() - 8);
     let mut s = [0u8; 8];
@@ -194,7 +223,10 @@ pub(crate) fn read(bytes: &[u8]) -> Result<Simulation, CheckpointError> {
     if checksum(body) != u64::from_le_bytes(s) {
         return Err(CheckpointError::ChecksumMismatch);
     }
-    let mut r = R { b: body, at: 12 };
+    let mut r = R {
+        b: body,
+        at: HEADER_BYTES,
+    };
     let kind = r.u32()?;
     let c = read_common(&mut r)?;
     let n = c.n;
@@ -242,7 +274,7 @@ struct Common {
     grid_m: (u32, u32),
     law: Law,
     collapse: CollapseRule,
-    clock: [f64; 6],
+    clock: [f64; 7],
     e0: f64,
     counts: [u64; 7],
 }
@@ -282,7 +314,7 @@ fn read_common(r: &mut R) -> Result<Common, CheckpointError> {
         rel >= 0.0 && (1..=u16::MAX as u32).contains(&limit),
         "collapse rule out of range",
     )?;
-    let mut clock = [0.0; 6];
+    let mut clock = [0.0; 7];
     for x in clock.iter_mut() {
         *x = r.finite("clock")?;
     }
@@ -402,7 +434,7 @@ fn read_disks<S: Species>(r: &mut R, species: S, c: Common) -> Result<Engine<S>,
             last_collision.push(t);
         }
     }
-    let [now, obs, b0, b1, t_scale, _] = c.clock;
+    let [now, obs, b0, b1, t_scale, _, obs_abs] = c.clock;
     let [since, collisions, crossings, invalidated, rebases, window_start, same] = c.counts;
     Ok(Engine::assemble(Parts {
         species,
@@ -416,6 +448,7 @@ fn read_disks<S: Species>(r: &mut R, species: S, c: Common) -> Result<Engine<S>,
         ids,
         now,
         obs,
+        obs_abs,
         base: (b0, b1),
         events_since_rebase: since,
         counters: Counters {

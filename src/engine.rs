@@ -45,8 +45,8 @@ pub(crate) struct Disk {
     pub vy: f64,
     pub t: f64,
     pub pred: Prediction,
-    /// Collision stamp (wrapping collision count): predictions made against this disk
-    /// remember it, and are stale once it has changed.
+    /// Stamp, bumped by each collision of the disk and each wrap around the box:
+    /// predictions made against this disk remember it, and are stale once it changed.
     pub stamp: u32,
     /// Next disk in the same cell, or `NONE`.
     pub next: u32,
@@ -208,6 +208,8 @@ pub(crate) struct Engine<S: Species> {
     pub now: f64,
     /// Local time at which the state is observed (≥ `now`).
     pub obs: f64,
+    /// The same, absolute: exactly the host's target after `advance_to`.
+    pub obs_abs: f64,
     /// Absolute time of local zero, as a double-double.
     pub base: (f64, f64),
     pub events_since_rebase: u64,
@@ -236,6 +238,7 @@ pub(crate) struct Parts<S> {
     pub ids: Vec<u32>,
     pub now: f64,
     pub obs: f64,
+    pub obs_abs: f64,
     pub base: (f64, f64),
     pub events_since_rebase: u64,
     pub counters: Counters,
@@ -271,6 +274,7 @@ impl<S: Species> Engine<S> {
             calendar: Calendar::new(n),
             now: p.now,
             obs: p.obs,
+            obs_abs: p.obs_abs,
             base: p.base,
             events_since_rebase: p.events_since_rebase,
             rebase_every: (8 * n as u64).max(8192),
@@ -566,7 +570,10 @@ impl<S: Species> Engine<S> {
         self.counters.crossings += 1;
 
         if wrapped {
-            // The stored partner's image changes when the disk wraps around the box.
+            // Wrapping shifts the disk's stored coordinates by a box length, so every
+            // prediction made against it names the wrong periodic image now: bump its
+            // stamp to make them stale (as a collision would), and predict afresh.
+            self.disks[i].stamp = self.disks[i].stamp.wrapping_add(1);
             self.predict(i, NONE);
             return;
         }
@@ -581,7 +588,11 @@ impl<S: Species> Engine<S> {
             // Interior cell: the new cells have no periodic images.
             let mx = g.mx as isize;
             let centre = g.index(cx, cy) as isize;
-            let (first, step) = if through_x { (centre + dir as isize, mx) } else { (centre + dir as isize * mx, 1) };
+            let (first, step) = if through_x {
+                (centre + dir as isize, mx)
+            } else {
+                (centre + dir as isize * mx, 1)
+            };
             for c in [first - step, first, first + step] {
                 self.scan_cell(i, c as usize, 0, 0, NONE, &mut best);
             }
@@ -652,6 +663,13 @@ impl<S: Species> Engine<S> {
     }
 
     // ---- the clock ----------------------------------------------------------------
+
+    /// Makes the present (the last event) the observation time.
+    #[inline]
+    fn observe_present(&mut self) {
+        self.obs = self.now;
+        self.obs_abs = self.absolute(self.now);
+    }
 
     /// Absolute time of a local time.
     #[inline]
@@ -774,12 +792,12 @@ impl<S: Species> Engine<S> {
         loop {
             if let Until::Collisions(_) = until {
                 if self.counters.collisions >= target_collisions {
-                    self.obs = self.now;
+                    self.observe_present();
                     return (Outcome::Reached, last);
                 }
             }
             if events >= budget {
-                self.obs = self.now;
+                self.observe_present();
                 return (Outcome::BudgetExhausted, last);
             }
             if self.events_since_rebase >= self.rebase_every {
@@ -794,13 +812,18 @@ impl<S: Species> Engine<S> {
                 Until::Time(abs) => {
                     let target = self.local(abs);
                     if !(t <= target) {
-                        self.obs = if target > self.now { target } else { self.now };
+                        if target >= self.now {
+                            self.obs = target;
+                            self.obs_abs = abs;
+                        } else {
+                            self.observe_present();
+                        }
                         return (Outcome::Reached, last);
                     }
                 }
                 _ => {
                     if t == INF {
-                        self.obs = self.now;
+                        self.observe_present();
                         return (Outcome::NoCollisions { events }, last);
                     }
                 }
@@ -811,11 +834,11 @@ impl<S: Species> Engine<S> {
             last = Some(self.host_event(ev));
             if let Some(mut c) = collapse {
                 c.disks = self.host_pair(c.disks.0, c.disks.1);
-                self.obs = self.now;
+                self.observe_present();
                 return (Outcome::Collapse(c), last);
             }
             if let Until::OneEvent = until {
-                self.obs = self.now;
+                self.observe_present();
                 return (Outcome::Reached, last);
             }
             if let Event::Collision { .. } = ev {
@@ -823,7 +846,7 @@ impl<S: Species> Engine<S> {
             } else {
                 since_collision += 1;
                 if since_collision > quiet_limit && target_collisions != u64::MAX {
-                    self.obs = self.now;
+                    self.observe_present();
                     return (
                         Outcome::NoCollisions {
                             events: since_collision,
@@ -837,7 +860,7 @@ impl<S: Species> Engine<S> {
                     self.rebase();
                     self.same_time_events = 0;
                 } else {
-                    self.obs = self.now;
+                    self.observe_present();
                     return (Outcome::Stalled, last);
                 }
             }
@@ -920,6 +943,7 @@ impl<S: Species> Engine<S> {
         self.rebase();
         self.base = (0.0, 0.0);
         self.obs = 0.0;
+        self.obs_abs = 0.0;
         self.counters = Counters::default();
         self.window_start = 0;
         self.same_time_events = 0;

@@ -143,7 +143,7 @@ impl Simulation {
 
     /// The time at which the state is observed.
     pub fn time(&self) -> f64 {
-        with!(self, e => e.absolute(e.obs))
+        with!(self, e => e.obs_abs)
     }
 
     /// Collisions since time zero.
@@ -226,6 +226,7 @@ impl Simulation {
             h.f64(e.base.1);
             h.f64(e.now);
             h.f64(e.obs);
+            h.f64(e.obs_abs);
             h.u64(e.counters.collisions);
             for i in 0..e.n() {
                 let d = &e.disks[i];

@@ -238,3 +238,61 @@ fn inelastic_r08_collision_sequence_matches_naive_reference() {
         compare(n, 0.3, 0.8, seed + 100, COLLISIONS_PER_DISK * n);
     }
 }
+
+/// Between events every disk flies freely, and an event changes the velocities of its
+/// own disks only: checked after every one of ~60 000 events of a 400-disk gas, across
+/// several clock rebases (where the engine renumbers its internal storage), so the
+/// host's disk numbers in events and observers must stay consistent. Each reported
+/// collision pair must be at contact. Tolerances: free flight to 1e-9 (a few roundings
+/// of O(1) coordinates), contact to 1e-9 σ.
+#[test]
+fn observed_state_is_consistent_with_reported_events_across_rebases() {
+    const N: usize = 400;
+    let scene = Scene::lattice(N, 0.3)
+        .seed(21)
+        .thermalise(2.0)
+        .restitution(Restitution::ContactVelocity(0.9));
+    let mut sim = Simulation::new(&scene).unwrap();
+    let [lx, ly] = sim.box_size();
+    let sigma = sim.diameters()[0];
+    let mut p0 = sim.positions();
+    let mut v0 = sim.velocities();
+    let mut t0 = sim.time();
+    let close = |a: f64, b: f64, l: f64| min_image(a - b, l).abs() <= 1e-9;
+    for _ in 0..60_000 {
+        let st = sim.step();
+        assert_eq!(st.outcome, Outcome::Reached);
+        let (p1, v1, t1) = (sim.positions(), sim.velocities(), sim.time());
+        let movers: Vec<usize> = match st.event {
+            Some(Event::Collision { a, b }) => {
+                assert_ne!(a, b);
+                let dx = min_image(p1[a][0] - p1[b][0], lx);
+                let dy = min_image(p1[a][1] - p1[b][1], ly);
+                let d = (dx * dx + dy * dy).sqrt();
+                assert!(
+                    (d / sigma - 1.0).abs() <= 1e-9,
+                    "collision {a}-{b} at distance {d}, σ = {sigma}"
+                );
+                vec![a, b]
+            }
+            Some(_) => vec![],
+            None => panic!("no event"),
+        };
+        for i in 0..N {
+            if !movers.contains(&i) {
+                assert_eq!(v1[i], v0[i], "disk {i} changed velocity in {:?}", st.event);
+            }
+            let dt = t1 - t0;
+            assert!(
+                close(p1[i][0], p0[i][0] + v0[i][0] * dt, lx)
+                    && close(p1[i][1], p0[i][1] + v0[i][1] * dt, ly),
+                "disk {i} left free flight at {:?}: {:?} → {:?}",
+                st.event,
+                p0[i],
+                p1[i]
+            );
+        }
+        (p0, v0, t0) = (p1, v1, t1);
+    }
+    assert!(sim.counters().rebases >= 3, "{:?}", sim.counters());
+}

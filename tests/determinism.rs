@@ -126,6 +126,8 @@ fn advance_to_in_two_chunks_equals_one_call() {
         );
         assert_eq!(one.time(), T2);
         assert_eq!(two.time(), T2);
+        // The run crosses the engine's periodic clock rebases.
+        assert!(one.counters().rebases >= 2, "{name}: {:?}", one.counters());
         assert_eq!(one.state_hash(), two.state_hash(), "{name}");
     }
 }
@@ -285,4 +287,34 @@ fn step_loop_to_k_collisions_equals_advance_collisions_k() {
         assert_eq!(stepped.counters(), c, "{name}");
         assert_eq!(stepped.state_hash(), bulk.state_hash(), "{name}");
     }
+}
+
+/// `advance_to(t)` leaves the state observable at exactly `t` (`time() == t`, bit for
+/// bit), also long after the engine's last clock rebase: here a small inelastic gas
+/// (TC model on) that cools, so its events thin out and the single rebase of the run
+/// happens early, while the targets lie far beyond it.
+#[test]
+fn advance_to_leaves_time_exactly_at_the_target_after_a_distant_rebase() {
+    let scene = Scene::lattice(100, 0.25)
+        .seed(0)
+        .thermalise(2.0)
+        .restitution(Restitution::ContactVelocity(0.5))
+        .tc(1e-5);
+    let mut wrong = Vec::new();
+    for t in [
+        777.7,
+        1000.1,
+        1098.1179844078226,
+        1234.5678,
+        1500.3,
+        2000.01,
+    ] {
+        let mut s = sim(&scene);
+        assert_eq!(s.advance_to(t), Ok(Outcome::Reached));
+        assert!(s.counters().rebases >= 1);
+        if s.time() != t {
+            wrong.push((t, s.time()));
+        }
+    }
+    assert!(wrong.is_empty(), "advance_to(t) then time() ≠ t: {wrong:?}");
 }

@@ -1,0 +1,833 @@
+//! Every invalid input is rejected with its typed error (never a panic, never Ok), the
+//! error names the offending field or disk, and the simulation stays usable after a
+//! refused call. Corrupt checkpoints are rejected with the right `CheckpointError`.
+
+use granular::{
+    AdvanceError, Arrangement, CheckpointError, EngineOptions, Outcome, Restitution, Scene,
+    SceneError, Simulation, Sizes, State, CHECKPOINT_VERSION,
+};
+
+const L: f64 = 10.0;
+
+/// Four well separated disks of diameter 1 in a 10 × 10 box.
+fn good_state() -> State {
+    State {
+        positions: vec![[1.0, 1.0], [3.0, 1.0], [5.0, 5.0], [7.0, 8.0]],
+        velocities: vec![[0.1, 0.2], [-0.3, 0.1], [0.5, -0.5], [0.0, 0.4]],
+        diameters: None,
+        masses: None,
+        diameter: 1.0,
+        mass: 1.0,
+    }
+}
+
+fn build(state: State) -> Result<Simulation, SceneError> {
+    Simulation::new(&Scene::given([L, L], state))
+}
+
+fn err(state: State) -> SceneError {
+    match build(state) {
+        Ok(_) => panic!("an invalid state was accepted"),
+        Err(e) => e,
+    }
+}
+
+fn scene_err(scene: &Scene) -> SceneError {
+    match Simulation::new(scene) {
+        Ok(_) => panic!("an invalid scene was accepted: {scene:?}"),
+        Err(e) => e,
+    }
+}
+
+#[test]
+fn the_good_state_is_accepted() {
+    // The baseline of every mutation below.
+    assert!(build(good_state()).is_ok());
+}
+
+#[test]
+fn non_finite_positions_and_velocities_name_the_disk() {
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        for c in 0..2 {
+            let mut s = good_state();
+            s.positions[2][c] = bad;
+            match err(s) {
+                SceneError::InvalidDisk {
+                    disk: 2,
+                    what,
+                    value,
+                } => {
+                    assert_eq!(what, "position");
+                    assert!(value.is_nan() == bad.is_nan() && (bad.is_nan() || value == bad));
+                }
+                e => panic!("position {bad}: got {e:?}"),
+            }
+            let mut s = good_state();
+            s.velocities[3][c] = bad;
+            match err(s) {
+                SceneError::InvalidDisk {
+                    disk: 3,
+                    what: "velocity",
+                    ..
+                } => {}
+                e => panic!("velocity {bad}: got {e:?}"),
+            }
+        }
+    }
+}
+
+#[test]
+fn position_outside_the_box_is_outside_box() {
+    for p in [
+        [L, 5.0],
+        [5.0, L],
+        [-0.1, 5.0],
+        [5.0, -1e-300],
+        [11.0, 11.0],
+        [1e300, 0.0],
+    ] {
+        let mut s = good_state();
+        s.positions[1] = p;
+        match err(s) {
+            SceneError::OutsideBox { disk: 1, x, y } => assert_eq!([x, y], p),
+            e => panic!("{p:?}: got {e:?}"),
+        }
+    }
+    // Just inside is fine.
+    let mut s = good_state();
+    s.positions[1] = [L - 1e-12, 1.0];
+    s.positions[0] = [0.0, 3.0];
+    assert!(build(s).is_ok());
+}
+
+#[test]
+fn bad_common_diameter_or_mass_is_invalid_parameter() {
+    for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let mut s = good_state();
+        s.diameter = bad;
+        match err(s) {
+            SceneError::InvalidParameter {
+                name: "diameter", ..
+            } => {}
+            e => panic!("diameter {bad}: got {e:?}"),
+        }
+        let mut s = good_state();
+        s.mass = bad;
+        match err(s) {
+            SceneError::InvalidParameter { name: "mass", .. } => {}
+            e => panic!("mass {bad}: got {e:?}"),
+        }
+    }
+}
+
+#[test]
+fn bad_per_disk_diameter_or_mass_names_the_disk() {
+    for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let mut s = good_state();
+        let mut d = vec![1.0; 4];
+        d[2] = bad;
+        s.diameters = Some(d);
+        match err(s) {
+            SceneError::InvalidDisk {
+                disk: 2,
+                what: "diameter",
+                ..
+            } => {}
+            e => panic!("diameter {bad}: got {e:?}"),
+        }
+        let mut s = good_state();
+        let mut m = vec![1.0; 4];
+        m[1] = bad;
+        s.masses = Some(m);
+        match err(s) {
+            SceneError::InvalidDisk {
+                disk: 1,
+                what: "mass",
+                ..
+            } => {}
+            e => panic!("mass {bad}: got {e:?}"),
+        }
+    }
+}
+
+#[test]
+fn bad_lattice_sizes_are_rejected() {
+    for bad in [0.0, -0.5, f64::NAN] {
+        let e = scene_err(&Scene::lattice(100, 0.25).sizes(Sizes::Diameter {
+            sigma: bad,
+            mass: 1.0,
+        }));
+        assert!(
+            matches!(e, SceneError::InvalidParameter { name: "sigma", .. }),
+            "sigma {bad}: {e:?}"
+        );
+        let e = scene_err(&Scene::lattice(100, 0.25).sizes(Sizes::Diameter {
+            sigma: 0.01,
+            mass: bad,
+        }));
+        assert!(
+            matches!(e, SceneError::InvalidParameter { name: "mass", .. }),
+            "mass {bad}: {e:?}"
+        );
+        let e = scene_err(&Scene::lattice(100, bad));
+        assert!(
+            matches!(e, SceneError::InvalidParameter { name: "rho", .. }),
+            "rho {bad}: {e:?}"
+        );
+        let mut d = vec![0.01; 100];
+        d[17] = bad;
+        let e = scene_err(&Scene::lattice(100, 0.25).sizes(Sizes::PerDisk {
+            diameters: d,
+            masses: vec![1.0; 100],
+        }));
+        assert!(
+            matches!(
+                e,
+                SceneError::InvalidDisk {
+                    disk: 17,
+                    what: "diameter",
+                    ..
+                }
+            ),
+            "per-disk {bad}: {e:?}"
+        );
+    }
+    for bad in [-1.0, f64::NAN, f64::INFINITY] {
+        let e = scene_err(&Scene::lattice(100, 0.25).kt(bad));
+        assert!(
+            matches!(e, SceneError::InvalidParameter { name: "kt", .. }),
+            "kt {bad}: {e:?}"
+        );
+        let e = scene_err(&Scene::lattice(100, 0.25).thermalise(bad));
+        assert!(
+            matches!(
+                e,
+                SceneError::InvalidParameter {
+                    name: "thermalise",
+                    ..
+                }
+            ),
+            "thermalise {bad}: {e:?}"
+        );
+    }
+}
+
+#[test]
+fn overlapping_pair_is_overlap_with_its_indices() {
+    let mut s = good_state();
+    s.positions[3] = [3.5, 1.2]; // 0.54 from disk 1
+    match err(s) {
+        SceneError::Overlap {
+            first: 1,
+            second: 3,
+            distance,
+            contact,
+        } => {
+            assert!(
+                (distance - (0.25f64 + 0.04).sqrt()).abs() < 1e-12,
+                "{distance}"
+            );
+            assert_eq!(contact, 1.0);
+        }
+        e => panic!("got {e:?}"),
+    }
+    // Through the periodic boundary.
+    let mut s = good_state();
+    s.positions[0] = [0.2, 5.0];
+    s.positions[2] = [9.5, 5.1];
+    match err(s) {
+        SceneError::Overlap {
+            first: 0,
+            second: 2,
+            distance,
+            ..
+        } => {
+            assert!(
+                (distance - (0.49f64 + 0.01).sqrt()).abs() < 1e-12,
+                "{distance}"
+            );
+        }
+        e => panic!("periodic overlap: got {e:?}"),
+    }
+    // Unequal diameters: contact at (σ₁ + σ₂)/2.
+    let mut s = good_state();
+    s.diameters = Some(vec![1.0, 3.1, 1.0, 1.0]); // contact 2.05 > distance 2
+    match err(s) {
+        SceneError::Overlap {
+            first: 0,
+            second: 1,
+            contact,
+            ..
+        } => assert_eq!(contact, 2.05),
+        e => panic!("polydisperse overlap: got {e:?}"),
+    }
+}
+
+#[test]
+fn disks_exactly_in_contact_at_the_start_are_accepted() {
+    let mut s = good_state();
+    s.positions[1] = [2.0, 1.0]; // distance exactly 1 from disk 0
+    s.velocities[0] = [1.0, 0.0];
+    s.velocities[1] = [-1.0, 0.0];
+    // Across the periodic boundary: 0.25 and 9.25 are exactly 1 apart.
+    s.positions[2] = [0.25, 6.0];
+    s.positions[3] = [9.25, 6.0];
+    let mut sim = build(s).expect("touching disks are not overlapping");
+    // The touching, approaching pair collides at once, and the run goes on.
+    assert_eq!(sim.advance_collisions(1), Outcome::Reached);
+    assert_eq!(sim.time(), 0.0);
+    assert!(sim.velocities()[0][0] < 0.0);
+    assert_eq!(sim.advance_to(5.0), Ok(Outcome::Reached));
+}
+
+#[test]
+fn invalid_restitution_is_invalid_parameter() {
+    for r in [-0.1, 1.1, f64::NAN, f64::INFINITY] {
+        let e = scene_err(
+            &Scene::given([L, L], good_state()).restitution(Restitution::ContactVelocity(r)),
+        );
+        assert!(
+            matches!(
+                e,
+                SceneError::InvalidParameter {
+                    name: "restitution r",
+                    ..
+                }
+            ),
+            "r = {r}: {e:?}"
+        );
+        let e = scene_err(&Scene::lattice(100, 0.25).restitution(Restitution::ContactVelocity(r)));
+        assert!(
+            matches!(e, SceneError::InvalidParameter { .. }),
+            "lattice r = {r}: {e:?}"
+        );
+    }
+    for rm in [0.49, 1.01, 0.0, -1.0, f64::NAN] {
+        let e = scene_err(
+            &Scene::given([L, L], good_state()).restitution(Restitution::MomentumExchange(rm)),
+        );
+        assert!(
+            matches!(
+                e,
+                SceneError::InvalidParameter {
+                    name: "momentum exchange r_M",
+                    ..
+                }
+            ),
+            "r_M = {rm}: {e:?}"
+        );
+    }
+    // The bounds themselves are valid.
+    for law in [
+        Restitution::ContactVelocity(0.0),
+        Restitution::ContactVelocity(1.0),
+        Restitution::MomentumExchange(0.5),
+        Restitution::MomentumExchange(1.0),
+    ] {
+        assert!(
+            Simulation::new(&Scene::given([L, L], good_state()).restitution(law)).is_ok(),
+            "{law:?}"
+        );
+    }
+}
+
+#[test]
+fn set_restitution_rejects_bad_values_and_keeps_the_simulation_usable() {
+    let scene = Scene::lattice(200, 0.25).seed(4).thermalise(1.0);
+    let mut twin = Simulation::new(&scene).unwrap();
+    let mut sim = Simulation::new(&scene).unwrap();
+    for (law, tc) in [
+        (Restitution::ContactVelocity(1.1), 0.0),
+        (Restitution::MomentumExchange(0.49), 0.0),
+        (Restitution::Elastic, -1.0),
+        (Restitution::Elastic, f64::NAN),
+    ] {
+        assert!(
+            matches!(
+                sim.set_restitution(law, tc),
+                Err(SceneError::InvalidParameter { .. })
+            ),
+            "{law:?} {tc}"
+        );
+    }
+    assert_eq!(sim.restitution(), Restitution::Elastic);
+    assert_eq!(sim.tc(), 0.0);
+    sim.advance_collisions(1000);
+    twin.advance_collisions(1000);
+    assert_eq!(sim.state_hash(), twin.state_hash());
+}
+
+#[test]
+fn no_disks_is_no_disks() {
+    assert_eq!(scene_err(&Scene::lattice(0, 0.25)), SceneError::NoDisks);
+    let s = State {
+        positions: vec![],
+        velocities: vec![],
+        diameters: None,
+        masses: None,
+        diameter: 1.0,
+        mass: 1.0,
+    };
+    assert_eq!(err(s), SceneError::NoDisks);
+}
+
+#[test]
+fn box_smaller_than_a_disk_is_box_too_small() {
+    let s = State {
+        positions: vec![[0.5, 0.5]],
+        velocities: vec![[0.0, 0.0]],
+        diameters: None,
+        masses: None,
+        diameter: 2.0,
+        mass: 1.0,
+    };
+    match Simulation::new(&Scene::given([1.5, 10.0], s.clone())) {
+        Err(SceneError::BoxTooSmall { side, diameter }) => assert_eq!((side, diameter), (1.5, 2.0)),
+        other => panic!("got {other:?}"),
+    }
+    // A side equal to the diameter is too small as well.
+    assert!(matches!(
+        Simulation::new(&Scene::given([2.0, 10.0], s)),
+        Err(SceneError::BoxTooSmall { .. })
+    ));
+    let e = scene_err(&Scene::lattice(1, 0.25).sizes(Sizes::Diameter {
+        sigma: 1.0,
+        mass: 1.0,
+    }));
+    assert!(matches!(e, SceneError::BoxTooSmall { .. }), "{e:?}");
+    for side in [0.0, -1.0, f64::NAN] {
+        let e = scene_err(&Scene::lattice(10, 0.25).box_size(side, 1.0));
+        assert!(
+            matches!(
+                e,
+                SceneError::InvalidParameter {
+                    name: "box_size[0]",
+                    ..
+                }
+            ),
+            "{side}: {e:?}"
+        );
+    }
+}
+
+#[test]
+fn too_dense_for_the_lattice_is_too_dense_for_lattice() {
+    // Square array of 10 × 10 with spacing 0.1; ρ* = 1.05 gives σ ≈ 0.1025 > 0.1.
+    match Simulation::new(&Scene::lattice(100, 1.05)) {
+        Err(SceneError::TooDenseForLattice { spacing, diameter }) => {
+            assert!((spacing - 0.1).abs() < 1e-15);
+            assert!(diameter > spacing);
+        }
+        other => panic!("got {:?}", other.map(|_| ())),
+    }
+    let e = scene_err(&Scene::lattice(100, 1.05).arrangement(Arrangement::Triangular));
+    assert!(matches!(e, SceneError::TooDenseForLattice { .. }), "{e:?}");
+    // Just below the square array's limit is accepted.
+    assert!(Simulation::new(&Scene::lattice(100, 0.99)).is_ok());
+}
+
+#[test]
+fn length_mismatch_names_the_array() {
+    let mut s = good_state();
+    s.velocities.pop();
+    assert_eq!(
+        err(s),
+        SceneError::LengthMismatch {
+            name: "velocities",
+            len: 3,
+            expected: 4
+        }
+    );
+    let mut s = good_state();
+    s.diameters = Some(vec![1.0; 5]);
+    assert_eq!(
+        err(s),
+        SceneError::LengthMismatch {
+            name: "diameters",
+            len: 5,
+            expected: 4
+        }
+    );
+    let mut s = good_state();
+    s.masses = Some(vec![1.0; 3]);
+    assert_eq!(
+        err(s),
+        SceneError::LengthMismatch {
+            name: "masses",
+            len: 3,
+            expected: 4
+        }
+    );
+    let e = scene_err(&Scene::lattice(10, 0.25).sizes(Sizes::PerDisk {
+        diameters: vec![0.01; 9],
+        masses: vec![1.0; 10],
+    }));
+    assert_eq!(
+        e,
+        SceneError::LengthMismatch {
+            name: "diameters",
+            len: 9,
+            expected: 10
+        }
+    );
+    let e = scene_err(&Scene::lattice(10, 0.25).sizes(Sizes::PerDisk {
+        diameters: vec![0.01; 10],
+        masses: vec![1.0; 11],
+    }));
+    assert_eq!(
+        e,
+        SceneError::LengthMismatch {
+            name: "masses",
+            len: 11,
+            expected: 10
+        }
+    );
+}
+
+#[test]
+fn negative_or_nan_tc_is_invalid_parameter() {
+    for tc in [-1e-6, -1.0, f64::NAN, f64::INFINITY] {
+        let e = scene_err(&Scene::given([L, L], good_state()).tc(tc));
+        assert!(
+            matches!(e, SceneError::InvalidParameter { name: "tc", .. }),
+            "tc = {tc}: {e:?}"
+        );
+    }
+}
+
+#[test]
+fn invalid_engine_options_are_invalid_parameter() {
+    let d = EngineOptions::default();
+    for (o, name) in [
+        (
+            EngineOptions {
+                cell_factor: 0.5,
+                ..d
+            },
+            "cell_factor",
+        ),
+        (
+            EngineOptions {
+                cell_factor: f64::NAN,
+                ..d
+            },
+            "cell_factor",
+        ),
+        (
+            EngineOptions {
+                max_cells_per_disk: 0.0,
+                ..d
+            },
+            "max_cells_per_disk",
+        ),
+        (
+            EngineOptions {
+                collapse_rel: -1.0,
+                ..d
+            },
+            "collapse_rel",
+        ),
+        (
+            EngineOptions {
+                collapse_limit: 0,
+                ..d
+            },
+            "collapse_limit",
+        ),
+    ] {
+        match scene_err(&Scene::lattice(10, 0.25).options(o)) {
+            SceneError::InvalidParameter { name: got, .. } => assert_eq!(got, name, "{o:?}"),
+            e => panic!("{o:?}: {e:?}"),
+        }
+    }
+}
+
+#[test]
+fn invalid_advance_targets_are_refused_and_the_simulation_stays_usable() {
+    let scene = Scene::lattice(200, 0.25).seed(2).thermalise(1.0);
+    let mut twin = Simulation::new(&scene).unwrap();
+    let mut sim = Simulation::new(&scene).unwrap();
+    sim.advance_to(0.5).unwrap();
+    twin.advance_to(0.5).unwrap();
+    let h = sim.state_hash();
+    for t in [f64::NAN, 0.4, -1.0, f64::NEG_INFINITY, f64::INFINITY] {
+        match sim.advance_to(t) {
+            Err(AdvanceError::InvalidTarget { target, now }) => {
+                assert!(target.to_bits() == t.to_bits());
+                assert_eq!(now, 0.5);
+            }
+            other => panic!("advance_to({t}) gave {other:?}"),
+        }
+        assert!(
+            matches!(
+                sim.advance_to_bounded(t, 10),
+                Err(AdvanceError::InvalidTarget { .. })
+            ),
+            "{t}"
+        );
+        assert_eq!(sim.state_hash(), h, "a refused call changed the state");
+    }
+    // Usable afterwards, and on the same trajectory as a twin that never saw bad calls.
+    assert_eq!(sim.advance_to(1.0), Ok(Outcome::Reached));
+    twin.advance_to(1.0).unwrap();
+    assert_eq!(sim.state_hash(), twin.state_hash());
+    // The present time itself is a valid target.
+    assert_eq!(sim.advance_to(1.0), Ok(Outcome::Reached));
+}
+
+#[test]
+fn error_messages_name_the_offending_field_or_disk() {
+    let mut s = good_state();
+    s.positions[3][0] = f64::NAN;
+    let m = err(s).to_string();
+    assert!(m.contains("disk 3") && m.contains("position"), "{m}");
+
+    let mut s = good_state();
+    s.velocities[2][1] = f64::INFINITY;
+    let m = err(s).to_string();
+    assert!(m.contains("disk 2") && m.contains("velocity"), "{m}");
+
+    let mut s = good_state();
+    s.positions[3] = [3.5, 1.2];
+    let m = err(s).to_string();
+    assert!(
+        m.contains('1') && m.contains('3') && m.contains("overlap"),
+        "{m}"
+    );
+
+    let mut s = good_state();
+    s.positions[1] = [12.0, 1.0];
+    let m = err(s).to_string();
+    assert!(m.contains("disk 1") && m.contains("outside"), "{m}");
+
+    let m = scene_err(&Scene::given([L, L], good_state()).tc(-1.0)).to_string();
+    assert!(m.contains("tc"), "{m}");
+    let m = scene_err(
+        &Scene::given([L, L], good_state()).restitution(Restitution::ContactVelocity(1.1)),
+    )
+    .to_string();
+    assert!(m.contains("restitution") && m.contains("1.1"), "{m}");
+    let m = scene_err(
+        &Scene::given([L, L], good_state()).restitution(Restitution::MomentumExchange(0.49)),
+    )
+    .to_string();
+    assert!(m.contains("r_M") && m.contains("0.49"), "{m}");
+
+    let mut s = good_state();
+    s.masses = Some(vec![1.0; 3]);
+    let m = err(s).to_string();
+    assert!(
+        m.contains("masses") && m.contains('3') && m.contains('4'),
+        "{m}"
+    );
+
+    assert!(!SceneError::NoDisks.to_string().is_empty());
+    let mut sim = build(good_state()).unwrap();
+    let m = sim.advance_to(f64::NAN).unwrap_err().to_string();
+    assert!(m.contains("target") && m.contains("NaN"), "{m}");
+    for e in [
+        CheckpointError::Truncated,
+        CheckpointError::BadMagic,
+        CheckpointError::UnsupportedVersion(7),
+        CheckpointError::ChecksumMismatch,
+        CheckpointError::Invalid("position"),
+    ] {
+        let m = e.to_string();
+        assert!(!m.is_empty());
+        if let CheckpointError::UnsupportedVersion(_) = e {
+            assert!(m.contains('7'), "{m}");
+        }
+        if let CheckpointError::Invalid(_) = e {
+            assert!(m.contains("position"), "{m}");
+        }
+    }
+}
+
+// ---- checkpoints ------------------------------------------------------------------
+
+/// A small checkpoint (N = 3) of a running simulation.
+fn small_checkpoint() -> Vec<u8> {
+    let s = State {
+        positions: vec![[1.0, 1.0], [4.0, 2.0], [6.0, 7.0]],
+        velocities: vec![[0.7, 0.2], [-0.3, 0.5], [0.1, -0.9]],
+        diameters: None,
+        masses: None,
+        diameter: 1.0,
+        mass: 1.0,
+    };
+    let mut sim = build(s).unwrap();
+    sim.advance_to(3.0).unwrap();
+    let bytes = sim.checkpoint();
+    assert!(
+        Simulation::restore(&bytes).is_ok(),
+        "the intact checkpoint must restore"
+    );
+    bytes
+}
+
+fn restore_err(bytes: &[u8]) -> CheckpointError {
+    match Simulation::restore(bytes) {
+        Ok(_) => panic!("corrupt checkpoint of {} bytes restored", bytes.len()),
+        Err(e) => e,
+    }
+}
+
+#[test]
+fn restore_of_an_empty_slice_is_truncated() {
+    assert_eq!(restore_err(&[]), CheckpointError::Truncated);
+}
+
+#[test]
+fn restore_of_every_truncation_fails_without_panic() {
+    let bytes = small_checkpoint();
+    for len in 0..bytes.len() {
+        let e = restore_err(&bytes[..len]);
+        assert!(
+            matches!(
+                e,
+                CheckpointError::Truncated | CheckpointError::ChecksumMismatch
+            ),
+            "truncated to {len} of {}: {e:?}",
+            bytes.len()
+        );
+    }
+}
+
+/// The documented meaning of `Truncated` is "the buffer ended before the checkpoint
+/// did": a prefix of a valid checkpoint should say so, not claim corruption.
+#[test]
+fn restore_of_every_truncation_reports_truncated() {
+    let bytes = small_checkpoint();
+    let mut wrong = Vec::new();
+    for len in 0..bytes.len() {
+        let e = restore_err(&bytes[..len]);
+        if e != CheckpointError::Truncated {
+            wrong.push((len, e));
+        }
+    }
+    assert!(
+        wrong.is_empty(),
+        "{} of {} truncations not reported as Truncated, e.g. {:?}",
+        wrong.len(),
+        bytes.len(),
+        &wrong[..wrong.len().min(3)]
+    );
+}
+
+#[test]
+fn restore_with_a_single_bit_flip_is_rejected() {
+    let bytes = small_checkpoint();
+    // Every bit of every byte (a few thousand restores of a tiny checkpoint).
+    for pos in 0..bytes.len() {
+        for bit in 0..8 {
+            let mut b = bytes.clone();
+            b[pos] ^= 1 << bit;
+            let e = restore_err(&b);
+            let ok = match pos {
+                0..=7 => e == CheckpointError::BadMagic,
+                8..=11 => {
+                    matches!(e, CheckpointError::UnsupportedVersion(v) if v != CHECKPOINT_VERSION)
+                }
+                _ => e == CheckpointError::ChecksumMismatch,
+            };
+            assert!(ok, "bit {bit} of byte {pos}: {e:?}");
+        }
+    }
+}
+
+#[test]
+fn restore_with_wrong_magic_is_bad_magic() {
+    let mut b = small_checkpoint();
+    b[..8].copy_from_slice(b"GRANULAX");
+    assert_eq!(restore_err(&b), CheckpointError::BadMagic);
+    assert_eq!(
+        restore_err(b"not a checkpoint at all, just some text"),
+        CheckpointError::BadMagic
+    );
+    assert_eq!(restore_err(b"XY"), CheckpointError::BadMagic);
+}
+
+#[test]
+fn restore_with_wrong_version_is_unsupported_version() {
+    for v in [0u32, CHECKPOINT_VERSION + 1, u32::MAX] {
+        let mut b = small_checkpoint();
+        b[8..12].copy_from_slice(&v.to_le_bytes());
+        assert_eq!(restore_err(&b), CheckpointError::UnsupportedVersion(v));
+    }
+}
+
+/// Reimplements the checkpoint checksum (the state hasher, documented as stable by
+/// contract, over the little-endian 8-byte words of the body with the length first),
+/// so that the restore validation behind the checksum can be exercised.
+fn forge_checksum(body: &[u8]) -> [u8; 8] {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut word = |w: u64| {
+        h = (h ^ w).wrapping_mul(0x0000_0100_0000_01b3);
+        h ^= h >> 29;
+    };
+    word(body.len() as u64);
+    let mut chunks = body.chunks_exact(8);
+    for c in &mut chunks {
+        word(u64::from_le_bytes(c.try_into().unwrap()));
+    }
+    let mut tail = [0u8; 8];
+    tail[..chunks.remainder().len()].copy_from_slice(chunks.remainder());
+    word(u64::from_le_bytes(tail));
+    let mut z = h;
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    (z ^ (z >> 31)).to_le_bytes()
+}
+
+/// Well-checksummed checkpoints with nasty field values: restore must either refuse
+/// (any variant but `ChecksumMismatch`) or give a simulation that runs without panicking.
+#[test]
+fn restore_of_forged_checkpoints_never_panics() {
+    let bytes = small_checkpoint();
+    let body_len = bytes.len() - 8;
+    // Sanity: the forged checksum of the intact body is the real one.
+    assert_eq!(
+        forge_checksum(&bytes[..body_len]),
+        bytes[body_len..],
+        "checksum reimplementation is stale"
+    );
+    let patterns: [u64; 8] = [
+        0,
+        u64::MAX,
+        f64::NAN.to_bits(),
+        f64::INFINITY.to_bits(),
+        (-1.0f64).to_bits(),
+        1e300f64.to_bits(),
+        u32::MAX as u64,
+        0x0000_0001_0000_0001,
+    ];
+    let mut restored = 0;
+    // Bytes 12..28 are the total length and the header checksum (covered by the
+    // header checksum, not by the body's); forge everything after them.
+    for at in (28..body_len).step_by(4) {
+        for (k, &p) in patterns.iter().enumerate() {
+            let mut b = bytes.clone();
+            let width = if k % 2 == 0 { 8 } else { 4 };
+            let end = (at + width).min(body_len);
+            b[at..end].copy_from_slice(&p.to_le_bytes()[..end - at]);
+            let sum = forge_checksum(&b[..body_len]);
+            b[body_len..].copy_from_slice(&sum);
+            match Simulation::restore(&b) {
+                Ok(mut sim) => {
+                    restored += 1;
+                    let _ = sim.advance_collisions_bounded(5, 2000);
+                    let _ = sim.state_hash();
+                    let _ = sim.positions();
+                }
+                Err(CheckpointError::ChecksumMismatch) => {
+                    panic!("forged checksum rejected at {at}")
+                }
+                Err(_) => {}
+            }
+        }
+    }
+    assert!(
+        restored < patterns.len() * (body_len - 28) / 4,
+        "nothing was rejected"
+    );
+}

@@ -1,0 +1,199 @@
+//! Inelastic collapse and the degenerate cases where no collision can ever happen.
+//!
+//! Dense, strongly inelastic gases collapse: a few disks collide infinitely often in a
+//! finite time. The engine must report `Outcome::Collapse` (not run out its budget),
+//! and the TC model (collisions elastic when either disk collided less than t_c ago,
+//! Luding & McNamara 1998) must prevent it.
+
+use granular::{CollapseInfo, EngineOptions, Outcome, Restitution, Scene, Simulation, State};
+use std::f64::consts::PI;
+
+const N: usize = 400;
+const RHO: f64 = 0.7;
+
+fn dense(r: f64) -> Scene {
+    Scene::lattice(N, RHO)
+        .seed(1)
+        .thermalise(5.0)
+        .restitution(Restitution::ContactVelocity(r))
+}
+
+/// Checks the diagnostics of a collapse reported by `sim` just now.
+fn check_collapse(sim: &Simulation, c: &CollapseInfo) {
+    assert!(c.time.is_finite() && c.time >= 0.0, "{c:?}");
+    assert_eq!(
+        c.time,
+        sim.time(),
+        "the collapse is reported at the time of its collision"
+    );
+    let (a, b) = c.disks;
+    assert!(a != b && a < N && b < N, "{c:?}");
+    assert!(
+        c.burst >= EngineOptions::default().collapse_limit as u32,
+        "{c:?}"
+    );
+    assert!(c.stall_dt.is_finite() && c.stall_dt > 0.0, "{c:?}");
+    // The two disks of the triggering collision are at contact.
+    let p = sim.positions();
+    let [lx, ly] = sim.box_size();
+    let mut dx = p[a][0] - p[b][0];
+    let mut dy = p[a][1] - p[b][1];
+    dx -= lx * (dx / lx).round();
+    dy -= ly * (dy / ly).round();
+    let sigma = sim.diameters()[a];
+    assert!(
+        ((dx * dx + dy * dy).sqrt() / sigma - 1.0).abs() < 1e-9,
+        "disks {a}, {b} not at contact"
+    );
+}
+
+#[test]
+fn dense_r_0_1_gas_reports_collapse_not_budget_exhausted() {
+    let mut sim = Simulation::new(&dense(0.1)).unwrap();
+    match sim.advance_collisions_bounded(10_000_000, 20_000_000) {
+        Outcome::Collapse(c) => check_collapse(&sim, &c),
+        other => panic!(
+            "expected Collapse, got {other:?} after {} collisions",
+            sim.collisions()
+        ),
+    }
+    // The state stays consistent: it can be observed and continued without panicking.
+    let e = sim.kinetic_energy();
+    assert!(e.is_finite() && e < sim.initial_energy());
+    let o = sim.advance_collisions_bounded(1000, 100_000);
+    assert!(
+        matches!(
+            o,
+            Outcome::Collapse(_) | Outcome::Reached | Outcome::BudgetExhausted
+        ),
+        "{o:?}"
+    );
+}
+
+#[test]
+fn dense_r_0_gas_collapses_promptly() {
+    let mut sim = Simulation::new(&dense(0.0)).unwrap();
+    match sim.advance_collisions_bounded(10_000_000, 20_000_000) {
+        Outcome::Collapse(c) => check_collapse(&sim, &c),
+        other => panic!("expected Collapse, got {other:?}"),
+    }
+    // "Promptly": within 250 collisions per particle (it takes ~6 here).
+    assert!(
+        sim.collisions() < 100_000,
+        "collapse only after {} collisions",
+        sim.collisions()
+    );
+}
+
+#[test]
+fn tc_model_prevents_the_collapse() {
+    // t_c = 1e-3 × the initial mean time between collisions of a disk, 1/ω_E (kT = m = 1).
+    let sigma = (RHO / N as f64).sqrt();
+    let nu = PI * RHO / 4.0;
+    let g = (1.0 - 7.0 * nu / 16.0) / ((1.0 - nu) * (1.0 - nu));
+    let omega = 2.0 * N as f64 * sigma * g * PI.sqrt();
+    let tc = 1e-3 / omega;
+    let mut sim = Simulation::new(&dense(0.1).tc(tc)).unwrap();
+    assert_eq!(sim.tc(), tc);
+    assert_eq!(sim.advance_collisions(200_000), Outcome::Reached);
+    assert_eq!(sim.collisions(), 200_000);
+    // Still dissipating.
+    assert!(sim.kinetic_energy() < 0.5 * sim.initial_energy());
+}
+
+#[test]
+fn single_disk_at_rest_has_no_collisions_and_time_still_advances() {
+    let mut sim = Simulation::new(&Scene::lattice(1, 0.25)).unwrap();
+    assert!(matches!(
+        sim.advance_collisions(10),
+        Outcome::NoCollisions { .. }
+    ));
+    assert_eq!(sim.collisions(), 0);
+    assert_eq!(sim.advance_to(5.0), Ok(Outcome::Reached));
+    assert_eq!(sim.time(), 5.0);
+}
+
+#[test]
+fn single_moving_disk_has_no_collisions_and_moves_freely() {
+    let state = State {
+        positions: vec![[0.3, 0.6]],
+        velocities: vec![[0.37, -0.21]],
+        diameters: None,
+        masses: None,
+        diameter: 0.1,
+        mass: 1.0,
+    };
+    let mut sim = Simulation::new(&Scene::given([1.0, 1.0], state)).unwrap();
+    assert!(matches!(
+        sim.advance_collisions(10),
+        Outcome::NoCollisions { .. }
+    ));
+    assert_eq!(sim.collisions(), 0);
+    let t = sim.time();
+    assert!(t.is_finite());
+    let target = t + 5.0;
+    assert_eq!(sim.advance_to(target), Ok(Outcome::Reached));
+    assert_eq!(sim.time(), target);
+    // Free flight across the periodic boundaries, to 1e-9 (the ~10⁶ crossings above each
+    // move the disk by one rounding).
+    let p = sim.positions();
+    let x = (0.3 + 0.37 * target).rem_euclid(1.0);
+    let y = (0.6 - 0.21 * target).rem_euclid(1.0);
+    let d = |a: f64, b: f64| {
+        let e = (a - b).abs();
+        e.min(1.0 - e)
+    };
+    assert!(
+        d(p[0][0], x) < 1e-9 && d(p[0][1], y) < 1e-9,
+        "{:?} vs {:?}",
+        p[0],
+        [x, y]
+    );
+    assert_eq!(sim.velocities()[0], [0.37, -0.21]);
+}
+
+#[test]
+fn single_moving_disk_advance_to_is_reached_at_the_target() {
+    let state = State {
+        positions: vec![[0.3, 0.6]],
+        velocities: vec![[0.37, -0.21]],
+        diameters: None,
+        masses: None,
+        diameter: 0.1,
+        mass: 1.0,
+    };
+    let mut sim = Simulation::new(&Scene::given([1.0, 1.0], state)).unwrap();
+    assert_eq!(sim.advance_to(5.0), Ok(Outcome::Reached));
+    assert_eq!(sim.time(), 5.0);
+}
+
+#[test]
+fn two_disks_moving_in_parallel_never_collide() {
+    // Same velocity: at rest relative to each other.
+    let same = State {
+        positions: vec![[1.0, 1.0], [5.0, 5.0]],
+        velocities: vec![[0.3, 0.7], [0.3, 0.7]],
+        diameters: None,
+        masses: None,
+        diameter: 1.0,
+        mass: 1.0,
+    };
+    // Parallel lanes 3 σ apart at different speeds: they pass each other forever.
+    let lanes = State {
+        positions: vec![[1.0, 2.0], [6.0, 5.0]],
+        velocities: vec![[1.0, 0.0], [-0.45, 0.0]],
+        diameters: None,
+        masses: None,
+        diameter: 1.0,
+        mass: 1.0,
+    };
+    for (name, state) in [("same velocity", same), ("parallel lanes", lanes)] {
+        let mut sim = Simulation::new(&Scene::given([10.0, 10.0], state)).unwrap();
+        match sim.advance_collisions(1) {
+            Outcome::NoCollisions { events } => assert!(events > 0, "{name}"),
+            other => panic!("{name}: expected NoCollisions, got {other:?}"),
+        }
+        assert_eq!(sim.collisions(), 0, "{name}");
+        assert!(sim.counters().crossings > 0, "{name}");
+    }
+}

@@ -1,0 +1,86 @@
+//! Golden trajectories: exact bits of four reference runs, pinned with insta.
+//!
+//! Each snapshot holds the outcome, the state hash, the bits of the clock and of the
+//! kinetic energy, the collision count, and the exact bits of the positions and
+//! velocities of disks 0..5. Any change to the arithmetic of the event loop changes
+//! them: that is the point. When a change of the bits is intended (and the physics
+//! tests still pass), re-accept with `INSTA_UPDATE=always cargo test --test golden`
+//! (or `cargo insta review`).
+
+use granular::{Restitution, Scene, Simulation, Sizes};
+use std::fmt::Write;
+
+const COLLISIONS: u64 = 20_000;
+
+fn hex(x: f64) -> String {
+    format!("{:016x}", x.to_bits())
+}
+
+fn fingerprint(scene: &Scene) -> String {
+    let mut sim = Simulation::new(scene).expect("valid scene");
+    let outcome = sim.advance_collisions(COLLISIONS);
+    let mut s = String::new();
+    writeln!(s, "outcome     {outcome:?}").unwrap();
+    writeln!(s, "state_hash  {:016x}", sim.state_hash()).unwrap();
+    writeln!(s, "time        {}", hex(sim.time())).unwrap();
+    writeln!(s, "energy      {}", hex(sim.kinetic_energy())).unwrap();
+    writeln!(s, "collisions  {}", sim.collisions()).unwrap();
+    let (p, v) = (sim.positions(), sim.velocities());
+    for i in 0..5 {
+        writeln!(
+            s,
+            "disk {i} x {} {} v {} {}",
+            hex(p[i][0]),
+            hex(p[i][1]),
+            hex(v[i][0]),
+            hex(v[i][1])
+        )
+        .unwrap();
+    }
+    s
+}
+
+#[test]
+fn golden_elastic() {
+    let scene = Scene::lattice(1000, 0.25).seed(1).thermalise(2.0);
+    insta::assert_snapshot!("elastic", fingerprint(&scene));
+}
+
+#[test]
+fn golden_momentum_exchange_0_9() {
+    let scene = Scene::lattice(1000, 0.25)
+        .seed(1)
+        .thermalise(2.0)
+        .restitution(Restitution::MomentumExchange(0.9));
+    insta::assert_snapshot!("momentum_exchange_0_9", fingerprint(&scene));
+}
+
+#[test]
+fn golden_tc_model_dense() {
+    let scene = Scene::lattice(400, 0.6)
+        .seed(1)
+        .thermalise(2.0)
+        .restitution(Restitution::ContactVelocity(0.5))
+        .tc(1e-4);
+    insta::assert_snapshot!("tc_dense", fingerprint(&scene));
+}
+
+#[test]
+fn golden_polydisperse() {
+    const N: usize = 1000;
+    let sigma = 0.015;
+    let diameters: Vec<f64> = (0..N)
+        .map(|i| if i % 2 == 0 { sigma } else { 1.4 * sigma })
+        .collect();
+    // Masses proportional to the area.
+    let masses: Vec<f64> = diameters
+        .iter()
+        .map(|d| (d / sigma) * (d / sigma))
+        .collect();
+    let scene = Scene::lattice(N, 0.25)
+        .sizes(Sizes::PerDisk { diameters, masses })
+        .seed(1)
+        .thermalise(2.0)
+        .restitution(Restitution::MomentumExchange(0.9));
+    insta::assert_snapshot!("polydisperse", fingerprint(&scene));
+}
