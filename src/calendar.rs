@@ -56,7 +56,7 @@ pub(crate) struct Calendar {
 
 impl Calendar {
     pub fn new(n: usize) -> Calendar {
-        let nb = (n / 2).max(2).next_power_of_two();
+        let nb = (n / 8).max(2).next_power_of_two();
         Calendar {
             e: vec![
                 Entry {
@@ -101,7 +101,7 @@ impl Calendar {
         }
         // Mean time to a disk's next event, over the number of events per bucket.
         let width = if count > 0 {
-            2.0 * sum / (count as f64 * count as f64)
+            8.0 * sum / (count as f64 * count as f64)
         } else {
             1.0
         };

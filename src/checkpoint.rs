@@ -67,8 +67,8 @@ pub(crate) fn write(sim: &Simulation) -> Vec<u8> {
         Body::Poly(e) => {
             w.u32(1);
             write_common(&mut w, e, sim.e0);
-            for &d in &e.species.diameter {
-                w.f64(d);
+            for &r in &e.species.radius {
+                w.f64(2.0 * r);
             }
             for &m in &e.species.mass {
                 w.f64(m);

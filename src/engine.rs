@@ -915,6 +915,7 @@ impl<S: Species> Engine<S> {
         let n = self.n();
         n * (size_of::<Disk>() + 2 + 4 + 4)
             + self.last_collision.len() * 8
+            + self.species.heap_bytes()
             + self.head.len() * 4
             + self.calendar.bytes()
     }

@@ -85,7 +85,9 @@ pub enum Initial {
 pub struct EngineOptions {
     /// Cell side in units of the largest diameter (≥ 1).
     pub cell_factor: f64,
-    /// Most cells per disk (bounds memory in dilute scenes).
+    /// Most cells per disk. Bounds memory: the default 2.25 keeps a monodisperse scene
+    /// under 100 bytes per disk (at ρ* = 0.25 it makes cells 1.33 σ wide); 4 lets
+    /// cells shrink to one diameter there (about 5–10 % faster, 109 bytes per disk).
     pub max_cells_per_disk: f64,
     /// A collision interval below `collapse_rel` × the gas's mean collision interval is a stall.
     pub collapse_rel: f64,
@@ -97,7 +99,7 @@ impl Default for EngineOptions {
     fn default() -> Self {
         EngineOptions {
             cell_factor: 1.0,
-            max_cells_per_disk: 4.0,
+            max_cells_per_disk: 2.25,
             collapse_rel: 1e-10,
             collapse_limit: 1000,
         }

@@ -22,6 +22,8 @@ pub(crate) trait Species: Clone {
     fn max_diameter(&self) -> f64;
     /// Moves disk k's data to slot `slot_of[k]`.
     fn permute(&mut self, slot_of: &[u32]);
+    /// Heap bytes of per-disk data.
+    fn heap_bytes(&self) -> usize;
 }
 
 fn permute(v: &mut [f64], slot_of: &[u32]) {
@@ -71,12 +73,15 @@ impl Species for Mono {
         self.sigma
     }
     fn permute(&mut self, _: &[u32]) {}
+    fn heap_bytes(&self) -> usize {
+        0
+    }
 }
 
 /// A mixture: per-disk diameters and masses.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Poly {
-    pub diameter: Vec<f64>,
+    /// Radii (a diameter is exactly twice its radius: scaling by 2 is exact).
     pub radius: Vec<f64>,
     pub mass: Vec<f64>,
     pub max_diameter: f64,
@@ -87,7 +92,6 @@ impl Poly {
         let radius = diameter.iter().map(|d| 0.5 * d).collect();
         let max_diameter = diameter.iter().copied().fold(0.0, f64::max);
         Poly {
-            diameter,
             radius,
             mass,
             max_diameter,
@@ -114,14 +118,16 @@ impl Species for Poly {
     }
     #[inline(always)]
     fn diameter(&self, i: usize) -> f64 {
-        self.diameter[i]
+        2.0 * self.radius[i]
     }
     fn max_diameter(&self) -> f64 {
         self.max_diameter
     }
     fn permute(&mut self, slot_of: &[u32]) {
-        permute(&mut self.diameter, slot_of);
         permute(&mut self.radius, slot_of);
         permute(&mut self.mass, slot_of);
+    }
+    fn heap_bytes(&self) -> usize {
+        (self.radius.len() + self.mass.len()) * 8
     }
 }

@@ -52,8 +52,8 @@ fn sim(scene: &Scene) -> Simulation {
 
 /// Times such that ~10⁴ collisions happen by T2 (the collision rate per unit time is
 /// ~N ω/2 ≈ 10⁵ for these scenes).
-const T1: f64 = 0.07;
-const T2: f64 = 0.15;
+const T1: f64 = 0.11;
+const T2: f64 = 0.25;
 const A: u64 = 6_000;
 const B: u64 = 7_000;
 
