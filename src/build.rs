@@ -375,6 +375,7 @@ fn assemble<S: Species>(
         base: (0.0, 0.0),
         events_since_rebase: 0,
         counters: Counters::default(),
+        virial: 0.0,
         collapse: crate::engine::CollapseRule {
             rel: o.collapse_rel,
             limit: o.collapse_limit,

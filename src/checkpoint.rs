@@ -102,7 +102,9 @@ fn write_common<S: Species>(w: &mut W, e: &Engine<S>, e0: f64) {
     w.f64(e.law.tc);
     w.f64(e.collapse.rel);
     w.u32(e.collapse.limit as u32);
-    for x in [e.now, e.obs, e.base.0, e.base.1, e.t_scale, e0, e.obs_abs] {
+    for x in [
+        e.now, e.obs, e.base.0, e.base.1, e.t_scale, e0, e.obs_abs, e.virial,
+    ] {
         w.f64(x);
     }
     let c = e.counters;
@@ -274,7 +276,7 @@ struct Common {
     grid_m: (u32, u32),
     law: Law,
     collapse: CollapseRule,
-    clock: [f64; 7],
+    clock: [f64; 8],
     e0: f64,
     counts: [u64; 7],
 }
@@ -314,7 +316,7 @@ fn read_common(r: &mut R) -> Result<Common, CheckpointError> {
         rel >= 0.0 && (1..=u16::MAX as u32).contains(&limit),
         "collapse rule out of range",
     )?;
-    let mut clock = [0.0; 7];
+    let mut clock = [0.0; 8];
     for x in clock.iter_mut() {
         *x = r.finite("clock")?;
     }
@@ -434,7 +436,7 @@ fn read_disks<S: Species>(r: &mut R, species: S, c: Common) -> Result<Engine<S>,
             last_collision.push(t);
         }
     }
-    let [now, obs, b0, b1, t_scale, _, obs_abs] = c.clock;
+    let [now, obs, b0, b1, t_scale, _, obs_abs, virial] = c.clock;
     let [since, collisions, crossings, invalidated, rebases, window_start, same] = c.counts;
     Ok(Engine::assemble(Parts {
         species,
@@ -457,6 +459,7 @@ fn read_disks<S: Species>(r: &mut R, species: S, c: Common) -> Result<Engine<S>,
             invalidated,
             rebases,
         },
+        virial,
         collapse: c.collapse,
         t_scale,
         window_start,

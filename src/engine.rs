@@ -215,6 +215,8 @@ pub(crate) struct Engine<S: Species> {
     pub events_since_rebase: u64,
     pub rebase_every: u64,
     pub counters: Counters,
+    /// Σ r_ij · Δp_i over all collisions since time zero (the collision virial).
+    pub virial: f64,
     pub collapse: CollapseRule,
     /// Mean time between two collisions of one disk, measured over the last rebase window.
     pub t_scale: f64,
@@ -242,6 +244,7 @@ pub(crate) struct Parts<S> {
     pub base: (f64, f64),
     pub events_since_rebase: u64,
     pub counters: Counters,
+    pub virial: f64,
     pub collapse: CollapseRule,
     pub t_scale: f64,
     pub window_start: u64,
@@ -279,6 +282,7 @@ impl<S: Species> Engine<S> {
             events_since_rebase: p.events_since_rebase,
             rebase_every: (8 * n as u64).max(8192),
             counters: p.counters,
+            virial: p.virial,
             collapse: p.collapse,
             t_scale: p.t_scale,
             window_start: p.window_start,
@@ -493,6 +497,8 @@ impl<S: Species> Engine<S> {
                 let (wi, wj) = self.species.weights(i, j);
                 (f * wi, f * wj)
             };
+            // Collision virial: r_ij · Δp_i = −m_i f_i r², accumulated for the pressure.
+            self.virial -= self.species.mass(i) * fi * r2;
             let di = &mut self.disks[i];
             di.vx -= fi * dx;
             di.vy -= fi * dy;
@@ -946,6 +952,7 @@ impl<S: Species> Engine<S> {
         self.obs = 0.0;
         self.obs_abs = 0.0;
         self.counters = Counters::default();
+        self.virial = 0.0;
         self.window_start = 0;
         self.same_time_events = 0;
         for b in self.burst.iter_mut() {

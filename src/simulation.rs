@@ -151,6 +151,13 @@ impl Simulation {
         with!(self, e => e.counters.collisions)
     }
 
+    /// The collision virial Σ r_ij · Δp_i summed over every collision since time zero
+    /// (r_ij the contact vector from j to i, Δp_i the impulse on i). Over a window Δt,
+    /// the pressure is P·A = N kT + ΔΣ / (2 Δt), inelastic collisions included.
+    pub fn collision_virial(&self) -> f64 {
+        with!(self, e => e.virial)
+    }
+
     /// Event counts since time zero.
     pub fn counters(&self) -> Counters {
         with!(self, e => e.counters)
@@ -228,6 +235,7 @@ impl Simulation {
             h.f64(e.obs);
             h.f64(e.obs_abs);
             h.u64(e.counters.collisions);
+            h.f64(e.virial);
             for i in 0..e.n() {
                 let d = &e.disks[i];
                 h.f64(d.x);

@@ -66,3 +66,28 @@ fn elastic_collision_rate_matches_enskog_within_half_a_percent() {
         "rate {measured} vs Enskog {predicted} (relative {rel:+e}, kT = {kt})"
     );
 }
+
+/// The collision virial gives the equation of state: Z = PA/(NkT) = 1 + ΔΣ/(2 Δt N kT)
+/// within 0.5 % of Henderson's (1 + ν²/8)/(1 − ν)² at ρ* = 0.25 (ν = 0.196, Z = 1.5445).
+#[test]
+fn collision_virial_gives_henderson_pressure() {
+    let n = 10_000;
+    let rho = 0.25;
+    let mut sim =
+        Simulation::new(&Scene::lattice(n, rho).seed(21).thermalise(5.0)).expect("valid scene");
+    let (t0, w0) = (sim.time(), sim.collision_virial());
+    assert_eq!(
+        sim.advance_collisions(1_000_000),
+        granular::Outcome::Reached
+    );
+    let dt = sim.time() - t0;
+    let dw = sim.collision_virial() - w0;
+    let kt = 2.0 * sim.kinetic_energy() / (2.0 * (n as f64 - 1.0));
+    let z = 1.0 + dw / (2.0 * dt * n as f64 * kt);
+    let nu = std::f64::consts::PI * rho / 4.0;
+    let henderson = (1.0 + nu * nu / 8.0) / ((1.0 - nu) * (1.0 - nu));
+    assert!(
+        (z / henderson - 1.0).abs() < 5e-3,
+        "Z = {z}, Henderson {henderson}"
+    );
+}
