@@ -89,7 +89,8 @@ impl Calendar {
     }
 
     /// Refiles every event with the ring starting at `origin` (no key may be earlier)
-    /// and a bucket width tuned to the keys: about two events per bucket. O(N).
+    /// and a bucket width tuned to the keys: about four events per bucket, so the
+    /// ring of N/8 buckets spans half a mean time to a disk's next event. O(N).
     pub fn rebuild(&mut self, origin: f64) {
         let n = self.e.len();
         let (mut sum, mut count) = (0.0, 0usize);
@@ -99,9 +100,9 @@ impl Calendar {
                 count += 1;
             }
         }
-        // Mean time to a disk's next event, over the number of events per bucket.
+        // Four events per bucket: the mean time to a disk's next event over N/4.
         let width = if count > 0 {
-            8.0 * sum / (count as f64 * count as f64)
+            4.0 * sum / (count as f64 * count as f64)
         } else {
             1.0
         };
