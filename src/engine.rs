@@ -24,6 +24,7 @@ use crate::grid::{pack_cell, unpack_cell, Grid, THROUGH_X};
 use crate::law::Law;
 use crate::math::two_sum;
 use crate::predict::collision_time;
+use crate::slots::permute_in_place;
 use crate::species::Species;
 use alloc::vec;
 use alloc::vec::Vec;
@@ -752,27 +753,17 @@ impl<S: Species> Engine<S> {
             slot_of[k] = start[c as usize];
             start[c as usize] += 1;
         }
-        fn permute<T: Copy>(v: &mut Vec<T>, slot_of: &[u32]) {
-            if v.is_empty() {
-                return;
-            }
-            let mut out = v.clone();
-            for (k, &s) in slot_of.iter().enumerate() {
-                out[s as usize] = v[k];
-            }
-            *v = out;
-        }
         for d in self.disks.iter_mut() {
             if d.pred.partner != NONE {
                 let (j, sx, sy) = unpack_partner(d.pred.partner);
                 d.pred.partner = pack_partner(slot_of[j], sx, sy);
             }
         }
-        permute(&mut self.disks, &slot_of);
-        permute(&mut self.burst, &slot_of);
-        permute(&mut self.last_collision, &slot_of);
-        permute(&mut self.cell, &slot_of);
-        permute(&mut self.ids, &slot_of);
+        permute_in_place(&mut self.disks, &slot_of);
+        permute_in_place(&mut self.burst, &slot_of);
+        permute_in_place(&mut self.last_collision, &slot_of);
+        permute_in_place(&mut self.cell, &slot_of);
+        permute_in_place(&mut self.ids, &slot_of);
         self.species.permute(&slot_of);
         for h in self.head.iter_mut() {
             *h = NONE;

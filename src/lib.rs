@@ -40,6 +40,7 @@ mod predict;
 mod random;
 mod scene;
 mod simulation;
+mod slots;
 mod species;
 
 pub use checkpoint::FORMAT_VERSION as CHECKPOINT_VERSION;

@@ -26,12 +26,6 @@ pub(crate) trait Species: Clone {
     fn heap_bytes(&self) -> usize;
 }
 
-fn permute(v: &mut [f64], slot_of: &[u32]) {
-    let old = v.to_vec();
-    for (k, &s) in slot_of.iter().enumerate() {
-        v[s as usize] = old[k];
-    }
-}
 
 /// All disks alike: one diameter, one mass.
 #[derive(Clone, Debug, PartialEq)]
@@ -124,8 +118,8 @@ impl Species for Poly {
         self.max_diameter
     }
     fn permute(&mut self, slot_of: &[u32]) {
-        permute(&mut self.radius, slot_of);
-        permute(&mut self.mass, slot_of);
+        crate::slots::permute_in_place(&mut self.radius, slot_of);
+        crate::slots::permute_in_place(&mut self.mass, slot_of);
     }
     fn heap_bytes(&self) -> usize {
         (self.radius.len() + self.mass.len()) * 8
