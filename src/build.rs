@@ -254,7 +254,9 @@ pub(crate) fn lattice_positions(
         Arrangement::Square => 1.0,
         Arrangement::Triangular => sqrt(3.0) / 2.0,
     };
-    let nx = libm::ceil(sqrt(n as f64 * lx / (ly * row_height))).max(1.0) as usize;
+    // nx columns of spacing a = lx/nx and ny rows of spacing h·a fill the box when
+    // nx / ny = lx h / ly, i.e. nx² = N lx h / ly.
+    let nx = libm::ceil(sqrt(n as f64 * lx * row_height / ly)).max(1.0) as usize;
     let ny = n.div_ceil(nx);
     let (ax, ay) = (lx / nx as f64, ly / ny as f64);
     let spacing = match arrangement {

@@ -223,7 +223,7 @@ pub(crate) struct Engine<S: Species> {
     pub t_scale: f64,
     /// Collision count at the last rebase.
     pub window_start: u64,
-    /// Consecutive events at one identical time (zero-progress guard).
+    /// Cell crossings at one identical time (zero-progress guard).
     pub same_time_events: u64,
 }
 
@@ -646,9 +646,8 @@ impl<S: Species> Engine<S> {
 
     /// Processes the earliest event.
     fn process(&mut self, i: usize, t: f64) -> (Event, Option<CollapseInfo>) {
-        if t == self.now {
-            self.same_time_events += 1;
-        } else {
+        let progressed = t != self.now;
+        if progressed {
             self.same_time_events = 0;
         }
         self.now = t;
@@ -664,6 +663,11 @@ impl<S: Species> Engine<S> {
             }
             let c = self.collide(i, p.partner, t);
             return (Event::Collision { a: i, b: j }, c);
+        }
+        // Only crossings count towards the zero-progress guard: collisions and the
+        // renewals they cause at one instant are the collapse detector's business.
+        if !progressed {
+            self.same_time_events += 1;
         }
         self.cross(i, t);
         (Event::CellCrossing { disk: i }, None)
