@@ -1,12 +1,13 @@
 //! The event calendar: an O(1) calendar queue (Paul, J. Comput. Phys. 221, 615
-//! (2007)) with a small binary heap for the current bucket.
+//! (2007)) whose current bucket is a small sorted array.
 //!
 //! Each disk owns exactly one scheduled event, so the calendar stores one key per
 //! disk. Time is cut into buckets of equal width; events of the current bucket sit in
-//! a binary heap, events of the next `nb − 1` buckets in unsorted intrusive lists,
-//! and events beyond that horizon in an overflow list that is redistributed once
-//! per turn of the bucket ring. Bucket numbers are a monotone function of time, so
-//! the heap's minimum is always the global minimum: the order is exact.
+//! a sorted array of (time, disk) pairs (a few entries, compared without touching
+//! the per-disk records), events of the next `nb − 1` buckets in unsorted intrusive
+//! lists, and events beyond that horizon in an overflow list that is redistributed
+//! once per turn of the bucket ring. Bucket numbers are a monotone function of time,
+//! so the current array's front is always the global minimum: the order is exact.
 //!
 //! Order: smaller time first; equal times go to the lower disk index. This is the
 //! engine's documented tie-break rule for simultaneous events. The order depends on
@@ -15,11 +16,24 @@
 
 use alloc::vec;
 use alloc::vec::Vec;
+use core::cmp::Ordering;
+
+/// The total order of events: time, then disk index.
+#[inline(always)]
+fn order(a: (f64, u32), b: (f64, u32)) -> Ordering {
+    if a.0 < b.0 {
+        Ordering::Less
+    } else if a.0 > b.0 {
+        Ordering::Greater
+    } else {
+        a.1.cmp(&b.1)
+    }
+}
 
 const NIL: u32 = u32::MAX;
 /// Tags in `prev`: a disk's location when it has no predecessor in a list.
 const TAG: u32 = 0b11 << 30;
-const IN_HEAP: u32 = 0b01 << 30;
+const IN_CURRENT: u32 = 0b01 << 30;
 const LIST_HEAD: u32 = 0b10 << 30;
 const UNSCHEDULED: u32 = TAG;
 /// Marks, in `prev`, a disk whose predecessor is in the overflow list (indices < 2^28).
@@ -31,8 +45,8 @@ struct Entry {
     key: f64,
     /// Next disk in the same bucket list.
     next: u32,
-    /// Previous disk in the list, or a tagged location (heap position, list head slot,
-    /// unscheduled).
+    /// Previous disk in the list, or a tagged location (current bucket, list head
+    /// slot, unscheduled).
     prev: u32,
 }
 
@@ -41,14 +55,16 @@ pub(crate) struct Calendar {
     e: Vec<Entry>,
     /// Bucket list heads; slot `nb` is the overflow list.
     heads: Vec<u32>,
-    heap: Vec<u32>,
+    /// The current bucket's events, sorted by (time, disk) from `front` on.
+    current: Vec<(f64, u32)>,
+    front: usize,
     /// Number of bucket slots, a power of two.
     nb: usize,
     origin: f64,
     inv_width: f64,
-    /// Bucket number feeding the heap.
+    /// Bucket number feeding the current array.
     cursor: i64,
-    /// Events in bucket lists (heap and overflow excluded).
+    /// Events in bucket lists (current bucket and overflow excluded).
     listed: usize,
     /// Events in the overflow list.
     overflowed: usize,
@@ -67,7 +83,8 @@ impl Calendar {
                 n
             ],
             heads: vec![NIL; nb + 1],
-            heap: Vec::new(),
+            current: Vec::new(),
+            front: 0,
             nb,
             origin: 0.0,
             inv_width: 1.0,
@@ -89,8 +106,8 @@ impl Calendar {
     }
 
     /// Refiles every event with the ring starting at `origin` (no key may be earlier)
-    /// and a bucket width tuned to the keys: about four events per bucket, so the
-    /// ring of N/8 buckets spans half a mean time to a disk's next event. O(N).
+    /// and a bucket width tuned to the keys: about eight events per bucket, so the
+    /// ring of N/8 buckets spans one mean time to a disk's next event. O(N).
     pub fn rebuild(&mut self, origin: f64) {
         let n = self.e.len();
         let (mut sum, mut count) = (0.0, 0usize);
@@ -100,9 +117,9 @@ impl Calendar {
                 count += 1;
             }
         }
-        // Four events per bucket: the mean time to a disk's next event over N/4.
+        // Eight events per bucket: the mean time to a disk's next event over N/8.
         let width = if count > 0 {
-            4.0 * sum / (count as f64 * count as f64)
+            8.0 * sum / (count as f64 * count as f64)
         } else {
             1.0
         };
@@ -113,7 +130,8 @@ impl Calendar {
         };
         self.origin = origin;
         self.cursor = 0;
-        self.heap.clear();
+        self.current.clear();
+        self.front = 0;
         for h in self.heads.iter_mut() {
             *h = NIL;
         }
@@ -136,11 +154,6 @@ impl Calendar {
         }
     }
 
-    #[inline(always)]
-    fn before(&self, a: u32, b: u32) -> bool {
-        let (ka, kb) = (self.e[a as usize].key, self.e[b as usize].key);
-        ka < kb || (ka == kb && a < b)
-    }
 
     /// Files disk i by its key.
     #[inline]
@@ -152,7 +165,7 @@ impl Calendar {
         }
         let b = self.bucket(t);
         if b <= self.cursor {
-            self.heap_push(i as u32);
+            self.current_insert(i as u32, t);
         } else if b - self.cursor < self.nb as i64 {
             self.list_push(i, (b as usize) & (self.nb - 1));
             self.listed += 1;
@@ -169,8 +182,8 @@ impl Calendar {
         if p == UNSCHEDULED {
             return;
         }
-        if p & TAG == IN_HEAP {
-            self.heap_remove((p & !TAG) as usize);
+        if p == IN_CURRENT {
+            self.current_remove(i as u32);
             return;
         }
         if self.list_unlink(i) {
@@ -214,19 +227,6 @@ impl Calendar {
     /// Reschedules disk `i` at time `t` (+∞ for never).
     #[inline]
     pub fn schedule(&mut self, i: usize, t: f64) {
-        let p = self.e[i].prev;
-        if p & TAG == IN_HEAP && t < f64::INFINITY && self.bucket(t) <= self.cursor {
-            // Stays in the current bucket (the common case for the disk just processed):
-            // re-sift in place instead of leaving and re-entering the heap.
-            self.e[i].key = t;
-            let pos = (p & !TAG) as usize;
-            if pos > 0 && self.before(i as u32, self.heap[(pos - 1) / 2]) {
-                self.sift_up(pos, i as u32);
-            } else {
-                self.sift_down(pos, i as u32);
-            }
-            return;
-        }
         self.unfile(i);
         self.e[i].key = t;
         self.file(i);
@@ -235,7 +235,11 @@ impl Calendar {
     /// The disk with the earliest event, or `None` if nothing is scheduled.
     #[inline]
     pub fn first(&mut self) -> Option<usize> {
-        while self.heap.is_empty() {
+        while self.front == self.current.len() {
+            // Everything in the array has been consumed; refill it from the next bucket
+            // (redistributing the overflow may already put events into it).
+            self.current.clear();
+            self.front = 0;
             if self.listed == 0 {
                 if self.overflowed == 0 {
                     return None;
@@ -255,27 +259,29 @@ impl Calendar {
             if self.cursor & (self.nb as i64 - 1) == 0 {
                 self.redistribute();
             }
+            // Drain the bucket into the current array and sort it.
             let slot = (self.cursor as usize) & (self.nb - 1);
             let mut k = self.heads[slot];
             self.heads[slot] = NIL;
             while k != NIL {
-                let nk = self.e[k as usize].next;
+                let e = &mut self.e[k as usize];
+                let nk = e.next;
+                e.prev = IN_CURRENT;
+                self.current.push((e.key, k));
                 self.listed -= 1;
-                self.heap_push(k);
                 k = nk;
             }
+            self.current.sort_unstable_by(|a, b| order(*a, *b));
         }
-        Some(self.heap[0] as usize)
+        Some(self.current[self.front].1 as usize)
     }
 
-    /// The disks most likely to come after the first (the heap root's children), for
+    /// The disks whose events come after the first in the current bucket, for
     /// prefetching; `u32::MAX` where there is none.
     #[inline(always)]
     pub fn upcoming(&self) -> [u32; 2] {
-        [
-            self.heap.get(1).copied().unwrap_or(NIL),
-            self.heap.get(2).copied().unwrap_or(NIL),
-        ]
+        let at = |k: usize| self.current.get(self.front + k).map(|e| e.1).unwrap_or(NIL);
+        [at(1), at(2)]
     }
 
     /// Moves overflow events that now fall within the ring into it.
@@ -290,75 +296,34 @@ impl Calendar {
         }
     }
 
-    // ---- the heap of the current bucket ---------------------------------------
+    // ---- the current bucket -------------------------------------------------------
 
+    /// Inserts disk i at time t into the sorted current array (new events are mostly
+    /// late in the bucket, so the search runs from the back).
     #[inline]
-    fn heap_set(&mut self, pos: usize, i: u32) {
-        self.heap[pos] = i;
-        self.e[i as usize].prev = IN_HEAP | pos as u32;
+    fn current_insert(&mut self, i: u32, t: f64) {
+        let mut pos = self.current.len();
+        while pos > self.front && order((t, i), self.current[pos - 1]) == Ordering::Less {
+            pos -= 1;
+        }
+        self.current.insert(pos, (t, i));
+        self.e[i as usize].prev = IN_CURRENT;
     }
 
     #[inline]
-    fn heap_push(&mut self, i: u32) {
-        self.heap.push(i);
-        let pos = self.heap.len() - 1;
-        self.sift_up(pos, i);
-    }
-
-    fn heap_remove(&mut self, pos: usize) {
-        let i = self.heap[pos];
+    fn current_remove(&mut self, i: u32) {
         self.e[i as usize].prev = UNSCHEDULED;
-        let last = self.heap.pop().unwrap_or(NIL);
-        if pos < self.heap.len() {
-            self.heap_set(pos, last);
-            if pos > 0 && self.before(last, self.heap[(pos - 1) / 2]) {
-                self.sift_up(pos, last);
-            } else {
-                self.sift_down(pos, last);
-            }
+        if self.current[self.front].1 == i {
+            self.front += 1;
+            return;
         }
-    }
-
-    #[inline]
-    fn sift_up(&mut self, mut pos: usize, i: u32) {
-        while pos > 0 {
-            let parent = (pos - 1) / 2;
-            let p = self.heap[parent];
-            if !self.before(i, p) {
-                break;
-            }
-            self.heap_set(pos, p);
-            pos = parent;
-        }
-        self.heap_set(pos, i);
-    }
-
-    fn sift_down(&mut self, mut pos: usize, i: u32) {
-        let len = self.heap.len();
-        loop {
-            let l = 2 * pos + 1;
-            if l >= len {
-                break;
-            }
-            let r = l + 1;
-            let c = if r < len && self.before(self.heap[r], self.heap[l]) {
-                r
-            } else {
-                l
-            };
-            let cv = self.heap[c];
-            if !self.before(cv, i) {
-                break;
-            }
-            self.heap_set(pos, cv);
-            pos = c;
-        }
-        self.heap_set(pos, i);
+        let k = self.front + self.current[self.front..].iter().position(|e| e.1 == i).unwrap_or(0);
+        self.current.remove(k);
     }
 
     /// Bytes held.
     pub fn bytes(&self) -> usize {
-        self.e.len() * 16 + self.heads.len() * 4 + self.heap.capacity() * 4
+        self.e.len() * 16 + self.heads.len() * 4 + self.current.capacity() * 16
     }
 }
 
@@ -366,12 +331,16 @@ impl Calendar {
 mod tests {
     use super::*;
 
+    fn before(c: &Calendar, a: u32, b: u32) -> bool {
+        order((c.e[a as usize].key, a), (c.e[b as usize].key, b)) == Ordering::Less
+    }
+
     fn brute_first(c: &Calendar) -> Option<usize> {
         let mut best: Option<usize> = None;
         for i in 0..c.e.len() {
             if c.e[i].key < f64::INFINITY {
                 best = match best {
-                    Some(b) if !c.before(i as u32, b as u32) => Some(b),
+                    Some(b) if !before(c, i as u32, b as u32) => Some(b),
                     _ => Some(i),
                 };
             }
