@@ -780,6 +780,12 @@ impl<S: Species> Engine<S> {
     /// Runs events until the goal, a collapse, or the budget. Returns the outcome and
     /// the last event processed.
     pub fn advance(&mut self, until: Until, budget: u64) -> (Outcome, Option<Event>) {
+        let (outcome, last) = self.run(until, budget);
+        (outcome, last.map(|ev| self.host_event(ev)))
+    }
+
+    /// The event loop proper; events and diagnostics in slots.
+    fn run(&mut self, until: Until, budget: u64) -> (Outcome, Option<Event>) {
         let n = self.n() as u64;
         let target_collisions = match until {
             Until::Collisions(k) => self.counters.collisions.saturating_add(k),
@@ -832,7 +838,7 @@ impl<S: Species> Engine<S> {
             self.prefetch_upcoming();
             let (ev, collapse) = self.process(i, t);
             events += 1;
-            last = Some(self.host_event(ev));
+            last = Some(ev);
             if let Some(mut c) = collapse {
                 c.disks = self.host_pair(c.disks.0, c.disks.1);
                 self.observe_present();
