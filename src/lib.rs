@@ -43,6 +43,9 @@ mod simulation;
 mod slots;
 mod species;
 
+#[cfg(feature = "std")]
+pub mod ffi;
+
 pub use checkpoint::FORMAT_VERSION as CHECKPOINT_VERSION;
 pub use engine::{CollapseInfo, Counters, Event, Outcome};
 pub use error::{AdvanceError, CheckpointError, SceneError};

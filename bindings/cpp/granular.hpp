@@ -1,0 +1,382 @@
+// granular.hpp: a header-only C++17 wrapper of the libgranular C ABI (granular.h).
+//
+// RAII handles (move-only), std::vector accessors, and errors as exceptions
+// (granular::Error, carrying the status and the library's message). Advance calls
+// return an Outcome instead of throwing when they stop early for a physical reason
+// (inelastic collapse, budget, no collisions, stall): the state is consistent then.
+//
+//   granular::check_abi();
+//   auto scene = granular::Scene::lattice(2500, 0.25);
+//   scene.seed(42).thermalise(5.0).restitution(granular::Law::MomentumExchange, 0.9);
+//   granular::Simulation sim(scene);
+//   sim.advance_collisions(100000);
+//   std::printf("%016llx\n", (unsigned long long)sim.state_hash());
+//
+// Link as a C host does: c++ -std=c++17 -I bindings/cpp host.cpp
+//   $(pkg-config --cflags --libs granular)
+#ifndef GRANULAR_HPP
+#define GRANULAR_HPP
+
+#include <granular.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace granular {
+
+/// An error status of the C ABI (>= GR_ERROR_BASE) with the library's message.
+class Error : public std::runtime_error {
+public:
+    Error(std::int32_t status, const std::string &message)
+        : std::runtime_error(message), status_(status) {}
+    /// The GR_ERR_* status.
+    std::int32_t status() const noexcept { return status_; }
+
+private:
+    std::int32_t status_;
+};
+
+namespace detail {
+
+/// The calling thread's last error message.
+inline std::string last_message() {
+    std::size_t size = 0;
+    if (gr_last_error_message(nullptr, 0, &size) != GR_OK || size == 0) {
+        return std::string();
+    }
+    std::vector<char> buf(size);
+    if (gr_last_error_message(buf.data(), buf.size(), &size) != GR_OK) {
+        return std::string();
+    }
+    return std::string(buf.data());
+}
+
+/// Throws Error for an error status; returns the status otherwise (GR_OK or an outcome).
+inline std::int32_t check(std::int32_t status, const char *what) {
+    if (status >= GR_ERROR_BASE) {
+        throw Error(status, std::string(what) + ": " + gr_status_string(status) + ": " +
+                                last_message());
+    }
+    return status;
+}
+
+/// Reads one of the (buf, len, written) arrays of the ABI into a vector.
+template <class T, class Handle, class F>
+std::vector<T> read_array(Handle h, F f, const char *what) {
+    std::size_t n = 0;
+    check(f(h, nullptr, 0, &n), what);
+    std::vector<T> out(n);
+    check(f(h, out.data(), out.size(), &n), what);
+    return out;
+}
+
+}  // namespace detail
+
+/// Throws Error (GR_ERR_ABI_MISMATCH) unless the linked library provides the ABI
+/// this header describes.
+inline void check_abi() { detail::check(gr_check_abi(GR_ABI_VERSION), "gr_check_abi"); }
+
+/// The library version, e.g. "0.1.0".
+inline std::string version() { return gr_version(); }
+
+/// Restitution models (GR_LAW_*).
+enum class Law : std::int32_t {
+    Elastic = GR_LAW_ELASTIC,
+    ContactVelocity = GR_LAW_CONTACT_VELOCITY,
+    MomentumExchange = GR_LAW_MOMENTUM_EXCHANGE,
+};
+
+/// Regular arrays of a lattice start (GR_ARRAY_*).
+enum class Arrangement : std::int32_t {
+    Square = GR_ARRAY_SQUARE,
+    Triangular = GR_ARRAY_TRIANGULAR,
+};
+
+/// Why an advance call stopped (the non-error statuses).
+enum class Outcome : std::int32_t {
+    Reached = GR_OK,
+    Collapse = GR_COLLAPSE,
+    BudgetExhausted = GR_BUDGET_EXHAUSTED,
+    NoCollisions = GR_NO_COLLISIONS,
+    Stalled = GR_STALLED,
+};
+
+/// Kinds of processed events (GR_EVENT_*).
+enum class EventKind : std::int32_t {
+    None = GR_EVENT_NONE,
+    Collision = GR_EVENT_COLLISION,
+    CellCrossing = GR_EVENT_CELL_CROSSING,
+    Invalidated = GR_EVENT_INVALIDATED,
+};
+
+/// One processed event; b is GR_NO_DISK except for collisions.
+struct Event {
+    EventKind kind = EventKind::None;
+    std::size_t a = GR_NO_DISK;
+    std::size_t b = GR_NO_DISK;
+};
+
+/// Event counts since time zero.
+struct Counters {
+    std::uint64_t collisions = 0, crossings = 0, invalidated = 0, rebases = 0;
+};
+
+/// Diagnostics of the collapse reported by the last advance call.
+struct CollapseInfo {
+    bool detected = false;
+    double time = 0.0;
+    std::size_t a = GR_NO_DISK, b = GR_NO_DISK;
+    std::uint32_t burst = 0;
+    double stall_dt = 0.0;
+};
+
+class Simulation;
+
+/// A scene being built (owns a GrScene). Setters return *this for chaining.
+class Scene {
+public:
+    /// n disks at reduced density rho on a regular array (gr_scene_new_lattice).
+    static Scene lattice(std::size_t n, double rho) {
+        GrScene *p = nullptr;
+        detail::check(gr_scene_new_lattice(n, rho, &p), "gr_scene_new_lattice");
+        return Scene(p);
+    }
+    /// Host-given disks: positions and velocities as 2N doubles each.
+    static Scene given(const std::vector<double> &positions, const std::vector<double> &velocities) {
+        if (positions.size() % 2 != 0 || velocities.size() != positions.size()) {
+            throw Error(GR_ERR_INVALID_ARGUMENT,
+                        "Scene::given: positions and velocities must both hold 2N doubles");
+        }
+        GrScene *p = nullptr;
+        detail::check(gr_scene_new_given(positions.size() / 2, positions.data(),
+                                         velocities.data(), &p),
+                      "gr_scene_new_given");
+        return Scene(p);
+    }
+    /// The current state of a simulation as a scene of given disks.
+    static Scene from(const Simulation &sim);
+
+    Scene(Scene &&o) noexcept : p_(std::exchange(o.p_, nullptr)) {}
+    Scene &operator=(Scene &&o) noexcept {
+        if (this != &o) {
+            gr_scene_destroy(p_);
+            p_ = std::exchange(o.p_, nullptr);
+        }
+        return *this;
+    }
+    Scene(const Scene &) = delete;
+    Scene &operator=(const Scene &) = delete;
+    ~Scene() { gr_scene_destroy(p_); }
+
+    Scene &box(double lx, double ly) {
+        detail::check(gr_scene_set_box(p_, lx, ly), "gr_scene_set_box");
+        return *this;
+    }
+    Scene &restitution(Law model, double value = 1.0) {
+        detail::check(gr_scene_set_restitution(p_, static_cast<std::int32_t>(model), value),
+                      "gr_scene_set_restitution");
+        return *this;
+    }
+    Scene &tc(double t) {
+        detail::check(gr_scene_set_tc(p_, t), "gr_scene_set_tc");
+        return *this;
+    }
+    Scene &diameter(double sigma) {
+        detail::check(gr_scene_set_diameter(p_, sigma), "gr_scene_set_diameter");
+        return *this;
+    }
+    Scene &density(double rho) {
+        detail::check(gr_scene_set_density(p_, rho), "gr_scene_set_density");
+        return *this;
+    }
+    Scene &mass(double m) {
+        detail::check(gr_scene_set_mass(p_, m), "gr_scene_set_mass");
+        return *this;
+    }
+    /// Per-disk diameters and/or masses; an empty vector keeps the common value.
+    Scene &per_disk(const std::vector<double> &diameters, const std::vector<double> &masses) {
+        std::size_t n = diameters.empty() ? masses.size() : diameters.size();
+        detail::check(gr_scene_set_per_disk(p_, diameters.empty() ? nullptr : diameters.data(),
+                                            masses.empty() ? nullptr : masses.data(), n),
+                      "gr_scene_set_per_disk");
+        return *this;
+    }
+    Scene &seed(std::uint64_t s) {
+        detail::check(gr_scene_set_seed(p_, s), "gr_scene_set_seed");
+        return *this;
+    }
+    Scene &kt(double t) {
+        detail::check(gr_scene_set_kt(p_, t), "gr_scene_set_kt");
+        return *this;
+    }
+    Scene &thermalise(double collisions_per_particle) {
+        detail::check(gr_scene_set_thermalise(p_, collisions_per_particle),
+                      "gr_scene_set_thermalise");
+        return *this;
+    }
+    Scene &arrangement(Arrangement a) {
+        detail::check(gr_scene_set_arrangement(p_, static_cast<std::int32_t>(a)),
+                      "gr_scene_set_arrangement");
+        return *this;
+    }
+    Scene &engine_options(double cell_factor, double max_cells_per_disk, double collapse_rel,
+                          std::uint32_t collapse_limit) {
+        detail::check(gr_scene_set_engine_options(p_, cell_factor, max_cells_per_disk,
+                                                  collapse_rel, collapse_limit),
+                      "gr_scene_set_engine_options");
+        return *this;
+    }
+    std::size_t n() const {
+        std::size_t v = 0;
+        detail::check(gr_scene_n(p_, &v), "gr_scene_n");
+        return v;
+    }
+    /// The underlying handle (still owned by this object).
+    const GrScene *get() const noexcept { return p_; }
+
+private:
+    explicit Scene(GrScene *p) noexcept : p_(p) {}
+    GrScene *p_;
+};
+
+/// A running simulation (owns a GrSimulation).
+class Simulation {
+public:
+    /// Builds and thermalises the scene (gr_simulation_new).
+    explicit Simulation(const Scene &scene) : p_(nullptr) {
+        detail::check(gr_simulation_new(scene.get(), &p_), "gr_simulation_new");
+    }
+    /// Restores a simulation from checkpoint bytes (gr_restore).
+    static Simulation restore(const std::vector<std::uint8_t> &bytes) {
+        GrSimulation *p = nullptr;
+        detail::check(gr_restore(bytes.data(), bytes.size(), &p), "gr_restore");
+        return Simulation(p);
+    }
+
+    Simulation(Simulation &&o) noexcept : p_(std::exchange(o.p_, nullptr)) {}
+    Simulation &operator=(Simulation &&o) noexcept {
+        if (this != &o) {
+            gr_simulation_destroy(p_);
+            p_ = std::exchange(o.p_, nullptr);
+        }
+        return *this;
+    }
+    Simulation(const Simulation &) = delete;
+    Simulation &operator=(const Simulation &) = delete;
+    ~Simulation() { gr_simulation_destroy(p_); }
+
+    /// An independent copy that continues bit-identically.
+    Simulation clone() const {
+        GrSimulation *p = nullptr;
+        detail::check(gr_simulation_clone(p_, &p), "gr_simulation_clone");
+        return Simulation(p);
+    }
+
+    /// Processes one event; `event`, if given, receives what it was.
+    Outcome step(Event *event = nullptr) {
+        Event e;
+        std::int32_t kind = GR_EVENT_NONE;
+        std::int32_t st = detail::check(gr_step(p_, &kind, &e.a, &e.b), "gr_step");
+        e.kind = static_cast<EventKind>(kind);
+        if (event != nullptr) {
+            *event = e;
+        }
+        return static_cast<Outcome>(st);
+    }
+    Outcome advance_to(double t, std::uint64_t max_events = UINT64_MAX) {
+        return static_cast<Outcome>(
+            detail::check(gr_advance_to_bounded(p_, t, max_events), "gr_advance_to"));
+    }
+    Outcome advance_collisions(std::uint64_t n, std::uint64_t max_events = UINT64_MAX) {
+        return static_cast<Outcome>(detail::check(
+            gr_advance_collisions_bounded(p_, n, max_events), "gr_advance_collisions"));
+    }
+    void set_restitution(Law model, double value, double tc = 0.0) {
+        detail::check(gr_set_restitution(p_, static_cast<std::int32_t>(model), value, tc),
+                      "gr_set_restitution");
+    }
+
+    std::size_t n() const { return scalar<std::size_t>(gr_n, "gr_n"); }
+    double time() const { return scalar<double>(gr_time, "gr_time"); }
+    std::uint64_t collisions() const { return scalar<std::uint64_t>(gr_collisions, "gr_collisions"); }
+    double kinetic_energy() const { return scalar<double>(gr_kinetic_energy, "gr_kinetic_energy"); }
+    double initial_energy() const { return scalar<double>(gr_initial_energy, "gr_initial_energy"); }
+    double collision_virial() const {
+        return scalar<double>(gr_collision_virial, "gr_collision_virial");
+    }
+    std::uint64_t state_hash() const { return scalar<std::uint64_t>(gr_state_hash, "gr_state_hash"); }
+    bool is_polydisperse() const {
+        return scalar<std::int32_t>(gr_is_polydisperse, "gr_is_polydisperse") != 0;
+    }
+    Counters counters() const {
+        Counters c;
+        detail::check(gr_counters(p_, &c.collisions, &c.crossings, &c.invalidated, &c.rebases),
+                      "gr_counters");
+        return c;
+    }
+    std::pair<double, double> momentum() const {
+        std::pair<double, double> m;
+        detail::check(gr_momentum(p_, &m.first, &m.second), "gr_momentum");
+        return m;
+    }
+    std::pair<double, double> box_size() const {
+        std::pair<double, double> b;
+        detail::check(gr_box_size(p_, &b.first, &b.second), "gr_box_size");
+        return b;
+    }
+    CollapseInfo collapse_info() const {
+        CollapseInfo c;
+        std::int32_t detected = 0;
+        detail::check(gr_collapse_info(p_, &detected, &c.time, &c.a, &c.b, &c.burst, &c.stall_dt),
+                      "gr_collapse_info");
+        c.detected = detected != 0;
+        return c;
+    }
+
+    /// Positions as 2N doubles x0, y0, x1, y1, ...
+    std::vector<double> positions() const {
+        return detail::read_array<double>(p_, gr_positions, "gr_positions");
+    }
+    /// Velocities as 2N doubles.
+    std::vector<double> velocities() const {
+        return detail::read_array<double>(p_, gr_velocities, "gr_velocities");
+    }
+    std::vector<double> diameters() const {
+        return detail::read_array<double>(p_, gr_diameters, "gr_diameters");
+    }
+    std::vector<double> masses() const {
+        return detail::read_array<double>(p_, gr_masses, "gr_masses");
+    }
+    /// The whole state as checkpoint bytes (see restore()).
+    std::vector<std::uint8_t> checkpoint() const {
+        return detail::read_array<std::uint8_t>(p_, gr_checkpoint, "gr_checkpoint");
+    }
+
+    /// The underlying handle (still owned by this object).
+    const GrSimulation *get() const noexcept { return p_; }
+    GrSimulation *get() noexcept { return p_; }
+
+private:
+    explicit Simulation(GrSimulation *p) noexcept : p_(p) {}
+    template <class T, class F>
+    T scalar(F f, const char *what) const {
+        T v{};
+        detail::check(f(p_, &v), what);
+        return v;
+    }
+    GrSimulation *p_;
+};
+
+inline Scene Scene::from(const Simulation &sim) {
+    GrScene *p = nullptr;
+    detail::check(gr_scene_from_simulation(sim.get(), &p), "gr_scene_from_simulation");
+    return Scene(p);
+}
+
+}  // namespace granular
+
+#endif  // GRANULAR_HPP

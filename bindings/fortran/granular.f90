@@ -1,0 +1,934 @@
+!> granular: a Fortran 2008 module over the libgranular C ABI (include/granular.h).
+!>
+!> Handles are derived types holding the C pointer (type(gr_scene_t),
+!> type(gr_simulation_t)); release them explicitly with gr_scene_destroy and
+!> gr_simulation_destroy. Every other public procedure is a function returning the
+!> integer(c_int32_t) status of the C call (GR_OK = 0), and takes an optional
+!> deferred-length `message` that receives the library's message (empty on GR_OK).
+!> Positions and velocities are real(c_double) arrays x(2, n); disk indices are
+!> 1-based here (0 = no disk), unlike the C ABI's 0-based ones. The bind(c)
+!> interfaces are private.
+!>
+!> Build: gfortran -std=f2008 -c bindings/fortran/granular.f90, then link with
+!>   gfortran host.f90 granular.o $(pkg-config --libs granular)
+module granular
+  use, intrinsic :: iso_c_binding, only: c_ptr, c_null_ptr, c_associated, c_int8_t, &
+       c_int32_t, c_int64_t, c_size_t, c_double, c_char, c_null_char, c_f_pointer
+  implicit none
+  private
+
+  ! ---- constants (the values of include/granular.h; checked by tests/abi_hosts.rs)
+  integer(c_int32_t), parameter, public :: GR_OK = 0
+  integer(c_int32_t), parameter, public :: GR_COLLAPSE = 1
+  integer(c_int32_t), parameter, public :: GR_BUDGET_EXHAUSTED = 2
+  integer(c_int32_t), parameter, public :: GR_NO_COLLISIONS = 3
+  integer(c_int32_t), parameter, public :: GR_STALLED = 4
+  integer(c_int32_t), parameter, public :: GR_ERROR_BASE = 100
+  integer(c_int32_t), parameter, public :: GR_ERR_NULL_POINTER = 100
+  integer(c_int32_t), parameter, public :: GR_ERR_INVALID_ARGUMENT = 101
+  integer(c_int32_t), parameter, public :: GR_ERR_OVERLAP = 102
+  integer(c_int32_t), parameter, public :: GR_ERR_BUFFER_TOO_SMALL = 103
+  integer(c_int32_t), parameter, public :: GR_ERR_CHECKPOINT_CORRUPT = 104
+  integer(c_int32_t), parameter, public :: GR_ERR_CHECKPOINT_TRUNCATED = 105
+  integer(c_int32_t), parameter, public :: GR_ERR_CHECKPOINT_VERSION = 106
+  integer(c_int32_t), parameter, public :: GR_ERR_ABI_MISMATCH = 107
+  integer(c_int32_t), parameter, public :: GR_ERR_INTERNAL = 108
+  integer(c_int32_t), parameter, public :: GR_LAW_ELASTIC = 0
+  integer(c_int32_t), parameter, public :: GR_LAW_CONTACT_VELOCITY = 1
+  integer(c_int32_t), parameter, public :: GR_LAW_MOMENTUM_EXCHANGE = 2
+  integer(c_int32_t), parameter, public :: GR_ARRAY_SQUARE = 0
+  integer(c_int32_t), parameter, public :: GR_ARRAY_TRIANGULAR = 1
+  integer(c_int32_t), parameter, public :: GR_EVENT_NONE = 0
+  integer(c_int32_t), parameter, public :: GR_EVENT_COLLISION = 1
+  integer(c_int32_t), parameter, public :: GR_EVENT_CELL_CROSSING = 2
+  integer(c_int32_t), parameter, public :: GR_EVENT_INVALIDATED = 3
+  integer(c_int32_t), parameter, public :: GR_VERSION_MAJOR = 0
+  integer(c_int32_t), parameter, public :: GR_VERSION_MINOR = 1
+  integer(c_int32_t), parameter, public :: GR_VERSION_PATCH = 0
+  integer(c_int32_t), parameter, public :: GR_ABI_VERSION = 1
+  !> An event budget that never runs out.
+  integer(c_int64_t), parameter, public :: GR_UNLIMITED = -1_c_int64_t
+
+  !> A scene being built.
+  type, public :: gr_scene_t
+     type(c_ptr) :: ptr = c_null_ptr
+  end type gr_scene_t
+
+  !> A running simulation.
+  type, public :: gr_simulation_t
+     type(c_ptr) :: ptr = c_null_ptr
+  end type gr_simulation_t
+
+  public :: gr_version, gr_check_abi, gr_status_string
+  public :: gr_scene_new_lattice, gr_scene_new_given, gr_scene_from_simulation, gr_scene_destroy
+  public :: gr_scene_set_box, gr_scene_set_restitution, gr_scene_set_tc, gr_scene_set_diameter
+  public :: gr_scene_set_density, gr_scene_set_mass, gr_scene_set_per_disk, gr_scene_set_seed
+  public :: gr_scene_set_kt, gr_scene_set_thermalise, gr_scene_set_arrangement
+  public :: gr_scene_set_engine_options
+  public :: gr_simulation_new, gr_simulation_clone, gr_simulation_destroy
+  public :: gr_step, gr_advance_to, gr_advance_collisions, gr_set_restitution, gr_collapse_info
+  public :: gr_n, gr_time, gr_collisions, gr_kinetic_energy, gr_initial_energy
+  public :: gr_collision_virial, gr_state_hash, gr_counters, gr_momentum, gr_box_size
+  public :: gr_positions, gr_velocities, gr_diameters, gr_masses
+  public :: gr_checkpoint, gr_restore
+
+  ! ---- the C ABI (private) ---------------------------------------------------
+  interface
+     function c_version() bind(c, name='gr_version') result(p)
+       import :: c_ptr
+       type(c_ptr) :: p
+     end function c_version
+     function c_status_string(status) bind(c, name='gr_status_string') result(p)
+       import :: c_ptr, c_int32_t
+       integer(c_int32_t), value :: status
+       type(c_ptr) :: p
+     end function c_status_string
+     function c_check_abi(expected) bind(c, name='gr_check_abi') result(st)
+       import :: c_int32_t
+       integer(c_int32_t), value :: expected
+       integer(c_int32_t) :: st
+     end function c_check_abi
+     function c_last_error_message(buf, len, written) bind(c, name='gr_last_error_message') &
+          result(st)
+       import :: c_char, c_size_t, c_int32_t
+       character(kind=c_char), intent(out) :: buf(*)
+       integer(c_size_t), value :: len
+       integer(c_size_t), intent(out) :: written
+       integer(c_int32_t) :: st
+     end function c_last_error_message
+     function c_scene_new_lattice(n, rho, out) bind(c, name='gr_scene_new_lattice') result(st)
+       import :: c_size_t, c_double, c_ptr, c_int32_t
+       integer(c_size_t), value :: n
+       real(c_double), value :: rho
+       type(c_ptr), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_scene_new_lattice
+     function c_scene_new_given(n, positions, velocities, out) &
+          bind(c, name='gr_scene_new_given') result(st)
+       import :: c_size_t, c_double, c_ptr, c_int32_t
+       integer(c_size_t), value :: n
+       real(c_double), intent(in) :: positions(*), velocities(*)
+       type(c_ptr), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_scene_new_given
+     function c_scene_from_simulation(sim, out) bind(c, name='gr_scene_from_simulation') &
+          result(st)
+       import :: c_ptr, c_int32_t
+       type(c_ptr), value :: sim
+       type(c_ptr), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_scene_from_simulation
+     function c_scene_destroy(scene) bind(c, name='gr_scene_destroy') result(st)
+       import :: c_ptr, c_int32_t
+       type(c_ptr), value :: scene
+       integer(c_int32_t) :: st
+     end function c_scene_destroy
+     function c_scene_set_box(scene, lx, ly) bind(c, name='gr_scene_set_box') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: scene
+       real(c_double), value :: lx, ly
+       integer(c_int32_t) :: st
+     end function c_scene_set_box
+     function c_scene_set_restitution(scene, model, value) &
+          bind(c, name='gr_scene_set_restitution') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: scene
+       integer(c_int32_t), value :: model
+       real(c_double), value :: value
+       integer(c_int32_t) :: st
+     end function c_scene_set_restitution
+     function c_scene_set_double(scene, x) bind(c, name='gr_scene_set_tc') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: scene
+       real(c_double), value :: x
+       integer(c_int32_t) :: st
+     end function c_scene_set_double
+     function c_scene_set_diameter(scene, x) bind(c, name='gr_scene_set_diameter') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: scene
+       real(c_double), value :: x
+       integer(c_int32_t) :: st
+     end function c_scene_set_diameter
+     function c_scene_set_density(scene, x) bind(c, name='gr_scene_set_density') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: scene
+       real(c_double), value :: x
+       integer(c_int32_t) :: st
+     end function c_scene_set_density
+     function c_scene_set_mass(scene, x) bind(c, name='gr_scene_set_mass') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: scene
+       real(c_double), value :: x
+       integer(c_int32_t) :: st
+     end function c_scene_set_mass
+     function c_scene_set_kt(scene, x) bind(c, name='gr_scene_set_kt') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: scene
+       real(c_double), value :: x
+       integer(c_int32_t) :: st
+     end function c_scene_set_kt
+     function c_scene_set_thermalise(scene, x) bind(c, name='gr_scene_set_thermalise') &
+          result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: scene
+       real(c_double), value :: x
+       integer(c_int32_t) :: st
+     end function c_scene_set_thermalise
+     function c_scene_set_per_disk(scene, diameters, masses, n) &
+          bind(c, name='gr_scene_set_per_disk') result(st)
+       import :: c_ptr, c_size_t, c_int32_t
+       type(c_ptr), value :: scene, diameters, masses
+       integer(c_size_t), value :: n
+       integer(c_int32_t) :: st
+     end function c_scene_set_per_disk
+     function c_scene_set_seed(scene, seed) bind(c, name='gr_scene_set_seed') result(st)
+       import :: c_ptr, c_int64_t, c_int32_t
+       type(c_ptr), value :: scene
+       integer(c_int64_t), value :: seed
+       integer(c_int32_t) :: st
+     end function c_scene_set_seed
+     function c_scene_set_arrangement(scene, a) bind(c, name='gr_scene_set_arrangement') &
+          result(st)
+       import :: c_ptr, c_int32_t
+       type(c_ptr), value :: scene
+       integer(c_int32_t), value :: a
+       integer(c_int32_t) :: st
+     end function c_scene_set_arrangement
+     function c_scene_set_engine_options(scene, cell_factor, max_cells_per_disk, collapse_rel, &
+          collapse_limit) bind(c, name='gr_scene_set_engine_options') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: scene
+       real(c_double), value :: cell_factor, max_cells_per_disk, collapse_rel
+       integer(c_int32_t), value :: collapse_limit
+       integer(c_int32_t) :: st
+     end function c_scene_set_engine_options
+     function c_simulation_new(scene, out) bind(c, name='gr_simulation_new') result(st)
+       import :: c_ptr, c_int32_t
+       type(c_ptr), value :: scene
+       type(c_ptr), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_simulation_new
+     function c_simulation_clone(sim, out) bind(c, name='gr_simulation_clone') result(st)
+       import :: c_ptr, c_int32_t
+       type(c_ptr), value :: sim
+       type(c_ptr), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_simulation_clone
+     function c_simulation_destroy(sim) bind(c, name='gr_simulation_destroy') result(st)
+       import :: c_ptr, c_int32_t
+       type(c_ptr), value :: sim
+       integer(c_int32_t) :: st
+     end function c_simulation_destroy
+     function c_step(sim, kind, a, b) bind(c, name='gr_step') result(st)
+       import :: c_ptr, c_int32_t, c_size_t
+       type(c_ptr), value :: sim
+       integer(c_int32_t), intent(out) :: kind
+       integer(c_size_t), intent(out) :: a, b
+       integer(c_int32_t) :: st
+     end function c_step
+     function c_advance_to_bounded(sim, t, max_events) bind(c, name='gr_advance_to_bounded') &
+          result(st)
+       import :: c_ptr, c_double, c_int64_t, c_int32_t
+       type(c_ptr), value :: sim
+       real(c_double), value :: t
+       integer(c_int64_t), value :: max_events
+       integer(c_int32_t) :: st
+     end function c_advance_to_bounded
+     function c_advance_collisions_bounded(sim, n, max_events) &
+          bind(c, name='gr_advance_collisions_bounded') result(st)
+       import :: c_ptr, c_int64_t, c_int32_t
+       type(c_ptr), value :: sim
+       integer(c_int64_t), value :: n, max_events
+       integer(c_int32_t) :: st
+     end function c_advance_collisions_bounded
+     function c_set_restitution(sim, model, value, tc) bind(c, name='gr_set_restitution') &
+          result(st)
+       import :: c_ptr, c_int32_t, c_double
+       type(c_ptr), value :: sim
+       integer(c_int32_t), value :: model
+       real(c_double), value :: value, tc
+       integer(c_int32_t) :: st
+     end function c_set_restitution
+     function c_collapse_info(sim, detected, time, a, b, burst, stall_dt) &
+          bind(c, name='gr_collapse_info') result(st)
+       import :: c_ptr, c_int32_t, c_double, c_size_t
+       type(c_ptr), value :: sim
+       integer(c_int32_t), intent(out) :: detected, burst
+       real(c_double), intent(out) :: time, stall_dt
+       integer(c_size_t), intent(out) :: a, b
+       integer(c_int32_t) :: st
+     end function c_collapse_info
+     function c_n(sim, out) bind(c, name='gr_n') result(st)
+       import :: c_ptr, c_size_t, c_int32_t
+       type(c_ptr), value :: sim
+       integer(c_size_t), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_n
+     function c_time(sim, out) bind(c, name='gr_time') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: sim
+       real(c_double), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_time
+     function c_kinetic_energy(sim, out) bind(c, name='gr_kinetic_energy') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: sim
+       real(c_double), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_kinetic_energy
+     function c_initial_energy(sim, out) bind(c, name='gr_initial_energy') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: sim
+       real(c_double), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_initial_energy
+     function c_collision_virial(sim, out) bind(c, name='gr_collision_virial') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: sim
+       real(c_double), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_collision_virial
+     function c_collisions(sim, out) bind(c, name='gr_collisions') result(st)
+       import :: c_ptr, c_int64_t, c_int32_t
+       type(c_ptr), value :: sim
+       integer(c_int64_t), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_collisions
+     function c_state_hash(sim, out) bind(c, name='gr_state_hash') result(st)
+       import :: c_ptr, c_int64_t, c_int32_t
+       type(c_ptr), value :: sim
+       integer(c_int64_t), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_state_hash
+     function c_counters(sim, collisions, crossings, invalidated, rebases) &
+          bind(c, name='gr_counters') result(st)
+       import :: c_ptr, c_int64_t, c_int32_t
+       type(c_ptr), value :: sim
+       integer(c_int64_t), intent(out) :: collisions, crossings, invalidated, rebases
+       integer(c_int32_t) :: st
+     end function c_counters
+     function c_momentum(sim, px, py) bind(c, name='gr_momentum') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: sim
+       real(c_double), intent(out) :: px, py
+       integer(c_int32_t) :: st
+     end function c_momentum
+     function c_box_size(sim, lx, ly) bind(c, name='gr_box_size') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: sim
+       real(c_double), intent(out) :: lx, ly
+       integer(c_int32_t) :: st
+     end function c_box_size
+     function c_positions(sim, buf, len, written) bind(c, name='gr_positions') result(st)
+       import :: c_ptr, c_double, c_size_t, c_int32_t
+       type(c_ptr), value :: sim
+       real(c_double), intent(out) :: buf(*)
+       integer(c_size_t), value :: len
+       integer(c_size_t), intent(out) :: written
+       integer(c_int32_t) :: st
+     end function c_positions
+     function c_velocities(sim, buf, len, written) bind(c, name='gr_velocities') result(st)
+       import :: c_ptr, c_double, c_size_t, c_int32_t
+       type(c_ptr), value :: sim
+       real(c_double), intent(out) :: buf(*)
+       integer(c_size_t), value :: len
+       integer(c_size_t), intent(out) :: written
+       integer(c_int32_t) :: st
+     end function c_velocities
+     function c_diameters(sim, buf, len, written) bind(c, name='gr_diameters') result(st)
+       import :: c_ptr, c_double, c_size_t, c_int32_t
+       type(c_ptr), value :: sim
+       real(c_double), intent(out) :: buf(*)
+       integer(c_size_t), value :: len
+       integer(c_size_t), intent(out) :: written
+       integer(c_int32_t) :: st
+     end function c_diameters
+     function c_masses(sim, buf, len, written) bind(c, name='gr_masses') result(st)
+       import :: c_ptr, c_double, c_size_t, c_int32_t
+       type(c_ptr), value :: sim
+       real(c_double), intent(out) :: buf(*)
+       integer(c_size_t), value :: len
+       integer(c_size_t), intent(out) :: written
+       integer(c_int32_t) :: st
+     end function c_masses
+     function c_checkpoint_size(sim, buf, len, written) bind(c, name='gr_checkpoint') result(st)
+       import :: c_ptr, c_size_t, c_int32_t
+       type(c_ptr), value :: sim, buf
+       integer(c_size_t), value :: len
+       integer(c_size_t), intent(out) :: written
+       integer(c_int32_t) :: st
+     end function c_checkpoint_size
+     function c_checkpoint(sim, buf, len, written) bind(c, name='gr_checkpoint') result(st)
+       import :: c_ptr, c_int8_t, c_size_t, c_int32_t
+       type(c_ptr), value :: sim
+       integer(c_int8_t), intent(out) :: buf(*)
+       integer(c_size_t), value :: len
+       integer(c_size_t), intent(out) :: written
+       integer(c_int32_t) :: st
+     end function c_checkpoint
+     function c_restore(buf, len, out) bind(c, name='gr_restore') result(st)
+       import :: c_ptr, c_int8_t, c_size_t, c_int32_t
+       integer(c_int8_t), intent(in) :: buf(*)
+       integer(c_size_t), value :: len
+       type(c_ptr), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_restore
+  end interface
+
+contains
+
+  ! ---- helpers ----------------------------------------------------------------
+
+  !> A C string owned by the library as a Fortran string.
+  function from_c_string(p) result(s)
+    type(c_ptr), intent(in) :: p
+    character(len=:), allocatable :: s
+    character(kind=c_char), pointer :: chars(:)
+    integer :: n, i
+    if (.not. c_associated(p)) then
+       s = ''
+       return
+    end if
+    call c_f_pointer(p, chars, [4096])
+    n = 0
+    do while (n < 4096)
+       if (chars(n + 1) == c_null_char) exit
+       n = n + 1
+    end do
+    allocate (character(len=n) :: s)
+    do i = 1, n
+       s(i:i) = chars(i)
+    end do
+  end function from_c_string
+
+  !> Stores the calling thread's last error message in `message`, if present.
+  subroutine take_message(message)
+    character(len=:), allocatable, intent(out), optional :: message
+    character(kind=c_char), allocatable :: buf(:)
+    character(kind=c_char) :: none(1)
+    integer(c_size_t) :: nbytes, written
+    integer(c_int32_t) :: st
+    integer :: i
+    if (.not. present(message)) return
+    message = ''
+    nbytes = 0
+    st = c_last_error_message(none, 0_c_size_t, nbytes)
+    if (st /= GR_OK .or. nbytes <= 1) return
+    allocate (buf(nbytes))
+    written = 0
+    st = c_last_error_message(buf, nbytes, written)
+    if (st /= GR_OK) return
+    deallocate (message)
+    allocate (character(len=nbytes - 1) :: message)
+    do i = 1, int(nbytes) - 1
+       message(i:i) = buf(i)
+    end do
+  end subroutine take_message
+
+  ! ---- version and status -----------------------------------------------------
+
+  !> The library version, e.g. "0.1.0".
+  function gr_version() result(v)
+    character(len=:), allocatable :: v
+    v = from_c_string(c_version())
+  end function gr_version
+
+  !> The name and description of a status.
+  function gr_status_string(status) result(s)
+    integer(c_int32_t), intent(in) :: status
+    character(len=:), allocatable :: s
+    s = from_c_string(c_status_string(status))
+  end function gr_status_string
+
+  !> GR_OK if the library provides the ABI of this module, else GR_ERR_ABI_MISMATCH.
+  function gr_check_abi(message, expected) result(st)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t), intent(in), optional :: expected
+    integer(c_int32_t) :: st
+    if (present(expected)) then
+       st = c_check_abi(expected)
+    else
+       st = c_check_abi(GR_ABI_VERSION)
+    end if
+    call take_message(message)
+  end function gr_check_abi
+
+  ! ---- scene ------------------------------------------------------------------
+
+  !> n disks at reduced density rho on a regular array (unit box, paper defaults).
+  function gr_scene_new_lattice(scene, n, rho, message) result(st)
+    type(gr_scene_t), intent(out) :: scene
+    integer, intent(in) :: n
+    real(c_double), intent(in) :: rho
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    if (n < 0) then
+       st = c_scene_new_lattice(0_c_size_t, rho, scene%ptr)
+    else
+       st = c_scene_new_lattice(int(n, c_size_t), rho, scene%ptr)
+    end if
+    call take_message(message)
+  end function gr_scene_new_lattice
+
+  !> Host-given disks: positions x(2, n) and velocities v(2, n).
+  function gr_scene_new_given(scene, x, v, message) result(st)
+    type(gr_scene_t), intent(out) :: scene
+    real(c_double), intent(in) :: x(:, :), v(:, :)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    if (size(x, 1) /= 2 .or. size(v, 1) /= 2 .or. size(v, 2) /= size(x, 2)) then
+       st = GR_ERR_INVALID_ARGUMENT
+       if (present(message)) message = 'gr_scene_new_given: x and v must both have shape (2, n)'
+       return
+    end if
+    st = c_scene_new_given(int(size(x, 2), c_size_t), x, v, scene%ptr)
+    call take_message(message)
+  end function gr_scene_new_given
+
+  !> The current state of a simulation as a scene of given disks.
+  function gr_scene_from_simulation(scene, sim, message) result(st)
+    type(gr_scene_t), intent(out) :: scene
+    type(gr_simulation_t), intent(in) :: sim
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_scene_from_simulation(sim%ptr, scene%ptr)
+    call take_message(message)
+  end function gr_scene_from_simulation
+
+  !> Releases a scene (a released or never-created one is accepted).
+  subroutine gr_scene_destroy(scene)
+    type(gr_scene_t), intent(inout) :: scene
+    integer(c_int32_t) :: st
+    st = c_scene_destroy(scene%ptr)
+    scene%ptr = c_null_ptr
+  end subroutine gr_scene_destroy
+
+  function gr_scene_set_box(scene, lx, ly, message) result(st)
+    type(gr_scene_t), intent(in) :: scene
+    real(c_double), intent(in) :: lx, ly
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_scene_set_box(scene%ptr, lx, ly)
+    call take_message(message)
+  end function gr_scene_set_box
+
+  !> model: GR_LAW_ELASTIC, GR_LAW_CONTACT_VELOCITY (value r) or
+  !> GR_LAW_MOMENTUM_EXCHANGE (value r_M).
+  function gr_scene_set_restitution(scene, model, value, message) result(st)
+    type(gr_scene_t), intent(in) :: scene
+    integer(c_int32_t), intent(in) :: model
+    real(c_double), intent(in) :: value
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_scene_set_restitution(scene%ptr, model, value)
+    call take_message(message)
+  end function gr_scene_set_restitution
+
+  function gr_scene_set_tc(scene, tc, message) result(st)
+    type(gr_scene_t), intent(in) :: scene
+    real(c_double), intent(in) :: tc
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_scene_set_double(scene%ptr, tc)
+    call take_message(message)
+  end function gr_scene_set_tc
+
+  function gr_scene_set_diameter(scene, sigma, message) result(st)
+    type(gr_scene_t), intent(in) :: scene
+    real(c_double), intent(in) :: sigma
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_scene_set_diameter(scene%ptr, sigma)
+    call take_message(message)
+  end function gr_scene_set_diameter
+
+  function gr_scene_set_density(scene, rho, message) result(st)
+    type(gr_scene_t), intent(in) :: scene
+    real(c_double), intent(in) :: rho
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_scene_set_density(scene%ptr, rho)
+    call take_message(message)
+  end function gr_scene_set_density
+
+  function gr_scene_set_mass(scene, mass, message) result(st)
+    type(gr_scene_t), intent(in) :: scene
+    real(c_double), intent(in) :: mass
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_scene_set_mass(scene%ptr, mass)
+    call take_message(message)
+  end function gr_scene_set_mass
+
+  !> Per-disk diameters and/or masses (n each; an absent one keeps the common value).
+  function gr_scene_set_per_disk(scene, diameters, masses, message) result(st)
+    type(gr_scene_t), intent(in) :: scene
+    real(c_double), intent(in), optional, target, contiguous :: diameters(:), masses(:)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    type(c_ptr) :: d, m
+    integer(c_size_t) :: n
+    d = c_null_ptr
+    m = c_null_ptr
+    n = 0
+    if (present(diameters)) then
+       d = c_loc_double(diameters)
+       n = size(diameters, kind=c_size_t)
+    end if
+    if (present(masses)) then
+       m = c_loc_double(masses)
+       if (present(diameters) .and. n /= size(masses, kind=c_size_t)) then
+          st = GR_ERR_INVALID_ARGUMENT
+          if (present(message)) message = 'gr_scene_set_per_disk: diameters and masses differ in size'
+          return
+       end if
+       n = size(masses, kind=c_size_t)
+    end if
+    st = c_scene_set_per_disk(scene%ptr, d, m, n)
+    call take_message(message)
+  end function gr_scene_set_per_disk
+
+  function c_loc_double(a) result(p)
+    use, intrinsic :: iso_c_binding, only: c_loc
+    real(c_double), intent(in), target, contiguous :: a(:)
+    type(c_ptr) :: p
+    if (size(a) == 0) then
+       p = c_null_ptr
+    else
+       p = c_loc(a(1))
+    end if
+  end function c_loc_double
+
+  function gr_scene_set_seed(scene, seed, message) result(st)
+    type(gr_scene_t), intent(in) :: scene
+    integer(c_int64_t), intent(in) :: seed
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_scene_set_seed(scene%ptr, seed)
+    call take_message(message)
+  end function gr_scene_set_seed
+
+  function gr_scene_set_kt(scene, kt, message) result(st)
+    type(gr_scene_t), intent(in) :: scene
+    real(c_double), intent(in) :: kt
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_scene_set_kt(scene%ptr, kt)
+    call take_message(message)
+  end function gr_scene_set_kt
+
+  !> Elastic thermalisation before time zero, in collisions per particle.
+  function gr_scene_set_thermalise(scene, per_particle, message) result(st)
+    type(gr_scene_t), intent(in) :: scene
+    real(c_double), intent(in) :: per_particle
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_scene_set_thermalise(scene%ptr, per_particle)
+    call take_message(message)
+  end function gr_scene_set_thermalise
+
+  !> GR_ARRAY_SQUARE or GR_ARRAY_TRIANGULAR.
+  function gr_scene_set_arrangement(scene, arrangement, message) result(st)
+    type(gr_scene_t), intent(in) :: scene
+    integer(c_int32_t), intent(in) :: arrangement
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_scene_set_arrangement(scene%ptr, arrangement)
+    call take_message(message)
+  end function gr_scene_set_arrangement
+
+  function gr_scene_set_engine_options(scene, cell_factor, max_cells_per_disk, collapse_rel, &
+       collapse_limit, message) result(st)
+    type(gr_scene_t), intent(in) :: scene
+    real(c_double), intent(in) :: cell_factor, max_cells_per_disk, collapse_rel
+    integer, intent(in) :: collapse_limit
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_scene_set_engine_options(scene%ptr, cell_factor, max_cells_per_disk, collapse_rel, &
+         int(collapse_limit, c_int32_t))
+    call take_message(message)
+  end function gr_scene_set_engine_options
+
+  ! ---- simulation -------------------------------------------------------------
+
+  !> Builds and thermalises a scene.
+  function gr_simulation_new(sim, scene, message) result(st)
+    type(gr_simulation_t), intent(out) :: sim
+    type(gr_scene_t), intent(in) :: scene
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_simulation_new(scene%ptr, sim%ptr)
+    call take_message(message)
+  end function gr_simulation_new
+
+  function gr_simulation_clone(copy, sim, message) result(st)
+    type(gr_simulation_t), intent(out) :: copy
+    type(gr_simulation_t), intent(in) :: sim
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_simulation_clone(sim%ptr, copy%ptr)
+    call take_message(message)
+  end function gr_simulation_clone
+
+  !> Releases a simulation (a released or never-created one is accepted).
+  subroutine gr_simulation_destroy(sim)
+    type(gr_simulation_t), intent(inout) :: sim
+    integer(c_int32_t) :: st
+    st = c_simulation_destroy(sim%ptr)
+    sim%ptr = c_null_ptr
+  end subroutine gr_simulation_destroy
+
+  !> One event: kind (GR_EVENT_*), disks a and b (1-based; 0 = none).
+  function gr_step(sim, kind, a, b, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    integer(c_int32_t), intent(out) :: kind
+    integer(c_int64_t), intent(out) :: a, b
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    integer(c_size_t) :: ca, cb
+    st = c_step(sim%ptr, kind, ca, cb)
+    a = disk_index(ca)
+    b = disk_index(cb)
+    call take_message(message)
+  end function gr_step
+
+  elemental function disk_index(c) result(i)
+    integer(c_size_t), intent(in) :: c
+    integer(c_int64_t) :: i
+    if (c == -1_c_size_t) then
+       i = 0
+    else
+       i = int(c, c_int64_t) + 1
+    end if
+  end function disk_index
+
+  !> Every event up to absolute time t; at most max_events events if given.
+  function gr_advance_to(sim, t, max_events, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(in) :: t
+    integer(c_int64_t), intent(in), optional :: max_events
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    if (present(max_events)) then
+       st = c_advance_to_bounded(sim%ptr, t, max_events)
+    else
+       st = c_advance_to_bounded(sim%ptr, t, GR_UNLIMITED)
+    end if
+    call take_message(message)
+  end function gr_advance_to
+
+  !> Exactly n more collisions; at most max_events events if given.
+  function gr_advance_collisions(sim, n, max_events, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    integer(c_int64_t), intent(in) :: n
+    integer(c_int64_t), intent(in), optional :: max_events
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    if (present(max_events)) then
+       st = c_advance_collisions_bounded(sim%ptr, n, max_events)
+    else
+       st = c_advance_collisions_bounded(sim%ptr, n, GR_UNLIMITED)
+    end if
+    call take_message(message)
+  end function gr_advance_collisions
+
+  function gr_set_restitution(sim, model, value, tc, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    integer(c_int32_t), intent(in) :: model
+    real(c_double), intent(in) :: value, tc
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_set_restitution(sim%ptr, model, value, tc)
+    call take_message(message)
+  end function gr_set_restitution
+
+  !> The collapse reported by the last advance call (detected = .false. if none).
+  function gr_collapse_info(sim, detected, time, a, b, burst, stall_dt, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    logical, intent(out) :: detected
+    real(c_double), intent(out) :: time, stall_dt
+    integer(c_int64_t), intent(out) :: a, b
+    integer(c_int32_t), intent(out) :: burst
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st, d
+    integer(c_size_t) :: ca, cb
+    st = c_collapse_info(sim%ptr, d, time, ca, cb, burst, stall_dt)
+    detected = d /= 0
+    a = disk_index(ca)
+    b = disk_index(cb)
+    call take_message(message)
+  end function gr_collapse_info
+
+  ! ---- getters ----------------------------------------------------------------
+
+  function gr_n(sim, n, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    integer, intent(out) :: n
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    integer(c_size_t) :: cn
+    cn = 0
+    st = c_n(sim%ptr, cn)
+    n = int(cn)
+    call take_message(message)
+  end function gr_n
+
+  function gr_time(sim, t, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(out) :: t
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_time(sim%ptr, t)
+    call take_message(message)
+  end function gr_time
+
+  function gr_collisions(sim, n, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    integer(c_int64_t), intent(out) :: n
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_collisions(sim%ptr, n)
+    call take_message(message)
+  end function gr_collisions
+
+  function gr_kinetic_energy(sim, e, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(out) :: e
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_kinetic_energy(sim%ptr, e)
+    call take_message(message)
+  end function gr_kinetic_energy
+
+  function gr_initial_energy(sim, e, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(out) :: e
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_initial_energy(sim%ptr, e)
+    call take_message(message)
+  end function gr_initial_energy
+
+  function gr_collision_virial(sim, w, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(out) :: w
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_collision_virial(sim%ptr, w)
+    call take_message(message)
+  end function gr_collision_virial
+
+  !> The 64-bit state hash (as a signed integer with the same bits; print it with
+  !> the format '(z16.16)').
+  function gr_state_hash(sim, hash, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    integer(c_int64_t), intent(out) :: hash
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_state_hash(sim%ptr, hash)
+    call take_message(message)
+  end function gr_state_hash
+
+  function gr_counters(sim, collisions, crossings, invalidated, rebases, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    integer(c_int64_t), intent(out) :: collisions, crossings, invalidated, rebases
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_counters(sim%ptr, collisions, crossings, invalidated, rebases)
+    call take_message(message)
+  end function gr_counters
+
+  function gr_momentum(sim, p, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(out) :: p(2)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_momentum(sim%ptr, p(1), p(2))
+    call take_message(message)
+  end function gr_momentum
+
+  function gr_box_size(sim, l, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(out) :: l(2)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_box_size(sim%ptr, l(1), l(2))
+    call take_message(message)
+  end function gr_box_size
+
+  !> Positions into x(2, n) (n = N; a smaller x gives GR_ERR_BUFFER_TOO_SMALL).
+  function gr_positions(sim, x, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(out), contiguous :: x(:, :)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    integer(c_size_t) :: written
+    st = c_positions(sim%ptr, x, size(x, kind=c_size_t), written)
+    call take_message(message)
+  end function gr_positions
+
+  !> Velocities into v(2, n).
+  function gr_velocities(sim, v, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(out), contiguous :: v(:, :)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    integer(c_size_t) :: written
+    st = c_velocities(sim%ptr, v, size(v, kind=c_size_t), written)
+    call take_message(message)
+  end function gr_velocities
+
+  !> Diameters into d(n).
+  function gr_diameters(sim, d, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(out), contiguous :: d(:)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    integer(c_size_t) :: written
+    st = c_diameters(sim%ptr, d, size(d, kind=c_size_t), written)
+    call take_message(message)
+  end function gr_diameters
+
+  !> Masses into m(n).
+  function gr_masses(sim, m, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(out), contiguous :: m(:)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    integer(c_size_t) :: written
+    st = c_masses(sim%ptr, m, size(m, kind=c_size_t), written)
+    call take_message(message)
+  end function gr_masses
+
+  ! ---- checkpoint ---------------------------------------------------------------
+
+  !> The whole state as checkpoint bytes, allocated to their size.
+  function gr_checkpoint(sim, bytes, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    integer(c_int8_t), allocatable, intent(out) :: bytes(:)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    integer(c_size_t) :: nbytes, written
+    nbytes = 0
+    written = 0
+    st = c_checkpoint_size(sim%ptr, c_null_ptr, 0_c_size_t, nbytes)
+    if (st == GR_OK) then
+       allocate (bytes(nbytes))
+       st = c_checkpoint(sim%ptr, bytes, nbytes, written)
+    else
+       allocate (bytes(0))
+    end if
+    call take_message(message)
+  end function gr_checkpoint
+
+  !> A simulation rebuilt from checkpoint bytes.
+  function gr_restore(sim, bytes, message) result(st)
+    type(gr_simulation_t), intent(out) :: sim
+    integer(c_int8_t), intent(in) :: bytes(:)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_restore(bytes, size(bytes, kind=c_size_t), sim%ptr)
+    call take_message(message)
+  end function gr_restore
+
+end module granular

@@ -1,0 +1,686 @@
+//! The scene builder: what to simulate, assembled call by call.
+
+use super::error::{scene_error, Report};
+use super::guard::{finite, guard, input, put, sim_ref};
+use super::simulation::GrSimulation;
+use super::status::*;
+use crate::{Arrangement, EngineOptions, Initial, Restitution, Scene, Sizes, State};
+
+/// A scene being built (opaque). Create it with `gr_scene_new_lattice` or
+/// `gr_scene_new_given`, adjust it with the `gr_scene_set_*` calls, turn it into a
+/// simulation with `gr_simulation_new` (as often as wanted), and release it with
+/// `gr_scene_destroy`.
+pub struct GrScene {
+    box_size: [f64; 2],
+    restitution: Restitution,
+    tc: f64,
+    options: EngineOptions,
+    start: Start,
+    /// The common size, if set.
+    size: Option<Size>,
+    mass: f64,
+    diameters: Option<Vec<f64>>,
+    masses: Option<Vec<f64>>,
+}
+
+#[derive(Clone, Copy)]
+enum Size {
+    Sigma(f64),
+    Density(f64),
+}
+
+enum Start {
+    Lattice {
+        n: usize,
+        arrangement: Arrangement,
+        seed: u64,
+        kt: f64,
+        thermalise: f64,
+    },
+    Given {
+        positions: Vec<[f64; 2]>,
+        velocities: Vec<[f64; 2]>,
+    },
+}
+
+impl GrScene {
+    fn n(&self) -> usize {
+        match &self.start {
+            Start::Lattice { n, .. } => *n,
+            Start::Given { positions, .. } => positions.len(),
+        }
+    }
+
+    fn common_sigma(&self, n: usize) -> Result<f64, Report> {
+        match self.size {
+            Some(Size::Sigma(s)) => Ok(s),
+            Some(Size::Density(rho)) => {
+                // As the engine computes σ for a density-sized lattice.
+                let area = self.box_size[0] * self.box_size[1];
+                Ok(crate::math::sqrt(rho * area / n as f64))
+            }
+            None => Err(Report::invalid(
+                "the scene has no disk size: call gr_scene_set_diameter, \
+                 gr_scene_set_density or gr_scene_set_per_disk",
+            )),
+        }
+    }
+
+    /// The Rust scene this builder describes.
+    pub(crate) fn to_scene(&self) -> Result<Scene, Report> {
+        let n = self.n();
+        let initial = match &self.start {
+            Start::Lattice {
+                n,
+                arrangement,
+                seed,
+                kt,
+                thermalise,
+            } => {
+                let sizes = if self.diameters.is_none() && self.masses.is_none() {
+                    match self.size {
+                        Some(Size::Sigma(sigma)) => Sizes::Diameter {
+                            sigma,
+                            mass: self.mass,
+                        },
+                        Some(Size::Density(rho)) => Sizes::Density {
+                            rho,
+                            mass: self.mass,
+                        },
+                        None => return Err(Report::invalid("the scene has no disk size")),
+                    }
+                } else {
+                    let diameters = match &self.diameters {
+                        Some(d) => d.clone(),
+                        None => vec![self.common_sigma(*n)?; *n],
+                    };
+                    let masses = self.masses.clone().unwrap_or_else(|| vec![self.mass; *n]);
+                    Sizes::PerDisk { diameters, masses }
+                };
+                Initial::Lattice {
+                    n: *n,
+                    sizes,
+                    arrangement: *arrangement,
+                    seed: *seed,
+                    kt: *kt,
+                    thermalise: *thermalise,
+                }
+            }
+            Start::Given {
+                positions,
+                velocities,
+            } => {
+                let diameter = if self.diameters.is_some() && self.size.is_none() {
+                    0.0 // unused: every disk has its own diameter
+                } else {
+                    self.common_sigma(n.max(1))?
+                };
+                Initial::Given(State {
+                    positions: positions.clone(),
+                    velocities: velocities.clone(),
+                    diameters: self.diameters.clone(),
+                    masses: self.masses.clone(),
+                    diameter,
+                    mass: self.mass,
+                })
+            }
+        };
+        Ok(Scene {
+            box_size: self.box_size,
+            restitution: self.restitution,
+            tc: self.tc,
+            initial,
+            options: self.options,
+        })
+    }
+}
+
+/// The restitution law named by a `GR_LAW_*` model and its value, validated.
+pub(crate) fn law(model: i32, value: f64, tc: f64) -> Result<Restitution, Report> {
+    let r = match model {
+        GR_LAW_ELASTIC => Restitution::Elastic,
+        GR_LAW_CONTACT_VELOCITY => Restitution::ContactVelocity(value),
+        GR_LAW_MOMENTUM_EXCHANGE => Restitution::MomentumExchange(value),
+        _ => {
+            return Err(Report::invalid(format!(
+                "restitution model {model} is unknown: use GR_LAW_ELASTIC, \
+                 GR_LAW_CONTACT_VELOCITY or GR_LAW_MOMENTUM_EXCHANGE"
+            )))
+        }
+    };
+    crate::law::Law::new(r, tc).map_err(|e| scene_error(&e))?;
+    Ok(r)
+}
+
+fn positive(name: &str, x: f64) -> Result<f64, Report> {
+    if x.is_finite() && x > 0.0 {
+        Ok(x)
+    } else {
+        Err(Report::invalid(format!(
+            "argument `{name}` = {x} is invalid: it must be finite and > 0"
+        )))
+    }
+}
+
+fn non_negative(name: &str, x: f64) -> Result<f64, Report> {
+    if x.is_finite() && x >= 0.0 {
+        Ok(x)
+    } else {
+        Err(Report::invalid(format!(
+            "argument `{name}` = {x} is invalid: it must be finite and >= 0"
+        )))
+    }
+}
+
+fn check_n(n: usize) -> Result<usize, Report> {
+    if n == 0 {
+        return Err(scene_error(&crate::SceneError::NoDisks));
+    }
+    if n > crate::engine::MAX_DISKS {
+        return Err(scene_error(&crate::SceneError::TooManyDisks {
+            n,
+            max: crate::engine::MAX_DISKS,
+        }));
+    }
+    Ok(n)
+}
+
+/// Runs `f` on a scene handle.
+///
+/// # Safety
+/// `p` must be NULL or a live scene handle, not used by another thread at once.
+unsafe fn with_scene<F>(p: *mut GrScene, f: F) -> i32
+where
+    F: FnOnce(&mut GrScene) -> Result<(), Report>,
+{
+    guard(|| {
+        // SAFETY: per the contract above.
+        let s = unsafe { p.as_mut() }.ok_or_else(|| Report::null("scene"))?;
+        f(s)
+    })
+}
+
+fn new_handle(s: GrScene) -> *mut GrScene {
+    Box::into_raw(Box::new(s))
+}
+
+/// Clears an out-handle first, so that it is NULL whenever the call fails.
+///
+/// # Safety
+/// `out` must be NULL or point to a writable pointer.
+pub(crate) unsafe fn clear_out<T>(out: *mut *mut T) -> Result<(), Report> {
+    // SAFETY: per the contract above.
+    unsafe { put(out, "out", std::ptr::null_mut()) }
+}
+
+/// Starts a scene of `n` disks on a regular array at reduced density
+/// `rho` (ρ* = N σ² / A) in the unit box, with the paper's defaults: square array,
+/// mass 1, kT = 1, seed 0, no thermalisation, elastic collisions, TC model off,
+/// default engine options.
+///
+/// Returns `GR_ERR_INVALID_ARGUMENT` for `n == 0`, an `n` above the engine's limit,
+/// or a `rho` that is not finite and > 0.
+///
+/// # Safety
+/// `out` must point to a writable `GrScene *`; it receives a new handle or NULL.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_new_lattice(n: usize, rho: f64, out: *mut *mut GrScene) -> i32 {
+    guard(|| {
+        // SAFETY: `out` per the contract.
+        unsafe { clear_out(out) }?;
+        let n = check_n(n)?;
+        let rho = positive("rho", rho)?;
+        let s = GrScene {
+            box_size: [1.0, 1.0],
+            restitution: Restitution::Elastic,
+            tc: 0.0,
+            options: EngineOptions::default(),
+            start: Start::Lattice {
+                n,
+                arrangement: Arrangement::Square,
+                seed: 0,
+                kt: 1.0,
+                thermalise: 0.0,
+            },
+            size: Some(Size::Density(rho)),
+            mass: 1.0,
+            diameters: None,
+            masses: None,
+        };
+        // SAFETY: `out` is non-NULL (checked by clear_out).
+        unsafe { *out = new_handle(s) };
+        Ok(())
+    })
+}
+
+/// Starts a scene of `n` disks whose state the host supplies: `positions` and
+/// `velocities` are `2n` doubles each (`x0, y0, x1, y1, …`), copied. The box is the
+/// unit box, the mass 1, elastic collisions; the disk size must be set with
+/// `gr_scene_set_diameter`, `gr_scene_set_density` or `gr_scene_set_per_disk`.
+/// The values are checked by `gr_simulation_new` (finite, centres inside the box,
+/// no overlaps).
+///
+/// Returns `GR_ERR_NULL_POINTER` for a NULL array, `GR_ERR_INVALID_ARGUMENT` for
+/// `n == 0` or `n` above the engine's limit.
+///
+/// # Safety
+/// `positions` and `velocities` must point to `2n` readable doubles; `out` must point
+/// to a writable `GrScene *`.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_new_given(
+    n: usize,
+    positions: *const f64,
+    velocities: *const f64,
+    out: *mut *mut GrScene,
+) -> i32 {
+    guard(|| {
+        // SAFETY: `out` per the contract.
+        unsafe { clear_out(out) }?;
+        if positions.is_null() {
+            return Err(Report::null("positions"));
+        }
+        if velocities.is_null() {
+            return Err(Report::null("velocities"));
+        }
+        let n = check_n(n)?;
+        // SAFETY: 2n readable doubles each, per the contract.
+        let p = unsafe { input(positions, 2 * n, "positions") }?;
+        // SAFETY: as above.
+        let v = unsafe { input(velocities, 2 * n, "velocities") }?;
+        let pairs = |a: &[f64]| a.chunks_exact(2).map(|c| [c[0], c[1]]).collect();
+        let s = GrScene {
+            box_size: [1.0, 1.0],
+            restitution: Restitution::Elastic,
+            tc: 0.0,
+            options: EngineOptions::default(),
+            start: Start::Given {
+                positions: pairs(p),
+                velocities: pairs(v),
+            },
+            size: None,
+            mass: 1.0,
+            diameters: None,
+            masses: None,
+        };
+        // SAFETY: `out` is non-NULL.
+        unsafe { *out = new_handle(s) };
+        Ok(())
+    })
+}
+
+/// Makes a scene of host-given disks from a simulation's current state: positions,
+/// velocities, sizes and masses (per disk for a mixture), box, collision law and TC
+/// duration. Engine options are the defaults. The new scene starts at time zero, so
+/// a host can edit the state (e.g. with `gr_scene_new_given` on modified arrays) and
+/// continue from it.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; `out` must point to a writable
+/// `GrScene *`.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_from_simulation(
+    sim: *const GrSimulation,
+    out: *mut *mut GrScene,
+) -> i32 {
+    guard(|| {
+        // SAFETY: `out` per the contract.
+        unsafe { clear_out(out) }?;
+        // SAFETY: `sim` per the contract.
+        let s = &unsafe { sim_ref(sim) }?.sim;
+        let poly = s.is_polydisperse();
+        let d = s.diameters();
+        let m = s.masses();
+        let scene = GrScene {
+            box_size: s.box_size(),
+            restitution: s.restitution(),
+            tc: s.tc(),
+            options: EngineOptions::default(),
+            start: Start::Given {
+                positions: s.positions(),
+                velocities: s.velocities(),
+            },
+            size: if poly { None } else { Some(Size::Sigma(d[0])) },
+            mass: m[0],
+            diameters: if poly { Some(d) } else { None },
+            masses: if poly { Some(m) } else { None },
+        };
+        // SAFETY: `out` is non-NULL.
+        unsafe { *out = new_handle(scene) };
+        Ok(())
+    })
+}
+
+/// Releases a scene. NULL is accepted and ignored. Simulations created from the
+/// scene are independent of it. Always returns `GR_OK`.
+///
+/// # Safety
+/// `scene` must be NULL or a live scene handle, not used afterwards.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_destroy(scene: *mut GrScene) -> i32 {
+    guard(|| {
+        if !scene.is_null() {
+            // SAFETY: a live handle from `Box::into_raw`, released once.
+            drop(unsafe { Box::from_raw(scene) });
+        }
+        Ok(())
+    })
+}
+
+/// Sets the box sides `lx` × `ly` (doubly periodic; both finite and > 0). For a
+/// density-sized scene σ follows from ρ* and the new area.
+///
+/// # Safety
+/// `scene` must be NULL or a live scene handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_set_box(scene: *mut GrScene, lx: f64, ly: f64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_scene(scene, |s| {
+            s.box_size = [positive("lx", lx)?, positive("ly", ly)?];
+            Ok(())
+        })
+    }
+}
+
+/// Sets the restitution model (`GR_LAW_ELASTIC`, `GR_LAW_CONTACT_VELOCITY` with
+/// r in [0, 1], or `GR_LAW_MOMENTUM_EXCHANGE` with r_M in [0.5, 1]; `value` is
+/// ignored for the elastic model).
+///
+/// Returns `GR_ERR_INVALID_ARGUMENT` for an unknown model or a value out of range,
+/// NaN or infinite.
+///
+/// # Safety
+/// `scene` must be NULL or a live scene handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_set_restitution(
+    scene: *mut GrScene,
+    model: i32,
+    value: f64,
+) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_scene(scene, |s| {
+            s.restitution = law(model, value, 0.0)?;
+            Ok(())
+        })
+    }
+}
+
+/// Sets the TC model duration t_c (Luding & McNamara: a collision is elastic when
+/// either disk collided less than t_c before); 0 switches the model off. Must be
+/// finite and >= 0.
+///
+/// # Safety
+/// `scene` must be NULL or a live scene handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_set_tc(scene: *mut GrScene, tc: f64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_scene(scene, |s| {
+            s.tc = non_negative("tc", tc)?;
+            Ok(())
+        })
+    }
+}
+
+/// Gives all disks the diameter `sigma` (finite, > 0), replacing a density or
+/// per-disk diameters.
+///
+/// # Safety
+/// `scene` must be NULL or a live scene handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_set_diameter(scene: *mut GrScene, sigma: f64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_scene(scene, |s| {
+            s.size = Some(Size::Sigma(positive("sigma", sigma)?));
+            s.diameters = None;
+            Ok(())
+        })
+    }
+}
+
+/// Gives all disks the diameter σ that makes the reduced density ρ* = N σ² / A equal
+/// `rho` (finite, > 0), replacing a diameter or per-disk diameters.
+///
+/// # Safety
+/// `scene` must be NULL or a live scene handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_set_density(scene: *mut GrScene, rho: f64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_scene(scene, |s| {
+            s.size = Some(Size::Density(positive("rho", rho)?));
+            s.diameters = None;
+            Ok(())
+        })
+    }
+}
+
+/// Gives all disks the mass `mass` (finite, > 0), replacing per-disk masses.
+///
+/// # Safety
+/// `scene` must be NULL or a live scene handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_set_mass(scene: *mut GrScene, mass: f64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_scene(scene, |s| {
+            s.mass = positive("mass", mass)?;
+            s.masses = None;
+            Ok(())
+        })
+    }
+}
+
+/// Gives each disk its own diameter and/or mass (a polydisperse mixture): `n` must
+/// be the scene's N, and `diameters` and `masses` are `n` doubles each (finite and
+/// positive), copied. Either may be NULL to keep the common value for that quantity
+/// (at least one must be given).
+///
+/// Returns `GR_ERR_NULL_POINTER` when both arrays are NULL, `GR_ERR_INVALID_ARGUMENT`
+/// for a wrong `n` or a value that is not finite and > 0.
+///
+/// # Safety
+/// `scene` must be NULL or a live scene handle; each array NULL or `n` readable
+/// doubles.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_set_per_disk(
+    scene: *mut GrScene,
+    diameters: *const f64,
+    masses: *const f64,
+    n: usize,
+) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_scene(scene, |s| {
+            if diameters.is_null() && masses.is_null() {
+                return Err(Report::null("diameters and masses"));
+            }
+            if n != s.n() {
+                return Err(Report::invalid(format!(
+                    "per-disk arrays have length {n}, but the scene has N = {}",
+                    s.n()
+                )));
+            }
+            let take = |p: *const f64, what: &str| -> Result<Option<Vec<f64>>, Report> {
+                if p.is_null() {
+                    return Ok(None);
+                }
+                // SAFETY: `n` readable doubles per the contract.
+                let a = input(p, n, what)?;
+                if let Some(i) = a.iter().position(|x| !(x.is_finite() && *x > 0.0)) {
+                    return Err(Report::invalid(format!(
+                        "{what}[{i}] = {} is invalid: it must be finite and > 0",
+                        a[i]
+                    )));
+                }
+                Ok(Some(a.to_vec()))
+            };
+            let d = take(diameters, "diameters")?;
+            let m = take(masses, "masses")?;
+            if d.is_some() {
+                s.diameters = d;
+            }
+            if m.is_some() {
+                s.masses = m;
+            }
+            Ok(())
+        })
+    }
+}
+
+fn lattice_only(s: &mut GrScene, what: &str) -> Result<(), Report> {
+    match s.start {
+        Start::Lattice { .. } => Ok(()),
+        Start::Given { .. } => Err(Report::invalid(format!(
+            "{what} applies to lattice scenes only (this scene's disks are given by the host)"
+        ))),
+    }
+}
+
+macro_rules! lattice_field {
+    ($s:expr, $field:ident) => {
+        match &mut $s.start {
+            Start::Lattice { $field, .. } => $field,
+            Start::Given { .. } => unreachable!("checked by lattice_only"),
+        }
+    };
+}
+
+/// Sets the seed of the initial velocity stream (lattice scenes only).
+///
+/// Returns `GR_ERR_INVALID_ARGUMENT` on a scene of host-given disks.
+///
+/// # Safety
+/// `scene` must be NULL or a live scene handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_set_seed(scene: *mut GrScene, seed: u64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_scene(scene, |s| {
+            lattice_only(s, "gr_scene_set_seed")?;
+            *lattice_field!(s, seed) = seed;
+            Ok(())
+        })
+    }
+}
+
+/// Sets the initial temperature kT (finite, >= 0; lattice scenes only). Velocities
+/// are drawn with zero total momentum and rescaled so that Σ m v² = 2 (N − 1) kT.
+///
+/// # Safety
+/// `scene` must be NULL or a live scene handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_set_kt(scene: *mut GrScene, kt: f64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_scene(scene, |s| {
+            lattice_only(s, "gr_scene_set_kt")?;
+            *lattice_field!(s, kt) = non_negative("kt", kt)?;
+            Ok(())
+        })
+    }
+}
+
+/// Sets the elastic thermalisation run before time zero, in collisions per particle
+/// (τ_c = 2 N_col / N; finite, >= 0; lattice scenes only).
+///
+/// # Safety
+/// `scene` must be NULL or a live scene handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_set_thermalise(scene: *mut GrScene, per_particle: f64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_scene(scene, |s| {
+            lattice_only(s, "gr_scene_set_thermalise")?;
+            *lattice_field!(s, thermalise) = non_negative("per_particle", per_particle)?;
+            Ok(())
+        })
+    }
+}
+
+/// Sets the regular array of a lattice start (`GR_ARRAY_SQUARE` or
+/// `GR_ARRAY_TRIANGULAR`; lattice scenes only).
+///
+/// # Safety
+/// `scene` must be NULL or a live scene handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_set_arrangement(scene: *mut GrScene, arrangement: i32) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_scene(scene, |s| {
+            lattice_only(s, "gr_scene_set_arrangement")?;
+            let a = match arrangement {
+                GR_ARRAY_SQUARE => Arrangement::Square,
+                GR_ARRAY_TRIANGULAR => Arrangement::Triangular,
+                _ => {
+                    return Err(Report::invalid(format!(
+                        "arrangement {arrangement} is unknown: use GR_ARRAY_SQUARE or \
+                         GR_ARRAY_TRIANGULAR"
+                    )))
+                }
+            };
+            *lattice_field!(s, arrangement) = a;
+            Ok(())
+        })
+    }
+}
+
+/// Sets the engine options (they trade speed against memory and never change the
+/// physics): `cell_factor`, the cell side in units of the largest diameter (>= 1,
+/// default 1); `max_cells_per_disk` (> 0, default 2.25); `collapse_rel` (>= 0), a collision
+/// interval below it times the gas's mean interval is a stall (default 1e-10);
+/// `collapse_limit`, consecutive stalls of one disk that make a collapse (1..=65535,
+/// default 1000). Returns `GR_ERR_INVALID_ARGUMENT` for a value out of range, NaN
+/// or infinite.
+///
+/// # Safety
+/// `scene` must be NULL or a live scene handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_set_engine_options(
+    scene: *mut GrScene,
+    cell_factor: f64,
+    max_cells_per_disk: f64,
+    collapse_rel: f64,
+    collapse_limit: u32,
+) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_scene(scene, |s| {
+            if finite("cell_factor", cell_factor)? < 1.0 {
+                return Err(Report::invalid(format!(
+                    "argument `cell_factor` = {cell_factor} is invalid: it must be >= 1"
+                )));
+            }
+            positive("max_cells_per_disk", max_cells_per_disk)?;
+            non_negative("collapse_rel", collapse_rel)?;
+            if collapse_limit == 0 || collapse_limit > u16::MAX as u32 {
+                return Err(Report::invalid(format!(
+                    "argument `collapse_limit` = {collapse_limit} is invalid: allowed 1..=65535"
+                )));
+            }
+            s.options = EngineOptions {
+                cell_factor,
+                max_cells_per_disk,
+                collapse_rel,
+                collapse_limit: collapse_limit as u16,
+            };
+            Ok(())
+        })
+    }
+}
+
+/// Stores the scene's N in `*n`.
+///
+/// # Safety
+/// `scene` must be NULL or a live scene handle; `n` must point to a writable `size_t`.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_n(scene: *const GrScene, n: *mut usize) -> i32 {
+    guard(|| {
+        // SAFETY: per the contract.
+        let s = unsafe { scene.as_ref() }.ok_or_else(|| Report::null("scene"))?;
+        // SAFETY: per the contract.
+        unsafe { put(n, "n", s.n()) }
+    })
+}

@@ -1,0 +1,319 @@
+//! Simulation handles: create, step, advance, and the collision law in force.
+
+use super::error::{outcome, scene_error, Report};
+use super::guard::{guard, put, require, sim_ref, with_sim, with_sim_mut};
+use super::scene::{clear_out, law, GrScene};
+use super::status::*;
+use crate::{CollapseInfo, Event, Outcome, Restitution, Simulation};
+
+/// A running simulation (opaque). Create it with `gr_simulation_new`,
+/// `gr_simulation_clone` or `gr_restore`; release it with `gr_simulation_destroy`.
+pub struct GrSimulation {
+    pub(crate) sim: Simulation,
+    /// The collapse reported by the last call that moved the simulation, if any.
+    pub(crate) collapse: Option<CollapseInfo>,
+    /// Set when a call on this handle panicked: the state may be inconsistent.
+    pub(crate) poisoned: bool,
+}
+
+impl GrSimulation {
+    pub(crate) fn new(sim: Simulation) -> GrSimulation {
+        GrSimulation {
+            sim,
+            collapse: None,
+            poisoned: false,
+        }
+    }
+
+    /// Records an advance call's outcome and turns it into a status.
+    fn finish(&mut self, o: Outcome) -> Result<(), Report> {
+        self.collapse = match o {
+            Outcome::Collapse(c) => Some(c),
+            _ => None,
+        };
+        outcome(o)
+    }
+}
+
+pub(crate) fn into_handle(s: GrSimulation) -> *mut GrSimulation {
+    Box::into_raw(Box::new(s))
+}
+
+/// Builds a simulation from a scene: validates it, lays out the initial state and
+/// runs the elastic thermalisation (time zero is its end). The scene is unchanged and
+/// may be used again; the same scene always gives the same bits.
+///
+/// Returns `GR_ERR_NULL_POINTER`, `GR_ERR_INVALID_ARGUMENT` (a parameter out of
+/// range, a disk outside the box, no disk size, …) or `GR_ERR_OVERLAP` (two disks
+/// overlap, or the lattice is too dense), with a message naming the offending value
+/// or disks.
+///
+/// # Safety
+/// `scene` must be NULL or a live scene handle; `out` must point to a writable
+/// `GrSimulation *`, which receives the new handle or NULL.
+#[no_mangle]
+pub unsafe extern "C" fn gr_simulation_new(
+    scene: *const GrScene,
+    out: *mut *mut GrSimulation,
+) -> i32 {
+    guard(|| {
+        // SAFETY: `out` per the contract.
+        unsafe { clear_out(out) }?;
+        // SAFETY: `scene` per the contract.
+        let scene = unsafe { scene.as_ref() }.ok_or_else(|| Report::null("scene"))?;
+        let sim = Simulation::new(&scene.to_scene()?).map_err(|e| scene_error(&e))?;
+        // SAFETY: `out` is non-NULL.
+        unsafe { *out = into_handle(GrSimulation::new(sim)) };
+        Ok(())
+    })
+}
+
+/// Makes an independent copy of a simulation (it continues bit-identically).
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; `out` must point to a writable
+/// `GrSimulation *`.
+#[no_mangle]
+pub unsafe extern "C" fn gr_simulation_clone(
+    sim: *const GrSimulation,
+    out: *mut *mut GrSimulation,
+) -> i32 {
+    guard(|| {
+        // SAFETY: `out` per the contract.
+        unsafe { clear_out(out) }?;
+        // SAFETY: `sim` per the contract.
+        let s = unsafe { sim_ref(sim) }?;
+        let copy = GrSimulation {
+            sim: s.sim.clone(),
+            collapse: s.collapse,
+            poisoned: false,
+        };
+        // SAFETY: `out` is non-NULL.
+        unsafe { *out = into_handle(copy) };
+        Ok(())
+    })
+}
+
+/// Releases a simulation (also a poisoned one). NULL is accepted and ignored.
+/// Always returns `GR_OK`.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle, not used afterwards.
+#[no_mangle]
+pub unsafe extern "C" fn gr_simulation_destroy(sim: *mut GrSimulation) -> i32 {
+    guard(|| {
+        if !sim.is_null() {
+            // SAFETY: a live handle from `Box::into_raw`, released once.
+            drop(unsafe { Box::from_raw(sim) });
+        }
+        Ok(())
+    })
+}
+
+/// Processes exactly one event (a collision, a cell crossing or the renewal of a
+/// stale prediction) and reports it: `*kind` receives a `GR_EVENT_*` constant, `*a`
+/// the disk (the one whose prediction fired, for a collision) and `*b` the collision
+/// partner (`GR_NO_DISK` for other events; both `GR_NO_DISK` when no event was
+/// processed). `kind`, `a` and `b` may each be NULL when not wanted.
+///
+/// Returns `GR_OK`, `GR_COLLAPSE` (this collision revealed an inelastic collapse) or
+/// `GR_NO_COLLISIONS` (nothing is scheduled).
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; each out-pointer NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn gr_step(
+    sim: *mut GrSimulation,
+    kind: *mut i32,
+    a: *mut usize,
+    b: *mut usize,
+) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_sim_mut(sim, |s| {
+            let step = s.sim.step();
+            let (k, x, y) = match step.event {
+                None => (GR_EVENT_NONE, GR_NO_DISK, GR_NO_DISK),
+                Some(Event::Collision { a, b }) => (GR_EVENT_COLLISION, a, b),
+                Some(Event::CellCrossing { disk }) => (GR_EVENT_CELL_CROSSING, disk, GR_NO_DISK),
+                Some(Event::Invalidated { disk }) => (GR_EVENT_INVALIDATED, disk, GR_NO_DISK),
+            };
+            // SAFETY: each pointer is NULL or writable per the contract.
+            if !kind.is_null() {
+                *kind = k;
+            }
+            if !a.is_null() {
+                *a = x;
+            }
+            if !b.is_null() {
+                *b = y;
+            }
+            s.finish(step.outcome)
+        })
+    }
+}
+
+/// Processes every event up to and including time `t` (absolute, >= the current
+/// time, finite) and leaves the state observable at `t`.
+///
+/// Returns `GR_OK` when `t` was reached; the outcomes `GR_COLLAPSE`,
+/// `GR_NO_COLLISIONS` or `GR_STALLED` when the call stopped early (the state is
+/// consistent, at the time of the last event); `GR_ERR_INVALID_ARGUMENT` (nothing
+/// done) for a NaN, infinite or past `t`.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_advance_to(sim: *mut GrSimulation, t: f64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe { gr_advance_to_bounded(sim, t, u64::MAX) }
+}
+
+/// As `gr_advance_to`, processing at most `max_events` events (of any kind); returns
+/// `GR_BUDGET_EXHAUSTED` when the budget ran out first (the state is consistent and
+/// the call may be repeated; `max_events == 0` processes nothing).
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_advance_to_bounded(
+    sim: *mut GrSimulation,
+    t: f64,
+    max_events: u64,
+) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_sim_mut(sim, |s| match s.sim.advance_to_bounded(t, max_events) {
+            Ok(o) => s.finish(o),
+            Err(e) => Err(Report::invalid(e.to_string())),
+        })
+    }
+}
+
+/// Processes events until exactly `n` more collisions have happened (`n == 0` does
+/// nothing). The state is left observable at the last collision.
+///
+/// Returns `GR_OK`, or the outcomes `GR_COLLAPSE`, `GR_NO_COLLISIONS`, `GR_STALLED`
+/// when the call stopped early (the state is consistent).
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_advance_collisions(sim: *mut GrSimulation, n: u64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe { gr_advance_collisions_bounded(sim, n, u64::MAX) }
+}
+
+/// As `gr_advance_collisions`, processing at most `max_events` events (of any kind);
+/// returns `GR_BUDGET_EXHAUSTED` when the budget ran out first.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_advance_collisions_bounded(
+    sim: *mut GrSimulation,
+    n: u64,
+    max_events: u64,
+) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_sim_mut(sim, |s| {
+            let o = s.sim.advance_collisions_bounded(n, max_events);
+            s.finish(o)
+        })
+    }
+}
+
+/// Changes the collision law from now on (e.g. after an elastic preparation):
+/// `model` and `value` as in `gr_scene_set_restitution`, and the TC duration `tc`
+/// (finite, >= 0; 0 = off).
+///
+/// Returns `GR_ERR_INVALID_ARGUMENT` (nothing changed) for an unknown model or a
+/// value out of range.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_set_restitution(
+    sim: *mut GrSimulation,
+    model: i32,
+    value: f64,
+    tc: f64,
+) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_sim_mut(sim, |s| {
+            let r = law(model, value, tc)?;
+            s.sim.set_restitution(r, tc).map_err(|e| scene_error(&e))
+        })
+    }
+}
+
+/// The collision law in force: `*model` a `GR_LAW_*` constant, `*value` its
+/// parameter (r, r_M, or 1 for the elastic law) and `*tc` the TC duration.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; the out-pointers writable.
+#[no_mangle]
+pub unsafe extern "C" fn gr_restitution(
+    sim: *const GrSimulation,
+    model: *mut i32,
+    value: *mut f64,
+    tc: *mut f64,
+) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_sim(sim, |s| {
+            require(model, "model")?;
+            require(value, "value")?;
+            require(tc, "tc")?;
+            let (m, v) = match s.sim.restitution() {
+                Restitution::Elastic => (GR_LAW_ELASTIC, 1.0),
+                Restitution::ContactVelocity(r) => (GR_LAW_CONTACT_VELOCITY, r),
+                Restitution::MomentumExchange(r) => (GR_LAW_MOMENTUM_EXCHANGE, r),
+            };
+            put(model, "model", m)?;
+            put(value, "value", v)?;
+            put(tc, "tc", s.sim.tc())
+        })
+    }
+}
+
+/// Diagnostics of the inelastic collapse reported by the last call that moved the
+/// simulation (`gr_step`, `gr_advance_*`). `*detected` receives 1 if that call
+/// returned `GR_COLLAPSE`, else 0 (and the other outputs 0, or `GR_NO_DISK`). When
+/// detected: `*time` the absolute time of the collision that triggered the
+/// detection, `*a` and `*b` its disks, `*burst` the consecutive collisions of the
+/// burst's disk below the stall threshold, `*stall_dt` that threshold.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; the out-pointers writable.
+#[no_mangle]
+pub unsafe extern "C" fn gr_collapse_info(
+    sim: *const GrSimulation,
+    detected: *mut i32,
+    time: *mut f64,
+    a: *mut usize,
+    b: *mut usize,
+    burst: *mut u32,
+    stall_dt: *mut f64,
+) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_sim(sim, |s| {
+            require(detected, "detected")?;
+            require(time, "time")?;
+            require(a, "a")?;
+            require(b, "b")?;
+            require(burst, "burst")?;
+            require(stall_dt, "stall_dt")?;
+            let c = s.collapse;
+            put(detected, "detected", c.is_some() as i32)?;
+            put(time, "time", c.map_or(0.0, |c| c.time))?;
+            put(a, "a", c.map_or(GR_NO_DISK, |c| c.disks.0))?;
+            put(b, "b", c.map_or(GR_NO_DISK, |c| c.disks.1))?;
+            put(burst, "burst", c.map_or(0, |c| c.burst))?;
+            put(stall_dt, "stall_dt", c.map_or(0.0, |c| c.stall_dt))
+        })
+    }
+}

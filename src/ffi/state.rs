@@ -1,0 +1,301 @@
+//! Reading a simulation: scalars through out-parameters, the state through
+//! caller-owned arrays.
+
+use super::guard::{output, put, require, with_sim};
+use super::simulation::GrSimulation;
+
+/// Stores the number of disks N in `*out`.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; `out` must point to a writable
+/// value.
+#[no_mangle]
+pub unsafe extern "C" fn gr_n(sim: *const GrSimulation, out: *mut usize) -> i32 {
+    // SAFETY: per the contract.
+    unsafe { with_sim(sim, |s| put(out, "out", s.sim.n())) }
+}
+
+/// Stores the time at which the state is observed in `*out` (time zero is the end
+/// of the thermalisation).
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; `out` must point to a writable
+/// value.
+#[no_mangle]
+pub unsafe extern "C" fn gr_time(sim: *const GrSimulation, out: *mut f64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe { with_sim(sim, |s| put(out, "out", s.sim.time())) }
+}
+
+/// Stores the number of collisions since time zero in `*out`.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; `out` must point to a writable
+/// value.
+#[no_mangle]
+pub unsafe extern "C" fn gr_collisions(sim: *const GrSimulation, out: *mut u64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe { with_sim(sim, |s| put(out, "out", s.sim.collisions())) }
+}
+
+/// Stores the total kinetic energy E = Σ ½ m v² in `*out`.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; `out` must point to a writable
+/// value.
+#[no_mangle]
+pub unsafe extern "C" fn gr_kinetic_energy(sim: *const GrSimulation, out: *mut f64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe { with_sim(sim, |s| put(out, "out", s.sim.kinetic_energy())) }
+}
+
+/// Stores the kinetic energy E0 at time zero (after thermalisation) in `*out`.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; `out` must point to a writable
+/// value.
+#[no_mangle]
+pub unsafe extern "C" fn gr_initial_energy(sim: *const GrSimulation, out: *mut f64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe { with_sim(sim, |s| put(out, "out", s.sim.initial_energy())) }
+}
+
+/// Stores the collision virial Σ r_ij · Δp_i summed over every collision since time
+/// zero in `*out`. Over a window Δt the pressure is P A = N kT + ΔΣ / (2 Δt),
+/// inelastic collisions included.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; `out` must point to a writable
+/// value.
+#[no_mangle]
+pub unsafe extern "C" fn gr_collision_virial(sim: *const GrSimulation, out: *mut f64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe { with_sim(sim, |s| put(out, "out", s.sim.collision_virial())) }
+}
+
+/// Stores a 64-bit hash of the exact bits of the whole dynamical state in `*out`.
+/// Two simulations with equal hashes continue identically; print it as 16 hex
+/// digits to compare runs across hosts.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; `out` must point to a writable
+/// value.
+#[no_mangle]
+pub unsafe extern "C" fn gr_state_hash(sim: *const GrSimulation, out: *mut u64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe { with_sim(sim, |s| put(out, "out", s.sim.state_hash())) }
+}
+
+/// Stores 1 in `*out` if the disks have per-disk sizes or masses, else 0.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; `out` must point to a writable
+/// value.
+#[no_mangle]
+pub unsafe extern "C" fn gr_is_polydisperse(sim: *const GrSimulation, out: *mut i32) -> i32 {
+    // SAFETY: per the contract.
+    unsafe { with_sim(sim, |s| put(out, "out", s.sim.is_polydisperse() as i32)) }
+}
+
+/// Stores the heap bytes held by the engine in `*out`.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; `out` must point to a writable
+/// value.
+#[no_mangle]
+pub unsafe extern "C" fn gr_heap_bytes(sim: *const GrSimulation, out: *mut usize) -> i32 {
+    // SAFETY: per the contract.
+    unsafe { with_sim(sim, |s| put(out, "out", s.sim.heap_bytes())) }
+}
+
+/// Stores the event counts since time zero: collisions, cell crossings, stale
+/// predictions renewed, and clock rebases.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; the out-pointers writable.
+#[no_mangle]
+pub unsafe extern "C" fn gr_counters(
+    sim: *const GrSimulation,
+    collisions: *mut u64,
+    crossings: *mut u64,
+    invalidated: *mut u64,
+    rebases: *mut u64,
+) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_sim(sim, |g| {
+            require(collisions, "collisions")?;
+            require(crossings, "crossings")?;
+            require(invalidated, "invalidated")?;
+            require(rebases, "rebases")?;
+            let c = g.sim.counters();
+            put(collisions, "collisions", c.collisions)?;
+            put(crossings, "crossings", c.crossings)?;
+            put(invalidated, "invalidated", c.invalidated)?;
+            put(rebases, "rebases", c.rebases)
+        })
+    }
+}
+
+/// Stores the total momentum Σ m v in `*px`, `*py`.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; the out-pointers writable.
+#[no_mangle]
+pub unsafe extern "C" fn gr_momentum(sim: *const GrSimulation, px: *mut f64, py: *mut f64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_sim(sim, |g| {
+            require(px, "px")?;
+            require(py, "py")?;
+            let [x, y] = g.sim.momentum();
+            put(px, "px", x)?;
+            put(py, "py", y)
+        })
+    }
+}
+
+/// Stores the box sides in `*lx`, `*ly`.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; the out-pointers writable.
+#[no_mangle]
+pub unsafe extern "C" fn gr_box_size(sim: *const GrSimulation, lx: *mut f64, ly: *mut f64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_sim(sim, |g| {
+            require(lx, "lx")?;
+            require(ly, "ly")?;
+            let [x, y] = g.sim.box_size();
+            put(lx, "lx", x)?;
+            put(ly, "ly", y)
+        })
+    }
+}
+
+/// Stores the number of cells along each side of the engine's cell grid.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; the out-pointers writable.
+#[no_mangle]
+pub unsafe extern "C" fn gr_cells(sim: *const GrSimulation, mx: *mut u32, my: *mut u32) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_sim(sim, |g| {
+            require(mx, "mx")?;
+            require(my, "my")?;
+            let [x, y] = g.sim.cells();
+            put(mx, "mx", x)?;
+            put(my, "my", y)
+        })
+    }
+}
+
+/// Copies the positions at the observation time, wrapped into the box, into `buf`
+/// as `2N` doubles `x0, y0, x1, y1, …` (disks in the host's order).
+///
+/// Size convention: `*written` receives the required length in doubles; with
+/// `buf == NULL` and `len == 0` nothing else happens; a `len` below it returns
+/// `GR_ERR_BUFFER_TOO_SMALL` and writes nothing.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; `buf` NULL (with `len == 0`) or
+/// `len` writable, aligned doubles; `written` a writable `size_t`.
+#[no_mangle]
+pub unsafe extern "C" fn gr_positions(
+    sim: *const GrSimulation,
+    buf: *mut f64,
+    len: usize,
+    written: *mut usize,
+) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_sim(sim, |s| {
+            output(buf, len, written, "buf", 2 * s.sim.n(), |out| {
+                for (o, p) in out.chunks_exact_mut(2).zip(s.sim.positions()) {
+                    o.copy_from_slice(&p);
+                }
+            })
+        })
+    }
+}
+
+/// Copies the velocities into `buf` as `2N` doubles `vx0, vy0, vx1, vy1, …`.
+///
+/// Size convention: `*written` receives the required length in doubles; with
+/// `buf == NULL` and `len == 0` nothing else happens; a `len` below it returns
+/// `GR_ERR_BUFFER_TOO_SMALL` and writes nothing.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; `buf` NULL (with `len == 0`) or
+/// `len` writable, aligned doubles; `written` a writable `size_t`.
+#[no_mangle]
+pub unsafe extern "C" fn gr_velocities(
+    sim: *const GrSimulation,
+    buf: *mut f64,
+    len: usize,
+    written: *mut usize,
+) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_sim(sim, |s| {
+            output(buf, len, written, "buf", 2 * s.sim.n(), |out| {
+                for (o, v) in out.chunks_exact_mut(2).zip(s.sim.velocities()) {
+                    o.copy_from_slice(&v);
+                }
+            })
+        })
+    }
+}
+
+/// Copies the diameters into `buf` as `N` doubles.
+///
+/// Size convention: `*written` receives the required length in doubles; with
+/// `buf == NULL` and `len == 0` nothing else happens; a `len` below it returns
+/// `GR_ERR_BUFFER_TOO_SMALL` and writes nothing.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; `buf` NULL (with `len == 0`) or
+/// `len` writable, aligned doubles; `written` a writable `size_t`.
+#[no_mangle]
+pub unsafe extern "C" fn gr_diameters(
+    sim: *const GrSimulation,
+    buf: *mut f64,
+    len: usize,
+    written: *mut usize,
+) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_sim(sim, |s| {
+            output(buf, len, written, "buf", s.sim.n(), |out| {
+                out.copy_from_slice(&s.sim.diameters())
+            })
+        })
+    }
+}
+
+/// Copies the masses into `buf` as `N` doubles.
+///
+/// Size convention: `*written` receives the required length in doubles; with
+/// `buf == NULL` and `len == 0` nothing else happens; a `len` below it returns
+/// `GR_ERR_BUFFER_TOO_SMALL` and writes nothing.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; `buf` NULL (with `len == 0`) or
+/// `len` writable, aligned doubles; `written` a writable `size_t`.
+#[no_mangle]
+pub unsafe extern "C" fn gr_masses(
+    sim: *const GrSimulation,
+    buf: *mut f64,
+    len: usize,
+    written: *mut usize,
+) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_sim(sim, |s| {
+            output(buf, len, written, "buf", s.sim.n(), |out| {
+                out.copy_from_slice(&s.sim.masses())
+            })
+        })
+    }
+}

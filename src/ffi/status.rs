@@ -1,0 +1,111 @@
+//! Status codes and the other integer constants of the ABI.
+//!
+//! The values are part of the ABI: they are never changed or reused, and new ones
+//! are only appended.
+
+use std::ffi::c_char;
+
+/// Success.
+pub const GR_OK: i32 = 0;
+
+/// Outcome: an inelastic collapse was detected (the collision rate diverged). The
+/// state is consistent; `gr_collapse_info` describes the collapse. The simulation may
+/// be inspected, checkpointed or continued (usually into another collapse report);
+/// the TC model (`t_c > 0`) lets a run continue through collapses.
+pub const GR_COLLAPSE: i32 = 1;
+/// Outcome: the call's event budget ran out before its target was reached. The state
+/// is consistent and the call may be repeated.
+pub const GR_BUDGET_EXHAUSTED: i32 = 2;
+/// Outcome: no further collision can happen (e.g. N = 1, all disks at rest, or no
+/// collision among very many events). The state is consistent.
+pub const GR_NO_COLLISIONS: i32 = 3;
+/// Outcome: time stopped progressing without collisions in a way a clock rebase could
+/// not cure (a disk so fast that its cell crossings fall below the time resolution).
+pub const GR_STALLED: i32 = 4;
+
+/// Every error status is at least `GR_ERROR_BASE`; nonzero statuses below it are
+/// outcomes of a call that ran. After an error the call has changed nothing.
+pub const GR_ERROR_BASE: i32 = 100;
+/// Error: a required pointer argument (handle, array or out-parameter) was NULL.
+pub const GR_ERR_NULL_POINTER: i32 = 100;
+/// Error: an argument is out of range, NaN or infinite, an array has the wrong
+/// length, a disk lies outside the box, or the call does not apply to this handle
+/// (e.g. a lattice setting on a scene of host-given disks).
+pub const GR_ERR_INVALID_ARGUMENT: i32 = 101;
+/// Error: two disks overlap, or the disks do not fit on the requested regular array
+/// without overlapping.
+pub const GR_ERR_OVERLAP: i32 = 102;
+/// Error: the caller's buffer is too small. The required length was stored in
+/// `*written`; nothing else was written.
+pub const GR_ERR_BUFFER_TOO_SMALL: i32 = 103;
+/// Error: the checkpoint bytes are corrupt (bad magic bytes, checksum mismatch, or an
+/// impossible state inside).
+pub const GR_ERR_CHECKPOINT_CORRUPT: i32 = 104;
+/// Error: the checkpoint bytes end before the checkpoint does.
+pub const GR_ERR_CHECKPOINT_TRUNCATED: i32 = 105;
+/// Error: the checkpoint was written in a format version this library cannot read.
+pub const GR_ERR_CHECKPOINT_VERSION: i32 = 106;
+/// Error: the host was compiled against an ABI version this library does not provide
+/// (see `gr_check_abi`).
+pub const GR_ERR_ABI_MISMATCH: i32 = 107;
+/// Error: an internal error (a Rust panic, caught at the boundary). A simulation
+/// handle whose call reported it is poisoned and should be destroyed.
+pub const GR_ERR_INTERNAL: i32 = 108;
+
+/// Restitution model: elastic collisions (r = 1); the value argument is ignored.
+pub const GR_LAW_ELASTIC: i32 = 0;
+/// Restitution model: contact-velocity model with coefficient r in [0, 1].
+pub const GR_LAW_CONTACT_VELOCITY: i32 = 1;
+/// Restitution model: momentum-exchange model with r_M in [0.5, 1] (r = 2 r_M - 1).
+pub const GR_LAW_MOMENTUM_EXCHANGE: i32 = 2;
+
+/// Lattice start on a square array (the paper's; area fractions up to 0.785).
+pub const GR_ARRAY_SQUARE: i32 = 0;
+/// Lattice start on a triangular (hexagonal) array (dense starts up to about 0.9).
+pub const GR_ARRAY_TRIANGULAR: i32 = 1;
+
+/// Event kind reported by `gr_step`: no event was processed.
+pub const GR_EVENT_NONE: i32 = 0;
+/// Event kind: two disks collided.
+pub const GR_EVENT_COLLISION: i32 = 1;
+/// Event kind: a disk moved into a neighbouring cell.
+pub const GR_EVENT_CELL_CROSSING: i32 = 2;
+/// Event kind: a disk's predicted collision was stale and was predicted afresh.
+pub const GR_EVENT_INVALIDATED: i32 = 3;
+
+/// Disk index meaning "no disk" (`SIZE_MAX`), e.g. the partner of a cell crossing.
+/// (cbindgen cannot spell `usize::MAX`: the header's `#define GR_NO_DISK SIZE_MAX`
+/// comes from `after_includes` in cbindgen.toml.)
+pub const GR_NO_DISK: usize = usize::MAX;
+
+/// The name and a one-line description of a status, as a static NUL-terminated
+/// string (never NULL; unknown values give a string saying so). The string is owned
+/// by the library and must not be freed.
+#[no_mangle]
+pub extern "C" fn gr_status_string(status: i32) -> *const c_char {
+    status_str(status).as_ptr()
+}
+
+pub(crate) fn status_str(status: i32) -> &'static std::ffi::CStr {
+    match status {
+        GR_OK => c"GR_OK: success",
+        GR_COLLAPSE => c"GR_COLLAPSE: inelastic collapse detected (state consistent)",
+        GR_BUDGET_EXHAUSTED => {
+            c"GR_BUDGET_EXHAUSTED: the event budget ran out before the target (state consistent)"
+        }
+        GR_NO_COLLISIONS => c"GR_NO_COLLISIONS: no further collision can happen (state consistent)",
+        GR_STALLED => c"GR_STALLED: time stopped progressing (state consistent)",
+        GR_ERR_NULL_POINTER => c"GR_ERR_NULL_POINTER: a required pointer argument was NULL",
+        GR_ERR_INVALID_ARGUMENT => c"GR_ERR_INVALID_ARGUMENT: an argument is invalid",
+        GR_ERR_OVERLAP => c"GR_ERR_OVERLAP: disks overlap",
+        GR_ERR_BUFFER_TOO_SMALL => c"GR_ERR_BUFFER_TOO_SMALL: the buffer is too small",
+        GR_ERR_CHECKPOINT_CORRUPT => c"GR_ERR_CHECKPOINT_CORRUPT: the checkpoint is corrupt",
+        GR_ERR_CHECKPOINT_TRUNCATED => c"GR_ERR_CHECKPOINT_TRUNCATED: the checkpoint is truncated",
+        GR_ERR_CHECKPOINT_VERSION => {
+            c"GR_ERR_CHECKPOINT_VERSION: unsupported checkpoint format version"
+        }
+        GR_ERR_ABI_MISMATCH => c"GR_ERR_ABI_MISMATCH: the host expects another ABI version",
+        GR_ERR_INTERNAL => c"GR_ERR_INTERNAL: internal error (a panic was caught)",
+        _ => c"unknown libgranular status",
+    }
+}

@@ -1,0 +1,503 @@
+//! The hosts: the C, C++ and Fortran drivers in examples/ and the C bad-input program
+//! in tests/c/ are compiled against both the static and the shared library and run.
+//! Every driver must print exactly the state hash that the Rust API gives for the same
+//! scene, whatever its chunking and with a checkpoint/restore in the middle; the C
+//! programs (and the others) must run clean under valgrind; a C host must build with
+//! `cc host.c $(pkg-config --cflags --libs granular)`.
+//!
+//! The library is built once by a nested `cargo rustc --release --lib` in
+//! `target/abi` (the outer `cargo test` holds the main target directory). A missing
+//! compiler, valgrind or pkg-config makes a test print a loud SKIP and pass, unless
+//! `GRANULAR_REQUIRE_HOSTS=1` (set by .ci/run), which makes it fail.
+
+use granular::{Restitution, Scene, Simulation};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::OnceLock;
+
+const COLLISIONS: u64 = 100_000;
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn abi_dir() -> PathBuf {
+    root().join("target/abi")
+}
+
+/// The drivers' scene through the Rust API.
+fn driver_scene() -> Scene {
+    Scene::lattice(2500, 0.25)
+        .seed(42)
+        .thermalise(5.0)
+        .restitution(Restitution::MomentumExchange(0.9))
+}
+
+/// The state hash the Rust API gives after the drivers' run.
+fn expected_hash() -> &'static str {
+    static H: OnceLock<String> = OnceLock::new();
+    H.get_or_init(|| {
+        let mut sim = Simulation::new(&driver_scene()).expect("valid scene");
+        assert_eq!(
+            sim.advance_collisions(COLLISIONS),
+            granular::Outcome::Reached
+        );
+        format!("{:016x}", sim.state_hash())
+    })
+}
+
+fn require_hosts() -> bool {
+    std::env::var("GRANULAR_REQUIRE_HOSTS").is_ok_and(|v| v == "1")
+}
+
+/// Reports a missing tool: a loud SKIP (written past the test harness's output
+/// capture), or a failure under GRANULAR_REQUIRE_HOSTS=1.
+fn missing(tool: &str, test: &str) {
+    if require_hosts() {
+        panic!("{test}: `{tool}` is not available, and GRANULAR_REQUIRE_HOSTS=1 requires it");
+    }
+    let banner = "!".repeat(78);
+    let _ = writeln!(
+        std::io::stderr(),
+        "\n{banner}\nSKIP {test}: `{tool}` not found; this host is NOT tested here \
+         (install it, or set GRANULAR_REQUIRE_HOSTS=1 to make this a failure)\n{banner}"
+    );
+}
+
+/// The command for a tool, if it runs: `$GRANULAR_<VAR>`, else `$<VAR>` (e.g. `CC`),
+/// else the default.
+fn tool(var: &str, default: &str) -> Option<String> {
+    let name = std::env::var(format!("GRANULAR_{var}"))
+        .or_else(|_| std::env::var(var))
+        .unwrap_or_else(|_| default.to_string());
+    let ok = Command::new(&name)
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    ok.then_some(name)
+}
+
+fn run(cmd: &mut Command) -> Output {
+    let out = cmd
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {cmd:?}: {e}"));
+    assert!(
+        out.status.success(),
+        "{cmd:?} failed ({}):\n--- stdout\n{}\n--- stderr\n{}",
+        out.status,
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// The built library: its directory and the static library's native dependencies.
+struct Lib {
+    dir: PathBuf,
+    native: Vec<String>,
+}
+
+fn lib() -> &'static Lib {
+    static LIB: OnceLock<Lib> = OnceLock::new();
+    LIB.get_or_init(|| {
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        let out = run(Command::new(cargo)
+            .args(["rustc", "--release", "--lib", "--target-dir"])
+            .arg(abi_dir())
+            .args(["--", "--print", "native-static-libs"])
+            .current_dir(root()));
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        let native = stderr
+            .lines()
+            .find_map(|l| l.split("native-static-libs:").nth(1))
+            .expect("rustc prints the static library's native libs")
+            .split_whitespace()
+            .map(String::from)
+            .collect();
+        let _ = std::fs::remove_dir_all(abi_dir().join("hosts"));
+        let dir = abi_dir().join("release");
+        for f in ["libgranular.a", "libgranular.so"] {
+            assert!(
+                dir.join(f).is_file(),
+                "{f} was not built in {}",
+                dir.display()
+            );
+        }
+        Lib { dir, native }
+    })
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Link {
+    Static,
+    Shared,
+}
+
+/// Linker arguments for a link kind.
+fn link_args(link: Link) -> Vec<String> {
+    let l = lib();
+    match link {
+        Link::Static => {
+            let mut v = vec![l.dir.join("libgranular.a").display().to_string()];
+            v.extend(l.native.iter().cloned());
+            v
+        }
+        Link::Shared => vec![
+            format!("-L{}", l.dir.display()),
+            "-lgranular".into(),
+            format!("-Wl,-rpath,{}", l.dir.display()),
+        ],
+    }
+}
+
+/// A fresh build directory (tests run in parallel: never share one).
+fn out_dir(name: &str) -> PathBuf {
+    static COUNT: AtomicUsize = AtomicUsize::new(0);
+    let k = COUNT.fetch_add(1, Ordering::Relaxed);
+    lib(); // which clears the hosts of earlier runs first
+    let d = abi_dir().join("hosts").join(format!("{name}-{k}"));
+    std::fs::create_dir_all(&d).expect("host build directory");
+    d
+}
+
+/// Compiles a host; returns the executable.
+fn compile(compiler: &str, flags: &[&str], sources: &[&str], link: Link, name: &str) -> PathBuf {
+    let dir = out_dir(&format!("{name}-{link:?}").to_lowercase());
+    let exe = dir.join(name);
+    let mut cmd = Command::new(compiler);
+    cmd.args(flags)
+        .arg(format!("-I{}", root().join("include").display()))
+        .args(sources.iter().map(|s| root().join(s)))
+        .args(link_args(link))
+        .arg("-o")
+        .arg(&exe)
+        .current_dir(&dir);
+    if compiler.contains("fortran") {
+        cmd.arg(format!("-J{}", dir.display()));
+    }
+    run(&mut cmd);
+    exe
+}
+
+/// Runs a driver and returns the hash and collision count it printed last.
+fn drive(exe: &Path, args: &[&str], valgrind: Option<&str>) -> (String, u64, String) {
+    let mut cmd = match valgrind {
+        Some(v) => {
+            let mut c = Command::new(v);
+            c.args([
+                "--error-exitcode=1",
+                "--leak-check=full",
+                "--errors-for-leak-kinds=definite,indirect",
+                "-q",
+            ])
+            .arg(exe);
+            c
+        }
+        None => Command::new(exe),
+    };
+    // The static hosts must not need the shared library.
+    cmd.args(args).env_remove("LD_LIBRARY_PATH");
+    let out = run(&mut cmd);
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    let field = |key: &str| {
+        text.lines()
+            .rfind(|l| l.starts_with(key))
+            .and_then(|l| l.split_whitespace().nth(1))
+            .unwrap_or_else(|| panic!("{} printed no `{key}` line:\n{text}", exe.display()))
+            .to_string()
+    };
+    let hash = field("hash").to_lowercase();
+    let ncol = field("collisions").parse().expect("collision count");
+    (hash, ncol, text)
+}
+
+const VARIANTS: &[&[&str]] = &[
+    &[],
+    &["--chunks", "1"],
+    &["--chunks", "7", "--checkpoint-after", "3"],
+    &["--chunks", "3", "--checkpoint-after", "1"],
+];
+
+fn check_host(compiler: &str, flags: &[&str], sources: &[&str], name: &str) {
+    let want = expected_hash();
+    for link in [Link::Static, Link::Shared] {
+        let exe = compile(compiler, flags, sources, link, name);
+        for args in VARIANTS {
+            let (hash, ncol, text) = drive(&exe, args, None);
+            assert_eq!(ncol, COLLISIONS, "{name} {link:?} {args:?}:\n{text}");
+            assert_eq!(
+                hash, want,
+                "{name} ({link:?} library, {args:?}) printed another state hash than the \
+                 Rust API:\n{text}"
+            );
+        }
+    }
+}
+
+const C_FLAGS: &[&str] = &[
+    "-std=c11",
+    "-O2",
+    "-Wall",
+    "-Wextra",
+    "-pedantic",
+    "-Werror",
+];
+const CXX_FLAGS: &[&str] = &[
+    "-std=c++17",
+    "-O2",
+    "-Wall",
+    "-Wextra",
+    "-pedantic",
+    "-Werror",
+];
+const F_FLAGS: &[&str] = &["-std=f2008", "-O2", "-Wall", "-Wextra", "-Werror"];
+
+#[test]
+fn rust_reference_is_independent_of_chunking_and_checkpoints() {
+    let mut sim = Simulation::new(&driver_scene()).unwrap();
+    for _ in 0..7 {
+        sim.advance_collisions(COLLISIONS / 10);
+    }
+    let mut sim = Simulation::restore(&sim.checkpoint()).unwrap();
+    sim.advance_collisions(COLLISIONS - 7 * (COLLISIONS / 10));
+    assert_eq!(format!("{:016x}", sim.state_hash()), expected_hash());
+}
+
+#[test]
+fn c_host_prints_the_rust_hash_with_static_and_shared_library() {
+    let Some(cc) = tool("CC", "cc") else {
+        return missing("cc", "c_host");
+    };
+    check_host(&cc, C_FLAGS, &["examples/c/driver.c"], "c_driver");
+}
+
+#[test]
+fn cpp_host_prints_the_rust_hash_with_static_and_shared_library() {
+    let Some(cxx) = tool("CXX", "c++") else {
+        return missing("c++", "cpp_host");
+    };
+    let flags: Vec<String> = CXX_FLAGS
+        .iter()
+        .map(|s| s.to_string())
+        .chain([format!("-I{}", root().join("bindings/cpp").display())])
+        .collect();
+    let flags: Vec<&str> = flags.iter().map(String::as_str).collect();
+    check_host(&cxx, &flags, &["examples/cpp/driver.cpp"], "cpp_driver");
+}
+
+#[test]
+fn fortran_host_prints_the_rust_hash_with_static_and_shared_library() {
+    let Some(fc) = tool("FC", "gfortran") else {
+        return missing("gfortran", "fortran_host");
+    };
+    check_host(
+        &fc,
+        F_FLAGS,
+        &[
+            "bindings/fortran/granular.f90",
+            "examples/fortran/driver.f90",
+        ],
+        "fortran_driver",
+    );
+}
+
+fn bad_input(link: Link) -> Option<PathBuf> {
+    let cc = tool("CC", "cc")?;
+    let mut flags = C_FLAGS.to_vec();
+    flags.push("-g");
+    let exe = compile(&cc, &flags, &["tests/c/bad_input.c"], link, "bad_input");
+    Some(exe)
+}
+
+fn check_bad_input_output(out: &str) {
+    let last = out.lines().last().unwrap_or("");
+    assert!(
+        last.starts_with("bad_input: ") && last.ends_with(" passed, 0 failed"),
+        "bad_input reported failures:\n{out}"
+    );
+    let passed: u32 = last
+        .split_whitespace()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0);
+    assert!(passed > 300, "bad_input ran too few checks:\n{out}");
+}
+
+#[test]
+fn c_bad_input_program_gets_documented_statuses() {
+    for link in [Link::Static, Link::Shared] {
+        let Some(exe) = bad_input(link) else {
+            return missing("cc", "bad_input");
+        };
+        let out = run(&mut Command::new(&exe));
+        check_bad_input_output(&String::from_utf8_lossy(&out.stdout));
+    }
+}
+
+#[test]
+fn hosts_run_clean_under_valgrind() {
+    let Some(valgrind) = tool("VALGRIND", "valgrind") else {
+        return missing("valgrind", "valgrind");
+    };
+    let Some(cc) = tool("CC", "cc") else {
+        return missing("cc", "valgrind");
+    };
+    let want = expected_hash();
+    let short = ["--chunks", "3", "--checkpoint-after", "2"];
+    for link in [Link::Static, Link::Shared] {
+        let exe = compile(&cc, C_FLAGS, &["examples/c/driver.c"], link, "c_driver");
+        let (hash, _, text) = drive(&exe, &short, Some(&valgrind));
+        assert_eq!(hash, want, "C driver under valgrind ({link:?}):\n{text}");
+        let exe = bad_input(link).expect("cc");
+        let out = run(Command::new(&valgrind)
+            .args([
+                "--error-exitcode=1",
+                "--leak-check=full",
+                "--errors-for-leak-kinds=definite,indirect",
+                "-q",
+            ])
+            .arg(&exe));
+        check_bad_input_output(&String::from_utf8_lossy(&out.stdout));
+    }
+    if let Some(cxx) = tool("CXX", "c++") {
+        let inc = format!("-I{}", root().join("bindings/cpp").display());
+        let mut flags = CXX_FLAGS.to_vec();
+        flags.push(&inc);
+        let exe = compile(
+            &cxx,
+            &flags,
+            &["examples/cpp/driver.cpp"],
+            Link::Shared,
+            "cpp_driver",
+        );
+        let (hash, _, text) = drive(&exe, &short, Some(&valgrind));
+        assert_eq!(hash, want, "C++ driver under valgrind:\n{text}");
+    }
+    if let Some(fc) = tool("FC", "gfortran") {
+        let sources = [
+            "bindings/fortran/granular.f90",
+            "examples/fortran/driver.f90",
+        ];
+        let exe = compile(&fc, F_FLAGS, &sources, Link::Shared, "fortran_driver");
+        let (hash, _, text) = drive(&exe, &short, Some(&valgrind));
+        assert_eq!(hash, want, "Fortran driver under valgrind:\n{text}");
+    }
+}
+
+#[test]
+fn a_c_host_builds_with_pkg_config() {
+    let Some(pkg_config) = tool("PKG_CONFIG", "pkg-config") else {
+        return missing("pkg-config", "pkg_config");
+    };
+    let Some(cc) = tool("CC", "cc") else {
+        return missing("cc", "pkg_config");
+    };
+    let l = lib();
+    let pc_dir = out_dir("pkgconfig");
+    run(Command::new("sh")
+        .arg(root().join("bindings/pkgconfig/generate.sh"))
+        .arg("--libdir")
+        .arg(&l.dir)
+        .arg("--out")
+        .arg(&pc_dir));
+
+    // The static library's native dependencies, as rustc reports them, are in the .pc.
+    let pc = std::fs::read_to_string(pc_dir.join("granular-static.pc")).unwrap();
+    for lib in &l.native {
+        assert!(
+            pc.split_whitespace().any(|w| w == lib),
+            "granular-static.pc lacks the native library {lib} (rustc now needs {:?}); \
+             update bindings/pkgconfig/generate.sh",
+            l.native
+        );
+    }
+    let version = run(Command::new(&pkg_config)
+        .args(["--modversion", "granular"])
+        .env("PKG_CONFIG_PATH", &pc_dir));
+    assert_eq!(
+        String::from_utf8_lossy(&version.stdout).trim(),
+        env!("CARGO_PKG_VERSION")
+    );
+
+    let want = expected_hash();
+    for (package, extra) in [
+        ("granular", ""),
+        ("granular-static", ""),
+        ("granular", " --static"),
+    ] {
+        let exe = pc_dir.join(format!("driver-{package}{}", extra.replace(' ', "")));
+        // Exactly the documented line: cc host.c $(pkg-config --cflags --libs granular)
+        let line = format!(
+            "{cc} {} -o {} $({pkg_config}{extra} --cflags --libs {package})",
+            root().join("examples/c/driver.c").display(),
+            exe.display()
+        );
+        run(Command::new("sh")
+            .args(["-c", &line])
+            .env("PKG_CONFIG_PATH", &pc_dir));
+        let (hash, _, text) = drive(&exe, &["--chunks", "2"], None);
+        assert_eq!(hash, want, "{line}:\n{text}");
+    }
+}
+
+/// The Fortran module mirrors every integer constant of the header.
+#[test]
+fn fortran_constants_match_the_header() {
+    let header = std::fs::read_to_string(root().join("include/granular.h")).unwrap();
+    let module = std::fs::read_to_string(root().join("bindings/fortran/granular.f90")).unwrap();
+    let mut n = 0;
+    for line in header.lines() {
+        let mut w = line.split_whitespace();
+        let (Some("#define"), Some(name), Some(value)) = (w.next(), w.next(), w.next()) else {
+            continue;
+        };
+        let Ok(value) = value.parse::<i64>() else {
+            continue; // GR_NO_DISK = SIZE_MAX: the Fortran wrappers map it to disk 0
+        };
+        let decl = module
+            .lines()
+            .find(|l| l.contains("parameter") && l.contains(&format!(":: {name} =")))
+            .unwrap_or_else(|| panic!("granular.f90 lacks the constant {name}"));
+        let f: i64 = decl
+            .split('=')
+            .nth(1)
+            .and_then(|s| s.trim().parse().ok())
+            .unwrap_or_else(|| panic!("cannot read {decl}"));
+        assert_eq!(
+            f, value,
+            "{name} differs between granular.h and granular.f90"
+        );
+        n += 1;
+    }
+    assert!(n >= 25, "only {n} constants compared");
+}
+
+/// The shared library exports exactly the header's functions.
+#[test]
+fn the_shared_library_exports_exactly_the_headers_functions() {
+    let Some(nm) = tool("NM", "nm") else {
+        return missing("nm", "exports");
+    };
+    let out = run(Command::new(nm)
+        .args(["-D", "--defined-only"])
+        .arg(lib().dir.join("libgranular.so")));
+    let mut exported: Vec<String> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter_map(|l| l.split_whitespace().nth(2).map(String::from))
+        .collect();
+    let header = std::fs::read_to_string(root().join("include/granular.h")).unwrap();
+    let mut declared: Vec<String> = header
+        .lines()
+        .filter(|l| !l.starts_with(' ') && l.trim_end().ends_with(");"))
+        .filter_map(|l| {
+            let name = l.split('(').next()?.rsplit([' ', '*']).next()?;
+            name.starts_with("gr_").then(|| name.to_string())
+        })
+        .collect();
+    exported.sort();
+    declared.sort();
+    assert!(declared.len() > 40, "{declared:?}");
+    assert_eq!(exported, declared);
+}
