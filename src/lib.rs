@@ -45,6 +45,7 @@ mod species;
 
 #[cfg(feature = "std")]
 pub mod ffi;
+pub mod observe;
 
 pub use checkpoint::FORMAT_VERSION as CHECKPOINT_VERSION;
 pub use engine::{CollapseInfo, Counters, Event, Outcome};

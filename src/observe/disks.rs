@@ -1,0 +1,344 @@
+//! The plain data every metric reads: disk centres in a periodic box, and their
+//! diameters; validated once, borrowed by every metric.
+
+use super::error::ObserveError;
+
+/// One value for every disk, or one per disk (diameters, masses, radii).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PerDisk<'a> {
+    /// The same value for all disks.
+    All(f64),
+    /// One value per disk, in the order of the positions.
+    Each(&'a [f64]),
+}
+
+impl<'a> PerDisk<'a> {
+    /// The value of disk `i`.
+    #[inline(always)]
+    pub fn get(&self, i: usize) -> f64 {
+        match *self {
+            PerDisk::All(v) => v,
+            PerDisk::Each(v) => v[i],
+        }
+    }
+
+    /// The largest value (the value itself for [`PerDisk::All`]); NaN-free input assumed.
+    pub fn max(&self) -> f64 {
+        match *self {
+            PerDisk::All(v) => v,
+            PerDisk::Each(v) => v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        }
+    }
+
+    /// The arithmetic mean (NaN for an empty slice).
+    pub fn mean(&self) -> f64 {
+        match *self {
+            PerDisk::All(v) => v,
+            PerDisk::Each(v) => v.iter().sum::<f64>() / v.len() as f64,
+        }
+    }
+
+    /// Checks that there is one value per disk (for [`PerDisk::Each`]) and that
+    /// every value is finite and passes `ok`.
+    pub(crate) fn validate(
+        &self,
+        name: &'static str,
+        n: usize,
+        ok: impl Fn(f64) -> bool,
+    ) -> Result<(), ObserveError> {
+        match *self {
+            PerDisk::All(v) => {
+                if v.is_finite() && ok(v) {
+                    Ok(())
+                } else {
+                    Err(ObserveError::InvalidParameter {
+                        name,
+                        value: v,
+                        allowed: "finite and > 0",
+                    })
+                }
+            }
+            PerDisk::Each(values) => {
+                if values.len() != n {
+                    return Err(ObserveError::LengthMismatch {
+                        name,
+                        len: values.len(),
+                        expected: n,
+                    });
+                }
+                match values.iter().position(|&v| !(v.is_finite() && ok(v))) {
+                    Some(index) => Err(ObserveError::InvalidDisk {
+                        index,
+                        what: name,
+                        value: values[index],
+                    }),
+                    None => Ok(()),
+                }
+            }
+        }
+    }
+}
+
+impl From<f64> for PerDisk<'_> {
+    fn from(v: f64) -> Self {
+        PerDisk::All(v)
+    }
+}
+impl<'a> From<&'a [f64]> for PerDisk<'a> {
+    fn from(v: &'a [f64]) -> Self {
+        PerDisk::Each(v)
+    }
+}
+impl<'a> From<&'a alloc::vec::Vec<f64>> for PerDisk<'a> {
+    fn from(v: &'a alloc::vec::Vec<f64>) -> Self {
+        PerDisk::Each(v)
+    }
+}
+
+/// A configuration of disks in a doubly periodic box, borrowed and validated:
+/// N ≥ 1 centres inside [0, Lx) × [0, Ly), finite positive box sides and diameters.
+/// Overlaps are allowed (an ideal-gas configuration is a valid input).
+///
+/// Every metric computes the displacement from disk i to disk j as
+/// `(minimum_image(x_j − x_i, Lx), minimum_image(y_j − y_i, Ly))` and the squared
+/// distance as `dx·dx + dy·dy`, in that order, so an independent O(N²) reference
+/// written the same way reproduces every count bit for bit.
+#[derive(Clone, Copy, Debug)]
+pub struct Disks<'a> {
+    positions: &'a [[f64; 2]],
+    box_size: [f64; 2],
+    diameters: PerDisk<'a>,
+    max_diameter: f64,
+}
+
+impl<'a> Disks<'a> {
+    /// Validates and wraps the data. `diameters` is a number (all alike) or a slice
+    /// with one diameter per disk.
+    pub fn new(
+        positions: &'a [[f64; 2]],
+        box_size: [f64; 2],
+        diameters: impl Into<PerDisk<'a>>,
+    ) -> Result<Disks<'a>, ObserveError> {
+        let diameters = diameters.into();
+        check_box(box_size)?;
+        check_positions(positions, box_size)?;
+        diameters.validate("diameter", positions.len(), |d| d > 0.0)?;
+        Ok(Disks {
+            positions,
+            box_size,
+            diameters,
+            max_diameter: diameters.max(),
+        })
+    }
+
+    /// Number of disks N.
+    pub fn n(&self) -> usize {
+        self.positions.len()
+    }
+    /// The centres.
+    pub fn positions(&self) -> &'a [[f64; 2]] {
+        self.positions
+    }
+    /// Box sides (Lx, Ly).
+    pub fn box_size(&self) -> [f64; 2] {
+        self.box_size
+    }
+    /// Box area A = Lx·Ly.
+    pub fn area(&self) -> f64 {
+        self.box_size[0] * self.box_size[1]
+    }
+    /// The diameters.
+    pub fn diameters(&self) -> PerDisk<'a> {
+        self.diameters
+    }
+    /// Diameter of disk `i`.
+    #[inline(always)]
+    pub fn diameter(&self, i: usize) -> f64 {
+        self.diameters.get(i)
+    }
+    /// The largest diameter.
+    pub fn max_diameter(&self) -> f64 {
+        self.max_diameter
+    }
+    /// The mean diameter.
+    pub fn mean_diameter(&self) -> f64 {
+        self.diameters.mean()
+    }
+    /// Number density n = N / A.
+    pub fn number_density(&self) -> f64 {
+        self.n() as f64 / self.area()
+    }
+    /// Area fraction ν = Σ π σ_i² / (4 A) (overlaps not subtracted).
+    pub fn area_fraction(&self) -> f64 {
+        let s: f64 = match self.diameters {
+            PerDisk::All(d) => self.n() as f64 * d * d,
+            PerDisk::Each(d) => d.iter().map(|d| d * d).sum(),
+        };
+        core::f64::consts::PI * s / (4.0 * self.area())
+    }
+    /// Half the smaller box side: every distance a metric looks out to must be below it.
+    pub fn half_min_side(&self) -> f64 {
+        0.5 * self.box_size[0].min(self.box_size[1])
+    }
+    /// `Ok` if `value < half_min_side()`, else [`ObserveError::RangeTooLarge`].
+    pub(crate) fn check_range(&self, what: &'static str, value: f64) -> Result<(), ObserveError> {
+        let limit = self.half_min_side();
+        if value < limit {
+            Ok(())
+        } else {
+            Err(ObserveError::RangeTooLarge { what, value, limit })
+        }
+    }
+}
+
+/// The displacement `d` (a difference of two coordinates inside [0, L)) reduced to
+/// the nearest periodic image: `d − L` if `d > L/2`, `d + L` if `d < −L/2`, else `d`.
+#[inline(always)]
+pub fn minimum_image(d: f64, side: f64) -> f64 {
+    let half = 0.5 * side;
+    if d > half {
+        d - side
+    } else if d < -half {
+        d + side
+    } else {
+        d
+    }
+}
+
+/// As [`minimum_image`], also returning the image shift k ∈ {−1, 0, 1} such that
+/// the result is `d + k·L`.
+#[inline(always)]
+pub(crate) fn minimum_image_shift(d: f64, side: f64) -> (f64, i32) {
+    let half = 0.5 * side;
+    if d > half {
+        (d - side, -1)
+    } else if d < -half {
+        (d + side, 1)
+    } else {
+        (d, 0)
+    }
+}
+
+/// Wraps coordinates into [0, Lx) × [0, Ly) (for configurations from other codes,
+/// whose centres may be unwrapped). Non-finite coordinates are left as they are
+/// (and rejected later by [`Disks::new`]).
+pub fn wrap_into_box(positions: &mut [[f64; 2]], box_size: [f64; 2]) {
+    for p in positions.iter_mut() {
+        for a in 0..2 {
+            p[a] = wrap(p[a], box_size[a]);
+        }
+    }
+}
+
+/// x mod L in [0, L).
+pub(crate) fn wrap(x: f64, l: f64) -> f64 {
+    if !x.is_finite() || (0.0..l).contains(&x) {
+        return x;
+    }
+    let w = x - l * libm::floor(x / l);
+    if w >= l || w < 0.0 {
+        // x/l rounded up to an integer although x is just below a multiple of l.
+        if w >= l {
+            0.0
+        } else {
+            f64_below(l)
+        }
+    } else {
+        w
+    }
+}
+
+/// The largest double below a positive finite `l`.
+pub(crate) fn f64_below(l: f64) -> f64 {
+    f64::from_bits(l.to_bits() - 1)
+}
+
+pub(crate) fn check_box(box_size: [f64; 2]) -> Result<(), ObserveError> {
+    if box_size.iter().all(|&l| l.is_finite() && l > 0.0) {
+        Ok(())
+    } else {
+        Err(ObserveError::InvalidBox { box_size })
+    }
+}
+
+pub(crate) fn check_positions(
+    positions: &[[f64; 2]],
+    box_size: [f64; 2],
+) -> Result<(), ObserveError> {
+    if positions.is_empty() {
+        return Err(ObserveError::Empty { what: "positions" });
+    }
+    for (index, p) in positions.iter().enumerate() {
+        for (a, &x) in p.iter().enumerate() {
+            if !x.is_finite() {
+                return Err(ObserveError::InvalidDisk {
+                    index,
+                    what: "position",
+                    value: x,
+                });
+            }
+            if !(0.0..box_size[a]).contains(&x) {
+                return Err(ObserveError::OutsideBox {
+                    index,
+                    position: *p,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wrap_lands_in_box() {
+        for &(x, l) in &[
+            (-1e-18, 1.0),
+            (1.0, 1.0),
+            (2.5, 1.0),
+            (-3.25, 0.5),
+            (0.3, 1.0),
+        ] {
+            let w = wrap(x, l);
+            assert!((0.0..l).contains(&w), "{x} mod {l} = {w}");
+        }
+        assert_eq!(minimum_image(0.75, 1.0), -0.25);
+        assert_eq!(minimum_image(-0.75, 1.0), 0.25);
+        assert_eq!(minimum_image(0.5, 1.0), 0.5);
+        assert_eq!(minimum_image_shift(0.75, 1.0), (-0.25, -1));
+    }
+
+    #[test]
+    fn disks_validate() {
+        let p = [[0.1, 0.2], [0.9, 0.5]];
+        assert!(Disks::new(&p, [1.0, 1.0], 0.1).is_ok());
+        assert!(matches!(
+            Disks::new(&[], [1.0, 1.0], 0.1),
+            Err(ObserveError::Empty { .. })
+        ));
+        assert!(matches!(
+            Disks::new(&p, [1.0, f64::NAN], 0.1),
+            Err(ObserveError::InvalidBox { .. })
+        ));
+        assert!(matches!(
+            Disks::new(&[[1.0, 0.5]], [1.0, 1.0], 0.1),
+            Err(ObserveError::OutsideBox { index: 0, .. })
+        ));
+        assert!(matches!(
+            Disks::new(&p, [1.0, 1.0], -0.1),
+            Err(ObserveError::InvalidParameter { .. })
+        ));
+        let d = [0.1];
+        assert!(matches!(
+            Disks::new(&p, [1.0, 1.0], &d[..]),
+            Err(ObserveError::LengthMismatch { .. })
+        ));
+        let d = [0.1, 0.0];
+        assert!(matches!(
+            Disks::new(&p, [1.0, 1.0], &d[..]),
+            Err(ObserveError::InvalidDisk { index: 1, .. })
+        ));
+    }
+}

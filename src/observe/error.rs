@@ -1,0 +1,142 @@
+//! Why an observable refused its input.
+
+use core::fmt;
+
+/// Why a measurement could not be made. Every metric validates its arguments
+/// before it touches the data and names what is wrong.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ObserveError {
+    /// An input that must not be empty is empty (e.g. no disks, no bullets, no bins).
+    Empty {
+        /// What is empty.
+        what: &'static str,
+    },
+    /// A box side is NaN, infinite or not positive.
+    InvalidBox {
+        /// The box sides given.
+        box_size: [f64; 2],
+    },
+    /// Two arrays that must have one entry per disk differ in length.
+    LengthMismatch {
+        /// The array's name.
+        name: &'static str,
+        /// Its length.
+        len: usize,
+        /// The length expected (the number of disks).
+        expected: usize,
+    },
+    /// A per-disk value is NaN, infinite or out of range.
+    InvalidDisk {
+        /// The disk's index.
+        index: usize,
+        /// Which quantity (position, velocity, diameter, mass, radius).
+        what: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A disk centre lies outside [0, Lx) × [0, Ly) (see [`wrap_into_box`](super::wrap_into_box)).
+    OutsideBox {
+        /// The disk's index.
+        index: usize,
+        /// Its centre.
+        position: [f64; 2],
+    },
+    /// A scalar parameter is NaN, infinite or outside its allowed range.
+    InvalidParameter {
+        /// The parameter's name.
+        name: &'static str,
+        /// The offending value.
+        value: f64,
+        /// The allowed range, in words.
+        allowed: &'static str,
+    },
+    /// A distance the metric must look out to is not below half the smaller box
+    /// side, so periodic images would be counted twice.
+    RangeTooLarge {
+        /// Which distance (e.g. "neighbourhood radius R = ασ").
+        what: &'static str,
+        /// Its value.
+        value: f64,
+        /// Half the smaller box side; the value must be below it.
+        limit: f64,
+    },
+    /// Too few disks for the quantity (e.g. a temperature needs N ≥ 2).
+    TooFewDisks {
+        /// Disks given.
+        n: usize,
+        /// Disks needed.
+        needed: usize,
+    },
+    /// Two time-series samples do not bound a window: the later one is not later,
+    /// or they belong to different systems (N or box differ).
+    InvalidWindow {
+        /// Why, in words.
+        why: &'static str,
+    },
+}
+
+impl fmt::Display for ObserveError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ObserveError::Empty { what } => write!(f, "{what} must not be empty"),
+            ObserveError::InvalidBox { box_size } => write!(
+                f,
+                "box sides ({}, {}) are invalid: both must be finite and > 0",
+                box_size[0], box_size[1]
+            ),
+            ObserveError::LengthMismatch {
+                name,
+                len,
+                expected,
+            } => write!(
+                f,
+                "array `{name}` has length {len}, expected {expected} (one per disk)"
+            ),
+            ObserveError::InvalidDisk { index, what, value } => {
+                write!(f, "disk {index}: {what} = {value} is invalid")
+            }
+            ObserveError::OutsideBox { index, position } => write!(
+                f,
+                "disk {index}: centre ({}, {}) lies outside the box [0, Lx) x [0, Ly)",
+                position[0], position[1]
+            ),
+            ObserveError::InvalidParameter {
+                name,
+                value,
+                allowed,
+            } => write!(
+                f,
+                "parameter `{name}` = {value} is invalid: allowed {allowed}"
+            ),
+            ObserveError::RangeTooLarge { what, value, limit } => write!(
+                f,
+                "{what} = {value} must be below half the smaller box side ({limit})"
+            ),
+            ObserveError::TooFewDisks { n, needed } => {
+                write!(f, "{n} disks given, this quantity needs at least {needed}")
+            }
+            ObserveError::InvalidWindow { why } => write!(f, "invalid sample window: {why}"),
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for ObserveError {}
+
+/// `Ok` if `value` is finite and `ok` holds, else [`ObserveError::InvalidParameter`].
+pub(crate) fn check(
+    name: &'static str,
+    value: f64,
+    ok: bool,
+    allowed: &'static str,
+) -> Result<(), ObserveError> {
+    if value.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(ObserveError::InvalidParameter {
+            name,
+            value,
+            allowed,
+        })
+    }
+}

@@ -1,0 +1,144 @@
+//! Thin wrappers: every metric on a running [`Simulation`], at its observation
+//! time. Each copies the state it needs ([`Snapshot::of`]) and never touches the
+//! trajectory. To compute several metrics of one instant, take one
+//! [`Snapshot`] and call the plain-data functions on [`Snapshot::disks`].
+
+use super::antipercolation::{McEstimate, MonteCarlo};
+use super::clusters::Clusters;
+use super::disks::{Disks, PerDisk};
+use super::error::ObserveError;
+use super::neighbourhood::{CentralDisk, Neighbourhood};
+use super::series::{Sample, TauConvention};
+use super::structure::{RadialDistribution, SkPoint};
+use super::velocity::VelocityStats;
+use crate::Simulation;
+use alloc::vec::Vec;
+
+/// A copy of a simulation's configuration at one instant: plain data for the
+/// metrics, independent of the simulation afterwards.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Snapshot {
+    /// Centres, wrapped into the box.
+    pub positions: Vec<[f64; 2]>,
+    /// Velocities.
+    pub velocities: Vec<[f64; 2]>,
+    /// Diameters.
+    pub diameters: Vec<f64>,
+    /// Masses.
+    pub masses: Vec<f64>,
+    /// Box sides.
+    pub box_size: [f64; 2],
+    /// The scalar state (time, collisions, virial, energy, momentum).
+    pub sample: Sample,
+    /// Whether all disks have one diameter and one mass.
+    pub monodisperse: bool,
+}
+
+impl Snapshot {
+    /// Copies the simulation's state now.
+    pub fn of(sim: &Simulation) -> Snapshot {
+        Snapshot {
+            positions: sim.positions(),
+            velocities: sim.velocities(),
+            diameters: sim.diameters(),
+            masses: sim.masses(),
+            box_size: sim.box_size(),
+            sample: Sample::of(sim),
+            monodisperse: !sim.is_polydisperse(),
+        }
+    }
+
+    /// The configuration as the metrics' input.
+    pub fn disks(&self) -> Result<Disks<'_>, ObserveError> {
+        let d = if self.monodisperse {
+            PerDisk::All(self.diameters[0])
+        } else {
+            PerDisk::Each(&self.diameters)
+        };
+        Disks::new(&self.positions, self.box_size, d)
+    }
+
+    /// Mean diameter.
+    pub fn mean_diameter(&self) -> f64 {
+        self.diameters.iter().sum::<f64>() / self.diameters.len() as f64
+    }
+
+    /// Mean mass.
+    pub fn mean_mass(&self) -> f64 {
+        self.masses.iter().sum::<f64>() / self.masses.len() as f64
+    }
+}
+
+/// [`super::clusters`] of the current configuration.
+pub fn clusters(sim: &Simulation, gap: f64) -> Result<Clusters, ObserveError> {
+    super::clusters(&Snapshot::of(sim).disks()?, gap)
+}
+
+/// [`super::neighbourhood`] of the current configuration.
+pub fn neighbourhood(
+    sim: &Simulation,
+    alpha: f64,
+    central: CentralDisk,
+) -> Result<Neighbourhood, ObserveError> {
+    super::neighbourhood(&Snapshot::of(sim).disks()?, alpha, central)
+}
+
+/// Exact [`super::anti_percolation`] of the current configuration.
+pub fn anti_percolation(sim: &Simulation, sigma_b: f64) -> Result<f64, ObserveError> {
+    super::anti_percolation(&Snapshot::of(sim).disks()?, sigma_b)
+}
+
+/// Monte Carlo [`super::anti_percolation_mc`] of the current configuration.
+pub fn anti_percolation_mc(
+    sim: &Simulation,
+    sigma_b: &[f64],
+    mc: MonteCarlo,
+) -> Result<Vec<McEstimate>, ObserveError> {
+    super::anti_percolation_mc(&Snapshot::of(sim).disks()?, sigma_b, mc)
+}
+
+/// [`super::radial_distribution`] of the current configuration.
+pub fn radial_distribution(
+    sim: &Simulation,
+    r_min: f64,
+    r_max: f64,
+    bins: usize,
+) -> Result<RadialDistribution, ObserveError> {
+    super::radial_distribution(&Snapshot::of(sim).disks()?, r_min, r_max, bins)
+}
+
+/// [`super::structure_factor`] of the current configuration.
+pub fn structure_factor(sim: &Simulation, k_max: f64) -> Result<Vec<SkPoint>, ObserveError> {
+    super::structure_factor(&Snapshot::of(sim).disks()?, k_max)
+}
+
+/// [`VelocityStats`] (for a₂) of the current velocities.
+pub fn velocity_stats(sim: &Simulation) -> Result<VelocityStats, ObserveError> {
+    VelocityStats::of(&sim.velocities())
+}
+
+/// Granular temperature kT = (E_kin − |P|²/(2M)) / (N − 1).
+pub fn temperature(sim: &Simulation) -> Result<f64, ObserveError> {
+    Sample::of(sim).temperature()
+}
+
+/// Collisions per particle τ_c = 2 N_col / N.
+pub fn collisions_per_particle(sim: &Simulation) -> f64 {
+    super::collisions_per_particle(sim.collisions(), sim.n())
+}
+
+/// The paper's τ (Eqs. 14–15) at the current time, σ and m the mean diameter and
+/// mass, E_kin per particle from [`Simulation::initial_energy`] or
+/// [`Simulation::kinetic_energy`] as `convention` says.
+pub fn tau(sim: &Simulation, convention: TauConvention) -> Result<f64, ObserveError> {
+    let n = sim.n() as f64;
+    let e = match convention {
+        TauConvention::InitialEnergy => sim.initial_energy(),
+        TauConvention::CurrentEnergy => sim.kinetic_energy(),
+    } / n;
+    let d = sim.diameters();
+    let m = sim.masses();
+    let sigma = d.iter().sum::<f64>() / n;
+    let mass = m.iter().sum::<f64>() / n;
+    super::tau(sim.time(), sigma, e, mass)
+}
