@@ -11,14 +11,24 @@ use std::time::Instant;
 
 fn main() {
     let mut args = std::env::args().skip(1);
-    let total: u64 = args.next().map(|s| s.parse().expect("COLLISIONS is an integer")).unwrap_or(1_000_000_000);
-    let n: usize = args.next().map(|s| s.parse().expect("N is an integer")).unwrap_or(10_000);
-    let mut sim = Simulation::new(&Scene::lattice(n, 0.25).seed(1).thermalise(5.0)).expect("valid scene");
+    let total: u64 = args
+        .next()
+        .map(|s| s.parse().expect("COLLISIONS is an integer"))
+        .unwrap_or(1_000_000_000);
+    let n: usize = args
+        .next()
+        .map(|s| s.parse().expect("N is an integer"))
+        .unwrap_or(10_000);
+    let mut sim =
+        Simulation::new(&Scene::lattice(n, 0.25).seed(1).thermalise(5.0)).expect("valid scene");
     let e0 = sim.kinetic_energy();
     let kt = 2.0 * e0 / (2.0 * (n as f64 - 1.0));
     let scale = (n as f64 * kt).sqrt();
     let start = Instant::now();
-    println!("{:>14} {:>14} {:>14} {:>12} {:>10}", "collisions", "time", "dE/E0", "|P|/sqrt(NmkT)", "Mcoll/s");
+    println!(
+        "{:>14} {:>14} {:>14} {:>12} {:>10}",
+        "collisions", "time", "dE/E0", "|P|/sqrt(NmkT)", "Mcoll/s"
+    );
     let chunk = (total / 10).max(1);
     while sim.collisions() < total {
         let k = chunk.min(total - sim.collisions());

@@ -154,7 +154,6 @@ impl Calendar {
         }
     }
 
-
     /// Files disk i by its key.
     #[inline]
     fn file(&mut self, i: usize) {
@@ -317,7 +316,11 @@ impl Calendar {
             self.front += 1;
             return;
         }
-        let k = self.front + self.current[self.front..].iter().position(|e| e.1 == i).unwrap_or(0);
+        let k = self.front
+            + self.current[self.front..]
+                .iter()
+                .position(|e| e.1 == i)
+                .unwrap_or(0);
         self.current.remove(k);
     }
 

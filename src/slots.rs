@@ -39,7 +39,9 @@ mod tests {
         let mut x: u64 = 7;
         let mut slot_of: alloc::vec::Vec<u32> = (0..n as u32).collect();
         for i in (1..n).rev() {
-            x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             slot_of.swap(i, (x >> 33) as usize % (i + 1));
         }
         let v: alloc::vec::Vec<usize> = (0..n).map(|k| k * 10).collect();

@@ -26,7 +26,6 @@ pub(crate) trait Species: Clone {
     fn heap_bytes(&self) -> usize;
 }
 
-
 /// All disks alike: one diameter, one mass.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Mono {

@@ -25,11 +25,20 @@ fn closest_ratio(s: &Simulation) -> f64 {
 
 fn assert_sane(s: &Simulation, what: &str) {
     let ratio = closest_ratio(s);
-    assert!(ratio >= 1.0 - 1e-9, "{what}: closest pair at {ratio} contact distances");
+    assert!(
+        ratio >= 1.0 - 1e-9,
+        "{what}: closest pair at {ratio} contact distances"
+    );
     for (i, (p, v)) in s.positions().iter().zip(s.velocities()).enumerate() {
-        assert!(p.iter().chain(v.iter()).all(|x| x.is_finite()), "{what}: disk {i} not finite");
+        assert!(
+            p.iter().chain(v.iter()).all(|x| x.is_finite()),
+            "{what}: disk {i} not finite"
+        );
     }
-    assert!(s.time().is_finite() && s.kinetic_energy().is_finite(), "{what}");
+    assert!(
+        s.time().is_finite() && s.kinetic_energy().is_finite(),
+        "{what}"
+    );
 }
 
 fn elastic_energy_conserved(s: &Simulation, what: &str) {
@@ -40,21 +49,32 @@ fn elastic_energy_conserved(s: &Simulation, what: &str) {
 #[test]
 fn restitution_just_below_one_behaves_like_elastic_with_a_tiny_loss() {
     let r = 1.0 - 1e-12;
-    let mut s = Simulation::new(&Scene::lattice(400, 0.25).seed(1).thermalise(2.0).restitution(Restitution::ContactVelocity(r)))
-        .expect("valid scene");
+    let mut s = Simulation::new(
+        &Scene::lattice(400, 0.25)
+            .seed(1)
+            .thermalise(2.0)
+            .restitution(Restitution::ContactVelocity(r)),
+    )
+    .expect("valid scene");
     let e0 = s.kinetic_energy();
     assert_eq!(s.advance_collisions(50_000), Outcome::Reached);
     let lost = 1.0 - s.kinetic_energy() / e0;
     // Haff: per collision about (1 − r²) kT is lost, i.e. a relative loss ~ 2e-12 × 2 N_col / N.
     let expected = (1.0 - r * r) * 2.0 * 50_000.0 / 400.0 / 2.0;
-    assert!(lost > 0.0 && (lost / expected - 1.0).abs() < 0.2, "lost {lost:e}, expected ~{expected:e}");
+    assert!(
+        lost > 0.0 && (lost / expected - 1.0).abs() < 0.2,
+        "lost {lost:e}, expected ~{expected:e}"
+    );
     assert_sane(&s, "r = 1 - 1e-12");
 }
 
 #[test]
 fn momentum_exchange_one_half_exactly_is_perfectly_inelastic_and_collapses_a_dense_gas() {
     // r_M = 0.5 is r = 0: disks stick in the normal direction. A dense gas collapses.
-    let scene = Scene::lattice(400, 0.6).seed(2).thermalise(2.0).restitution(Restitution::MomentumExchange(0.5));
+    let scene = Scene::lattice(400, 0.6)
+        .seed(2)
+        .thermalise(2.0)
+        .restitution(Restitution::MomentumExchange(0.5));
     let mut s = Simulation::new(&scene).expect("r_M = 0.5 is allowed");
     match s.advance_collisions_bounded(1_000_000, 5_000_000) {
         Outcome::Collapse(c) => assert!(c.burst >= 1000 && c.disks.0 != c.disks.1),
@@ -68,7 +88,10 @@ fn very_dilute_gas_area_fraction_1e_minus_4() {
     let rho = 4.0 * 1e-4 / std::f64::consts::PI;
     let mut s = Simulation::new(&Scene::lattice(200, rho).seed(3)).expect("valid scene");
     let cells = s.cells();
-    assert!((cells[0] as u64 * cells[1] as u64) <= 450, "cells capped at 2.25 per disk: {cells:?}");
+    assert!(
+        (cells[0] as u64 * cells[1] as u64) <= 450,
+        "cells capped at 2.25 per disk: {cells:?}"
+    );
     assert_eq!(s.advance_collisions(2_000), Outcome::Reached);
     elastic_energy_conserved(&s, "nu = 1e-4");
     assert_sane(&s, "nu = 1e-4");
@@ -79,7 +102,10 @@ fn dense_triangular_start_at_area_fraction_0_85() {
     let rho = 4.0 * 0.85 / std::f64::consts::PI;
     // 20 × 20 disks in a box shaped for a triangular array (rows √3/2 apart).
     let ly = 3f64.sqrt() / 2.0;
-    let scene = Scene::lattice(400, rho).box_size(1.0, ly).arrangement(Arrangement::Triangular).seed(4);
+    let scene = Scene::lattice(400, rho)
+        .box_size(1.0, ly)
+        .arrangement(Arrangement::Triangular)
+        .seed(4);
     let mut s = Simulation::new(&scene).expect("a triangular array holds 0.85");
     assert_eq!(s.advance_collisions(100_000), Outcome::Reached);
     elastic_energy_conserved(&s, "nu = 0.85");
@@ -91,24 +117,46 @@ fn square_lattice_too_dense_is_refused_but_triangular_fits() {
     let rho = 4.0 * 0.80 / std::f64::consts::PI; // above the square array's π/4
     assert!(Simulation::new(&Scene::lattice(400, rho)).is_err());
     let ly = 3f64.sqrt() / 2.0;
-    let tri = Scene::lattice(400, rho).box_size(1.0, ly).arrangement(Arrangement::Triangular);
+    let tri = Scene::lattice(400, rho)
+        .box_size(1.0, ly)
+        .arrangement(Arrangement::Triangular);
     assert!(Simulation::new(&tri).is_ok());
 }
 
 fn given(box_side: f64, sigma: f64, pos: Vec<[f64; 2]>, vel: Vec<[f64; 2]>) -> Scene {
-    Scene::given([box_side, box_side], State { positions: pos, velocities: vel, diameters: None, masses: None, diameter: sigma, mass: 1.0 })
+    Scene::given(
+        [box_side, box_side],
+        State {
+            positions: pos,
+            velocities: vel,
+            diameters: None,
+            masses: None,
+            diameter: sigma,
+            mass: 1.0,
+        },
+    )
 }
 
 #[test]
 fn two_disks_bounce_forever_in_a_small_periodic_box() {
-    let mut s = Simulation::new(&given(3.0, 1.0, vec![[0.5, 1.5], [2.0, 1.5]], vec![[1.0, 0.0], [-1.0, 0.0]])).expect("valid");
+    let mut s = Simulation::new(&given(
+        3.0,
+        1.0,
+        vec![[0.5, 1.5], [2.0, 1.5]],
+        vec![[1.0, 0.0], [-1.0, 0.0]],
+    ))
+    .expect("valid");
     assert_eq!(s.advance_collisions(10_000), Outcome::Reached);
     elastic_energy_conserved(&s, "N = 2");
     assert_sane(&s, "N = 2");
     // Head-on in a box of 3σ: the first contact after (1.5 − 1)/2 = 0.25, then one every
     // (3 − 2·1)/2 = 0.5 through the periodic image.
     let expected = 0.25 + 0.5 * 9_999.0;
-    assert!((s.time() / expected - 1.0).abs() < 1e-12, "t = {}", s.time());
+    assert!(
+        (s.time() / expected - 1.0).abs() < 1e-12,
+        "t = {}",
+        s.time()
+    );
 }
 
 #[test]
@@ -136,8 +184,15 @@ fn one_fast_disk_in_a_frozen_gas() {
     let mut pos = Vec::new();
     let mut vel = Vec::new();
     for k in 0..n_side * n_side {
-        pos.push([(k % n_side) as f64 * 0.1 + 0.05, (k / n_side) as f64 * 0.1 + 0.05]);
-        vel.push(if k == 0 { [1.0, 0.37] } else { [1e-6 * ((k % 7) as f64 - 3.0), 1e-6 * ((k % 5) as f64 - 2.0)] });
+        pos.push([
+            (k % n_side) as f64 * 0.1 + 0.05,
+            (k / n_side) as f64 * 0.1 + 0.05,
+        ]);
+        vel.push(if k == 0 {
+            [1.0, 0.37]
+        } else {
+            [1e-6 * ((k % 7) as f64 - 3.0), 1e-6 * ((k % 5) as f64 - 2.0)]
+        });
     }
     let mut s = Simulation::new(&given(l, sigma, pos, vel)).expect("valid");
     assert_eq!(s.advance_collisions(20_000), Outcome::Reached);
@@ -151,9 +206,27 @@ fn coordinates_on_the_box_edge_and_on_cell_boundaries() {
     // and one ulp below the box side.
     let sigma = 0.099;
     let below_one = f64::from_bits(1.0f64.to_bits() - 1);
-    let pos = vec![[0.0, 0.0], [0.3, 0.5], [0.5, 0.3], [below_one, 0.7], [0.7, below_one], [0.2, 0.2]];
-    let vel = vec![[-1.0, -0.5], [0.4, -0.9], [-0.3, 0.2], [1.0, 0.1], [0.2, 1.0], [0.0, 0.0]];
-    let opts = EngineOptions { cell_factor: 1.0, max_cells_per_disk: 100.0, ..EngineOptions::default() };
+    let pos = vec![
+        [0.0, 0.0],
+        [0.3, 0.5],
+        [0.5, 0.3],
+        [below_one, 0.7],
+        [0.7, below_one],
+        [0.2, 0.2],
+    ];
+    let vel = vec![
+        [-1.0, -0.5],
+        [0.4, -0.9],
+        [-0.3, 0.2],
+        [1.0, 0.1],
+        [0.2, 1.0],
+        [0.0, 0.0],
+    ];
+    let opts = EngineOptions {
+        cell_factor: 1.0,
+        max_cells_per_disk: 100.0,
+        ..EngineOptions::default()
+    };
     let mut s = Simulation::new(&given(1.0, sigma, pos, vel).options(opts)).expect("valid");
     assert_eq!(s.cells(), [10, 10]);
     assert_eq!(s.advance_collisions(20_000), Outcome::Reached);
@@ -163,15 +236,30 @@ fn coordinates_on_the_box_edge_and_on_cell_boundaries() {
 
 #[test]
 fn disks_exactly_in_contact_collide_at_once_when_approaching_and_not_when_receding() {
-    let mut s = Simulation::new(&given(10.0, 1.0, vec![[2.0, 5.0], [3.0, 5.0]], vec![[1.0, 0.0], [-1.0, 0.0]])).expect("valid");
+    let mut s = Simulation::new(&given(
+        10.0,
+        1.0,
+        vec![[2.0, 5.0], [3.0, 5.0]],
+        vec![[1.0, 0.0], [-1.0, 0.0]],
+    ))
+    .expect("valid");
     let step = s.step();
     assert_eq!(step.event, Some(granular::Event::Collision { a: 0, b: 1 }));
     assert_eq!(s.time(), 0.0);
     assert_eq!(s.velocities(), vec![[-1.0, 0.0], [1.0, 0.0]]);
     // Receding pair in contact: the first event is not a collision between them at t = 0.
-    let mut r = Simulation::new(&given(10.0, 1.0, vec![[2.0, 5.0], [3.0, 5.0]], vec![[-1.0, 0.0], [1.0, 0.0]])).expect("valid");
+    let mut r = Simulation::new(&given(
+        10.0,
+        1.0,
+        vec![[2.0, 5.0], [3.0, 5.0]],
+        vec![[-1.0, 0.0], [1.0, 0.0]],
+    ))
+    .expect("valid");
     let first = r.step();
-    assert!(!matches!(first.event, Some(granular::Event::Collision { .. })), "{first:?}");
+    assert!(
+        !matches!(first.event, Some(granular::Event::Collision { .. })),
+        "{first:?}"
+    );
 }
 
 fn contact_block(n_side: usize, box_side: f64) -> Scene {
@@ -180,7 +268,9 @@ fn contact_block(n_side: usize, box_side: f64) -> Scene {
     let mut vel = Vec::new();
     let mut x: u64 = 99;
     let mut uniform = move || {
-        x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        x = x
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (x >> 11) as f64 / (1u64 << 53) as f64 - 0.5
     };
     for k in 0..n_side * n_side {

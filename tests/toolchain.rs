@@ -23,7 +23,14 @@ fn cargo(args: &[&str]) -> std::process::Output {
 #[test]
 fn core_builds_without_std() {
     // rlib only: a no_std staticlib/cdylib would need a panic handler and allocator.
-    let out = cargo(&["rustc", "--lib", "--no-default-features", "--crate-type", "rlib", "--quiet"]);
+    let out = cargo(&[
+        "rustc",
+        "--lib",
+        "--no-default-features",
+        "--crate-type",
+        "rlib",
+        "--quiet",
+    ]);
     assert!(
         out.status.success(),
         "no_std build failed:\n{}",
