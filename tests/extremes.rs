@@ -1,30 +1,12 @@
 //! Numerics at the extremes: every scene here must run without overlap, lost
 //! collision, NaN, hang or panic, and end with its documented outcome.
 
+mod common;
+use common::closest_pair_ratio;
 use granular::{Arrangement, EngineOptions, Outcome, Restitution, Scene, Simulation, State};
 
-fn min_image(d: f64, l: f64) -> f64 {
-    d - l * (d / l).round()
-}
-
-/// Smallest centre distance over contact distance, by brute force over all pairs.
-fn closest_ratio(s: &Simulation) -> f64 {
-    let p = s.positions();
-    let d = s.diameters();
-    let [lx, ly] = s.box_size();
-    let mut worst = f64::INFINITY;
-    for i in 0..p.len() {
-        for j in 0..i {
-            let dx = min_image(p[i][0] - p[j][0], lx);
-            let dy = min_image(p[i][1] - p[j][1], ly);
-            worst = worst.min((dx * dx + dy * dy).sqrt() / (0.5 * (d[i] + d[j])));
-        }
-    }
-    worst
-}
-
 fn assert_sane(s: &Simulation, what: &str) {
-    let ratio = closest_ratio(s);
+    let ratio = closest_pair_ratio(s);
     assert!(
         ratio >= 1.0 - 1e-9,
         "{what}: closest pair at {ratio} contact distances"

@@ -2,27 +2,9 @@
 //! as it goes, so time keeps advancing, events stay ordered and no disk passes
 //! through another (checked by brute force over all pairs at every sample).
 
+mod common;
+use common::closest_pair_ratio;
 use granular::{Outcome, Restitution, Scene, Simulation};
-
-fn min_image(d: f64, l: f64) -> f64 {
-    d - l * (d / l).round()
-}
-
-fn closest_pair_ratio(s: &Simulation) -> f64 {
-    let p = s.positions();
-    let d = s.diameters();
-    let [lx, ly] = s.box_size();
-    let mut worst = f64::INFINITY;
-    for i in 0..p.len() {
-        for j in 0..i {
-            let dx = min_image(p[i][0] - p[j][0], lx);
-            let dy = min_image(p[i][1] - p[j][1], ly);
-            let contact = 0.5 * (d[i] + d[j]);
-            worst = worst.min((dx * dx + dy * dy).sqrt() / contact);
-        }
-    }
-    worst
-}
 
 #[test]
 fn cooling_to_1e_minus_15_keeps_time_and_order_exact() {
