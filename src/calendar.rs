@@ -275,12 +275,12 @@ impl Calendar {
         Some(self.current[self.front].1 as usize)
     }
 
-    /// The disks whose events come after the first in the current bucket, for
+    /// The next four disks after the first in the current bucket, for
     /// prefetching; `u32::MAX` where there is none.
     #[inline(always)]
-    pub fn upcoming(&self) -> [u32; 2] {
+    pub fn upcoming(&self) -> [u32; 4] {
         let at = |k: usize| self.current.get(self.front + k).map(|e| e.1).unwrap_or(NIL);
-        [at(1), at(2)]
+        [at(1), at(2), at(3), at(4)]
     }
 
     /// Moves overflow events that now fall within the ring into it.
