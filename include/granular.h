@@ -195,6 +195,46 @@
 
 
 /**
+ * Neighbourhood convention: the central disk is counted in its own box (the
+ * paper's convention, whose peaks it reproduces).
+ */
+#define GR_CENTRAL_DISK_COUNTED 1
+
+/**
+ * Neighbourhood convention: only the other disks are counted.
+ */
+#define GR_CENTRAL_DISK_NOT_COUNTED 0
+
+/**
+ * τ convention: E_kin per particle at time zero (after thermalisation), so τ is a
+ * fixed rescaling of t (the library's default reading of the paper's Eq. 15).
+ */
+#define GR_TAU_INITIAL_ENERGY 0
+
+/**
+ * τ convention: E_kin per particle now: τ = t / t_aver(t).
+ */
+#define GR_TAU_CURRENT_ENERGY 1
+
+/**
+ * The paper's (Luding & Herrmann's) cluster bond gap s = 0.1.
+ */
+#define GR_DEFAULT_GAP 0.1
+
+/**
+ * The paper's number of Monte Carlo bullets per bullet size.
+ */
+#define GR_PAPER_BULLETS 10000
+
+/**
+ * The clusters of one configuration (opaque). Create it with `gr_clusters_new`
+ * or `gr_clusters_new_arrays`, read it with `gr_clusters_*`, release it with
+ * `gr_clusters_destroy`. It does not refer to the simulation or arrays it was
+ * computed from.
+ */
+typedef struct GrClusters GrClusters;
+
+/**
  * A scene being built (opaque). Create it with `gr_scene_new_lattice` or
  * `gr_scene_new_given`, adjust it with the `gr_scene_set_*` calls, turn it into a
  * simulation with `gr_simulation_new` (as often as wanted), and release it with
@@ -207,6 +247,97 @@ typedef struct GrScene GrScene;
  * `gr_simulation_clone` or `gr_restore`; release it with `gr_simulation_destroy`.
  */
 typedef struct GrSimulation GrSimulation;
+
+/**
+ * A summary of a cluster analysis.
+ */
+typedef struct {
+  /**
+   * Number of disks N.
+   */
+  size_t disks;
+  /**
+   * Number of clusters n_c (isolated disks are clusters of size 1).
+   */
+  size_t count;
+  /**
+   * Size of the largest cluster.
+   */
+  size_t largest;
+  /**
+   * Label of the largest cluster (the lowest label among equals); labels are
+   * 0..n_c in order of each cluster's lowest disk index.
+   */
+  size_t largest_label;
+  /**
+   * Number of bonds.
+   */
+  uint64_t bonds;
+  /**
+   * 1 if some loop of bonds in the largest cluster winds around the box along x.
+   */
+  int32_t largest_wraps_x;
+  /**
+   * 1 if some loop of bonds in the largest cluster winds around the box along y.
+   */
+  int32_t largest_wraps_y;
+  /**
+   * Independent winding vectors of the largest cluster: 0 (finite), 1 (a band,
+   * possibly diagonal) or 2 (a network spanning both directions).
+   */
+  int32_t largest_wrap_rank;
+  /**
+   * 1 if any cluster wraps the box (percolates), else 0.
+   */
+  int32_t percolates;
+} GrClusterSummary;
+
+/**
+ * The scalar state of a system at one instant, for rates and the virial pressure
+ * over a window. Fill it with `gr_observe_sample`, or by hand from another code.
+ */
+typedef struct {
+  /**
+   * Time t.
+   */
+  double time;
+  /**
+   * Collisions since time zero, N_col(t).
+   */
+  uint64_t collisions;
+  /**
+   * Collision virial Σ r_ij·Δp_i since time zero (`gr_collision_virial`).
+   */
+  double virial;
+  /**
+   * Kinetic energy Σ ½ m v².
+   */
+  double kinetic_energy;
+  /**
+   * Total momentum along x.
+   */
+  double momentum_x;
+  /**
+   * Total momentum along y.
+   */
+  double momentum_y;
+  /**
+   * Total mass Σ m.
+   */
+  double total_mass;
+  /**
+   * Number of disks N.
+   */
+  size_t n;
+  /**
+   * Box side Lx.
+   */
+  double lx;
+  /**
+   * Box side Ly.
+   */
+  double ly;
+} GrSample;
 
 #ifdef __cplusplus
 extern "C" {
@@ -774,6 +905,350 @@ int32_t gr_checkpoint(const GrSimulation *sim, uint8_t *buf, size_t len, size_t 
  * point to a writable `GrSimulation *`.
  */
 int32_t gr_restore(const uint8_t *buf, size_t len, GrSimulation **out);
+
+/**
+ * Computes the clusters of the simulation's current configuration for bond gap
+ * `gap` (s ≥ 0, finite; `GR_DEFAULT_GAP` = 0.1 is the paper's): disks i and j are
+ * bonded iff their minimum-image centre distance d satisfies d² < c², c = (1 + s)
+ * (σ_i + σ_j)/2 (strict: a pair exactly at the cutoff is not bonded); clusters
+ * across the periodic boundary are one cluster. The largest cutoff must be below
+ * half the smaller box side.
+ *
+ * Returns `GR_ERR_NULL_POINTER` or `GR_ERR_INVALID_ARGUMENT` (gap NaN, infinite,
+ * negative or too large); `*out` receives the new handle, or NULL on error.
+ *
+ * # Safety
+ * `sim` must be NULL or a live simulation handle; `out` must point to a writable
+ * `GrClusters *`.
+ */
+int32_t gr_clusters_new(const GrSimulation *sim, double gap, GrClusters **out);
+
+/**
+ * As `gr_clusters_new`, for host arrays: `positions` 2N doubles `x0, y0, …`
+ * inside [0, Lx) × [0, Ly) (wrap them first), box sides `lx`, `ly`, and
+ * `diameters` N doubles, or NULL for one `diameter` for every disk. Overlaps are
+ * allowed.
+ *
+ * Returns `GR_ERR_NULL_POINTER` or `GR_ERR_INVALID_ARGUMENT` (N = 0, a bad box,
+ * diameter or gap, a centre outside the box); `*out` receives the new handle, or
+ * NULL on error.
+ *
+ * # Safety
+ * `positions` must point to `2n` readable doubles; `diameters` NULL or `n`
+ * readable doubles; `out` a writable `GrClusters *`.
+ */
+int32_t gr_clusters_new_arrays(const double *positions, size_t n, double lx, double ly, const double *diameters, double diameter, double gap, GrClusters **out);
+
+/**
+ * Releases a clusters handle. NULL is accepted (and does nothing).
+ *
+ * # Safety
+ * `clusters` must be NULL or a live clusters handle, not used afterwards.
+ */
+int32_t gr_clusters_destroy(GrClusters *clusters);
+
+/**
+ * Stores the summary of a cluster analysis (n_c, largest cluster and how it
+ * wraps, bonds, percolation) in `*out`.
+ *
+ * # Safety
+ * `clusters` must be NULL or a live clusters handle; `out` must point to a
+ * writable `GrClusterSummary`.
+ */
+int32_t gr_clusters_summary(const GrClusters *clusters, GrClusterSummary *out);
+
+/**
+ * Copies the moments M_1, …, M_kmax (the paper's Eq. 1, M_k = (1/n_c) Σ_i i^k n_i,
+ * so M_1 = N / n_c) into `buf`: `k_max` doubles (k_max ≥ 1).
+ *
+ * Size convention: `*written` receives the required length; with `buf == NULL`
+ * and `len == 0` nothing else happens; a `len` below it returns
+ * `GR_ERR_BUFFER_TOO_SMALL` and writes nothing. `k_max == 0` is
+ * `GR_ERR_INVALID_ARGUMENT`.
+ *
+ * # Safety
+ * `clusters` must be NULL or a live clusters handle; `buf` NULL (with `len == 0`)
+ * or `len` writable doubles; `written` a writable `size_t`.
+ */
+int32_t gr_clusters_moments(const GrClusters *clusters, uint32_t k_max, double *buf, size_t len, size_t *written);
+
+/**
+ * Copies the size distribution into `buf`: entry i is n_i, the number of clusters
+ * of size i (entry 0 is always 0); its length is the largest size plus one.
+ *
+ * Size convention as `gr_clusters_moments`.
+ *
+ * # Safety
+ * `clusters` must be NULL or a live clusters handle; `buf` NULL (with `len == 0`)
+ * or `len` writable `uint64_t`; `written` a writable `size_t`.
+ */
+int32_t gr_clusters_size_distribution(const GrClusters *clusters, uint64_t *buf, size_t len, size_t *written);
+
+/**
+ * Copies the size of every cluster, by label, into `buf` (n_c entries).
+ *
+ * Size convention as `gr_clusters_moments`.
+ *
+ * # Safety
+ * `clusters` must be NULL or a live clusters handle; `buf` NULL (with `len == 0`)
+ * or `len` writable `uint32_t`; `written` a writable `size_t`.
+ */
+int32_t gr_clusters_sizes(const GrClusters *clusters, uint32_t *buf, size_t len, size_t *written);
+
+/**
+ * Copies the cluster label of every disk into `buf` (N entries, labels 0..n_c in
+ * order of each cluster's lowest disk index).
+ *
+ * Size convention as `gr_clusters_moments`.
+ *
+ * # Safety
+ * `clusters` must be NULL or a live clusters handle; `buf` NULL (with `len == 0`)
+ * or `len` writable `uint32_t`; `written` a writable `size_t`.
+ */
+int32_t gr_clusters_labels(const GrClusters *clusters, uint32_t *buf, size_t len, size_t *written);
+
+/**
+ * Copies the nearest-neighbourhood count of every disk into `buf` (N entries):
+ * the number of disk centres j ≠ i with minimum-image distance strictly below
+ * R_i = α σ_i, plus one when `central` is `GR_CENTRAL_DISK_COUNTED` (the paper's
+ * convention; `GR_CENTRAL_DISK_NOT_COUNTED` counts only the others). A count k
+ * is the reduced density ρ* = k / (π α²).
+ *
+ * α must be finite and > 0 and the largest R below half the smaller box side;
+ * otherwise (or for another `central`) `GR_ERR_INVALID_ARGUMENT`. Size convention
+ * as `gr_positions`.
+ *
+ * # Safety
+ * `sim` must be NULL or a live simulation handle; `buf` NULL (with `len == 0`) or
+ * `len` writable `uint64_t`; `written` a writable `size_t`.
+ */
+int32_t gr_observe_neighbourhood_counts(const GrSimulation *sim, double alpha, int32_t central, uint64_t *buf, size_t len, size_t *written);
+
+/**
+ * Copies the histogram of the neighbourhood counts into `buf`: entry k is the
+ * number of disks whose box holds k disks (the paper's Fig. 3); its length is the
+ * largest count plus one. Arguments and statuses as
+ * `gr_observe_neighbourhood_counts`.
+ *
+ * # Safety
+ * As `gr_observe_neighbourhood_counts`.
+ */
+int32_t gr_observe_neighbourhood_histogram(const GrSimulation *sim, double alpha, int32_t central, uint64_t *buf, size_t len, size_t *written);
+
+/**
+ * As `gr_observe_neighbourhood_counts`, for host arrays (`positions`, `n`, `lx`,
+ * `ly`, `diameters`, `diameter` as in `gr_clusters_new_arrays`).
+ *
+ * # Safety
+ * `positions` must point to `2n` readable doubles; `diameters` NULL or `n`
+ * readable doubles; `buf` NULL (with `len == 0`) or `len` writable `uint64_t`;
+ * `written` a writable `size_t`.
+ */
+int32_t gr_observe_neighbourhood_counts_arrays(const double *positions, size_t n, double lx, double ly, const double *diameters, double diameter, double alpha, int32_t central, uint64_t *buf, size_t len, size_t *written);
+
+/**
+ * As `gr_observe_neighbourhood_histogram`, for host arrays (`positions`, `n`,
+ * `lx`, `ly`, `diameters`, `diameter` as in `gr_clusters_new_arrays`).
+ *
+ * # Safety
+ * As `gr_observe_neighbourhood_counts_arrays`.
+ */
+int32_t gr_observe_neighbourhood_histogram_arrays(const double *positions, size_t n, double lx, double ly, const double *diameters, double diameter, double alpha, int32_t central, uint64_t *buf, size_t len, size_t *written);
+
+/**
+ * Writes the exact anti-percolation function P(σ_B) for each of the `count`
+ * bullet diameters `sigma_b` into `out` (`count` doubles): the fraction of the box
+ * not covered by the disks of radius (σ_i + σ_B)/2 around the centres, exact to
+ * rounding (no Monte Carlo noise). Each σ_B must be finite and ≥ 0, and σ_max + σ_B
+ * below half the smaller box side; else `GR_ERR_INVALID_ARGUMENT` and nothing is
+ * written.
+ *
+ * # Safety
+ * `sim` must be NULL or a live simulation handle; `sigma_b` NULL (with
+ * `count == 0`) or `count` readable doubles; `out` likewise `count` writable
+ * doubles.
+ */
+int32_t gr_observe_anti_percolation(const GrSimulation *sim, const double *sigma_b, size_t count, double *out);
+
+/**
+ * As `gr_observe_anti_percolation`, for host arrays (`positions`, `n`, `lx`,
+ * `ly`, `diameters`, `diameter` as in `gr_clusters_new_arrays`).
+ *
+ * # Safety
+ * `positions` must point to `2n` readable doubles; `diameters` NULL or `n`
+ * readable doubles; `sigma_b` and `out` as in `gr_observe_anti_percolation`.
+ */
+int32_t gr_observe_anti_percolation_arrays(const double *positions, size_t n, double lx, double ly, const double *diameters, double diameter, const double *sigma_b, size_t count, double *out);
+
+/**
+ * The paper's Monte Carlo estimate of P(σ_B): `bullets` points (> 0;
+ * `GR_PAPER_BULLETS` = 10000 is the paper's) uniform in the box from the seeded
+ * stream `seed`, the same points for every size; a bullet touching a disk passes.
+ * Writes the estimate (passed / bullets) into `p` and its binomial standard error
+ * √(p(1 − p)/bullets) into `std_error`, `count` doubles each, one per entry of
+ * `sigma_b`. Deterministic for a given seed. Statuses as
+ * `gr_observe_anti_percolation` (`bullets == 0` is `GR_ERR_INVALID_ARGUMENT`).
+ *
+ * # Safety
+ * `sim` must be NULL or a live simulation handle; `sigma_b` NULL (with
+ * `count == 0`) or `count` readable doubles; `p` and `std_error` likewise `count`
+ * writable doubles.
+ */
+int32_t gr_observe_anti_percolation_mc(const GrSimulation *sim, const double *sigma_b, size_t count, uint64_t bullets, uint64_t seed, double *p, double *std_error);
+
+/**
+ * As `gr_observe_anti_percolation_mc`, for host arrays (`positions`, `n`, `lx`,
+ * `ly`, `diameters`, `diameter` as in `gr_clusters_new_arrays`).
+ *
+ * # Safety
+ * `positions` must point to `2n` readable doubles; `diameters` NULL or `n`
+ * readable doubles; the rest as in `gr_observe_anti_percolation_mc`.
+ */
+int32_t gr_observe_anti_percolation_mc_arrays(const double *positions, size_t n, double lx, double ly, const double *diameters, double diameter, const double *sigma_b, size_t count, uint64_t bullets, uint64_t seed, double *p, double *std_error);
+
+/**
+ * Copies the radial distribution function g(r) (2D normalisation: the pair count
+ * of each bin over its ideal-gas expectation N(N − 1)/(2A) · π(r_{k+1}² − r_k²))
+ * into `buf`: `bins` doubles for equal bins over [r_min, r_max) (bin k's lower edge
+ * is r_min + k (r_max − r_min)/bins). Needs 0 ≤ r_min < r_max below half the
+ * smaller box side and bins > 0, else `GR_ERR_INVALID_ARGUMENT`. Size convention
+ * as `gr_positions`.
+ *
+ * # Safety
+ * `sim` must be NULL or a live simulation handle; `buf` NULL (with `len == 0`) or
+ * `len` writable doubles; `written` a writable `size_t`.
+ */
+int32_t gr_observe_radial_distribution(const GrSimulation *sim, double r_min, double r_max, size_t bins, double *buf, size_t len, size_t *written);
+
+/**
+ * As `gr_observe_radial_distribution`, for host arrays (`positions`, `n`, `lx`,
+ * `ly`, `diameters`, `diameter` as in `gr_clusters_new_arrays`).
+ *
+ * # Safety
+ * `positions` must point to `2n` readable doubles; `diameters` NULL or `n`
+ * readable doubles; `buf` and `written` as in `gr_observe_radial_distribution`.
+ */
+int32_t gr_observe_radial_distribution_arrays(const double *positions, size_t n, double lx, double ly, const double *diameters, double diameter, double r_min, double r_max, size_t bins, double *buf, size_t len, size_t *written);
+
+/**
+ * Copies the static structure factor S(k) = |Σ_j exp(i k·r_j)|² / N at every wave
+ * vector of the box's reciprocal lattice k = 2π (n_x / Lx, n_y / Ly) with
+ * 0 < |k| ≤ `k_max` (one of each ±k pair), sorted by |k|, into `buf` as 4 doubles
+ * per wave vector: `kx, ky, |k|, S`. `k_max` must be finite and > 0 (and give at
+ * most 2^20 wave vectors), else `GR_ERR_INVALID_ARGUMENT`. Size convention as
+ * `gr_positions` (the length is 4 × the number of wave vectors).
+ *
+ * # Safety
+ * `sim` must be NULL or a live simulation handle; `buf` NULL (with `len == 0`) or
+ * `len` writable doubles; `written` a writable `size_t`.
+ */
+int32_t gr_observe_structure_factor(const GrSimulation *sim, double k_max, double *buf, size_t len, size_t *written);
+
+/**
+ * As `gr_observe_structure_factor`, for host arrays (`positions`, `n`, `lx`,
+ * `ly`, `diameters`, `diameter` as in `gr_clusters_new_arrays`).
+ *
+ * # Safety
+ * `positions` must point to `2n` readable doubles; `diameters` NULL or `n`
+ * readable doubles; `buf` and `written` as in `gr_observe_structure_factor`.
+ */
+int32_t gr_observe_structure_factor_arrays(const double *positions, size_t n, double lx, double ly, const double *diameters, double diameter, double k_max, double *buf, size_t len, size_t *written);
+
+/**
+ * Stores the fourth cumulant a₂ = ⟨c⁴⟩ / (2⟨c²⟩²) − 1 (2D) of the peculiar
+ * velocities (relative to the mean velocity) in `*out`. `GR_ERR_INVALID_ARGUMENT`
+ * if it is undefined (e.g. all disks at rest).
+ *
+ * # Safety
+ * `sim` must be NULL or a live simulation handle; `out` must point to a writable
+ * double.
+ */
+int32_t gr_observe_a2(const GrSimulation *sim, double *out);
+
+/**
+ * Copies the histogram of the peculiar speeds |c| (relative to the mean velocity)
+ * into `buf`: `bins` counts for equal bins over [0, v_max); `*outside` receives
+ * the number of speeds at or above `v_max`. Divide by N · (v_max / bins) for the
+ * probability density. Needs v_max finite and > 0 and bins > 0, else
+ * `GR_ERR_INVALID_ARGUMENT`. Size convention as `gr_positions`.
+ *
+ * # Safety
+ * `sim` must be NULL or a live simulation handle; `buf` NULL (with `len == 0`) or
+ * `len` writable `uint64_t`; `written` a writable `size_t`; `outside` a writable
+ * `uint64_t`.
+ */
+int32_t gr_observe_speed_histogram(const GrSimulation *sim, double v_max, size_t bins, uint64_t *buf, size_t len, size_t *written, uint64_t *outside);
+
+/**
+ * Stores the granular temperature kT = (E_kin − |P|²/(2M)) / (N − 1) (the kinetic
+ * energy in the centre-of-mass frame per remaining pair of degrees of freedom) in
+ * `*out`. Needs N ≥ 2, else `GR_ERR_INVALID_ARGUMENT`.
+ *
+ * # Safety
+ * `sim` must be NULL or a live simulation handle; `out` must point to a writable
+ * double.
+ */
+int32_t gr_observe_temperature(const GrSimulation *sim, double *out);
+
+/**
+ * Stores the number of collisions per particle τ_c = 2 N_col / N in `*out`.
+ *
+ * # Safety
+ * `sim` must be NULL or a live simulation handle; `out` must point to a writable
+ * double.
+ */
+int32_t gr_observe_collisions_per_particle(const GrSimulation *sim, double *out);
+
+/**
+ * Stores the paper's dimensionless time τ = t / t_aver (Eqs. 14–15) in `*out`,
+ * t_aver = σ / √(2 E_kin / m) with σ and m the mean diameter and mass and E_kin
+ * the kinetic energy per particle at time zero (`GR_TAU_INITIAL_ENERGY`) or now
+ * (`GR_TAU_CURRENT_ENERGY`). Another `convention`, or an undefined τ (e.g. zero
+ * energy), gives `GR_ERR_INVALID_ARGUMENT`.
+ *
+ * # Safety
+ * `sim` must be NULL or a live simulation handle; `out` must point to a writable
+ * double.
+ */
+int32_t gr_observe_tau(const GrSimulation *sim, int32_t convention, double *out);
+
+/**
+ * Stores the simulation's scalar state now (time, collisions, collision virial,
+ * kinetic energy, momentum, total mass, N, box) in `*out`: take one at each end of
+ * a window for `gr_observe_virial_pressure` and `gr_observe_collision_rate`.
+ *
+ * # Safety
+ * `sim` must be NULL or a live simulation handle; `out` must point to a writable
+ * `GrSample`.
+ */
+int32_t gr_observe_sample(const GrSimulation *sim, GrSample *out);
+
+/**
+ * The virial pressure over the window from sample `a` to the later sample `b`
+ * (2D): P·A = N kT + (1/(2Δt)) Σ r_ij·Δp_i over the collisions in the window,
+ * valid for inelastic collisions too, kT the mean of the two samples'
+ * temperatures. Stores P in `*pressure`, that kT in `*kt` and the compressibility
+ * factor Z = P A / (N kT) in `*z`. `GR_ERR_INVALID_ARGUMENT` if the samples do not
+ * bound a window (b not later, collisions decreasing, N or box differing) or a
+ * temperature is undefined.
+ *
+ * # Safety
+ * `a` and `b` must point to readable `GrSample`s; `pressure`, `kt` and `z` to
+ * writable doubles.
+ */
+int32_t gr_observe_virial_pressure(const GrSample *a, const GrSample *b, double *pressure, double *kt, double *z);
+
+/**
+ * The collision rate dN_col/dt (whole system) averaged over the window from
+ * sample `a` to the later sample `b` (the paper's Figs. 1 and 10), stored in
+ * `*rate`, and the collision frequency per particle ω = 2 ΔN_col / (N Δt) in
+ * `*per_particle`. `GR_ERR_INVALID_ARGUMENT` if the samples do not bound a window.
+ *
+ * # Safety
+ * `a` and `b` must point to readable `GrSample`s; `rate` and `per_particle` to
+ * writable doubles.
+ */
+int32_t gr_observe_collision_rate(const GrSample *a, const GrSample *b, double *rate, double *per_particle);
 
 #ifdef __cplusplus
 }  // extern "C"

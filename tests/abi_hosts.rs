@@ -501,3 +501,248 @@ fn the_shared_library_exports_exactly_the_headers_functions() {
     assert!(declared.len() > 40, "{declared:?}");
     assert_eq!(exported, declared);
 }
+
+/// The observables through the C++ and Fortran wrappers: a host program of each
+/// prints the metrics of one scene, and every number is the Rust API's, bit for bit.
+const OBSERVE_CPP: &str = r#"
+#include <granular.hpp>
+#include <cstdio>
+#include <vector>
+namespace o = granular::observe;
+static void line(const char *key, const std::vector<double> &v) {
+    std::printf("%s", key);
+    for (double x : v) std::printf(" %.17g", x);
+    std::printf("\n");
+}
+template <class T> static std::vector<double> dbl(const std::vector<T> &v) {
+    return std::vector<double>(v.begin(), v.end());
+}
+int main() {
+    granular::check_abi();
+    auto scene = granular::Scene::lattice(400, 0.25);
+    scene.seed(7).thermalise(3.0).restitution(granular::Law::MomentumExchange, 0.95);
+    granular::Simulation sim(scene);
+    sim.advance_to(0.7);
+    const double s = sim.diameters()[0];
+    granular::Clusters c(sim);
+    auto sum = c.summary();
+    line("nc", {double(sum.count), double(sum.largest)});
+    line("moments", c.moments(3));
+    line("nhist", dbl(o::neighbourhood_histogram(sim, 4.0)));
+    line("ap", o::anti_percolation(sim, {0.0, s, 2.0 * s}));
+    auto mc = o::anti_percolation_mc(sim, {s}, 2000, 5);
+    line("mc", {mc.p[0], mc.std_error[0]});
+    line("g", o::radial_distribution(sim, s, 3.0 * s, 10));
+    line("scalars", {o::a2(sim), o::temperature(sim), o::tau(sim),
+                     o::tau(sim, granular::TauConvention::CurrentEnergy)});
+    granular::Configuration cfg{sim.positions(), 1.0, 1.0, {}, s};
+    granular::Clusters ca(cfg);
+    line("moments_arrays", ca.moments(3));
+    line("nhist_arrays", dbl(o::neighbourhood_histogram(cfg, 4.0)));
+    line("ap_arrays", o::anti_percolation(cfg, {0.0, s, 2.0 * s}));
+    line("g_arrays", o::radial_distribution(cfg, s, 3.0 * s, 10));
+    auto a = o::sample(sim);
+    sim.advance_to(1.0);
+    line("z", {o::virial_pressure(a, o::sample(sim)).z});
+    return 0;
+}
+"#;
+
+const OBSERVE_F90: &str = r#"
+program observe_host
+  use, intrinsic :: iso_c_binding, only: c_double, c_int32_t, c_int64_t
+  use granular
+  implicit none
+  type(gr_scene_t) :: scene
+  type(gr_simulation_t) :: sim
+  type(gr_clusters_t) :: cl
+  type(gr_cluster_summary_t) :: sm
+  type(gr_sample_t) :: a, b
+  real(c_double), allocatable :: x(:, :), d(:)
+  integer(c_int64_t), allocatable :: hist(:)
+  real(c_double) :: m(3), ap(3), sb(3), g(10), p(1), se(1), v(4), s, pr, kt, z
+  integer :: n
+  call ok(gr_scene_new_lattice(scene, 400, 0.25_c_double))
+  call ok(gr_scene_set_seed(scene, 7_c_int64_t))
+  call ok(gr_scene_set_thermalise(scene, 3.0_c_double))
+  call ok(gr_scene_set_restitution(scene, GR_LAW_MOMENTUM_EXCHANGE, 0.95_c_double))
+  call ok(gr_simulation_new(sim, scene))
+  call gr_scene_destroy(scene)
+  call ok(gr_advance_to(sim, 0.7_c_double))
+  call ok(gr_n(sim, n))
+  allocate (x(2, n), d(n))
+  call ok(gr_positions(sim, x))
+  call ok(gr_diameters(sim, d))
+  s = d(1)
+  sb = [0.0_c_double, s, 2 * s]
+  call ok(gr_clusters_new(cl, sim, GR_DEFAULT_GAP))
+  call ok(gr_clusters_summary(cl, sm))
+  write (*, '(a, *(1x, es25.17e3))') 'nc', real(sm%count, c_double), real(sm%largest, c_double)
+  call ok(gr_clusters_moments(cl, m))
+  write (*, '(a, *(1x, es25.17e3))') 'moments', m
+  call gr_clusters_destroy(cl)
+  call ok(gr_observe_neighbourhood_histogram(sim, 4.0_c_double, GR_CENTRAL_DISK_COUNTED, hist))
+  write (*, '(a, *(1x, es25.17e3))') 'nhist', real(hist, c_double)
+  call ok(gr_observe_anti_percolation(sim, sb, ap))
+  write (*, '(a, *(1x, es25.17e3))') 'ap', ap
+  call ok(gr_observe_anti_percolation_mc(sim, [s], 2000_c_int64_t, 5_c_int64_t, p, se))
+  write (*, '(a, *(1x, es25.17e3))') 'mc', p(1), se(1)
+  call ok(gr_observe_radial_distribution(sim, s, 3 * s, g))
+  write (*, '(a, *(1x, es25.17e3))') 'g', g
+  call ok(gr_observe_a2(sim, v(1)))
+  call ok(gr_observe_temperature(sim, v(2)))
+  call ok(gr_observe_tau(sim, GR_TAU_INITIAL_ENERGY, v(3)))
+  call ok(gr_observe_tau(sim, GR_TAU_CURRENT_ENERGY, v(4)))
+  write (*, '(a, *(1x, es25.17e3))') 'scalars', v
+  call ok(gr_clusters_new_arrays(cl, x, 1.0_c_double, 1.0_c_double, s, GR_DEFAULT_GAP))
+  call ok(gr_clusters_moments(cl, m))
+  write (*, '(a, *(1x, es25.17e3))') 'moments_arrays', m
+  call gr_clusters_destroy(cl)
+  call ok(gr_observe_neighbourhood_histogram_arrays(x, 1.0_c_double, 1.0_c_double, s, &
+       4.0_c_double, GR_CENTRAL_DISK_COUNTED, hist))
+  write (*, '(a, *(1x, es25.17e3))') 'nhist_arrays', real(hist, c_double)
+  call ok(gr_observe_anti_percolation_arrays(x, 1.0_c_double, 1.0_c_double, s, sb, ap, d=d))
+  write (*, '(a, *(1x, es25.17e3))') 'ap_arrays', ap
+  call ok(gr_observe_radial_distribution_arrays(x, 1.0_c_double, 1.0_c_double, s, s, 3 * s, g))
+  write (*, '(a, *(1x, es25.17e3))') 'g_arrays', g
+  call ok(gr_observe_sample(sim, a))
+  call ok(gr_advance_to(sim, 1.0_c_double))
+  call ok(gr_observe_sample(sim, b))
+  call ok(gr_observe_virial_pressure(a, b, pr, kt, z))
+  write (*, '(a, *(1x, es25.17e3))') 'z', z
+  call gr_simulation_destroy(sim)
+contains
+  subroutine ok(st)
+    integer(c_int32_t), intent(in) :: st
+    if (st /= GR_OK) then
+       write (*, '(a, i0)') 'status ', st
+       stop 1
+    end if
+  end subroutine ok
+end program observe_host
+"#;
+
+/// The lines the observe hosts must print, from the Rust API.
+fn observe_expected() -> Vec<(&'static str, Vec<f64>)> {
+    use granular::observe::{self, sim, CentralDisk, MonteCarlo, TauConvention};
+    let mut r = Simulation::new(
+        &Scene::lattice(400, 0.25)
+            .seed(7)
+            .thermalise(3.0)
+            .restitution(Restitution::MomentumExchange(0.95)),
+    )
+    .unwrap();
+    r.advance_to(0.7).unwrap();
+    let s = r.diameters()[0];
+    let sb = [0.0, s, 2.0 * s];
+    let c = sim::clusters(&r, observe::DEFAULT_GAP).unwrap();
+    let nh = sim::neighbourhood(&r, 4.0, CentralDisk::Counted)
+        .unwrap()
+        .histogram();
+    let nh: Vec<f64> = nh.iter().map(|&k| k as f64).collect();
+    let ap: Vec<f64> = sb
+        .iter()
+        .map(|&b| sim::anti_percolation(&r, b).unwrap())
+        .collect();
+    let mc = sim::anti_percolation_mc(
+        &r,
+        &[s],
+        MonteCarlo {
+            bullets: 2000,
+            seed: 5,
+        },
+    )
+    .unwrap();
+    let g = sim::radial_distribution(&r, s, 3.0 * s, 10).unwrap().g();
+    let scalars = vec![
+        sim::velocity_stats(&r).unwrap().a2(),
+        sim::temperature(&r).unwrap(),
+        sim::tau(&r, TauConvention::InitialEnergy).unwrap(),
+        sim::tau(&r, TauConvention::CurrentEnergy).unwrap(),
+    ];
+    let a = observe::Sample::of(&r);
+    r.advance_to(1.0).unwrap();
+    let z = observe::virial_pressure(&a, &observe::Sample::of(&r))
+        .unwrap()
+        .z;
+    vec![
+        ("nc", vec![c.count() as f64, c.largest().1 as f64]),
+        ("moments", c.moments(3)),
+        ("nhist", nh.clone()),
+        ("ap", ap.clone()),
+        ("mc", vec![mc[0].p, mc[0].std_error]),
+        ("g", g.clone()),
+        ("scalars", scalars),
+        ("moments_arrays", c.moments(3)),
+        ("nhist_arrays", nh),
+        ("ap_arrays", ap),
+        ("g_arrays", g),
+        ("z", vec![z]),
+    ]
+}
+
+fn check_observe_output(name: &str, text: &str) {
+    for (key, want) in observe_expected() {
+        let got: Vec<f64> = text
+            .lines()
+            .find(|l| l.split_whitespace().next() == Some(key))
+            .unwrap_or_else(|| panic!("{name} printed no `{key}` line:\n{text}"))
+            .split_whitespace()
+            .skip(1)
+            .map(|v| {
+                v.parse()
+                    .unwrap_or_else(|_| panic!("{name}: `{v}` in `{key}`"))
+            })
+            .collect();
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(
+            bits(&got),
+            bits(&want),
+            "{name}: `{key}` differs from the Rust API ({got:?} vs {want:?})"
+        );
+    }
+}
+
+#[test]
+fn cpp_and_fortran_observe_wrappers_give_the_rust_numbers() {
+    let dir = out_dir("observe-sources");
+    if let Some(cxx) = tool("CXX", "c++") {
+        let src = dir.join("observe.cpp");
+        std::fs::write(&src, OBSERVE_CPP).unwrap();
+        let flags: Vec<String> = CXX_FLAGS
+            .iter()
+            .map(|s| s.to_string())
+            .chain([format!("-I{}", root().join("bindings/cpp").display())])
+            .collect();
+        let flags: Vec<&str> = flags.iter().map(String::as_str).collect();
+        let exe = compile(
+            &cxx,
+            &flags,
+            &[src.to_str().unwrap()],
+            Link::Static,
+            "cpp_observe",
+        );
+        let out = run(Command::new(&exe).env_remove("LD_LIBRARY_PATH"));
+        check_observe_output("C++ observe host", &String::from_utf8_lossy(&out.stdout));
+    } else {
+        missing("c++", "cpp_observe");
+    }
+    if let Some(fc) = tool("FC", "gfortran") {
+        let src = dir.join("observe.f90");
+        std::fs::write(&src, OBSERVE_F90).unwrap();
+        let exe = compile(
+            &fc,
+            F_FLAGS,
+            &["bindings/fortran/granular.f90", src.to_str().unwrap()],
+            Link::Static,
+            "fortran_observe",
+        );
+        let out = run(Command::new(&exe).env_remove("LD_LIBRARY_PATH"));
+        check_observe_output(
+            "Fortran observe host",
+            &String::from_utf8_lossy(&out.stdout),
+        );
+    } else {
+        missing("gfortran", "fortran_observe");
+    }
+}

@@ -371,6 +371,363 @@ private:
     GrSimulation *p_;
 };
 
+// ---------------------------------------------------------------------------
+// Observables (gr_observe_*, gr_clusters_*): every metric on a Simulation (its
+// current configuration; the trajectory is untouched) and, for the configuration
+// metrics, on a host Configuration from any code.
+
+/// Whether a disk counts itself in its neighbourhood box (GR_CENTRAL_DISK_*).
+enum class Central : std::int32_t {
+    Counted = GR_CENTRAL_DISK_COUNTED,
+    NotCounted = GR_CENTRAL_DISK_NOT_COUNTED,
+};
+
+/// Which kinetic energy sets the time unit of tau (GR_TAU_*).
+enum class TauConvention : std::int32_t {
+    InitialEnergy = GR_TAU_INITIAL_ENERGY,
+    CurrentEnergy = GR_TAU_CURRENT_ENERGY,
+};
+
+/// A configuration of disks from a host: positions 2N doubles inside
+/// [0, lx) x [0, ly), and per-disk diameters (N doubles) or, if `diameters` is
+/// empty, one `diameter` for every disk.
+struct Configuration {
+    std::vector<double> positions;
+    double lx = 1.0, ly = 1.0;
+    std::vector<double> diameters;
+    double diameter = 0.0;
+
+    std::size_t n() const noexcept { return positions.size() / 2; }
+    const double *diameters_ptr() const noexcept {
+        return diameters.empty() ? nullptr : diameters.data();
+    }
+    void validate(const char *what) const {
+        if (positions.size() % 2 != 0 ||
+            (!diameters.empty() && diameters.size() != positions.size() / 2)) {
+            throw Error(GR_ERR_INVALID_ARGUMENT,
+                        std::string(what) +
+                            ": positions must hold 2N doubles and diameters N (or none)");
+        }
+    }
+};
+
+/// Monte Carlo estimates of P(sigma_B), one entry per bullet size.
+struct McEstimate {
+    std::vector<double> p, std_error;
+};
+
+/// One wave vector of S(k).
+struct SkPoint {
+    double kx = 0.0, ky = 0.0, k = 0.0, s = 0.0;
+};
+
+/// A speed histogram: counts per bin over [0, v_max) and the speeds beyond.
+struct SpeedHistogram {
+    std::vector<std::uint64_t> counts;
+    std::uint64_t outside = 0;
+};
+
+/// The virial pressure over a window.
+struct Pressure {
+    double pressure = 0.0, kt = 0.0, z = 0.0;
+};
+
+/// The collision rate over a window: whole system and per particle.
+struct CollisionRate {
+    double rate = 0.0, per_particle = 0.0;
+};
+
+/// The clusters of one configuration (owns a GrClusters; move-only).
+class Clusters {
+public:
+    /// Clusters of the simulation's configuration for bond gap s (strict cutoff).
+    explicit Clusters(const Simulation &sim, double gap = GR_DEFAULT_GAP) : p_(nullptr) {
+        detail::check(gr_clusters_new(sim.get(), gap, &p_), "gr_clusters_new");
+    }
+    /// Clusters of a host configuration.
+    explicit Clusters(const Configuration &c, double gap = GR_DEFAULT_GAP) : p_(nullptr) {
+        c.validate("gr_clusters_new_arrays");
+        detail::check(gr_clusters_new_arrays(c.positions.data(), c.n(), c.lx, c.ly,
+                                             c.diameters_ptr(), c.diameter, gap, &p_),
+                      "gr_clusters_new_arrays");
+    }
+    Clusters(Clusters &&o) noexcept : p_(std::exchange(o.p_, nullptr)) {}
+    Clusters &operator=(Clusters &&o) noexcept {
+        std::swap(p_, o.p_);
+        return *this;
+    }
+    Clusters(const Clusters &) = delete;
+    Clusters &operator=(const Clusters &) = delete;
+    ~Clusters() { gr_clusters_destroy(p_); }
+
+    /// n_c, the largest cluster and how it wraps, bonds, percolation.
+    GrClusterSummary summary() const {
+        GrClusterSummary s{};
+        detail::check(gr_clusters_summary(p_, &s), "gr_clusters_summary");
+        return s;
+    }
+    /// M_1, ..., M_kmax (Eq. 1).
+    std::vector<double> moments(std::uint32_t k_max) const {
+        return detail::read_array<double>(
+            p_,
+            [k_max](const GrClusters *c, double *b, std::size_t l, std::size_t *w) {
+                return gr_clusters_moments(c, k_max, b, l, w);
+            },
+            "gr_clusters_moments");
+    }
+    /// n_i for i = 0..largest.
+    std::vector<std::uint64_t> size_distribution() const {
+        return detail::read_array<std::uint64_t>(p_, gr_clusters_size_distribution,
+                                                 "gr_clusters_size_distribution");
+    }
+    /// Size of each cluster, by label.
+    std::vector<std::uint32_t> sizes() const {
+        return detail::read_array<std::uint32_t>(p_, gr_clusters_sizes, "gr_clusters_sizes");
+    }
+    /// Cluster label of each disk.
+    std::vector<std::uint32_t> labels() const {
+        return detail::read_array<std::uint32_t>(p_, gr_clusters_labels, "gr_clusters_labels");
+    }
+
+private:
+    GrClusters *p_;
+};
+
+namespace observe {
+
+/// Neighbourhood count of every disk within R = alpha sigma.
+inline std::vector<std::uint64_t> neighbourhood_counts(const Simulation &sim, double alpha,
+                                                       Central central = Central::Counted) {
+    return detail::read_array<std::uint64_t>(
+        sim.get(),
+        [alpha, central](const GrSimulation *s, std::uint64_t *b, std::size_t l,
+                         std::size_t *w) {
+            return gr_observe_neighbourhood_counts(s, alpha, static_cast<std::int32_t>(central),
+                                                   b, l, w);
+        },
+        "gr_observe_neighbourhood_counts");
+}
+
+/// Histogram of the neighbourhood counts (entry k: boxes holding k disks).
+inline std::vector<std::uint64_t> neighbourhood_histogram(const Simulation &sim, double alpha,
+                                                          Central central = Central::Counted) {
+    return detail::read_array<std::uint64_t>(
+        sim.get(),
+        [alpha, central](const GrSimulation *s, std::uint64_t *b, std::size_t l,
+                         std::size_t *w) {
+            return gr_observe_neighbourhood_histogram(
+                s, alpha, static_cast<std::int32_t>(central), b, l, w);
+        },
+        "gr_observe_neighbourhood_histogram");
+}
+
+/// Neighbourhood counts of a host configuration.
+inline std::vector<std::uint64_t> neighbourhood_counts(const Configuration &c, double alpha,
+                                                       Central central = Central::Counted) {
+    c.validate("gr_observe_neighbourhood_counts_arrays");
+    return detail::read_array<std::uint64_t>(
+        &c,
+        [alpha, central](const Configuration *h, std::uint64_t *b, std::size_t l,
+                         std::size_t *w) {
+            return gr_observe_neighbourhood_counts_arrays(
+                h->positions.data(), h->n(), h->lx, h->ly, h->diameters_ptr(), h->diameter,
+                alpha, static_cast<std::int32_t>(central), b, l, w);
+        },
+        "gr_observe_neighbourhood_counts_arrays");
+}
+
+/// Neighbourhood histogram of a host configuration.
+inline std::vector<std::uint64_t> neighbourhood_histogram(const Configuration &c, double alpha,
+                                                          Central central = Central::Counted) {
+    c.validate("gr_observe_neighbourhood_histogram_arrays");
+    return detail::read_array<std::uint64_t>(
+        &c,
+        [alpha, central](const Configuration *h, std::uint64_t *b, std::size_t l,
+                         std::size_t *w) {
+            return gr_observe_neighbourhood_histogram_arrays(
+                h->positions.data(), h->n(), h->lx, h->ly, h->diameters_ptr(), h->diameter,
+                alpha, static_cast<std::int32_t>(central), b, l, w);
+        },
+        "gr_observe_neighbourhood_histogram_arrays");
+}
+
+/// Exact P(sigma_B) for each bullet diameter.
+inline std::vector<double> anti_percolation(const Simulation &sim,
+                                            const std::vector<double> &sigma_b) {
+    std::vector<double> p(sigma_b.size());
+    detail::check(gr_observe_anti_percolation(sim.get(), sigma_b.data(), sigma_b.size(), p.data()),
+                  "gr_observe_anti_percolation");
+    return p;
+}
+
+/// Exact P(sigma_B) of a host configuration.
+inline std::vector<double> anti_percolation(const Configuration &c,
+                                            const std::vector<double> &sigma_b) {
+    c.validate("gr_observe_anti_percolation_arrays");
+    std::vector<double> p(sigma_b.size());
+    detail::check(gr_observe_anti_percolation_arrays(c.positions.data(), c.n(), c.lx, c.ly,
+                                                     c.diameters_ptr(), c.diameter,
+                                                     sigma_b.data(), sigma_b.size(), p.data()),
+                  "gr_observe_anti_percolation_arrays");
+    return p;
+}
+
+/// The paper's Monte Carlo P(sigma_B) with its standard error.
+inline McEstimate anti_percolation_mc(const Simulation &sim, const std::vector<double> &sigma_b,
+                                      std::uint64_t bullets = GR_PAPER_BULLETS,
+                                      std::uint64_t seed = 0) {
+    McEstimate e;
+    e.p.resize(sigma_b.size());
+    e.std_error.resize(sigma_b.size());
+    detail::check(gr_observe_anti_percolation_mc(sim.get(), sigma_b.data(), sigma_b.size(),
+                                                 bullets, seed, e.p.data(), e.std_error.data()),
+                  "gr_observe_anti_percolation_mc");
+    return e;
+}
+
+/// The Monte Carlo P(sigma_B) of a host configuration.
+inline McEstimate anti_percolation_mc(const Configuration &c, const std::vector<double> &sigma_b,
+                                      std::uint64_t bullets = GR_PAPER_BULLETS,
+                                      std::uint64_t seed = 0) {
+    c.validate("gr_observe_anti_percolation_mc_arrays");
+    McEstimate e;
+    e.p.resize(sigma_b.size());
+    e.std_error.resize(sigma_b.size());
+    detail::check(gr_observe_anti_percolation_mc_arrays(
+                      c.positions.data(), c.n(), c.lx, c.ly, c.diameters_ptr(), c.diameter,
+                      sigma_b.data(), sigma_b.size(), bullets, seed, e.p.data(),
+                      e.std_error.data()),
+                  "gr_observe_anti_percolation_mc_arrays");
+    return e;
+}
+
+/// g(r) over `bins` equal bins of [r_min, r_max).
+inline std::vector<double> radial_distribution(const Simulation &sim, double r_min, double r_max,
+                                               std::size_t bins) {
+    return detail::read_array<double>(
+        sim.get(),
+        [=](const GrSimulation *s, double *b, std::size_t l, std::size_t *w) {
+            return gr_observe_radial_distribution(s, r_min, r_max, bins, b, l, w);
+        },
+        "gr_observe_radial_distribution");
+}
+
+/// g(r) of a host configuration.
+inline std::vector<double> radial_distribution(const Configuration &c, double r_min,
+                                               double r_max, std::size_t bins) {
+    c.validate("gr_observe_radial_distribution_arrays");
+    return detail::read_array<double>(
+        &c,
+        [=](const Configuration *h, double *b, std::size_t l, std::size_t *w) {
+            return gr_observe_radial_distribution_arrays(h->positions.data(), h->n(), h->lx,
+                                                         h->ly, h->diameters_ptr(), h->diameter,
+                                                         r_min, r_max, bins, b, l, w);
+        },
+        "gr_observe_radial_distribution_arrays");
+}
+
+namespace detail_sk {
+inline std::vector<SkPoint> points(const std::vector<double> &raw) {
+    std::vector<SkPoint> out(raw.size() / 4);
+    for (std::size_t i = 0; i < out.size(); i++) {
+        out[i] = SkPoint{raw[4 * i], raw[4 * i + 1], raw[4 * i + 2], raw[4 * i + 3]};
+    }
+    return out;
+}
+}  // namespace detail_sk
+
+/// S(k) at every reciprocal-lattice vector with 0 < |k| <= k_max, sorted by |k|.
+inline std::vector<SkPoint> structure_factor(const Simulation &sim, double k_max) {
+    return detail_sk::points(detail::read_array<double>(
+        sim.get(),
+        [k_max](const GrSimulation *s, double *b, std::size_t l, std::size_t *w) {
+            return gr_observe_structure_factor(s, k_max, b, l, w);
+        },
+        "gr_observe_structure_factor"));
+}
+
+/// S(k) of a host configuration.
+inline std::vector<SkPoint> structure_factor(const Configuration &c, double k_max) {
+    c.validate("gr_observe_structure_factor_arrays");
+    return detail_sk::points(detail::read_array<double>(
+        &c,
+        [k_max](const Configuration *h, double *b, std::size_t l, std::size_t *w) {
+            return gr_observe_structure_factor_arrays(h->positions.data(), h->n(), h->lx,
+                                                      h->ly, h->diameters_ptr(), h->diameter,
+                                                      k_max, b, l, w);
+        },
+        "gr_observe_structure_factor_arrays"));
+}
+
+/// The fourth cumulant a2 of the peculiar velocities.
+inline double a2(const Simulation &sim) {
+    double v = 0.0;
+    detail::check(gr_observe_a2(sim.get(), &v), "gr_observe_a2");
+    return v;
+}
+
+/// The histogram of peculiar speeds over [0, v_max).
+inline SpeedHistogram speed_histogram(const Simulation &sim, double v_max, std::size_t bins) {
+    SpeedHistogram h;
+    std::size_t n = 0;
+    detail::check(gr_observe_speed_histogram(sim.get(), v_max, bins, nullptr, 0, &n, &h.outside),
+                  "gr_observe_speed_histogram");
+    h.counts.resize(n);
+    detail::check(gr_observe_speed_histogram(sim.get(), v_max, bins, h.counts.data(),
+                                             h.counts.size(), &n, &h.outside),
+                  "gr_observe_speed_histogram");
+    return h;
+}
+
+/// Granular temperature kT in the centre-of-mass frame.
+inline double temperature(const Simulation &sim) {
+    double v = 0.0;
+    detail::check(gr_observe_temperature(sim.get(), &v), "gr_observe_temperature");
+    return v;
+}
+
+/// Collisions per particle 2 N_col / N.
+inline double collisions_per_particle(const Simulation &sim) {
+    double v = 0.0;
+    detail::check(gr_observe_collisions_per_particle(sim.get(), &v),
+                  "gr_observe_collisions_per_particle");
+    return v;
+}
+
+/// The paper's dimensionless time tau (Eqs. 14-15).
+inline double tau(const Simulation &sim,
+                  TauConvention convention = TauConvention::InitialEnergy) {
+    double v = 0.0;
+    detail::check(gr_observe_tau(sim.get(), static_cast<std::int32_t>(convention), &v),
+                  "gr_observe_tau");
+    return v;
+}
+
+/// The simulation's scalar state now (one end of a window).
+inline GrSample sample(const Simulation &sim) {
+    GrSample s{};
+    detail::check(gr_observe_sample(sim.get(), &s), "gr_observe_sample");
+    return s;
+}
+
+/// The virial pressure over the window from a to b.
+inline Pressure virial_pressure(const GrSample &a, const GrSample &b) {
+    Pressure p;
+    detail::check(gr_observe_virial_pressure(&a, &b, &p.pressure, &p.kt, &p.z),
+                  "gr_observe_virial_pressure");
+    return p;
+}
+
+/// The collision rate over the window from a to b.
+inline CollisionRate collision_rate(const GrSample &a, const GrSample &b) {
+    CollisionRate r;
+    detail::check(gr_observe_collision_rate(&a, &b, &r.rate, &r.per_particle),
+                  "gr_observe_collision_rate");
+    return r;
+}
+
+}  // namespace observe
+
 inline Scene Scene::from(const Simulation &sim) {
     GrScene *p = nullptr;
     detail::check(gr_scene_from_simulation(sim.get(), &p), "gr_scene_from_simulation");

@@ -13,7 +13,7 @@
 !>   gfortran host.f90 granular.o $(pkg-config --libs granular)
 module granular
   use, intrinsic :: iso_c_binding, only: c_ptr, c_null_ptr, c_associated, c_int8_t, &
-       c_int32_t, c_int64_t, c_size_t, c_double, c_char, c_null_char, c_f_pointer
+       c_int32_t, c_int64_t, c_size_t, c_double, c_char, c_null_char, c_f_pointer, c_loc
   implicit none
   private
 
@@ -71,6 +71,49 @@ module granular
   public :: gr_collision_virial, gr_state_hash, gr_counters, gr_momentum, gr_box_size
   public :: gr_positions, gr_velocities, gr_diameters, gr_masses
   public :: gr_checkpoint, gr_restore
+
+  ! ---- observables: constants and types
+  integer(c_int32_t), parameter, public :: GR_CENTRAL_DISK_COUNTED = 1
+  integer(c_int32_t), parameter, public :: GR_CENTRAL_DISK_NOT_COUNTED = 0
+  integer(c_int32_t), parameter, public :: GR_TAU_INITIAL_ENERGY = 0
+  integer(c_int32_t), parameter, public :: GR_TAU_CURRENT_ENERGY = 1
+  integer(c_int64_t), parameter, public :: GR_PAPER_BULLETS = 10000
+  real(c_double), parameter, public :: GR_DEFAULT_GAP = 0.1_c_double
+
+  !> The clusters of one configuration (release with gr_clusters_destroy).
+  type, public :: gr_clusters_t
+     type(c_ptr) :: ptr = c_null_ptr
+  end type gr_clusters_t
+
+  !> GrClusterSummary: n_c, the largest cluster (its label 0-based, as in C) and
+  !> how it wraps (1/0 flags), bonds, percolation.
+  type, public, bind(c) :: gr_cluster_summary_t
+     integer(c_size_t) :: disks = 0, count = 0, largest = 0, largest_label = 0
+     integer(c_int64_t) :: bonds = 0
+     integer(c_int32_t) :: largest_wraps_x = 0, largest_wraps_y = 0
+     integer(c_int32_t) :: largest_wrap_rank = 0, percolates = 0
+  end type gr_cluster_summary_t
+
+  !> GrSample: the scalar state at one instant (one end of a window).
+  type, public, bind(c) :: gr_sample_t
+     real(c_double) :: time = 0
+     integer(c_int64_t) :: collisions = 0
+     real(c_double) :: virial = 0, kinetic_energy = 0, momentum_x = 0, momentum_y = 0
+     real(c_double) :: total_mass = 0
+     integer(c_size_t) :: n = 0
+     real(c_double) :: lx = 0, ly = 0
+  end type gr_sample_t
+
+  public :: gr_clusters_new, gr_clusters_new_arrays, gr_clusters_destroy, gr_clusters_summary
+  public :: gr_clusters_moments, gr_clusters_size_distribution, gr_clusters_labels
+  public :: gr_observe_neighbourhood_histogram, gr_observe_neighbourhood_counts
+  public :: gr_observe_neighbourhood_histogram_arrays
+  public :: gr_observe_anti_percolation, gr_observe_anti_percolation_arrays
+  public :: gr_observe_anti_percolation_mc
+  public :: gr_observe_radial_distribution, gr_observe_radial_distribution_arrays
+  public :: gr_observe_structure_factor, gr_observe_a2, gr_observe_temperature
+  public :: gr_observe_collisions_per_particle, gr_observe_tau
+  public :: gr_observe_sample, gr_observe_virial_pressure
 
   ! ---- the C ABI (private) ---------------------------------------------------
   interface
@@ -373,6 +416,189 @@ module granular
        type(c_ptr), intent(out) :: out
        integer(c_int32_t) :: st
      end function c_restore
+     ! ---- observables
+     function c_clusters_new(sim, gap, out) bind(c, name='gr_clusters_new') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: sim
+       real(c_double), value :: gap
+       type(c_ptr), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_clusters_new
+     function c_clusters_new_arrays(positions, n, lx, ly, diameters, diameter, gap, out) &
+          bind(c, name='gr_clusters_new_arrays') result(st)
+       import :: c_ptr, c_size_t, c_double, c_int32_t
+       type(c_ptr), value :: positions, diameters
+       integer(c_size_t), value :: n
+       real(c_double), value :: lx, ly, diameter, gap
+       type(c_ptr), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_clusters_new_arrays
+     function c_clusters_destroy(c) bind(c, name='gr_clusters_destroy') result(st)
+       import :: c_ptr, c_int32_t
+       type(c_ptr), value :: c
+       integer(c_int32_t) :: st
+     end function c_clusters_destroy
+     function c_clusters_summary(c, out) bind(c, name='gr_clusters_summary') result(st)
+       import :: c_ptr, c_int32_t, gr_cluster_summary_t
+       type(c_ptr), value :: c
+       type(gr_cluster_summary_t), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_clusters_summary
+     function c_clusters_moments(c, k_max, buf, len, written) &
+          bind(c, name='gr_clusters_moments') result(st)
+       import :: c_ptr, c_int32_t, c_double, c_size_t
+       type(c_ptr), value :: c
+       integer(c_int32_t), value :: k_max
+       real(c_double), intent(out) :: buf(*)
+       integer(c_size_t), value :: len
+       integer(c_size_t), intent(out) :: written
+       integer(c_int32_t) :: st
+     end function c_clusters_moments
+     function c_clusters_size_distribution(c, buf, len, written) &
+          bind(c, name='gr_clusters_size_distribution') result(st)
+       import :: c_ptr, c_int32_t, c_size_t
+       type(c_ptr), value :: c, buf
+       integer(c_size_t), value :: len
+       integer(c_size_t), intent(out) :: written
+       integer(c_int32_t) :: st
+     end function c_clusters_size_distribution
+     function c_clusters_labels(c, buf, len, written) bind(c, name='gr_clusters_labels') &
+          result(st)
+       import :: c_ptr, c_int32_t, c_size_t
+       type(c_ptr), value :: c, buf
+       integer(c_size_t), value :: len
+       integer(c_size_t), intent(out) :: written
+       integer(c_int32_t) :: st
+     end function c_clusters_labels
+     function c_neighbourhood_histogram(sim, alpha, central, buf, len, written) &
+          bind(c, name='gr_observe_neighbourhood_histogram') result(st)
+       import :: c_ptr, c_double, c_int32_t, c_size_t
+       type(c_ptr), value :: sim, buf
+       real(c_double), value :: alpha
+       integer(c_int32_t), value :: central
+       integer(c_size_t), value :: len
+       integer(c_size_t), intent(out) :: written
+       integer(c_int32_t) :: st
+     end function c_neighbourhood_histogram
+     function c_neighbourhood_counts(sim, alpha, central, buf, len, written) &
+          bind(c, name='gr_observe_neighbourhood_counts') result(st)
+       import :: c_ptr, c_double, c_int32_t, c_size_t
+       type(c_ptr), value :: sim, buf
+       real(c_double), value :: alpha
+       integer(c_int32_t), value :: central
+       integer(c_size_t), value :: len
+       integer(c_size_t), intent(out) :: written
+       integer(c_int32_t) :: st
+     end function c_neighbourhood_counts
+     function c_neighbourhood_histogram_arrays(positions, n, lx, ly, diameters, diameter, &
+          alpha, central, buf, len, written) &
+          bind(c, name='gr_observe_neighbourhood_histogram_arrays') result(st)
+       import :: c_ptr, c_double, c_int32_t, c_size_t
+       type(c_ptr), value :: positions, diameters, buf
+       integer(c_size_t), value :: n, len
+       real(c_double), value :: lx, ly, diameter, alpha
+       integer(c_int32_t), value :: central
+       integer(c_size_t), intent(out) :: written
+       integer(c_int32_t) :: st
+     end function c_neighbourhood_histogram_arrays
+     function c_anti_percolation(sim, sigma_b, count, out) &
+          bind(c, name='gr_observe_anti_percolation') result(st)
+       import :: c_ptr, c_double, c_size_t, c_int32_t
+       type(c_ptr), value :: sim
+       real(c_double), intent(in) :: sigma_b(*)
+       integer(c_size_t), value :: count
+       real(c_double), intent(out) :: out(*)
+       integer(c_int32_t) :: st
+     end function c_anti_percolation
+     function c_anti_percolation_arrays(positions, n, lx, ly, diameters, diameter, sigma_b, &
+          count, out) bind(c, name='gr_observe_anti_percolation_arrays') result(st)
+       import :: c_ptr, c_double, c_size_t, c_int32_t
+       type(c_ptr), value :: positions, diameters
+       integer(c_size_t), value :: n, count
+       real(c_double), value :: lx, ly, diameter
+       real(c_double), intent(in) :: sigma_b(*)
+       real(c_double), intent(out) :: out(*)
+       integer(c_int32_t) :: st
+     end function c_anti_percolation_arrays
+     function c_anti_percolation_mc(sim, sigma_b, count, bullets, seed, p, std_error) &
+          bind(c, name='gr_observe_anti_percolation_mc') result(st)
+       import :: c_ptr, c_double, c_size_t, c_int64_t, c_int32_t
+       type(c_ptr), value :: sim
+       real(c_double), intent(in) :: sigma_b(*)
+       integer(c_size_t), value :: count
+       integer(c_int64_t), value :: bullets, seed
+       real(c_double), intent(out) :: p(*), std_error(*)
+       integer(c_int32_t) :: st
+     end function c_anti_percolation_mc
+     function c_radial_distribution(sim, r_min, r_max, bins, buf, len, written) &
+          bind(c, name='gr_observe_radial_distribution') result(st)
+       import :: c_ptr, c_double, c_size_t, c_int32_t
+       type(c_ptr), value :: sim
+       real(c_double), value :: r_min, r_max
+       integer(c_size_t), value :: bins, len
+       real(c_double), intent(out) :: buf(*)
+       integer(c_size_t), intent(out) :: written
+       integer(c_int32_t) :: st
+     end function c_radial_distribution
+     function c_radial_distribution_arrays(positions, n, lx, ly, diameters, diameter, r_min, &
+          r_max, bins, buf, len, written) &
+          bind(c, name='gr_observe_radial_distribution_arrays') result(st)
+       import :: c_ptr, c_double, c_size_t, c_int32_t
+       type(c_ptr), value :: positions, diameters
+       integer(c_size_t), value :: n, bins, len
+       real(c_double), value :: lx, ly, diameter, r_min, r_max
+       real(c_double), intent(out) :: buf(*)
+       integer(c_size_t), intent(out) :: written
+       integer(c_int32_t) :: st
+     end function c_radial_distribution_arrays
+     function c_structure_factor(sim, k_max, buf, len, written) &
+          bind(c, name='gr_observe_structure_factor') result(st)
+       import :: c_ptr, c_double, c_size_t, c_int32_t
+       type(c_ptr), value :: sim, buf
+       real(c_double), value :: k_max
+       integer(c_size_t), value :: len
+       integer(c_size_t), intent(out) :: written
+       integer(c_int32_t) :: st
+     end function c_structure_factor
+     function c_observe_a2(sim, out) bind(c, name='gr_observe_a2') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: sim
+       real(c_double), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_observe_a2
+     function c_observe_temperature(sim, out) bind(c, name='gr_observe_temperature') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: sim
+       real(c_double), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_observe_temperature
+     function c_observe_collisions_per_particle(sim, out) &
+          bind(c, name='gr_observe_collisions_per_particle') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: sim
+       real(c_double), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_observe_collisions_per_particle
+     function c_observe_tau(sim, convention, out) bind(c, name='gr_observe_tau') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: sim
+       integer(c_int32_t), value :: convention
+       real(c_double), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_observe_tau
+     function c_observe_sample(sim, out) bind(c, name='gr_observe_sample') result(st)
+       import :: c_ptr, c_int32_t, gr_sample_t
+       type(c_ptr), value :: sim
+       type(gr_sample_t), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_observe_sample
+     function c_observe_virial_pressure(a, b, pressure, kt, z) &
+          bind(c, name='gr_observe_virial_pressure') result(st)
+       import :: c_double, c_int32_t, gr_sample_t
+       type(gr_sample_t), intent(in) :: a, b
+       real(c_double), intent(out) :: pressure, kt, z
+       integer(c_int32_t) :: st
+     end function c_observe_virial_pressure
   end interface
 
 contains
@@ -930,5 +1156,334 @@ contains
     st = c_restore(bytes, size(bytes, kind=c_size_t), sim%ptr)
     call take_message(message)
   end function gr_restore
+
+  ! ---- observables --------------------------------------------------------------
+  ! Configurations from host arrays: x(2, n) centres inside [0, lx) x [0, ly), and
+  ! either d(n) per-disk diameters or one `diameter` for all. Outputs of unknown
+  ! length are allocatable arrays (allocated here with the size query).
+
+  !> The C address of a host position array (NULL for an empty one).
+  function positions_ptr(x) result(p)
+    real(c_double), intent(in), target, contiguous :: x(:, :)
+    type(c_ptr) :: p
+    p = c_null_ptr
+    if (size(x) > 0) p = c_loc(x)
+  end function positions_ptr
+
+  !> The C address of optional per-disk diameters (NULL when absent).
+  function diameters_ptr(d) result(p)
+    real(c_double), intent(in), target, contiguous, optional :: d(:)
+    type(c_ptr) :: p
+    p = c_null_ptr
+    if (present(d)) then
+       if (size(d) > 0) p = c_loc(d)
+    end if
+  end function diameters_ptr
+
+  !> The clusters of the simulation's configuration for bond gap `gap`
+  !> (GR_DEFAULT_GAP = 0.1 is the paper's; the cutoff is strict).
+  function gr_clusters_new(clusters, sim, gap, message) result(st)
+    type(gr_clusters_t), intent(out) :: clusters
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(in) :: gap
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_clusters_new(sim%ptr, gap, clusters%ptr)
+    call take_message(message)
+  end function gr_clusters_new
+
+  !> The clusters of host arrays x(2, n), box lx x ly, diameters d(n) or `diameter`.
+  function gr_clusters_new_arrays(clusters, x, lx, ly, diameter, gap, d, message) result(st)
+    type(gr_clusters_t), intent(out) :: clusters
+    real(c_double), intent(in), target, contiguous :: x(:, :)
+    real(c_double), intent(in) :: lx, ly, diameter, gap
+    real(c_double), intent(in), target, contiguous, optional :: d(:)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_clusters_new_arrays(positions_ptr(x), size(x, 2, kind=c_size_t), lx, ly, &
+         diameters_ptr(d), diameter, gap, clusters%ptr)
+    call take_message(message)
+  end function gr_clusters_new_arrays
+
+  !> Releases a clusters handle (a null one is accepted).
+  subroutine gr_clusters_destroy(clusters)
+    type(gr_clusters_t), intent(inout) :: clusters
+    integer(c_int32_t) :: st
+    st = c_clusters_destroy(clusters%ptr)
+    clusters%ptr = c_null_ptr
+  end subroutine gr_clusters_destroy
+
+  !> n_c, the largest cluster and its wrapping, bonds, percolation.
+  function gr_clusters_summary(clusters, summary, message) result(st)
+    type(gr_clusters_t), intent(in) :: clusters
+    type(gr_cluster_summary_t), intent(out) :: summary
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_clusters_summary(clusters%ptr, summary)
+    call take_message(message)
+  end function gr_clusters_summary
+
+  !> The moments m(k) = M_k for k = 1..size(m) (the paper's Eq. 1).
+  function gr_clusters_moments(clusters, m, message) result(st)
+    type(gr_clusters_t), intent(in) :: clusters
+    real(c_double), intent(out), contiguous :: m(:)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    integer(c_size_t) :: written
+    st = c_clusters_moments(clusters%ptr, int(size(m), c_int32_t), m, size(m, kind=c_size_t), &
+         written)
+    call take_message(message)
+  end function gr_clusters_moments
+
+  !> The size distribution: nd(i + 1) = n_i, the number of clusters of size i,
+  !> i = 0..largest (allocated here).
+  function gr_clusters_size_distribution(clusters, nd, message) result(st)
+    type(gr_clusters_t), intent(in) :: clusters
+    integer(c_int64_t), allocatable, target, intent(out) :: nd(:)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    integer(c_size_t) :: n, written
+    st = c_clusters_size_distribution(clusters%ptr, c_null_ptr, 0_c_size_t, n)
+    if (st == GR_OK) then
+       allocate (nd(n))
+       if (n > 0) st = c_clusters_size_distribution(clusters%ptr, c_loc(nd), n, written)
+    end if
+    call take_message(message)
+  end function gr_clusters_size_distribution
+
+  !> The cluster label of every disk (0-based labels, as in C; allocated here).
+  function gr_clusters_labels(clusters, labels, message) result(st)
+    type(gr_clusters_t), intent(in) :: clusters
+    integer(c_int32_t), allocatable, target, intent(out) :: labels(:)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    integer(c_size_t) :: n, written
+    st = c_clusters_labels(clusters%ptr, c_null_ptr, 0_c_size_t, n)
+    if (st == GR_OK) then
+       allocate (labels(n))
+       if (n > 0) st = c_clusters_labels(clusters%ptr, c_loc(labels), n, written)
+    end if
+    call take_message(message)
+  end function gr_clusters_labels
+
+  !> The histogram of neighbourhood counts within R = alpha*sigma: hist(k + 1) is
+  !> the number of disks whose box holds k disks (allocated here). `central` is
+  !> GR_CENTRAL_DISK_COUNTED (the paper's) or GR_CENTRAL_DISK_NOT_COUNTED.
+  function gr_observe_neighbourhood_histogram(sim, alpha, central, hist, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(in) :: alpha
+    integer(c_int32_t), intent(in) :: central
+    integer(c_int64_t), allocatable, target, intent(out) :: hist(:)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    integer(c_size_t) :: n, written
+    st = c_neighbourhood_histogram(sim%ptr, alpha, central, c_null_ptr, 0_c_size_t, n)
+    if (st == GR_OK) then
+       allocate (hist(n))
+       if (n > 0) st = c_neighbourhood_histogram(sim%ptr, alpha, central, c_loc(hist), n, &
+            written)
+    end if
+    call take_message(message)
+  end function gr_observe_neighbourhood_histogram
+
+  !> The neighbourhood count of every disk, counts(n) (caller-sized: n disks).
+  function gr_observe_neighbourhood_counts(sim, alpha, central, counts, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(in) :: alpha
+    integer(c_int32_t), intent(in) :: central
+    integer(c_int64_t), intent(out), target, contiguous :: counts(:)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    integer(c_size_t) :: n
+    type(c_ptr) :: p
+    p = c_null_ptr
+    if (size(counts) > 0) p = c_loc(counts)
+    st = c_neighbourhood_counts(sim%ptr, alpha, central, p, size(counts, kind=c_size_t), n)
+    call take_message(message)
+  end function gr_observe_neighbourhood_counts
+
+  !> The neighbourhood histogram of host arrays (allocated here).
+  function gr_observe_neighbourhood_histogram_arrays(x, lx, ly, diameter, alpha, central, &
+       hist, d, message) result(st)
+    real(c_double), intent(in), target, contiguous :: x(:, :)
+    real(c_double), intent(in) :: lx, ly, diameter, alpha
+    integer(c_int32_t), intent(in) :: central
+    integer(c_int64_t), allocatable, target, intent(out) :: hist(:)
+    real(c_double), intent(in), target, contiguous, optional :: d(:)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    integer(c_size_t) :: n, nd, written
+    nd = size(x, 2, kind=c_size_t)
+    st = c_neighbourhood_histogram_arrays(positions_ptr(x), nd, lx, ly, diameters_ptr(d), &
+         diameter, alpha, central, c_null_ptr, 0_c_size_t, n)
+    if (st == GR_OK) then
+       allocate (hist(n))
+       if (n > 0) st = c_neighbourhood_histogram_arrays(positions_ptr(x), nd, lx, ly, &
+            diameters_ptr(d), diameter, alpha, central, c_loc(hist), n, written)
+    end if
+    call take_message(message)
+  end function gr_observe_neighbourhood_histogram_arrays
+
+  !> Exact anti-percolation p(i) = P(sigma_b(i)); p must have size(sigma_b) entries.
+  function gr_observe_anti_percolation(sim, sigma_b, p, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(in), contiguous :: sigma_b(:)
+    real(c_double), intent(out), contiguous :: p(:)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    if (size(p) /= size(sigma_b)) then
+       st = GR_ERR_INVALID_ARGUMENT
+       if (present(message)) message = 'p and sigma_b must have the same size'
+       return
+    end if
+    st = c_anti_percolation(sim%ptr, sigma_b, size(sigma_b, kind=c_size_t), p)
+    call take_message(message)
+  end function gr_observe_anti_percolation
+
+  !> Exact anti-percolation of host arrays.
+  function gr_observe_anti_percolation_arrays(x, lx, ly, diameter, sigma_b, p, d, message) &
+       result(st)
+    real(c_double), intent(in), target, contiguous :: x(:, :)
+    real(c_double), intent(in) :: lx, ly, diameter
+    real(c_double), intent(in), contiguous :: sigma_b(:)
+    real(c_double), intent(out), contiguous :: p(:)
+    real(c_double), intent(in), target, contiguous, optional :: d(:)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    if (size(p) /= size(sigma_b)) then
+       st = GR_ERR_INVALID_ARGUMENT
+       if (present(message)) message = 'p and sigma_b must have the same size'
+       return
+    end if
+    st = c_anti_percolation_arrays(positions_ptr(x), size(x, 2, kind=c_size_t), lx, ly, &
+         diameters_ptr(d), diameter, sigma_b, size(sigma_b, kind=c_size_t), p)
+    call take_message(message)
+  end function gr_observe_anti_percolation_arrays
+
+  !> The paper's Monte Carlo P(sigma_B): p and its standard error se, one per
+  !> bullet size, from `bullets` points of the seeded stream `seed`.
+  function gr_observe_anti_percolation_mc(sim, sigma_b, bullets, seed, p, se, message) &
+       result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(in), contiguous :: sigma_b(:)
+    integer(c_int64_t), intent(in) :: bullets, seed
+    real(c_double), intent(out), contiguous :: p(:), se(:)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    if (size(p) /= size(sigma_b) .or. size(se) /= size(sigma_b)) then
+       st = GR_ERR_INVALID_ARGUMENT
+       if (present(message)) message = 'p, se and sigma_b must have the same size'
+       return
+    end if
+    st = c_anti_percolation_mc(sim%ptr, sigma_b, size(sigma_b, kind=c_size_t), bullets, &
+         seed, p, se)
+    call take_message(message)
+  end function gr_observe_anti_percolation_mc
+
+  !> g(r) over size(g) equal bins of [r_min, r_max).
+  function gr_observe_radial_distribution(sim, r_min, r_max, g, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(in) :: r_min, r_max
+    real(c_double), intent(out), contiguous :: g(:)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    integer(c_size_t) :: written
+    st = c_radial_distribution(sim%ptr, r_min, r_max, size(g, kind=c_size_t), g, &
+         size(g, kind=c_size_t), written)
+    call take_message(message)
+  end function gr_observe_radial_distribution
+
+  !> g(r) of host arrays over size(g) bins.
+  function gr_observe_radial_distribution_arrays(x, lx, ly, diameter, r_min, r_max, g, d, &
+       message) result(st)
+    real(c_double), intent(in), target, contiguous :: x(:, :)
+    real(c_double), intent(in) :: lx, ly, diameter, r_min, r_max
+    real(c_double), intent(out), contiguous :: g(:)
+    real(c_double), intent(in), target, contiguous, optional :: d(:)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    integer(c_size_t) :: written
+    st = c_radial_distribution_arrays(positions_ptr(x), size(x, 2, kind=c_size_t), lx, ly, &
+         diameters_ptr(d), diameter, r_min, r_max, size(g, kind=c_size_t), g, &
+         size(g, kind=c_size_t), written)
+    call take_message(message)
+  end function gr_observe_radial_distribution_arrays
+
+  !> S(k) for 0 < |k| <= k_max: sk(:, j) = (kx, ky, |k|, S) (allocated here).
+  function gr_observe_structure_factor(sim, k_max, sk, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(in) :: k_max
+    real(c_double), allocatable, target, intent(out) :: sk(:, :)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    integer(c_size_t) :: n, written
+    st = c_structure_factor(sim%ptr, k_max, c_null_ptr, 0_c_size_t, n)
+    if (st == GR_OK) then
+       allocate (sk(4, n / 4))
+       if (n > 0) st = c_structure_factor(sim%ptr, k_max, c_loc(sk), n, written)
+    end if
+    call take_message(message)
+  end function gr_observe_structure_factor
+
+  !> The fourth cumulant a2 of the peculiar velocities.
+  function gr_observe_a2(sim, a2, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(out) :: a2
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_observe_a2(sim%ptr, a2)
+    call take_message(message)
+  end function gr_observe_a2
+
+  !> The granular temperature kT (centre-of-mass frame).
+  function gr_observe_temperature(sim, kt, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(out) :: kt
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_observe_temperature(sim%ptr, kt)
+    call take_message(message)
+  end function gr_observe_temperature
+
+  !> Collisions per particle 2 N_col / N.
+  function gr_observe_collisions_per_particle(sim, tc, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(out) :: tc
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_observe_collisions_per_particle(sim%ptr, tc)
+    call take_message(message)
+  end function gr_observe_collisions_per_particle
+
+  !> The paper's tau; convention GR_TAU_INITIAL_ENERGY or GR_TAU_CURRENT_ENERGY.
+  function gr_observe_tau(sim, convention, tau, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    integer(c_int32_t), intent(in) :: convention
+    real(c_double), intent(out) :: tau
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_observe_tau(sim%ptr, convention, tau)
+    call take_message(message)
+  end function gr_observe_tau
+
+  !> The simulation's scalar state now (one end of a pressure window).
+  function gr_observe_sample(sim, sample, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    type(gr_sample_t), intent(out) :: sample
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_observe_sample(sim%ptr, sample)
+    call take_message(message)
+  end function gr_observe_sample
+
+  !> The virial pressure P, the kT used and Z = PA/(NkT) over the window a -> b.
+  function gr_observe_virial_pressure(a, b, pressure, kt, z, message) result(st)
+    type(gr_sample_t), intent(in) :: a, b
+    real(c_double), intent(out) :: pressure, kt, z
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_observe_virial_pressure(a, b, pressure, kt, z)
+    call take_message(message)
+  end function gr_observe_virial_pressure
 
 end module granular

@@ -66,6 +66,32 @@ static void checkpoint_and_restore(GrSimulation **sim) {
     printf("checkpointed (%zu bytes), destroyed and restored\n", written);
 }
 
+/* Two metrics of the final state (they never perturb the trajectory): the cluster
+ * moment M_2 (the paper's Eq. 1, bond gap 0.1 sigma) and the exact anti-percolation
+ * function P(sigma_B = sigma). */
+static void observables(const GrSimulation *sim) {
+    GrClusters *clusters = NULL;
+    GrClusterSummary summary;
+    double moments[2], p, *diameters;
+    size_t n = 0, written = 0;
+    check(gr_n(sim, &n), "gr_n");
+    diameters = malloc(n * sizeof *diameters);
+    if (diameters == NULL) {
+        fprintf(stderr, "out of memory\n");
+        exit(1);
+    }
+    check(gr_diameters(sim, diameters, n, &written), "gr_diameters");
+    check(gr_clusters_new(sim, GR_DEFAULT_GAP, &clusters), "gr_clusters_new");
+    check(gr_clusters_summary(clusters, &summary), "gr_clusters_summary");
+    check(gr_clusters_moments(clusters, 2, moments, 2, &written), "gr_clusters_moments");
+    gr_clusters_destroy(clusters);
+    check(gr_observe_anti_percolation(sim, diameters, 1, &p), "gr_observe_anti_percolation");
+    free(diameters);
+    printf("clusters   n_c = %zu, largest = %zu, M_2 = %.17g\n", summary.count, summary.largest,
+           moments[1]);
+    printf("P(sigma)   %.17g\n", p);
+}
+
 int main(int argc, char **argv) {
     uint64_t chunks = 4, total = 100000, checkpoint_after = 0, done = 0, k;
     GrScene *scene = NULL;
@@ -127,6 +153,7 @@ int main(int argc, char **argv) {
     printf("collisions %" PRIu64 "\n", ncol);
     printf("E/E0       %.17g\n", e / e0);
     printf("hash       %016" PRIx64 "\n", hash);
+    observables(sim);
     gr_simulation_destroy(sim);
     return 0;
 }

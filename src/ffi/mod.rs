@@ -37,7 +37,7 @@
 //! message, error-to-status mapping), `guard` (panic catching and pointer checks),
 //! `scene` (the builder), `simulation` (create, step, advance, the collision law),
 //! `state` (getters and state arrays), `checkpoint` (checkpoint and restore), and
-//! `observe` (reserved for the observables and cluster metrics of `crate::observe`).
+//! `observe` (the observables and cluster metrics of `crate::observe`).
 
 // The order of these declarations is the order of the header's functions.
 mod version;
@@ -53,7 +53,7 @@ mod simulation;
 mod state;
 // Checkpoint and restore.
 mod checkpoint;
-// Reserved for the observables.
+// The observables and cluster metrics.
 mod observe;
 // Panic catching and pointer checks (no entry points).
 mod guard;
@@ -63,6 +63,7 @@ mod tests;
 
 pub use checkpoint::*;
 pub use error::*;
+pub use observe::*;
 pub use scene::*;
 pub use simulation::*;
 pub use state::*;

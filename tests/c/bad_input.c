@@ -539,6 +539,240 @@ static void collapse(void) {
     gr_simulation_destroy(sim);
 }
 
+/* The observables: NULL handles and arrays, NaN and infinite parameters, α with
+ * R = ασ at half the box, buffers one element too small, bad host arrays. Every
+ * refused call leaves the simulation's state unchanged. */
+static void observables(void) {
+    GrScene *scene = small_scene(); /* N = 100, rho* = 0.2: sigma = 0.04472, L = 1 */
+    GrSimulation *sim = NULL;
+    GrClusters *cl = (GrClusters *)&passed;
+    GrClusterSummary sum;
+    GrSample a, b;
+    double x = 0, kt = 0, z = 0, fbuf[4096], p[3], se[3];
+    const double sb[3] = {0.0, 0.02, 0.05}, bad_sb[1] = {NAN}, big_sb[1] = {0.5};
+    const double pos[4] = {0.1, 0.2, 0.6, 0.7}, nanpos[4] = {0.1, NAN, 0.6, 0.7};
+    const double outpos[4] = {0.1, 0.2, 1.6, 0.7}, bad_d[2] = {0.05, -0.05};
+    uint64_t ubuf[4096], h0 = 0, outside = 0;
+    uint32_t lbuf[4096];
+    size_t written = 0, need = 0, j;
+
+    EXPECT(gr_simulation_new(scene, &sim), GR_OK);
+    gr_scene_destroy(scene);
+    EXPECT(gr_advance_collisions(sim, 500), GR_OK);
+    h0 = hash_of(sim);
+
+    /* NULL handles and out-parameters. */
+    EXPECT(gr_clusters_new(NULL, GR_DEFAULT_GAP, &cl), GR_ERR_NULL_POINTER);
+    CHECK(cl == NULL);
+    EXPECT(gr_clusters_new(sim, GR_DEFAULT_GAP, NULL), GR_ERR_NULL_POINTER);
+    EXPECT(gr_clusters_destroy(NULL), GR_OK);
+    EXPECT(gr_clusters_summary(NULL, &sum), GR_ERR_NULL_POINTER);
+    EXPECT(gr_clusters_moments(NULL, 3, fbuf, 3, &written), GR_ERR_NULL_POINTER);
+    EXPECT(gr_clusters_size_distribution(NULL, ubuf, 10, &written), GR_ERR_NULL_POINTER);
+    EXPECT(gr_clusters_sizes(NULL, lbuf, 10, &written), GR_ERR_NULL_POINTER);
+    EXPECT(gr_clusters_labels(NULL, lbuf, 10, &written), GR_ERR_NULL_POINTER);
+    EXPECT(gr_observe_neighbourhood_counts(NULL, 4.0, GR_CENTRAL_DISK_COUNTED, ubuf, 4096,
+                                           &written),
+           GR_ERR_NULL_POINTER);
+    EXPECT(gr_observe_neighbourhood_histogram(NULL, 4.0, GR_CENTRAL_DISK_COUNTED, ubuf, 4096,
+                                              &written),
+           GR_ERR_NULL_POINTER);
+    EXPECT(gr_observe_neighbourhood_histogram(sim, 4.0, GR_CENTRAL_DISK_COUNTED, ubuf, 4096,
+                                              NULL),
+           GR_ERR_NULL_POINTER);
+    EXPECT(gr_observe_anti_percolation(NULL, sb, 3, p), GR_ERR_NULL_POINTER);
+    EXPECT(gr_observe_anti_percolation(sim, NULL, 3, p), GR_ERR_NULL_POINTER);
+    EXPECT(gr_observe_anti_percolation(sim, sb, 3, NULL), GR_ERR_NULL_POINTER);
+    EXPECT(gr_observe_anti_percolation_mc(NULL, sb, 3, 100, 1, p, se), GR_ERR_NULL_POINTER);
+    EXPECT(gr_observe_anti_percolation_mc(sim, sb, 3, 100, 1, p, NULL), GR_ERR_NULL_POINTER);
+    EXPECT(gr_observe_radial_distribution(NULL, 0.0, 0.2, 10, fbuf, 10, &written),
+           GR_ERR_NULL_POINTER);
+    EXPECT(gr_observe_structure_factor(NULL, 20.0, fbuf, 4096, &written), GR_ERR_NULL_POINTER);
+    EXPECT(gr_observe_a2(NULL, &x), GR_ERR_NULL_POINTER);
+    EXPECT(gr_observe_a2(sim, NULL), GR_ERR_NULL_POINTER);
+    EXPECT(gr_observe_speed_histogram(NULL, 2.0, 10, ubuf, 10, &written, &outside),
+           GR_ERR_NULL_POINTER);
+    EXPECT(gr_observe_speed_histogram(sim, 2.0, 10, ubuf, 10, &written, NULL),
+           GR_ERR_NULL_POINTER);
+    EXPECT(gr_observe_temperature(NULL, &x), GR_ERR_NULL_POINTER);
+    EXPECT(gr_observe_collisions_per_particle(NULL, &x), GR_ERR_NULL_POINTER);
+    EXPECT(gr_observe_tau(NULL, GR_TAU_INITIAL_ENERGY, &x), GR_ERR_NULL_POINTER);
+    EXPECT(gr_observe_sample(NULL, &a), GR_ERR_NULL_POINTER);
+    EXPECT(gr_observe_sample(sim, NULL), GR_ERR_NULL_POINTER);
+    EXPECT(gr_observe_virial_pressure(NULL, &a, &x, &kt, &z), GR_ERR_NULL_POINTER);
+    EXPECT(gr_observe_collision_rate(&a, NULL, &x, &kt), GR_ERR_NULL_POINTER);
+
+    /* NaN, infinite, zero and negative parameters. */
+    EXPECT(gr_clusters_new(sim, NAN, &cl), GR_ERR_INVALID_ARGUMENT);
+    CHECK(cl == NULL);
+    EXPECT(gr_clusters_new(sim, -0.1, &cl), GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_clusters_new(sim, INFINITY, &cl), GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_observe_neighbourhood_histogram(sim, NAN, GR_CENTRAL_DISK_COUNTED, ubuf, 4096,
+                                              &written),
+           GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_observe_neighbourhood_histogram(sim, -4.0, GR_CENTRAL_DISK_COUNTED, ubuf, 4096,
+                                              &written),
+           GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_observe_neighbourhood_counts(sim, INFINITY, GR_CENTRAL_DISK_NOT_COUNTED, ubuf,
+                                           4096, &written),
+           GR_ERR_INVALID_ARGUMENT);
+    /* R = ασ = 12 * 0.04472 > 0.5: periodic images would count twice. */
+    EXPECT(gr_observe_neighbourhood_counts(sim, 12.0, GR_CENTRAL_DISK_COUNTED, ubuf, 4096,
+                                           &written),
+           GR_ERR_INVALID_ARGUMENT);
+    CHECK(strstr(message(), "half") != NULL);
+    EXPECT(gr_observe_neighbourhood_counts(sim, 4.0, 5, ubuf, 4096, &written),
+           GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_observe_anti_percolation(sim, bad_sb, 1, p), GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_observe_anti_percolation(sim, big_sb, 1, p), GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_observe_anti_percolation_mc(sim, sb, 3, 0, 1, p, se), GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_observe_anti_percolation_mc(sim, bad_sb, 1, 100, 1, p, se),
+           GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_observe_radial_distribution(sim, NAN, 0.2, 10, fbuf, 10, &written),
+           GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_observe_radial_distribution(sim, 0.0, 0.5, 10, fbuf, 10, &written),
+           GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_observe_radial_distribution(sim, 0.0, 0.2, 0, fbuf, 10, &written),
+           GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_observe_structure_factor(sim, -1.0, fbuf, 4096, &written),
+           GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_observe_structure_factor(sim, INFINITY, fbuf, 4096, &written),
+           GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_observe_speed_histogram(sim, NAN, 10, ubuf, 10, &written, &outside),
+           GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_observe_speed_histogram(sim, 2.0, 0, ubuf, 10, &written, &outside),
+           GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_observe_tau(sim, -1, &x), GR_ERR_INVALID_ARGUMENT);
+
+    /* Buffers one element too small get nothing. */
+    EXPECT(gr_observe_neighbourhood_counts(sim, 4.0, GR_CENTRAL_DISK_COUNTED, NULL, 0, &need),
+           GR_OK);
+    CHECK(need == 100);
+    for (j = 0; j < 4096; j++) {
+        ubuf[j] = 777;
+    }
+    EXPECT(gr_observe_neighbourhood_counts(sim, 4.0, GR_CENTRAL_DISK_COUNTED, ubuf, need - 1,
+                                           &written),
+           GR_ERR_BUFFER_TOO_SMALL);
+    CHECK(written == need);
+    EXPECT(gr_observe_neighbourhood_histogram(sim, 4.0, GR_CENTRAL_DISK_COUNTED, NULL, 0, &need),
+           GR_OK);
+    EXPECT(gr_observe_neighbourhood_histogram(sim, 4.0, GR_CENTRAL_DISK_COUNTED, ubuf,
+                                              need - 1, &written),
+           GR_ERR_BUFFER_TOO_SMALL);
+    EXPECT(gr_observe_speed_histogram(sim, 2.0, 10, ubuf, 9, &written, &outside),
+           GR_ERR_BUFFER_TOO_SMALL);
+    CHECK(written == 10);
+    for (j = 0; j < 4096; j++) {
+        if (ubuf[j] != 777) {
+            break;
+        }
+    }
+    CHECK(j == 4096); /* nothing was written */
+    for (j = 0; j < 4096; j++) {
+        fbuf[j] = -1.0;
+    }
+    EXPECT(gr_observe_radial_distribution(sim, 0.05, 0.2, 10, fbuf, 9, &written),
+           GR_ERR_BUFFER_TOO_SMALL);
+    CHECK(written == 10 && fbuf[0] == -1.0);
+    EXPECT(gr_observe_structure_factor(sim, 20.0, NULL, 0, &need), GR_OK);
+    CHECK(need > 0 && need % 4 == 0);
+    EXPECT(gr_observe_structure_factor(sim, 20.0, fbuf, need - 1, &written),
+           GR_ERR_BUFFER_TOO_SMALL);
+    CHECK(written == need && fbuf[0] == -1.0);
+    EXPECT(gr_observe_radial_distribution(sim, 0.05, 0.2, 10, NULL, 10, &written),
+           GR_ERR_NULL_POINTER);
+
+    /* A clusters handle: a short buffer for each array, then the summary. */
+    EXPECT(gr_clusters_new(sim, GR_DEFAULT_GAP, &cl), GR_OK);
+    EXPECT(gr_clusters_moments(cl, 0, fbuf, 10, &written), GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_clusters_moments(cl, 4, fbuf, 3, &written), GR_ERR_BUFFER_TOO_SMALL);
+    CHECK(written == 4 && fbuf[0] == -1.0);
+    EXPECT(gr_clusters_moments(cl, 4, fbuf, 4, &written), GR_OK);
+    EXPECT(gr_clusters_summary(cl, &sum), GR_OK);
+    CHECK(sum.disks == 100 && sum.count >= 1 && sum.largest >= 1 && sum.largest <= 100);
+    CHECK(fabs(fbuf[0] - 100.0 / (double)sum.count) < 1e-12); /* M_1 = N / n_c */
+    EXPECT(gr_clusters_summary(cl, NULL), GR_ERR_NULL_POINTER);
+    EXPECT(gr_clusters_labels(cl, lbuf, 99, &written), GR_ERR_BUFFER_TOO_SMALL);
+    CHECK(written == 100);
+    EXPECT(gr_clusters_sizes(cl, NULL, 0, &need), GR_OK);
+    CHECK(need == sum.count);
+    EXPECT(gr_clusters_sizes(cl, lbuf, need - 1, &written), GR_ERR_BUFFER_TOO_SMALL);
+    EXPECT(gr_clusters_size_distribution(cl, NULL, 0, &need), GR_OK);
+    CHECK(need == sum.largest + 1);
+    EXPECT(gr_clusters_size_distribution(cl, ubuf, need - 1, &written), GR_ERR_BUFFER_TOO_SMALL);
+    EXPECT(gr_clusters_labels(cl, lbuf, 100, NULL), GR_ERR_NULL_POINTER);
+    EXPECT(gr_clusters_destroy(cl), GR_OK);
+
+    /* Host arrays: N = 0, NULL, NaN, outside the box, bad box and diameters. */
+    cl = (GrClusters *)&passed;
+    EXPECT(gr_clusters_new_arrays(NULL, 0, 1.0, 1.0, NULL, 0.05, 0.1, &cl),
+           GR_ERR_INVALID_ARGUMENT);
+    CHECK(cl == NULL);
+    EXPECT(gr_clusters_new_arrays(NULL, 2, 1.0, 1.0, NULL, 0.05, 0.1, &cl), GR_ERR_NULL_POINTER);
+    EXPECT(gr_clusters_new_arrays(nanpos, 2, 1.0, 1.0, NULL, 0.05, 0.1, &cl),
+           GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_clusters_new_arrays(outpos, 2, 1.0, 1.0, NULL, 0.05, 0.1, &cl),
+           GR_ERR_INVALID_ARGUMENT);
+    CHECK(strstr(message(), "outside") != NULL);
+    EXPECT(gr_clusters_new_arrays(pos, 2, NAN, 1.0, NULL, 0.05, 0.1, &cl),
+           GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_clusters_new_arrays(pos, 2, 1.0, -1.0, NULL, 0.05, 0.1, &cl),
+           GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_clusters_new_arrays(pos, 2, 1.0, 1.0, NULL, 0.0, 0.1, &cl),
+           GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_clusters_new_arrays(pos, 2, 1.0, 1.0, bad_d, 0.0, 0.1, &cl),
+           GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_clusters_new_arrays(pos, 2, 1.0, 1.0, NULL, 0.05, 0.1, &cl), GR_OK);
+    EXPECT(gr_clusters_summary(cl, &sum), GR_OK);
+    CHECK(sum.count == 2 && sum.largest == 1 && sum.percolates == 0);
+    EXPECT(gr_clusters_destroy(cl), GR_OK);
+    EXPECT(gr_observe_neighbourhood_histogram_arrays(pos, 2, 1.0, 1.0, NULL, 0.05, NAN,
+                                                     GR_CENTRAL_DISK_COUNTED, ubuf, 10,
+                                                     &written),
+           GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_observe_neighbourhood_histogram_arrays(pos, 2, 1.0, 1.0, NULL, 0.05, 10.0,
+                                                     GR_CENTRAL_DISK_COUNTED, ubuf, 10,
+                                                     &written),
+           GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_observe_neighbourhood_counts_arrays(pos, 2, 1.0, 1.0, NULL, 0.05, 2.0,
+                                                  GR_CENTRAL_DISK_COUNTED, ubuf, 1, &written),
+           GR_ERR_BUFFER_TOO_SMALL);
+    CHECK(written == 2);
+    EXPECT(gr_observe_anti_percolation_arrays(pos, 2, 1.0, 1.0, NULL, 0.05, big_sb, 1, p),
+           GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_observe_anti_percolation_arrays(pos, 2, 1.0, 1.0, NULL, 0.05, sb, 3, p), GR_OK);
+    CHECK(p[0] > p[1] && p[1] > p[2] && p[2] > 0.0 && p[0] < 1.0);
+    EXPECT(gr_observe_anti_percolation_mc_arrays(pos, 2, 1.0, 1.0, NULL, 0.05, sb, 3, 0, 1, p,
+                                                 se),
+           GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_observe_anti_percolation_mc_arrays(pos, 2, 1.0, 1.0, NULL, 0.05, sb, 3,
+                                                 GR_PAPER_BULLETS, 1, p, se),
+           GR_OK);
+    EXPECT(gr_observe_radial_distribution_arrays(pos, 2, 1.0, 1.0, NULL, 0.05, 0.0, 0.5, 10,
+                                                 fbuf, 10, &written),
+           GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_observe_structure_factor_arrays(pos, 2, 1.0, 1.0, NULL, 0.05, NAN, fbuf, 10,
+                                              &written),
+           GR_ERR_INVALID_ARGUMENT);
+
+    /* Samples that do not bound a window. */
+    EXPECT(gr_observe_sample(sim, &a), GR_OK);
+    EXPECT(gr_observe_virial_pressure(&a, &a, &x, &kt, &z), GR_ERR_INVALID_ARGUMENT);
+    CHECK(strstr(message(), "window") != NULL);
+    EXPECT(gr_observe_collision_rate(&a, &a, &x, &kt), GR_ERR_INVALID_ARGUMENT);
+
+    /* The refused calls changed nothing; the handle is usable. */
+    CHECK(hash_of(sim) == h0);
+    EXPECT(gr_advance_collisions(sim, 200), GR_OK);
+    EXPECT(gr_observe_sample(sim, &b), GR_OK);
+    EXPECT(gr_observe_virial_pressure(&a, &b, &x, &kt, &z), GR_OK);
+    CHECK(isfinite(x) && kt > 0 && z > 1.0);
+    EXPECT(gr_observe_a2(sim, &x), GR_OK);
+    CHECK(isfinite(x));
+    gr_simulation_destroy(sim);
+}
+
 int main(void) {
     versions_and_messages();
     scene_builder();
@@ -546,6 +780,7 @@ int main(void) {
     simulation_calls();
     checkpoints();
     collapse();
+    observables();
     printf("bad_input: %d passed, %d failed\n", passed, failed);
     return failed == 0 ? 0 : 1;
 }
