@@ -4,6 +4,7 @@
 //! cargo run --release --example bench_table            # N = 1e4, 9e4, 1e6
 //! cargo run --release --example bench_table -- quick   # N = 1e4, 9e4 only
 //! cargo run --release --example bench_table -- quick mono cell=1.5  # mono rows, cells of 1.5 σ
+//! cargo run --release --example bench_table -- quick mono max_cells=4  # cells down to 1 σ
 //! ```
 //! Each row: a scene at ρ* = 0.25 in the unit box, thermalised for 2 collisions per
 //! particle, then timed over `collisions` collisions, 3 repeats from the same start;
@@ -15,11 +16,7 @@
 use granular::{EngineOptions, Restitution, Scene, Simulation, Sizes};
 use std::time::Instant;
 
-fn scene(n: usize, law: Restitution, poly: &str, cell: f64) -> Scene {
-    let options = EngineOptions {
-        cell_factor: cell,
-        ..EngineOptions::default()
-    };
+fn scene(n: usize, law: Restitution, poly: &str, options: EngineOptions) -> Scene {
     let base = Scene::lattice(n, 0.25)
         .seed(2007)
         .thermalise(2.0)
@@ -64,6 +61,12 @@ fn main() {
                 .map(|v| v.parse::<f64>().expect("cell=F with F a number"))
         })
         .unwrap_or(EngineOptions::default().cell_factor);
+    // `max_cells=F`: the cap on cells per disk (memory against crossings).
+    let max_cells = args
+        .iter()
+        .find_map(|a| a.strip_prefix("max_cells=").map(|v| v.parse::<f64>().expect("max_cells=F with F a number")))
+        .unwrap_or(EngineOptions::default().max_cells_per_disk);
+    let options = EngineOptions { cell_factor: cell, max_cells_per_disk: max_cells, ..EngineOptions::default() };
     let sizes: &[usize] = if quick {
         &[10_000, 90_000]
     } else {
@@ -90,7 +93,7 @@ fn main() {
                 if mono_only && poly != "mono" {
                     continue;
                 }
-                let start = Simulation::new(&scene(n, law, poly, cell)).expect("valid scene");
+                let start = Simulation::new(&scene(n, law, poly, options)).expect("valid scene");
                 let collisions = (n as u64 * 10).clamp(1_000_000, 2_000_000);
                 let mut rates = Vec::new();
                 let mut erates = Vec::new();

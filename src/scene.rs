@@ -86,8 +86,8 @@ pub struct EngineOptions {
     /// Cell side in units of the largest diameter (≥ 1).
     pub cell_factor: f64,
     /// Most cells per disk. Bounds memory: the default 2.25 keeps a monodisperse scene
-    /// under 100 bytes per disk (at ρ* = 0.25 it makes cells 1.33 σ wide); 4 lets
-    /// cells shrink to one diameter there (about 5–10 % faster, 109 bytes per disk).
+    /// under 100 bytes per disk (at ρ* = 0.25 it makes cells 1.33 σ wide, which is
+    /// also the fastest measured; 4 lets them shrink to one diameter, 107 bytes).
     pub max_cells_per_disk: f64,
     /// A collision interval below `collapse_rel` × the gas's mean collision interval is a stall.
     pub collapse_rel: f64,
