@@ -24,6 +24,8 @@
 //! - `random`, `math`: the only sources of randomness and floating-point functions.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
+// `!(x < y)` is deliberate where a NaN must take the "no" branch.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 extern crate alloc;
 
