@@ -64,9 +64,16 @@ fn main() {
     // `max_cells=F`: the cap on cells per disk (memory against crossings).
     let max_cells = args
         .iter()
-        .find_map(|a| a.strip_prefix("max_cells=").map(|v| v.parse::<f64>().expect("max_cells=F with F a number")))
+        .find_map(|a| {
+            a.strip_prefix("max_cells=")
+                .map(|v| v.parse::<f64>().expect("max_cells=F with F a number"))
+        })
         .unwrap_or(EngineOptions::default().max_cells_per_disk);
-    let options = EngineOptions { cell_factor: cell, max_cells_per_disk: max_cells, ..EngineOptions::default() };
+    let options = EngineOptions {
+        cell_factor: cell,
+        max_cells_per_disk: max_cells,
+        ..EngineOptions::default()
+    };
     let sizes: &[usize] = if quick {
         &[10_000, 90_000]
     } else {
