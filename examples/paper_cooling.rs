@@ -6,8 +6,10 @@
 //! cargo run --release --example paper_cooling [-- SEED [COLLISIONS]]
 //! ```
 //! Prints N_col, time, dimensionless time τ, E/E0 and Haff's law for a homogeneous
-//! gas every 10⁵ collisions; the paper reports E/E0 = 2.67 % after 10⁶ collisions.
+//! gas every 10⁵ collisions (the paper reports E/E0 = 2.67 % after 10⁶ collisions),
+//! then the cluster moments and the anti-percolation function of the final state.
 
+use granular::observe::{self, sim as measure};
 use granular::{Outcome, Scene, Simulation};
 use std::time::Instant;
 
@@ -63,6 +65,21 @@ fn main() {
         );
     }
     let dt = start.elapsed().as_secs_f64();
+    // Clusterization at the end (the paper's Eq. 1 and Section 5).
+    let c = measure::clusters(&sim, observe::DEFAULT_GAP).expect("clusters of a valid state");
+    let m = c.moments(3);
+    let (_, largest) = c.largest();
+    let p1 = measure::anti_percolation(&sim, sigma).expect("P of a valid state");
+    let p4 = measure::anti_percolation(&sim, 4.0 * sigma).expect("P of a valid state");
+    println!(
+        "clusters (gap < 0.1 sigma): n_c = {}, M_1 = {:.3}, M_2 = {:.3}, M_3 = {:.1}, largest = {largest}{}",
+        c.count(),
+        m[0],
+        m[1],
+        m[2],
+        if c.largest_wrapping().any() { " (wraps the box)" } else { "" }
+    );
+    println!("anti-percolation (exact): P(sigma_B = sigma) = {p1:.4}, P(sigma_B = 4 sigma) = {p4:.3e}");
     println!(
         "E/E0 = {:.3} % after {} collisions (paper: 2.67 % after 10^6); {:.2} M collisions/s; state hash {:016x}",
         100.0 * sim.kinetic_energy() / e0,
