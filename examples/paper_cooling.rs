@@ -79,7 +79,9 @@ fn main() {
         m[2],
         if c.largest_wrapping().any() { " (wraps the box)" } else { "" }
     );
-    println!("anti-percolation (exact): P(sigma_B = sigma) = {p1:.4}, P(sigma_B = 4 sigma) = {p4:.3e}");
+    println!(
+        "anti-percolation (exact): P(sigma_B = sigma) = {p1:.4}, P(sigma_B = 4 sigma) = {p4:.3e}"
+    );
     println!(
         "E/E0 = {:.3} % after {} collisions (paper: 2.67 % after 10^6); {:.2} M collisions/s; state hash {:016x}",
         100.0 * sim.kinetic_energy() / e0,

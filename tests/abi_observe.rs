@@ -3,31 +3,14 @@
 //! thermalised simulation and on host arrays; bad input gives the documented status
 //! with a message and leaves the handle usable.
 
+#[path = "common/ffi.rs"]
+mod ffi_common;
+use ffi_common::{message, ok};
 use granular::ffi::*;
 use granular::observe::{self, sim::Snapshot, CentralDisk, MonteCarlo, TauConvention};
 use granular::{Outcome, Restitution, Scene, Simulation};
-use std::ffi::{c_char, CStr};
+
 use std::ptr::{null, null_mut};
-
-fn message() -> String {
-    let mut n = 0usize;
-    assert_eq!(
-        unsafe { gr_last_error_message(null_mut(), 0, &mut n) },
-        GR_OK
-    );
-    let mut buf = vec![0 as c_char; n];
-    assert_eq!(
-        unsafe { gr_last_error_message(buf.as_mut_ptr(), n, &mut n) },
-        GR_OK
-    );
-    unsafe { CStr::from_ptr(buf.as_ptr()) }
-        .to_string_lossy()
-        .into_owned()
-}
-
-fn ok(st: i32) {
-    assert_eq!(st, GR_OK, "status {st}: {}", message());
-}
 
 /// Asserts `st` is `want` and that a message explains it; returns the message.
 fn err(st: i32, want: i32) -> String {

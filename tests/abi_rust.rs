@@ -1,32 +1,15 @@
 //! The C ABI called from Rust: pinned status values, the message and buffer
 //! conventions, and the same bits as the Rust API for every way of building a scene.
 
+#[path = "common/ffi.rs"]
+mod ffi_common;
+use ffi_common::{message, ok};
 use granular::ffi::*;
 use granular::{
     Arrangement, EngineOptions, Event, Outcome, Restitution, Scene, Simulation, Sizes, State,
 };
-use std::ffi::{c_char, CStr};
+use std::ffi::CStr;
 use std::ptr::{null, null_mut};
-
-fn message() -> String {
-    let mut n = 0usize;
-    assert_eq!(
-        unsafe { gr_last_error_message(null_mut(), 0, &mut n) },
-        GR_OK
-    );
-    let mut buf = vec![0 as c_char; n];
-    assert_eq!(
-        unsafe { gr_last_error_message(buf.as_mut_ptr(), n, &mut n) },
-        GR_OK
-    );
-    unsafe { CStr::from_ptr(buf.as_ptr()) }
-        .to_string_lossy()
-        .into_owned()
-}
-
-fn ok(st: i32) {
-    assert_eq!(st, GR_OK, "status {st}: {}", message());
-}
 
 /// Owns a simulation handle.
 struct Sim(*mut GrSimulation);

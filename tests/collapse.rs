@@ -113,8 +113,8 @@ fn single_disk_at_rest_has_no_collisions_and_time_still_advances() {
     assert_eq!(sim.time(), 5.0);
 }
 
-#[test]
-fn single_moving_disk_has_no_collisions_and_moves_freely() {
+/// One disk of diameter 0.1 at (0.3, 0.6) moving with (0.37, −0.21) in the unit box.
+fn single_moving_disk() -> Simulation {
     let state = State {
         positions: vec![[0.3, 0.6]],
         velocities: vec![[0.37, -0.21]],
@@ -123,7 +123,12 @@ fn single_moving_disk_has_no_collisions_and_moves_freely() {
         diameter: 0.1,
         mass: 1.0,
     };
-    let mut sim = Simulation::new(&Scene::given([1.0, 1.0], state)).unwrap();
+    Simulation::new(&Scene::given([1.0, 1.0], state)).unwrap()
+}
+
+#[test]
+fn single_moving_disk_has_no_collisions_and_moves_freely() {
+    let mut sim = single_moving_disk();
     assert!(matches!(
         sim.advance_collisions(10),
         Outcome::NoCollisions { .. }
@@ -154,15 +159,7 @@ fn single_moving_disk_has_no_collisions_and_moves_freely() {
 
 #[test]
 fn single_moving_disk_advance_to_is_reached_at_the_target() {
-    let state = State {
-        positions: vec![[0.3, 0.6]],
-        velocities: vec![[0.37, -0.21]],
-        diameters: None,
-        masses: None,
-        diameter: 0.1,
-        mass: 1.0,
-    };
-    let mut sim = Simulation::new(&Scene::given([1.0, 1.0], state)).unwrap();
+    let mut sim = single_moving_disk();
     assert_eq!(sim.advance_to(5.0), Ok(Outcome::Reached));
     assert_eq!(sim.time(), 5.0);
 }

@@ -69,6 +69,20 @@ pub fn a2(velocities: &[[f64; 2]]) -> Result<f64, ObserveError> {
     Ok(VelocityStats::of(velocities)?.a2())
 }
 
+/// Validates a histogram request and returns the mean velocity to subtract.
+fn checked_mean(
+    velocities: &[[f64; 2]],
+    v_max: f64,
+    bins: usize,
+) -> Result<[f64; 2], ObserveError> {
+    check_range(v_max, bins)?;
+    if velocities.is_empty() {
+        return Err(ObserveError::Empty { what: "velocities" });
+    }
+    check_velocities(velocities)?;
+    Ok(mean_velocity(velocities))
+}
+
 fn check_range(v_max: f64, bins: usize) -> Result<(), ObserveError> {
     check("v_max", v_max, v_max > 0.0, "finite, > 0")?;
     if bins == 0 {
@@ -84,12 +98,7 @@ pub fn speed_distribution(
     v_max: f64,
     bins: usize,
 ) -> Result<Histogram, ObserveError> {
-    check_range(v_max, bins)?;
-    if velocities.is_empty() {
-        return Err(ObserveError::Empty { what: "velocities" });
-    }
-    check_velocities(velocities)?;
-    let m = mean_velocity(velocities);
+    let m = checked_mean(velocities, v_max, bins)?;
     let mut h = Histogram::new(0.0, v_max, bins);
     for v in velocities {
         let (cx, cy) = (v[0] - m[0], v[1] - m[1]);
@@ -105,12 +114,7 @@ pub fn component_distribution(
     v_max: f64,
     bins: usize,
 ) -> Result<Histogram, ObserveError> {
-    check_range(v_max, bins)?;
-    if velocities.is_empty() {
-        return Err(ObserveError::Empty { what: "velocities" });
-    }
-    check_velocities(velocities)?;
-    let m = mean_velocity(velocities);
+    let m = checked_mean(velocities, v_max, bins)?;
     let mut h = Histogram::new(-v_max, v_max, bins);
     for v in velocities {
         h.add(v[0] - m[0]);
