@@ -163,6 +163,21 @@
 #define GR_LAW_MOMENTUM_EXCHANGE 2
 
 /**
+ * Precision of the state: IEEE binary32 (fast to move, ~6e-8 relative).
+ */
+#define GR_PRECISION_F32 32
+
+/**
+ * Precision of the state: IEEE binary64 (the default).
+ */
+#define GR_PRECISION_F64 64
+
+/**
+ * Precision of the state: double-double (~106 bits), the high-precision reference.
+ */
+#define GR_PRECISION_DOUBLE_DOUBLE 128
+
+/**
  * Lattice start on a square array (the paper's; area fractions up to 0.785).
  */
 #define GR_ARRAY_SQUARE 0
@@ -473,6 +488,16 @@ int32_t gr_scene_set_restitution(GrScene *scene, int32_t model, double value);
 int32_t gr_scene_set_tc(GrScene *scene, double tc);
 
 /**
+ * Sets the floating-point format of the dynamical state: `GR_PRECISION_F32`,
+ * `GR_PRECISION_F64` (the default) or `GR_PRECISION_DOUBLE_DOUBLE`. The initial
+ * state is built in f64 and rounded to it, so all three start alike.
+ *
+ * # Safety
+ * `scene` must be NULL or a live scene handle.
+ */
+int32_t gr_scene_set_precision(GrScene *scene, int32_t precision);
+
+/**
  * Gives all disks the diameter `sigma` (finite, > 0), replacing a density or
  * per-disk diameters.
  *
@@ -777,6 +802,16 @@ int32_t gr_state_hash(const GrSimulation *sim, uint64_t *out);
  * value.
  */
 int32_t gr_is_polydisperse(const GrSimulation *sim, int32_t *out);
+
+/**
+ * Stores the precision of the state (`GR_PRECISION_F32`, `GR_PRECISION_F64` or
+ * `GR_PRECISION_DOUBLE_DOUBLE`) in `*out`.
+ *
+ * # Safety
+ * `sim` must be NULL or a live simulation handle; `out` must point to a writable
+ * value.
+ */
+int32_t gr_precision(const GrSimulation *sim, int32_t *out);
 
 /**
  * Stores the heap bytes held by the engine in `*out`.

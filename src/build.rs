@@ -6,6 +6,7 @@ use crate::grid::Grid;
 use crate::law::{Law, Restitution};
 use crate::math::sqrt;
 use crate::random::Random;
+use crate::real::Precision;
 use crate::scene::{check_param, Arrangement, EngineOptions, Initial, Scene, Sizes};
 use crate::simulation::{Body, Simulation};
 use crate::species::{Mono, Poly, Species};
@@ -128,10 +129,28 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
     };
 
     let body = match kind {
-        Kind::Mono(m) => Body::Mono(assemble(m, law, &o, lx, ly, &pos, &vel, therm)?),
-        Kind::Poly(p) => Body::Poly(assemble(p, law, &o, lx, ly, &pos, &vel, therm)?),
+        Kind::Mono(m) => in_precision(
+            assemble(m, law, &o, lx, ly, &pos, &vel, therm)?,
+            o.precision,
+        ),
+        Kind::Poly(p) => in_precision(
+            assemble(p, law, &o, lx, ly, &pos, &vel, therm)?,
+            o.precision,
+        ),
     };
     Ok(Simulation::from_body(body))
+}
+
+/// The built (f64) engine in the scene's precision.
+fn in_precision<S: Species>(e: Engine<S, f64>, p: Precision) -> Body
+where
+    Body: From<Engine<S, f64>> + From<Engine<S, f32>> + From<Engine<S, crate::real::Dd>>,
+{
+    match p {
+        Precision::F64 => e.into(),
+        Precision::F32 => e.to_precision::<f32>().into(),
+        Precision::DoubleDouble => e.to_precision::<crate::real::Dd>().into(),
+    }
 }
 
 fn check_options(o: &EngineOptions) -> Result<(), SceneError> {
@@ -348,7 +367,7 @@ fn assemble<S: Species>(
     pos: &[[f64; 2]],
     vel: &[[f64; 2]],
     thermalise: f64,
-) -> Result<Engine<S>, SceneError> {
+) -> Result<Engine<S, f64>, SceneError> {
     let n = pos.len();
     let dmax = species.max_diameter();
     let min_cell = dmax * o.cell_factor * (1.0 + 1e-9);
@@ -400,7 +419,7 @@ fn assemble<S: Species>(
 }
 
 /// σ / v_rms: the first estimate of the time between collisions, before one is measured.
-fn initial_time_scale<S: Species>(s: &S, disks: &[Disk]) -> f64 {
+fn initial_time_scale<S: Species>(s: &S, disks: &[Disk<f64>]) -> f64 {
     let n = disks.len() as f64;
     let v2: f64 = disks.iter().map(|d| d.vx * d.vx + d.vy * d.vy).sum::<f64>() / n;
     if v2 > 0.0 {
@@ -436,7 +455,7 @@ fn check_overlaps<S: Species>(s: &S, grid: &Grid, pos: &[[f64; 2]]) -> Result<()
                         let dx = pos[i][0] - (pos[ju][0] + sx as f64 * grid.lx);
                         let dy = pos[i][1] - (pos[ju][1] + sy as f64 * grid.ly);
                         let d2 = dx * dx + dy * dy;
-                        let c2 = s.contact2(i, ju);
+                        let c2: f64 = s.contact2(i, ju);
                         if d2 < c2 * (1.0 - OVERLAP_TOLERANCE) {
                             return Err(SceneError::Overlap {
                                 first: i.min(ju),

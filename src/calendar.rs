@@ -14,13 +14,14 @@
 //! the keys only, never on the calendar's internal layout (bucket width, origin),
 //! which is retuned at every rebuild.
 
+use crate::real::Real;
 use alloc::vec;
 use alloc::vec::Vec;
 use core::cmp::Ordering;
 
 /// The total order of events: time, then disk index.
 #[inline(always)]
-fn order(a: (f64, u32), b: (f64, u32)) -> Ordering {
+fn order<K: Real>(a: (K, u32), b: (K, u32)) -> Ordering {
     if a.0 < b.0 {
         Ordering::Less
     } else if a.0 > b.0 {
@@ -41,8 +42,8 @@ const OVERFLOW_BIT: u32 = 1 << 29;
 
 /// One disk's entry: its key and its links, in one 16-byte record.
 #[derive(Clone, Copy, Debug)]
-struct Entry {
-    key: f64,
+struct Entry<K> {
+    key: K,
     /// Next disk in the same bucket list.
     next: u32,
     /// Previous disk in the list, or a tagged location (current bucket, list head
@@ -51,12 +52,12 @@ struct Entry {
 }
 
 #[derive(Clone, Debug)]
-pub(crate) struct Calendar {
-    e: Vec<Entry>,
+pub(crate) struct Calendar<K> {
+    e: Vec<Entry<K>>,
     /// Bucket list heads; slot `nb` is the overflow list.
     heads: Vec<u32>,
     /// The current bucket's events, sorted by (time, disk) from `front` on.
-    current: Vec<(f64, u32)>,
+    current: Vec<(K, u32)>,
     front: usize,
     /// Number of bucket slots, a power of two.
     nb: usize,
@@ -70,13 +71,13 @@ pub(crate) struct Calendar {
     overflowed: usize,
 }
 
-impl Calendar {
-    pub fn new(n: usize) -> Calendar {
+impl<K: Real> Calendar<K> {
+    pub fn new(n: usize) -> Calendar<K> {
         let nb = (n / 8).max(2).next_power_of_two();
         Calendar {
             e: vec![
                 Entry {
-                    key: f64::INFINITY,
+                    key: K::INFINITY,
                     next: NIL,
                     prev: UNSCHEDULED
                 };
@@ -95,13 +96,13 @@ impl Calendar {
     }
 
     #[inline(always)]
-    pub fn key(&self, i: usize) -> f64 {
+    pub fn key(&self, i: usize) -> K {
         self.e[i].key
     }
 
     /// Sets a key without filing it (call `rebuild` afterwards).
     #[inline(always)]
-    pub fn set_key_only(&mut self, i: usize, t: f64) {
+    pub fn set_key_only(&mut self, i: usize, t: K) {
         self.e[i].key = t;
     }
 
@@ -112,8 +113,8 @@ impl Calendar {
         let n = self.e.len();
         let (mut sum, mut count) = (0.0, 0usize);
         for k in self.e.iter().map(|e| e.key) {
-            if k < f64::INFINITY {
-                sum += k - origin;
+            if k < K::INFINITY {
+                sum += k.to_f64() - origin;
                 count += 1;
             }
         }
@@ -143,8 +144,10 @@ impl Calendar {
     }
 
     #[inline(always)]
-    fn bucket(&self, t: f64) -> i64 {
-        let x = (t - self.origin) * self.inv_width;
+    fn bucket(&self, t: K) -> i64 {
+        // Only the leading f64 of the key: monotone in the key, which is all the
+        // exactness of the order needs (ties within a bucket are sorted exactly).
+        let x = (t.to_f64() - self.origin) * self.inv_width;
         if x < 0.0 {
             i64::MIN
         } else if x < 4.0e18 {
@@ -155,10 +158,10 @@ impl Calendar {
     }
 
     /// Files disk i by its key.
-    #[inline]
+    #[inline(always)]
     fn file(&mut self, i: usize) {
         let t = self.e[i].key;
-        if t == f64::INFINITY {
+        if t == K::INFINITY {
             self.e[i].prev = UNSCHEDULED;
             return;
         }
@@ -175,7 +178,7 @@ impl Calendar {
     }
 
     /// Takes disk i out of wherever it is filed.
-    #[inline]
+    #[inline(always)]
     fn unfile(&mut self, i: usize) {
         let p = self.e[i].prev;
         if p == UNSCHEDULED {
@@ -224,8 +227,8 @@ impl Calendar {
     }
 
     /// Reschedules disk `i` at time `t` (+∞ for never).
-    #[inline]
-    pub fn schedule(&mut self, i: usize, t: f64) {
+    #[inline(always)]
+    pub fn schedule(&mut self, i: usize, t: K) {
         self.unfile(i);
         self.e[i].key = t;
         self.file(i);
@@ -300,7 +303,7 @@ impl Calendar {
     /// Inserts disk i at time t into the sorted current array (new events are mostly
     /// late in the bucket, so the search runs from the back).
     #[inline]
-    fn current_insert(&mut self, i: u32, t: f64) {
+    fn current_insert(&mut self, i: u32, t: K) {
         let mut pos = self.current.len();
         while pos > self.front && order((t, i), self.current[pos - 1]) == Ordering::Less {
             pos -= 1;
@@ -326,7 +329,10 @@ impl Calendar {
 
     /// Bytes held.
     pub fn bytes(&self) -> usize {
-        self.e.len() * 16 + self.heads.len() * 4 + self.current.capacity() * 16
+        use core::mem::size_of;
+        self.e.len() * size_of::<Entry<K>>()
+            + self.heads.len() * 4
+            + self.current.capacity() * size_of::<(K, u32)>()
     }
 }
 
@@ -334,11 +340,11 @@ impl Calendar {
 mod tests {
     use super::*;
 
-    fn before(c: &Calendar, a: u32, b: u32) -> bool {
+    fn before(c: &Calendar<f64>, a: u32, b: u32) -> bool {
         order((c.e[a as usize].key, a), (c.e[b as usize].key, b)) == Ordering::Less
     }
 
-    fn brute_first(c: &Calendar) -> Option<usize> {
+    fn brute_first(c: &Calendar<f64>) -> Option<usize> {
         let mut best: Option<usize> = None;
         for i in 0..c.e.len() {
             if c.e[i].key < f64::INFINITY {
@@ -353,7 +359,7 @@ mod tests {
 
     #[test]
     fn finds_minimum_with_index_tie_break() {
-        let mut c = Calendar::new(5);
+        let mut c = Calendar::<f64>::new(5);
         for (i, t) in [3.0, 1.0, 2.0, 1.0, 5.0].iter().enumerate() {
             c.set_key_only(i, *t);
         }
@@ -372,7 +378,7 @@ mod tests {
     #[test]
     fn matches_brute_force_under_an_event_loop() {
         for &n in &[1usize, 2, 3, 37, 500] {
-            let mut c = Calendar::new(n);
+            let mut c = Calendar::<f64>::new(n);
             let mut x: u64 = 12345 + n as u64;
             let mut rnd = move || {
                 x = x

@@ -2,10 +2,12 @@
 //!
 //! Layout: magic `GRANULAR`, format version (u32), total length (u64) and a checksum
 //! of those three (so a truncated checkpoint is told from a corrupt one), species
-//! kind, N, the box and grid,
+//! kind, the state's precision (significand bits; absent in version 1, which was
+//! always f64), N, the box and grid,
 //! the law, the clock and counters, the species data, then per disk the lazy state,
 //! its prediction and stamps, the TC times if the model is on, and last a 64-bit
-//! checksum of everything before it. Derivable structures (cell lists, calendar)
+//! checksum of everything before it. Values of the state take one 64-bit word
+//! (f64, and f32 widened exactly) or two (double-double: high, low). Derivable structures (cell lists, calendar)
 //! are rebuilt on restore. Restore validates every field, so no byte string can
 //! make it panic or produce an engine that breaks its invariants.
 
@@ -14,15 +16,46 @@ use crate::error::CheckpointError;
 use crate::grid::{unpack_cell, Grid, MAX_CELLS_PER_SIDE};
 use crate::hash::StateHasher;
 use crate::law::{Law, Restitution};
-use crate::simulation::{Body, Simulation};
+use crate::real::{Dd, Precision, Real};
+use crate::simulation::{with_body, Body, Simulation};
 use crate::species::{Mono, Poly, Species};
 use alloc::vec::Vec;
 
 const MAGIC: &[u8; 8] = b"GRANULAR";
-/// Bump on any layout change.
-pub const FORMAT_VERSION: u32 = 1;
+/// Bump on any layout change. Version 1 (before the precision word) is still read.
+pub const FORMAT_VERSION: u32 = 2;
 const HEADER_BYTES: usize = 8 + 4 + 8 + 8;
-const PER_DISK_BYTES: usize = 5 * 8 + 8 + 4 * 6;
+
+/// Bytes per disk: six values of the state and six 32-bit words.
+fn per_disk_bytes<R: Real>() -> usize {
+    6 * 8 * R::WORDS + 4 * 6
+}
+
+/// How each species writes its own data.
+trait Persist: Species {
+    const KIND: u32;
+    fn write(&self, w: &mut W);
+}
+
+impl Persist for Mono {
+    const KIND: u32 = 0;
+    fn write(&self, w: &mut W) {
+        w.f64(self.sigma);
+        w.f64(self.mass);
+    }
+}
+
+impl Persist for Poly {
+    const KIND: u32 = 1;
+    fn write(&self, w: &mut W) {
+        for &r in &self.radius {
+            w.f64(2.0 * r);
+        }
+        for &m in &self.mass {
+            w.f64(m);
+        }
+    }
+}
 
 fn checksum(bytes: &[u8]) -> u64 {
     let mut h = StateHasher::new();
@@ -48,6 +81,12 @@ impl W {
     fn f64(&mut self, x: f64) {
         self.u64(x.to_bits());
     }
+    fn real<R: Real>(&mut self, x: R) {
+        let words = x.to_words();
+        for &word in &words[..R::WORDS] {
+            self.u64(word);
+        }
+    }
 }
 
 pub(crate) fn write(sim: &Simulation) -> Vec<u8> {
@@ -56,26 +95,7 @@ pub(crate) fn write(sim: &Simulation) -> Vec<u8> {
     w.u32(FORMAT_VERSION);
     w.u64(0); // total length, filled in below
     w.u64(0); // header checksum, filled in below
-    match &sim.body {
-        Body::Mono(e) => {
-            w.u32(0);
-            write_common(&mut w, e, sim.e0);
-            w.f64(e.species.sigma);
-            w.f64(e.species.mass);
-            write_disks(&mut w, e);
-        }
-        Body::Poly(e) => {
-            w.u32(1);
-            write_common(&mut w, e, sim.e0);
-            for &r in &e.species.radius {
-                w.f64(2.0 * r);
-            }
-            for &m in &e.species.mass {
-                w.f64(m);
-            }
-            write_disks(&mut w, e);
-        }
-    }
+    with_body!(&sim.body, e => write_engine(&mut w, e, sim.e0));
     // Fill in the total length and the header's own checksum, then seal the body.
     let total = (w.0.len() + 8) as u64;
     w.0[12..20].copy_from_slice(&total.to_le_bytes());
@@ -86,7 +106,15 @@ pub(crate) fn write(sim: &Simulation) -> Vec<u8> {
     w.0
 }
 
-fn write_common<S: Species>(w: &mut W, e: &Engine<S>, e0: f64) {
+fn write_engine<S: Persist, R: Real>(w: &mut W, e: &Engine<S, R>, e0: f64) {
+    w.u32(S::KIND);
+    w.u32(R::PRECISION.significand_bits());
+    write_common(w, e, e0);
+    e.species.write(w);
+    write_disks(w, e);
+}
+
+fn write_common<S: Species, R: Real>(w: &mut W, e: &Engine<S, R>, e0: f64) {
     w.u64(e.n() as u64);
     w.f64(e.grid.lx);
     w.f64(e.grid.ly);
@@ -102,9 +130,9 @@ fn write_common<S: Species>(w: &mut W, e: &Engine<S>, e0: f64) {
     w.f64(e.law.tc);
     w.f64(e.collapse.rel);
     w.u32(e.collapse.limit as u32);
-    for x in [
-        e.now, e.obs, e.base.0, e.base.1, e.t_scale, e0, e.obs_abs, e.virial,
-    ] {
+    w.real(e.now);
+    w.real(e.obs);
+    for x in [e.base.0, e.base.1, e.t_scale, e0, e.obs_abs, e.virial] {
         w.f64(x);
     }
     let c = e.counters;
@@ -121,11 +149,11 @@ fn write_common<S: Species>(w: &mut W, e: &Engine<S>, e0: f64) {
     }
 }
 
-fn write_disks<S: Species>(w: &mut W, e: &Engine<S>) {
+fn write_disks<S: Species, R: Real>(w: &mut W, e: &Engine<S, R>) {
     for i in 0..e.n() {
         let d = e.disks[i];
         for x in [d.x, d.y, d.vx, d.vy, d.t, d.pred.time] {
-            w.f64(x);
+            w.real(x);
         }
         w.u32(d.pred.partner);
         w.u32(d.pred.stamp);
@@ -136,15 +164,15 @@ fn write_disks<S: Species>(w: &mut W, e: &Engine<S>) {
     }
     w.u32(!e.last_collision.is_empty() as u32);
     for &t in &e.last_collision {
-        w.f64(t);
+        w.real(t);
     }
 }
 
-struct R<'a> {
+struct Rd<'a> {
     b: &'a [u8],
     at: usize,
 }
-impl<'a> R<'a> {
+impl<'a> Rd<'a> {
     fn take(&mut self, k: usize) -> Result<&'a [u8], CheckpointError> {
         let end = self.at.checked_add(k).ok_or(CheckpointError::Truncated)?;
         let s = self.b.get(self.at..end).ok_or(CheckpointError::Truncated)?;
@@ -163,6 +191,23 @@ impl<'a> R<'a> {
     }
     fn f64(&mut self) -> Result<f64, CheckpointError> {
         Ok(f64::from_bits(self.u64()?))
+    }
+    /// A value of the state: any bits the type can hold (infinities included).
+    fn real<X: Real>(&mut self, what: &'static str) -> Result<X, CheckpointError> {
+        let mut w = [0u64; 2];
+        for word in w.iter_mut().take(X::WORDS) {
+            *word = self.u64()?;
+        }
+        X::from_words(w).ok_or(CheckpointError::Invalid(what))
+    }
+    /// A finite value of the state.
+    fn finite_real<X: Real>(&mut self, what: &'static str) -> Result<X, CheckpointError> {
+        let x: X = self.real(what)?;
+        if x.to_f64().is_finite() {
+            Ok(x)
+        } else {
+            Err(CheckpointError::Invalid(what))
+        }
     }
     fn finite(&mut self, what: &'static str) -> Result<f64, CheckpointError> {
         let x = self.f64()?;
@@ -196,7 +241,7 @@ pub(crate) fn read(bytes: &[u8]) -> Result<Simulation, CheckpointError> {
         return Err(CheckpointError::Truncated);
     }
     let version = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]);
-    if version != FORMAT_VERSION {
+    if version != FORMAT_VERSION && version != 1 {
         return Err(CheckpointError::UnsupportedVersion(version));
     }
     if bytes.len() < HEADER_BYTES {
@@ -225,23 +270,43 @@ pub(crate) fn read(bytes: &[u8]) -> Result<Simulation, CheckpointError> {
     if checksum(body) != u64::from_le_bytes(s) {
         return Err(CheckpointError::ChecksumMismatch);
     }
-    let mut r = R {
+    let mut r = Rd {
         b: body,
         at: HEADER_BYTES,
     };
     let kind = r.u32()?;
-    let c = read_common(&mut r)?;
+    let precision = if version == 1 {
+        Precision::F64
+    } else {
+        match r.u32()? {
+            24 => Precision::F32,
+            53 => Precision::F64,
+            106 => Precision::DoubleDouble,
+            _ => return Err(CheckpointError::Invalid("unknown precision")),
+        }
+    };
+    let (body, e0) = match precision {
+        Precision::F64 => read_engine::<f64>(&mut r, kind)?,
+        Precision::F32 => read_engine::<f32>(&mut r, kind)?,
+        Precision::DoubleDouble => read_engine::<Dd>(&mut r, kind)?,
+    };
+    invalid(r.left() == 0, "trailing bytes")?;
+    Ok(Simulation { body, e0 })
+}
+
+/// Everything after the precision word, for a state of precision R.
+fn read_engine<R: Real>(r: &mut Rd, kind: u32) -> Result<(Body, f64), CheckpointError>
+where
+    Body: From<Engine<Mono, R>> + From<Engine<Poly, R>>,
+{
+    let c = read_common::<R>(r)?;
     let n = c.n;
-    let simulation = match kind {
+    let body = match kind {
         0 => {
             let sigma = r.finite("diameter")?;
             let mass = r.finite("mass")?;
             invalid(sigma > 0.0 && mass > 0.0, "diameter and mass must be > 0")?;
-            let e = read_disks(&mut r, Mono::new(sigma, mass), c)?;
-            Simulation {
-                body: Body::Mono(e),
-                e0: c.e0,
-            }
+            read_disks(r, Mono::new(sigma, mass), c)?.into()
         }
         1 => {
             invalid(r.left() / 16 >= n, "disk count exceeds the data")?;
@@ -257,31 +322,29 @@ pub(crate) fn read(bytes: &[u8]) -> Result<Simulation, CheckpointError> {
                 d.iter().chain(&m).all(|&x| x > 0.0),
                 "diameters and masses must be > 0",
             )?;
-            let e = read_disks(&mut r, Poly::new(d, m), c)?;
-            Simulation {
-                body: Body::Poly(e),
-                e0: c.e0,
-            }
+            read_disks(r, Poly::new(d, m), c)?.into()
         }
         _ => return Err(CheckpointError::Invalid("unknown species kind")),
     };
-    invalid(r.left() == 0, "trailing bytes")?;
-    Ok(simulation)
+    Ok((body, c.e0))
 }
 
 #[derive(Clone, Copy)]
-struct Common {
+struct Common<R> {
     n: usize,
     grid_l: (f64, f64),
     grid_m: (u32, u32),
     law: Law,
     collapse: CollapseRule,
-    clock: [f64; 8],
+    now: R,
+    obs: R,
+    /// base (two words), t_scale, e0, obs_abs, virial.
+    clock: [f64; 6],
     e0: f64,
     counts: [u64; 7],
 }
 
-fn read_common(r: &mut R) -> Result<Common, CheckpointError> {
+fn read_common<R: Real>(r: &mut Rd) -> Result<Common<R>, CheckpointError> {
     let n = r.u64()?;
     invalid(
         n >= 1 && n <= crate::engine::MAX_DISKS as u64,
@@ -316,15 +379,14 @@ fn read_common(r: &mut R) -> Result<Common, CheckpointError> {
         rel >= 0.0 && (1..=u16::MAX as u32).contains(&limit),
         "collapse rule out of range",
     )?;
-    let mut clock = [0.0; 8];
+    let now: R = r.finite_real("clock")?;
+    let obs: R = r.finite_real("clock")?;
+    let mut clock = [0.0; 6];
     for x in clock.iter_mut() {
         *x = r.finite("clock")?;
     }
-    invalid(
-        clock[1] >= clock[0] && clock[4] >= 0.0,
-        "clock out of order",
-    )?;
-    let e0 = clock[5];
+    invalid(obs >= now && clock[2] >= 0.0, "clock out of order")?;
+    let e0 = clock[3];
     let mut counts = [0u64; 7];
     for x in counts.iter_mut() {
         *x = r.u64()?;
@@ -339,16 +401,22 @@ fn read_common(r: &mut R) -> Result<Common, CheckpointError> {
             rel,
             limit: limit as u16,
         },
+        now,
+        obs,
         clock,
         e0,
         counts,
     })
 }
 
-fn read_disks<S: Species>(r: &mut R, species: S, c: Common) -> Result<Engine<S>, CheckpointError> {
+fn read_disks<S: Species, R: Real>(
+    r: &mut Rd,
+    species: S,
+    c: Common<R>,
+) -> Result<Engine<S, R>, CheckpointError> {
     let n = c.n;
     invalid(
-        r.left() / PER_DISK_BYTES >= n,
+        r.left() / per_disk_bytes::<R>() >= n,
         "disk count exceeds the data",
     )?;
     let (lx, ly) = c.grid_l;
@@ -373,25 +441,25 @@ fn read_disks<S: Species>(r: &mut R, species: S, c: Common) -> Result<Engine<S>,
     let mut ids = Vec::with_capacity(n);
     let mut seen = alloc::vec![false; n];
     for _ in 0..n {
-        let mut d = Disk::at_rest(
-            r.finite("position")?,
-            r.finite("position")?,
-            r.finite("velocity")?,
-            r.finite("velocity")?,
+        let mut d = Disk::<R>::at_rest(
+            r.finite_real("position")?,
+            r.finite_real("position")?,
+            r.finite_real("velocity")?,
+            r.finite_real("velocity")?,
         );
-        d.t = r.finite("disk time")?;
-        let time = r.f64()?;
+        d.t = r.finite_real("disk time")?;
+        let time: R = r.real("prediction time")?;
         let partner = r.u32()?;
         let pstamp = r.u32()?;
         invalid(
-            !time.is_nan() && time != f64::NEG_INFINITY,
+            !time.to_f64().is_nan() && time != R::NEG_INFINITY,
             "prediction time",
         )?;
         invalid(
             partner == NONE || ((partner >> 4) as usize) < n && (partner & 15) <= 8,
             "prediction partner out of range",
         )?;
-        invalid(d.t <= c.clock[0], "disk time after the present")?;
+        invalid(d.t <= c.now, "disk time after the present")?;
         let s = r.u32()?;
         let b = r.u32()?;
         invalid(b <= u16::MAX as u32, "burst counter out of range")?;
@@ -401,11 +469,12 @@ fn read_disks<S: Species>(r: &mut R, species: S, c: Common) -> Result<Engine<S>,
         // The disk must lie in (or a rounding error beside) its cell.
         let slack_x = 0.5 * grid.wx;
         let slack_y = 0.5 * grid.wy;
+        let (x, y) = (d.x.to_f64(), d.y.to_f64());
         invalid(
-            d.x >= grid.lo_x(cx) - slack_x
-                && d.x <= grid.hi_x(cx) + slack_x
-                && d.y >= grid.lo_y(cy) - slack_y
-                && d.y <= grid.hi_y(cy) + slack_y,
+            x >= grid.lo_x::<f64>(cx) - slack_x
+                && x <= grid.hi_x::<f64>(cx) + slack_x
+                && y >= grid.lo_y::<f64>(cy) - slack_y
+                && y <= grid.hi_y::<f64>(cy) + slack_y,
             "disk outside its cell",
         )?;
         let id = r.u32()? as usize;
@@ -429,14 +498,15 @@ fn read_disks<S: Species>(r: &mut R, species: S, c: Common) -> Result<Engine<S>,
     )?;
     let mut last_collision = Vec::new();
     if has_tc == 1 {
-        invalid(r.left() / 8 >= n, "TC data truncated")?;
+        invalid(r.left() / (8 * R::WORDS) >= n, "TC data truncated")?;
         for _ in 0..n {
-            let t = r.f64()?;
-            invalid(!t.is_nan() && t != f64::INFINITY, "TC time")?;
+            let t: R = r.real("TC time")?;
+            invalid(!t.to_f64().is_nan() && t != R::INFINITY, "TC time")?;
             last_collision.push(t);
         }
     }
-    let [now, obs, b0, b1, t_scale, _, obs_abs, virial] = c.clock;
+    let (now, obs) = (c.now, c.obs);
+    let [b0, b1, t_scale, _, obs_abs, virial] = c.clock;
     let [since, collisions, crossings, invalidated, rebases, window_start, same] = c.counts;
     Ok(Engine::assemble(Parts {
         species,
@@ -465,4 +535,32 @@ fn read_disks<S: Species>(r: &mut R, species: S, c: Common) -> Result<Engine<S>,
         window_start,
         same_time_events: same,
     }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::Scene;
+
+    /// A version-1 checkpoint (f64 state, no precision word) still restores, to the
+    /// same state as the version-2 bytes it is rebuilt from here.
+    #[test]
+    fn version_1_checkpoints_still_restore() {
+        let mut sim = Simulation::new(&Scene::lattice(200, 0.3).seed(4)).unwrap();
+        sim.advance_collisions(1000);
+        let v2 = write(&sim);
+        // Version 1: drop the precision word after the species kind, re-seal.
+        let mut v1 = v2[..HEADER_BYTES + 4].to_vec();
+        v1.extend_from_slice(&v2[HEADER_BYTES + 8..v2.len() - 8]);
+        v1[8..12].copy_from_slice(&1u32.to_le_bytes());
+        let total = (v1.len() + 8) as u64;
+        v1[12..20].copy_from_slice(&total.to_le_bytes());
+        let hs = checksum(&v1[..20]);
+        v1[20..28].copy_from_slice(&hs.to_le_bytes());
+        let c = checksum(&v1);
+        v1.extend_from_slice(&c.to_le_bytes());
+        let back = read(&v1).expect("version 1 restores");
+        assert_eq!(back.state_hash(), sim.state_hash());
+        assert_eq!(write(&back), v2);
+    }
 }

@@ -24,6 +24,7 @@ use crate::grid::{pack_cell, unpack_cell, Grid, THROUGH_X};
 use crate::law::Law;
 use crate::math::two_sum;
 use crate::predict::collision_time;
+use crate::real::Real;
 use crate::slots::permute_in_place;
 use crate::species::Species;
 use alloc::vec;
@@ -32,20 +33,19 @@ use alloc::vec::Vec;
 pub(crate) const NONE: u32 = u32::MAX;
 /// Disk indices share a u32 with a 4-bit periodic-image code.
 pub(crate) const MAX_DISKS: usize = (1 << 28) - 2;
-const INF: f64 = f64::INFINITY;
 
 /// Everything the event loop reads of a disk, in one 64-byte cache line: the lazy
 /// state (position and velocity valid at time `t`), its prediction, its collision
 /// stamp and its cell-list link. A neighbour scan touches one line per neighbour.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C, align(64))]
-pub(crate) struct Disk {
-    pub x: f64,
-    pub y: f64,
-    pub vx: f64,
-    pub vy: f64,
-    pub t: f64,
-    pub pred: Prediction,
+pub(crate) struct Disk<R> {
+    pub x: R,
+    pub y: R,
+    pub vx: R,
+    pub vy: R,
+    pub t: R,
+    pub pred: Prediction<R>,
     /// Stamp, bumped by each collision of the disk and each wrap around the box:
     /// predictions made against this disk remember it, and are stale once it changed.
     pub stamp: u32,
@@ -53,15 +53,15 @@ pub(crate) struct Disk {
     pub next: u32,
 }
 
-impl Disk {
-    pub fn at_rest(x: f64, y: f64, vx: f64, vy: f64) -> Disk {
+impl<R: Real> Disk<R> {
+    pub fn at_rest(x: R, y: R, vx: R, vy: R) -> Disk<R> {
         Disk {
             x,
             y,
             vx,
             vy,
-            t: 0.0,
-            pred: NO_PREDICTION,
+            t: R::ZERO,
+            pred: Prediction::NONE,
             stamp: 0,
             next: NONE,
         }
@@ -70,20 +70,22 @@ impl Disk {
 
 /// A disk's earliest predicted collision (its crossing is recomputed when needed).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Prediction {
+pub(crate) struct Prediction<R> {
     /// Local time of the collision, +∞ for none.
-    pub time: f64,
+    pub time: R,
     /// `(partner << 4) | image`, or `NONE`.
     pub partner: u32,
     /// The partner's collision stamp when this prediction was made.
     pub stamp: u32,
 }
 
-pub(crate) const NO_PREDICTION: Prediction = Prediction {
-    time: INF,
-    partner: NONE,
-    stamp: 0,
-};
+impl<R: Real> Prediction<R> {
+    pub const NONE: Prediction<R> = Prediction {
+        time: R::INFINITY,
+        partner: NONE,
+        stamp: 0,
+    };
+}
 
 /// Packs a partner index with the periodic image (sx, sy ∈ {−1, 0, 1}) it is seen at:
 /// the partner's position as seen is its stored position + (sx·Lx, sy·Ly).
@@ -189,26 +191,26 @@ pub(crate) struct CollapseRule {
 }
 
 #[derive(Clone, Debug)]
-pub(crate) struct Engine<S: Species> {
+pub(crate) struct Engine<S: Species, R: Real> {
     pub species: S,
     pub law: Law,
     pub grid: Grid,
-    pub disks: Vec<Disk>,
+    pub disks: Vec<Disk<R>>,
     /// Consecutive stalled collisions of each disk (collapse detector).
     pub burst: Vec<u16>,
     /// Local time of each disk's last collision; allocated only when the TC model is on.
-    pub last_collision: Vec<f64>,
+    pub last_collision: Vec<R>,
     /// Packed cell of each disk.
     pub cell: Vec<u32>,
     /// The host's number of the disk in each slot.
     pub ids: Vec<u32>,
     /// Intrusive cell lists: `head[cell]` → first disk, `Disk::next` → following disk.
     pub head: Vec<u32>,
-    pub calendar: Calendar,
+    pub calendar: Calendar<R>,
     /// Local time of the last processed event (the clock's present).
-    pub now: f64,
+    pub now: R,
     /// Local time at which the state is observed (≥ `now`).
-    pub obs: f64,
+    pub obs: R,
     /// The same, absolute: exactly the host's target after `advance_to`.
     pub obs_abs: f64,
     /// Absolute time of local zero, as a double-double.
@@ -228,19 +230,19 @@ pub(crate) struct Engine<S: Species> {
 }
 
 /// The engine's state minus everything derivable (cell lists, calendar).
-pub(crate) struct Parts<S> {
+pub(crate) struct Parts<S, R> {
     pub species: S,
     pub law: Law,
     pub grid: Grid,
     /// Disks; with `fresh`, their predictions are computed here.
-    pub disks: Vec<Disk>,
+    pub disks: Vec<Disk<R>>,
     pub fresh: bool,
     pub burst: Vec<u16>,
-    pub last_collision: Vec<f64>,
+    pub last_collision: Vec<R>,
     pub cell: Option<Vec<u32>>,
     pub ids: Vec<u32>,
-    pub now: f64,
-    pub obs: f64,
+    pub now: R,
+    pub obs: R,
     pub obs_abs: f64,
     pub base: (f64, f64),
     pub events_since_rebase: u64,
@@ -252,10 +254,10 @@ pub(crate) struct Parts<S> {
     pub same_time_events: u64,
 }
 
-impl<S: Species> Engine<S> {
+impl<S: Species, R: Real> Engine<S, R> {
     /// Assembles an engine. Without stored predictions and cells (a fresh scene), all
     /// disks must be at time `now`; they are placed in cells and predicted.
-    pub fn assemble(p: Parts<S>) -> Engine<S> {
+    pub fn assemble(p: Parts<S, R>) -> Engine<S, R> {
         let n = p.disks.len();
         let fresh = p.fresh;
         let grid = p.grid;
@@ -303,7 +305,7 @@ impl<S: Species> Engine<S> {
             let k = e.event_key(i);
             e.calendar.set_key_only(i, k);
         }
-        let origin = e.now;
+        let origin = e.now.to_f64();
         e.calendar.rebuild(origin);
         e
     }
@@ -344,7 +346,7 @@ impl<S: Species> Engine<S> {
     // ---- prediction ---------------------------------------------------------------
 
     #[inline(always)]
-    fn move_to(&mut self, i: usize, t: f64) {
+    fn move_to(&mut self, i: usize, t: R) {
         let d = &mut self.disks[i];
         let dt = t - d.t;
         d.x += d.vx * dt;
@@ -355,26 +357,27 @@ impl<S: Species> Engine<S> {
     /// Time from the disk's own time `t` until it leaves its cell, and whether it
     /// leaves through a vertical (x) boundary. Ties go to x.
     #[inline(always)]
-    fn crossing(&self, i: usize) -> (f64, bool) {
+    fn crossing(&self, i: usize) -> (R, bool) {
         let d = &self.disks[i];
         let (cx, cy) = unpack_cell(self.cell[i]);
         let g = &self.grid;
-        let tx = if d.vx > 0.0 {
-            (g.hi_x(cx) - d.x) / d.vx
-        } else if d.vx < 0.0 {
-            (g.lo_x(cx) - d.x) / d.vx
+        let zero = R::ZERO;
+        let tx = if d.vx > zero {
+            (g.hi_x::<R>(cx) - d.x) / d.vx
+        } else if d.vx < zero {
+            (g.lo_x::<R>(cx) - d.x) / d.vx
         } else {
-            INF
+            R::INFINITY
         };
-        let ty = if d.vy > 0.0 {
-            (g.hi_y(cy) - d.y) / d.vy
-        } else if d.vy < 0.0 {
-            (g.lo_y(cy) - d.y) / d.vy
+        let ty = if d.vy > zero {
+            (g.hi_y::<R>(cy) - d.y) / d.vy
+        } else if d.vy < zero {
+            (g.lo_y::<R>(cy) - d.y) / d.vy
         } else {
-            INF
+            R::INFINITY
         };
-        let tx = if tx > 0.0 { tx } else { 0.0 };
-        let ty = if ty > 0.0 { ty } else { 0.0 };
+        let tx = if tx > zero { tx } else { zero };
+        let ty = if ty > zero { ty } else { zero };
         if tx <= ty {
             (tx, true)
         } else {
@@ -385,7 +388,7 @@ impl<S: Species> Engine<S> {
     /// The calendar key of disk i: its collision, or its crossing if earlier. Records
     /// the crossing's direction in the cell word, for when the crossing fires.
     #[inline(always)]
-    fn event_key(&mut self, i: usize) -> f64 {
+    fn event_key(&mut self, i: usize) -> R {
         let (dt, through_x) = self.crossing(i);
         self.cell[i] = (self.cell[i] & !THROUGH_X) | if through_x { THROUGH_X } else { 0 };
         let cross = self.disks[i].t + dt;
@@ -399,11 +402,19 @@ impl<S: Species> Engine<S> {
 
     /// Scans one cell (seen at image shift sx, sy) for disk i's earliest collision.
     #[inline(always)]
-    fn scan_cell(&self, i: usize, c: usize, sx: i32, sy: i32, exclude: u32, best: &mut Prediction) {
+    fn scan_cell(
+        &self,
+        i: usize,
+        c: usize,
+        sx: i32,
+        sy: i32,
+        exclude: u32,
+        best: &mut Prediction<R>,
+    ) {
         let me = self.disks[i];
         let t = me.t;
-        let shx = sx as f64 * self.grid.lx;
-        let shy = sy as f64 * self.grid.ly;
+        let shx = R::from_f64(sx as f64 * self.grid.lx);
+        let shy = R::from_f64(sy as f64 * self.grid.ly);
         let mut j = self.head[c];
         while j != NONE {
             let o = &self.disks[j as usize];
@@ -417,7 +428,7 @@ impl<S: Species> Engine<S> {
                 me.vy - o.vy,
                 self.species.contact2(i, j as usize),
             );
-            if dt < INF {
+            if dt < R::INFINITY {
                 let tc = t + dt;
                 let code = pack_partner(j, sx, sy);
                 if (tc < best.time || (tc == best.time && code < best.partner)) && code != exclude {
@@ -433,9 +444,9 @@ impl<S: Species> Engine<S> {
     }
 
     /// Disk i's earliest collision over its 3×3 block of cells, from its stored state.
-    fn scan_all(&self, i: usize, exclude: u32) -> Prediction {
+    fn scan_all(&self, i: usize, exclude: u32) -> Prediction<R> {
         let (cx, cy) = unpack_cell(self.cell[i]);
-        let mut best = NO_PREDICTION;
+        let mut best = Prediction::NONE;
         let g = &self.grid;
         if cx >= 1 && cx + 1 < g.mx && cy >= 1 && cy + 1 < g.my {
             // Interior cell: no periodic images, plain index arithmetic.
@@ -467,39 +478,39 @@ impl<S: Species> Engine<S> {
 
     // ---- events -------------------------------------------------------------------
 
-    fn collide(&mut self, i: usize, code: u32, t: f64) -> Option<CollapseInfo> {
+    fn collide(&mut self, i: usize, code: u32, t: R) -> Option<CollapseInfo> {
         let (j, sx, sy) = unpack_partner(code);
         let dti = t - self.disks[i].t;
         let dtj = t - self.disks[j].t;
         self.move_to(i, t);
         self.move_to(j, t);
         let (a, b) = (self.disks[i], self.disks[j]);
-        let dx = a.x - (b.x + sx as f64 * self.grid.lx);
-        let dy = a.y - (b.y + sy as f64 * self.grid.ly);
+        let dx = a.x - (b.x + R::from_f64(sx as f64 * self.grid.lx));
+        let dy = a.y - (b.y + R::from_f64(sy as f64 * self.grid.ly));
         let gx = a.vx - b.vx;
         let gy = a.vy - b.vy;
         let rg = dx * gx + dy * gy;
-        let mut alpha = self.law.alpha;
+        let mut alpha = R::from_f64(self.law.alpha);
         if self.law.tc > 0.0 {
-            let tc = self.law.tc;
+            let tc = R::from_f64(self.law.tc);
             if t - self.last_collision[i] < tc || t - self.last_collision[j] < tc {
-                alpha = 1.0;
+                alpha = R::from_f64(1.0);
             }
             self.last_collision[i] = t;
             self.last_collision[j] = t;
         }
         // A pair found receding at contact (a grazing touch, by rounding) exchanges nothing.
-        if rg < 0.0 {
+        if rg < R::ZERO {
             let r2 = dx * dx + dy * dy;
             let f = alpha * (rg / r2);
             let (fi, fj) = if S::EQUAL_MASSES {
                 (f, f)
             } else {
                 let (wi, wj) = self.species.weights(i, j);
-                (f * wi, f * wj)
+                (f * R::from_f64(wi), f * R::from_f64(wj))
             };
             // Collision virial: r_ij · Δp_i = −m_i f_i r², accumulated for the pressure.
-            self.virial -= self.species.mass(i) * fi * r2;
+            self.virial -= (R::from_f64(self.species.mass(i)) * fi * r2).to_f64();
             let di = &mut self.disks[i];
             di.vx -= fi * dx;
             di.vy -= fi * dy;
@@ -525,15 +536,15 @@ impl<S: Species> Engine<S> {
         &mut self,
         i: usize,
         j: usize,
-        dti: f64,
-        dtj: f64,
-        t: f64,
+        dti: R,
+        dtj: R,
+        t: R,
     ) -> Option<CollapseInfo> {
         let stall = self.collapse.rel * self.t_scale;
         let mut hit = 0u16;
         for (d, dt) in [(i, dti), (j, dtj)] {
             let b = &mut self.burst[d];
-            if dt <= stall {
+            if dt.to_f64() <= stall {
                 *b = b.saturating_add(1);
                 hit = hit.max(*b);
             } else {
@@ -554,23 +565,23 @@ impl<S: Species> Engine<S> {
         }
     }
 
-    fn cross(&mut self, i: usize, t: f64) {
+    fn cross(&mut self, i: usize, t: R) {
         let through_x = self.cell[i] & THROUGH_X != 0;
         self.move_to(i, t);
         self.unlink(i);
         let (cx, cy) = unpack_cell(self.cell[i]);
         let d = self.disks[i];
         let (dir, wrapped) = if through_x {
-            let dir: i32 = if d.vx > 0.0 { 1 } else { -1 };
+            let dir: i32 = if d.vx > R::ZERO { 1 } else { -1 };
             let (nx, sx) = self.grid.wrap_x(cx as i32 + dir);
             self.cell[i] = pack_cell(nx, cy);
-            self.disks[i].x -= sx as f64 * self.grid.lx;
+            self.disks[i].x -= R::from_f64(sx as f64 * self.grid.lx);
             (dir, sx != 0)
         } else {
-            let dir: i32 = if d.vy > 0.0 { 1 } else { -1 };
+            let dir: i32 = if d.vy > R::ZERO { 1 } else { -1 };
             let (ny, sy) = self.grid.wrap_y(cy as i32 + dir);
             self.cell[i] = pack_cell(cx, ny);
-            self.disks[i].y -= sy as f64 * self.grid.ly;
+            self.disks[i].y -= R::from_f64(sy as f64 * self.grid.ly);
             (dir, sy != 0)
         };
         self.link(i);
@@ -636,7 +647,7 @@ impl<S: Species> Engine<S> {
                 // and `d` is a valid reference anyway.
                 unsafe {
                     core::arch::x86_64::_mm_prefetch(
-                        d as *const Disk as *const i8,
+                        d as *const Disk<R> as *const i8,
                         core::arch::x86_64::_MM_HINT_T0,
                     )
                 }
@@ -645,7 +656,7 @@ impl<S: Species> Engine<S> {
     }
 
     /// Processes the earliest event.
-    fn process(&mut self, i: usize, t: f64) -> (Event, Option<CollapseInfo>) {
+    fn process(&mut self, i: usize, t: R) -> (Event, Option<CollapseInfo>) {
         let progressed = t != self.now;
         if progressed {
             self.same_time_events = 0;
@@ -684,14 +695,19 @@ impl<S: Species> Engine<S> {
 
     /// Absolute time of a local time.
     #[inline]
-    pub fn absolute(&self, local: f64) -> f64 {
-        self.base.0 + (self.base.1 + local)
+    pub fn absolute(&self, local: R) -> f64 {
+        let (h, l) = local.parts();
+        if R::WORDS == 1 {
+            self.base.0 + (self.base.1 + h)
+        } else {
+            self.base.0 + ((self.base.1 + h) + l)
+        }
     }
 
     /// Local time of an absolute time.
     #[inline]
-    pub fn local(&self, absolute: f64) -> f64 {
-        (absolute - self.base.0) - self.base.1
+    pub fn local(&self, absolute: f64) -> R {
+        R::from_f64((absolute - self.base.0) - self.base.1)
     }
 
     /// Moves every disk to `now` and makes `now` the new local zero, so event times
@@ -701,24 +717,30 @@ impl<S: Species> Engine<S> {
         let now = self.now;
         let n = self.n() as f64;
         let window = self.counters.collisions - self.window_start;
-        if window > 0 && now > 0.0 {
-            self.t_scale = now * n / (2.0 * window as f64);
+        if window > 0 && now > R::ZERO {
+            self.t_scale = now.to_f64() * n / (2.0 * window as f64);
         }
         self.window_start = self.counters.collisions;
         for d in self.disks.iter_mut() {
             let dt = now - d.t;
             d.x += d.vx * dt;
             d.y += d.vy * dt;
-            d.t = 0.0;
+            d.t = R::ZERO;
             d.pred.time -= now;
         }
         for t in self.last_collision.iter_mut() {
             *t -= now;
         }
         self.obs -= now;
-        let (s, e) = two_sum(self.base.0, now);
-        self.base = two_sum(s, self.base.1 + e);
-        self.now = 0.0;
+        let (h, l) = now.parts();
+        let (s, e) = two_sum(self.base.0, h);
+        let low = if R::WORDS == 1 {
+            self.base.1 + e
+        } else {
+            (self.base.1 + e) + l
+        };
+        self.base = two_sum(s, low);
+        self.now = R::ZERO;
         self.sort_by_cell();
         for i in 0..self.disks.len() {
             let k = self.event_key(i);
@@ -813,7 +835,7 @@ impl<S: Species> Engine<S> {
             let next = self.calendar.first();
             let (i, t) = match next {
                 Some(i) => (i, self.calendar.key(i)),
-                None => (0, INF),
+                None => (0, R::INFINITY),
             };
             match until {
                 Until::Time(abs) => {
@@ -829,7 +851,7 @@ impl<S: Species> Engine<S> {
                     }
                 }
                 _ => {
-                    if t == INF {
+                    if t == R::INFINITY {
                         self.observe_present();
                         return (Outcome::NoCollisions { events }, last);
                     }
@@ -863,7 +885,7 @@ impl<S: Species> Engine<S> {
                 }
             }
             if self.same_time_events > stall_limit {
-                if self.now != 0.0 {
+                if self.now != R::ZERO {
                     self.rebase();
                     self.same_time_events = 0;
                 } else {
@@ -910,9 +932,12 @@ impl<S: Species> Engine<S> {
     pub fn position(&self, i: usize) -> (f64, f64) {
         let d = &self.disks[i];
         let dt = self.obs - d.t;
+        let (lx, ly) = (self.grid.lx, self.grid.ly);
+        // Wrapped in the state's precision, then again in f64 (a no-op for f64
+        // states; rounding a wider value can land on the box side).
         (
-            wrap(d.x + d.vx * dt, self.grid.lx),
-            wrap(d.y + d.vy * dt, self.grid.ly),
+            wrap(wrap(d.x + d.vx * dt, R::from_f64(lx)).to_f64(), lx),
+            wrap(wrap(d.y + d.vy * dt, R::from_f64(ly)).to_f64(), ly),
         )
     }
 
@@ -920,8 +945,8 @@ impl<S: Species> Engine<S> {
     pub fn heap_bytes(&self) -> usize {
         use core::mem::size_of;
         let n = self.n();
-        n * (size_of::<Disk>() + 2 + 4 + 4)
-            + self.last_collision.len() * 8
+        n * (size_of::<Disk<R>>() + 2 + 4 + 4)
+            + self.last_collision.len() * size_of::<R>()
             + self.species.heap_bytes()
             + self.head.len() * 4
             + self.calendar.bytes()
@@ -930,27 +955,77 @@ impl<S: Species> Engine<S> {
 
 /// Wraps a coordinate that is at most one box length outside [0, l) back into it.
 #[inline]
-pub(crate) fn wrap(p: f64, l: f64) -> f64 {
+pub(crate) fn wrap<R: Real>(p: R, l: R) -> R {
     let q = if p >= l {
         p - l
-    } else if p < 0.0 {
+    } else if p < R::ZERO {
         p + l
     } else {
         p
     };
-    if q >= 0.0 && q < l {
+    if q >= R::ZERO && q < l {
         q
     } else {
-        0.0
+        R::ZERO
     }
 }
 
-impl<S: Species> Engine<S> {
+impl<S: Species> Engine<S, f64> {
+    /// The same scene in another precision, started afresh at the present: positions
+    /// and velocities rounded to R, cells and predictions recomputed. Used once, when
+    /// a scene is built (the clock has just been restarted, so every disk is at the
+    /// present, time zero).
+    pub fn to_precision<R: Real>(self) -> Engine<S, R> {
+        debug_assert!(self.now == 0.0 && self.disks.iter().all(|d| d.t == 0.0));
+        let (lx, ly) = (R::from_f64(self.grid.lx), R::from_f64(self.grid.ly));
+        let disks = self
+            .disks
+            .iter()
+            .map(|d| {
+                Disk::at_rest(
+                    wrap(R::from_f64(d.x), lx),
+                    wrap(R::from_f64(d.y), ly),
+                    R::from_f64(d.vx),
+                    R::from_f64(d.vy),
+                )
+            })
+            .collect();
+        let n = self.n();
+        Engine::assemble(Parts {
+            species: self.species,
+            law: self.law,
+            grid: self.grid,
+            disks,
+            fresh: true,
+            burst: vec![0; n],
+            last_collision: if self.law.tc > 0.0 {
+                vec![R::NEG_INFINITY; n]
+            } else {
+                Vec::new()
+            },
+            cell: None,
+            ids: self.ids,
+            now: R::ZERO,
+            obs: R::ZERO,
+            obs_abs: self.obs_abs,
+            base: self.base,
+            events_since_rebase: 0,
+            counters: self.counters,
+            virial: self.virial,
+            collapse: self.collapse,
+            t_scale: self.t_scale,
+            window_start: self.window_start,
+            same_time_events: 0,
+        })
+    }
+}
+
+impl<S: Species, R: Real> Engine<S, R> {
     /// Makes the present time zero and clears the counters (end of thermalisation).
     pub fn restart_clock(&mut self) {
         self.rebase();
         self.base = (0.0, 0.0);
-        self.obs = 0.0;
+        self.obs = R::ZERO;
         self.obs_abs = 0.0;
         self.counters = Counters::default();
         self.virial = 0.0;

@@ -8,6 +8,8 @@
 //! upper cell.
 
 /// Largest number of cells along one side (cell coordinates are packed in 16 and 15 bits).
+use crate::real::Real;
+
 pub(crate) const MAX_CELLS_PER_SIDE: u32 = 32_767;
 /// Top bit of a packed cell word: the disk's next crossing is through an x boundary.
 pub(crate) const THROUGH_X: u32 = 1 << 31;
@@ -65,58 +67,60 @@ impl Grid {
         self.mx as usize * self.my as usize
     }
 
+    // Cell bounds, computed in the state's own arithmetic R, so that the cell a
+    // disk is filed in and the crossing times agree bit for bit.
     #[inline(always)]
-    pub fn lo_x(&self, cx: u32) -> f64 {
-        cx as f64 * self.wx
+    pub fn lo_x<R: Real>(&self, cx: u32) -> R {
+        R::from_f64(cx as f64) * R::from_f64(self.wx)
     }
     #[inline(always)]
-    pub fn hi_x(&self, cx: u32) -> f64 {
+    pub fn hi_x<R: Real>(&self, cx: u32) -> R {
         if cx + 1 == self.mx {
-            self.lx
+            R::from_f64(self.lx)
         } else {
-            (cx + 1) as f64 * self.wx
+            R::from_f64((cx + 1) as f64) * R::from_f64(self.wx)
         }
     }
     #[inline(always)]
-    pub fn lo_y(&self, cy: u32) -> f64 {
-        cy as f64 * self.wy
+    pub fn lo_y<R: Real>(&self, cy: u32) -> R {
+        R::from_f64(cy as f64) * R::from_f64(self.wy)
     }
     #[inline(always)]
-    pub fn hi_y(&self, cy: u32) -> f64 {
+    pub fn hi_y<R: Real>(&self, cy: u32) -> R {
         if cy + 1 == self.my {
-            self.ly
+            R::from_f64(self.ly)
         } else {
-            (cy + 1) as f64 * self.wy
+            R::from_f64((cy + 1) as f64) * R::from_f64(self.wy)
         }
     }
 
     /// The cell column holding coordinate x ∈ [0, lx), consistent with `lo_x`/`hi_x`.
-    pub fn column(&self, x: f64) -> u32 {
-        let mut c = crate::math::floor(x / self.wx);
+    pub fn column<R: Real>(&self, x: R) -> u32 {
+        let mut c = crate::math::floor(x.to_f64() / self.wx);
         if !(c >= 0.0) {
             c = 0.0;
         }
         let mut c = (c as u32).min(self.mx - 1);
-        while c > 0 && x < self.lo_x(c) {
+        while c > 0 && x < self.lo_x::<R>(c) {
             c -= 1;
         }
-        while c + 1 < self.mx && x >= self.hi_x(c) {
+        while c + 1 < self.mx && x >= self.hi_x::<R>(c) {
             c += 1;
         }
         c
     }
 
     /// The cell row holding coordinate y ∈ [0, ly).
-    pub fn row(&self, y: f64) -> u32 {
-        let mut c = crate::math::floor(y / self.wy);
+    pub fn row<R: Real>(&self, y: R) -> u32 {
+        let mut c = crate::math::floor(y.to_f64() / self.wy);
         if !(c >= 0.0) {
             c = 0.0;
         }
         let mut c = (c as u32).min(self.my - 1);
-        while c > 0 && y < self.lo_y(c) {
+        while c > 0 && y < self.lo_y::<R>(c) {
             c -= 1;
         }
-        while c + 1 < self.my && y >= self.hi_y(c) {
+        while c + 1 < self.my && y >= self.hi_y::<R>(c) {
             c += 1;
         }
         c
@@ -170,10 +174,11 @@ mod tests {
         let g = Grid::new(1.0, 1.0, 0.1, 1000);
         assert_eq!(g.mx, 10);
         for c in 0..g.mx {
-            assert_eq!(g.column(g.lo_x(c)), c);
-            assert_eq!(g.column(g.hi_x(c) - f64::EPSILON), c.min(g.mx - 1));
+            assert_eq!(g.column(g.lo_x::<f64>(c)), c);
+            assert_eq!(g.column(g.hi_x::<f64>(c) - f64::EPSILON), c.min(g.mx - 1));
+            assert_eq!(g.column(g.lo_x::<f32>(c)), c);
         }
-        assert_eq!(g.hi_x(g.mx - 1), 1.0);
+        assert_eq!(g.hi_x::<f64>(g.mx - 1), 1.0);
     }
 
     #[test]

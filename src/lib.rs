@@ -21,6 +21,7 @@
 //! - `grid`: the periodic box and its cells; `predict`: when two disks touch;
 //! - `calendar`: the event queue; `engine`: the event loop and its invariants;
 //! - [`Simulation`]: the public handle; `checkpoint`, `hash`: persistence and golden tests;
+//! - `real`: the state's scalar (f64, f32 or double-double), a compile-time parameter;
 //! - `random`, `math`: the only sources of randomness and floating-point functions.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
@@ -40,6 +41,7 @@ mod law;
 mod math;
 mod predict;
 mod random;
+mod real;
 mod scene;
 mod simulation;
 mod slots;
@@ -53,5 +55,6 @@ pub use checkpoint::FORMAT_VERSION as CHECKPOINT_VERSION;
 pub use engine::{CollapseInfo, Counters, Event, Outcome};
 pub use error::{AdvanceError, CheckpointError, SceneError};
 pub use law::Restitution;
+pub use real::{Dd, Precision};
 pub use scene::{Arrangement, EngineOptions, Initial, Scene, Sizes, State};
 pub use simulation::{Simulation, Step};

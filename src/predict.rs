@@ -1,5 +1,7 @@
 //! When two disks in free flight touch.
 
+use crate::real::Real;
+
 /// Time until two disks at relative position (dx, dy) with relative velocity
 /// (dvx, dvy) reach the squared contact distance `s2`; +∞ if never.
 ///
@@ -9,26 +11,27 @@
 /// - otherwise the smaller root of |r + v t|² = s² in the cancellation-free form
 ///   t = (r² − s²) / (−b + √(b² − v²(r² − s²))), b = r·v.
 #[inline(always)]
-pub(crate) fn collision_time(dx: f64, dy: f64, dvx: f64, dvy: f64, s2: f64) -> f64 {
+pub(crate) fn collision_time<R: Real>(dx: R, dy: R, dvx: R, dvy: R, s2: R) -> R {
     let b = dx * dvx + dy * dvy;
-    if !(b < 0.0) {
-        return f64::INFINITY;
+    if !(b < R::ZERO) {
+        return R::INFINITY;
     }
     let d = dx * dx + dy * dy - s2;
-    if d <= 0.0 {
-        return 0.0;
+    if d <= R::ZERO {
+        return R::ZERO;
     }
     let v2 = dvx * dvx + dvy * dvy;
     let disc = b * b - v2 * d;
-    if !(disc > 0.0) {
-        return f64::INFINITY;
+    if !(disc > R::ZERO) {
+        return R::INFINITY;
     }
-    d / (crate::math::sqrt(disc) - b)
+    d / (disc.sqrt() - b)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::real::Dd;
 
     #[test]
     fn head_on() {
@@ -58,5 +61,28 @@ mod tests {
             let t = collision_time(d, 0.0, -1.0, 0.0, 1.0);
             assert!(t >= 0.0 && (t - (d - 1.0)).abs() < 4e-16, "{d} {t}");
         }
+    }
+
+    #[test]
+    fn every_precision_finds_the_same_contact() {
+        // Centres 3 apart closing at 2, contact distance 1: t = 1 in every precision.
+        assert_eq!(collision_time(3.0f32, 0.0, -2.0, 0.0, 1.0), 1.0);
+        let one = collision_time(
+            Dd::from_f64(3.0),
+            Dd::ZERO,
+            Dd::from_f64(-2.0),
+            Dd::ZERO,
+            Dd::from_f64(1.0),
+        );
+        assert_eq!(one, Dd::from_f64(1.0));
+        // Near contact, double-double resolves gaps f64 cannot: 1 + 1e-20 apart.
+        let gap = collision_time(
+            Dd::new(1.0, 1e-20),
+            Dd::ZERO,
+            Dd::from_f64(-1.0),
+            Dd::ZERO,
+            Dd::from_f64(1.0),
+        );
+        assert!((gap.to_f64() - 1e-20).abs() < 1e-34, "{gap:?}");
     }
 }

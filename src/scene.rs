@@ -2,6 +2,7 @@
 
 use crate::error::SceneError;
 use crate::law::Restitution;
+use crate::real::Precision;
 use alloc::vec::Vec;
 use serde::{Deserialize, Serialize};
 
@@ -93,6 +94,11 @@ pub struct EngineOptions {
     pub collapse_rel: f64,
     /// Consecutive stalls of one disk that make an inelastic collapse.
     pub collapse_limit: u16,
+    /// Floating-point format of the dynamical state. The initial state is built and
+    /// thermalised in f64 and then rounded to it, so every precision starts from the
+    /// same configuration.
+    #[serde(default)]
+    pub precision: Precision,
 }
 
 impl Default for EngineOptions {
@@ -102,6 +108,7 @@ impl Default for EngineOptions {
             max_cells_per_disk: 2.25,
             collapse_rel: 1e-10,
             collapse_limit: 1000,
+            precision: Precision::F64,
         }
     }
 }
@@ -179,6 +186,11 @@ impl Scene {
     /// Sets the engine options.
     pub fn options(mut self, o: EngineOptions) -> Scene {
         self.options = o;
+        self
+    }
+    /// Sets the floating-point format of the state (f64 by default).
+    pub fn precision(mut self, p: Precision) -> Scene {
+        self.options.precision = p;
         self
     }
     fn lattice_mut(

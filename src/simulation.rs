@@ -4,32 +4,64 @@ use crate::engine::{Counters, Engine, Event, Outcome, Until};
 use crate::error::{AdvanceError, CheckpointError, SceneError};
 use crate::hash::StateHasher;
 use crate::law::{Law, Restitution};
+use crate::real::{Dd, Precision, Real};
 use crate::scene::Scene;
 use crate::species::{Mono, Poly, Species};
 use alloc::vec;
 use alloc::vec::Vec;
 
-/// The engine, specialised at compile time for the scene's species.
+/// The engine, specialised at compile time for the scene's species and the
+/// precision of its state.
 #[derive(Clone, Debug)]
 pub(crate) enum Body {
-    Mono(Engine<Mono>),
-    Poly(Engine<Poly>),
+    Mono(Engine<Mono, f64>),
+    Poly(Engine<Poly, f64>),
+    MonoF32(Engine<Mono, f32>),
+    PolyF32(Engine<Poly, f32>),
+    MonoDd(Engine<Mono, Dd>),
+    PolyDd(Engine<Poly, Dd>),
 }
 
-macro_rules! with {
-    ($self:expr, $e:ident => $body:expr) => {
-        match &$self.body {
+macro_rules! body_from {
+    ($($variant:ident: $s:ty, $r:ty;)*) => {
+        $(impl From<Engine<$s, $r>> for Body {
+            fn from(e: Engine<$s, $r>) -> Body {
+                Body::$variant(e)
+            }
+        })*
+    };
+}
+body_from! {
+    Mono: Mono, f64;
+    Poly: Poly, f64;
+    MonoF32: Mono, f32;
+    PolyF32: Poly, f32;
+    MonoDd: Mono, Dd;
+    PolyDd: Poly, Dd;
+}
+
+/// Runs `$body` with `$e` bound to the engine, whatever its type.
+macro_rules! with_body {
+    ($body_expr:expr, $e:ident => $body:expr) => {
+        match $body_expr {
             Body::Mono($e) => $body,
             Body::Poly($e) => $body,
+            Body::MonoF32($e) => $body,
+            Body::PolyF32($e) => $body,
+            Body::MonoDd($e) => $body,
+            Body::PolyDd($e) => $body,
         }
+    };
+}
+pub(crate) use with_body;
+macro_rules! with {
+    ($self:expr, $e:ident => $body:expr) => {
+        with_body!(&$self.body, $e => $body)
     };
 }
 macro_rules! with_mut {
     ($self:expr, $e:ident => $body:expr) => {
-        match &mut $self.body {
-            Body::Mono($e) => $body,
-            Body::Poly($e) => $body,
-        }
+        with_body!(&mut $self.body, $e => $body)
     };
 }
 
@@ -106,7 +138,7 @@ impl Simulation {
         with_mut!(self, e => {
             e.law = law;
             if tc > 0.0 && e.last_collision.is_empty() {
-                e.last_collision = vec![f64::NEG_INFINITY; e.n()];
+                e.last_collision = vec![Real::NEG_INFINITY; e.n()];
             } else if tc == 0.0 {
                 e.last_collision = Vec::new();
             }
@@ -138,7 +170,18 @@ impl Simulation {
 
     /// Whether the disks have per-disk sizes or masses.
     pub fn is_polydisperse(&self) -> bool {
-        matches!(self.body, Body::Poly(_))
+        matches!(
+            self.body,
+            Body::Poly(_) | Body::PolyF32(_) | Body::PolyDd(_)
+        )
+    }
+
+    /// The floating-point format of the dynamical state.
+    pub fn precision(&self) -> Precision {
+        fn of<S: Species, R: Real>(_: &Engine<S, R>) -> Precision {
+            R::PRECISION
+        }
+        with!(self, e => of(e))
     }
 
     /// The time at which the state is observed.
@@ -170,7 +213,7 @@ impl Simulation {
 
     /// Velocities (constant between events).
     pub fn velocities(&self) -> Vec<[f64; 2]> {
-        with!(self, e => e.in_host_order(|k| [e.disks[k].vx, e.disks[k].vy]))
+        with!(self, e => e.in_host_order(|k| [e.disks[k].vx.to_f64(), e.disks[k].vy.to_f64()]))
     }
 
     /// Diameters.
@@ -185,8 +228,14 @@ impl Simulation {
 
     /// Total kinetic energy Σ ½ m v².
     pub fn kinetic_energy(&self) -> f64 {
-        with!(self, e => e.disks.iter().enumerate()
-            .map(|(i, d)| 0.5 * e.species.mass(i) * (d.vx * d.vx + d.vy * d.vy)).sum())
+        fn energy<S: Species, R: Real>(e: &Engine<S, R>) -> f64 {
+            let mut sum = R::ZERO;
+            for (i, d) in e.disks.iter().enumerate() {
+                sum += R::from_f64(0.5 * e.species.mass(i)) * (d.vx * d.vx + d.vy * d.vy);
+            }
+            sum.to_f64()
+        }
+        with!(self, e => energy(e))
     }
 
     /// Kinetic energy at time zero (after thermalisation).
@@ -196,15 +245,16 @@ impl Simulation {
 
     /// Total momentum Σ m v.
     pub fn momentum(&self) -> [f64; 2] {
-        with!(self, e => {
-            let mut p = [0.0, 0.0];
+        fn momentum<S: Species, R: Real>(e: &Engine<S, R>) -> [f64; 2] {
+            let mut p = [R::ZERO, R::ZERO];
             for (i, d) in e.disks.iter().enumerate() {
-                let m = e.species.mass(i);
+                let m = R::from_f64(e.species.mass(i));
                 p[0] += m * d.vx;
                 p[1] += m * d.vy;
             }
-            p
-        })
+            [p[0].to_f64(), p[1].to_f64()]
+        }
+        with!(self, e => momentum(e))
     }
 
     /// Heap bytes held by the engine (all its per-disk and per-cell arrays).
@@ -222,8 +272,14 @@ impl Simulation {
     /// cell and host number.
     /// Two simulations with equal hashes continue identically.
     pub fn state_hash(&self) -> u64 {
-        let mut h = StateHasher::new();
-        with!(self, e => {
+        fn hash<S: Species, R: Real>(e: &Engine<S, R>, h: &mut StateHasher) {
+            // Every word of a value; an f64 state hashes exactly as it always has.
+            let real = |h: &mut StateHasher, x: R| {
+                let w = x.to_words();
+                for &word in &w[..R::WORDS] {
+                    h.u64(word);
+                }
+            };
             h.u64(e.n() as u64);
             h.f64(e.grid.lx);
             h.f64(e.grid.ly);
@@ -231,29 +287,35 @@ impl Simulation {
             h.f64(e.law.tc);
             h.f64(e.base.0);
             h.f64(e.base.1);
-            h.f64(e.now);
-            h.f64(e.obs);
+            real(h, e.now);
+            real(h, e.obs);
             h.f64(e.obs_abs);
             h.u64(e.counters.collisions);
             h.f64(e.virial);
             for i in 0..e.n() {
                 let d = &e.disks[i];
-                h.f64(d.x);
-                h.f64(d.y);
-                h.f64(d.vx);
-                h.f64(d.vy);
-                h.f64(d.t);
+                for x in [d.x, d.y, d.vx, d.vy, d.t, d.pred.time] {
+                    real(h, x);
+                }
                 let p = &d.pred;
-                h.f64(p.time);
                 h.u64(((p.partner as u64) << 32) | p.stamp as u64);
                 h.u64(((d.stamp as u64) << 32) | e.cell[i] as u64);
                 h.u64(e.ids[i] as u64);
-                h.u64(e.species.diameter(i).to_bits() ^ e.species.mass(i).to_bits().rotate_left(17));
+                h.u64(
+                    e.species.diameter(i).to_bits() ^ e.species.mass(i).to_bits().rotate_left(17),
+                );
             }
             for &t in &e.last_collision {
-                h.f64(t);
+                real(h, t);
             }
-        });
+        }
+        let mut h = StateHasher::new();
+        // The precision is part of the state (an f64 state keeps its old hashes).
+        match self.precision() {
+            Precision::F64 => {}
+            p => h.u64(p.significand_bits() as u64),
+        }
+        with!(self, e => hash(e, &mut h));
         h.finish()
     }
 

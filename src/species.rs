@@ -4,12 +4,13 @@
 //! compiled with constants folded in (no per-disk lookups, unit mass weights),
 //! and only a polydisperse scene pays for per-disk radii and masses.
 
+use crate::real::Real;
 use alloc::vec::Vec;
 
 /// Per-pair geometry and mass weights, inlined into the hot loop.
 pub(crate) trait Species: Clone {
-    /// Squared contact distance ((σᵢ + σⱼ)/2)².
-    fn contact2(&self, i: usize, j: usize) -> f64;
+    /// Squared contact distance ((σᵢ + σⱼ)/2)², in the state's arithmetic.
+    fn contact2<R: Real>(&self, i: usize, j: usize) -> R;
     /// Velocity-change weights `(wᵢ, wⱼ)` = (2mⱼ/(mᵢ+mⱼ), 2mᵢ/(mᵢ+mⱼ)); (1, 1) for equal masses.
     fn weights(&self, i: usize, j: usize) -> (f64, f64);
     /// Whether all masses are equal (so weights are exactly 1 and may be skipped).
@@ -30,24 +31,21 @@ pub(crate) trait Species: Clone {
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Mono {
     pub sigma: f64,
-    pub sigma2: f64,
     pub mass: f64,
 }
 
 impl Mono {
     pub fn new(sigma: f64, mass: f64) -> Self {
-        Mono {
-            sigma,
-            sigma2: sigma * sigma,
-            mass,
-        }
+        Mono { sigma, mass }
     }
 }
 
 impl Species for Mono {
     #[inline(always)]
-    fn contact2(&self, _: usize, _: usize) -> f64 {
-        self.sigma2
+    fn contact2<R: Real>(&self, _: usize, _: usize) -> R {
+        // σ² in the state's own precision (a multiplication the loop hoists).
+        let s = R::from_f64(self.sigma);
+        s * s
     }
     #[inline(always)]
     fn weights(&self, _: usize, _: usize) -> (f64, f64) {
@@ -94,8 +92,8 @@ impl Poly {
 
 impl Species for Poly {
     #[inline(always)]
-    fn contact2(&self, i: usize, j: usize) -> f64 {
-        let s = self.radius[i] + self.radius[j];
+    fn contact2<R: Real>(&self, i: usize, j: usize) -> R {
+        let s = R::from_f64(self.radius[i]) + R::from_f64(self.radius[j]);
         s * s
     }
     #[inline(always)]

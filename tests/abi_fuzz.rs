@@ -167,7 +167,7 @@ fn restore_never_panics_and_never_accepts_corrupt_bytes() {
     sim.advance_collisions(300);
     let late = sim.checkpoint();
     assert_eq!(early.len(), late.len());
-    for cut in [100, early.len() / 2, early.len() - 8] {
+    for cut in [110, early.len() / 2, early.len() - 8] {
         let mut spliced = early[..cut].to_vec();
         spliced.extend_from_slice(&late[cut..]);
         assert!(spliced != early && spliced != late);

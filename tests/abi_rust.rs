@@ -182,6 +182,7 @@ fn a_lattice_scene_gives_the_rust_apis_bits() {
             max_cells_per_disk: 4.0,
             collapse_rel: 1e-9,
             collapse_limit: 500,
+            ..EngineOptions::default()
         });
     let mut s = null_mut();
     unsafe {
@@ -383,4 +384,40 @@ fn per_disk_masses_on_a_density_lattice_keep_the_engines_sigma() {
     let mono = Simulation::new(&Scene::lattice(n, rho).box_size(1.3, 0.7)).unwrap();
     assert_eq!(sim.read(gr_diameters), mono.diameters());
     assert_eq!(sim.read(gr_masses), m);
+}
+
+#[test]
+fn the_precision_of_the_state_is_chosen_and_reported_over_the_abi() {
+    use granular::Precision;
+    for (code, p) in [
+        (GR_PRECISION_F32, Precision::F32),
+        (GR_PRECISION_F64, Precision::F64),
+        (GR_PRECISION_DOUBLE_DOUBLE, Precision::DoubleDouble),
+    ] {
+        let mut s = null_mut();
+        unsafe {
+            ok(gr_scene_new_lattice(200, 0.25, &mut s));
+            ok(gr_scene_set_seed(s, 5));
+            ok(gr_scene_set_precision(s, code));
+        }
+        let sim = Sim::new(s);
+        let mut r = Simulation::new(&Scene::lattice(200, 0.25).seed(5).precision(p)).unwrap();
+        let mut got = 0;
+        ok(unsafe { gr_precision(sim.0, &mut got) });
+        assert_eq!(got, code);
+        ok(unsafe { gr_advance_collisions(sim.0, 2000) });
+        r.advance_collisions(2000);
+        assert_eq!(sim.hash(), r.state_hash(), "{p:?}");
+    }
+    let mut s = null_mut();
+    unsafe {
+        ok(gr_scene_new_lattice(200, 0.25, &mut s));
+        assert_eq!(gr_scene_set_precision(s, 16), GR_ERR_INVALID_ARGUMENT);
+        let m = message();
+        assert!(
+            m.contains("precision") && m.contains("GR_PRECISION_F64"),
+            "{m}"
+        );
+        gr_scene_destroy(s);
+    }
 }

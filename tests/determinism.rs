@@ -3,10 +3,11 @@
 //! run is chunked, whenever it is observed, and across checkpoint/restore and serde.
 //!
 //! Scenes (small, N ≤ 2000, so that each comparison takes ~10⁴ collisions):
-//! elastic; inelastic with the TC model on; polydisperse (per-disk sizes and masses).
+//! elastic; inelastic with the TC model on; polydisperse (per-disk sizes and masses);
+//! and states held in f32 and in double-double.
 //! The advance_to targets are chosen so that ≥ 5000 collisions happen (asserted).
 
-use granular::{Outcome, Restitution, Scene, Simulation, Sizes};
+use granular::{Outcome, Precision, Restitution, Scene, Simulation, Sizes};
 
 const N: usize = 2000;
 
@@ -43,6 +44,12 @@ fn scenes() -> Vec<(&'static str, Scene)> {
         ("elastic", elastic()),
         ("inelastic TC", inelastic_tc()),
         ("polydisperse", polydisperse()),
+        ("elastic f32", elastic().precision(Precision::F32)),
+        (
+            "inelastic TC double-double",
+            inelastic_tc().precision(Precision::DoubleDouble),
+        ),
+        ("polydisperse f32", polydisperse().precision(Precision::F32)),
     ]
 }
 

@@ -1,4 +1,5 @@
-//! Golden trajectories: exact bits of four reference runs, pinned with insta.
+//! Golden trajectories: exact bits of the reference runs (the four laws and species,
+//! and the f32 and double-double states), pinned with insta.
 //!
 //! Each snapshot holds the outcome, the state hash, the bits of the clock and of the
 //! kinetic energy, the collision count, and the exact bits of the positions and
@@ -7,7 +8,7 @@
 //! tests still pass), re-accept with `INSTA_UPDATE=always cargo test --test golden`
 //! (or `cargo insta review`).
 
-use granular::{Restitution, Scene, Simulation, Sizes};
+use granular::{Precision, Restitution, Scene, Simulation, Sizes};
 use std::fmt::Write;
 
 const COLLISIONS: u64 = 20_000;
@@ -83,4 +84,24 @@ fn golden_polydisperse() {
         .thermalise(2.0)
         .restitution(Restitution::MomentumExchange(0.9));
     insta::assert_snapshot!("polydisperse", fingerprint(&scene));
+}
+
+#[test]
+fn golden_f32_state() {
+    let scene = Scene::lattice(1000, 0.25)
+        .seed(1)
+        .thermalise(2.0)
+        .restitution(Restitution::MomentumExchange(0.9))
+        .precision(Precision::F32);
+    insta::assert_snapshot!("f32", fingerprint(&scene));
+}
+
+#[test]
+fn golden_double_double_state() {
+    let scene = Scene::lattice(1000, 0.25)
+        .seed(1)
+        .thermalise(2.0)
+        .restitution(Restitution::MomentumExchange(0.9))
+        .precision(Precision::DoubleDouble);
+    insta::assert_snapshot!("double_double", fingerprint(&scene));
 }

@@ -90,6 +90,13 @@ enum class Law : std::int32_t {
     MomentumExchange = GR_LAW_MOMENTUM_EXCHANGE,
 };
 
+/// Floating-point format of the state (GR_PRECISION_*).
+enum class Precision : std::int32_t {
+    F32 = GR_PRECISION_F32,
+    F64 = GR_PRECISION_F64,
+    DoubleDouble = GR_PRECISION_DOUBLE_DOUBLE,
+};
+
 /// Regular arrays of a lattice start (GR_ARRAY_*).
 enum class Arrangement : std::int32_t {
     Square = GR_ARRAY_SQUARE,
@@ -183,6 +190,11 @@ public:
     }
     Scene &tc(double t) {
         detail::check(gr_scene_set_tc(p_, t), "gr_scene_set_tc");
+        return *this;
+    }
+    Scene &precision(Precision p) {
+        detail::check(gr_scene_set_precision(p_, static_cast<std::int32_t>(p)),
+                      "gr_scene_set_precision");
         return *this;
     }
     Scene &diameter(double sigma) {
@@ -311,6 +323,9 @@ public:
     std::uint64_t state_hash() const { return scalar<std::uint64_t>(gr_state_hash, "gr_state_hash"); }
     bool is_polydisperse() const {
         return scalar<std::int32_t>(gr_is_polydisperse, "gr_is_polydisperse") != 0;
+    }
+    Precision precision() const {
+        return static_cast<Precision>(scalar<std::int32_t>(gr_precision, "gr_precision"));
     }
     Counters counters() const {
         Counters c;

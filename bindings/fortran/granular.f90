@@ -36,6 +36,9 @@ module granular
   integer(c_int32_t), parameter, public :: GR_LAW_ELASTIC = 0
   integer(c_int32_t), parameter, public :: GR_LAW_CONTACT_VELOCITY = 1
   integer(c_int32_t), parameter, public :: GR_LAW_MOMENTUM_EXCHANGE = 2
+  integer(c_int32_t), parameter, public :: GR_PRECISION_F32 = 32
+  integer(c_int32_t), parameter, public :: GR_PRECISION_F64 = 64
+  integer(c_int32_t), parameter, public :: GR_PRECISION_DOUBLE_DOUBLE = 128
   integer(c_int32_t), parameter, public :: GR_ARRAY_SQUARE = 0
   integer(c_int32_t), parameter, public :: GR_ARRAY_TRIANGULAR = 1
   integer(c_int32_t), parameter, public :: GR_EVENT_NONE = 0
@@ -64,7 +67,7 @@ module granular
   public :: gr_scene_set_box, gr_scene_set_restitution, gr_scene_set_tc, gr_scene_set_diameter
   public :: gr_scene_set_density, gr_scene_set_mass, gr_scene_set_per_disk, gr_scene_set_seed
   public :: gr_scene_set_kt, gr_scene_set_thermalise, gr_scene_set_arrangement
-  public :: gr_scene_set_engine_options
+  public :: gr_scene_set_engine_options, gr_scene_set_precision, gr_precision
   public :: gr_simulation_new, gr_simulation_clone, gr_simulation_destroy
   public :: gr_step, gr_advance_to, gr_advance_collisions, gr_set_restitution, gr_collapse_info
   public :: gr_n, gr_time, gr_collisions, gr_kinetic_energy, gr_initial_energy
@@ -301,6 +304,18 @@ module granular
        integer(c_size_t), intent(out) :: a, b
        integer(c_int32_t) :: st
      end function c_collapse_info
+     function c_scene_set_precision(scene, p) bind(c, name='gr_scene_set_precision') result(st)
+       import :: c_ptr, c_int32_t
+       type(c_ptr), value :: scene
+       integer(c_int32_t), value :: p
+       integer(c_int32_t) :: st
+     end function c_scene_set_precision
+     function c_precision(sim, out) bind(c, name='gr_precision') result(st)
+       import :: c_ptr, c_int32_t
+       type(c_ptr), value :: sim
+       integer(c_int32_t), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_precision
      function c_n(sim, out) bind(c, name='gr_n') result(st)
        import :: c_ptr, c_size_t, c_int32_t
        type(c_ptr), value :: sim
@@ -750,6 +765,16 @@ contains
     call take_message(message)
   end function gr_scene_set_restitution
 
+  !> precision: GR_PRECISION_F32, GR_PRECISION_F64 (default) or GR_PRECISION_DOUBLE_DOUBLE.
+  function gr_scene_set_precision(scene, precision, message) result(st)
+    type(gr_scene_t), intent(in) :: scene
+    integer(c_int32_t), intent(in) :: precision
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_scene_set_precision(scene%ptr, precision)
+    call take_message(message)
+  end function gr_scene_set_precision
+
   function gr_scene_set_tc(scene, tc, message) result(st)
     type(gr_scene_t), intent(in) :: scene
     real(c_double), intent(in) :: tc
@@ -986,6 +1011,17 @@ contains
   end function gr_collapse_info
 
   ! ---- getters ----------------------------------------------------------------
+
+  !> The state's precision as GR_PRECISION_* in p.
+  function gr_precision(sim, p, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    integer(c_int32_t), intent(out) :: p
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    p = 0
+    st = c_precision(sim%ptr, p)
+    call take_message(message)
+  end function gr_precision
 
   function gr_n(sim, n, message) result(st)
     type(gr_simulation_t), intent(in) :: sim

@@ -4,7 +4,7 @@ use super::error::{scene_error, Report};
 use super::guard::{finite, guard, input, put, sim_ref};
 use super::simulation::GrSimulation;
 use super::status::*;
-use crate::{Arrangement, EngineOptions, Initial, Restitution, Scene, Sizes, State};
+use crate::{Arrangement, EngineOptions, Initial, Precision, Restitution, Scene, Sizes, State};
 
 /// A scene being built (opaque). Create it with `gr_scene_new_lattice` or
 /// `gr_scene_new_given`, adjust it with the `gr_scene_set_*` calls, turn it into a
@@ -423,6 +423,44 @@ pub unsafe extern "C" fn gr_scene_set_tc(scene: *mut GrScene, tc: f64) -> i32 {
     }
 }
 
+/// Sets the floating-point format of the dynamical state: `GR_PRECISION_F32`,
+/// `GR_PRECISION_F64` (the default) or `GR_PRECISION_DOUBLE_DOUBLE`. The initial
+/// state is built in f64 and rounded to it, so all three start alike.
+///
+/// # Safety
+/// `scene` must be NULL or a live scene handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_set_precision(scene: *mut GrScene, precision: i32) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_scene(scene, |s| {
+            s.options.precision = precision_of(precision)?;
+            Ok(())
+        })
+    }
+}
+
+pub(crate) fn precision_of(code: i32) -> Result<Precision, Report> {
+    match code {
+        GR_PRECISION_F32 => Ok(Precision::F32),
+        GR_PRECISION_F64 => Ok(Precision::F64),
+        GR_PRECISION_DOUBLE_DOUBLE => Ok(Precision::DoubleDouble),
+        _ => Err(Report::invalid(format!(
+            "argument `precision` = {code} is invalid: use GR_PRECISION_F32 (32), \
+             GR_PRECISION_F64 (64) or GR_PRECISION_DOUBLE_DOUBLE (128)"
+        ))),
+    }
+}
+
+/// The C code of a precision.
+pub(crate) fn precision_code(p: Precision) -> i32 {
+    match p {
+        Precision::F32 => GR_PRECISION_F32,
+        Precision::F64 => GR_PRECISION_F64,
+        Precision::DoubleDouble => GR_PRECISION_DOUBLE_DOUBLE,
+    }
+}
+
 /// Gives all disks the diameter `sigma` (finite, > 0), replacing a density or
 /// per-disk diameters.
 ///
@@ -665,6 +703,7 @@ pub unsafe extern "C" fn gr_scene_set_engine_options(
                 max_cells_per_disk,
                 collapse_rel,
                 collapse_limit: collapse_limit as u16,
+                precision: s.options.precision,
             };
             Ok(())
         })

@@ -97,6 +97,22 @@ pub unsafe extern "C" fn gr_is_polydisperse(sim: *const GrSimulation, out: *mut 
     unsafe { with_sim(sim, |s| put(out, "out", s.sim.is_polydisperse() as i32)) }
 }
 
+/// Stores the precision of the state (`GR_PRECISION_F32`, `GR_PRECISION_F64` or
+/// `GR_PRECISION_DOUBLE_DOUBLE`) in `*out`.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; `out` must point to a writable
+/// value.
+#[no_mangle]
+pub unsafe extern "C" fn gr_precision(sim: *const GrSimulation, out: *mut i32) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_sim(sim, |s| {
+            put(out, "out", super::scene::precision_code(s.sim.precision()))
+        })
+    }
+}
+
 /// Stores the heap bytes held by the engine in `*out`.
 ///
 /// # Safety

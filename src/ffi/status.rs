@@ -59,6 +59,13 @@ pub const GR_LAW_CONTACT_VELOCITY: i32 = 1;
 /// Restitution model: momentum-exchange model with r_M in [0.5, 1] (r = 2 r_M - 1).
 pub const GR_LAW_MOMENTUM_EXCHANGE: i32 = 2;
 
+/// Precision of the state: IEEE binary32 (fast to move, ~6e-8 relative).
+pub const GR_PRECISION_F32: i32 = 32;
+/// Precision of the state: IEEE binary64 (the default).
+pub const GR_PRECISION_F64: i32 = 64;
+/// Precision of the state: double-double (~106 bits), the high-precision reference.
+pub const GR_PRECISION_DOUBLE_DOUBLE: i32 = 128;
+
 /// Lattice start on a square array (the paper's; area fractions up to 0.785).
 pub const GR_ARRAY_SQUARE: i32 = 0;
 /// Lattice start on a triangular (hexagonal) array (dense starts up to about 0.9).
