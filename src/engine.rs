@@ -38,8 +38,8 @@ pub(crate) const MAX_DISKS: usize = (1 << 28) - 2;
 /// state (position and velocity valid at time `t`), its prediction, its collision
 /// stamp and its cell-list link. A neighbour scan touches one line per neighbour.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(C, align(64))]
-pub(crate) struct Disk<R> {
+#[repr(C)]
+pub(crate) struct Disk<R: Real> {
     pub x: R,
     pub y: R,
     pub vx: R,
@@ -51,6 +51,8 @@ pub(crate) struct Disk<R> {
     pub stamp: u32,
     /// Next disk in the same cell, or `NONE`.
     pub next: u32,
+    /// Aligns the record: one cache line for f64, its natural 40 bytes for f32.
+    pub _align: [R::Align; 0],
 }
 
 impl<R: Real> Disk<R> {
@@ -64,6 +66,7 @@ impl<R: Real> Disk<R> {
             pred: Prediction::NONE,
             stamp: 0,
             next: NONE,
+            _align: [],
         }
     }
 }
@@ -230,7 +233,7 @@ pub(crate) struct Engine<S: Species, R: Real> {
 }
 
 /// The engine's state minus everything derivable (cell lists, calendar).
-pub(crate) struct Parts<S, R> {
+pub(crate) struct Parts<S, R: Real> {
     pub species: S,
     pub law: Law,
     pub grid: Grid,
@@ -1034,5 +1037,20 @@ impl<S: Species, R: Real> Engine<S, R> {
         for b in self.burst.iter_mut() {
             *b = 0;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An f64 record is one cache line; an f32 record packs into 40 bytes; a
+    /// double-double record two lines.
+    #[test]
+    fn disk_records_have_their_intended_sizes() {
+        use core::mem::{align_of, size_of};
+        assert_eq!((size_of::<Disk<f64>>(), align_of::<Disk<f64>>()), (64, 64));
+        assert_eq!(size_of::<Disk<f32>>(), 40);
+        assert_eq!(size_of::<Disk<crate::real::Dd>>(), 128);
     }
 }

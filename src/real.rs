@@ -63,6 +63,8 @@ pub(crate) trait Real:
     const NEG_INFINITY: Self;
     /// 64-bit words per value in checkpoints and state hashes.
     const WORDS: usize;
+    /// A zero-sized type whose alignment the disk record takes.
+    type Align: Copy + Debug + PartialEq + Send + Sync + 'static;
     /// Nearest value (exact for f64 and double-double).
     fn from_f64(x: f64) -> Self;
     /// Nearest f64 (exact for f32 and f64).
@@ -76,8 +78,18 @@ pub(crate) trait Real:
     fn from_words(w: [u64; 2]) -> Option<Self>;
 }
 
+/// Cache-line alignment (a 64-byte f64 record is exactly one line).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(align(64))]
+pub(crate) struct LineAligned;
+
+/// Natural alignment (a 40-byte f32 record packs 8 records into 5 lines).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct WordAligned;
+
 impl Real for f64 {
     const PRECISION: Precision = Precision::F64;
+    type Align = LineAligned;
     const ZERO: f64 = 0.0;
     const INFINITY: f64 = f64::INFINITY;
     const NEG_INFINITY: f64 = f64::NEG_INFINITY;
@@ -108,6 +120,7 @@ impl Real for f64 {
 
 impl Real for f32 {
     const PRECISION: Precision = Precision::F32;
+    type Align = WordAligned;
     const ZERO: f32 = 0.0;
     const INFINITY: f32 = f32::INFINITY;
     const NEG_INFINITY: f32 = f32::NEG_INFINITY;
@@ -309,6 +322,7 @@ impl PartialOrd for Dd {
 
 impl Real for Dd {
     const PRECISION: Precision = Precision::DoubleDouble;
+    type Align = LineAligned;
     const ZERO: Dd = Dd { hi: 0.0, lo: 0.0 };
     const INFINITY: Dd = Dd {
         hi: f64::INFINITY,
