@@ -255,7 +255,7 @@ fn precision(size: Size) -> Vec<Row> {
     };
     // Smallest E/E0 a cooling run reaches before the order of events breaks down
     // (a stall, an overlap beyond 1e-4 σ, or the collision budget).
-    let cool: Vec<(f64, String, f64)> = all.iter().map(|&p| cooling_floor(p, size)).collect();
+    let cool: Vec<(f64, String, f64, f64)> = all.iter().map(|&p| cooling_floor(p, size)).collect();
     let mut rows = Vec::new();
     for (k, &p) in all.iter().enumerate() {
         let (h, g) = match p {
@@ -275,6 +275,7 @@ fn precision(size: Size) -> Vec<Row> {
                 ("horizon_coll_per_particle", h),
                 ("growth_per_collision_time", g),
                 ("smallest_E_over_E0", cool[k].0),
+                ("drift_E_over_E0", cool[k].3),
                 ("cooling_collisions", cool[k].2),
             ],
         });
@@ -305,7 +306,10 @@ fn slope(p: &[(f64, f64)]) -> f64 {
     sxy / sxx
 }
 
-fn cooling_floor(p: Precision, size: Size) -> (f64, String, f64) {
+/// The cooling run's smallest E/E0, why it stopped, its collisions, and the kinetic
+/// energy of the centre of mass (|P|²/2M, over E0) at the end: the floor that the
+/// total momentum left by rounding sets (a drifting block cannot cool further).
+fn cooling_floor(p: Precision, size: Size) -> (f64, String, f64, f64) {
     // The long-cooling scene of tests/long_cooling.rs, r = 0.6, with the TC model
     // kept effective as the gas cools: t_c is reset after every chunk to 10⁻³ of the
     // chunk's mean collision interval (a fixed t_c would become negligible and let
@@ -340,7 +344,7 @@ fn cooling_floor(p: Precision, size: Size) -> (f64, String, f64) {
             None
         };
         if let Some(why) = stop {
-            return (smallest, why, s.collisions() as f64);
+            return (smallest, why, s.collisions() as f64, drift(&s) / e0);
         }
         smallest = smallest.min(ratio);
         let interval = (s.time() - t0) * s.n() as f64 / (2.0 * chunk as f64);
@@ -350,7 +354,15 @@ fn cooling_floor(p: Precision, size: Size) -> (f64, String, f64) {
         smallest,
         "the collision budget (no failure)".to_string(),
         s.collisions() as f64,
+        drift(&s) / e0,
     )
+}
+
+/// Kinetic energy of the centre of mass, |P|² / 2M.
+fn drift(s: &Simulation) -> f64 {
+    let p = s.momentum();
+    let m: f64 = s.masses().iter().sum();
+    (p[0] * p[0] + p[1] * p[1]) / (2.0 * m)
 }
 
 // ---- TC model ------------------------------------------------------------------------

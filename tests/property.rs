@@ -4,7 +4,7 @@
 
 mod common;
 use common::closest_pair_ratio;
-use granular::{Outcome, Restitution, Scene, Simulation, Sizes};
+use granular::{Outcome, Precision, Restitution, Scene, Simulation, Sizes};
 
 struct Lcg(u64);
 impl Lcg {
@@ -60,11 +60,26 @@ fn random_scene(case: u64) -> Scene {
     scene
 }
 
-#[test]
-fn random_scenes_keep_every_invariant() {
+/// What rounding may cost in a precision: overlap (in contact distances), elastic
+/// energy change and momentum (relative).
+struct Tolerance {
+    overlap: f64,
+    energy: f64,
+    momentum: f64,
+}
+
+const F64: Tolerance = Tolerance {
+    overlap: 1e-9,
+    energy: 1e-12,
+    momentum: 1e-12,
+};
+
+/// Runs the invariants on `cases` random scenes in precision `p`; returns how many
+/// scenes were valid.
+fn check_random_scenes(cases: core::ops::Range<u64>, p: Precision, tol: &Tolerance) -> usize {
     let mut ran = 0;
-    for case in 0..400u64 {
-        let scene = random_scene(case);
+    for case in cases {
+        let scene = random_scene(case).precision(p);
         let Ok(start) = Simulation::new(&scene) else {
             continue; // too dense for its lattice: refused with a typed error, fine
         };
@@ -75,36 +90,45 @@ fn random_scenes_keep_every_invariant() {
         // One long call.
         let mut one = start.clone();
         let out = one.advance_collisions_bounded(k, 50 * k + 100_000);
+        // A gas cooled down to the kinetic energy of its centre of mass (the total
+        // momentum that rounding left) drifts as a block: cell crossings but hardly
+        // any collisions, so a bounded call runs out of budget. With f32 that floor
+        // is E/E0 ~ 1e-16, within reach of these small, strongly inelastic scenes.
+        let drifting = {
+            let m = one.momentum();
+            let mass: f64 = one.masses().iter().sum();
+            one.kinetic_energy() <= 10.0 * (m[0] * m[0] + m[1] * m[1]) / (2.0 * mass)
+        };
         assert!(
             matches!(
                 out,
                 Outcome::Reached | Outcome::Collapse(_) | Outcome::NoCollisions { .. }
-            ),
-            "case {case}: {out:?}"
+            ) || (out == Outcome::BudgetExhausted && drifting),
+            "case {case} {p:?}: {out:?}"
         );
         let ratio = closest_pair_ratio(&one);
         assert!(
-            ratio >= 1.0 - 1e-9,
-            "case {case}: closest pair at {ratio} contact distances"
+            ratio >= 1.0 - tol.overlap,
+            "case {case} {p:?}: closest pair at {ratio} contact distances"
         );
         if elastic {
             let rel =
                 (one.kinetic_energy() - start.kinetic_energy()).abs() / start.kinetic_energy();
             assert!(
-                rel < 1e-12,
-                "case {case}: elastic energy changed by {rel:e}"
+                rel < tol.energy,
+                "case {case} {p:?}: elastic energy changed by {rel:e}"
             );
         } else {
             assert!(
-                one.kinetic_energy() <= start.kinetic_energy() * (1.0 + 1e-12),
-                "case {case}: energy grew"
+                one.kinetic_energy() <= start.kinetic_energy() * (1.0 + tol.energy),
+                "case {case} {p:?}: energy grew"
             );
         }
-        let p = one.momentum();
+        let m = one.momentum();
         let scale = (2.0 * start.kinetic_energy() * start.masses().iter().sum::<f64>()).sqrt();
         assert!(
-            p[0].abs() + p[1].abs() <= 1e-12 * scale.max(1.0),
-            "case {case}: momentum {p:?}"
+            m[0].abs() + m[1].abs() <= tol.momentum * scale.max(1.0),
+            "case {case} {p:?}: momentum {m:?}"
         );
 
         // The same events in chunks, with a checkpoint in the middle, give the same bits.
@@ -116,9 +140,31 @@ fn random_scenes_keep_every_invariant() {
             assert_eq!(
                 two.state_hash(),
                 one.state_hash(),
-                "case {case}: chunked/restored run differs"
+                "case {case} {p:?}: chunked/restored run differs"
             );
         }
     }
+    ran
+}
+
+#[test]
+fn random_scenes_keep_every_invariant() {
+    let ran = check_random_scenes(0..400, Precision::F64, &F64);
     assert!(ran >= 300, "only {ran} of 400 random scenes were valid");
 }
+
+#[test]
+fn random_scenes_keep_every_invariant_in_f32_and_double_double() {
+    // f32 rounds the start by up to 2^-24 of the box side, a few 1e-6 contact
+    // distances here, and each collision by ~6e-8 relative.
+    let f32_tol = Tolerance {
+        overlap: 1e-4,
+        energy: 1e-4,
+        momentum: 1e-5,
+    };
+    let ran = check_random_scenes(1000..1150, Precision::F32, &f32_tol);
+    assert!(ran >= 100, "only {ran} of 150 random scenes were valid");
+    let ran = check_random_scenes(2000..2100, Precision::DoubleDouble, &F64);
+    assert!(ran >= 70, "only {ran} of 100 random scenes were valid");
+}
+

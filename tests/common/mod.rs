@@ -22,3 +22,48 @@ pub fn closest_pair_ratio(s: &Simulation) -> f64 {
     }
     worst
 }
+
+/// As [`closest_pair_ratio`], in O(N) through a cell sweep (monodisperse scenes).
+#[allow(dead_code)]
+pub fn closest_pair_ratio_cells(s: &Simulation) -> f64 {
+    let p = s.positions();
+    let sigma = s.diameters()[0];
+    let [lx, ly] = s.box_size();
+    let (mx, my) = (
+        ((lx / sigma).floor() as usize).max(1),
+        ((ly / sigma).floor() as usize).max(1),
+    );
+    let (wx, wy) = (lx / mx as f64, ly / my as f64);
+    let mut head = vec![u32::MAX; mx * my];
+    let mut next = vec![u32::MAX; p.len()];
+    let cell = |q: &[f64; 2]| {
+        (
+            ((q[0] / wx) as usize).min(mx - 1),
+            ((q[1] / wy) as usize).min(my - 1),
+        )
+    };
+    for (i, q) in p.iter().enumerate() {
+        let (cx, cy) = cell(q);
+        next[i] = head[cy * mx + cx];
+        head[cy * mx + cx] = i as u32;
+    }
+    let mut worst = f64::INFINITY;
+    for (i, q) in p.iter().enumerate() {
+        let (cx, cy) = cell(q);
+        for oy in [my - 1, 0, 1] {
+            for ox in [mx - 1, 0, 1] {
+                let mut j = head[((cy + oy) % my) * mx + (cx + ox) % mx];
+                while j != u32::MAX {
+                    let ju = j as usize;
+                    if ju > i {
+                        let dx = min_image(q[0] - p[ju][0], lx);
+                        let dy = min_image(q[1] - p[ju][1], ly);
+                        worst = worst.min((dx * dx + dy * dy).sqrt() / sigma);
+                    }
+                    j = next[ju];
+                }
+            }
+        }
+    }
+    worst
+}
