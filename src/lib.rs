@@ -55,6 +55,6 @@ pub use checkpoint::FORMAT_VERSION as CHECKPOINT_VERSION;
 pub use engine::{CollapseInfo, Counters, Event, Outcome};
 pub use error::{AdvanceError, CheckpointError, SceneError};
 pub use law::Restitution;
-pub use real::{Dd, Precision};
+pub use real::Precision;
 pub use scene::{Arrangement, EngineOptions, Initial, Scene, Sizes, State};
 pub use simulation::{Simulation, Step};

@@ -164,7 +164,7 @@ impl Real for f32 {
 /// Bailey's QD library): about 106 significant bits from f64 operations only.
 /// Infinite values have lo = 0.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Dd {
+pub(crate) struct Dd {
     hi: f64,
     lo: f64,
 }
@@ -205,17 +205,10 @@ fn two_prod(a: f64, b: f64) -> (f64, f64) {
 
 impl Dd {
     /// The double-double hi + lo (normalised).
+    #[cfg(test)]
     pub fn new(hi: f64, lo: f64) -> Dd {
         let (hi, lo) = two_sum(hi, lo);
         Dd::finish(hi, lo)
-    }
-    /// High part: the nearest f64.
-    pub fn hi(self) -> f64 {
-        self.hi
-    }
-    /// Low part.
-    pub fn lo(self) -> f64 {
-        self.lo
     }
     /// Infinities and NaN carry no low part (the error terms would be NaN).
     #[inline(always)]

@@ -294,8 +294,8 @@ fn ten_million_disks_stay_under_100_bytes_each_and_run() {
     // The paper's density in a box of 10⁷ disks, straight from the lattice (a
     // thermalisation would only cost time here).
     let n = 10_000_000;
-    let mut s = Simulation::new(&Scene::lattice(n, 0.25).seed(7).thermalise(0.0))
-        .expect("valid scene");
+    let mut s =
+        Simulation::new(&Scene::lattice(n, 0.25).seed(7).thermalise(0.0)).expect("valid scene");
     let per_disk = s.heap_bytes() as f64 / n as f64;
     eprintln!(
         "N = 10^7: {:.0} MB held by the engine, {per_disk:.1} bytes per disk",
@@ -305,5 +305,8 @@ fn ten_million_disks_stay_under_100_bytes_each_and_run() {
     assert_eq!(s.advance_collisions(1_000_000), Outcome::Reached);
     elastic_energy_conserved(&s, "10^7 disks");
     let ratio = closest_pair_ratio_cells(&s);
-    assert!(ratio >= 1.0 - 1e-9, "closest pair at {ratio} contact distances");
+    assert!(
+        ratio >= 1.0 - 1e-9,
+        "closest pair at {ratio} contact distances"
+    );
 }

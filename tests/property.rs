@@ -167,4 +167,3 @@ fn random_scenes_keep_every_invariant_in_f32_and_double_double() {
     let ran = check_random_scenes(2000..2100, Precision::DoubleDouble, &F64);
     assert!(ran >= 70, "only {ran} of 100 random scenes were valid");
 }
-
