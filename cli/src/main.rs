@@ -1,0 +1,125 @@
+//! `granular`: the main job of libgranular. Runs a scene file (TOML or JSON), or
+//! with no arguments the paper's study (scenes/paper.toml, built in), and writes
+//! its data, figures, pictures, animation and configurations into the scene's
+//! output folder.
+
+mod analysis;
+mod animation;
+mod colour;
+mod output;
+mod paper;
+mod picture;
+mod plan;
+mod plot;
+mod progress;
+mod results;
+mod sampling;
+mod scene_file;
+mod study;
+mod table;
+
+use progress::Progress;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+const USAGE: &str = "\
+usage: granular [SCENE.toml | SCENE.json] [--quiet] [--output DIR]
+
+Runs the scene file, or with no file the paper's study (scenes/paper.toml, built in:
+N = 90000, rho* = 0.25, r_M = 0.9 for 4 million collisions, and Fig. 1's curves).
+Writes CSV tables, PNG figures, configuration pictures, an animated GIF and
+extended-XYZ files into the scene's output folder, and prints the final table.
+
+  --quiet         no progress on stderr (the final table still goes to stdout)
+  --output DIR    write into DIR instead of the scene's `output`
+  --help          this text";
+
+struct Args {
+    scene: Option<PathBuf>,
+    quiet: bool,
+    output: Option<PathBuf>,
+}
+
+fn parse_args() -> Result<Option<Args>, String> {
+    let mut args = Args {
+        scene: None,
+        quiet: false,
+        output: None,
+    };
+    let mut it = std::env::args_os().skip(1);
+    while let Some(a) = it.next() {
+        match a.to_str() {
+            Some("--help") | Some("-h") => return Ok(None),
+            Some("--quiet") | Some("-q") => args.quiet = true,
+            Some("--output") | Some("-o") => {
+                let dir = it.next().ok_or("--output needs a folder")?;
+                args.output = Some(PathBuf::from(dir));
+            }
+            Some(s) if s.starts_with('-') => return Err(format!("unknown option {s}\n\n{USAGE}")),
+            _ => {
+                if args.scene.is_some() {
+                    return Err(format!("give at most one scene file\n\n{USAGE}"));
+                }
+                args.scene = Some(PathBuf::from(a));
+            }
+        }
+    }
+    Ok(Some(args))
+}
+
+fn run() -> Result<(), String> {
+    let Some(args) = parse_args()? else {
+        println!("{USAGE}");
+        return Ok(());
+    };
+    let progress = Progress { quiet: args.quiet };
+    let mut plan = match &args.scene {
+        Some(path) => plan::validate(scene_file::read(path)?)?,
+        None => {
+            progress.note(&format!(
+                "no scene file given: running the paper's study ({})",
+                scene_file::DEFAULT_SCENE_NAME
+            ));
+            plan::default_plan()?
+        }
+    };
+    if let Some(dir) = args.output {
+        plan.output = dir;
+    }
+    let t0 = Instant::now();
+    let outcome = study::run(&plan, &progress)?;
+    let mut files = outcome.written;
+    files.extend(output::tables::write_all(
+        &plan,
+        &outcome.results,
+        &plan.output,
+    )?);
+    if plan.outputs.figures {
+        progress.note("drawing the figures…");
+        files.extend(plot::figures::write_all(
+            &plan,
+            &outcome.results,
+            &plan.output,
+        )?);
+    }
+    print!("{}", table::report(&plan, &outcome.results));
+    println!(
+        "{} files in {}; main run {:.2} M collisions/s with its sampling; total {:.1} s",
+        files.len(),
+        plan.output.display(),
+        outcome.rate / 1e6,
+        t0.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}

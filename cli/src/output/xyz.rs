@@ -1,0 +1,43 @@
+//! Configurations in extended XYZ (read by OVITO, ASE, VMD and others): the 2D box
+//! as a 3D cell with a thin z side of one diameter and pbc="T T F", every disk
+//! at z = 0 with its radius and velocity.
+
+use crate::output::csv::float;
+use granular::observe::sim::Snapshot;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::Path;
+
+pub fn write(path: &Path, snap: &Snapshot, collisions: u64, tau: f64) -> Result<(), String> {
+    let name = path.display().to_string();
+    let err = |e: std::io::Error| format!("{name}: {e}");
+    let mut out = BufWriter::new(File::create(path).map_err(err)?);
+    let [lx, ly] = snap.box_size;
+    let lz = snap.diameters.iter().copied().fold(0.0, f64::max);
+    writeln!(out, "{}", snap.positions.len()).map_err(err)?;
+    writeln!(
+        out,
+        "Lattice=\"{} 0 0 0 {} 0 0 0 {}\" Properties=species:S:1:pos:R:3:radius:R:1:velo:R:3 pbc=\"T T F\" Time={} N_col={} tau={}",
+        float(lx),
+        float(ly),
+        float(lz),
+        float(snap.sample.time),
+        collisions,
+        float(tau)
+    )
+    .map_err(err)?;
+    for (i, p) in snap.positions.iter().enumerate() {
+        let v = snap.velocities[i];
+        writeln!(
+            out,
+            "D {} {} 0 {} {} {} 0",
+            float(p[0]),
+            float(p[1]),
+            float(0.5 * snap.diameters[i]),
+            float(v[0]),
+            float(v[1])
+        )
+        .map_err(err)?;
+    }
+    out.flush().map_err(err)
+}

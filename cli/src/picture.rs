@@ -1,0 +1,206 @@
+//! Configuration pictures (the paper's Figs. 5–6): every disk drawn to scale,
+//! coloured by a per-disk value, with a title and a colour bar. The same
+//! renderer makes the animation frames.
+//!
+//! Disks are splatted with area-conserving antialiasing: each disk spreads
+//! exactly its area π r² over the pixels it touches (weights falling off over one
+//! pixel at its rim), so disks smaller than a pixel still show the true local
+//! coverage — clusters read as bright, dense patches and voids as white.
+
+use crate::colour::Scale;
+use crate::plot::{init_fonts, FONT};
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+/// An RGB image.
+pub struct Image {
+    pub width: u32,
+    pub height: u32,
+    pub rgb: Vec<u8>,
+}
+
+/// What to draw.
+pub struct Scene<'a> {
+    pub positions: &'a [[f64; 2]],
+    pub diameters: &'a [f64],
+    pub box_size: [f64; 2],
+    /// One value per disk, mapped through `scale`.
+    pub values: &'a [f64],
+    pub scale: Scale,
+    pub title: &'a str,
+    pub bar_label: &'a str,
+}
+
+/// Accumulates disk coverage and colour per pixel, then composites on white.
+fn rasterise(s: &Scene, w: usize, h: usize) -> Vec<u8> {
+    let mut cover = vec![0f32; w * h];
+    let mut colour = vec![[0f32; 3]; w * h];
+    let sx = w as f64 / s.box_size[0];
+    let sy = h as f64 / s.box_size[1];
+    let mut touched: Vec<(usize, f32)> = Vec::with_capacity(64);
+    for (i, p) in s.positions.iter().enumerate() {
+        let r = 0.5 * s.diameters[i] * sx;
+        let c = s.scale.colour(s.values[i]).map(|v| v as f32);
+        // Pixel coordinates with y up, as in the paper's pictures.
+        let cx = p[0] * sx;
+        let cy = h as f64 - p[1] * sy;
+        // Periodic images: draw the copies a disk near an edge shows on the far side.
+        let reach = r + 1.0;
+        let xs: &[f64] = if cx < reach {
+            &[0.0, 1.0]
+        } else if cx > w as f64 - reach {
+            &[0.0, -1.0]
+        } else {
+            &[0.0]
+        };
+        let ys: &[f64] = if cy < reach {
+            &[0.0, 1.0]
+        } else if cy > h as f64 - reach {
+            &[0.0, -1.0]
+        } else {
+            &[0.0]
+        };
+        touched.clear();
+        let mut total = 0f64;
+        for &ox in xs {
+            for &oy in ys {
+                let (x, y) = (cx + ox * w as f64, cy + oy * h as f64);
+                let (x0, x1) = ((x - reach).floor() as i64, (x + reach).ceil() as i64);
+                let (y0, y1) = ((y - reach).floor() as i64, (y + reach).ceil() as i64);
+                for py in y0.max(0)..y1.min(h as i64) {
+                    for px in x0.max(0)..x1.min(w as i64) {
+                        let dx = px as f64 + 0.5 - x;
+                        let dy = py as f64 + 0.5 - y;
+                        let wgt = (r + 0.5 - (dx * dx + dy * dy).sqrt()).clamp(0.0, 1.0);
+                        if wgt > 0.0 {
+                            touched.push((py as usize * w + px as usize, wgt as f32));
+                            total += wgt;
+                        }
+                    }
+                }
+            }
+        }
+        if total <= 0.0 {
+            continue;
+        }
+        // The disk's images together carry its area once.
+        let norm = (std::f64::consts::PI * r * r / total) as f32;
+        for &(k, wgt) in &touched {
+            let a = wgt * norm;
+            cover[k] += a;
+            for ch in 0..3 {
+                colour[k][ch] += a * c[ch];
+            }
+        }
+    }
+    let mut rgb = vec![255u8; w * h * 3];
+    for k in 0..w * h {
+        let a = cover[k].min(1.0);
+        if a > 0.0 {
+            for ch in 0..3 {
+                let c = colour[k][ch] / cover[k];
+                rgb[3 * k + ch] = (255.0 * (1.0 - a) + c * a).round().clamp(0.0, 255.0) as u8;
+            }
+        }
+    }
+    rgb
+}
+
+fn blit(dst: &mut [u8], dst_w: usize, x0: usize, y0: usize, src: &[u8], w: usize, h: usize) {
+    for y in 0..h {
+        let d = 3 * ((y0 + y) * dst_w + x0);
+        dst[d..d + 3 * w].copy_from_slice(&src[3 * y * w..3 * (y + 1) * w]);
+    }
+}
+
+/// Draws the configuration `pixels` wide, with a title above and a colour bar
+/// to the right.
+pub fn render(s: &Scene, pixels: u32) -> Result<Image, String> {
+    init_fonts();
+    let w = pixels as usize;
+    let h = ((pixels as f64 * s.box_size[1] / s.box_size[0]).round() as usize).max(16);
+    let font = (pixels as f64 / 40.0).clamp(12.0, 30.0);
+    let header = (2.2 * font).round() as usize;
+    let margin = (0.8 * font).round() as usize;
+    let bar_w = (4.5 * font).round() as usize;
+    let width = margin + w + margin + bar_w + margin;
+    let height = header + h + margin;
+    let mut rgb = vec![255u8; width * height * 3];
+    let disks = rasterise(s, w, h);
+    blit(&mut rgb, width, margin, header, &disks, w, h);
+    // Colour bar: a vertical gradient beside the picture.
+    let bar_x = margin + w + margin;
+    let bar_wide = (font * 1.1).round() as usize;
+    let (bar_top, bar_h) = (header, h);
+    for y in 0..bar_h {
+        let v = s.scale.hi - (s.scale.hi - s.scale.lo) * y as f64 / (bar_h - 1).max(1) as f64;
+        let c = s.scale.colour(v);
+        for x in 0..bar_wide {
+            let k = 3 * ((bar_top + y) * width + bar_x + x);
+            rgb[k..k + 3].copy_from_slice(&c);
+        }
+    }
+    {
+        let err = |e: DrawingAreaErrorKind<_>| format!("drawing a picture: {e:?}");
+        let root =
+            BitMapBackend::with_buffer(&mut rgb, (width as u32, height as u32)).into_drawing_area();
+        let text = |size: f64| (FONT, size).into_font().color(&BLACK);
+        root.draw(&Text::new(
+            s.title.to_string(),
+            (margin as i32, (header / 2) as i32),
+            text(font).pos(Pos::new(HPos::Left, VPos::Center)),
+        ))
+        .map_err(err)?;
+        root.draw(&Rectangle::new(
+            [
+                (margin as i32 - 1, header as i32 - 1),
+                ((margin + w) as i32, (header + h) as i32),
+            ],
+            BLACK.stroke_width(1),
+        ))
+        .map_err(err)?;
+        root.draw(&Rectangle::new(
+            [
+                (bar_x as i32 - 1, bar_top as i32 - 1),
+                ((bar_x + bar_wide) as i32, (bar_top + bar_h) as i32),
+            ],
+            BLACK.stroke_width(1),
+        ))
+        .map_err(err)?;
+        let small = 0.8 * font;
+        for k in 0..=4 {
+            let v = s.scale.lo + (s.scale.hi - s.scale.lo) * k as f64 / 4.0;
+            let y = bar_top as f64 + bar_h as f64 * (1.0 - k as f64 / 4.0);
+            let yi = y.round() as i32;
+            root.draw(&PathElement::new(
+                vec![
+                    ((bar_x + bar_wide) as i32, yi),
+                    ((bar_x + bar_wide) as i32 + 4, yi),
+                ],
+                BLACK.stroke_width(1),
+            ))
+            .map_err(err)?;
+            root.draw(&Text::new(
+                crate::plot::chart::tick(v),
+                ((bar_x + bar_wide) as i32 + 6, yi),
+                text(small).pos(Pos::new(HPos::Left, VPos::Center)),
+            ))
+            .map_err(err)?;
+        }
+        root.draw(&Text::new(
+            s.bar_label.to_string(),
+            (
+                (bar_x + bar_wide / 2) as i32,
+                (header / 2) as i32 + (0.35 * font) as i32,
+            ),
+            text(small).pos(Pos::new(HPos::Center, VPos::Center)),
+        ))
+        .map_err(err)?;
+        root.present().map_err(err)?;
+    }
+    Ok(Image {
+        width: width as u32,
+        height: height as u32,
+        rgb,
+    })
+}

@@ -1,0 +1,536 @@
+//! The validated plan of a study: the scene file with every value range-checked
+//! and every default filled in. An invalid value is reported as
+//! `field = value: must be …`, naming the field as it is written in the file.
+
+use crate::scene_file::{self, Colour, Lattice, Model, SceneFile};
+use granular::{Arrangement, Restitution, Scene, Sizes};
+use std::fmt::Display;
+use std::path::PathBuf;
+
+/// What to run and what to write, checked.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    pub output: PathBuf,
+    pub scene: Scene,
+    pub n: usize,
+    pub sigma: f64,
+    pub box_size: [f64; 2],
+    pub restitution: Restitution,
+    pub tc: f64,
+    pub collisions: u64,
+    pub time: Option<f64>,
+    pub max_events_per_collision: u64,
+    /// Sample points in collisions and in time (each sorted, no duplicates).
+    pub at_collisions: Vec<u64>,
+    pub at_times: Vec<f64>,
+    pub series_every: u64,
+    pub outputs: Outputs,
+    pub curves: Option<Curves>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Outputs {
+    pub series: bool,
+    /// Bond gap when cluster moments are asked for.
+    pub clusters: Option<f64>,
+    pub neighbourhood: Option<Neighbourhood>,
+    pub anti_percolation: Option<AntiPercolation>,
+    pub pictures: Option<Pictures>,
+    pub animation: Option<Animation>,
+    pub xyz: bool,
+    pub figures: bool,
+}
+
+#[derive(Clone, Debug)]
+pub struct Neighbourhood {
+    /// At the sample points.
+    pub alpha: Vec<f64>,
+    /// At the thermalised start: `alpha` and the homogeneous-only values.
+    pub start_alpha: Vec<f64>,
+}
+
+#[derive(Clone, Debug)]
+pub struct AntiPercolation {
+    pub exact: bool,
+    /// Bullets per size for the Monte Carlo estimate, if asked for.
+    pub monte_carlo: Option<usize>,
+    /// Bullet diameters in units of σ.
+    pub sizes: Vec<f64>,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct Pictures {
+    pub colour: Colour,
+    pub pixels: u32,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct Animation {
+    pub colour: Colour,
+    pub frames: u32,
+    pub pixels: u32,
+    pub delay: u16,
+}
+
+#[derive(Clone, Debug)]
+pub struct Curves {
+    pub r_m: Vec<f64>,
+    pub collisions: u64,
+    pub time: f64,
+    pub points: u64,
+}
+
+impl Plan {
+    /// Whether anything is measured at the sample points.
+    pub fn analyses_samples(&self) -> bool {
+        let o = &self.outputs;
+        o.clusters.is_some()
+            || o.neighbourhood.is_some()
+            || o.anti_percolation.is_some()
+            || o.pictures.is_some()
+            || o.xyz
+    }
+}
+
+fn need(field: &str, value: impl Display, ok: bool, allowed: &str) -> Result<(), String> {
+    if ok {
+        Ok(())
+    } else {
+        Err(format!("{field} = {value}: must be {allowed}"))
+    }
+}
+
+fn finite(x: f64) -> bool {
+    x.is_finite()
+}
+
+/// Half the smaller box side over σ: every distance a metric looks out to, in units
+/// of σ, must stay below it.
+fn reach_limit(box_size: [f64; 2], sigma: f64) -> f64 {
+    0.5 * box_size[0].min(box_size[1]) / sigma
+}
+
+/// Checks every value of the scene file and fills in the defaults.
+pub fn validate(f: SceneFile) -> Result<Plan, String> {
+    let s = &f.system;
+    need(
+        "output",
+        format!("{:?}", f.output),
+        !f.output.trim().is_empty(),
+        "a folder name",
+    )?;
+    need("system.n", s.n, s.n >= 2, ">= 2")?;
+    need("system.n", s.n, s.n <= u32::MAX as u64, "<= 4294967295")?;
+    let n = s.n as usize;
+    for (k, &side) in s.box_size.iter().enumerate() {
+        need(
+            &format!("system.box[{k}]"),
+            side,
+            finite(side) && side > 0.0,
+            "finite and > 0",
+        )?;
+    }
+    let area = s.box_size[0] * s.box_size[1];
+    let sizes;
+    let sigma = match (s.rho, s.sigma) {
+        (Some(rho), None) => {
+            // ρ* above hexagonal close packing (ν = π/(2√3)) cannot be placed.
+            need("system.rho", rho, finite(rho) && rho > 0.0 && rho < 1.1547, "in (0, 1.1547) (below close packing)")?;
+            sizes = Sizes::Density { rho, mass: s.mass };
+            (rho * area / n as f64).sqrt()
+        }
+        (None, Some(sigma)) => {
+            need("system.sigma", sigma, finite(sigma) && sigma > 0.0, "finite and > 0")?;
+            sizes = Sizes::Diameter { sigma, mass: s.mass };
+            sigma
+        }
+        (Some(_), Some(_)) => return Err("system: give either `rho` or `sigma`, not both".into()),
+        (None, None) => return Err("system: give the disk size as `rho` (reduced density N sigma^2 / A) or `sigma` (diameter)".into()),
+    };
+    need(
+        "system.mass",
+        s.mass,
+        finite(s.mass) && s.mass > 0.0,
+        "finite and > 0",
+    )?;
+    need(
+        "system.kt",
+        s.kt,
+        finite(s.kt) && s.kt > 0.0,
+        "finite and > 0",
+    )?;
+    need(
+        "system.thermalise",
+        s.thermalise,
+        finite(s.thermalise) && s.thermalise >= 0.0,
+        "finite and >= 0 (elastic collisions per particle)",
+    )?;
+
+    let r = &f.restitution;
+    let restitution = match r.model {
+        Model::Elastic => {
+            for (name, v) in [("r", r.r), ("r_m", r.r_m)] {
+                if v.is_some() {
+                    return Err(format!(
+                        "restitution.{name}: not used by model = \"elastic\" (remove it)"
+                    ));
+                }
+            }
+            Restitution::Elastic
+        }
+        Model::ContactVelocity => {
+            if r.r_m.is_some() {
+                return Err(
+                    "restitution.r_m: not used by model = \"contact_velocity\" (give `r`)".into(),
+                );
+            }
+            let v =
+                r.r.ok_or("restitution.r: required by model = \"contact_velocity\"")?;
+            need(
+                "restitution.r",
+                v,
+                finite(v) && (0.0..=1.0).contains(&v),
+                "in [0, 1]",
+            )?;
+            Restitution::ContactVelocity(v)
+        }
+        Model::MomentumExchange => {
+            if r.r.is_some() {
+                return Err(
+                    "restitution.r: not used by model = \"momentum_exchange\" (give `r_m`)".into(),
+                );
+            }
+            let v = r
+                .r_m
+                .ok_or("restitution.r_m: required by model = \"momentum_exchange\"")?;
+            need(
+                "restitution.r_m",
+                v,
+                finite(v) && (0.5..=1.0).contains(&v),
+                "in [0.5, 1]",
+            )?;
+            Restitution::MomentumExchange(v)
+        }
+    };
+    need(
+        "restitution.tc",
+        r.tc,
+        finite(r.tc) && r.tc >= 0.0,
+        "finite and >= 0 (0 = TC model off)",
+    )?;
+
+    let run = &f.run;
+    need(
+        "run.collisions",
+        run.collisions,
+        run.collisions >= 1,
+        ">= 1",
+    )?;
+    if let Some(t) = run.time {
+        need("run.time", t, finite(t) && t > 0.0, "finite and > 0")?;
+    }
+    let max_events_per_collision = run.max_events_per_collision.unwrap_or(100);
+    need(
+        "run.max_events_per_collision",
+        max_events_per_collision,
+        (2..=1_000_000).contains(&max_events_per_collision),
+        "in [2, 1000000]",
+    )?;
+
+    let sm = &f.sampling;
+    let mut at_collisions = sm.at_collisions.clone();
+    for &c in &at_collisions {
+        need(
+            "sampling.at_collisions",
+            c,
+            c >= 1 && c <= run.collisions,
+            &format!("in [1, run.collisions = {}]", run.collisions),
+        )?;
+    }
+    at_collisions.sort_unstable();
+    at_collisions.dedup();
+    let mut at_times = sm.at_times.clone();
+    for &t in &at_times {
+        let hi = run.time.unwrap_or(f64::INFINITY);
+        need(
+            "sampling.at_times",
+            t,
+            finite(t) && t > 0.0 && t <= hi,
+            &match run.time {
+                Some(h) => format!("in (0, run.time = {h}]"),
+                None => "finite and > 0".into(),
+            },
+        )?;
+    }
+    at_times.sort_by(f64::total_cmp);
+    at_times.dedup();
+    let series_every = sm.series_every.unwrap_or((run.collisions / 200).max(1));
+    need(
+        "sampling.series_every",
+        series_every,
+        series_every >= 1 && series_every <= run.collisions,
+        &format!("in [1, run.collisions = {}]", run.collisions),
+    )?;
+    need(
+        "sampling.series_every",
+        series_every,
+        run.collisions / series_every <= 1_000_000,
+        &format!(
+            ">= run.collisions / 1000000 = {} (at most 10^6 rows)",
+            run.collisions.div_ceil(1_000_000)
+        ),
+    )?;
+
+    let limit = reach_limit(s.box_size, sigma);
+    let o = &f.outputs;
+    let clusters = match &o.clusters {
+        Some(c) => {
+            need(
+                "outputs.clusters.gap",
+                c.gap,
+                finite(c.gap) && c.gap >= 0.0 && 1.0 + c.gap < limit,
+                &format!(
+                    "in [0, {:.4}) (bond cutoff (1 + gap) sigma below half the box side)",
+                    limit - 1.0
+                ),
+            )?;
+            Some(c.gap)
+        }
+        None => None,
+    };
+    let neighbourhood = match &o.neighbourhood {
+        Some(nb) => {
+            if nb.alpha.is_empty() && nb.homogeneous_alpha.is_empty() {
+                return Err(
+                    "outputs.neighbourhood.alpha: give at least one alpha (R = alpha sigma)".into(),
+                );
+            }
+            for (field, list) in [
+                ("outputs.neighbourhood.alpha", &nb.alpha),
+                (
+                    "outputs.neighbourhood.homogeneous_alpha",
+                    &nb.homogeneous_alpha,
+                ),
+            ] {
+                for &a in list {
+                    need(
+                        field,
+                        a,
+                        finite(a) && a > 0.0 && a < limit,
+                        &format!("in (0, {limit:.4}) (R = alpha sigma below half the box side)"),
+                    )?;
+                }
+            }
+            let mut start_alpha = nb.alpha.clone();
+            for &a in &nb.homogeneous_alpha {
+                if !start_alpha.contains(&a) {
+                    start_alpha.push(a);
+                }
+            }
+            start_alpha.sort_by(f64::total_cmp);
+            let mut alpha = nb.alpha.clone();
+            alpha.sort_by(f64::total_cmp);
+            alpha.dedup();
+            Some(Neighbourhood { alpha, start_alpha })
+        }
+        None => None,
+    };
+    let anti_percolation = match &o.anti_percolation {
+        Some(ap) => {
+            if !ap.exact && !ap.monte_carlo {
+                return Err(
+                    "outputs.anti_percolation: set `exact` and/or `monte_carlo` to true".into(),
+                );
+            }
+            // Covering disks of diameter σ + σ_B must stay below half the box side.
+            let max_ok = limit - 1.0;
+            need(
+                "outputs.anti_percolation.step",
+                ap.step,
+                finite(ap.step) && ap.step > 0.0,
+                "finite and > 0 (in units of sigma)",
+            )?;
+            need(
+                "outputs.anti_percolation.max",
+                ap.max,
+                finite(ap.max) && ap.max >= ap.step && ap.max < max_ok,
+                &format!(
+                    "in [step = {}, {max_ok:.4}) (sigma + sigma_B below half the box side)",
+                    ap.step
+                ),
+            )?;
+            let count = (ap.max / ap.step + 1e-9).floor() as u64;
+            need(
+                "outputs.anti_percolation.step",
+                ap.step,
+                count <= 1000,
+                "at least max / 1000 (at most 1000 bullet sizes)",
+            )?;
+            let sizes = (1..=count).map(|k| k as f64 * ap.step).collect();
+            let monte_carlo = if ap.monte_carlo {
+                need(
+                    "outputs.anti_percolation.bullets",
+                    ap.bullets,
+                    (1..=100_000_000).contains(&ap.bullets),
+                    "in [1, 100000000]",
+                )?;
+                Some(ap.bullets as usize)
+            } else {
+                None
+            };
+            Some(AntiPercolation {
+                exact: ap.exact,
+                monte_carlo,
+                sizes,
+            })
+        }
+        None => None,
+    };
+    let pictures = match &o.pictures {
+        Some(p) => {
+            need(
+                "outputs.pictures.pixels",
+                p.pixels,
+                (64..=8192).contains(&p.pixels),
+                "in [64, 8192]",
+            )?;
+            Some(Pictures {
+                colour: p.colour,
+                pixels: p.pixels,
+            })
+        }
+        None => None,
+    };
+    let animation = match &o.animation {
+        Some(a) => {
+            need(
+                "outputs.animation.frames",
+                a.frames,
+                (2..=5000).contains(&a.frames),
+                "in [2, 5000]",
+            )?;
+            need(
+                "outputs.animation.pixels",
+                a.pixels,
+                (64..=2048).contains(&a.pixels),
+                "in [64, 2048]",
+            )?;
+            need(
+                "outputs.animation.delay",
+                a.delay,
+                (1..=1000).contains(&a.delay),
+                "in [1, 1000] (hundredths of a second)",
+            )?;
+            Some(Animation {
+                colour: a.colour,
+                frames: a.frames,
+                pixels: a.pixels,
+                delay: a.delay,
+            })
+        }
+        None => None,
+    };
+    // Density colouring counts neighbours within 4σ.
+    for (field, colour) in [
+        ("outputs.pictures.colour", pictures.map(|p| p.colour)),
+        ("outputs.animation.colour", animation.map(|a| a.colour)),
+    ] {
+        if colour == Some(Colour::Density) {
+            need(
+                field,
+                "\"density\"",
+                4.0 < limit,
+                "\"speed\" here: the box is narrower than the 8 sigma of the density colouring",
+            )?;
+        }
+    }
+
+    let curves = match &f.collision_curves {
+        Some(c) => {
+            if c.r_m.is_empty() {
+                return Err("collision_curves.r_m: give at least one r_M".into());
+            }
+            for &v in &c.r_m {
+                need(
+                    "collision_curves.r_m",
+                    v,
+                    finite(v) && (0.5..=1.0).contains(&v),
+                    "in [0.5, 1]",
+                )?;
+            }
+            need(
+                "collision_curves.collisions",
+                c.collisions,
+                c.collisions >= 1,
+                ">= 1",
+            )?;
+            need(
+                "collision_curves.time",
+                c.time,
+                finite(c.time) && c.time > 0.0,
+                "finite and > 0",
+            )?;
+            need(
+                "collision_curves.points",
+                c.points,
+                (2..=100_000).contains(&c.points) && c.points <= c.collisions,
+                "in [2, 100000] and <= collision_curves.collisions",
+            )?;
+            Some(Curves {
+                r_m: c.r_m.clone(),
+                collisions: c.collisions,
+                time: c.time,
+                points: c.points,
+            })
+        }
+        None => None,
+    };
+
+    let arrangement = match s.lattice {
+        Lattice::Square => Arrangement::Square,
+        Lattice::Triangular => Arrangement::Triangular,
+    };
+    let scene = Scene::lattice(n, 0.25)
+        .sizes(sizes)
+        .box_size(s.box_size[0], s.box_size[1])
+        .arrangement(arrangement)
+        .seed(s.seed)
+        .kt(s.kt)
+        .thermalise(s.thermalise)
+        .restitution(restitution)
+        .tc(r.tc);
+    Ok(Plan {
+        output: PathBuf::from(&f.output),
+        scene,
+        n,
+        sigma,
+        box_size: s.box_size,
+        restitution,
+        tc: r.tc,
+        collisions: run.collisions,
+        time: run.time,
+        max_events_per_collision,
+        at_collisions,
+        at_times,
+        series_every,
+        outputs: Outputs {
+            series: o.series,
+            clusters,
+            neighbourhood,
+            anti_percolation,
+            pictures,
+            animation,
+            xyz: o.xyz,
+            figures: o.figures,
+        },
+        curves,
+    })
+}
+
+/// The built-in default study.
+pub fn default_plan() -> Result<Plan, String> {
+    validate(scene_file::parse(
+        scene_file::DEFAULT_SCENE,
+        scene_file::DEFAULT_SCENE_NAME,
+    )?)
+}

@@ -1,0 +1,387 @@
+//! One generic chart renderer: panels of line and marker series on linear or
+//! logarithmic axes, in a grid, with titles, axis labels, tick labels and a legend.
+//! Every figure of the study is a list of [`Panel`]s handed to [`render`].
+
+use super::{init_fonts, save_png, FONT};
+use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+
+/// Distinct colours (Tableau 10), readable on white.
+pub const PALETTE: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Style {
+    Line,
+    /// Line with a marker at every point.
+    LineMarkers,
+    Markers,
+    Dashed,
+}
+
+#[derive(Clone, Debug)]
+pub struct Series {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
+    pub style: Style,
+    pub colour: RGBColor,
+    /// Line width in pixels.
+    pub width: u32,
+}
+
+impl Series {
+    pub fn new(
+        label: impl Into<String>,
+        points: Vec<(f64, f64)>,
+        style: Style,
+        k: usize,
+    ) -> Series {
+        Series {
+            label: label.into(),
+            points,
+            style,
+            colour: PALETTE[k % PALETTE.len()],
+            width: 2,
+        }
+    }
+    pub fn colour(mut self, c: RGBColor) -> Series {
+        self.colour = c;
+        self
+    }
+    pub fn width(mut self, w: u32) -> Series {
+        self.width = w;
+        self
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Axis {
+    Linear,
+    Log,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Legend {
+    UpperLeft,
+    UpperRight,
+    LowerLeft,
+    LowerRight,
+}
+
+#[derive(Clone, Debug)]
+pub struct Panel {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub x_axis: Axis,
+    pub y_axis: Axis,
+    pub x_range: Option<(f64, f64)>,
+    pub y_range: Option<(f64, f64)>,
+    pub legend: Legend,
+    pub series: Vec<Series>,
+}
+
+impl Panel {
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+    ) -> Panel {
+        Panel {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            x_axis: Axis::Linear,
+            y_axis: Axis::Linear,
+            x_range: None,
+            y_range: None,
+            legend: Legend::UpperRight,
+            series: Vec::new(),
+        }
+    }
+}
+
+/// A tick label: short, no float noise ("0.25", "2e6", "1e-4").
+pub fn tick(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if !(1e-2..1e5).contains(&a) {
+        let e = a.log10().floor() as i32;
+        let m = v / 10f64.powi(e);
+        let ms = trim(&format!("{m:.2}"));
+        return if ms == "1" {
+            format!("1e{e}")
+        } else if ms == "-1" {
+            format!("-1e{e}")
+        } else {
+            format!("{ms}e{e}")
+        };
+    }
+    trim(&format!("{v:.3}"))
+}
+
+fn trim(s: &str) -> String {
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s.to_string()
+    }
+}
+
+fn data_range(p: &Panel, x: bool) -> (f64, f64) {
+    let (axis, fixed) = if x {
+        (p.x_axis, p.x_range)
+    } else {
+        (p.y_axis, p.y_range)
+    };
+    if let Some(r) = fixed {
+        return r;
+    }
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for s in &p.series {
+        for &(px, py) in &s.points {
+            let v = if x { px } else { py };
+            if v.is_finite() && (axis == Axis::Linear || v > 0.0) {
+                lo = lo.min(v);
+                hi = hi.max(v);
+            }
+        }
+    }
+    if !lo.is_finite() {
+        return if axis == Axis::Log {
+            (0.1, 10.0)
+        } else {
+            (0.0, 1.0)
+        };
+    }
+    match axis {
+        Axis::Log => {
+            if hi <= lo {
+                (lo / 2.0, hi * 2.0)
+            } else {
+                let f = (hi / lo).powf(0.04);
+                (lo / f, hi * f)
+            }
+        }
+        Axis::Linear => {
+            if hi <= lo {
+                (lo - 0.5, hi + 0.5)
+            } else {
+                let pad = 0.04 * (hi - lo);
+                // Keep a zero baseline when the data starts at zero.
+                let lo2 = if lo >= 0.0 && lo - pad < 0.0 {
+                    0.0
+                } else {
+                    lo - pad
+                };
+                (lo2, hi + pad)
+            }
+        }
+    }
+}
+
+type DrawResult = Result<(), String>;
+
+fn err<E: std::fmt::Debug>(e: E) -> String {
+    format!("drawing a figure: {e:?}")
+}
+
+fn draw_panel<DB, X, Y>(
+    area: &DrawingArea<DB, Shift>,
+    p: &Panel,
+    xr: X,
+    yr: Y,
+    scale: f64,
+) -> DrawResult
+where
+    DB: DrawingBackend,
+    X: AsRangedCoord<Value = f64>,
+    Y: AsRangedCoord<Value = f64>,
+    X::CoordDescType: ValueFormatter<f64>,
+    Y::CoordDescType: ValueFormatter<f64>,
+{
+    let px = |v: f64| (v * scale).round() as u32;
+    let mut chart = ChartBuilder::on(area)
+        .caption(&p.title, (FONT, px(26.0)))
+        .margin(px(14.0))
+        .x_label_area_size(px(62.0))
+        .y_label_area_size(px(92.0))
+        .build_cartesian_2d(xr, yr)
+        .map_err(err)?;
+    let fmt = |v: &f64| tick(*v);
+    chart
+        .configure_mesh()
+        .x_desc(&p.x_label)
+        .y_desc(&p.y_label)
+        .label_style((FONT, px(19.0)))
+        .axis_desc_style((FONT, px(22.0)))
+        .x_label_formatter(&fmt)
+        .y_label_formatter(&fmt)
+        .x_labels(8)
+        .y_labels(8)
+        .light_line_style(RGBColor(238, 238, 238))
+        .bold_line_style(RGBColor(215, 215, 215))
+        .axis_style(BLACK.stroke_width(1))
+        .draw()
+        .map_err(err)?;
+    let log_x = p.x_axis == Axis::Log;
+    let log_y = p.y_axis == Axis::Log;
+    let mut labelled = false;
+    for s in &p.series {
+        let pts: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .copied()
+            .filter(|&(x, y)| {
+                x.is_finite() && y.is_finite() && (!log_x || x > 0.0) && (!log_y || y > 0.0)
+            })
+            .collect();
+        if pts.is_empty() {
+            continue;
+        }
+        let colour = s.colour;
+        let line = colour.stroke_width(px(s.width as f64).max(1));
+        let r = px(4.0).max(2);
+        let anno = match s.style {
+            Style::Line => chart
+                .draw_series(LineSeries::new(pts.clone(), line))
+                .map_err(err)?,
+            Style::Dashed => chart
+                .draw_series(DashedLineSeries::new(pts.clone(), px(10.0), px(6.0), line))
+                .map_err(err)?,
+            Style::LineMarkers => {
+                chart
+                    .draw_series(LineSeries::new(pts.clone(), line))
+                    .map_err(err)?;
+                chart
+                    .draw_series(pts.iter().map(|&q| Circle::new(q, r, colour.filled())))
+                    .map_err(err)?
+            }
+            Style::Markers => chart
+                .draw_series(pts.iter().map(|&q| Circle::new(q, r + 1, colour.filled())))
+                .map_err(err)?,
+        };
+        if !s.label.is_empty() {
+            labelled = true;
+            let style = s.style;
+            let w = px(28.0) as i32;
+            anno.label(s.label.clone()).legend(move |(x, y)| {
+                // One element type for every style: two line pieces and a marker,
+                // the unused parts invisible.
+                let on = colour.stroke_width(3);
+                let off = colour.mix(0.0).stroke_width(0);
+                let (left, right, dot) = match style {
+                    Style::Line => (
+                        (vec![(0, 0), (w, 0)], on),
+                        (vec![(0, 0), (0, 0)], off),
+                        None,
+                    ),
+                    Style::Dashed => (
+                        (vec![(0, 0), (w / 3, 0)], on),
+                        (vec![(2 * w / 3, 0), (w, 0)], on),
+                        None,
+                    ),
+                    Style::LineMarkers => (
+                        (vec![(0, 0), (w, 0)], on),
+                        (vec![(0, 0), (0, 0)], off),
+                        Some(r),
+                    ),
+                    Style::Markers => (
+                        (vec![(0, 0), (0, 0)], off),
+                        (vec![(0, 0), (0, 0)], off),
+                        Some(r + 1),
+                    ),
+                };
+                let marker = match dot {
+                    Some(rad) => Circle::new((w / 2, 0), rad, colour.filled()),
+                    None => Circle::new((w / 2, 0), 0, colour.mix(0.0).filled()),
+                };
+                EmptyElement::at((x, y))
+                    + PathElement::new(left.0, left.1)
+                    + PathElement::new(right.0, right.1)
+                    + marker
+            });
+        }
+    }
+    if labelled {
+        let pos = match p.legend {
+            Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
+            Legend::UpperRight => SeriesLabelPosition::UpperRight,
+            Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
+            Legend::LowerRight => SeriesLabelPosition::LowerRight,
+        };
+        chart
+            .configure_series_labels()
+            .position(pos)
+            .margin(px(10.0))
+            .legend_area_size(px(36.0))
+            .label_font((FONT, px(18.0)))
+            .background_style(WHITE.mix(0.88))
+            .border_style(RGBColor(160, 160, 160))
+            .draw()
+            .map_err(err)?;
+    }
+    Ok(())
+}
+
+/// Draws `panels` in a grid of `cols` columns, each `w` × `h` pixels, into a PNG.
+pub fn render(path: &Path, panels: &[Panel], cols: usize, w: u32, h: u32) -> Result<(), String> {
+    init_fonts();
+    let cols = cols.max(1).min(panels.len().max(1));
+    let rows = panels.len().div_ceil(cols).max(1);
+    let (width, height) = (w * cols as u32, h * rows as u32);
+    let scale = (w.min(h * 3 / 2) as f64 / 900.0).clamp(0.6, 2.0);
+    let mut buf = vec![255u8; (width * height * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (width, height)).into_drawing_area();
+        let areas = root.split_evenly((rows, cols));
+        for (area, p) in areas.iter().zip(panels) {
+            let (x0, x1) = data_range(p, true);
+            let (y0, y1) = data_range(p, false);
+            match (p.x_axis, p.y_axis) {
+                (Axis::Linear, Axis::Linear) => draw_panel(area, p, x0..x1, y0..y1, scale)?,
+                (Axis::Log, Axis::Linear) => {
+                    draw_panel(area, p, (x0..x1).log_scale(), y0..y1, scale)?
+                }
+                (Axis::Linear, Axis::Log) => {
+                    draw_panel(area, p, x0..x1, (y0..y1).log_scale(), scale)?
+                }
+                (Axis::Log, Axis::Log) => {
+                    draw_panel(area, p, (x0..x1).log_scale(), (y0..y1).log_scale(), scale)?
+                }
+            }
+        }
+        root.present().map_err(err)?;
+    }
+    save_png(path, width, height, &buf)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tick;
+
+    #[test]
+    fn tick_labels_are_short() {
+        assert_eq!(tick(0.0), "0");
+        assert_eq!(tick(0.25), "0.25");
+        assert_eq!(tick(2_000_000.0), "2e6");
+        assert_eq!(tick(1.5e6), "1.5e6");
+        assert_eq!(tick(1e-4), "1e-4");
+        assert_eq!(tick(100.0), "100");
+    }
+}

@@ -1,0 +1,48 @@
+//! Figures. Plotters draws axes, ticks, legends and log scales into our own RGB
+//! buffer (its bitmap backend, without the `image` crate), with DejaVu Sans
+//! rasterised by ab_glyph from the embedded `dejavu` crate, and `png` encodes the
+//! buffer: pure Rust, nothing needed from the system at build or run time, and
+//! far less code than a hand-written axis/legend/text renderer.
+
+pub mod chart;
+pub mod figures;
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::Path;
+use std::sync::Once;
+
+/// The font family name figures ask plotters for.
+pub const FONT: &str = "sans-serif";
+
+/// Registers the embedded font with plotters (once per process).
+pub fn init_fonts() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        // DejaVu Sans is a valid TrueType font: registration cannot fail.
+        let _ = plotters::style::register_font(
+            FONT,
+            plotters::style::FontStyle::Normal,
+            dejavu::sans::regular(),
+        );
+        let _ = plotters::style::register_font(
+            FONT,
+            plotters::style::FontStyle::Bold,
+            dejavu::sans::bold(),
+        );
+    });
+}
+
+/// Writes an RGB buffer as an 8-bit RGB PNG.
+pub fn save_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(), String> {
+    let name = path.display().to_string();
+    let file = File::create(path).map_err(|e| format!("{name}: {e}"))?;
+    let mut enc = png::Encoder::new(BufWriter::new(file), width, height);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_compression(png::Compression::Best);
+    let mut w = enc.write_header().map_err(|e| format!("{name}: {e}"))?;
+    w.write_image_data(rgb)
+        .map_err(|e| format!("{name}: {e}"))?;
+    w.finish().map_err(|e| format!("{name}: {e}"))
+}

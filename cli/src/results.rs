@@ -1,0 +1,42 @@
+//! What a study measured, kept in memory until the tables, figures and the final
+//! report are written.
+
+use crate::analysis::{SampleResult, Scalars};
+use crate::sampling::End;
+
+/// One time-series row.
+#[derive(Clone, Debug)]
+pub struct SeriesRow {
+    pub at: Scalars,
+    /// dN_col/dt over the window since the previous row.
+    pub rate: Option<f64>,
+    /// (M_1, M_2, M_3, largest cluster), when clusters are asked for.
+    pub clusters: Option<([f64; 3], u32)>,
+}
+
+/// One point of a Fig. 1 curve.
+#[derive(Clone, Copy, Debug)]
+pub struct CurvePoint {
+    pub at: Scalars,
+    pub rate: Option<f64>,
+}
+
+/// One r_M run of Fig. 1.
+#[derive(Clone, Debug)]
+pub struct Curve {
+    pub r_m: f64,
+    pub points: Vec<CurvePoint>,
+    pub end: End,
+}
+
+#[derive(Clone, Debug)]
+pub struct Results {
+    /// The thermalised start (N_col = 0), analysed when anything is sampled.
+    pub start: Option<SampleResult>,
+    pub samples: Vec<SampleResult>,
+    pub series: Vec<SeriesRow>,
+    pub curves: Vec<Curve>,
+    pub end: End,
+    /// Sample points the run ended before.
+    pub missed: Vec<String>,
+}

@@ -1,0 +1,267 @@
+//! The scene file: what to simulate, what to sample and what to write, as the user
+//! writes it (TOML or JSON, chosen by the file's extension). Every table denies
+//! unknown fields, so a typo is an error instead of a silently ignored setting.
+//! Ranges are checked in `validate`, which turns this into a [`crate::study::Study`].
+
+use serde::Deserialize;
+use std::path::Path;
+
+/// The paper's study, built in: running with no arguments runs exactly this file.
+pub const DEFAULT_SCENE: &str = include_str!("../../scenes/paper.toml");
+/// Where the built-in scene says it comes from, for messages.
+pub const DEFAULT_SCENE_NAME: &str = "scenes/paper.toml (built in)";
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneFile {
+    /// Output folder (created if missing); relative paths are relative to the
+    /// current directory.
+    pub output: String,
+    pub system: System,
+    #[serde(default)]
+    pub restitution: RestitutionFile,
+    pub run: Run,
+    #[serde(default)]
+    pub sampling: Sampling,
+    #[serde(default)]
+    pub outputs: Outputs,
+    /// Fig. 1: N_col(t) for several r_M from the same thermalised start.
+    pub collision_curves: Option<CollisionCurves>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct System {
+    pub n: u64,
+    /// Reduced density ρ* = N σ² / A (give this or `sigma`).
+    pub rho: Option<f64>,
+    /// Disk diameter σ (give this or `rho`).
+    pub sigma: Option<f64>,
+    #[serde(rename = "box", default = "unit_box")]
+    pub box_size: [f64; 2],
+    #[serde(default = "one")]
+    pub mass: f64,
+    #[serde(default = "one")]
+    pub kt: f64,
+    #[serde(default)]
+    pub seed: u64,
+    /// Elastic collisions per particle run before time zero.
+    #[serde(default)]
+    pub thermalise: f64,
+    #[serde(default)]
+    pub lattice: Lattice,
+}
+
+#[derive(Debug, Default, Clone, Copy, Deserialize, PartialEq)]
+#[serde(rename_all = "snake_case")]
+pub enum Lattice {
+    #[default]
+    Square,
+    Triangular,
+}
+
+#[derive(Debug, Default, Clone, Copy, Deserialize, PartialEq)]
+#[serde(rename_all = "snake_case")]
+pub enum Model {
+    #[default]
+    Elastic,
+    ContactVelocity,
+    MomentumExchange,
+}
+
+/// The collision law: `model` and the one value it needs (`r` or `r_m`), plus the
+/// TC model's t_c (0 = off).
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RestitutionFile {
+    #[serde(default)]
+    pub model: Model,
+    pub r: Option<f64>,
+    pub r_m: Option<f64>,
+    #[serde(default)]
+    pub tc: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Run {
+    /// Length of the run in collisions after time zero.
+    pub collisions: u64,
+    /// Optional earlier stop at this time.
+    pub time: Option<f64>,
+    /// Event budget per collision asked for (bounds every call; default 100).
+    pub max_events_per_collision: Option<u64>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sampling {
+    /// Full analyses (pictures, n(ρ*), P(σ_B), clusters, xyz) at these collision counts…
+    #[serde(default)]
+    pub at_collisions: Vec<u64>,
+    /// …and at these times.
+    #[serde(default)]
+    pub at_times: Vec<f64>,
+    /// A time-series row every so many collisions (default: run.collisions / 200).
+    pub series_every: Option<u64>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Outputs {
+    /// series.csv: t, N_col, dN/dt, E/E0, τ (and cluster moments with `clusters`).
+    #[serde(default)]
+    pub series: bool,
+    /// Cluster moments M_1–M_3 and the largest cluster (series and sample points).
+    pub clusters: Option<ClustersOut>,
+    pub neighbourhood: Option<NeighbourhoodOut>,
+    pub anti_percolation: Option<AntiPercolationOut>,
+    pub pictures: Option<PicturesOut>,
+    pub animation: Option<AnimationOut>,
+    /// Extended-XYZ configurations at the sample points.
+    #[serde(default)]
+    pub xyz: bool,
+    /// PNG figures of whatever data the scene computes.
+    #[serde(default)]
+    pub figures: bool,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClustersOut {
+    /// Bond when the surface gap is below gap·σ (Luding & Herrmann: 0.1).
+    #[serde(default = "default_gap")]
+    pub gap: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NeighbourhoodOut {
+    /// α values (R = ασ) at the sample points (Fig. 4).
+    pub alpha: Vec<f64>,
+    /// α values for the thermalised start only (Fig. 3); the start also gets `alpha`.
+    #[serde(default)]
+    pub homogeneous_alpha: Vec<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AntiPercolationOut {
+    #[serde(default = "yes")]
+    pub exact: bool,
+    #[serde(default)]
+    pub monte_carlo: bool,
+    #[serde(default = "default_bullets")]
+    pub bullets: u64,
+    /// Bullet sizes step, step·2, …, up to max, in units of σ (paper: 0.2 … 8).
+    #[serde(default = "default_step")]
+    pub step: f64,
+    #[serde(default = "default_max")]
+    pub max: f64,
+}
+
+#[derive(Debug, Clone, Copy, Default, Deserialize, PartialEq)]
+#[serde(rename_all = "snake_case")]
+pub enum Colour {
+    /// Local reduced density around each disk (R = 4σ).
+    #[default]
+    Density,
+    /// Speed relative to the current rms speed.
+    Speed,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PicturesOut {
+    #[serde(default)]
+    pub colour: Colour,
+    /// Width and height of the square configuration in pixels.
+    #[serde(default = "default_picture_pixels")]
+    pub pixels: u32,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AnimationOut {
+    #[serde(default)]
+    pub colour: Colour,
+    #[serde(default = "default_frames")]
+    pub frames: u32,
+    #[serde(default = "default_animation_pixels")]
+    pub pixels: u32,
+    /// Hundredths of a second per frame.
+    #[serde(default = "default_delay")]
+    pub delay: u16,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CollisionCurves {
+    pub r_m: Vec<f64>,
+    /// Each run stops after this many collisions…
+    pub collisions: u64,
+    /// …or at this time, whichever comes first.
+    pub time: f64,
+    /// Points recorded per curve (the collision budget split evenly).
+    #[serde(default = "default_points")]
+    pub points: u64,
+}
+
+fn unit_box() -> [f64; 2] {
+    [1.0, 1.0]
+}
+fn one() -> f64 {
+    1.0
+}
+fn yes() -> bool {
+    true
+}
+fn default_gap() -> f64 {
+    granular::observe::DEFAULT_GAP
+}
+fn default_bullets() -> u64 {
+    granular::observe::PAPER_BULLETS as u64
+}
+fn default_step() -> f64 {
+    0.2
+}
+fn default_max() -> f64 {
+    8.0
+}
+fn default_picture_pixels() -> u32 {
+    1000
+}
+fn default_animation_pixels() -> u32 {
+    480
+}
+fn default_frames() -> u32 {
+    100
+}
+fn default_delay() -> u16 {
+    8
+}
+fn default_points() -> u64 {
+    200
+}
+
+/// Parses scene text; `name` (a file name) chooses the format by its extension.
+pub fn parse(text: &str, name: &str) -> Result<SceneFile, String> {
+    let ext = Path::new(name)
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase());
+    match ext.as_deref() {
+        Some("toml") => toml::from_str(text).map_err(|e| format!("{name}: {e}")),
+        Some("json") => serde_json::from_str(text).map_err(|e| format!("{name}: {e}")),
+        _ => Err(format!(
+            "{name}: unknown scene format: the file name must end in .toml or .json"
+        )),
+    }
+}
+
+/// Reads and parses a scene file.
+pub fn read(path: &Path) -> Result<SceneFile, String> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{name}: cannot read: {e}"))?;
+    parse(&text, &name)
+}

@@ -1,0 +1,355 @@
+//! Runs a plan: builds and thermalises the scene, analyses the start, cools it
+//! through the sampling schedule (time series, sample points, pictures, XYZ,
+//! animation frames), then runs the Fig. 1 collision curves from the same
+//! thermalised start. Every call into the engine is bounded.
+
+use crate::analysis::{self, ClusterStats, Scalars};
+use crate::animation::Animation;
+use crate::colour::Scale;
+use crate::output::xyz;
+use crate::picture;
+use crate::plan::Plan;
+use crate::progress::Progress;
+use crate::results::{Curve, CurvePoint, Results, SeriesRow};
+use crate::sampling::{self, drive, End, Marks, Schedule};
+use crate::scene_file::Colour;
+use granular::observe::sim::Snapshot;
+use granular::{Restitution, Simulation};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Per-disk colour values and their scale and label.
+fn colouring(snap: &Snapshot, colour: Colour) -> Result<(Vec<f64>, Scale, &'static str), String> {
+    Ok(match colour {
+        // Close-packed clusters reach ρ* ≈ 1; the fixed scale keeps frames comparable.
+        Colour::Density => (
+            analysis::local_density(snap)?,
+            Scale { lo: 0.0, hi: 1.0 },
+            "ρ* (4σ)",
+        ),
+        Colour::Speed => (
+            analysis::relative_speed(snap),
+            Scale { lo: 0.0, hi: 2.5 },
+            "|v|/v_rms",
+        ),
+    })
+}
+
+fn law(plan: &Plan) -> String {
+    match plan.restitution {
+        Restitution::Elastic => "elastic".into(),
+        Restitution::ContactVelocity(r) => format!("r = {r}"),
+        Restitution::MomentumExchange(r) => format!("r_M = {r}"),
+    }
+}
+
+fn caption(plan: &Plan, at: &Scalars) -> String {
+    format!(
+        "N = {}, {}: N_col = {}, E/E0 = {:.3} %, τ = {:.1}",
+        plan.n,
+        law(plan),
+        at.collisions,
+        100.0 * at.energy,
+        at.tau
+    )
+}
+
+/// Everything that happens at a stopping point of the main run.
+struct Looker<'a> {
+    plan: &'a Plan,
+    dir: &'a Path,
+    series: Vec<SeriesRow>,
+    start: Option<analysis::SampleResult>,
+    samples: Vec<analysis::SampleResult>,
+    animation: Option<Animation>,
+    written: Vec<PathBuf>,
+}
+
+impl Looker<'_> {
+    fn look(&mut self, marks: Marks, sim: &Simulation, start: bool) -> Result<(), String> {
+        let plan = self.plan;
+        let o = &plan.outputs;
+        let at = Scalars::of(sim)?;
+        let needs_snapshot = (marks.series && o.clusters.is_some()) || marks.sample || marks.frame;
+        let snap = needs_snapshot.then(|| Snapshot::of(sim));
+        if marks.series {
+            let rate = self.series.last().and_then(|p| {
+                let dt = at.time - p.at.time;
+                (dt > 0.0).then(|| (at.collisions - p.at.collisions) as f64 / dt)
+            });
+            let clusters = match (o.clusters, &snap) {
+                (Some(gap), Some(s)) => {
+                    let c = ClusterStats::of(s, gap)?;
+                    Some((c.moments, c.largest))
+                }
+                _ => None,
+            };
+            self.series.push(SeriesRow { at, rate, clusters });
+        }
+        if marks.sample {
+            let snap = snap.as_ref().expect("taken for samples");
+            let result = analysis::analyse(sim, snap, plan, start)?;
+            if let Some(p) = o.pictures {
+                let (values, scale, label) = colouring(snap, p.colour)?;
+                let title = caption(plan, &at);
+                let img = picture::render(
+                    &picture::Scene {
+                        positions: &snap.positions,
+                        diameters: &snap.diameters,
+                        box_size: snap.box_size,
+                        values: &values,
+                        scale,
+                        title: &title,
+                        bar_label: label,
+                    },
+                    p.pixels,
+                )?;
+                let path = self
+                    .dir
+                    .join(format!("config_ncol{:010}.png", at.collisions));
+                crate::plot::save_png(&path, img.width, img.height, &img.rgb)?;
+                self.written.push(path);
+            }
+            if o.xyz {
+                let path = self
+                    .dir
+                    .join(format!("config_ncol{:010}.xyz", at.collisions));
+                xyz::write(&path, snap, at.collisions, at.tau)?;
+                self.written.push(path);
+            }
+            if start {
+                self.start = Some(result);
+            } else {
+                self.samples.push(result);
+            }
+        }
+        if marks.frame {
+            if let (Some(anim), Some(a)) = (self.animation.as_mut(), o.animation) {
+                let snap = snap.as_ref().expect("taken for frames");
+                let (values, scale, label) = colouring(snap, a.colour)?;
+                let title = format!(
+                    "{}  N_col = {}  E/E0 = {:.3} %  τ = {:.0}",
+                    law(plan),
+                    at.collisions,
+                    100.0 * at.energy,
+                    at.tau
+                );
+                let img = picture::render(
+                    &picture::Scene {
+                        positions: &snap.positions,
+                        diameters: &snap.diameters,
+                        box_size: snap.box_size,
+                        values: &values,
+                        scale,
+                        title: &title,
+                        bar_label: label,
+                    },
+                    a.pixels,
+                )?;
+                anim.push(&img)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Runs the Fig. 1 curves from the thermalised `start`.
+fn curves(plan: &Plan, start: &Simulation, progress: &Progress) -> Result<Vec<Curve>, String> {
+    let Some(c) = &plan.curves else {
+        return Ok(Vec::new());
+    };
+    let bar = progress.bar(c.collisions * c.r_m.len() as u64, "Fig. 1 curves");
+    let chunk = (c.collisions / c.points).max(1);
+    let mut out = Vec::new();
+    for (k, &r_m) in c.r_m.iter().enumerate() {
+        bar.set_message(format!("Fig. 1: r_M = {r_m}"));
+        let mut sim = start.clone();
+        let law = if r_m == 1.0 {
+            Restitution::Elastic
+        } else {
+            Restitution::MomentumExchange(r_m)
+        };
+        sim.set_restitution(law, plan.tc)
+            .map_err(|e| format!("collision_curves.r_m = {r_m}: {e}"))?;
+        let mut points = vec![CurvePoint {
+            at: Scalars::of(&sim)?,
+            rate: None,
+        }];
+        let end = loop {
+            let done = sim.collisions();
+            if done >= c.collisions {
+                break End::Collisions;
+            }
+            if sim.time() >= c.time {
+                break End::Time;
+            }
+            let step = chunk.min(c.collisions - done);
+            let outcome = sim.advance_collisions_bounded(
+                step,
+                sampling::budget(plan.max_events_per_collision, step),
+            );
+            let at = Scalars::of(&sim)?;
+            let prev = points.last().expect("starts with one point").at;
+            let dt = at.time - prev.time;
+            let rate = (dt > 0.0).then(|| (at.collisions - prev.collisions) as f64 / dt);
+            points.push(CurvePoint { at, rate });
+            bar.set_position(k as u64 * c.collisions + sim.collisions());
+            if let Some(end) = End::from(outcome) {
+                break end;
+            }
+        };
+        bar.set_position((k as u64 + 1) * c.collisions);
+        let last = points.last().expect("nonempty").at;
+        bar.suspend(|| {
+            progress.note(&format!(
+                "  Fig. 1, r_M = {r_m}: {} after {} collisions, t = {:.4}, E/E0 = {:.3e}",
+                end.describe(),
+                last.collisions,
+                last.time,
+                last.energy
+            ))
+        });
+        out.push(Curve { r_m, points, end });
+    }
+    bar.finish_and_clear();
+    Ok(out)
+}
+
+/// What a study produced.
+pub struct Outcome {
+    pub results: Results,
+    /// Image and XYZ files written during the run.
+    pub written: Vec<PathBuf>,
+    /// Collisions per second of the main run (engine and sampling together).
+    pub rate: f64,
+}
+
+/// Runs the plan, writing pictures, XYZ files and the animation as it goes.
+pub fn run(plan: &Plan, progress: &Progress) -> Result<Outcome, String> {
+    let dir = plan.output.as_path();
+    std::fs::create_dir_all(dir).map_err(|e| {
+        format!(
+            "output = {:?}: cannot create the folder: {e}",
+            dir.display().to_string()
+        )
+    })?;
+    let t0 = Instant::now();
+    progress.note(&format!(
+        "building {} disks and thermalising them ({} elastic collisions per particle)…",
+        plan.n,
+        match &plan.scene.initial {
+            granular::Initial::Lattice { thermalise, .. } => *thermalise,
+            granular::Initial::Given(_) => 0.0,
+        }
+    ));
+    let mut sim = Simulation::new(&plan.scene).map_err(|e| format!("scene: {e}"))?;
+    progress.note(&format!("  ready in {:.1} s", t0.elapsed().as_secs_f64()));
+    let start_state = plan.curves.is_some().then(|| sim.clone());
+
+    let o = &plan.outputs;
+    let series = o.series || o.figures;
+    let mut looker = Looker {
+        plan,
+        dir,
+        series: Vec::new(),
+        start: None,
+        samples: Vec::new(),
+        animation: o
+            .animation
+            .map(|a| Animation::new(&dir.join("cooling.gif"), a.delay)),
+        written: Vec::new(),
+    };
+    looker.look(
+        Marks {
+            series,
+            sample: plan.analyses_samples(),
+            frame: o.animation.is_some(),
+        },
+        &sim,
+        true,
+    )?;
+    let schedule = Schedule::new(
+        plan.collisions,
+        plan.time,
+        series.then_some(plan.series_every),
+        if plan.analyses_samples() {
+            &plan.at_collisions
+        } else {
+            &[]
+        },
+        if plan.analyses_samples() {
+            &plan.at_times
+        } else {
+            &[]
+        },
+        o.animation.map(|a| a.frames),
+        plan.max_events_per_collision,
+    );
+    let bar = progress.bar(plan.collisions, &format!("cooling, {}", law(plan)));
+    let t1 = Instant::now();
+    let end = drive(&mut sim, &schedule, |marks, s| {
+        bar.set_position(s.collisions());
+        looker.look(marks, s, false)
+    })?;
+    let rate = sim.collisions() as f64 / t1.elapsed().as_secs_f64().max(1e-9);
+    bar.finish_and_clear();
+    progress.note(&format!(
+        "main run: {} after {} collisions (t = {:.4}) in {:.1} s",
+        end.describe(),
+        sim.collisions(),
+        sim.time(),
+        t1.elapsed().as_secs_f64()
+    ));
+    // A stop that is not the planned end leaves the last state unrecorded: record it.
+    if !matches!(end, End::Collisions | End::Time) && series {
+        let last = looker.series.last().map(|r| r.at.collisions);
+        if last != Some(sim.collisions()) {
+            looker.look(
+                Marks {
+                    series: true,
+                    ..Marks::default()
+                },
+                &sim,
+                false,
+            )?;
+        }
+    }
+    let mut missed: Vec<String> = Vec::new();
+    if plan.analyses_samples() {
+        let reached = sim.collisions();
+        missed.extend(
+            plan.at_collisions
+                .iter()
+                .filter(|&&c| c > reached)
+                .map(|c| format!("N_col = {c}")),
+        );
+        missed.extend(
+            plan.at_times
+                .iter()
+                .filter(|&&t| t > sim.time())
+                .map(|t| format!("t = {t}")),
+        );
+    }
+    if let Some(anim) = looker.animation.take() {
+        let frames = anim.finish()?;
+        if frames > 0 {
+            looker.written.push(dir.join("cooling.gif"));
+        }
+    }
+    let curves = match &start_state {
+        Some(s) => curves(plan, s, progress)?,
+        None => Vec::new(),
+    };
+    Ok(Outcome {
+        results: Results {
+            start: looker.start,
+            samples: looker.samples,
+            series: looker.series,
+            curves,
+            end,
+            missed,
+        },
+        written: looker.written,
+        rate,
+    })
+}
