@@ -78,7 +78,7 @@ fn run() -> Result<(), String> {
         Some(path) => plan::validate(scene_file::read(path)?)?,
         None => {
             progress.note(&format!(
-                "no scene file given: running the paper's study ({})",
+                "no scene file given: running the paper's study (the built-in {})",
                 scene_file::DEFAULT_SCENE_NAME
             ));
             plan::default_plan()?

@@ -78,6 +78,8 @@ pub struct Curves {
     pub collisions: u64,
     pub time: f64,
     pub points: u64,
+    /// One family of curves per t_c.
+    pub tc: Vec<f64>,
 }
 
 impl Plan {
@@ -476,11 +478,23 @@ pub fn validate(f: SceneFile) -> Result<Plan, String> {
                 (2..=100_000).contains(&c.points) && c.points <= c.collisions,
                 "in [2, 100000] and <= collision_curves.collisions",
             )?;
+            if c.tc.is_empty() {
+                return Err("collision_curves.tc: give at least one t_c (0 = TC model off)".into());
+            }
+            for &tc in &c.tc {
+                need(
+                    "collision_curves.tc",
+                    tc,
+                    finite(tc) && tc >= 0.0,
+                    "finite and >= 0 (0 = TC model off)",
+                )?;
+            }
             Some(Curves {
                 r_m: c.r_m.clone(),
                 collisions: c.collisions,
                 time: c.time,
                 points: c.points,
+                tc: c.tc.clone(),
             })
         }
         None => None,

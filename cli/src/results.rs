@@ -3,6 +3,7 @@
 
 use crate::analysis::{SampleResult, Scalars};
 use crate::sampling::End;
+use granular::CollapseInfo;
 
 /// One time-series row.
 #[derive(Clone, Debug)]
@@ -25,8 +26,12 @@ pub struct CurvePoint {
 #[derive(Clone, Debug)]
 pub struct Curve {
     pub r_m: f64,
+    /// The TC model duration of this run (0 = off).
+    pub tc: f64,
     pub points: Vec<CurvePoint>,
     pub end: End,
+    /// The inelastic-collapse report that stopped the run, with the collision count.
+    pub collapse: Option<(CollapseInfo, u64)>,
 }
 
 #[derive(Clone, Debug)]

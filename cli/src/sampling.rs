@@ -33,9 +33,7 @@ pub struct Schedule {
     pub at_collisions: Vec<(u64, Marks)>,
     /// Sample times, ascending.
     pub at_times: Vec<f64>,
-    /// The run ends here (collisions) …
-    pub collisions: u64,
-    /// … or at this time.
+    /// The run ends at the last collision target or at this time.
     pub time: Option<f64>,
     /// Event budget per collision for every call.
     pub max_events_per_collision: u64,
@@ -88,7 +86,6 @@ impl Schedule {
         Schedule {
             at_collisions: marks,
             at_times: sample_times.to_vec(),
-            collisions,
             time,
             max_events_per_collision,
         }

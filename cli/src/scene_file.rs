@@ -9,7 +9,7 @@ use std::path::Path;
 /// The paper's study, built in: running with no arguments runs exactly this file.
 pub const DEFAULT_SCENE: &str = include_str!("../../scenes/paper.toml");
 /// Where the built-in scene says it comes from, for messages.
-pub const DEFAULT_SCENE_NAME: &str = "scenes/paper.toml (built in)";
+pub const DEFAULT_SCENE_NAME: &str = "scenes/paper.toml";
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -205,6 +205,10 @@ pub struct CollisionCurves {
     /// Points recorded per curve (the collision budget split evenly).
     #[serde(default = "default_points")]
     pub points: u64,
+    /// One family of curves per TC model duration t_c (0 = off, the paper's model;
+    /// > 0 is Luding & McNamara's cure for the inelastic collapse). Default [0].
+    #[serde(default = "default_curve_tc")]
+    pub tc: Vec<f64>,
 }
 
 fn unit_box() -> [f64; 2] {
@@ -239,6 +243,9 @@ fn default_frames() -> u32 {
 }
 fn default_delay() -> u16 {
     8
+}
+fn default_curve_tc() -> Vec<f64> {
+    vec![0.0]
 }
 fn default_points() -> u64 {
     200

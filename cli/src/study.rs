@@ -153,63 +153,92 @@ impl Looker<'_> {
     }
 }
 
-/// Runs the Fig. 1 curves from the thermalised `start`.
+/// Runs one Fig. 1 curve from the thermalised `start`: N_col(t) in `points`
+/// chunks until its collision count or time limit, or an inelastic collapse.
+fn curve(
+    plan: &Plan,
+    start: &Simulation,
+    r_m: f64,
+    tc: f64,
+    mut tick: impl FnMut(u64),
+) -> Result<Curve, String> {
+    let c = plan.curves.as_ref().expect("called for a plan with curves");
+    let chunk = (c.collisions / c.points).max(1);
+    let mut sim = start.clone();
+    let law = if r_m == 1.0 {
+        Restitution::Elastic
+    } else {
+        Restitution::MomentumExchange(r_m)
+    };
+    sim.set_restitution(law, tc)
+        .map_err(|e| format!("collision_curves (r_m = {r_m}, tc = {tc}): {e}"))?;
+    let mut points = vec![CurvePoint {
+        at: Scalars::of(&sim)?,
+        rate: None,
+    }];
+    let mut collapse = None;
+    let end = loop {
+        let done = sim.collisions();
+        if done >= c.collisions {
+            break End::Collisions;
+        }
+        if sim.time() >= c.time {
+            break End::Time;
+        }
+        let step = chunk.min(c.collisions - done);
+        let outcome = sim.advance_collisions_bounded(
+            step,
+            sampling::budget(plan.max_events_per_collision, step),
+        );
+        let at = Scalars::of(&sim)?;
+        let prev = points.last().expect("starts with one point").at;
+        let dt = at.time - prev.time;
+        let rate = (dt > 0.0).then(|| (at.collisions - prev.collisions) as f64 / dt);
+        points.push(CurvePoint { at, rate });
+        tick(sim.collisions());
+        if let Some(end) = End::from(outcome) {
+            if let End::Collapse(info) = end {
+                collapse = Some((info, sim.collisions()));
+            }
+            break end;
+        }
+    };
+    Ok(Curve {
+        r_m,
+        tc,
+        points,
+        end,
+        collapse,
+    })
+}
+
+/// Runs every Fig. 1 curve: each t_c family, each r_M.
 fn curves(plan: &Plan, start: &Simulation, progress: &Progress) -> Result<Vec<Curve>, String> {
     let Some(c) = &plan.curves else {
         return Ok(Vec::new());
     };
-    let bar = progress.bar(c.collisions * c.r_m.len() as u64, "Fig. 1 curves");
-    let chunk = (c.collisions / c.points).max(1);
+    let runs: Vec<(f64, f64)> =
+        c.tc.iter()
+            .flat_map(|&tc| c.r_m.iter().map(move |&r| (r, tc)))
+            .collect();
+    let bar = progress.bar(c.collisions * runs.len() as u64, "Fig. 1 curves");
     let mut out = Vec::new();
-    for (k, &r_m) in c.r_m.iter().enumerate() {
-        bar.set_message(format!("Fig. 1: r_M = {r_m}"));
-        let mut sim = start.clone();
-        let law = if r_m == 1.0 {
-            Restitution::Elastic
-        } else {
-            Restitution::MomentumExchange(r_m)
-        };
-        sim.set_restitution(law, plan.tc)
-            .map_err(|e| format!("collision_curves.r_m = {r_m}: {e}"))?;
-        let mut points = vec![CurvePoint {
-            at: Scalars::of(&sim)?,
-            rate: None,
-        }];
-        let end = loop {
-            let done = sim.collisions();
-            if done >= c.collisions {
-                break End::Collisions;
-            }
-            if sim.time() >= c.time {
-                break End::Time;
-            }
-            let step = chunk.min(c.collisions - done);
-            let outcome = sim.advance_collisions_bounded(
-                step,
-                sampling::budget(plan.max_events_per_collision, step),
-            );
-            let at = Scalars::of(&sim)?;
-            let prev = points.last().expect("starts with one point").at;
-            let dt = at.time - prev.time;
-            let rate = (dt > 0.0).then(|| (at.collisions - prev.collisions) as f64 / dt);
-            points.push(CurvePoint { at, rate });
-            bar.set_position(k as u64 * c.collisions + sim.collisions());
-            if let Some(end) = End::from(outcome) {
-                break end;
-            }
-        };
-        bar.set_position((k as u64 + 1) * c.collisions);
-        let last = points.last().expect("nonempty").at;
+    for (k, &(r_m, tc)) in runs.iter().enumerate() {
+        bar.set_message(format!("Fig. 1: r_M = {r_m}, t_c = {tc}"));
+        let base = k as u64 * c.collisions;
+        let run = curve(plan, start, r_m, tc, |done| bar.set_position(base + done))?;
+        bar.set_position(base + c.collisions);
+        let last = run.points.last().expect("nonempty").at;
         bar.suspend(|| {
             progress.note(&format!(
-                "  Fig. 1, r_M = {r_m}: {} after {} collisions, t = {:.4}, E/E0 = {:.3e}",
-                end.describe(),
+                "  Fig. 1, r_M = {r_m}, t_c = {tc}: {} after {} collisions, t = {:.4}, E/E0 = {:.3e}",
+                run.end.describe(),
                 last.collisions,
                 last.time,
                 last.energy
             ))
         });
-        out.push(Curve { r_m, points, end });
+        out.push(run);
     }
     bar.finish_and_clear();
     Ok(out)

@@ -74,8 +74,9 @@ pub fn report(plan: &Plan, res: &Results) -> String {
             let last = c.points.last().expect("nonempty").at;
             let _ = writeln!(
                 s,
-                "  r_M = {:<5} {:>9} collisions  t = {:<10.4}  E/E0 = {:<10.3e} {}",
+                "  r_M = {:<5} t_c = {:<6} {:>9} collisions  t = {:<10.4}  E/E0 = {:<10.3e} {}",
                 c.r_m,
+                c.tc,
                 last.collisions,
                 last.time,
                 last.energy,

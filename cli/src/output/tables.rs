@@ -184,11 +184,15 @@ pub fn write_all(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>,
     }
     if plan.curves.is_some() {
         let path = dir.join("collision_curves.csv");
-        let mut csv = Csv::create(&path, &["r_m", "t", "n_col", "dn_dt", "e_over_e0", "tau"])?;
+        let mut csv = Csv::create(
+            &path,
+            &["r_m", "tc", "t", "n_col", "dn_dt", "e_over_e0", "tau"],
+        )?;
         for c in &res.curves {
             for p in &c.points {
                 csv.row(&[
                     c.r_m.into(),
+                    c.tc.into(),
                     p.at.time.into(),
                     p.at.collisions.into(),
                     p.rate.into(),
@@ -200,7 +204,19 @@ pub fn write_all(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>,
         csv.finish()?;
         written.push(path);
         let path = dir.join("collision_curves_end.csv");
-        let mut csv = Csv::create(&path, &["r_m", "end", "t", "n_col", "e_over_e0"])?;
+        let mut csv = Csv::create(
+            &path,
+            &[
+                "r_m",
+                "tc",
+                "end",
+                "t",
+                "n_col",
+                "e_over_e0",
+                "collapse_t",
+                "collapse_n_col",
+            ],
+        )?;
         for c in &res.curves {
             let last = c
                 .points
@@ -208,10 +224,13 @@ pub fn write_all(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>,
                 .expect("a curve starts with its t = 0 point");
             csv.row(&[
                 c.r_m.into(),
+                c.tc.into(),
                 c.end.code().into(),
                 last.at.time.into(),
                 last.at.collisions.into(),
                 last.at.energy.into(),
+                c.collapse.map(|(f, _)| f.time).into(),
+                c.collapse.map_or(Cell::Empty, |(_, n)| Cell::Int(n)),
             ])?;
         }
         csv.finish()?;

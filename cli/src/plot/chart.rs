@@ -77,7 +77,6 @@ pub enum Legend {
     UpperLeft,
     UpperRight,
     LowerLeft,
-    LowerRight,
 }
 
 #[derive(Clone, Debug)]
@@ -251,7 +250,9 @@ where
                 x.is_finite() && y.is_finite() && (!log_x || x > 0.0) && (!log_y || y > 0.0)
             })
             .collect();
-        if pts.is_empty() {
+        // A series without points may still carry a legend entry (e.g. a shared
+        // marker meaning); one without either draws nothing.
+        if pts.is_empty() && s.label.is_empty() {
             continue;
         }
         let colour = s.colour;
@@ -323,7 +324,6 @@ where
             Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
             Legend::UpperRight => SeriesLabelPosition::UpperRight,
             Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
-            Legend::LowerRight => SeriesLabelPosition::LowerRight,
         };
         chart
             .configure_series_labels()

@@ -45,42 +45,83 @@ pub fn write_all(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>,
     Ok(out)
 }
 
+/// The runs of one t_c family, and that family's name.
+fn families<'a>(plan: &Plan, res: &'a Results) -> Vec<(String, Vec<&'a crate::results::Curve>)> {
+    let Some(c) = &plan.curves else {
+        return vec![];
+    };
+    c.tc.iter()
+        .map(|&tc| {
+            let name = if tc == 0.0 {
+                "TC model off (the paper's model)".to_string()
+            } else {
+                format!("TC model, t_c = {tc}")
+            };
+            (name, res.curves.iter().filter(|r| r.tc == tc).collect())
+        })
+        .collect()
+}
+
 fn fig1(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>, String> {
     let Some(c) = &plan.curves else {
         return Ok(vec![]);
     };
-    let mut p = Panel::new(
-        format!("Fig. 1: collision number N_col(t), N = {}", plan.n),
-        "t",
-        "N_col",
-    );
-    p.x_range = Some((0.0, c.time));
-    p.y_range = Some((0.0, c.collisions as f64 * 1.02));
-    p.legend = Legend::UpperLeft;
-    for (k, curve) in res.curves.iter().enumerate() {
-        let pts = curve
-            .points
-            .iter()
-            .map(|q| (q.at.time, q.at.collisions as f64))
-            .collect();
-        let end = match curve.end {
-            crate::sampling::End::Collapse(_) => " (inelastic collapse)",
-            _ => "",
-        };
-        let label = if curve.r_m == 1.0 {
-            "r_M = 1 (elastic)".to_string()
-        } else {
-            format!("r_M = {}{end}", curve.r_m)
-        };
-        let s = Series::new(label, pts, Style::Line, k);
-        p.series.push(if curve.r_m == 1.0 {
-            s.colour(BLACK).width(4)
-        } else {
-            s
-        });
+    let mut panels = Vec::new();
+    for (name, runs) in families(plan, res) {
+        let mut p = Panel::new(
+            format!("Fig. 1: collision number N_col(t), N = {}, {name}", plan.n),
+            "t",
+            "N_col",
+        );
+        p.x_range = Some((0.0, c.time));
+        p.y_range = Some((0.0, c.collisions as f64 * 1.02));
+        p.legend = Legend::UpperLeft;
+        let mut collapses = Vec::new();
+        for (k, curve) in runs.iter().enumerate() {
+            let pts = curve
+                .points
+                .iter()
+                .map(|q| (q.at.time, q.at.collisions as f64))
+                .collect();
+            let label = match (curve.r_m == 1.0, curve.collapse) {
+                (true, _) => "r_M = 1 (elastic)".to_string(),
+                (false, Some((f, _))) => format!(
+                    "r_M = {}: inelastic collapse at t = {}",
+                    curve.r_m,
+                    super::chart::tick(f.time)
+                ),
+                (false, None) => format!("r_M = {}", curve.r_m),
+            };
+            let s = Series::new(label, pts, Style::Line, k);
+            let colour = s.colour;
+            p.series.push(if curve.r_m == 1.0 {
+                s.colour(BLACK).width(4)
+            } else {
+                s
+            });
+            if let Some((f, at)) = curve.collapse {
+                collapses.push(
+                    Series::new("", vec![(f.time, at as f64)], Style::Markers, k).colour(colour),
+                );
+            }
+        }
+        if !collapses.is_empty() {
+            let grey = RGBColor(110, 110, 110);
+            collapses.push(
+                Series::new(
+                    "collapse reported: the run stops",
+                    vec![],
+                    Style::Markers,
+                    0,
+                )
+                .colour(grey),
+            );
+        }
+        p.series.extend(collapses);
+        panels.push(p);
     }
     let path = dir.join("fig1_collision_number.png");
-    render(&path, &[p], 1, 1100, 760)?;
+    render(&path, &panels, 1, 1100, 720)?;
     Ok(vec![path])
 }
 
@@ -113,7 +154,21 @@ fn fig3(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>, String> 
         "number of boxes",
     );
     for (k, (alpha, h)) in start.neighbourhood.iter().enumerate() {
-        let label = format!("α = {alpha}");
+        let peak = h
+            .iter()
+            .enumerate()
+            .max_by_key(|&(k, &b)| (b, std::cmp::Reverse(k)))
+            .map_or(0, |(k, _)| k);
+        let paper = match *alpha {
+            a if a == 4.0 => " (paper 0.258)",
+            a if a == 7.0 => " (paper 0.252)",
+            a if a == 10.0 => " (paper 0.251)",
+            _ => "",
+        };
+        let label = format!(
+            "α = {alpha}: peak at ρ* = {:.3}{paper}",
+            density_of(*alpha)(peak)
+        );
         upper.series.push(Series::new(
             &label,
             histogram_points(h, |k| k as f64, 1.0),
@@ -241,25 +296,32 @@ fn fig7_8(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>, String
                 p.series
                     .push(Series::new(label, pts, Style::Line, k).colour(c));
             }
-            if let Some(bullets) = ap.monte_carlo {
+            if ap.monte_carlo.is_some() {
                 let pts = s
                     .anti_percolation
                     .iter()
                     .filter_map(|b| b.mc.map(|m| (b.size, m.p)))
                     .collect();
-                let label = if ap.exact {
-                    // One legend entry for the Monte Carlo markers is enough.
-                    if k == all.len() - 1 {
-                        format!("Monte Carlo, {bullets} bullets")
-                    } else {
-                        String::new()
-                    }
-                } else {
-                    legend(s)
-                };
+                let label = if ap.exact { String::new() } else { legend(s) };
                 p.series
                     .push(Series::new(label, pts, Style::Markers, k).colour(c));
             }
+        }
+        if let (true, Some(bullets)) = (ap.exact, ap.monte_carlo) {
+            // One legend entry says what the markers are.
+            let grey = RGBColor(110, 110, 110);
+            p.series.push(
+                Series::new(
+                    format!("markers: Monte Carlo, {bullets} bullets"),
+                    vec![],
+                    Style::Markers,
+                    0,
+                )
+                .colour(grey),
+            );
+        }
+        if log {
+            p.legend = Legend::LowerLeft;
         }
         let path = dir.join(if log {
             "fig8_anti_percolation_log.png"
@@ -295,11 +357,15 @@ fn fig10(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>, String>
         ));
         panels.push(p);
     }
-    if !res.curves.is_empty() {
-        let mut p = Panel::new("collision rate dN/dt of the Fig. 1 runs", "t", "dN/dt");
+    for (name, runs) in families(plan, res) {
+        let mut p = Panel::new(
+            format!("collision rate dN/dt of the Fig. 1 runs, {name}"),
+            "t",
+            "dN/dt",
+        );
         p.y_axis = Axis::Log;
         p.legend = Legend::UpperRight;
-        for (k, c) in res.curves.iter().enumerate() {
+        for (k, c) in runs.iter().enumerate() {
             let pts = c
                 .points
                 .iter()
