@@ -226,7 +226,12 @@ fn curves(plan: &Plan, start: &Simulation, progress: &Progress) -> Result<Vec<Cu
     for (k, &(r_m, tc)) in runs.iter().enumerate() {
         bar.set_message(format!("Fig. 1: r_M = {r_m}, t_c = {tc}"));
         let base = k as u64 * c.collisions;
-        let run = curve(plan, start, r_m, tc, |done| bar.set_position(base + done))?;
+        // The TC model changes nothing in an elastic gas: run r_M = 1 once.
+        let elastic = out.iter().find(|c: &&Curve| c.r_m == 1.0).cloned();
+        let run = match elastic {
+            Some(e) if r_m == 1.0 => Curve { tc, ..e },
+            _ => curve(plan, start, r_m, tc, |done| bar.set_position(base + done))?,
+        };
         bar.set_position(base + c.collisions);
         let last = run.points.last().expect("nonempty").at;
         bar.suspend(|| {
@@ -256,12 +261,6 @@ pub struct Outcome {
 /// Runs the plan, writing pictures, XYZ files and the animation as it goes.
 pub fn run(plan: &Plan, progress: &Progress) -> Result<Outcome, String> {
     let dir = plan.output.as_path();
-    std::fs::create_dir_all(dir).map_err(|e| {
-        format!(
-            "output = {:?}: cannot create the folder: {e}",
-            dir.display().to_string()
-        )
-    })?;
     let t0 = Instant::now();
     progress.note(&format!(
         "building {} disks and thermalising them ({} elastic collisions per particle)…",
@@ -273,6 +272,13 @@ pub fn run(plan: &Plan, progress: &Progress) -> Result<Outcome, String> {
     ));
     let mut sim = Simulation::new(&plan.scene).map_err(|e| format!("scene: {e}"))?;
     progress.note(&format!("  ready in {:.1} s", t0.elapsed().as_secs_f64()));
+    // Only a scene the engine accepts gets an output folder.
+    std::fs::create_dir_all(dir).map_err(|e| {
+        format!(
+            "output = {:?}: cannot create the folder: {e}",
+            dir.display().to_string()
+        )
+    })?;
     let start_state = plan.curves.is_some().then(|| sim.clone());
 
     let o = &plan.outputs;

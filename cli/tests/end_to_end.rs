@@ -229,14 +229,13 @@ fn tiny_scene_writes_well_formed_deterministic_files() {
         ]
     );
     assert_eq!(rows.len(), 5);
-    assert_eq!(rows[0][0], "0");
-    assert_eq!(
-        number(&rows[1][1]),
-        0.5,
-        "the time sample is exactly at t = 0.5"
-    );
-    let ncol: Vec<&str> = rows[2..].iter().map(|r| r[0].as_str()).collect();
-    assert_eq!(ncol, ["2000", "4000", "8000"]);
+    for w in rows.windows(2) {
+        assert!(number(&w[1][1]) > number(&w[0][1]), "samples in time order");
+    }
+    let (at_time, at_count): (Vec<_>, Vec<_>) = rows.iter().partition(|r| number(&r[1]) == 0.5);
+    assert_eq!(at_time.len(), 1, "the time sample is exactly at t = 0.5");
+    let ncol: Vec<&str> = at_count.iter().map(|r| r[0].as_str()).collect();
+    assert_eq!(ncol, ["0", "2000", "4000", "8000"]);
 
     // Cluster sizes add up to N at every sample.
     let (h, rows) = table(&a, "clusters.csv");
@@ -306,7 +305,7 @@ fn tiny_scene_writes_well_formed_deterministic_files() {
     let (h, rows) = table(&a, "collision_curves.csv");
     assert_eq!(h, ["r_m", "tc", "t", "n_col", "dn_dt", "e_over_e0", "tau"]);
     assert!(rows.iter().any(|r| number(&r[0]) == 1.0) && rows.iter().any(|r| number(&r[0]) == 0.8));
-    assert_eq!(rows.iter().filter(|r| r[2] == "0").count(), 2);
+    assert_eq!(rows.iter().filter(|r| r[3] == "0").count(), 2);
     let (h, rows) = table(&a, "collision_curves_end.csv");
     assert_eq!(
         h,
@@ -322,10 +321,10 @@ fn tiny_scene_writes_well_formed_deterministic_files() {
         ]
     );
     assert_eq!(rows.len(), 2);
-    assert_eq!(rows[0][1], "collisions");
-    assert_eq!(rows[0][3], "4000");
+    assert_eq!(rows[0][2], "collisions");
+    assert_eq!(rows[0][4], "4000");
     assert!(
-        (number(&rows[0][4]) - 1.0).abs() < 1e-12,
+        (number(&rows[0][5]) - 1.0).abs() < 1e-12,
         "the elastic curve keeps its energy"
     );
 

@@ -196,6 +196,32 @@ fn data_range(p: &Panel, x: bool) -> (f64, f64) {
 
 type DrawResult = Result<(), String>;
 
+/// Tick labels and how many key points to ask plotters for. A log axis over few
+/// decades gets the classic 1…9 grid with labels at 1, 2 and 5 only (plotters
+/// otherwise labels powers of ten alone, one or two labels for such an axis).
+fn axis_ticks(axis: Axis, lo: f64, hi: f64) -> (impl Fn(&f64) -> String, usize) {
+    let decades = if axis == Axis::Log && lo > 0.0 && hi > lo {
+        (hi / lo).log10().floor().max(1.0) as usize
+    } else {
+        0
+    };
+    let fine = (1..=3).contains(&decades);
+    let n = if fine { 10 * decades + 10 } else { 8 };
+    let f = move |v: &f64| {
+        if decades == 0 {
+            return tick(*v);
+        }
+        let m = *v / 10f64.powf(v.log10().floor());
+        let keep = [1.0, 2.0, 5.0].iter().any(|&k| (m - k).abs() < 1e-6 * k);
+        if !fine || keep {
+            tick(*v)
+        } else {
+            String::new()
+        }
+    };
+    (f, n)
+}
+
 fn err<E: std::fmt::Debug>(e: E) -> String {
     format!("drawing a figure: {e:?}")
 }
@@ -222,17 +248,20 @@ where
         .y_label_area_size(px(92.0))
         .build_cartesian_2d(xr, yr)
         .map_err(err)?;
-    let fmt = |v: &f64| tick(*v);
+    let (x_lo, x_hi) = data_range(p, true);
+    let (y_lo, y_hi) = data_range(p, false);
+    let (x_fmt, x_n) = axis_ticks(p.x_axis, x_lo, x_hi);
+    let (y_fmt, y_n) = axis_ticks(p.y_axis, y_lo, y_hi);
     chart
         .configure_mesh()
         .x_desc(&p.x_label)
         .y_desc(&p.y_label)
         .label_style((FONT, px(19.0)))
         .axis_desc_style((FONT, px(22.0)))
-        .x_label_formatter(&fmt)
-        .y_label_formatter(&fmt)
-        .x_labels(8)
-        .y_labels(8)
+        .x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
+        .x_labels(x_n)
+        .y_labels(y_n)
         .light_line_style(RGBColor(238, 238, 238))
         .bold_line_style(RGBColor(215, 215, 215))
         .axis_style(BLACK.stroke_width(1))

@@ -55,7 +55,7 @@ fn families<'a>(plan: &Plan, res: &'a Results) -> Vec<(String, Vec<&'a crate::re
             let name = if tc == 0.0 {
                 "TC model off (the paper's model)".to_string()
             } else {
-                format!("TC model, t_c = {tc}")
+                format!("TC model, t_c = {}", super::chart::tick(tc))
             };
             (name, res.curves.iter().filter(|r| r.tc == tc).collect())
         })
@@ -95,7 +95,7 @@ fn fig1(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>, String> 
             let s = Series::new(label, pts, Style::Line, k);
             let colour = s.colour;
             p.series.push(if curve.r_m == 1.0 {
-                s.colour(BLACK).width(4)
+                s.colour(BLACK).width(3)
             } else {
                 s
             });
