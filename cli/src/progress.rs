@@ -2,7 +2,7 @@
 //! phases, one line per step otherwise; nothing at all with `--quiet`. indicatif
 //! hides the bar by itself when stderr is not a terminal.
 
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::{ProgressBar, ProgressState, ProgressStyle};
 
 #[derive(Clone, Copy, Debug)]
 pub struct Progress {
@@ -17,9 +17,12 @@ impl Progress {
         }
         let bar = ProgressBar::new(len);
         let style = ProgressStyle::with_template(
-            "{msg:>22} [{bar:32.cyan/blue}] {human_pos}/{human_len} collisions, {per_sec}, ETA {eta}",
+            "{msg:>24} [{bar:32.cyan/blue}] {human_pos}/{human_len} collisions, {rate}, ETA {eta}",
         )
         .expect("the template is valid")
+        .with_key("rate", |s: &ProgressState, w: &mut dyn std::fmt::Write| {
+            let _ = write!(w, "{:.2} M/s", s.per_sec() / 1e6);
+        })
         .progress_chars("=> ");
         bar.set_style(style);
         bar.set_message(what.to_string());

@@ -169,14 +169,16 @@ fn data_range(p: &Panel, x: bool) -> (f64, f64) {
         };
     }
     match axis {
-        Axis::Log => {
-            if hi <= lo {
-                (lo / 2.0, hi * 2.0)
+        // Whole decades: plotters puts log ticks at powers of ten and between them,
+        // never below the first power of ten in range.
+        Axis::Log => (
+            10f64.powf(lo.log10().floor()),
+            10f64.powf(if hi > lo {
+                hi.log10().ceil()
             } else {
-                let f = (hi / lo).powf(0.04);
-                (lo / f, hi * f)
-            }
-        }
+                hi.log10().floor() + 1.0
+            }),
+        ),
         Axis::Linear => {
             if hi <= lo {
                 (lo - 0.5, hi + 0.5)
@@ -252,9 +254,8 @@ where
     let (y_lo, y_hi) = data_range(p, false);
     let (x_fmt, x_n) = axis_ticks(p.x_axis, x_lo, x_hi);
     let (y_fmt, y_n) = axis_ticks(p.y_axis, y_lo, y_hi);
-    chart
-        .configure_mesh()
-        .x_desc(&p.x_label)
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(&p.x_label)
         .y_desc(&p.y_label)
         .label_style((FONT, px(19.0)))
         .axis_desc_style((FONT, px(22.0)))
@@ -264,11 +265,18 @@ where
         .y_labels(y_n)
         .light_line_style(RGBColor(238, 238, 238))
         .bold_line_style(RGBColor(215, 215, 215))
-        .axis_style(BLACK.stroke_width(1))
-        .draw()
-        .map_err(err)?;
+        .axis_style(BLACK.stroke_width(1));
+    // A log axis already has its 1…9 grid; plotters' extra light lines would
+    // crowd into grey bands below each power of ten.
     let log_x = p.x_axis == Axis::Log;
     let log_y = p.y_axis == Axis::Log;
+    if log_x {
+        mesh.x_max_light_lines(0);
+    }
+    if log_y {
+        mesh.y_max_light_lines(0);
+    }
+    mesh.draw().map_err(err)?;
     let mut labelled = false;
     for s in &p.series {
         let pts: Vec<(f64, f64)> = s
