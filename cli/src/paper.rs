@@ -13,6 +13,9 @@ pub const ENERGY: [(u64, f64); 4] = [
     (4_000_000, 0.000794),
 ];
 
+/// The peaks of the homogeneous gas's n(ρ*) (Fig. 3 lower panel): (α, ρ*).
+pub const PEAKS: [(f64, f64); 3] = [(4.0, 0.258), (7.0, 0.252), (10.0, 0.251)];
+
 /// Whether the plan simulates the paper's system, so its values apply.
 pub fn applies(plan: &Plan) -> bool {
     plan.n == 90_000

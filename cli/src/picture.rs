@@ -182,7 +182,7 @@ pub fn render(s: &Scene, pixels: u32) -> Result<Image, String> {
             .map_err(err)?;
             root.draw(&Text::new(
                 crate::plot::chart::tick(v),
-                ((bar_x + bar_wide) as i32 + 6, yi),
+                ((bar_x + bar_wide) as i32 + 6 + (0.25 * font) as i32, yi),
                 text(small).pos(Pos::new(HPos::Left, VPos::Center)),
             ))
             .map_err(err)?;

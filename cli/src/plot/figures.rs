@@ -159,12 +159,10 @@ fn fig3(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>, String> 
             .enumerate()
             .max_by_key(|&(k, &b)| (b, std::cmp::Reverse(k)))
             .map_or(0, |(k, _)| k);
-        let paper = match *alpha {
-            a if a == 4.0 => " (paper 0.258)",
-            a if a == 7.0 => " (paper 0.252)",
-            a if a == 10.0 => " (paper 0.251)",
-            _ => "",
-        };
+        let paper = paper::applies(plan)
+            .then(|| paper::PEAKS.iter().find(|(a, _)| a == alpha))
+            .flatten()
+            .map_or(String::new(), |(_, p)| format!(" (paper {p})"));
         let label = format!(
             "α = {alpha}: peak at ρ* = {:.3}{paper}",
             density_of(*alpha)(peak)
@@ -183,7 +181,6 @@ fn fig3(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>, String> 
         ));
     }
     lower.x_range = Some((0.0, 0.6));
-    let _ = plan;
     let path = dir.join("fig3_neighbourhood_homogeneous.png");
     render(&path, &[upper, lower], 1, 1100, 620)?;
     Ok(vec![path])
@@ -463,7 +460,8 @@ fn clusters(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>, Stri
     );
     p.y_axis = Axis::Log;
     p.legend = Legend::UpperLeft;
-    let get = |f: &dyn Fn(&([f64; 3], u32)) -> f64| -> Vec<(f64, f64)> {
+    type Moments = ([f64; 3], u32);
+    let get = |f: &dyn Fn(&Moments) -> f64| -> Vec<(f64, f64)> {
         res.series
             .iter()
             .filter_map(|s| s.clusters.as_ref().map(|c| (s.at.collisions as f64, f(c))))
