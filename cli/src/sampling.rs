@@ -225,3 +225,74 @@ where
     }
     Ok(End::Collisions)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use granular::{Restitution, Scene};
+
+    #[test]
+    fn schedule_merges_series_samples_and_frames() {
+        let s = Schedule::new(1000, None, Some(300), &[500, 1000], &[], Some(3), 100);
+        let at: Vec<u64> = s.at_collisions.iter().map(|m| m.0).collect();
+        assert_eq!(at, [300, 500, 600, 900, 1000]);
+        let m = |c: u64| s.at_collisions.iter().find(|m| m.0 == c).unwrap().1;
+        assert_eq!(
+            m(500),
+            Marks {
+                series: false,
+                sample: true,
+                frame: true
+            }
+        );
+        assert_eq!(
+            m(1000),
+            Marks {
+                series: true,
+                sample: true,
+                frame: true
+            }
+        );
+        assert_eq!(
+            m(300),
+            Marks {
+                series: true,
+                ..Marks::default()
+            }
+        );
+    }
+
+    #[test]
+    fn time_targets_are_hit_exactly_without_changing_the_run() {
+        let scene = Scene::lattice(200, 0.25)
+            .seed(3)
+            .thermalise(2.0)
+            .restitution(Restitution::MomentumExchange(0.9));
+        let start = Simulation::new(&scene).unwrap();
+        let mut reference = start.clone();
+        reference.advance_collisions(700);
+        let t = 0.999 * reference.time();
+        reference.advance_collisions(1300);
+
+        let mut sim = start.clone();
+        let schedule = Schedule::new(2000, None, Some(500), &[], &[t], None, 100);
+        let mut seen = Vec::new();
+        let end = drive(&mut sim, &schedule, |m, s| {
+            seen.push((m, s.collisions(), s.time()));
+            Ok(())
+        })
+        .unwrap();
+        assert_eq!(end, End::Collisions);
+        let at_t: Vec<_> = seen.iter().filter(|x| x.0.sample).collect();
+        assert_eq!(at_t.len(), 1);
+        assert_eq!(at_t[0].2, t, "the sample is at exactly t");
+        assert!(at_t[0].1 > 500 && at_t[0].1 < 700);
+        let rows: Vec<u64> = seen.iter().filter(|x| x.0.series).map(|x| x.1).collect();
+        assert_eq!(rows, [500, 1000, 1500, 2000]);
+        assert_eq!(
+            sim.state_hash(),
+            reference.state_hash(),
+            "looking changed the run"
+        );
+    }
+}
