@@ -132,11 +132,15 @@ impl Simulation {
         with_mut!(self, e => e.advance(Until::Collisions(n), max_events).0)
     }
 
-    /// Changes the collision law from now on (e.g. after an elastic preparation).
+    /// Changes the collision law from now on (e.g. after an elastic preparation, or
+    /// the TC model after a reported collapse); the collapse detector starts afresh.
     pub fn set_restitution(&mut self, restitution: Restitution, tc: f64) -> Result<(), SceneError> {
         let law = Law::new(restitution, tc)?;
         with_mut!(self, e => {
             e.law = law;
+            // Stalls counted under the old law say nothing about the new one (a
+            // collapse reported, then the TC model switched on, starts afresh).
+            e.burst.iter_mut().for_each(|b| *b = 0);
             if tc > 0.0 && e.last_collision.is_empty() {
                 e.last_collision = vec![Real::NEG_INFINITY; e.n()];
             } else if tc == 0.0 {

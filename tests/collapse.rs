@@ -5,6 +5,7 @@
 //! and the TC model (collisions elastic when either disk collided less than t_c ago,
 //! Luding & McNamara 1998) must prevent it.
 
+mod common;
 use granular::{CollapseInfo, EngineOptions, Outcome, Restitution, Scene, Simulation, State};
 use std::f64::consts::PI;
 
@@ -99,6 +100,48 @@ fn tc_model_prevents_the_collapse() {
     assert_eq!(sim.collisions(), 200_000);
     // Still dissipating.
     assert!(sim.kinetic_energy() < 0.5 * sim.initial_energy());
+}
+
+#[test]
+fn after_a_reported_collapse_the_run_continues_and_a_new_law_starts_the_detector_afresh() {
+    let sigma = (RHO / N as f64).sqrt();
+    let nu = PI * RHO / 4.0;
+    let g = (1.0 - 7.0 * nu / 16.0) / ((1.0 - nu) * (1.0 - nu));
+    let omega = 2.0 * N as f64 * sigma * g * PI.sqrt();
+    let mut sim = Simulation::new(&dense(0.1)).unwrap();
+    let out = sim.advance_collisions_bounded(u64::MAX, 50_000_000);
+    assert!(matches!(out, Outcome::Collapse(_)), "{out:?}");
+    // Continuing as it is, the collapse goes on: other disks of the group are one
+    // stall short of the limit, so the next report comes almost at once.
+    let mut cont = sim.clone();
+    let at = cont.collisions();
+    let again = cont.advance_collisions_bounded(u64::MAX, 50_000_000);
+    let Outcome::Collapse(c) = again else {
+        panic!("{again:?}")
+    };
+    assert!(cont.collisions() - at < c.burst as u64);
+    // Setting the law (even the same one) starts the detector afresh: the next
+    // report needs a whole new burst.
+    sim.set_restitution(Restitution::ContactVelocity(0.1), 0.0)
+        .unwrap();
+    let at = sim.collisions();
+    let again = sim.advance_collisions_bounded(u64::MAX, 50_000_000);
+    let Outcome::Collapse(c) = again else {
+        panic!("{again:?}")
+    };
+    assert!(sim.collisions() - at >= c.burst as u64);
+    // The TC model switched on here cures it: the gas runs on.
+    let at = sim.collisions();
+    sim.set_restitution(Restitution::ContactVelocity(0.1), 1e-3 / omega)
+        .unwrap();
+    assert_eq!(sim.advance_collisions(100_000), Outcome::Reached);
+    assert_eq!(sim.collisions(), at + 100_000);
+    assert_sane_after_collapse(&sim);
+}
+
+fn assert_sane_after_collapse(sim: &Simulation) {
+    let ratio = common::closest_pair_ratio(sim);
+    assert!(ratio >= 1.0 - 1e-9, "closest pair at {ratio}");
 }
 
 #[test]

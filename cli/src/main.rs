@@ -3,22 +3,7 @@
 //! its data, figures, pictures, animation and configurations into the scene's
 //! output folder.
 
-mod analysis;
-mod animation;
-mod colour;
-mod output;
-mod paper;
-mod picture;
-mod plan;
-mod plot;
-mod progress;
-mod results;
-mod sampling;
-mod scene_file;
-mod study;
-mod table;
-
-use progress::Progress;
+use granular_cli::{output, plan, plot, progress::Progress, scene_file, study, table};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;

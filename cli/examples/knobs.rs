@@ -1,17 +1,19 @@
 //! The speed/accuracy frontier of every knob that trades one for the other.
 //!
 //! ```text
-//! cargo run --release --example knobs [-- quick] [-- out=DIR]   # ~6 min (quick: ~1 min)
+//! cargo run --release -p granular-cli --example knobs [-- quick] [-- out=DIR]
 //! ```
-//! Prints one table per knob and writes `DIR/knobs.csv` (default `target/knobs`):
-//! one row per setting with its cost (wall seconds of the measured task, or
-//! collisions per second) and its error against the most accurate setting.
+//! (about 6 minutes; `quick` about 1.) Prints one table per knob and writes
+//! `DIR/knobs.csv` and `DIR/knobs.png` (default `target/knobs`): one row per setting
+//! with its cost (wall seconds of the measured task) and its error against the most
+//! accurate setting; the plot shows each knob's settings in the cost/error plane.
 //! Knobs: the precision of the state (f32 / f64 / double-double), the TC model's
 //! t_c in a clustering run, Monte Carlo bullets against the exact anti-percolation
 //! function, the sampling interval of the time series, and the cell size.
 
 use granular::observe::{self, sim as measure, MonteCarlo};
 use granular::{EngineOptions, Outcome, Precision, Restitution, Scene, Simulation};
+use granular_cli::plot::chart::{render, Axis, Legend, Panel, Series, Style};
 use std::fmt::Write as _;
 use std::time::Instant;
 
@@ -47,7 +49,66 @@ fn main() {
     std::fs::create_dir_all(&out).expect("output directory");
     let path = format!("{out}/knobs.csv");
     std::fs::write(&path, csv(&rows)).expect("write knobs.csv");
-    println!("wrote {path}");
+    let png = format!("{out}/knobs.png");
+    plot(&rows, std::path::Path::new(&png)).expect("write knobs.png");
+    println!("wrote {path} and {png}");
+}
+
+/// One panel per knob: each setting a point in the (cost, error) plane, log-log.
+/// Settings with no error (the references) cannot sit on a log axis and are named
+/// in the title instead. The cell-size panel plots its two costs, memory and time.
+fn plot(rows: &[Row], path: &std::path::Path) -> Result<(), String> {
+    let mut knobs: Vec<&str> = Vec::new();
+    for r in rows {
+        if !knobs.contains(&r.knob) {
+            knobs.push(r.knob);
+        }
+    }
+    let mut panels = Vec::new();
+    for knob in knobs {
+        let of: Vec<&Row> = rows.iter().filter(|r| r.knob == knob).collect();
+        let cells = knob.starts_with("cell size");
+        let reference: Vec<&str> = of
+            .iter()
+            .filter(|r| !cells && !(r.error > 0.0))
+            .map(|r| r.setting.as_str())
+            .collect();
+        let title = if reference.is_empty() {
+            knob.to_string()
+        } else {
+            format!("{knob}; reference: {}", reference.join(", "))
+        };
+        let mut p = if cells {
+            Panel::new(title, "bytes per disk", "seconds per collision")
+        } else {
+            Panel::new(
+                title,
+                format!("cost: {}", of[0].cost_unit),
+                format!("error: {}", of[0].error_unit),
+            )
+        };
+        p.x_axis = if cells { Axis::Linear } else { Axis::Log };
+        p.y_axis = if cells { Axis::Linear } else { Axis::Log };
+        p.legend = Legend::UpperRight;
+        for (k, r) in of.iter().enumerate() {
+            let point = if cells {
+                let bytes = r
+                    .extra
+                    .iter()
+                    .find(|e| e.0 == "bytes_per_disk")
+                    .map(|e| e.1);
+                bytes.map(|b| (b, r.cost))
+            } else {
+                (r.error > 0.0 && r.cost > 0.0).then_some((r.cost, r.error))
+            };
+            if let Some(pt) = point {
+                p.series
+                    .push(Series::new(r.setting.clone(), vec![pt], Style::Markers, k));
+            }
+        }
+        panels.push(p);
+    }
+    render(path, &panels, 2, 900, 620)
 }
 
 #[derive(Clone, Copy, PartialEq)]
