@@ -3,7 +3,7 @@
 //! ```text
 //! cargo run --release -p granular-cli --example knobs [-- quick] [-- out=DIR]
 //! ```
-//! (about 6 minutes; `quick` about 1.) Prints one table per knob and writes
+//! (about 2 minutes; `quick` under 1.) Prints one table per knob and writes
 //! `DIR/knobs.csv` and `DIR/knobs.png` (default `target/knobs`): one row per setting
 //! with its cost (wall seconds of the measured task) and its error against the most
 //! accurate setting; the plot shows each knob's settings in the cost/error plane.
@@ -87,8 +87,6 @@ fn plot(rows: &[Row], path: &std::path::Path) -> Result<(), String> {
                 format!("error: {}", of[0].error_unit),
             )
         };
-        p.x_axis = if cells { Axis::Linear } else { Axis::Log };
-        p.y_axis = if cells { Axis::Linear } else { Axis::Log };
         p.legend = Legend::UpperRight;
         for (k, r) in of.iter().enumerate() {
             let point = if cells {
@@ -106,8 +104,50 @@ fn plot(rows: &[Row], path: &std::path::Path) -> Result<(), String> {
                     .push(Series::new(r.setting.clone(), vec![pt], Style::Markers, k));
             }
         }
+        // Logarithmic only where the values span more than a decade or so.
+        let spread = |f: fn(&(f64, f64)) -> f64| {
+            let v: Vec<f64> = p
+                .series
+                .iter()
+                .flat_map(|s| s.points.iter().map(f))
+                .collect();
+            let (lo, hi) = v
+                .iter()
+                .fold((f64::INFINITY, 0.0f64), |a, &x| (a.0.min(x), a.1.max(x)));
+            hi / lo
+        };
+        p.x_axis = if spread(|q| q.0) > 20.0 {
+            Axis::Log
+        } else {
+            Axis::Linear
+        };
+        p.y_axis = if spread(|q| q.1) > 20.0 {
+            Axis::Log
+        } else {
+            Axis::Linear
+        };
         panels.push(p);
     }
+    // The precision's second trade: how long a trajectory stays within 1e-6 σ of
+    // the double-double reference.
+    let mut h = Panel::new(
+        "precision: horizon within 1e-6 sigma of double-double",
+        "cost: s per collision (N=9e4)",
+        "collisions per particle",
+    );
+    h.legend = Legend::UpperLeft;
+    for (k, r) in rows.iter().filter(|r| r.knob == "precision").enumerate() {
+        let horizon = r.extra.iter().find(|e| e.0 == "horizon_coll_per_particle");
+        if let Some(&(_, c)) = horizon.filter(|e| e.1.is_finite()) {
+            h.series.push(Series::new(
+                r.setting.clone(),
+                vec![(r.cost, c)],
+                Style::Markers,
+                k,
+            ));
+        }
+    }
+    panels.insert(1, h);
     render(path, &panels, 2, 900, 620)
 }
 
@@ -628,6 +668,10 @@ fn sampling(size: Size) -> Vec<Row> {
             let m2_i = a.2 + w * (b.2 - a.2);
             worst = worst.max((e_i - e).abs() / e);
             worst_m2 = worst_m2.max((m2_i - m2).abs() / m2);
+        }
+        if factor == 1 {
+            // The finest series is the reference (the interpolation's rounding aside).
+            (worst, worst_m2) = (0.0, 0.0);
         }
         rows.push(Row {
             knob: "time-series sampling interval (paper cooling)",
