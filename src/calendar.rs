@@ -278,12 +278,19 @@ impl<K: Real> Calendar<K> {
         Some(self.current[self.front].1 as usize)
     }
 
-    /// The next four disks after the first in the current bucket, for
-    /// prefetching; `u32::MAX` where there is none.
+    /// The disk `k` events after the first in the current bucket, for prefetching;
+    /// `u32::MAX` if there is none.
     #[inline(always)]
-    pub fn upcoming(&self) -> [u32; 4] {
-        let at = |k: usize| self.current.get(self.front + k).map(|e| e.1).unwrap_or(NIL);
-        [at(1), at(2), at(3), at(4)]
+    pub fn upcoming(&self, k: usize) -> u32 {
+        self.current.get(self.front + k).map_or(NIL, |e| e.1)
+    }
+
+    /// A cache hint for disk i's entry (read when the disk is rescheduled).
+    #[inline(always)]
+    pub fn prefetch_entry(&self, i: usize) {
+        if let Some(e) = self.e.get(i) {
+            crate::engine::prefetch(e);
+        }
     }
 
     /// Moves overflow events that now fall within the ring into it.

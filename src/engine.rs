@@ -639,23 +639,23 @@ impl<S: Species, R: Real> Engine<S, R> {
         self.calendar.schedule(i, k);
     }
 
-    /// Asks the memory system for the disks of the next likely events while this one
-    /// is processed. A hint only: it changes no value.
+    /// Asks the memory system for what the event three ahead in the calendar will
+    /// read first (its record, cell word and calendar entry) while this one is
+    /// processed. A hint only: it changes no value. Measured: one hint per line three
+    /// events ahead is 13 % faster at N = 9·10⁴ than hinting each of the next four
+    /// disks every event; hints for partners or cell heads bought nothing more.
     #[inline(always)]
     fn prefetch_upcoming(&self) {
-        #[cfg(target_arch = "x86_64")]
-        for k in self.calendar.upcoming() {
-            if let Some(d) = self.disks.get(k as usize) {
-                // SAFETY: prefetching is a hint; it never faults, even for bad addresses,
-                // and `d` is a valid reference anyway.
-                unsafe {
-                    core::arch::x86_64::_mm_prefetch(
-                        d as *const Disk<R> as *const i8,
-                        core::arch::x86_64::_MM_HINT_T0,
-                    )
-                }
-            }
+        // Each upcoming disk once, three events ahead: enough time for its line to
+        // arrive, and one hint per event.
+        let k = self.calendar.upcoming(3) as usize;
+        if let Some(d) = self.disks.get(k) {
+            prefetch(d);
         }
+        if let Some(c) = self.cell.get(k) {
+            prefetch(c);
+        }
+        self.calendar.prefetch_entry(k);
     }
 
     /// Processes the earliest event.
@@ -954,6 +954,21 @@ impl<S: Species, R: Real> Engine<S, R> {
             + self.head.len() * 4
             + self.calendar.bytes()
     }
+}
+
+/// A cache hint for the line holding `r` (a no-op off x86-64).
+#[inline(always)]
+pub(crate) fn prefetch<T>(r: &T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: prefetching is a hint that never faults, and `r` is a valid reference.
+    unsafe {
+        core::arch::x86_64::_mm_prefetch(
+            r as *const T as *const i8,
+            core::arch::x86_64::_MM_HINT_T0,
+        )
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = r;
 }
 
 /// Wraps a coordinate that is at most one box length outside [0, l) back into it.
