@@ -645,17 +645,24 @@ fn sampling(size: Size) -> Vec<Row> {
         }
         (t0.elapsed().as_secs_f64(), out)
     };
-    let (unsampled, _) = {
+    // Medians of three: the overhead of sparse sampling is a few per cent, within the
+    // noise of a single run.
+    let unsampled = median3(|| {
         let mut s = Simulation::new(&Scene::paper(2007)).unwrap();
         let t0 = Instant::now();
         s.advance_collisions(total);
-        (t0.elapsed().as_secs_f64(), ())
-    };
+        t0.elapsed().as_secs_f64()
+    });
     let (_, fine) = run(finest);
     let mut rows = Vec::new();
     for factor in [1u64, 3, 10, 30, 100] {
         let every = finest * factor;
-        let (wall, coarse) = run(every);
+        let mut coarse = Vec::new();
+        let wall = median3(|| {
+            let (w, c) = run(every);
+            coarse = c;
+            w
+        });
         let mut worst: f64 = 0.0;
         let mut worst_m2: f64 = 0.0;
         for &(c, e, m2) in &fine {
