@@ -1,5 +1,7 @@
 //! The event loop: lazy disk states, one prediction per disk, a cell list and the
-//! calendar, processed in exact time order.
+//! calendar, processed in exact time order. Generic over the species `S` (mono- or
+//! polydisperse) and the scalar `R` of the state (f64, f32 or double-double), each
+//! combination compiled on its own.
 //!
 //! Invariants (each one is what makes a rule below safe):
 //! - A disk's stored state (x, v) is valid at its own time `t`, the time of its last
