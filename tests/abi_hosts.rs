@@ -35,6 +35,22 @@ fn driver_scene() -> Scene {
         .restitution(Restitution::MomentumExchange(0.9))
 }
 
+/// The state hash the Rust API gives after the drivers' run with the state in f32
+/// (`bits` = 32) or double-double (128).
+fn expected_hash_in(bits: u32) -> String {
+    let p = match bits {
+        32 => granular::Precision::F32,
+        128 => granular::Precision::DoubleDouble,
+        _ => granular::Precision::F64,
+    };
+    let mut sim = Simulation::new(&driver_scene().precision(p)).expect("valid scene");
+    assert_eq!(
+        sim.advance_collisions(COLLISIONS),
+        granular::Outcome::Reached
+    );
+    format!("{:016x}", sim.state_hash())
+}
+
 /// The state hash the Rust API gives after the drivers' run.
 fn expected_hash() -> &'static str {
     static H: OnceLock<String> = OnceLock::new();
@@ -231,6 +247,24 @@ fn check_host(compiler: &str, flags: &[&str], sources: &[&str], name: &str) {
                 hash, want,
                 "{name} ({link:?} library, {args:?}) printed another state hash than the \
                  Rust API:\n{text}"
+            );
+        }
+        // The other precisions, chunked and through a checkpoint.
+        for bits in [32, 128] {
+            let b = bits.to_string();
+            let args = [
+                "--precision",
+                &b,
+                "--chunks",
+                "3",
+                "--checkpoint-after",
+                "1",
+            ];
+            let (hash, _, text) = drive(&exe, &args, None);
+            assert_eq!(
+                hash,
+                expected_hash_in(bits),
+                "{name} ({link:?} library, {bits}-bit state):\n{text}"
             );
         }
     }

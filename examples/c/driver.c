@@ -6,7 +6,7 @@
  * several advance calls. Prints time, collision count, E/E0 and the state hash
  * (which is the same bits for every host, chunking and checkpoint/restore).
  *
- *   driver [--chunks K] [--checkpoint-after J] [--collisions C]
+ *   driver [--chunks K] [--checkpoint-after J] [--collisions C] [--precision B]
  *     --chunks K            split the collisions into K advance calls (default 4)
  *     --checkpoint-after J  after chunk J, checkpoint to a buffer, destroy the
  *                           simulation and restore it from the buffer
@@ -94,6 +94,7 @@ static void observables(const GrSimulation *sim) {
 
 int main(int argc, char **argv) {
     uint64_t chunks = 4, total = 100000, checkpoint_after = 0, done = 0, k;
+    int32_t precision = GR_PRECISION_F64;
     GrScene *scene = NULL;
     GrSimulation *sim = NULL;
     char label[32];
@@ -109,8 +110,12 @@ int main(int argc, char **argv) {
             checkpoint_after = v;
         } else if (strcmp(argv[i], "--collisions") == 0) {
             total = v;
+        } else if (strcmp(argv[i], "--precision") == 0) {
+            precision = (int32_t)v; /* 32, 64 or 128 bits; the library checks it */
         } else {
-            fprintf(stderr, "usage: %s [--chunks K] [--checkpoint-after J] [--collisions C]\n",
+            fprintf(stderr,
+                    "usage: %s [--chunks K] [--checkpoint-after J] [--collisions C] "
+                    "[--precision 32|64|128]\n",
                     argv[0]);
             return 2;
         }
@@ -129,6 +134,7 @@ int main(int argc, char **argv) {
     check(gr_scene_set_thermalise(scene, 5.0), "gr_scene_set_thermalise");
     check(gr_scene_set_restitution(scene, GR_LAW_MOMENTUM_EXCHANGE, 0.9),
           "gr_scene_set_restitution");
+    check(gr_scene_set_precision(scene, precision), "gr_scene_set_precision");
     check(gr_simulation_new(scene, &sim), "gr_simulation_new");
     gr_scene_destroy(scene);
     report(sim, "start");

@@ -4,7 +4,7 @@
 // thermalised for 5 collisions per particle, then 100000 collisions in several
 // advance calls; prints time, collision count, E/E0 and the state hash.
 //
-//   driver [--chunks K] [--checkpoint-after J] [--collisions C]
+//   driver [--chunks K] [--checkpoint-after J] [--collisions C] [--precision B]
 //
 // Build (see bindings/README.md):
 //   c++ -std=c++17 -Ibindings/cpp examples/cpp/driver.cpp
@@ -26,6 +26,7 @@ static void report(const granular::Simulation &sim, const std::string &label) {
 
 int main(int argc, char **argv) {
     std::uint64_t chunks = 4, total = 100000, checkpoint_after = 0;
+    auto precision = granular::Precision::F64;
     for (int i = 1; i < argc; i += 2) {
         if (i + 1 >= argc) {
             std::fprintf(stderr, "%s: option %s needs a value\n", argv[0], argv[i]);
@@ -38,6 +39,9 @@ int main(int argc, char **argv) {
             checkpoint_after = v;
         } else if (std::strcmp(argv[i], "--collisions") == 0) {
             total = v;
+        } else if (std::strcmp(argv[i], "--precision") == 0) {
+            // 32, 64 or 128 bits; the library checks the value.
+            precision = static_cast<granular::Precision>(static_cast<std::int32_t>(v));
         } else {
             std::fprintf(stderr,
                          "usage: %s [--chunks K] [--checkpoint-after J] [--collisions C]\n",
@@ -53,6 +57,7 @@ int main(int argc, char **argv) {
 
         auto scene = granular::Scene::lattice(2500, 0.25);
         scene.seed(42).thermalise(5.0).restitution(granular::Law::MomentumExchange, 0.9);
+        scene.precision(precision);
         granular::Simulation sim(scene);
         report(sim, "start");
 

@@ -4,7 +4,7 @@
 !> thermalised for 5 collisions per particle, then 100000 collisions in several
 !> advance calls; prints time, collision count, E/E0 and the state hash.
 !>
-!>   driver [--chunks K] [--checkpoint-after J] [--collisions C]
+!>   driver [--chunks K] [--checkpoint-after J] [--collisions C] [--precision B]
 !>
 !> Build (see bindings/README.md):
 !>   gfortran -std=f2008 bindings/fortran/granular.f90 examples/fortran/driver.f90 \
@@ -24,10 +24,12 @@ program driver
   real(c_double) :: t, e, e0
   integer(c_int64_t) :: ncol, hash
   integer :: i, nargs, ios
+  integer(c_int32_t) :: precision
 
   chunks = 4
   total = 100000
   checkpoint_after = 0
+  precision = GR_PRECISION_F64
   nargs = command_argument_count()
   i = 1
   do while (i <= nargs)
@@ -47,6 +49,10 @@ program driver
      case ('--collisions')
         read (val, *, iostat=ios) total
         if (ios /= 0) stop 2
+     case ('--precision')
+        ! 32, 64 or 128 bits; the library checks the value.
+        read (val, *, iostat=ios) precision
+        if (ios /= 0) stop 2
      case default
         write (*, '(a)') 'usage: driver [--chunks K] [--checkpoint-after J] [--collisions C]'
         stop 2
@@ -63,6 +69,7 @@ program driver
   call check(gr_scene_set_thermalise(scene, 5.0_c_double, message), 'gr_scene_set_thermalise')
   call check(gr_scene_set_restitution(scene, GR_LAW_MOMENTUM_EXCHANGE, 0.9_c_double, message), &
        'gr_scene_set_restitution')
+  call check(gr_scene_set_precision(scene, precision, message), 'gr_scene_set_precision')
   call check(gr_simulation_new(sim, scene, message), 'gr_simulation_new')
   call gr_scene_destroy(scene)
   call report('start')
