@@ -7,7 +7,8 @@
 //! and states held in f32 and in double-double.
 //! The advance_to targets are chosen so that ≥ 5000 collisions happen (asserted).
 
-use granular::{Outcome, Precision, Restitution, Scene, Simulation, Sizes};
+mod common;
+use granular::{Outcome, Precision, Restitution, Scene, Simulation};
 
 const N: usize = 2000;
 
@@ -24,16 +25,8 @@ fn inelastic_tc() -> Scene {
 }
 
 fn polydisperse() -> Scene {
-    let sigma = 0.012;
-    let diameters: Vec<f64> = (0..N)
-        .map(|i| if i % 2 == 0 { sigma } else { 1.4 * sigma })
-        .collect();
-    let masses: Vec<f64> = diameters
-        .iter()
-        .map(|d| (d / sigma) * (d / sigma))
-        .collect();
     Scene::lattice(N, 0.25)
-        .sizes(Sizes::PerDisk { diameters, masses })
+        .sizes(common::bidisperse(N, 0.012))
         .seed(12)
         .thermalise(2.0)
         .restitution(Restitution::MomentumExchange(0.95))

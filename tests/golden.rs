@@ -8,7 +8,8 @@
 //! tests still pass), re-accept with `INSTA_UPDATE=always cargo test --test golden`
 //! (or `cargo insta review`).
 
-use granular::{Precision, Restitution, Scene, Simulation, Sizes};
+mod common;
+use granular::{Precision, Restitution, Scene, Simulation};
 use std::fmt::Write;
 
 const COLLISIONS: u64 = 20_000;
@@ -69,17 +70,8 @@ fn golden_tc_model_dense() {
 #[test]
 fn golden_polydisperse() {
     const N: usize = 1000;
-    let sigma = 0.015;
-    let diameters: Vec<f64> = (0..N)
-        .map(|i| if i % 2 == 0 { sigma } else { 1.4 * sigma })
-        .collect();
-    // Masses proportional to the area.
-    let masses: Vec<f64> = diameters
-        .iter()
-        .map(|d| (d / sigma) * (d / sigma))
-        .collect();
     let scene = Scene::lattice(N, 0.25)
-        .sizes(Sizes::PerDisk { diameters, masses })
+        .sizes(common::bidisperse(N, 0.015))
         .seed(1)
         .thermalise(2.0)
         .restitution(Restitution::MomentumExchange(0.9));

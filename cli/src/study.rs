@@ -19,6 +19,28 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Per-disk colour values and their scale and label.
+/// The configuration drawn to scale, coloured as asked (pictures and frames alike).
+fn draw(
+    snap: &Snapshot,
+    colour: Colour,
+    title: &str,
+    pixels: u32,
+) -> Result<picture::Image, String> {
+    let (values, scale, label) = colouring(snap, colour)?;
+    picture::render(
+        &picture::Scene {
+            positions: &snap.positions,
+            diameters: &snap.diameters,
+            box_size: snap.box_size,
+            values: &values,
+            scale,
+            title,
+            bar_label: label,
+        },
+        pixels,
+    )
+}
+
 fn colouring(snap: &Snapshot, colour: Colour) -> Result<(Vec<f64>, Scale, &'static str), String> {
     Ok(match colour {
         // Close-packed clusters reach ρ* ≈ 1; the fixed scale keeps frames comparable.
@@ -90,20 +112,7 @@ impl Looker<'_> {
             let snap = snap.as_ref().expect("taken for samples");
             let result = analysis::analyse(sim, snap, plan, start)?;
             if let Some(p) = o.pictures {
-                let (values, scale, label) = colouring(snap, p.colour)?;
-                let title = caption(plan, &at);
-                let img = picture::render(
-                    &picture::Scene {
-                        positions: &snap.positions,
-                        diameters: &snap.diameters,
-                        box_size: snap.box_size,
-                        values: &values,
-                        scale,
-                        title: &title,
-                        bar_label: label,
-                    },
-                    p.pixels,
-                )?;
+                let img = draw(snap, p.colour, &caption(plan, &at), p.pixels)?;
                 let path = self
                     .dir
                     .join(format!("config_ncol{:010}.png", at.collisions));
@@ -126,7 +135,6 @@ impl Looker<'_> {
         if marks.frame {
             if let (Some(anim), Some(a)) = (self.animation.as_mut(), o.animation) {
                 let snap = snap.as_ref().expect("taken for frames");
-                let (values, scale, label) = colouring(snap, a.colour)?;
                 let title = format!(
                     "{}  N_col = {}  E/E0 = {:.3} %  τ = {:.0}",
                     law(plan),
@@ -134,18 +142,7 @@ impl Looker<'_> {
                     100.0 * at.energy,
                     at.tau
                 );
-                let img = picture::render(
-                    &picture::Scene {
-                        positions: &snap.positions,
-                        diameters: &snap.diameters,
-                        box_size: snap.box_size,
-                        values: &values,
-                        scale,
-                        title: &title,
-                        bar_label: label,
-                    },
-                    a.pixels,
-                )?;
+                let img = draw(snap, a.colour, &title, a.pixels)?;
                 anim.push(&img)?;
             }
         }
