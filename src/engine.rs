@@ -33,8 +33,9 @@ use alloc::vec;
 use alloc::vec::Vec;
 
 pub(crate) const NONE: u32 = u32::MAX;
-/// Disk indices share a u32 with a 4-bit periodic-image code.
-pub(crate) const MAX_DISKS: usize = (1 << 28) - 2;
+/// The most disks a scene may hold: disk indices share a u32 with a 4-bit
+/// periodic-image code.
+pub const MAX_DISKS: usize = (1 << 28) - 2;
 
 /// Everything the event loop reads of a disk, in one 64-byte cache line: the lazy
 /// state (position and velocity valid at time `t`), its prediction, its collision

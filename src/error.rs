@@ -177,9 +177,6 @@ impl fmt::Display for CheckpointError {
     }
 }
 
-#[cfg(feature = "std")]
-impl std::error::Error for SceneError {}
-#[cfg(feature = "std")]
-impl std::error::Error for AdvanceError {}
-#[cfg(feature = "std")]
-impl std::error::Error for CheckpointError {}
+impl core::error::Error for SceneError {}
+impl core::error::Error for AdvanceError {}
+impl core::error::Error for CheckpointError {}

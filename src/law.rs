@@ -39,6 +39,12 @@ impl Restitution {
         }
     }
 
+    /// Checks the law together with a TC model duration `tc` (≥ 0, 0 = off), as a
+    /// scene does: the same typed errors, without building anything.
+    pub fn validate_with_tc(&self, tc: f64) -> Result<(), SceneError> {
+        Law::new(*self, tc).map(|_| ())
+    }
+
     pub(crate) fn validate(&self) -> Result<(), SceneError> {
         match *self {
             Restitution::Elastic => Ok(()),

@@ -23,6 +23,9 @@
 //! - [`Simulation`]: the public handle; `checkpoint`, `hash`: persistence and golden tests;
 //! - `real`: the state's scalar (f64, f32 or double-double), a compile-time parameter;
 //! - `random`, `math`: the only sources of randomness and floating-point functions.
+//!
+//! The C ABI (`libgranular.a`, `libgranular.so`, `include/granular.h`) is the
+//! workspace crate `capi/`, which wraps this one; the main job is `cli/`.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 // `!(x < y)` is deliberate where a NaN must take the "no" branch.
@@ -47,12 +50,10 @@ mod simulation;
 mod slots;
 mod species;
 
-#[cfg(feature = "std")]
-pub mod ffi;
 pub mod observe;
 
 pub use checkpoint::FORMAT_VERSION as CHECKPOINT_VERSION;
-pub use engine::{CollapseInfo, Counters, Event, Outcome};
+pub use engine::{CollapseInfo, Counters, Event, Outcome, MAX_DISKS};
 pub use error::{AdvanceError, CheckpointError, SceneError};
 pub use law::Restitution;
 pub use real::Precision;

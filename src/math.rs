@@ -1,8 +1,8 @@
 //! The only floating-point functions the trajectory may use.
 //!
 //! Determinism rule: the trajectory uses +, −, ×, ÷ and √ only, all correctly
-//! rounded in IEEE 754. `sqrt` is the hardware instruction under `std` and
-//! `libm::sqrt` without it; both are correctly rounded, so the bits agree.
+//! rounded in IEEE 754. `sqrt` is the hardware instruction, through std or
+//! through libm's `arch` feature without it; correctly rounded, so the bits agree.
 //! Transcendentals (used only when sampling initial velocities) always come
 //! from `libm`, never from the platform's math library.
 

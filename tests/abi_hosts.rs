@@ -5,7 +5,7 @@
 //! programs (and the others) must run clean under valgrind; a C host must build with
 //! `cc host.c $(pkg-config --cflags --libs granular)`.
 //!
-//! The library is built once by a nested `cargo rustc --release --lib` in
+//! The library is built once by a nested `cargo rustc --release --lib -p granular-c` in
 //! `target/abi` (the outer `cargo test` holds the main target directory). A missing
 //! compiler, valgrind or pkg-config makes a test print a loud SKIP and pass, unless
 //! `GRANULAR_REQUIRE_HOSTS=1` (set by .ci/run), which makes it fail.
@@ -120,7 +120,14 @@ fn lib() -> &'static Lib {
     LIB.get_or_init(|| {
         let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
         let out = run(Command::new(cargo)
-            .args(["rustc", "--release", "--lib", "--target-dir"])
+            .args([
+                "rustc",
+                "--release",
+                "--lib",
+                "-p",
+                "granular-c",
+                "--target-dir",
+            ])
             .arg(abi_dir())
             .args(["--", "--print", "native-static-libs"])
             .current_dir(root()));

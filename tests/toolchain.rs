@@ -8,27 +8,50 @@ mod golden_hash;
 
 fn cargo(args: &[&str]) -> std::process::Output {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    // A separate target directory: the outer `cargo test` holds the main one.
-    Command::new(cargo)
-        .args(args)
-        .args([
+    let mut cmd = Command::new(cargo);
+    cmd.args(args);
+    if args[0] != "tree" {
+        // A separate target directory: the outer `cargo test` holds the main one.
+        cmd.args([
             "--target-dir",
             concat!(env!("CARGO_MANIFEST_DIR"), "/target/nested"),
-        ])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        ]);
+    }
+    cmd.current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("cargo runs")
 }
 
 #[test]
 fn core_builds_without_std() {
-    // rlib only: a no_std staticlib/cdylib would need a panic handler and allocator.
-    let out = cargo(&[
-        "rustc",
-        "--lib",
+    // `cargo build --no-default-features` at the workspace root builds the core, the
+    // C ABI and the CLI in one build, whose features unify: the core must come out
+    // of it without `std`. The resolution shows that without compiling the CLI ...
+    let tree = cargo(&[
+        "tree",
         "--no-default-features",
-        "--crate-type",
-        "rlib",
+        "-e",
+        "features",
+        "-i",
+        "granular",
+    ]);
+    let tree_text = String::from_utf8_lossy(&tree.stdout);
+    assert!(
+        tree.status.success() && tree_text.starts_with("granular v"),
+        "cargo tree failed:\n{}",
+        String::from_utf8_lossy(&tree.stderr)
+    );
+    assert!(
+        !tree_text.contains("granular feature \"std\""),
+        "`cargo build --no-default-features` would build the core with std:\n{tree_text}"
+    );
+    // ... and the core itself compiles as `no_std` (`#![no_std]` without the feature).
+    let out = cargo(&[
+        "build",
+        "--lib",
+        "-p",
+        "granular",
+        "--no-default-features",
         "--quiet",
     ]);
     assert!(

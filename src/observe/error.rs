@@ -120,8 +120,7 @@ impl fmt::Display for ObserveError {
     }
 }
 
-#[cfg(feature = "std")]
-impl std::error::Error for ObserveError {}
+impl core::error::Error for ObserveError {}
 
 /// `Ok` if `value` is finite and `ok` holds, else [`ObserveError::InvalidParameter`].
 pub(crate) fn check(

@@ -1,23 +1,11 @@
-//! Unit tests of the boundary machinery (the ABI itself is tested from outside in
-//! tests/abi_*.rs).
+//! The boundary machinery: panics caught and turned into statuses, poisoned handles.
 
-use super::error::Report;
-use super::guard::{guard, with_sim_mut};
-use super::simulation::{into_handle, GrSimulation};
-use super::*;
-use crate::{Scene, Simulation};
-
-fn message() -> String {
-    let mut buf = vec![0 as std::ffi::c_char; 1024];
-    let mut w = 0usize;
-    // SAFETY: a 1024-byte buffer and a valid `written`.
-    let st = unsafe { gr_last_error_message(buf.as_mut_ptr(), buf.len(), &mut w) };
-    assert_eq!(st, GR_OK);
-    // SAFETY: the call wrote a NUL-terminated string.
-    unsafe { std::ffi::CStr::from_ptr(buf.as_ptr()) }
-        .to_string_lossy()
-        .into_owned()
-}
+use super::support::message;
+use crate::error::Report;
+use crate::guard::{guard, with_sim_mut};
+use crate::simulation::{into_handle, GrSimulation};
+use crate::*;
+use granular_core::{Scene, Simulation};
 
 #[test]
 fn a_panic_becomes_an_internal_error_with_a_message() {

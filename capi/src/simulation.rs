@@ -4,7 +4,7 @@ use super::error::{outcome, scene_error, Report};
 use super::guard::{guard, put, require, sim_ref, with_sim, with_sim_mut};
 use super::scene::{clear_out, law, GrScene};
 use super::status::*;
-use crate::{CollapseInfo, Event, Outcome, Restitution, Simulation};
+use granular_core::{CollapseInfo, Event, Outcome, Restitution, Simulation};
 
 /// A running simulation (opaque). Create it with `gr_simulation_new`,
 /// `gr_simulation_clone` or `gr_restore`; release it with `gr_simulation_destroy`.

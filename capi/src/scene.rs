@@ -4,7 +4,9 @@ use super::error::{scene_error, Report};
 use super::guard::{finite, guard, input, put, sim_ref};
 use super::simulation::GrSimulation;
 use super::status::*;
-use crate::{Arrangement, EngineOptions, Initial, Precision, Restitution, Scene, Sizes, State};
+use granular_core::{
+    Arrangement, EngineOptions, Initial, Precision, Restitution, Scene, Sizes, State,
+};
 
 /// A scene being built (opaque). Create it with `gr_scene_new_lattice` or
 /// `gr_scene_new_given`, adjust it with the `gr_scene_set_*` calls, turn it into a
@@ -57,7 +59,7 @@ impl GrScene {
             Some(Size::Density(rho)) => {
                 // As the engine computes σ for a density-sized lattice.
                 let area = self.box_size[0] * self.box_size[1];
-                Ok(crate::math::sqrt(rho * area / n as f64))
+                Ok((rho * area / n as f64).sqrt())
             }
             None => Err(Report::invalid(
                 "the scene has no disk size: call gr_scene_set_diameter, \
@@ -148,7 +150,7 @@ pub(crate) fn law(model: i32, value: f64, tc: f64) -> Result<Restitution, Report
             )))
         }
     };
-    crate::law::Law::new(r, tc).map_err(|e| scene_error(&e))?;
+    r.validate_with_tc(tc).map_err(|e| scene_error(&e))?;
     Ok(r)
 }
 
@@ -174,12 +176,12 @@ fn non_negative(name: &str, x: f64) -> Result<f64, Report> {
 
 fn check_n(n: usize) -> Result<usize, Report> {
     if n == 0 {
-        return Err(scene_error(&crate::SceneError::NoDisks));
+        return Err(scene_error(&granular_core::SceneError::NoDisks));
     }
-    if n > crate::engine::MAX_DISKS {
-        return Err(scene_error(&crate::SceneError::TooManyDisks {
+    if n > granular_core::MAX_DISKS {
+        return Err(scene_error(&granular_core::SceneError::TooManyDisks {
             n,
-            max: crate::engine::MAX_DISKS,
+            max: granular_core::MAX_DISKS,
         }));
     }
     Ok(n)

@@ -1,4 +1,4 @@
-//! The observables and cluster metrics of `crate::observe` over the C ABI.
+//! The observables and cluster metrics of `granular_core::observe` over the C ABI.
 //!
 //! Every metric is offered on a simulation handle (`gr_observe_<metric>`: the
 //! configuration at its observation time, as `observe::sim` sees it; the trajectory
@@ -17,7 +17,7 @@
 use super::error::Report;
 use super::guard::{guard, input, output, put, require, sim_ref, with_sim};
 use super::simulation::GrSimulation;
-use crate::observe::{
+use granular_core::observe::{
     self, sim::Snapshot, CentralDisk, Clusters, Disks, MonteCarlo, ObserveError, PerDisk, Sample,
     TauConvention,
 };

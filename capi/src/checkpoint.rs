@@ -4,7 +4,7 @@ use super::error::{checkpoint_error, Report};
 use super::guard::{guard, input, output, with_sim};
 use super::scene::clear_out;
 use super::simulation::{into_handle, GrSimulation};
-use crate::Simulation;
+use granular_core::Simulation;
 
 /// Writes the whole state as checkpoint bytes (versioned, little-endian,
 /// checksummed) into `buf`; `gr_restore` rebuilds a simulation that continues

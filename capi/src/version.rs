@@ -32,7 +32,7 @@ const _: () = assert!(
     GR_VERSION_MAJOR == parse_u32(env!("CARGO_PKG_VERSION_MAJOR"))
         && GR_VERSION_MINOR == parse_u32(env!("CARGO_PKG_VERSION_MINOR"))
         && GR_VERSION_PATCH == parse_u32(env!("CARGO_PKG_VERSION_PATCH")),
-    "update GR_VERSION_* in src/ffi/version.rs (and regenerate include/granular.h)"
+    "update GR_VERSION_* in capi/src/version.rs (and regenerate include/granular.h)"
 );
 
 static VERSION: &str = concat!(env!("CARGO_PKG_VERSION"), "\0");

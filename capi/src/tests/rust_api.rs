@@ -1,11 +1,9 @@
 //! The C ABI called from Rust: pinned status values, the message and buffer
 //! conventions, and the same bits as the Rust API for every way of building a scene.
 
-#[path = "common/ffi.rs"]
-mod ffi_common;
-use ffi_common::{message, ok};
-use granular::ffi::*;
-use granular::{
+use super::support::{message, ok};
+use crate::*;
+use granular_core::{
     Arrangement, EngineOptions, Event, Outcome, Restitution, Scene, Simulation, Sizes, State,
 };
 use std::ffi::CStr;
@@ -388,7 +386,7 @@ fn per_disk_masses_on_a_density_lattice_keep_the_engines_sigma() {
 
 #[test]
 fn the_precision_of_the_state_is_chosen_and_reported_over_the_abi() {
-    use granular::Precision;
+    use granular_core::Precision;
     for (code, p) in [
         (GR_PRECISION_F32, Precision::F32),
         (GR_PRECISION_F64, Precision::F64),
@@ -420,4 +418,33 @@ fn the_precision_of_the_state_is_chosen_and_reported_over_the_abi() {
         );
         gr_scene_destroy(s);
     }
+}
+
+/// The runtime version queries agree with the committed header's macros.
+#[test]
+fn version_queries_match_the_header() {
+    let h = include_str!("../../../include/granular.h");
+    let define = |name: &str| -> String {
+        h.lines()
+            .find_map(|l| {
+                let mut w = l.split_whitespace();
+                (w.next() == Some("#define") && w.next() == Some(name))
+                    .then(|| w.next().unwrap_or("").to_string())
+            })
+            .unwrap_or_else(|| panic!("{name} is not defined in include/granular.h"))
+    };
+    let v = unsafe { CStr::from_ptr(gr_version()) };
+    let macros = format!(
+        "{}.{}.{}",
+        define("GR_VERSION_MAJOR"),
+        define("GR_VERSION_MINOR"),
+        define("GR_VERSION_PATCH")
+    );
+    assert_eq!(v.to_str().unwrap(), macros);
+    assert_eq!(v.to_str().unwrap(), env!("CARGO_PKG_VERSION"));
+    let abi: u32 = define("GR_ABI_VERSION").parse().unwrap();
+    assert_eq!(gr_abi_version(), abi);
+    assert_eq!(GR_ABI_VERSION, abi);
+    assert_eq!(gr_check_abi(abi), GR_OK);
+    assert_eq!(gr_check_abi(abi + 1), GR_ERR_ABI_MISMATCH);
 }

@@ -5,8 +5,8 @@
 //! report the documented status: a proper prefix is truncated, a changed format
 //! version is unsupported, anything else is corrupt.
 
-use granular::ffi::*;
-use granular::{Restitution, Scene, Simulation, Sizes};
+use crate::*;
+use granular_core::{Restitution, Scene, Simulation, Sizes};
 
 /// A small deterministic generator (xorshift64*).
 struct Rng(u64);

@@ -1,11 +1,11 @@
 //! Helpers for the tests that call the C ABI from Rust.
 
-use granular::ffi::{gr_last_error_message, GR_OK};
+use crate::{gr_last_error_message, GR_OK};
 use std::ffi::{c_char, CStr};
 use std::ptr::null_mut;
 
 /// The calling thread's last error message, through the ABI's size-query convention.
-pub fn message() -> String {
+pub(crate) fn message() -> String {
     let mut n = 0usize;
     assert_eq!(
         unsafe { gr_last_error_message(null_mut(), 0, &mut n) },
@@ -22,6 +22,6 @@ pub fn message() -> String {
 }
 
 /// Asserts a call succeeded, showing the library's message otherwise.
-pub fn ok(st: i32) {
+pub(crate) fn ok(st: i32) {
     assert_eq!(st, GR_OK, "status {st}: {}", message());
 }

@@ -1,14 +1,12 @@
 //! The observables over the C ABI: every `gr_observe_*` / `gr_clusters_*` entry
-//! point gives exactly the numbers of `granular::observe` (bitwise for doubles), on a
+//! point gives exactly the numbers of `granular_core::observe` (bitwise for doubles), on a
 //! thermalised simulation and on host arrays; bad input gives the documented status
 //! with a message and leaves the handle usable.
 
-#[path = "common/ffi.rs"]
-mod ffi_common;
-use ffi_common::{message, ok};
-use granular::ffi::*;
-use granular::observe::{self, sim::Snapshot, CentralDisk, MonteCarlo, TauConvention};
-use granular::{Outcome, Restitution, Scene, Simulation};
+use super::support::{message, ok};
+use crate::*;
+use granular_core::observe::{self, sim::Snapshot, CentralDisk, MonteCarlo, TauConvention};
+use granular_core::{Outcome, Restitution, Scene, Simulation};
 
 use std::ptr::{null, null_mut};
 

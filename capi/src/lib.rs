@@ -1,5 +1,10 @@
-//! The stable C ABI of libgranular (`include/granular.h`, generated from this module
+//! The stable C ABI of libgranular (`include/granular.h`, generated from this crate
 //! by cbindgen; see `cbindgen.toml`).
+//!
+//! A crate of its own, named `granular` so that it builds `libgranular.a` and
+//! `libgranular.so`: it needs `std` (panics are caught at the boundary, error messages
+//! are kept per thread), while the core crate it wraps (`granular_core` here, the
+//! package `granular` one directory up) needs only `alloc`.
 //!
 //! # Conventions
 //!
@@ -37,7 +42,9 @@
 //! message, error-to-status mapping), `guard` (panic catching and pointer checks),
 //! `scene` (the builder), `simulation` (create, step, advance, the collision law),
 //! `state` (getters and state arrays), `checkpoint` (checkpoint and restore), and
-//! `observe` (the observables and cluster metrics of `crate::observe`).
+//! `observe` (the observables and cluster metrics of `granular_core::observe`).
+
+#![warn(missing_docs)]
 
 // The order of these declarations is the order of the header's functions.
 mod version;

@@ -1,7 +1,7 @@
 //! The thread-local last-error message and the mapping of Rust errors to statuses.
 
 use super::status::*;
-use crate::{CheckpointError, CollapseInfo, Outcome, SceneError};
+use granular_core::{CheckpointError, CollapseInfo, Outcome, SceneError};
 use std::cell::RefCell;
 use std::ffi::c_char;
 

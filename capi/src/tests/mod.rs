@@ -1,0 +1,14 @@
+//! The C ABI called from Rust, as unit tests of this crate (it builds no rlib, so
+//! integration tests could not link it). The C, C++ and Fortran hosts that link the
+//! built libraries are tested from outside, in the workspace's tests/abi_hosts.rs.
+
+mod support;
+
+// Panic catching and poisoned handles.
+mod boundary;
+// Checkpoint restore fed corrupt bytes.
+mod fuzz;
+// The observables against `granular::observe`.
+mod observe;
+// Statuses, messages, buffers, and the Rust API's bits for every way to build a scene.
+mod rust_api;
