@@ -69,6 +69,10 @@ pub(crate) struct Calendar<K> {
     listed: usize,
     /// Events in the overflow list.
     overflowed: usize,
+    /// Where the walk ahead through the next bucket's list has got to (a prefetch
+    /// hint only: any value is harmless, and a disk moved to another list since
+    /// merely makes the hints useless).
+    ahead: u32,
 }
 
 impl<K: Real> Calendar<K> {
@@ -92,6 +96,7 @@ impl<K: Real> Calendar<K> {
             cursor: 0,
             listed: 0,
             overflowed: 0,
+            ahead: NIL,
         }
     }
 
@@ -274,6 +279,8 @@ impl<K: Real> Calendar<K> {
                 k = nk;
             }
             self.current.sort_unstable_by(|a, b| order(*a, *b));
+            // Start walking the next bucket's list ahead of its drain.
+            self.ahead = self.heads[(slot + 1) & (self.nb - 1)];
         }
         Some(self.current[self.front].1 as usize)
     }
@@ -283,6 +290,20 @@ impl<K: Real> Calendar<K> {
     #[inline(always)]
     pub fn upcoming(&self, k: usize) -> u32 {
         self.current.get(self.front + k).map_or(NIL, |e| e.1)
+    }
+
+    /// One step of the walk ahead through the next bucket's list: its entries are
+    /// scattered over the calendar, and draining the bucket follows their links one
+    /// dependent load after another. Walking one link per event, with a hint for the
+    /// next, brings them in while the current bucket's events are processed.
+    #[inline(always)]
+    pub fn walk_ahead(&mut self) {
+        if let Some(e) = self.e.get(self.ahead as usize) {
+            self.ahead = e.next;
+            if let Some(n) = self.e.get(self.ahead as usize) {
+                crate::engine::prefetch(n);
+            }
+        }
     }
 
     /// A cache hint for disk i's entry (read when the disk is rescheduled).

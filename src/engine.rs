@@ -646,9 +646,13 @@ impl<S: Species, R: Real> Engine<S, R> {
     /// read first (its record, cell word and calendar entry) while this one is
     /// processed. A hint only: it changes no value. Measured: one hint per line three
     /// events ahead is 13 % faster at N = 9·10⁴ than hinting each of the next four
-    /// disks every event; hints for partners or cell heads bought nothing more.
+    /// disks every event; hints for partners or cell heads bought nothing more. The
+    /// calendar's walk ahead through its next bucket (one link per event) took
+    /// another 5–6 % off the time of 3·10⁶ collisions at N = 9·10⁴ (medians of 8
+    /// alternating runs; two links per event were no better).
     #[inline(always)]
-    fn prefetch_upcoming(&self) {
+    fn prefetch_upcoming(&mut self) {
+        self.calendar.walk_ahead();
         // Each upcoming disk once, three events ahead: enough time for its line to
         // arrive, and one hint per event.
         let k = self.calendar.upcoming(3) as usize;
