@@ -39,6 +39,7 @@
 #define TAG_WORK 2   /* rank 0 -> worker: a run index, or NO_RUN to stop */
 #define NO_RUN UINT64_MAX
 #define POLL_COLLISIONS 2000
+#define MAX_SWEEP_FILE (1 << 20) /* a sweep file is a few lines */
 
 /* The work queue on rank 0. */
 typedef struct {
@@ -243,6 +244,8 @@ static int load_sweep(const char *file, Sweep *s, int rank) {
             fprintf(stderr, "sweep: cannot read %s\n", file);
         } else if (strlen(text) != len) {
             fprintf(stderr, "sweep: %s contains a NUL byte\n", file);
+        } else if (len > MAX_SWEEP_FILE) {
+            fprintf(stderr, "sweep: %s is larger than %d bytes\n", file, MAX_SWEEP_FILE);
         } else {
             n = (long long)len;
         }
