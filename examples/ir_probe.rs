@@ -1,5 +1,5 @@
 //! A fixed short run for instruction counting under valgrind (a profiling aid):
-//! `valgrind --tool=cachegrind --cache-sim=no target/release/examples/ir_probe`.
+//! `valgrind --tool=cachegrind --cache-sim=no target/release/examples/ir_probe [COLLISIONS [N]]`.
 use granular::{Scene, Simulation};
 fn main() {
     // Optional argument: collisions to run (default 3·10⁵, short enough for valgrind).
@@ -7,7 +7,12 @@ fn main() {
         .nth(1)
         .map(|a| a.parse().expect("COLLISIONS must be an integer"))
         .unwrap_or(300_000);
-    let mut s = Simulation::new(&Scene::lattice(90_000, 0.25).seed(3)).expect("valid scene");
+    // Optional second argument: disks (default 9·10⁴).
+    let n = std::env::args()
+        .nth(2)
+        .map(|a| a.parse().expect("N must be an integer"))
+        .unwrap_or(90_000);
+    let mut s = Simulation::new(&Scene::lattice(n, 0.25).seed(3)).expect("valid scene");
     s.advance_collisions(collisions);
     println!(
         "{:016x} {} {:016x} {:016x}",

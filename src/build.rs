@@ -148,8 +148,8 @@ where
 {
     match p {
         Precision::F64 => e.into(),
-        Precision::F32 => e.to_precision::<f32>().into(),
-        Precision::DoubleDouble => e.to_precision::<crate::real::Dd>().into(),
+        Precision::F32 => e.into_precision::<f32>().into(),
+        Precision::DoubleDouble => e.into_precision::<crate::real::Dd>().into(),
     }
 }
 

@@ -642,14 +642,16 @@ impl<S: Species, R: Real> Engine<S, R> {
         self.calendar.schedule(i, k);
     }
 
-    /// Asks the memory system for what the event three ahead in the calendar will
-    /// read first (its record, cell word and calendar entry) while this one is
-    /// processed. A hint only: it changes no value. Measured: one hint per line three
-    /// events ahead is 13 % faster at N = 9·10⁴ than hinting each of the next four
-    /// disks every event; hints for partners or cell heads bought nothing more. The
-    /// calendar's walk ahead through its next bucket (one link per event) took
-    /// another 5–6 % off the time of 3·10⁶ collisions at N = 9·10⁴ (medians of 8
-    /// alternating runs; two links per event were no better).
+    /// Asks the memory system for what the coming events will read first while this
+    /// one is processed: the record, cell word and calendar entry of the disk three
+    /// events ahead; those of the partner of the disk two ahead (whose record the
+    /// previous hint brought in); and the next link of the calendar's walk through
+    /// its next bucket. Hints only: they change no value. Measured at N = 9·10⁴
+    /// (alternating runs against the binary without each): one hint per line three
+    /// ahead, 13 % faster than hinting each of the next four disks every event; the
+    /// bucket walk, 5–6 % (medians of 8; two links per event were no better); the
+    /// partner hint, 4 % (median of 18 paired runs; none at N = 10⁴, where all fits
+    /// in L2).
     #[inline(always)]
     fn prefetch_upcoming(&mut self) {
         self.calendar.walk_ahead();
@@ -663,6 +665,21 @@ impl<S: Species, R: Real> Engine<S, R> {
             prefetch(c);
         }
         self.calendar.prefetch_entry(k);
+        // The partner of the event two ahead, if a collision: its record arrived
+        // with the hint one event ago.
+        let k2 = self.calendar.upcoming(2) as usize;
+        if let Some(d) = self.disks.get(k2) {
+            if d.pred.partner != NONE && d.pred.time <= self.calendar.key(k2) {
+                let j = (d.pred.partner >> 4) as usize;
+                if let Some(o) = self.disks.get(j) {
+                    prefetch(o);
+                }
+                if let Some(c) = self.cell.get(j) {
+                    prefetch(c);
+                }
+                self.calendar.prefetch_entry(j);
+            }
+        }
     }
 
     /// Processes the earliest event.
@@ -1000,7 +1017,7 @@ impl<S: Species> Engine<S, f64> {
     /// and velocities rounded to R, cells and predictions recomputed. Used once, when
     /// a scene is built (the clock has just been restarted, so every disk is at the
     /// present, time zero).
-    pub fn to_precision<R: Real>(self) -> Engine<S, R> {
+    pub fn into_precision<R: Real>(self) -> Engine<S, R> {
         debug_assert!(self.now == 0.0 && self.disks.iter().all(|d| d.t == 0.0));
         let (lx, ly) = (R::from_f64(self.grid.lx), R::from_f64(self.grid.ly));
         let disks = self

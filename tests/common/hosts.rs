@@ -77,7 +77,14 @@ pub fn lib() -> &'static Lib {
     LIB.get_or_init(|| {
         let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
         let out = run(Command::new(cargo)
-            .args(["rustc", "--release", "--lib", "-p", "granular-c", "--target-dir"])
+            .args([
+                "rustc",
+                "--release",
+                "--lib",
+                "-p",
+                "granular-c",
+                "--target-dir",
+            ])
             .arg(abi_dir())
             .args(["--", "--print", "native-static-libs"])
             .current_dir(root()));
