@@ -17,6 +17,7 @@
 use crate::real::Real;
 use alloc::vec;
 use alloc::vec::Vec;
+use core::cell::Cell;
 use core::cmp::Ordering;
 
 /// The total order of events: time, then disk index.
@@ -71,8 +72,9 @@ pub(crate) struct Calendar<K> {
     overflowed: usize,
     /// Where the walk ahead through the next bucket's list has got to (a prefetch
     /// hint only: any value is harmless, and a disk moved to another list since
-    /// merely makes the hints useless).
-    ahead: u32,
+    /// merely makes the hints useless). A `Cell`, so that hinting takes `&self`: an
+    /// `&mut` call in the event loop costs 4 % more instructions (reloaded fields).
+    ahead: Cell<u32>,
 }
 
 impl<K: Real> Calendar<K> {
@@ -96,7 +98,7 @@ impl<K: Real> Calendar<K> {
             cursor: 0,
             listed: 0,
             overflowed: 0,
-            ahead: NIL,
+            ahead: Cell::new(NIL),
         }
     }
 
@@ -280,7 +282,7 @@ impl<K: Real> Calendar<K> {
             }
             self.current.sort_unstable_by(|a, b| order(*a, *b));
             // Start walking the next bucket's list ahead of its drain.
-            self.ahead = self.heads[(slot + 1) & (self.nb - 1)];
+            self.ahead.set(self.heads[(slot + 1) & (self.nb - 1)]);
         }
         Some(self.current[self.front].1 as usize)
     }
@@ -297,10 +299,10 @@ impl<K: Real> Calendar<K> {
     /// dependent load after another. Walking one link per event, with a hint for the
     /// next, brings them in while the current bucket's events are processed.
     #[inline(always)]
-    pub fn walk_ahead(&mut self) {
-        if let Some(e) = self.e.get(self.ahead as usize) {
-            self.ahead = e.next;
-            if let Some(n) = self.e.get(self.ahead as usize) {
+    pub fn walk_ahead(&self) {
+        if let Some(e) = self.e.get(self.ahead.get() as usize) {
+            self.ahead.set(e.next);
+            if let Some(n) = self.e.get(e.next as usize) {
                 crate::engine::prefetch(n);
             }
         }

@@ -644,17 +644,16 @@ impl<S: Species, R: Real> Engine<S, R> {
 
     /// Asks the memory system for what the coming events will read first while this
     /// one is processed: the record, cell word and calendar entry of the disk three
-    /// events ahead; those of the partner of the disk two ahead (whose record the
-    /// previous hint brought in); and the next link of the calendar's walk through
-    /// its next bucket. Hints only: they change no value. Measured at N = 9·10⁴
-    /// (alternating runs against the binary without each): one hint per line three
-    /// ahead, 13 % faster than hinting each of the next four disks every event; the
-    /// bucket walk, 5–6 % (medians of 8; two links per event were no better); the
-    /// partner hint, 4 % (median of 18 paired runs; none at N = 10⁴, where all fits
-    /// in L2).
+    /// events ahead; and, when the records outgrow the cache (`far`), those of the
+    /// partner of the disk two ahead (whose record the previous hint brought in) and
+    /// the next link of the calendar's walk through its next bucket. Hints only:
+    /// they change no value. Measured (alternating runs against the binary without
+    /// each): one hint per line three ahead, 13 % faster at N = 9·10⁴ than hinting
+    /// each of the next four disks every event; the walk and the partner hints
+    /// together, +6.5 % at N = 9·10⁴ (median of 10 paired runs, 8 of them faster) and
+    /// nothing measurable at N = 10⁴, where they are off.
     #[inline(always)]
-    fn prefetch_upcoming(&mut self) {
-        self.calendar.walk_ahead();
+    fn prefetch_upcoming(&self, far: bool) {
         // Each upcoming disk once, three events ahead: enough time for its line to
         // arrive, and one hint per event.
         let k = self.calendar.upcoming(3) as usize;
@@ -665,6 +664,10 @@ impl<S: Species, R: Real> Engine<S, R> {
             prefetch(c);
         }
         self.calendar.prefetch_entry(k);
+        if !far {
+            return;
+        }
+        self.calendar.walk_ahead();
         // The partner of the event two ahead, if a collision: its record arrived
         // with the hint one event ago.
         let k2 = self.calendar.upcoming(2) as usize;
@@ -842,6 +845,8 @@ impl<S: Species, R: Real> Engine<S, R> {
         };
         let quiet_limit = 1_000_000u64.max(1000 * n);
         let stall_limit = 16 * n + 1024;
+        // Whether the records outgrow a 2 MB cache, so that the further hints pay.
+        let far = self.n() * core::mem::size_of::<Disk<R>>() > FAR_BYTES;
         let mut events = 0u64;
         let mut since_collision = 0u64;
         let mut last = None;
@@ -884,7 +889,7 @@ impl<S: Species, R: Real> Engine<S, R> {
                     }
                 }
             }
-            self.prefetch_upcoming();
+            self.prefetch_upcoming(far);
             let (ev, collapse) = self.process(i, t);
             events += 1;
             last = Some(ev);
@@ -979,6 +984,11 @@ impl<S: Species, R: Real> Engine<S, R> {
             + self.calendar.bytes()
     }
 }
+
+/// Above this many bytes of disk records (a 2 MB L2 cache: N ≈ 3·10⁴ in f64), the
+/// walk through the calendar's next bucket and the partner hints are worth their
+/// instructions; below it everything is cached anyway.
+const FAR_BYTES: usize = 2 << 20;
 
 /// A cache hint for the line holding `r` (a no-op off x86-64).
 #[inline(always)]
