@@ -651,7 +651,8 @@ impl<S: Species, R: Real> Engine<S, R> {
     /// each): one hint per line three ahead, 13 % faster at N = 9·10⁴ than hinting
     /// each of the next four disks every event; the walk and the partner hints
     /// together, +6.5 % at N = 9·10⁴ (median of 10 paired runs, 8 of them faster) and
-    /// nothing measurable at N = 10⁴, where they are off.
+    /// +25 % at N = 10⁶ (6 of 6 paired runs), nothing measurable at N = 10⁴, where
+    /// they are off.
     #[inline(always)]
     fn prefetch_upcoming(&self, far: bool) {
         // Each upcoming disk once, three events ahead: enough time for its line to
