@@ -17,8 +17,8 @@
 use crate::real::Real;
 use alloc::vec;
 use alloc::vec::Vec;
-use core::cell::Cell;
 use core::cmp::Ordering;
+use core::sync::atomic::{AtomicU32, Ordering::Relaxed};
 
 /// The total order of events: time, then disk index.
 #[inline(always)]
@@ -52,6 +52,30 @@ struct Entry<K> {
     prev: u32,
 }
 
+/// A position kept for prefetch hints, writable through `&self`: an `&mut` call in
+/// the event loop costs 4 % more instructions (the loop reloads its fields after it).
+/// Atomic only so that the engine stays `Sync`; relaxed loads and stores are plain
+/// moves.
+#[derive(Debug)]
+struct Hint(AtomicU32);
+
+impl Hint {
+    #[inline(always)]
+    fn get(&self) -> u32 {
+        self.0.load(Relaxed)
+    }
+    #[inline(always)]
+    fn set(&self, v: u32) {
+        self.0.store(v, Relaxed)
+    }
+}
+
+impl Clone for Hint {
+    fn clone(&self) -> Hint {
+        Hint(AtomicU32::new(self.get()))
+    }
+}
+
 #[derive(Clone, Debug)]
 pub(crate) struct Calendar<K> {
     e: Vec<Entry<K>>,
@@ -72,9 +96,8 @@ pub(crate) struct Calendar<K> {
     overflowed: usize,
     /// Where the walk ahead through the next bucket's list has got to (a prefetch
     /// hint only: any value is harmless, and a disk moved to another list since
-    /// merely makes the hints useless). A `Cell`, so that hinting takes `&self`: an
-    /// `&mut` call in the event loop costs 4 % more instructions (reloaded fields).
-    ahead: Cell<u32>,
+    /// merely makes the hints useless).
+    ahead: Hint,
 }
 
 impl<K: Real> Calendar<K> {
@@ -98,7 +121,7 @@ impl<K: Real> Calendar<K> {
             cursor: 0,
             listed: 0,
             overflowed: 0,
-            ahead: Cell::new(NIL),
+            ahead: Hint(AtomicU32::new(NIL)),
         }
     }
 

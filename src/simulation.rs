@@ -368,3 +368,16 @@ impl<'de> serde::Deserialize<'de> for Simulation {
         d.deserialize_bytes(V)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Simulation;
+
+    /// A simulation may move to another thread and be observed from several at once
+    /// (`&Simulation` is read-only: observation never changes the trajectory).
+    #[test]
+    fn simulation_is_send_and_sync() {
+        fn send_sync<T: Send + Sync>() {}
+        send_sync::<Simulation>();
+    }
+}
