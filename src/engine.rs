@@ -408,8 +408,10 @@ impl<S: Species, R: Real> Engine<S, R> {
 
     /// Scans one cell (seen at image shift sx, sy) for disk i's earliest collision.
     #[inline(always)]
-    fn scan_cell(
+    #[allow(clippy::too_many_arguments)]
+    fn scan_cell<const SHIFTED: bool>(
         &self,
+        me: &Disk<R>,
         i: usize,
         c: usize,
         sx: i32,
@@ -417,16 +419,17 @@ impl<S: Species, R: Real> Engine<S, R> {
         exclude: u32,
         best: &mut Prediction<R>,
     ) {
-        let me = self.disks[i];
         let t = me.t;
-        let shx = R::from_f64(sx as f64 * self.grid.lx);
-        let shy = R::from_f64(sy as f64 * self.grid.ly);
         let mut j = self.head[c];
         while j != NONE {
             let o = &self.disks[j as usize];
             let dtj = t - o.t;
-            let xj = o.x + o.vx * dtj + shx;
-            let yj = o.y + o.vy * dtj + shy;
+            let mut xj = o.x + o.vx * dtj;
+            let mut yj = o.y + o.vy * dtj;
+            if SHIFTED {
+                xj += R::from_f64(sx as f64 * self.grid.lx);
+                yj += R::from_f64(sy as f64 * self.grid.ly);
+            }
             let dt = collision_time(
                 me.x - xj,
                 me.y - yj,
@@ -451,6 +454,7 @@ impl<S: Species, R: Real> Engine<S, R> {
 
     /// Disk i's earliest collision over its 3×3 block of cells, from its stored state.
     fn scan_all(&self, i: usize, exclude: u32) -> Prediction<R> {
+        let me = self.disks[i];
         let (cx, cy) = unpack_cell(self.cell[i]);
         let mut best = Prediction::NONE;
         let g = &self.grid;
@@ -460,7 +464,7 @@ impl<S: Species, R: Real> Engine<S, R> {
             let centre = g.index(cx, cy);
             for row in [centre - mx, centre, centre + mx] {
                 for c in [row - 1, row, row + 1] {
-                    self.scan_cell(i, c, 0, 0, exclude, &mut best);
+                    self.scan_cell::<false>(&me, i, c, 0, 0, exclude, &mut best);
                 }
             }
             return best;
@@ -469,7 +473,7 @@ impl<S: Species, R: Real> Engine<S, R> {
             let (ny, sy) = self.grid.wrap_y(cy as i32 + oy);
             for ox in -1..=1 {
                 let (nx, sx) = self.grid.wrap_x(cx as i32 + ox);
-                self.scan_cell(i, self.grid.index(nx, ny), sx, sy, exclude, &mut best);
+                self.scan_cell::<true>(&me, i, self.grid.index(nx, ny), sx, sy, exclude, &mut best);
             }
         }
         best
@@ -605,7 +609,8 @@ impl<S: Species, R: Real> Engine<S, R> {
         // is kept even if it has gone stale (checking would cost a cache miss on the
         // partner): it still fires no later than the disk's true next event, and is
         // renewed then.
-        let mut best = self.disks[i].pred;
+        let me = self.disks[i];
+        let mut best = me.pred;
         let (cx, cy) = unpack_cell(self.cell[i]);
         let g = &self.grid;
         if cx >= 1 && cx + 1 < g.mx && cy >= 1 && cy + 1 < g.my {
@@ -618,7 +623,7 @@ impl<S: Species, R: Real> Engine<S, R> {
                 (centre + dir as isize * mx, 1)
             };
             for c in [first - step, first, first + step] {
-                self.scan_cell(i, c as usize, 0, 0, NONE, &mut best);
+                self.scan_cell::<false>(&me, i, c as usize, 0, 0, NONE, &mut best);
             }
             self.disks[i].pred = best;
             let k = self.event_key(i);
@@ -635,7 +640,7 @@ impl<S: Species, R: Real> Engine<S, R> {
                 let (ny, sy) = self.grid.wrap_y(cy as i32 + dir);
                 (nx, sx, ny, sy)
             };
-            self.scan_cell(i, self.grid.index(nx, ny), sx, sy, NONE, &mut best);
+            self.scan_cell::<true>(&me, i, self.grid.index(nx, ny), sx, sy, NONE, &mut best);
         }
         self.disks[i].pred = best;
         let k = self.event_key(i);
