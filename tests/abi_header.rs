@@ -50,7 +50,7 @@ fn define(header: &str, name: &str) -> Option<String> {
 }
 
 #[test]
-fn version_macros_match_cargo_toml_and_the_library() {
+fn version_macros_match_cargo_toml() {
     let h = committed();
     for (name, want) in [
         ("GR_VERSION_MAJOR", env!("CARGO_PKG_VERSION_MAJOR")),

@@ -62,6 +62,12 @@ fn mpi(test: &str) -> Option<&'static Mpi> {
         missing("mpirun", test);
         return None;
     };
+    // The tests start ranks with OpenMPI's options (--oversubscribe, root variables).
+    let version = Command::new(&mpirun).arg("--version").output();
+    if !version.is_ok_and(|o| String::from_utf8_lossy(&o.stdout).contains("Open MPI")) {
+        missing("OpenMPI's mpirun", test);
+        return None;
+    }
     Some(MPI.get_or_init(|| {
         let sources = [
             "examples/mpi/sweep.c",
@@ -333,6 +339,10 @@ fn bad_sweep_files_are_rejected_with_the_line_and_key() {
         ("n = 1 2\n", ":1: key `n`: one value expected, got 2"),
         ("n = 0\n", ":1: key `n`: must be at least 1"),
         (
+            "n = 300000000\n",
+            ":1: key `n`: 300000000 disks: at most 268435454",
+        ),
+        (
             "density = 0\n",
             ":1: key `density`: 0 is out of range (> 0)",
         ),
@@ -383,4 +393,39 @@ fn bad_sweep_files_are_rejected_with_the_line_and_key() {
         .map(|l| l.split(',').nth(6).unwrap())
         .collect();
     assert_eq!(targets, ["300", "600", "900", "1000"]);
+    // Exactly the most sample points there may be.
+    std::fs::write(
+        &file,
+        format!("{base}sample_every = 1\ncollisions = 1024\n").replace("collisions = 1000\n", ""),
+    )
+    .unwrap();
+    sweep_ok(m, 0, &[&file, &csv]);
+    let rows = std::fs::read_to_string(&csv).unwrap().lines().count();
+    assert_eq!(rows, 1 + 1024);
+}
+
+/// A value only the library can judge (a lattice too dense for its disks) stops the
+/// job before any run starts, with the library's reason, and writes no CSV; the
+/// sample points of a run near 2⁶⁴ collisions are computed without overflow.
+#[test]
+fn scenes_the_library_refuses_stop_the_job_at_start() {
+    let Some(m) = mpi("mpi_sweep") else { return };
+    let dir = out_dir("refused");
+    let file = dir.join("dense.sweep");
+    let csv = dir.join("dense.csv");
+    std::fs::write(
+        &file,
+        "n = 100\ndensity = 5 0.25\nrm = 0.9\nrealisations = 1\n\
+         collisions = 18446744073709551615\nsample_every = 10000000000000000000\n",
+    )
+    .unwrap();
+    let out = mpirun(m, 1, &[&file, &csv]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success()
+            && err.contains("density = 5 cannot be simulated with n = 100")
+            && !csv.exists(),
+        "wanted a refusal at start, got {}:\n{err}",
+        out.status
+    );
 }

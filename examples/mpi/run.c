@@ -39,7 +39,7 @@ void run_die(const char *fmt, ...) {
 }
 
 void run_check(int32_t status, const char *what) {
-    char message[512];
+    char message[2048];
     size_t written = 0;
     if (status == GR_OK) {
         return;
@@ -164,26 +164,27 @@ static unsigned char *load(const Sweep *s, uint64_t i, const char *file, uint64_
 }
 
 void run_prepare_checkpoint_dir(const Sweep *s) {
-    char key[SWEEP_MAX_PATH + 16], want[16384];
-    size_t len = 0;
+    char key[SWEEP_MAX_PATH + 16], *want;
+    size_t len = 0, n = sweep_describe(s, NULL, 0);
     unsigned char *have;
-    int n = sweep_describe(s, want, sizeof want);
-    if (n < 0) {
-        run_die("sweep description too long");
+    if ((want = malloc(n + 1)) == NULL) {
+        run_die("out of memory (%zu bytes)", n + 1);
     }
+    sweep_describe(s, want, n + 1);
     if (mkdir(s->checkpoint_dir, 0777) != 0 && errno != EEXIST) {
         run_die("cannot create checkpoint_dir %s: %s", s->checkpoint_dir, strerror(errno));
     }
     snprintf(key, sizeof key, "%s/sweep.key", s->checkpoint_dir);
     have = read_all(key, &len);
     if (have == NULL) {
-        write_atomic(key, want, (size_t)n, NULL, 0);
-    } else if (len != (size_t)n || memcmp(have, want, len) != 0) {
+        write_atomic(key, want, n, NULL, 0);
+    } else if (len != n || memcmp(have, want, len) != 0) {
         run_die("checkpoint_dir %s holds the runs of another sweep (see its sweep.key); "
                 "use a new directory",
                 s->checkpoint_dir);
     }
     free(have);
+    free(want);
 }
 
 int run_load_done(const Sweep *s, uint64_t i, uint64_t *record) {
@@ -217,6 +218,34 @@ static GrSimulation *start(const Sweep *s, uint64_t i) {
     run_check(gr_simulation_new(scene, &sim), "gr_simulation_new");
     gr_scene_destroy(scene);
     return sim;
+}
+
+void run_validate(const Sweep *s) {
+    size_t d;
+    for (d = 0; d < s->n_density; d++) {
+        /* The first run of each density, unthermalised: the library refuses what
+         * the parser cannot judge (a lattice too dense to hold N disks, say). */
+        SweepRun run = sweep_run(s, (uint64_t)d * s->n_rm * s->realisations);
+        GrScene *scene = NULL;
+        GrSimulation *sim = NULL;
+        int32_t st;
+        run_check(gr_scene_new_lattice((size_t)s->n, run.density, &scene), "gr_scene_new_lattice");
+        run_check(gr_scene_set_restitution(scene, GR_LAW_MOMENTUM_EXCHANGE, run.rm),
+                  "gr_scene_set_restitution");
+        run_check(gr_scene_set_tc(scene, s->tc), "gr_scene_set_tc");
+        st = gr_simulation_new(scene, &sim);
+        gr_scene_destroy(scene);
+        gr_simulation_destroy(sim);
+        if (st != GR_OK) {
+            char msg[1024];
+            size_t w = 0;
+            if (gr_last_error_message(msg, sizeof msg, &w) != GR_OK) {
+                msg[0] = '\0';
+            }
+            run_die("density = %.17g cannot be simulated with n = %" PRIu64 ": %s", run.density,
+                    s->n, msg);
+        }
+    }
 }
 
 /* Advances to `target` collisions since time zero, calling the poll hook every

@@ -56,6 +56,10 @@ void run_one(Runner *r, uint64_t i, uint64_t *record);
  * sweep (its sweep.key file); aborts the job if it holds another sweep's runs. */
 void run_prepare_checkpoint_dir(const Sweep *s);
 
+/* Rank 0, before any work is handed out: builds each density's scene once, so that
+ * a value the library refuses stops the job at start, not part-way through it. */
+void run_validate(const Sweep *s);
+
 /* Reads the result file of a finished run i into record: 1 if there is one, 0 if
  * not. */
 int run_load_done(const Sweep *s, uint64_t i, uint64_t *record);

@@ -20,8 +20,10 @@
  * index, or "stop". By default rank 0 also computes, serving requests between
  * chunks of POLL_COLLISIONS collisions of its own run: on a small allocation a
  * dispatcher alone would leave a core idle (or, oversubscribed, busy-poll one),
- * and a request waits at most one chunk (~1-3 ms), against runs of seconds. With
- * many ranks --dispatch-only keeps rank 0 responsive instead.
+ * and a request mostly waits one chunk (~1-3 ms), against runs of seconds; but
+ * while rank 0 builds, thermalises, restores or checkpoints a run it polls nothing
+ * (every worker gets its first run before rank 0 starts one). With many ranks, or
+ * long thermalisations, --dispatch-only keeps rank 0 responsive instead.
  *
  * Seeds come from the run's index (sweep_file.h), records are written to the CSV
  * sorted by index, and chunking never changes the library's bits: hence the same
@@ -109,6 +111,7 @@ static uint64_t *lead(const Sweep *s, Runner *r, int ranks, int dispatch_only,
                       uint64_t *read_back) {
     Queue q;
     uint64_t n = sweep_runs(s), i;
+    int k;
     q.sweep = s;
     q.words = run_record_words(s);
     q.records = alloc(n * q.words, sizeof(uint64_t));
@@ -117,6 +120,10 @@ static uint64_t *lead(const Sweep *s, Runner *r, int ranks, int dispatch_only,
     q.n_pending = q.next = 0;
     q.active = ranks - 1;
     *read_back = 0;
+    run_validate(s);
+    for (i = 0; i < n; i++) {
+        q.records[i * q.words] = NO_RUN; /* "no result yet", whatever the run */
+    }
     if (s->checkpoint_dir[0] != '\0') {
         run_prepare_checkpoint_dir(s);
     }
@@ -132,6 +139,11 @@ static uint64_t *lead(const Sweep *s, Runner *r, int ranks, int dispatch_only,
         r->poll = poll_queue;
         r->poll_ctx = &q;
         r->poll_every = POLL_COLLISIONS;
+    }
+    /* Every worker's first request, before rank 0 starts a run of its own: building
+     * and thermalising a scene polls nothing, and would keep them all waiting. */
+    for (k = 1; k < ranks; k++) {
+        serve(&q, 1);
     }
     for (;;) {
         serve(&q, 0);
@@ -172,7 +184,9 @@ static void write_csv(const char *out, const Sweep *s, const uint64_t *records) 
     size_t words = run_record_words(s);
     uint64_t i;
     FILE *f;
-    snprintf(tmp, sizeof tmp, "%s.tmp", out);
+    if (snprintf(tmp, sizeof tmp, "%s.tmp", out) >= (int)sizeof tmp) {
+        run_die("output path too long: %s", out);
+    }
     if ((f = fopen(tmp, "w")) == NULL) {
         run_die("cannot write %s", tmp);
     }
@@ -223,7 +237,7 @@ static void report(const Runner *r, double wall, int rank, int ranks, uint64_t r
             fprintf(f, "%d,%.0f,%.0f,%" PRIu64 ",%.0f,%.6f,%.6f\n", k, t[0], t[1],
                     k == 0 ? read_back : 0, t[2], t[3], t[4]);
         }
-        if (fclose(f) != 0) {
+        if (ferror(f) || fclose(f) != 0) {
             run_die("cannot write %s", timing);
         }
     }
@@ -284,8 +298,9 @@ int main(int argc, char **argv) {
         if (strcmp(argv[i], "--timing") == 0 && i + 1 < argc) {
             timing = argv[++i];
         } else if (strcmp(argv[i], "--stop-after") == 0 && i + 1 < argc) {
-            r.stop_after = strtoull(argv[++i], &end, 10);
-            bad = *end != '\0' || r.stop_after == 0;
+            const char *v = argv[++i];
+            r.stop_after = strtoull(v, &end, 10);
+            bad = *v < '0' || *v > '9' || *end != '\0' || r.stop_after == 0;
         } else if (strcmp(argv[i], "--dispatch-only") == 0) {
             dispatch_only = 1;
         } else if (argv[i][0] != '-' && nfiles < 2) {

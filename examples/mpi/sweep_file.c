@@ -1,6 +1,8 @@
 /* Parsing and validation of sweep files; see sweep_file.h and README.md here. */
 #include "sweep_file.h"
 
+#include <granular.h>
+
 #include <ctype.h>
 #include <errno.h>
 #include <inttypes.h>
@@ -151,6 +153,9 @@ static int set_key(Sweep *s, int k, char *value, const Err *e, uint64_t *sample_
         if (k != K_SEED && u == 0) {
             return fail(e, "must be at least 1");
         }
+        if (k == K_N && u > SWEEP_MAX_DISKS) {
+            return fail(e, "%" PRIu64 " disks: at most %" PRIu64, u, (uint64_t)SWEEP_MAX_DISKS);
+        }
         if (k == K_N) {
             s->n = u;
         } else if (k == K_REALISATIONS) {
@@ -216,13 +221,14 @@ static int finish_samples(Sweep *s, const int *line, uint64_t every, Err *e) {
     if (every > 0) {
         e->line = line[K_SAMPLE_EVERY];
         e->key = KEYS[K_SAMPLE_EVERY];
-        if (s->collisions / every >= SWEEP_MAX_SAMPLES) {
+        uint64_t m = s->collisions / every; /* the multiples of every up to collisions */
+        if (m > SWEEP_MAX_SAMPLES || (m == SWEEP_MAX_SAMPLES && s->collisions % every != 0)) {
             return fail(e, "more than %d sample points", SWEEP_MAX_SAMPLES);
         }
-        for (i = 0; (uint64_t)(i + 1) * every <= s->collisions; i++) {
+        for (i = 0; i < m; i++) { /* (i + 1) * every <= collisions: no overflow */
             s->samples[i] = (uint64_t)(i + 1) * every;
         }
-        s->n_samples = i;
+        s->n_samples = (size_t)m;
     }
     if (s->n_samples == 0 || s->samples[s->n_samples - 1] != s->collisions) {
         if (s->n_samples == SWEEP_MAX_SAMPLES) {
@@ -343,15 +349,14 @@ uint64_t sweep_seed(uint64_t base, uint64_t i) {
     return z ^ (z >> 31);
 }
 
-int sweep_describe(const Sweep *s, char *buf, size_t len) {
+size_t sweep_describe(const Sweep *s, char *buf, size_t len) {
     size_t k = 0, i;
     int w;
-#define PUT(...)                                                     \
-    do {                                                             \
-        w = snprintf(buf + k, k < len ? len - k : 0, __VA_ARGS__);   \
-        if (w < 0 || (k += (size_t)w) >= len) {                      \
-            return -1;                                               \
-        }                                                            \
+    /* snprintf's convention: count everything, write what fits. */
+#define PUT(...)                                                                   \
+    do {                                                                           \
+        w = snprintf(k < len ? buf + k : NULL, k < len ? len - k : 0, __VA_ARGS__); \
+        k += w > 0 ? (size_t)w : 0;                                                \
     } while (0)
     PUT("n = %" PRIu64 "\ndensity =", s->n);
     for (i = 0; i < s->n_density; i++) {
@@ -367,6 +372,8 @@ int sweep_describe(const Sweep *s, char *buf, size_t len) {
         PUT(" %" PRIu64, s->samples[i]);
     }
     PUT("\nthermalise = %.17g\ntc = %.17g\nseed = %" PRIu64 "\n", s->thermalise, s->tc, s->seed);
+    /* Results of another library version may have other bits: never mix them. */
+    PUT("libgranular = %s (ABI %u)\n", gr_version(), (unsigned)gr_abi_version());
 #undef PUT
-    return (int)k;
+    return k;
 }

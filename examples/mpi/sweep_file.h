@@ -14,6 +14,7 @@
 #define SWEEP_MAX_SAMPLES 1024 /* sample points per run */
 #define SWEEP_MAX_RUNS 100000000u
 #define SWEEP_MAX_PATH 1024
+#define SWEEP_MAX_DISKS ((1u << 28) - 2) /* the library's limit (granular::MAX_DISKS) */
 
 typedef struct {
     uint64_t n;                       /* disks per run */
@@ -56,8 +57,10 @@ SweepRun sweep_run(const Sweep *s, uint64_t i);
 uint64_t sweep_seed(uint64_t base, uint64_t i);
 
 /* Writes a canonical description of what the runs compute (every key except
- * checkpoint_dir, floats bit-exact) into buf; returns its length, or -1 if it does
- * not fit. Two sweeps with the same description give the same results. */
-int sweep_describe(const Sweep *s, char *buf, size_t len);
+ * checkpoint_dir, floats bit-exact, and the library's version) into buf, at most
+ * len bytes with the NUL, as snprintf does; returns its full length (so
+ * sweep_describe(s, NULL, 0) sizes the buffer). Two sweeps with the same
+ * description give the same results. */
+size_t sweep_describe(const Sweep *s, char *buf, size_t len);
 
 #endif
