@@ -3,6 +3,9 @@
 //! `GRANULAR_BLESS=1 cargo test --test abi_header`), compile it as strict C11 and
 //! C++17, and check its version macros and documentation.
 
+#[path = "common/header.rs"]
+mod header;
+use header::define;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -38,15 +41,6 @@ fn committed_header_is_up_to_date() {
         "include/granular.h is stale: regenerate it with \
          `GRANULAR_BLESS=1 cargo test --test abi_header` and commit it"
     );
-}
-
-/// The integer value of `#define NAME value` in the committed header.
-fn define(header: &str, name: &str) -> Option<String> {
-    header.lines().find_map(|l| {
-        let mut w = l.split_whitespace();
-        (w.next() == Some("#define") && w.next() == Some(name))
-            .then(|| w.next().unwrap_or("").to_string())
-    })
 }
 
 #[test]

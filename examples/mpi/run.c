@@ -205,16 +205,22 @@ int run_load_done(const Sweep *s, uint64_t i, uint64_t *record) {
 
 /* ---- the run ---- */
 
-static GrSimulation *start(const Sweep *s, uint64_t i) {
+/* Run i's scene, thermalised for `thermalise` collisions per particle. */
+static GrScene *scene_of(const Sweep *s, uint64_t i, double thermalise) {
     SweepRun run = sweep_run(s, i);
     GrScene *scene = NULL;
-    GrSimulation *sim = NULL;
     run_check(gr_scene_new_lattice((size_t)s->n, run.density, &scene), "gr_scene_new_lattice");
     run_check(gr_scene_set_seed(scene, run.seed), "gr_scene_set_seed");
-    run_check(gr_scene_set_thermalise(scene, s->thermalise), "gr_scene_set_thermalise");
+    run_check(gr_scene_set_thermalise(scene, thermalise), "gr_scene_set_thermalise");
     run_check(gr_scene_set_restitution(scene, GR_LAW_MOMENTUM_EXCHANGE, run.rm),
               "gr_scene_set_restitution");
     run_check(gr_scene_set_tc(scene, s->tc), "gr_scene_set_tc");
+    return scene;
+}
+
+static GrSimulation *start(const Sweep *s, uint64_t i) {
+    GrScene *scene = scene_of(s, i, s->thermalise);
+    GrSimulation *sim = NULL;
     run_check(gr_simulation_new(scene, &sim), "gr_simulation_new");
     gr_scene_destroy(scene);
     return sim;
@@ -225,26 +231,15 @@ void run_validate(const Sweep *s) {
     for (d = 0; d < s->n_density; d++) {
         /* The first run of each density, unthermalised: the library refuses what
          * the parser cannot judge (a lattice too dense to hold N disks, say). */
-        SweepRun run = sweep_run(s, (uint64_t)d * s->n_rm * s->realisations);
-        GrScene *scene = NULL;
+        uint64_t i = (uint64_t)d * s->n_rm * s->realisations;
+        GrScene *scene = scene_of(s, i, 0.0);
         GrSimulation *sim = NULL;
-        int32_t st;
-        run_check(gr_scene_new_lattice((size_t)s->n, run.density, &scene), "gr_scene_new_lattice");
-        run_check(gr_scene_set_restitution(scene, GR_LAW_MOMENTUM_EXCHANGE, run.rm),
-                  "gr_scene_set_restitution");
-        run_check(gr_scene_set_tc(scene, s->tc), "gr_scene_set_tc");
-        st = gr_simulation_new(scene, &sim);
+        char what[128];
+        snprintf(what, sizeof what, "density = %.17g cannot be simulated with n = %" PRIu64,
+                 s->density[d], s->n);
+        run_check(gr_simulation_new(scene, &sim), what);
         gr_scene_destroy(scene);
         gr_simulation_destroy(sim);
-        if (st != GR_OK) {
-            char msg[1024];
-            size_t w = 0;
-            if (gr_last_error_message(msg, sizeof msg, &w) != GR_OK) {
-                msg[0] = '\0';
-            }
-            run_die("density = %.17g cannot be simulated with n = %" PRIu64 ": %s", run.density,
-                    s->n, msg);
-        }
     }
 }
 

@@ -2,6 +2,8 @@
 //! integration tests could not link it). The C, C++ and Fortran hosts that link the
 //! built libraries are tested from outside, in the workspace's tests/abi_hosts.rs.
 
+#[path = "../../../tests/common/header.rs"]
+mod header;
 mod support;
 
 // Panic catching and poisoned handles.

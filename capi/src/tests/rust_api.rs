@@ -1,6 +1,7 @@
 //! The C ABI called from Rust: pinned status values, the message and buffer
 //! conventions, and the same bits as the Rust API for every way of building a scene.
 
+use super::header;
 use super::support::{message, ok};
 use crate::*;
 use granular_core::{
@@ -425,12 +426,7 @@ fn the_precision_of_the_state_is_chosen_and_reported_over_the_abi() {
 fn version_queries_match_the_header() {
     let h = include_str!("../../../include/granular.h");
     let define = |name: &str| -> String {
-        h.lines()
-            .find_map(|l| {
-                let mut w = l.split_whitespace();
-                (w.next() == Some("#define") && w.next() == Some(name))
-                    .then(|| w.next().unwrap_or("").to_string())
-            })
+        header::define(h, name)
             .unwrap_or_else(|| panic!("{name} is not defined in include/granular.h"))
     };
     let v = unsafe { CStr::from_ptr(gr_version()) };
