@@ -44,7 +44,7 @@
 /**
  * Minor version of libgranular.
  */
-#define GR_VERSION_MINOR 1
+#define GR_VERSION_MINOR 2
 
 /**
  * Patch version of libgranular.

@@ -370,9 +370,8 @@ fn assemble<S: Species>(
 ) -> Result<Engine<S, f64>, SceneError> {
     let n = pos.len();
     let dmax = species.max_diameter();
-    let min_cell = dmax * o.cell_factor * (1.0 + 1e-9);
     let max_cells = ((n as f64 * o.max_cells_per_disk) as u64).max(9);
-    let grid = Grid::new(lx, ly, min_cell, max_cells);
+    let grid = Grid::new(lx, ly, dmax, o.cell_factor, max_cells);
     check_overlaps(&species, &grid, pos)?;
     let disks = pos
         .iter()

@@ -13,7 +13,7 @@
 
 use crate::engine::{CollapseRule, Counters, Disk, Engine, Parts, Prediction, NONE};
 use crate::error::CheckpointError;
-use crate::grid::{unpack_cell, Grid, MAX_CELLS_PER_SIDE};
+use crate::grid::{rounding_margin, unpack_cell, Grid, MAX_CELLS_PER_SIDE};
 use crate::hash::StateHasher;
 use crate::law::{Law, Restitution};
 use crate::real::{Dd, Precision, Real};
@@ -421,15 +421,8 @@ fn read_disks<S: Species, R: Real>(
     )?;
     let (lx, ly) = c.grid_l;
     let (mx, my) = c.grid_m;
-    let grid = Grid {
-        lx,
-        ly,
-        mx,
-        my,
-        wx: lx / mx as f64,
-        wy: ly / my as f64,
-    };
     let dmax = species.max_diameter();
+    let grid = Grid::with_counts(lx, ly, mx, my, dmax);
     invalid(lx.min(ly) > dmax, "box smaller than a disk")?;
     invalid(
         grid.wx >= dmax && grid.wy >= dmax,
@@ -466,9 +459,11 @@ fn read_disks<S: Species, R: Real>(
         let k = r.u32()?;
         let (cx, cy) = unpack_cell(k);
         invalid(cx < mx && cy < my, "cell out of range")?;
-        // The disk must lie in (or a rounding error beside) its cell.
-        let slack_x = 0.5 * grid.wx;
-        let slack_y = 0.5 * grid.wy;
+        // The disk must lie in its cell's extent widened by the skin, or a rounding
+        // error beside it: farther out, a partner could hide outside the 3×3 block.
+        let margin = 0.5 * rounding_margin(lx, ly, dmax);
+        let slack_x = grid.skin_x + margin;
+        let slack_y = grid.skin_y + margin;
         let (x, y) = (d.x.to_f64(), d.y.to_f64());
         invalid(
             x >= grid.lo_x::<f64>(cx) - slack_x

@@ -360,8 +360,9 @@ impl<S: Species, R: Real> Engine<S, R> {
         d.t = t;
     }
 
-    /// Time from the disk's own time `t` until it leaves its cell, and whether it
-    /// leaves through a vertical (x) boundary. Ties go to x.
+    /// Time from the disk's own time `t` until it leaves its cell (its extent widened
+    /// by the skin), and whether it leaves through a vertical (x) boundary. Ties go
+    /// to x.
     #[inline(always)]
     fn crossing(&self, i: usize) -> (R, bool) {
         let d = &self.disks[i];
@@ -369,16 +370,16 @@ impl<S: Species, R: Real> Engine<S, R> {
         let g = &self.grid;
         let zero = R::ZERO;
         let tx = if d.vx > zero {
-            (g.hi_x::<R>(cx) - d.x) / d.vx
+            ((g.hi_x::<R>(cx) + R::from_f64(g.skin_x)) - d.x) / d.vx
         } else if d.vx < zero {
-            (g.lo_x::<R>(cx) - d.x) / d.vx
+            ((g.lo_x::<R>(cx) - R::from_f64(g.skin_x)) - d.x) / d.vx
         } else {
             R::INFINITY
         };
         let ty = if d.vy > zero {
-            (g.hi_y::<R>(cy) - d.y) / d.vy
+            ((g.hi_y::<R>(cy) + R::from_f64(g.skin_y)) - d.y) / d.vy
         } else if d.vy < zero {
-            (g.lo_y::<R>(cy) - d.y) / d.vy
+            ((g.lo_y::<R>(cy) - R::from_f64(g.skin_y)) - d.y) / d.vy
         } else {
             R::INFINITY
         };
@@ -1092,6 +1093,27 @@ impl<S: Species, R: Real> Engine<S, R> {
         for b in self.burst.iter_mut() {
             *b = 0;
         }
+    }
+}
+
+#[cfg(test)]
+impl<S: Species, R: Real> Engine<S, R> {
+    /// The first disk found outside its cell's extent widened by the skin (plus half
+    /// the rounding margin) at the present: the bound the 3×3 guarantee rests on.
+    pub(crate) fn disk_outside_its_cell(&self) -> Option<usize> {
+        let g = &self.grid;
+        let margin = 0.5 * crate::grid::rounding_margin(g.lx, g.ly, self.species.max_diameter());
+        (0..self.n()).find(|&i| {
+            let d = &self.disks[i];
+            let dt = self.now - d.t;
+            let (x, y) = ((d.x + d.vx * dt).to_f64(), (d.y + d.vy * dt).to_f64());
+            let (cx, cy) = unpack_cell(self.cell[i]);
+            let (sx, sy) = (g.skin_x + margin, g.skin_y + margin);
+            !(x >= g.lo_x::<f64>(cx) - sx
+                && x <= g.hi_x::<f64>(cx) + sx
+                && y >= g.lo_y::<f64>(cy) - sy
+                && y <= g.hi_y::<f64>(cy) + sy)
+        })
     }
 }
 

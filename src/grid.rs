@@ -1,11 +1,19 @@
 //! The doubly periodic box and its cell grid.
 //!
-//! Cells are at least as wide as the largest diameter (plus a relative slack of
-//! 1e-9 so that a disk a rounding error outside its nominal cell is still found),
-//! so every possible contact partner of a disk lies in the 3×3 block of cells
-//! around it. A cell's extent is [lo, hi) with the last cell ending exactly at
-//! the box side, so cell bounds are exact and a disk on a boundary belongs to the
-//! upper cell.
+//! Every possible contact partner of a disk lies in the 3×3 block of cells around
+//! the cell it is filed in. Cell bounds are exact: a cell's nominal extent is
+//! [lo, hi), the last cell ending exactly at the box side, and a disk is first filed
+//! by that extent.
+//!
+//! Membership has hysteresis: a disk stays in its cell until it is `skin` beyond
+//! the nominal extent, and then enters the neighbour, `skin` deep. Two disks in
+//! non-adjacent cells are therefore at least w − 2·skin apart along that axis, and
+//! the skin is chosen so that this still exceeds the largest diameter by a margin
+//! for rounding. The skin is the room the cell size leaves anyway (cells are wider
+//! than a disk when their number is capped by memory), and it cuts the cell
+//! crossings: a disk that turns back after a crossing has to travel 2·skin before it
+//! crosses again (at ρ* = 0.25 with the default cells, 1.59 instead of 1.91 crossings
+//! per collision).
 
 /// Largest number of cells along one side (cell coordinates are packed in 16 and 15 bits).
 use crate::real::Real;
@@ -22,11 +30,25 @@ pub(crate) struct Grid {
     pub my: u32,
     pub wx: f64,
     pub wy: f64,
+    /// How far beyond its cell's nominal x extent a disk goes before it crosses.
+    pub skin_x: f64,
+    /// The same along y.
+    pub skin_y: f64,
+}
+
+/// The room left, beyond the largest diameter, between disks filed two cells
+/// apart: 64 units in the last place of an f32 coordinate of the box (the coarsest
+/// state precision), far more than the rounding of any position or cell bound, so
+/// the 3×3 guarantee holds in every precision. Plus a relative 1e-9 of the reach.
+pub(crate) fn rounding_margin(lx: f64, ly: f64, reach: f64) -> f64 {
+    64.0 * f32::EPSILON as f64 * lx.max(ly) + 1e-9 * reach
 }
 
 impl Grid {
-    /// A grid whose cells are at least `min_cell` wide, with at most `max_cells` cells.
-    pub fn new(lx: f64, ly: f64, min_cell: f64, max_cells: u64) -> Grid {
+    /// A grid for disks of diameter at most `reach`: cells at least `cell_factor`
+    /// diameters wide (plus the rounding margin), at most `max_cells` of them.
+    pub fn new(lx: f64, ly: f64, reach: f64, cell_factor: f64, max_cells: u64) -> Grid {
+        let min_cell = reach * cell_factor + rounding_margin(lx, ly, reach);
         let fit = |l: f64| -> u32 {
             let m = crate::math::floor(l / min_cell);
             if m < 1.0 {
@@ -53,13 +75,24 @@ impl Grid {
                 }
             }
         }
+        Grid::with_counts(lx, ly, mx, my, reach)
+    }
+
+    /// The grid of `mx` × `my` cells over the box, for disks of diameter at most
+    /// `reach`, with the largest skin that keeps the 3×3 guarantee.
+    pub fn with_counts(lx: f64, ly: f64, mx: u32, my: u32, reach: f64) -> Grid {
+        let (wx, wy) = (lx / mx as f64, ly / my as f64);
+        let gap = reach + rounding_margin(lx, ly, reach);
+        let skin = |w: f64| if w > gap { 0.5 * (w - gap) } else { 0.0 };
         Grid {
             lx,
             ly,
             mx,
             my,
-            wx: lx / mx as f64,
-            wy: ly / my as f64,
+            wx,
+            wy,
+            skin_x: skin(wx),
+            skin_y: skin(wy),
         }
     }
 
@@ -171,7 +204,7 @@ mod tests {
 
     #[test]
     fn boundaries_belong_to_the_upper_cell() {
-        let g = Grid::new(1.0, 1.0, 0.1, 1000);
+        let g = Grid::new(1.0, 1.0, 0.099, 1.0, 1000);
         assert_eq!(g.mx, 10);
         for c in 0..g.mx {
             assert_eq!(g.column(g.lo_x::<f64>(c)), c);
@@ -183,7 +216,7 @@ mod tests {
 
     #[test]
     fn dilute_boxes_are_capped() {
-        let g = Grid::new(1000.0, 1000.0, 0.001, 4096);
+        let g = Grid::new(1000.0, 1000.0, 0.001, 1.0, 4096);
         assert!(g.cells() <= 4096);
         assert!(g.wx >= 0.001);
     }

@@ -371,7 +371,7 @@ impl<'de> serde::Deserialize<'de> for Simulation {
 
 #[cfg(test)]
 mod tests {
-    use super::Simulation;
+    use super::{Body, Simulation};
 
     /// A simulation may move to another thread and be observed from several at once
     /// (`&Simulation` is read-only: observation never changes the trajectory).
@@ -379,5 +379,79 @@ mod tests {
     fn simulation_is_send_and_sync() {
         fn send_sync<T: Send + Sync>() {}
         send_sync::<Simulation>();
+    }
+
+    /// Cell membership with a skin: however wide the cells (so however wide the
+    /// skin), in every precision and for mixtures, every disk stays within its cell's
+    /// widened extent, and no pair comes closer than contact (brute force over all
+    /// pairs), through elastic and cooling runs. Cells of exactly one diameter (no
+    /// skin) are included: the rounding margin must protect f32 states there too.
+    #[test]
+    fn disks_stay_within_their_widened_cells() {
+        use crate::real::Precision;
+        use crate::{EngineOptions, Restitution, Scene, Sizes};
+        let n = 400;
+        let sigma = (0.25f64 / n as f64).sqrt();
+        for precision in [Precision::F64, Precision::F32, Precision::DoubleDouble] {
+            for (cell_factor, max_cells) in [(1.0, 4.0), (1.0, 2.25), (2.0, 2.25), (3.0, 2.25)] {
+                for mixture in [false, true] {
+                    let options = EngineOptions {
+                        cell_factor,
+                        max_cells_per_disk: max_cells,
+                        precision,
+                        ..EngineOptions::default()
+                    };
+                    let mut scene = Scene::lattice(n, 0.25)
+                        .seed(11)
+                        .thermalise(1.0)
+                        .restitution(Restitution::MomentumExchange(0.95))
+                        .options(options);
+                    if mixture {
+                        let d: alloc::vec::Vec<f64> = (0..n)
+                            .map(|i| if i % 2 == 0 { 0.8 * sigma } else { 1.1 * sigma })
+                            .collect();
+                        let m = d.iter().map(|x| x * x).collect();
+                        scene = scene.sizes(Sizes::PerDisk {
+                            diameters: d,
+                            masses: m,
+                        });
+                    }
+                    let mut s = Simulation::new(&scene).unwrap();
+                    let case = alloc::format!(
+                        "{precision:?} cells {cell_factor}/{max_cells} mixture {mixture}"
+                    );
+                    for _ in 0..10 {
+                        s.advance_collisions(2000);
+                        let outside = with!(s, e => e.disk_outside_its_cell());
+                        assert_eq!(outside, None, "{case}");
+                        let p = s.positions();
+                        let d = s.diameters();
+                        let [lx, ly] = s.box_size();
+                        let mut worst = f64::INFINITY;
+                        for i in 0..n {
+                            for j in 0..i {
+                                let mut dx = (p[i][0] - p[j][0]).abs();
+                                let mut dy = (p[i][1] - p[j][1]).abs();
+                                dx = dx.min(lx - dx);
+                                dy = dy.min(ly - dy);
+                                let r = (dx * dx + dy * dy).sqrt() / (0.5 * (d[i] + d[j]));
+                                worst = worst.min(r);
+                            }
+                        }
+                        let tol = if precision == Precision::F32 {
+                            1e-4
+                        } else {
+                            1e-9
+                        };
+                        assert!(worst >= 1.0 - tol, "{case}: closest pair {worst}");
+                    }
+                    let cells = with!(s, e => (e.grid.skin_x, e.grid.wx));
+                    assert!(
+                        cell_factor == 1.0 && max_cells == 4.0 || cells.0 > 0.0,
+                        "{case}: no skin {cells:?}"
+                    );
+                }
+            }
+        }
     }
 }

@@ -46,7 +46,7 @@ module granular
   integer(c_int32_t), parameter, public :: GR_EVENT_CELL_CROSSING = 2
   integer(c_int32_t), parameter, public :: GR_EVENT_INVALIDATED = 3
   integer(c_int32_t), parameter, public :: GR_VERSION_MAJOR = 0
-  integer(c_int32_t), parameter, public :: GR_VERSION_MINOR = 1
+  integer(c_int32_t), parameter, public :: GR_VERSION_MINOR = 2
   integer(c_int32_t), parameter, public :: GR_VERSION_PATCH = 0
   integer(c_int32_t), parameter, public :: GR_ABI_VERSION = 1
   !> An event budget that never runs out.

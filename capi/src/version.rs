@@ -8,7 +8,7 @@ use std::ffi::c_char;
 /// Major version of libgranular (the crate version in Cargo.toml).
 pub const GR_VERSION_MAJOR: u32 = 0;
 /// Minor version of libgranular.
-pub const GR_VERSION_MINOR: u32 = 1;
+pub const GR_VERSION_MINOR: u32 = 2;
 /// Patch version of libgranular.
 pub const GR_VERSION_PATCH: u32 = 0;
 /// Version of the C ABI this header describes. It changes only on an incompatible
