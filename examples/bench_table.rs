@@ -5,8 +5,9 @@
 //! cargo run --release --example bench_table -- quick   # N = 1e4, 9e4 only
 //! cargo run --release --example bench_table -- quick mono cell=1.5  # mono rows, cells of 1.5 σ
 //! cargo run --release --example bench_table -- quick mono max_cells=4  # cells down to 1 σ
+//! cargo run --release --example bench_table -- quick mono rho=0.5  # another density
 //! ```
-//! Each row: a scene at ρ* = 0.25 in the unit box, thermalised for 2 collisions per
+//! Each row: a scene at ρ* = 0.25 (or `rho=F`) in the unit box, thermalised for 2 collisions per
 //! particle, then timed over `collisions` collisions, 3 repeats from the same start;
 //! the median is shown. "poly=" rows use per-disk sizes and masses: "poly=equal"
 //! has all disks alike (the same physics as mono, through the polydisperse code
@@ -16,13 +17,13 @@
 use granular::{EngineOptions, Restitution, Scene, Simulation, Sizes};
 use std::time::Instant;
 
-fn scene(n: usize, law: Restitution, poly: &str, options: EngineOptions) -> Scene {
-    let base = Scene::lattice(n, 0.25)
+fn scene(n: usize, rho: f64, law: Restitution, poly: &str, options: EngineOptions) -> Scene {
+    let base = Scene::lattice(n, rho)
         .seed(2007)
         .thermalise(2.0)
         .restitution(law)
         .options(options);
-    let sigma = (0.25f64 / n as f64).sqrt();
+    let sigma = (rho / n as f64).sqrt();
     match poly {
         "mono" => base,
         "equal" => base.sizes(Sizes::PerDisk {
@@ -30,7 +31,7 @@ fn scene(n: usize, law: Restitution, poly: &str, options: EngineOptions) -> Scen
             masses: vec![1.0; n],
         }),
         _ => {
-            // Same area fraction as ρ* = 0.25 monodisperse: N/2 (s² + (1.4 s)²) = N σ².
+            // Same area fraction as the monodisperse scene: N/2 (s² + (1.4 s)²) = N σ².
             let s = sigma * (2.0f64 / (1.0 + 1.96)).sqrt();
             let d: Vec<f64> = (0..n)
                 .map(|i| if i % 2 == 0 { s } else { 1.4 * s })
@@ -69,6 +70,14 @@ fn main() {
                 .map(|v| v.parse::<f64>().expect("max_cells=F with F a number"))
         })
         .unwrap_or(EngineOptions::default().max_cells_per_disk);
+    // `rho=F`: the density ρ* = Nσ²/A.
+    let rho = args
+        .iter()
+        .find_map(|a| {
+            a.strip_prefix("rho=")
+                .map(|v| v.parse::<f64>().expect("rho=F with F a number"))
+        })
+        .unwrap_or(0.25);
     let options = EngineOptions {
         cell_factor: cell,
         max_cells_per_disk: max_cells,
@@ -100,7 +109,8 @@ fn main() {
                 if mono_only && poly != "mono" {
                     continue;
                 }
-                let start = Simulation::new(&scene(n, law, poly, options)).expect("valid scene");
+                let start =
+                    Simulation::new(&scene(n, rho, law, poly, options)).expect("valid scene");
                 let collisions = (n as u64 * 10).clamp(1_000_000, 2_000_000);
                 let mut rates = Vec::new();
                 let mut erates = Vec::new();

@@ -13,7 +13,7 @@
 
 use granular::observe::{self, sim as measure, MonteCarlo};
 use granular::{EngineOptions, Outcome, Precision, Restitution, Scene, Simulation};
-use granular_cli::plot::chart::{render, Axis, Legend, Panel, Series, Style};
+use granular_cli::plot::chart::{render, Axis, Panel, Series, Style};
 use std::fmt::Write as _;
 use std::time::Instant;
 
@@ -87,7 +87,6 @@ fn plot(rows: &[Row], path: &std::path::Path) -> Result<(), String> {
                 format!("error: {}", of[0].error_unit),
             )
         };
-        p.legend = Legend::UpperRight;
         for (k, r) in of.iter().enumerate() {
             let point = if cells {
                 let bytes = r
@@ -126,6 +125,7 @@ fn plot(rows: &[Row], path: &std::path::Path) -> Result<(), String> {
         } else {
             Axis::Linear
         };
+        p.legend = p.emptiest_corner();
         panels.push(p);
     }
     // The precision's second trade: how long a trajectory stays within 1e-6 σ of
@@ -135,7 +135,6 @@ fn plot(rows: &[Row], path: &std::path::Path) -> Result<(), String> {
         "cost: s per collision (N=9e4)",
         "collisions per particle",
     );
-    h.legend = Legend::UpperLeft;
     for (k, r) in rows.iter().filter(|r| r.knob == "precision").enumerate() {
         let horizon = r.extra.iter().find(|e| e.0 == "horizon_coll_per_particle");
         if let Some(&(_, c)) = horizon.filter(|e| e.1.is_finite()) {
@@ -147,6 +146,7 @@ fn plot(rows: &[Row], path: &std::path::Path) -> Result<(), String> {
             ));
         }
     }
+    h.legend = h.emptiest_corner();
     panels.insert(1, h);
     render(path, &panels, 2, 900, 620)
 }

@@ -77,6 +77,7 @@ pub enum Legend {
     UpperLeft,
     UpperRight,
     LowerLeft,
+    LowerRight,
 }
 
 #[derive(Clone, Debug)]
@@ -138,6 +139,37 @@ fn trim(s: &str) -> String {
         s.trim_end_matches('0').trim_end_matches('.').to_string()
     } else {
         s.to_string()
+    }
+}
+
+impl Panel {
+    /// The legend corner whose quadrant of the plot holds the fewest points (ties in
+    /// the order upper right, upper left, lower right, lower left), so the legend
+    /// hides as little data as possible.
+    pub fn emptiest_corner(&self) -> Legend {
+        let (x0, x1) = data_range(self, true);
+        let (y0, y1) = data_range(self, false);
+        let frac = |v: f64, lo: f64, hi: f64, axis: Axis| match axis {
+            Axis::Log => (v.log10() - lo.log10()) / (hi.log10() - lo.log10()),
+            Axis::Linear => (v - lo) / (hi - lo),
+        };
+        let mut count = [0usize; 4];
+        for s in &self.series {
+            for &(x, y) in &s.points {
+                let (fx, fy) = (frac(x, x0, x1, self.x_axis), frac(y, y0, y1, self.y_axis));
+                if fx.is_finite() && fy.is_finite() {
+                    count[(fy < 0.5) as usize * 2 + (fx < 0.5) as usize] += 1;
+                }
+            }
+        }
+        let corners = [
+            Legend::UpperRight,
+            Legend::UpperLeft,
+            Legend::LowerRight,
+            Legend::LowerLeft,
+        ];
+        let best = (0..4).min_by_key(|&k| count[k]).unwrap_or(0);
+        corners[best]
     }
 }
 
@@ -361,6 +393,7 @@ where
             Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
             Legend::UpperRight => SeriesLabelPosition::UpperRight,
             Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
+            Legend::LowerRight => SeriesLabelPosition::LowerRight,
         };
         chart
             .configure_series_labels()
@@ -410,7 +443,33 @@ pub fn render(path: &Path, panels: &[Panel], cols: usize, w: u32, h: u32) -> Res
 
 #[cfg(test)]
 mod tests {
-    use super::tick;
+    use super::{tick, Axis, Legend, Panel, Series, Style};
+
+    /// The legend goes to the corner with the fewest points, on linear and log axes.
+    #[test]
+    fn legends_avoid_the_data() {
+        let panel = |points: Vec<(f64, f64)>, axis: Axis| {
+            let mut p = Panel::new("t", "x", "y");
+            p.x_axis = axis;
+            p.y_axis = axis;
+            for (k, q) in points.into_iter().enumerate() {
+                p.series
+                    .push(Series::new(format!("{k}"), vec![q], Style::Markers, k));
+            }
+            p.emptiest_corner()
+        };
+        // Data in the upper right and lower left: the legend takes the upper left.
+        let diagonal = vec![(1.0, 1.0), (10.0, 10.0), (9.0, 9.5)];
+        assert_eq!(panel(diagonal.clone(), Axis::Linear), Legend::UpperLeft);
+        // On log axes 1, 10 and 1000 sit low, low and high: the legend avoids 1000.
+        let spread = vec![(1.0, 1.0), (10.0, 10.0), (1000.0, 1000.0)];
+        assert_eq!(panel(spread, Axis::Log), Legend::UpperLeft);
+        // Everything at the top: the legend goes down, to the right first.
+        let top = vec![(1.0, 10.0), (10.0, 10.0), (5.0, 1.0)];
+        assert_eq!(panel(top, Axis::Linear), Legend::LowerRight);
+        // No data: the default corner.
+        assert_eq!(panel(Vec::new(), Axis::Linear), Legend::UpperRight);
+    }
 
     #[test]
     fn tick_labels_are_short() {
