@@ -429,7 +429,10 @@ mod tests {
     fn order_follows_the_low_part() {
         let a = Dd::new(1.0, 1e-20);
         let b = Dd::new(1.0, 2e-20);
-        assert!(a < b && b > a && a != b);
+        // Each operator on its own: they are separate impls.
+        assert!(a < b);
+        assert!(b > a);
+        assert!(a != b);
         assert!(a > dd(1.0));
     }
 

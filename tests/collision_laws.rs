@@ -22,7 +22,10 @@ const L: f64 = 10.0;
 /// |r + g t|² is a convex parabola whose slope at the contact is 2 k·g < 0, that contact is
 /// its first root: the pair meets there first (in the direct image). Contacts near the
 /// box edges make the collision happen across the periodic boundary.
-fn setups() -> Vec<([f64; 2], [f64; 2], [f64; 2], [f64; 2])> {
+/// Two disks' positions and velocities: (x1, x2, v1, v2).
+type Setup = ([f64; 2], [f64; 2], [f64; 2], [f64; 2]);
+
+fn setups() -> Vec<Setup> {
     SPECS
         .iter()
         .map(|&(c, phi, v1, v2, t)| {

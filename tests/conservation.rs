@@ -99,11 +99,11 @@ fn no_pair_overlaps_at_the_end_brute_force() {
         );
     }
     let mut worst = (f64::INFINITY, 0, 0);
-    for i in 0..N {
-        let (xi, yi) = (pos[i][0], pos[i][1]);
-        for j in (i + 1)..N {
-            let mut dx = xi - pos[j][0];
-            let mut dy = yi - pos[j][1];
+    for (i, pi) in pos.iter().enumerate() {
+        let (xi, yi) = (pi[0], pi[1]);
+        for (j, pj) in pos.iter().enumerate().skip(i + 1) {
+            let mut dx = xi - pj[0];
+            let mut dy = yi - pj[1];
             dx -= lx * (dx / lx).round();
             dy -= ly * (dy / ly).round();
             let d2 = dx * dx + dy * dy;

@@ -70,7 +70,7 @@ fn plot(rows: &[Row], path: &std::path::Path) -> Result<(), String> {
         let cells = knob.starts_with("cell size");
         let reference: Vec<&str> = of
             .iter()
-            .filter(|r| !cells && !(r.error > 0.0))
+            .filter(|r| !cells && r.error.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater))
             .map(|r| r.setting.as_str())
             .collect();
         let title = if reference.is_empty() {
@@ -439,7 +439,7 @@ fn cooling_floor(p: Precision, size: Size) -> (f64, String, f64, f64) {
             Some(format!("{out:?}"))
         } else if closest_pair_ratio(&s) < 1.0 - 1e-4 {
             Some("an overlap beyond 1e-4 sigma".to_string())
-        } else if !(ratio > 0.0) || !(s.time() > t0) {
+        } else if ratio.is_nan() || ratio <= 0.0 || s.time().is_nan() || s.time() <= t0 {
             Some("energy underflow or a stopped clock".to_string())
         } else {
             None
