@@ -177,14 +177,10 @@ impl<K: Real> Calendar<K> {
     fn bucket(&self, t: K) -> i64 {
         // Only the leading f64 of the key: monotone in the key, which is all the
         // exactness of the order needs (ties within a bucket are sorted exactly).
-        let x = (t.to_f64() - self.origin) * self.inv_width;
-        if x < 0.0 {
-            i64::MIN
-        } else if x < 4.0e18 {
-            x as i64
-        } else {
-            i64::MAX
-        }
+        // The conversion saturates: a key before the origin lands in a bucket ≤ 0 (the
+        // cursor is never negative, so it is filed as current), one beyond 9.2e18
+        // buckets in the last (the overflow), +∞ there too.
+        ((t.to_f64() - self.origin) * self.inv_width) as i64
     }
 
     /// Files disk i by its key.
