@@ -394,6 +394,7 @@ fn assemble<S: Species>(
         obs_abs: 0.0,
         base: (0.0, 0.0),
         events_since_rebase: 0,
+        rebase_before: None,
         counters: Counters::default(),
         virial: 0.0,
         collapse: crate::engine::CollapseRule {

@@ -2,9 +2,9 @@
 //!
 //! Layout: magic `GRANULAR`, format version (u32), total length (u64) and a checksum
 //! of those three (so a truncated checkpoint is told from a corrupt one), species
-//! kind, the state's precision (significand bits; absent in version 1, which was
-//! always f64), N, the box and grid,
-//! the law, the clock and counters, the species data, then per disk the lazy state,
+//! kind, the state's precision (significand bits), N, the box and grid,
+//! the law, the clock (with the local time limit of the last rebase) and counters,
+//! the species data, then per disk the lazy state,
 //! its prediction and stamps, the TC times if the model is on, and last a 64-bit
 //! checksum of everything before it. Values of the state take one 64-bit word
 //! (f64, and f32 widened exactly) or two (double-double: high, low). Derivable structures (cell lists, calendar)
@@ -22,8 +22,10 @@ use crate::species::{Mono, Poly, Species};
 use alloc::vec::Vec;
 
 const MAGIC: &[u8; 8] = b"GRANULAR";
-/// Bump on any layout change. Version 1 (before the precision word) is still read.
-pub const FORMAT_VERSION: u32 = 2;
+/// Bump on any layout change, and on any change of the dynamics (a checkpoint must
+/// continue bit-identically): versions 1 and 2 were written by libgranular 0.1,
+/// whose cells had no skin, and are refused.
+pub const FORMAT_VERSION: u32 = 3;
 const HEADER_BYTES: usize = 8 + 4 + 8 + 8;
 
 /// Bytes per disk: six values of the state and six 32-bit words.
@@ -132,6 +134,7 @@ fn write_common<S: Species, R: Real>(w: &mut W, e: &Engine<S, R>, e0: f64) {
     w.u32(e.collapse.limit as u32);
     w.real(e.now);
     w.real(e.obs);
+    w.real(e.rebase_before);
     for x in [e.base.0, e.base.1, e.t_scale, e0, e.obs_abs, e.virial] {
         w.f64(x);
     }
@@ -241,7 +244,7 @@ pub(crate) fn read(bytes: &[u8]) -> Result<Simulation, CheckpointError> {
         return Err(CheckpointError::Truncated);
     }
     let version = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]);
-    if version != FORMAT_VERSION && version != 1 {
+    if version != FORMAT_VERSION {
         return Err(CheckpointError::UnsupportedVersion(version));
     }
     if bytes.len() < HEADER_BYTES {
@@ -275,15 +278,11 @@ pub(crate) fn read(bytes: &[u8]) -> Result<Simulation, CheckpointError> {
         at: HEADER_BYTES,
     };
     let kind = r.u32()?;
-    let precision = if version == 1 {
-        Precision::F64
-    } else {
-        match r.u32()? {
-            24 => Precision::F32,
-            53 => Precision::F64,
-            106 => Precision::DoubleDouble,
-            _ => return Err(CheckpointError::Invalid("unknown precision")),
-        }
+    let precision = match r.u32()? {
+        24 => Precision::F32,
+        53 => Precision::F64,
+        106 => Precision::DoubleDouble,
+        _ => return Err(CheckpointError::Invalid("unknown precision")),
     };
     let (body, e0) = match precision {
         Precision::F64 => read_engine::<f64>(&mut r, kind)?,
@@ -338,6 +337,7 @@ struct Common<R> {
     collapse: CollapseRule,
     now: R,
     obs: R,
+    rebase_before: R,
     /// base (two words), t_scale, e0, obs_abs, virial.
     clock: [f64; 6],
     e0: f64,
@@ -381,6 +381,11 @@ fn read_common<R: Real>(r: &mut Rd) -> Result<Common<R>, CheckpointError> {
     )?;
     let now: R = r.finite_real("clock")?;
     let obs: R = r.finite_real("clock")?;
+    let rebase_before: R = r.real("clock limit")?;
+    invalid(
+        !rebase_before.to_f64().is_nan() && rebase_before >= R::ZERO,
+        "clock limit out of range",
+    )?;
     let mut clock = [0.0; 6];
     for x in clock.iter_mut() {
         *x = r.finite("clock")?;
@@ -403,6 +408,7 @@ fn read_common<R: Real>(r: &mut Rd) -> Result<Common<R>, CheckpointError> {
         },
         now,
         obs,
+        rebase_before,
         clock,
         e0,
         counts,
@@ -444,10 +450,8 @@ fn read_disks<S: Species, R: Real>(
         let time: R = r.real("prediction time")?;
         let partner = r.u32()?;
         let pstamp = r.u32()?;
-        invalid(
-            !time.to_f64().is_nan() && time != R::NEG_INFINITY,
-            "prediction time",
-        )?;
+        // A pending prediction never lies before the present (it would have fired).
+        invalid(!time.to_f64().is_nan() && time >= c.now, "prediction time")?;
         invalid(
             partner == NONE || ((partner >> 4) as usize) < n && (partner & 15) <= 8,
             "prediction partner out of range",
@@ -460,18 +464,24 @@ fn read_disks<S: Species, R: Real>(
         let (cx, cy) = unpack_cell(k);
         invalid(cx < mx && cy < my, "cell out of range")?;
         // The disk must lie in its cell's extent widened by the skin, or a rounding
-        // error beside it: farther out, a partner could hide outside the 3×3 block.
+        // error beside it, both at its own time and at the present (so all along its
+        // path in between): farther out, a partner could hide outside the 3×3 block.
         let margin = 0.5 * rounding_margin(lx, ly, dmax);
         let slack_x = grid.skin_x + margin;
         let slack_y = grid.skin_y + margin;
-        let (x, y) = (d.x.to_f64(), d.y.to_f64());
-        invalid(
-            x >= grid.lo_x::<f64>(cx) - slack_x
-                && x <= grid.hi_x::<f64>(cx) + slack_x
-                && y >= grid.lo_y::<f64>(cy) - slack_y
-                && y <= grid.hi_y::<f64>(cy) + slack_y,
-            "disk outside its cell",
-        )?;
+        let dt = c.now - d.t;
+        for (x, y) in [
+            (d.x.to_f64(), d.y.to_f64()),
+            ((d.x + d.vx * dt).to_f64(), (d.y + d.vy * dt).to_f64()),
+        ] {
+            invalid(
+                x >= grid.lo_x::<f64>(cx) - slack_x
+                    && x <= grid.hi_x::<f64>(cx) + slack_x
+                    && y >= grid.lo_y::<f64>(cy) - slack_y
+                    && y <= grid.hi_y::<f64>(cy) + slack_y,
+                "disk outside its cell",
+            )?;
+        }
         let id = r.u32()? as usize;
         invalid(id < n && !seen[id], "disk numbers are not a permutation")?;
         seen[id] = true;
@@ -503,7 +513,7 @@ fn read_disks<S: Species, R: Real>(
     let (now, obs) = (c.now, c.obs);
     let [b0, b1, t_scale, _, obs_abs, virial] = c.clock;
     let [since, collisions, crossings, invalidated, rebases, window_start, same] = c.counts;
-    Ok(Engine::assemble(Parts {
+    let e = Engine::assemble(Parts {
         species,
         law: c.law,
         grid,
@@ -518,6 +528,7 @@ fn read_disks<S: Species, R: Real>(
         obs_abs,
         base: (b0, b1),
         events_since_rebase: since,
+        rebase_before: Some(c.rebase_before),
         counters: Counters {
             collisions,
             crossings,
@@ -529,7 +540,15 @@ fn read_disks<S: Species, R: Real>(
         t_scale,
         window_start,
         same_time_events: same,
-    }))
+    });
+    // The clock limit was set at the last rebase from the energy then; the energy
+    // never grows, so the limit the present state gives is no smaller (1 % slack for
+    // the rounding of the energy in long runs). A larger one is a forged limit.
+    invalid(
+        e.rebase_before.to_f64() <= 1.01 * e.clock_limit().to_f64(),
+        "clock limit beyond what the state allows",
+    )?;
+    Ok(e)
 }
 
 #[cfg(test)]
@@ -537,25 +556,76 @@ mod tests {
     use super::*;
     use crate::scene::Scene;
 
-    /// A version-1 checkpoint (f64 state, no precision word) still restores, to the
-    /// same state as the version-2 bytes it is rebuilt from here.
+    fn reseal<S: Species, R: Real>(e: &mut Engine<S, R>, change: impl Fn(&mut Engine<S, R>)) {
+        change(e);
+    }
+
+    /// A restored checkpoint must describe a state the engine could have reached:
+    /// each forged change below breaks the 3×3 guarantee or the clock, and is refused.
     #[test]
-    fn version_1_checkpoints_still_restore() {
+    fn forged_states_are_refused() {
         let mut sim = Simulation::new(&Scene::lattice(200, 0.3).seed(4)).unwrap();
         sim.advance_collisions(1000);
-        let v2 = write(&sim);
-        // Version 1: drop the precision word after the species kind, re-seal.
-        let mut v1 = v2[..HEADER_BYTES + 4].to_vec();
-        v1.extend_from_slice(&v2[HEADER_BYTES + 8..v2.len() - 8]);
-        v1[8..12].copy_from_slice(&1u32.to_le_bytes());
-        let total = (v1.len() + 8) as u64;
-        v1[12..20].copy_from_slice(&total.to_le_bytes());
-        let hs = checksum(&v1[..20]);
-        v1[20..28].copy_from_slice(&hs.to_le_bytes());
-        let c = checksum(&v1);
-        v1.extend_from_slice(&c.to_le_bytes());
-        let back = read(&v1).expect("version 1 restores");
-        assert_eq!(back.state_hash(), sim.state_hash());
-        assert_eq!(write(&back), v2);
+        read(&write(&sim)).expect("the untouched state restores");
+        fn own_time_far_back<S: Species, R: Real>(e: &mut Engine<S, R>) {
+            // Same stored position, but 50 time units older: at the present the
+            // disk is far outside its cell.
+            e.disks[0].t = e.now - R::from_f64(50.0);
+        }
+        fn prediction_in_the_past<S: Species, R: Real>(e: &mut Engine<S, R>) {
+            e.disks[1].pred.time = e.now - R::from_f64(1.0);
+        }
+        fn no_clock_limit<S: Species, R: Real>(e: &mut Engine<S, R>) {
+            e.rebase_before = R::INFINITY;
+        }
+        let cases: [(&str, fn(&mut Body)); 3] = [
+            (
+                "disk outside its cell",
+                |b| with_body!(b, e => reseal(e, own_time_far_back)),
+            ),
+            (
+                "prediction time",
+                |b| with_body!(b, e => reseal(e, prediction_in_the_past)),
+            ),
+            (
+                "clock limit beyond what the state allows",
+                |b| with_body!(b, e => reseal(e, no_clock_limit)),
+            ),
+        ];
+        for (why, forge) in cases {
+            let mut bad = sim.clone();
+            forge(&mut bad.body);
+            let err = read(&write(&bad)).map(|_| ()).unwrap_err();
+            assert_eq!(err, CheckpointError::Invalid(why));
+        }
+    }
+
+    /// f32 states of a few fast disks travel far between event-count rebases; the
+    /// clock limit keeps the rounding of their event times inside the margin, so every
+    /// checkpoint they write restores and continues bit-identically, and no disk ever
+    /// leaves its widened cell (at N = 2 the local clock used to reach hundreds of
+    /// time units, and about one checkpoint in two thousand was refused).
+    #[test]
+    fn dilute_f32_states_restore_at_every_event() {
+        use crate::real::Precision;
+        for (n, seed) in [(2, 3), (2, 4), (3, 5), (8, 1), (12, 2)] {
+            let scene = Scene::lattice(n, 0.001)
+                .seed(seed)
+                .precision(Precision::F32);
+            let mut sim = Simulation::new(&scene).unwrap();
+            for step in 0..40_000 {
+                sim.step();
+                let outside = with_body!(&sim.body, e => e.disk_outside_its_cell());
+                assert_eq!(outside, None, "n {n} seed {seed} step {step}");
+                if step % 97 == 0 {
+                    let mut back = read(&write(&sim))
+                        .unwrap_or_else(|e| panic!("n {n} seed {seed} step {step}: {e}"));
+                    let mut ahead = sim.clone();
+                    back.advance_collisions(50);
+                    ahead.advance_collisions(50);
+                    assert_eq!(back.state_hash(), ahead.state_hash());
+                }
+            }
+        }
     }
 }

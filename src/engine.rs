@@ -14,6 +14,11 @@
 //!   since makes the prediction stale; a stale prediction still fires no later than
 //!   the disk's true next event (it was the minimum over all candidates), and then
 //!   the disk is predicted afresh.
+//! - A disk stays within its cell's extent widened by the grid's skin (up to half
+//!   the grid's rounding margin): it crosses into the neighbour only at skin beyond
+//!   the extent. So disks in non-adjacent cells are more than a diameter apart, and
+//!   every possible partner lies in the 3×3 block. The local clock is rebased before
+//!   rounding event times could move a disk past that bound (`clock_limit`).
 //! - For every pair that will touch next, at least one of the two holds an event no
 //!   later than that contact: whoever changed velocity rescans all 3×3 cells,
 //!   whoever entered new cells scans those and keeps its still-valid collision.
@@ -223,6 +228,8 @@ pub(crate) struct Engine<S: Species, R: Real> {
     pub base: (f64, f64),
     pub events_since_rebase: u64,
     pub rebase_every: u64,
+    /// The local time past which the next rebase comes early (see `clock_limit`).
+    pub rebase_before: R,
     pub counters: Counters,
     /// Σ r_ij · Δp_i over all collisions since time zero (the collision virial).
     pub virial: f64,
@@ -252,6 +259,8 @@ pub(crate) struct Parts<S, R: Real> {
     pub obs_abs: f64,
     pub base: (f64, f64),
     pub events_since_rebase: u64,
+    /// The clock limit of the last rebase; `None` for a fresh scene (computed here).
+    pub rebase_before: Option<R>,
     pub counters: Counters,
     pub virial: f64,
     pub collapse: CollapseRule,
@@ -290,6 +299,7 @@ impl<S: Species, R: Real> Engine<S, R> {
             base: p.base,
             events_since_rebase: p.events_since_rebase,
             rebase_every: (8 * n as u64).max(8192),
+            rebase_before: p.rebase_before.unwrap_or(R::INFINITY),
             counters: p.counters,
             virial: p.virial,
             collapse: p.collapse,
@@ -306,6 +316,9 @@ impl<S: Species, R: Real> Engine<S, R> {
             for i in 0..n {
                 e.disks[i].pred = e.scan_all(i, NONE);
             }
+        }
+        if p.rebase_before.is_none() {
+            e.rebase_before = e.clock_limit();
         }
         for i in 0..n {
             let k = e.event_key(i);
@@ -769,6 +782,7 @@ impl<S: Species, R: Real> Engine<S, R> {
             *t -= now;
         }
         self.obs -= now;
+        self.rebase_before = self.clock_limit();
         let (h, l) = now.parts();
         let (s, e) = two_sum(self.base.0, h);
         let low = if R::WORDS == 1 {
@@ -786,6 +800,35 @@ impl<S: Species, R: Real> Engine<S, R> {
         self.calendar.rebuild(0.0);
         self.events_since_rebase = 0;
         self.counters.rebases += 1;
+    }
+
+    /// How far the local clock may run before a rebase, so that rounding event
+    /// times never moves a disk far past its crossing line: an event at local time
+    /// t is off by up to ulp(t) ≤ 2ε·t, a disk of speed v then by 2ε·t·v, and the
+    /// grid's rounding margin must cover that (a quarter of it, which leaves the rest
+    /// for the rounding of positions). No disk is faster than √(2E/m_min) until the
+    /// next rebase (collisions never add energy), so with the check once per event
+    /// (one event may overshoot) the limit is margin / (16 ε √(2E/m_min)). Only f32
+    /// states ever reach it (for f64 it is some 10⁷ box crossings of the fastest
+    /// possible disk): there, a few disks that travel thousands of box lengths
+    /// between event-count rebases would otherwise leave their widened cells.
+    pub(crate) fn clock_limit(&self) -> R {
+        let g = &self.grid;
+        let (mut e2, mut m_min) = (0.0, f64::INFINITY);
+        for (i, d) in self.disks.iter().enumerate() {
+            let (vx, vy) = (d.vx.to_f64(), d.vy.to_f64());
+            let m = self.species.mass(i);
+            e2 += m * (vx * vx + vy * vy);
+            m_min = m_min.min(m);
+        }
+        let v_bound = crate::math::sqrt(e2 / m_min);
+        let margin = crate::grid::rounding_margin(g.lx, g.ly, self.species.max_diameter());
+        let limit = margin / (16.0 * R::EPSILON * v_bound);
+        if limit.is_finite() {
+            R::from_f64(limit)
+        } else {
+            R::INFINITY
+        }
     }
 
     /// Renumbers the disks' slots in cell order (row-major), stable in the old order,
@@ -868,7 +911,7 @@ impl<S: Species, R: Real> Engine<S, R> {
                 self.observe_present();
                 return (Outcome::BudgetExhausted, last);
             }
-            if self.events_since_rebase >= self.rebase_every {
+            if self.events_since_rebase >= self.rebase_every || self.now > self.rebase_before {
                 self.rebase();
             }
             let next = self.calendar.first();
@@ -1069,6 +1112,7 @@ impl<S: Species> Engine<S, f64> {
             obs_abs: self.obs_abs,
             base: self.base,
             events_since_rebase: 0,
+            rebase_before: None,
             counters: self.counters,
             virial: self.virial,
             collapse: self.collapse,

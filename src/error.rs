@@ -160,6 +160,12 @@ impl fmt::Display for CheckpointError {
             CheckpointError::BadMagic => {
                 write!(f, "not a libgranular checkpoint (bad magic bytes)")
             }
+            CheckpointError::UnsupportedVersion(v @ (1 | 2)) => write!(
+                f,
+                "checkpoint format version {v} was written by libgranular 0.1, whose \
+                 trajectories differ from this build's: it cannot be continued \
+                 bit-identically, so it is not restored"
+            ),
             CheckpointError::UnsupportedVersion(v) => {
                 write!(
                     f,

@@ -15,9 +15,9 @@
 //! crosses again (at ρ* = 0.25 with the default cells, 1.59 instead of 1.91 crossings
 //! per collision).
 
-/// Largest number of cells along one side (cell coordinates are packed in 16 and 15 bits).
 use crate::real::Real;
 
+/// Largest number of cells along one side (cell coordinates are packed in 16 and 15 bits).
 pub(crate) const MAX_CELLS_PER_SIDE: u32 = 32_767;
 /// Top bit of a packed cell word: the disk's next crossing is through an x boundary.
 pub(crate) const THROUGH_X: u32 = 1 << 31;
@@ -37,9 +37,13 @@ pub(crate) struct Grid {
 }
 
 /// The room left, beyond the largest diameter, between disks filed two cells
-/// apart: 64 units in the last place of an f32 coordinate of the box (the coarsest
-/// state precision), far more than the rounding of any position or cell bound, so
-/// the 3×3 guarantee holds in every precision. Plus a relative 1e-9 of the reach.
+/// apart: 64 f32 epsilons of the longer box side (the coarsest state precision;
+/// 64–128 units in the last place of a coordinate), far more than the rounding of
+/// any position or cell bound, so the 3×3 guarantee holds in every precision (the
+/// rounding of event times is kept inside it by the engine's clock limit). One
+/// margin for every precision, because a scene is built and thermalised in f64 on
+/// the grid of its final precision; for f64 it costs 0.5 % of the skin at N = 9·10⁴
+/// and 10 % at N = 10⁶ (ρ* = 0.25).
 pub(crate) fn rounding_margin(lx: f64, ly: f64, reach: f64) -> f64 {
     64.0 * f32::EPSILON as f64 * lx.max(ly) + 1e-9 * reach
 }

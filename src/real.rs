@@ -63,6 +63,8 @@ pub(crate) trait Real:
     const NEG_INFINITY: Self;
     /// 64-bit words per value in checkpoints and state hashes.
     const WORDS: usize;
+    /// The relative rounding unit (machine epsilon), as an f64.
+    const EPSILON: f64;
     /// A zero-sized type whose alignment the disk record takes.
     type Align: Copy + Debug + PartialEq + Send + Sync + 'static;
     /// Nearest value (exact for f64 and double-double).
@@ -94,6 +96,7 @@ impl Real for f64 {
     const INFINITY: f64 = f64::INFINITY;
     const NEG_INFINITY: f64 = f64::NEG_INFINITY;
     const WORDS: usize = 1;
+    const EPSILON: f64 = f64::EPSILON;
     #[inline(always)]
     fn from_f64(x: f64) -> f64 {
         x
@@ -125,6 +128,7 @@ impl Real for f32 {
     const INFINITY: f32 = f32::INFINITY;
     const NEG_INFINITY: f32 = f32::NEG_INFINITY;
     const WORDS: usize = 1;
+    const EPSILON: f64 = f32::EPSILON as f64;
     #[inline(always)]
     fn from_f64(x: f64) -> f32 {
         x as f32
@@ -326,6 +330,8 @@ impl Real for Dd {
         lo: 0.0,
     };
     const WORDS: usize = 2;
+    /// 2⁻¹⁰⁴: two f64 significands.
+    const EPSILON: f64 = f64::EPSILON * f64::EPSILON;
     #[inline(always)]
     fn from_f64(x: f64) -> Dd {
         Dd { hi: x, lo: 0.0 }

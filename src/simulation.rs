@@ -384,8 +384,10 @@ mod tests {
     /// Cell membership with a skin: however wide the cells (so however wide the
     /// skin), in every precision and for mixtures, every disk stays within its cell's
     /// widened extent, and no pair comes closer than contact (brute force over all
-    /// pairs), through elastic and cooling runs. Cells of exactly one diameter (no
-    /// skin) are included: the rounding margin must protect f32 states there too.
+    /// pairs), through cooling runs. The narrowest cells (up to 4 per disk: a skin
+    /// of 0.5–1.3 % of a diameter) are included, where the rounding
+    /// margin does the protecting. Dilute f32 states, whose clock runs far between
+    /// rebases, are `checkpoint::tests::dilute_f32_states_restore_at_every_event`.
     #[test]
     fn disks_stay_within_their_widened_cells() {
         use crate::real::Precision;
@@ -445,10 +447,15 @@ mod tests {
                         };
                         assert!(worst >= 1.0 - tol, "{case}: closest pair {worst}");
                     }
-                    let cells = with!(s, e => (e.grid.skin_x, e.grid.wx));
+                    // The skin is what the cell width leaves beyond a diameter and
+                    // the rounding margin.
+                    let (skin, w) = with!(s, e => (e.grid.skin_x, e.grid.wx));
+                    let dmax = if mixture { 1.1 * sigma } else { sigma };
+                    let margin = crate::grid::rounding_margin(1.0, 1.0, dmax);
+                    let gap = w - 2.0 * skin - dmax;
                     assert!(
-                        cell_factor == 1.0 && max_cells == 4.0 || cells.0 > 0.0,
-                        "{case}: no skin {cells:?}"
+                        skin > 0.0 && (gap - margin).abs() < 1e-12,
+                        "{case}: skin {skin}, w {w}, gap {gap}, margin {margin}"
                     );
                 }
             }

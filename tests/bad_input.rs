@@ -641,6 +641,11 @@ fn error_messages_name_the_offending_field_or_disk() {
             assert!(m.contains("position"), "{m}");
         }
     }
+    // Formats 1 and 2 are libgranular 0.1's: the message says why they are refused.
+    for v in [1, 2] {
+        let m = CheckpointError::UnsupportedVersion(v).to_string();
+        assert!(m.contains("0.1") && m.contains("bit-identically"), "{m}");
+    }
 }
 
 // ---- checkpoints ------------------------------------------------------------------
@@ -749,7 +754,7 @@ fn restore_with_wrong_magic_is_bad_magic() {
 
 #[test]
 fn restore_with_wrong_version_is_unsupported_version() {
-    for v in [0u32, CHECKPOINT_VERSION + 1, u32::MAX] {
+    for v in [0u32, 1, 2, CHECKPOINT_VERSION + 1, u32::MAX] {
         let mut b = small_checkpoint();
         b[8..12].copy_from_slice(&v.to_le_bytes());
         assert_eq!(restore_err(&b), CheckpointError::UnsupportedVersion(v));

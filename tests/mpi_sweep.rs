@@ -1,6 +1,6 @@
 //! The MPI sweep driver (examples/mpi): compiled with `mpicc` against the static
 //! library and run with `mpirun --oversubscribe` (OpenMPI). The same small sweep
-//! (three r_M values, one of which collapses with the TC model off, times two
+//! (three r_M values, two of which collapse with the TC model off, times two
 //! realisations) gives byte-identical CSVs with 1, 2 and 3 ranks and with rank 0
 //! only dispatching; every row (hash, E/E0, τ, M_k, time, status) is the Rust API's,
 //! bit for bit, for the same scene and seed formula. A job killed part-way
@@ -21,7 +21,8 @@ use std::process::{Command, Output};
 use std::sync::OnceLock;
 
 /// The test sweep: 6 runs of 500 disks; r_M = 0.5 (r = 0) collapses in both
-/// realisations, at different sample points.
+/// realisations and r_M = 0.7 in its second (run 3), at different sample points:
+/// 20 rows in all.
 const SWEEP: &str = "\
 # the test sweep of tests/mpi_sweep.rs
 n = 500
@@ -148,6 +149,12 @@ fn rm_of(i: u64) -> f64 {
     [0.9, 0.7, 0.5][i as usize / 2]
 }
 
+/// The sweep's rows in all: 4 sample points for each run but the collapsing ones
+/// (runs 3, 4, 5 stop at their 4th, 2nd and 2nd point), pinned like the goldens.
+const ROWS: usize = 20;
+/// The runs that collapse (TC off).
+const COLLAPSING: [u64; 3] = [3, 4, 5];
+
 /// The rows of run i through the Rust API: the same scene, seed and sample points,
 /// stopping at the first outcome that is not `Reached`.
 fn rust_rows(i: u64) -> Vec<String> {
@@ -174,12 +181,6 @@ fn rust_rows(i: u64) -> Vec<String> {
         }
     }
     rows
-}
-
-/// Sample points the sweep writes in all: every run's, up to its first outcome
-/// that is not `Reached` (the collapsing runs stop early).
-fn sample_points() -> usize {
-    (0..6).map(|i| rust_rows(i).len()).sum()
 }
 
 /// A CSV row with its floats as bit patterns, to compare with `row`.
@@ -234,7 +235,7 @@ fn one_two_and_three_ranks_write_the_same_csv_and_the_rust_bits() {
     let mut lines = text.lines();
     assert_eq!(lines.next(), Some(HEADER));
     let rows: Vec<&str> = lines.collect();
-    let mut collapsed = 0;
+    let mut collapsed = Vec::new();
     for i in 0..6u64 {
         let got: Vec<String> = rows
             .iter()
@@ -243,12 +244,12 @@ fn one_two_and_three_ranks_write_the_same_csv_and_the_rust_bits() {
             .collect();
         let want = rust_rows(i);
         assert_eq!(got, want, "run {i} differs from the Rust API");
-        if rm_of(i) == 0.5 {
-            collapsed += want.last().unwrap().contains(",collapse,") as usize;
+        if want.last().unwrap().contains(",collapse,") {
+            collapsed.push(i);
         }
     }
-    assert_eq!(rows.len(), sample_points(), "rows:\n{text}");
-    assert!(collapsed == 2, "the r_M = 0.5 runs must collapse:\n{text}");
+    assert_eq!(rows.len(), ROWS, "rows:\n{text}");
+    assert_eq!(collapsed, COLLAPSING, "runs that collapse:\n{text}");
 }
 
 /// The `--timing` file of a job: (runs, resumed, read_back, samples) summed over ranks.
@@ -274,7 +275,7 @@ fn a_killed_sweep_resumes_from_its_checkpoints_and_writes_the_same_bytes() {
     let Some(m) = mpi("mpi_sweep") else { return };
     let want = reference(m);
     let dir = out_dir("restart");
-    let total_samples = sample_points() as u64;
+    let total_samples = ROWS as u64;
 
     // One rank, killed after its 5th sample point: run 0 (4 points) is finished and
     // run 1 is checkpointed at its first.
