@@ -556,10 +556,6 @@ mod tests {
     use super::*;
     use crate::scene::Scene;
 
-    fn reseal<S: Species, R: Real>(e: &mut Engine<S, R>, change: impl Fn(&mut Engine<S, R>)) {
-        change(e);
-    }
-
     /// A restored checkpoint must describe a state the engine could have reached:
     /// each forged change below breaks the 3×3 guarantee or the clock, and is refused.
     #[test]
@@ -578,18 +574,19 @@ mod tests {
         fn no_clock_limit<S: Species, R: Real>(e: &mut Engine<S, R>) {
             e.rebase_before = R::INFINITY;
         }
-        let cases: [(&str, fn(&mut Body)); 3] = [
+        type Forge = fn(&mut Body);
+        let cases: [(&str, Forge); 3] = [
             (
                 "disk outside its cell",
-                |b| with_body!(b, e => reseal(e, own_time_far_back)),
+                |b| with_body!(b, e => own_time_far_back(e)),
             ),
             (
                 "prediction time",
-                |b| with_body!(b, e => reseal(e, prediction_in_the_past)),
+                |b| with_body!(b, e => prediction_in_the_past(e)),
             ),
             (
                 "clock limit beyond what the state allows",
-                |b| with_body!(b, e => reseal(e, no_clock_limit)),
+                |b| with_body!(b, e => no_clock_limit(e)),
             ),
         ];
         for (why, forge) in cases {
