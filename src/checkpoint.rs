@@ -466,19 +466,14 @@ fn read_disks<S: Species, R: Real>(
         // The disk must lie in its cell's extent widened by the skin, or a rounding
         // error beside it, both at its own time and at the present (so all along its
         // path in between): farther out, a partner could hide outside the 3×3 block.
-        let margin = 0.5 * rounding_margin(lx, ly, dmax);
-        let slack_x = grid.skin_x + margin;
-        let slack_y = grid.skin_y + margin;
+        let slack = 0.5 * rounding_margin(lx, ly, dmax);
         let dt = c.now - d.t;
         for (x, y) in [
             (d.x.to_f64(), d.y.to_f64()),
             ((d.x + d.vx * dt).to_f64(), (d.y + d.vy * dt).to_f64()),
         ] {
             invalid(
-                x >= grid.lo_x::<f64>(cx) - slack_x
-                    && x <= grid.hi_x::<f64>(cx) + slack_x
-                    && y >= grid.lo_y::<f64>(cy) - slack_y
-                    && y <= grid.hi_y::<f64>(cy) + slack_y,
+                grid.within_widened(cx, cy, x, y, slack),
                 "disk outside its cell",
             )?;
         }

@@ -1146,17 +1146,13 @@ impl<S: Species, R: Real> Engine<S, R> {
     /// the rounding margin) at the present: the bound the 3×3 guarantee rests on.
     pub(crate) fn disk_outside_its_cell(&self) -> Option<usize> {
         let g = &self.grid;
-        let margin = 0.5 * crate::grid::rounding_margin(g.lx, g.ly, self.species.max_diameter());
+        let slack = 0.5 * crate::grid::rounding_margin(g.lx, g.ly, self.species.max_diameter());
         (0..self.n()).find(|&i| {
             let d = &self.disks[i];
             let dt = self.now - d.t;
             let (x, y) = ((d.x + d.vx * dt).to_f64(), (d.y + d.vy * dt).to_f64());
             let (cx, cy) = unpack_cell(self.cell[i]);
-            let (sx, sy) = (g.skin_x + margin, g.skin_y + margin);
-            !(x >= g.lo_x::<f64>(cx) - sx
-                && x <= g.hi_x::<f64>(cx) + sx
-                && y >= g.lo_y::<f64>(cy) - sy
-                && y <= g.hi_y::<f64>(cy) + sy)
+            !g.within_widened(cx, cy, x, y, slack)
         })
     }
 }

@@ -42,8 +42,8 @@ pub(crate) struct Grid {
 /// any position or cell bound, so the 3×3 guarantee holds in every precision (the
 /// rounding of event times is kept inside it by the engine's clock limit). One
 /// margin for every precision, because a scene is built and thermalised in f64 on
-/// the grid of its final precision; for f64 it costs 0.5 % of the skin at N = 9·10⁴
-/// and 10 % at N = 10⁶ (ρ* = 0.25).
+/// the grid of its final precision; for f64 it costs 1.4 % of the skin at N = 9·10⁴
+/// and 5 % at N = 10⁶ (ρ* = 0.25).
 pub(crate) fn rounding_margin(lx: f64, ly: f64, reach: f64) -> f64 {
     64.0 * f32::EPSILON as f64 * lx.max(ly) + 1e-9 * reach
 }
@@ -98,6 +98,17 @@ impl Grid {
             skin_x: skin(wx),
             skin_y: skin(wy),
         }
+    }
+
+    /// Whether (x, y) lies within cell (cx, cy)'s extent widened by the skin and
+    /// by `slack` more: the bound a disk filed there keeps (with half the rounding
+    /// margin as slack), on which the 3×3 guarantee rests.
+    pub fn within_widened(&self, cx: u32, cy: u32, x: f64, y: f64, slack: f64) -> bool {
+        let (sx, sy) = (self.skin_x + slack, self.skin_y + slack);
+        x >= self.lo_x::<f64>(cx) - sx
+            && x <= self.hi_x::<f64>(cx) + sx
+            && y >= self.lo_y::<f64>(cy) - sy
+            && y <= self.hi_y::<f64>(cy) + sy
     }
 
     pub fn cells(&self) -> usize {
