@@ -1,10 +1,13 @@
 //! The engine against a completely independent, naive O(N²) event-driven simulator.
 //!
 //! The reference below shares no code or structure with the engine: no cells, no
-//! lazy disk states, no calendar, no rebasing. At every event it scans all pairs in all
-//! nine periodic images with the quadratic formula (smaller root, in its
+//! lazy disk states, no calendar, no rebasing, no wrapping (its positions run freely
+//! over the plane). At every event it scans all pairs in a window of periodic images
+//! around the nearest one (the 3×3 nearest images in boxes wider than 2σ, where the
+//! next contact is never farther; 81×81 in thin boxes, where one pair can touch
+//! through two images in turn) with the quadratic formula (smaller root, in its
 //! cancellation-free form c/(−b + √(b² − ac))), advances *every* disk to
-//! the event, and applies the contact-velocity rule
+//! the event, and applies the contact-velocity rule along the image it predicted
 //!   v₁' = v₁ − ½(1 + r)(k·g)k,  v₂' = v₂ + ½(1 + r)(k·g)k.
 //!
 //! Both are run from the same random, non-overlapping state (a simple LCG, random
@@ -37,21 +40,21 @@ impl Lcg {
 }
 
 /// N disks of diameter 1 placed at random (rejecting any closer than 1.001 in the
-/// minimum image) in an L × L box, velocities uniform in [−1, 1]².
-fn random_state(n: usize, l: f64, seed: u64) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+/// minimum image) in an L × Ly box, velocities uniform in [−1, 1]².
+fn random_state(n: usize, [l, ly]: [f64; 2], seed: u64) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
     let mut rng = Lcg(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ 0x1234_5678);
     let mut pos: Vec<[f64; 2]> = Vec::with_capacity(n);
     let mut tries = 0;
     while pos.len() < n {
         tries += 1;
         assert!(tries < 1_000_000, "could not place the disks");
-        let p = [rng.next() * l, rng.next() * l];
-        if p[0] >= l || p[1] >= l {
+        let p = [rng.next() * l, rng.next() * ly];
+        if p[0] >= l || p[1] >= ly {
             continue;
         }
         let ok = pos.iter().all(|q| {
             let dx = min_image(p[0] - q[0], l);
-            let dy = min_image(p[1] - q[1], l);
+            let dy = min_image(p[1] - q[1], ly);
             dx * dx + dy * dy > 1.001 * 1.001
         });
         if ok {
@@ -71,6 +74,9 @@ fn min_image(d: f64, l: f64) -> f64 {
 /// The naive reference simulator (σ = 1, equal masses).
 struct Naive {
     l: f64,
+    ly: f64,
+    /// Images searched on each side of the nearest one.
+    images: i32,
     r: f64,
     t: f64,
     pos: Vec<[f64; 2]>,
@@ -81,7 +87,7 @@ impl Naive {
     /// Time until disks i and j (j seen shifted by (sx, sy) box lengths) touch, if ever.
     fn pair_time(&self, i: usize, j: usize, sx: f64, sy: f64) -> Option<f64> {
         let rx = self.pos[i][0] - (self.pos[j][0] + sx * self.l);
-        let ry = self.pos[i][1] - (self.pos[j][1] + sy * self.l);
+        let ry = self.pos[i][1] - (self.pos[j][1] + sy * self.ly);
         let gx = self.vel[i][0] - self.vel[j][0];
         let gy = self.vel[i][1] - self.vel[j][1];
         let a = gx * gx + gy * gy;
@@ -105,8 +111,12 @@ impl Naive {
         let mut best: Option<(f64, usize, usize, f64, f64)> = None;
         for i in 0..n {
             for j in (i + 1)..n {
-                for sx in [-1.0, 0.0, 1.0] {
-                    for sy in [-1.0, 0.0, 1.0] {
+                // The nearest image of j, then the window around it.
+                let nx = ((self.pos[i][0] - self.pos[j][0]) / self.l).round();
+                let ny = ((self.pos[i][1] - self.pos[j][1]) / self.ly).round();
+                for kx in -self.images..=self.images {
+                    for ky in -self.images..=self.images {
+                        let (sx, sy) = (nx + kx as f64, ny + ky as f64);
                         if let Some(dt) = self.pair_time(i, j, sx, sy) {
                             if best.is_none_or(|b| dt < b.0) {
                                 best = Some((dt, i, j, sx, sy));
@@ -117,19 +127,16 @@ impl Naive {
             }
         }
         let (dt, i, j, sx, sy) = best.expect("the reference gas always has a next collision");
-        // Advance every disk to the event, keeping positions in the box.
+        // Advance every disk to the event (unwrapped, so the predicted image is still
+        // the touching one).
         for k in 0..n {
             for c in 0..2 {
-                let x = self.pos[k][c] + self.vel[k][c] * dt;
-                self.pos[k][c] = x.rem_euclid(self.l);
+                self.pos[k][c] += self.vel[k][c] * dt;
             }
         }
         self.t += dt;
-        // Contact geometry: the shift found at prediction may change by a wrap; recompute
-        // the minimum image, which is the touching one (|r| = 1 < L/2).
-        let rx = min_image(self.pos[i][0] - self.pos[j][0], self.l);
-        let ry = min_image(self.pos[i][1] - self.pos[j][1], self.l);
-        let _ = (sx, sy);
+        let rx = self.pos[i][0] - (self.pos[j][0] + sx * self.l);
+        let ry = self.pos[i][1] - (self.pos[j][1] + sy * self.ly);
         let d = (rx * rx + ry * ry).sqrt();
         let (kx, ky) = (rx / d, ry / d);
         let gx = self.vel[i][0] - self.vel[j][0];
@@ -166,16 +173,17 @@ fn engine_collisions(sim: &mut Simulation, k: usize) -> Vec<(usize, usize, f64)>
     out
 }
 
-fn compare(n: usize, rho: f64, r: f64, seed: u64, collisions: usize) {
-    let l = (n as f64 / rho).sqrt();
-    let (pos, vel) = random_state(n, l, seed);
+/// Compares the first `collisions` collisions of N random disks in a box of sides
+/// [l, ly] (σ = 1), the reference searching `images` images beyond the nearest.
+fn compare_in(n: usize, [l, ly]: [f64; 2], images: i32, r: f64, seed: u64, collisions: usize) {
+    let (pos, vel) = random_state(n, [l, ly], seed);
     let law = if r == 1.0 {
         Restitution::Elastic
     } else {
         Restitution::ContactVelocity(r)
     };
     let scene = Scene::given(
-        [l, l],
+        [l, ly],
         State {
             positions: pos.clone(),
             velocities: vel.clone(),
@@ -189,8 +197,11 @@ fn compare(n: usize, rho: f64, r: f64, seed: u64, collisions: usize) {
     let mut sim = Simulation::new(&scene).expect("valid random state");
     let got = engine_collisions(&mut sim, collisions);
 
+    let cells = sim.cells();
     let mut naive = Naive {
         l,
+        ly,
+        images,
         r,
         t: 0.0,
         pos,
@@ -201,14 +212,21 @@ fn compare(n: usize, rho: f64, r: f64, seed: u64, collisions: usize) {
         assert_eq!(
             (a, b),
             (i, j),
-            "N = {n}, r = {r}, seed {seed}: collision #{idx} differs: engine {a}-{b} at {t}, reference {i}-{j} at {tn}"
+            "N = {n}, box {l}×{ly}, cells {cells:?}, r = {r}, seed {seed}: collision #{idx} differs: engine {a}-{b} at {t}, reference {i}-{j} at {tn}"
         );
         assert!(
             (t - tn).abs() <= 1e-9 * tn,
-            "N = {n}, r = {r}, seed {seed}: collision #{idx} ({a}-{b}) at {t}, reference {tn} (relative {:e})",
+            "N = {n}, box {l}×{ly}, r = {r}, seed {seed}: collision #{idx} ({a}-{b}) at {t}, reference {tn} (relative {:e})",
             (t - tn).abs() / tn
         );
     }
+}
+
+/// A square box of N disks at density ρ* (boxes wider than 2σ: the nearest 3×3
+/// images suffice).
+fn compare(n: usize, rho: f64, r: f64, seed: u64, collisions: usize) {
+    let l = (n as f64 / rho).sqrt();
+    compare_in(n, [l, l], 1, r, seed, collisions);
 }
 
 /// (N, seed) of the independent runs: 3·(16 + 24 + 32 + 5·40) = 816 collisions per law.
@@ -236,6 +254,32 @@ fn elastic_collision_sequence_matches_naive_reference() {
 fn inelastic_r08_collision_sequence_matches_naive_reference() {
     for (n, seed) in RUNS {
         compare(n, 0.3, 0.8, seed + 100, COLLISIONS_PER_DISK * n);
+    }
+}
+
+/// Boxes with 1 to 3 cells along a side, rectangular, and thinner than 2σ (one side
+/// 1.05σ–1.9σ: a disk can touch a partner through two of its images in turn), where
+/// the engine scans the same cells at several image shifts: 10 seeds per box, elastic
+/// and r = 0.8, 4 collisions per particle (fewer disks and longer flights than in the
+/// square runs: the two simulators' roundings part faster).
+#[test]
+fn thin_and_small_boxes_match_the_naive_reference() {
+    let boxes: [(usize, [f64; 2]); 9] = [
+        (4, [16.0, 1.6]),
+        (5, [12.0, 1.3]),
+        (4, [1.5, 14.0]),
+        (6, [20.0, 1.9]),
+        (3, [9.0, 1.05]),
+        (4, [30.0, 3.0]),
+        (4, [6.0, 2.5]),
+        (3, [2.2, 2.2]),
+        (8, [16.0, 2.6]),
+    ];
+    for (n, l) in boxes {
+        for seed in 1..=10 {
+            compare_in(n, l, 40, 1.0, seed, 2 * n);
+            compare_in(n, l, 40, 0.8, seed + 100, 2 * n);
+        }
     }
 }
 
