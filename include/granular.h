@@ -359,7 +359,7 @@ extern "C" {
 #endif // __cplusplus
 
 /**
- * The library's version as a static NUL-terminated string, e.g. "0.1.0" (owned by
+ * The library's version as a static NUL-terminated string, e.g. "0.2.0" (owned by
  * the library; never NULL). Cannot fail.
  */
 const char *gr_version(void);

@@ -80,7 +80,7 @@ std::vector<T> read_array(Handle h, F f, const char *what) {
 /// this header describes.
 inline void check_abi() { detail::check(gr_check_abi(GR_ABI_VERSION), "gr_check_abi"); }
 
-/// The library version, e.g. "0.1.0".
+/// The library version, e.g. "0.2.0".
 inline std::string version() { return gr_version(); }
 
 /// Restitution models (GR_LAW_*).

@@ -668,7 +668,7 @@ contains
 
   ! ---- version and status -----------------------------------------------------
 
-  !> The library version, e.g. "0.1.0".
+  !> The library version, e.g. "0.2.0".
   function gr_version() result(v)
     character(len=:), allocatable :: v
     v = from_c_string(c_version())

@@ -37,7 +37,7 @@ const _: () = assert!(
 
 static VERSION: &str = concat!(env!("CARGO_PKG_VERSION"), "\0");
 
-/// The library's version as a static NUL-terminated string, e.g. "0.1.0" (owned by
+/// The library's version as a static NUL-terminated string, e.g. "0.2.0" (owned by
 /// the library; never NULL). Cannot fail.
 #[no_mangle]
 pub extern "C" fn gr_version() -> *const c_char {
