@@ -430,9 +430,12 @@ fn read_disks<S: Species, R: Real>(
     let dmax = species.max_diameter();
     let grid = Grid::with_counts(lx, ly, mx, my, dmax);
     invalid(lx.min(ly) > dmax, "box smaller than a disk")?;
+    // As `Grid::new` makes them: along a side of two or more cells, at least a
+    // diameter and the rounding margin wide (a single cell spans the box).
+    let gap = (dmax + rounding_margin(lx, ly, dmax)) * (1.0 - 1e-12);
     invalid(
-        grid.wx >= dmax && grid.wy >= dmax,
-        "cells narrower than a disk",
+        (mx == 1 || grid.wx >= gap) && (my == 1 || grid.wy >= gap),
+        "cells narrower than a disk and the rounding margin",
     )?;
     let mut disks = Vec::with_capacity(n);
     let mut burst = Vec::with_capacity(n);
@@ -553,6 +556,7 @@ mod tests {
 
     /// A restored checkpoint must describe a state the engine could have reached:
     /// each forged change below breaks the 3×3 guarantee or the clock, and is refused.
+    /// (Only the written bytes matter: the forged engine is never run.)
     #[test]
     fn forged_states_are_refused() {
         let mut sim = Simulation::new(&Scene::lattice(200, 0.3).seed(4)).unwrap();
@@ -569,8 +573,13 @@ mod tests {
         fn no_clock_limit<S: Species, R: Real>(e: &mut Engine<S, R>) {
             e.rebase_before = R::INFINITY;
         }
+        fn cells_narrower_than_a_disk<S: Species, R: Real>(e: &mut Engine<S, R>) {
+            let (l, dmax) = (e.grid.lx, e.species.max_diameter());
+            let mx = (l / dmax).ceil() as u32;
+            e.grid = Grid::with_counts(l, e.grid.ly, mx, e.grid.my, dmax);
+        }
         type Forge = fn(&mut Body);
-        let cases: [(&str, Forge); 3] = [
+        let cases: [(&str, Forge); 4] = [
             (
                 "disk outside its cell",
                 |b| with_body!(b, e => own_time_far_back(e)),
@@ -582,6 +591,10 @@ mod tests {
             (
                 "clock limit beyond what the state allows",
                 |b| with_body!(b, e => no_clock_limit(e)),
+            ),
+            (
+                "cells narrower than a disk and the rounding margin",
+                |b| with_body!(b, e => cells_narrower_than_a_disk(e)),
             ),
         ];
         for (why, forge) in cases {
