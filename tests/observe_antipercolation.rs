@@ -187,32 +187,40 @@ fn monte_carlo_agrees_with_exact_within_three_standard_errors() {
 /// Elastic fluid at ρ* = 0.25 (ν = 0.19635): P(σ_B = σ) is the Widom insertion
 /// probability of one more disk, exp(−βμ_ex). From Henderson's equation of state,
 /// βμ_ex = (Z − 1) + ∫₀^ν (Z − 1)/ν' dν' = 1.0219, P = 0.3599 (physics.md: 0.360;
-/// scaled-particle theory 0.364). Tolerance ±0.003: the mean over 10 snapshots of
-/// N = 4000 has a standard error ≈ 0.0005 (printed), finite-N corrections to the
-/// insertion probability are O(1/N) ≈ 3·10⁻⁴, and Henderson's Z is good to 0.1 %
-/// here; SPT's 0.364 lies outside.
+/// scaled-particle theory 0.364). Four independent fluids of N = 4000 (seeds), ten
+/// snapshots each, 4N collisions apart: snapshots of one fluid are correlated, so
+/// the standard error is taken over the fluids' means (≈ 0.0003, printed; six fluids
+/// gave 0.35989 ± 0.00021). Tolerance ±0.0015: five of those standard errors, the
+/// O(1/N) ≈ 3·10⁻⁴ finite-size correction, and Henderson's Z, good to 0.1 % here;
+/// SPT's 0.364 lies far outside.
 #[test]
 fn elastic_fluid_insertion_probability_is_0_360() {
     let n = 4000;
-    let mut sim = fluid(n, 0.25, 3);
-    let mut ps = Vec::new();
-    for _ in 0..10 {
-        sim.advance_collisions(n as u64);
-        let snap = Snapshot::of(&sim);
-        let disks = snap.disks().unwrap();
-        ps.push(observe::anti_percolation(&disks, snap.diameters[0]).unwrap());
+    let mut means = Vec::new();
+    for seed in 1..=4 {
+        let mut sim = fluid(n, 0.25, seed);
+        let mut sum = 0.0;
+        for _ in 0..10 {
+            sim.advance_collisions(4 * n as u64);
+            let snap = Snapshot::of(&sim);
+            let disks = snap.disks().unwrap();
+            sum += observe::anti_percolation(&disks, snap.diameters[0]).unwrap();
+        }
+        means.push(sum / 10.0);
     }
-    let k = ps.len() as f64;
-    let mean = ps.iter().sum::<f64>() / k;
-    let se = (ps.iter().map(|p| (p - mean).powi(2)).sum::<f64>() / (k - 1.0) / k).sqrt();
+    let k = means.len() as f64;
+    let mean = means.iter().sum::<f64>() / k;
+    let se = (means.iter().map(|p| (p - mean).powi(2)).sum::<f64>() / (k - 1.0) / k).sqrt();
     let nu = PI * 0.25 / 4.0;
     let z1 = (2.0 * nu - 7.0 * nu * nu / 8.0) / (1.0 - nu).powi(2);
     let u = 1.0 / (1.0 - nu);
     let mu = z1 + 9.0 / 8.0 * (u - 1.0) + 7.0 / 8.0 * u.ln();
     let henderson = (-mu).exp();
-    eprintln!("P(σ) = {mean:.5} ± {se:.5}; Henderson insertion {henderson:.5}");
+    eprintln!(
+        "P(σ) = {mean:.5} ± {se:.5} (fluids {means:.5?}); Henderson insertion {henderson:.5}"
+    );
     assert!((henderson - 0.360).abs() < 5e-4);
-    assert!((mean - 0.360).abs() < 0.003, "P(σ) = {mean} ± {se}");
+    assert!((mean - henderson).abs() < 0.0015, "P(σ) = {mean} ± {se}");
 }
 
 #[test]
