@@ -31,6 +31,14 @@
 // `!(x < y)` is deliberate where a NaN must take the "no" branch.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+// Unit tests share the integration tests' helpers (`tests/common`), which name the
+// crate `granular`.
+#[cfg(test)]
+extern crate self as granular;
+#[cfg(test)]
+#[path = "../tests/common/mod.rs"]
+mod test_common;
+
 extern crate alloc;
 
 mod build;

@@ -372,6 +372,7 @@ impl<'de> serde::Deserialize<'de> for Simulation {
 #[cfg(test)]
 mod tests {
     use super::{Body, Simulation};
+    use crate::test_common as common;
 
     /// A simulation may move to another thread and be observed from several at once
     /// (`&Simulation` is read-only: observation never changes the trajectory).
@@ -426,20 +427,7 @@ mod tests {
                         s.advance_collisions(2000);
                         let outside = with!(s, e => e.disk_outside_its_cell());
                         assert_eq!(outside, None, "{case}");
-                        let p = s.positions();
-                        let d = s.diameters();
-                        let [lx, ly] = s.box_size();
-                        let mut worst = f64::INFINITY;
-                        for i in 0..n {
-                            for j in 0..i {
-                                let mut dx = (p[i][0] - p[j][0]).abs();
-                                let mut dy = (p[i][1] - p[j][1]).abs();
-                                dx = dx.min(lx - dx);
-                                dy = dy.min(ly - dy);
-                                let r = (dx * dx + dy * dy).sqrt() / (0.5 * (d[i] + d[j]));
-                                worst = worst.min(r);
-                            }
-                        }
+                        let worst = common::closest_pair_ratio(&s);
                         let tol = if precision == Precision::F32 {
                             1e-4
                         } else {
