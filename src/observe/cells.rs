@@ -31,6 +31,15 @@ pub(crate) struct CellList {
     idx: Vec<u32>,
 }
 
+/// A part of a point's block of cells (see [`CellList::for_each_near_in`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Region {
+    /// The cells near the point's own.
+    Inner,
+    /// The rest of the block.
+    Outer,
+}
+
 /// Up to 2·MAX_REACH + 1 cell coordinates along one axis.
 #[derive(Clone, Copy)]
 struct Axis {
@@ -212,6 +221,48 @@ impl CellList {
         }
     }
 
+    /// Whether [`Region::Outer`] holds any cell for this inner width.
+    pub fn has_outer(&self, inner: usize) -> bool {
+        (0..2).any(|a| 2 * self.reach[a] + 1 < self.m[a] && self.reach[a] > inner)
+    }
+
+    /// The candidates of [`for_each_near`](Self::for_each_near) split in two: those
+    /// in the cells at most `inner` cells from p's cell along both axes
+    /// ([`Region::Inner`]), or the rest ([`Region::Outer`]). The two regions visit
+    /// every candidate exactly once between them (an axis whose block covers all
+    /// its cells counts as inner throughout).
+    pub fn for_each_near_in(
+        &self,
+        p: [f64; 2],
+        inner: usize,
+        region: Region,
+        mut f: impl FnMut(usize, f64, f64),
+    ) {
+        let [mx, _] = self.m;
+        let [lx, ly] = self.l;
+        let xs = self.axis(0, self.coord(p[0], 0));
+        let ys = self.axis(1, self.coord(p[1], 1));
+        // Along an axis whose block lists all its cells (once each), every cell is near.
+        let near = |a: usize, k: usize| {
+            2 * self.reach[a] + 1 >= self.m[a] || k.abs_diff(self.reach[a]) <= inner
+        };
+        for (ky, &yy) in ys.c[..ys.len].iter().enumerate() {
+            let y_in = near(1, ky);
+            for (kx, &xx) in xs.c[..xs.len].iter().enumerate() {
+                if (y_in && near(0, kx)) != (region == Region::Inner) {
+                    continue;
+                }
+                let c = yy as usize * mx + xx as usize;
+                for b in self.start[c] as usize..self.start[c + 1] as usize {
+                    let pb = self.pts[b];
+                    let (dx, _) = minimum_image_shift(pb[0] - p[0], lx);
+                    let (dy, _) = minimum_image_shift(pb[1] - p[1], ly);
+                    f(b, dx, dy);
+                }
+            }
+        }
+    }
+
     /// Calls `f(slot, dx, dy)` for every slot that may lie within the cutoff of the
     /// point `p` (inside the box), (dx, dy) the minimum-image displacement from `p`.
     #[inline]
@@ -292,6 +343,64 @@ mod tests {
                     })
                     .count();
                 assert_eq!(count, want);
+            }
+        }
+    }
+
+    /// The inner and outer regions split a point's candidates without loss or
+    /// repetition, for every inner width, wrapped or not, and the inner region
+    /// holds exactly the cells at most `inner` cells away along both axes.
+    #[test]
+    fn inner_and_outer_regions_partition_the_candidates() {
+        let mut r = Random::new(9);
+        for &(n, l, cut, k) in &[
+            (400usize, [1.0, 1.0], 0.2, 4usize),
+            (300, [1.0, 0.7], 0.2, 2),
+            (200, [1.0, 1.0], 0.45, 1),
+            (50, [2.0, 0.3], 0.12, 3),
+        ] {
+            let pts: Vec<[f64; 2]> = (0..n)
+                .map(|_| {
+                    [
+                        r.uniform() * l[0] * 0.999_999,
+                        r.uniform() * l[1] * 0.999_999,
+                    ]
+                })
+                .collect();
+            let list = CellList::new(&pts, l, cut, k);
+            for inner in 0..=MAX_REACH {
+                for a in (0..n).step_by(7) {
+                    let p = list.point(a);
+                    let mut all = Vec::new();
+                    list.for_each_near(p, |b, dx, dy| all.push((b, dx.to_bits(), dy.to_bits())));
+                    let mut split = Vec::new();
+                    let mut inner_cells_ok = true;
+                    for region in [Region::Inner, Region::Outer] {
+                        list.for_each_near_in(p, inner, region, |b, dx, dy| {
+                            split.push((b, dx.to_bits(), dy.to_bits()));
+                            // Cell distance along each axis, in cells (an axis that
+                            // lists all its cells counts as near).
+                            let q = list.point(b);
+                            let near = (0..2).all(|ax| {
+                                let m = list.m[ax];
+                                if 2 * list.reach[ax] + 1 >= m {
+                                    return true;
+                                }
+                                let (ca, cb) = (list.coord(p[ax], ax), list.coord(q[ax], ax));
+                                let d = ca.abs_diff(cb);
+                                d.min(m - d) <= inner
+                            });
+                            inner_cells_ok &= near == (region == Region::Inner);
+                        });
+                    }
+                    assert!(
+                        inner_cells_ok,
+                        "n={n} inner={inner}: a cell in the wrong region"
+                    );
+                    all.sort_unstable();
+                    split.sort_unstable();
+                    assert_eq!(all, split, "n={n} cut={cut} inner={inner}");
+                }
             }
         }
     }

@@ -28,7 +28,7 @@
 //! compensated: the brute-force reference agrees to ~10⁻¹⁶ (tests), and the
 //! absolute error stays near 10⁻¹⁵ of the box area at N = 10⁶.
 
-use super::cells::CellList;
+use super::cells::{CellList, Region};
 use super::numeric::Sum;
 use alloc::vec::Vec;
 use core::f64::consts::PI;
@@ -39,7 +39,26 @@ const TWO_PI: f64 = 2.0 * PI;
 /// `radius(i)` (i the caller's index). The cell list must have been built with a
 /// cutoff ≥ twice the largest radius, and 2·max radius < half the smaller side.
 pub(crate) fn covered_area(cells: &CellList, l: [f64; 2], radius: impl Fn(usize) -> f64) -> f64 {
+    // The 3×3 cells around a centre come first (measured on the main job's
+    // snapshots: 2.6× faster than one pass, and faster than 1 or 5×5 cells).
+    covered_area_in_passes(cells, l, radius, Some(1)).0
+}
+
+/// [`covered_area`], visiting the cells within `inner` cells of each centre first
+/// (`None`: all cells in one pass, nothing skipped); also returns how many circles
+/// those cells alone showed to be covered. The area is the same to the bit for
+/// every `inner`: arcs are merged in an order of their own, and a circle skipped
+/// after the first pass has no exposed arc in the full merge either.
+fn covered_area_in_passes(
+    cells: &CellList,
+    l: [f64; 2],
+    radius: impl Fn(usize) -> f64,
+    inner: Option<usize>,
+) -> (f64, usize) {
     let [lx, ly] = l;
+    let mut covered_early = 0;
+    // Two passes only pay when there is an outer region to skip.
+    let inner = inner.filter(|&k| cells.has_outer(k));
     let mut total = Sum::default();
     let mut pieces: Vec<Piece> = Vec::new();
     let mut line: Vec<(f64, f64)> = Vec::new();
@@ -54,78 +73,44 @@ pub(crate) fn covered_area(cells: &CellList, l: [f64; 2], radius: impl Fn(usize)
         }
         pieces.clear();
         let mut buried = false;
-        cells.for_each_near(c, |b, dx, dy| {
-            if b == a || buried {
-                return;
-            }
-            let rb = radius(cells.index(b));
-            let s = ra + rb;
-            let d2 = dx * dx + dy * dy;
-            if d2 >= s * s {
-                return; // disjoint or externally tangent
-            }
-            if d2 == 0.0 && ra == rb {
-                buried |= b < a; // coincident twins: the first keeps the boundary
-                return;
-            }
-            let d = sqrt(d2);
-            if d + ra <= rb {
-                buried = true; // inside b
-                return;
-            }
-            if d + rb <= ra {
-                return; // b inside a: covers none of a's boundary
-            }
-            // The covered arc runs from the direction (dx, dy) rotated by −φ to it
-            // rotated by +φ, cos φ ∝ q, sin φ ∝ k (both scaled by 2dρ_a).
-            let q = d2 + ra * ra - rb * rb;
-            let k2 = (d + ra + rb) * (ra + rb - d) * (d - ra + rb) * (d + ra - rb);
-            let k = sqrt(if k2 > 0.0 { k2 } else { 0.0 });
-            let sv = [dx * q + dy * k, dy * q - dx * k];
-            let ev = [dx * q - dy * k, dy * q + dx * k];
-            let (ps, pe) = (pseudo_angle(sv), pseudo_angle(ev));
-            let w = if pe >= ps { pe - ps } else { pe - ps + 4.0 };
-            // Width ≤ π (q ≥ 0) means pseudo-width ≤ 2, width > π means ≥ 2: a
-            // width on the wrong side of that is a rounding wrap of a (nearly)
-            // empty or (nearly) full arc.
-            if q >= 0.0 && w > 3.0 {
-                return;
-            }
-            if q < 0.0 && w < 1.0 {
-                buried = true;
-                return;
-            }
-            if pe >= ps {
-                pieces.push(Piece {
-                    ps,
-                    pe,
-                    s: sv,
-                    e: ev,
+        let visit = |b: usize, dx: f64, dy: f64, pieces: &mut Vec<Piece>, buried: &mut bool| {
+            consider(pieces, buried, a, ra, b, radius(cells.index(b)), dx, dy)
+        };
+        // Pieces sorted so far (arcs are merged in their own order; see `piece_order`).
+        let mut sorted = 0;
+        match inner {
+            // The cells near the centre first: their disks cover the widest arcs,
+            // and when they cover the whole circle already (most circles, for large
+            // radii) the outer cells cannot uncover any of it and are never visited.
+            Some(inner) => {
+                cells.for_each_near_in(c, inner, Region::Inner, |b, dx, dy| {
+                    visit(b, dx, dy, &mut pieces, &mut buried)
                 });
-            } else {
-                pieces.push(Piece {
-                    ps,
-                    pe: 4.0,
-                    s: sv,
-                    e: EAST,
-                });
-                pieces.push(Piece {
-                    ps: 0.0,
-                    pe,
-                    s: EAST,
-                    e: ev,
-                });
+                if !buried {
+                    pieces.sort_unstable_by(piece_order);
+                    sorted = pieces.len();
+                    if covers_all(&pieces) {
+                        covered_early += 1;
+                        continue;
+                    }
+                    cells.for_each_near_in(c, inner, Region::Outer, |b, dx, dy| {
+                        visit(b, dx, dy, &mut pieces, &mut buried)
+                    });
+                }
             }
-        });
+            None => cells.for_each_near(c, |b, dx, dy| visit(b, dx, dy, &mut pieces, &mut buried)),
+        }
         if buried {
             continue;
+        }
+        if pieces.len() > sorted {
+            pieces.sort_unstable_by(piece_order);
         }
         let arc = Arc::new(c[0], ra, lx);
         if pieces.is_empty() {
             total.add(arc.full());
             continue;
         }
-        pieces.sort_unstable_by(|p, q| p.ps.total_cmp(&q.ps));
         let (mut pos, mut at) = (0.0, EAST);
         for p in &pieces {
             if p.ps > pos {
@@ -159,7 +144,119 @@ pub(crate) fn covered_area(cells: &CellList, l: [f64; 2], radius: impl Fn(usize)
         covered.add(hi - lo);
     }
     total.add(lx * covered.get());
-    total.get()
+    (total.get(), covered_early)
+}
+
+/// Examines neighbour b (radius rb, displacement (dx, dy)) of circle a, once a
+/// circle is known to be buried no more.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn consider(
+    pieces: &mut Vec<Piece>,
+    buried: &mut bool,
+    a: usize,
+    ra: f64,
+    b: usize,
+    rb: f64,
+    dx: f64,
+    dy: f64,
+) {
+    if b == a || *buried {
+        return;
+    }
+    let s = ra + rb;
+    let d2 = dx * dx + dy * dy;
+    if d2 >= s * s {
+        return; // disjoint or externally tangent
+    }
+    *buried = cover(pieces, a, b, ra, rb, [dx, dy], d2);
+}
+
+/// Adds the arc of circle a (radius ra) that neighbour b (radius rb, displacement
+/// d, d2 = |d|² below (ra + rb)²) covers. Returns whether b covers all of circle a
+/// (a buries it), so that a contributes no boundary at all.
+#[inline]
+fn cover(
+    pieces: &mut Vec<Piece>,
+    a: usize,
+    b: usize,
+    ra: f64,
+    rb: f64,
+    d: [f64; 2],
+    d2: f64,
+) -> bool {
+    let [dx, dy] = d;
+    if d2 == 0.0 && ra == rb {
+        return b < a; // coincident twins: the first keeps the boundary
+    }
+    let d = sqrt(d2);
+    if d + ra <= rb {
+        return true; // inside b
+    }
+    if d + rb <= ra {
+        return false; // b inside a: covers none of a's boundary
+    }
+    // The covered arc runs from the direction (dx, dy) rotated by −φ to it
+    // rotated by +φ, cos φ ∝ q, sin φ ∝ k (both scaled by 2dρ_a).
+    let q = d2 + ra * ra - rb * rb;
+    let k2 = (d + ra + rb) * (ra + rb - d) * (d - ra + rb) * (d + ra - rb);
+    let k = sqrt(if k2 > 0.0 { k2 } else { 0.0 });
+    let sv = [dx * q + dy * k, dy * q - dx * k];
+    let ev = [dx * q - dy * k, dy * q + dx * k];
+    let (ps, pe) = (pseudo_angle(sv), pseudo_angle(ev));
+    let w = if pe >= ps { pe - ps } else { pe - ps + 4.0 };
+    // Width ≤ π (q ≥ 0) means pseudo-width ≤ 2, width > π means ≥ 2: a
+    // width on the wrong side of that is a rounding wrap of a (nearly)
+    // empty or (nearly) full arc.
+    if q >= 0.0 && w > 3.0 {
+        return false;
+    }
+    if q < 0.0 && w < 1.0 {
+        return true;
+    }
+    if pe >= ps {
+        pieces.push(Piece {
+            ps,
+            pe,
+            s: sv,
+            e: ev,
+        });
+    } else {
+        pieces.push(Piece {
+            ps,
+            pe: 4.0,
+            s: sv,
+            e: EAST,
+        });
+        pieces.push(Piece {
+            ps: 0.0,
+            pe,
+            s: EAST,
+            e: ev,
+        });
+    }
+    false
+}
+
+/// The order in which covered arcs are merged: by start, then end, so the merge
+/// never depends on the order in which the arcs were found.
+fn piece_order(p: &Piece, q: &Piece) -> core::cmp::Ordering {
+    p.ps.total_cmp(&q.ps).then(p.pe.total_cmp(&q.pe))
+}
+
+/// Whether sorted arcs leave no gap on the circle, decided exactly as the merge in
+/// `covered_area` would (no exposed arc, no closing arc); more arcs cannot open one.
+fn covers_all(sorted: &[Piece]) -> bool {
+    let mut pos = 0.0;
+    for p in sorted {
+        if p.ps > pos {
+            return false;
+        }
+        if p.pe > pos {
+            pos = p.pe;
+        }
+    }
+    pos >= 4.0
 }
 
 #[inline(always)]
@@ -341,6 +438,7 @@ fn sin_over(a: At, b: At, lo: (f64, f64), hi: (f64, f64)) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::observe::cells::MAX_REACH;
 
     fn area(pts: &[[f64; 2]], l: [f64; 2], r: f64) -> f64 {
         let cells = CellList::new(pts, l, 2.0 * r, 1);
@@ -349,6 +447,46 @@ mod tests {
 
     fn lens(r: f64, d: f64) -> f64 {
         2.0 * r * r * libm::acos(d / (2.0 * r)) - 0.5 * d * libm::sqrt(4.0 * r * r - d * d)
+    }
+
+    /// Visiting the near cells first, and skipping the rest for circles they cover
+    /// already, gives the one-pass area to the bit, in a fluid and in a clustered
+    /// configuration, at radii where most circles are skipped.
+    #[test]
+    fn near_cells_first_changes_no_bit() {
+        let l = [1.0, 1.0];
+        let fluid = crate::observe::uniform_points(l, 2000, 3).unwrap();
+        // Clusters: points gathered around 12 centres.
+        let mut r = crate::random::Random::new(4);
+        let clustered: Vec<[f64; 2]> = (0..2000)
+            .map(|k| {
+                let c = fluid[k % 12];
+                let (dx, dy) = (0.08 * (r.uniform() - 0.5), 0.08 * (r.uniform() - 0.5));
+                [
+                    (c[0] + dx).rem_euclid(1.0) % 1.0,
+                    (c[1] + dy).rem_euclid(1.0) % 1.0,
+                ]
+            })
+            .collect();
+        for pts in [&fluid, &clustered] {
+            let mut most_skipped = 0.0f64;
+            for &rad in &[0.002, 0.01, 0.02, 0.04, 0.08] {
+                let cells = CellList::new(pts, l, 2.0 * rad, 4);
+                let (one_pass, none) = covered_area_in_passes(&cells, l, |_| rad, None);
+                assert_eq!(none, 0);
+                for inner in 0..=MAX_REACH {
+                    let (two, early) = covered_area_in_passes(&cells, l, |_| rad, Some(inner));
+                    assert_eq!(two.to_bits(), one_pass.to_bits(), "r={rad} inner={inner}");
+                    if inner == 1 {
+                        most_skipped = most_skipped.max(early as f64 / pts.len() as f64);
+                    }
+                }
+            }
+            assert!(
+                most_skipped > 0.5,
+                "the early skip is exercised: {most_skipped}"
+            );
+        }
     }
 
     #[test]
