@@ -375,29 +375,15 @@ impl<S: Species, R: Real> Engine<S, R> {
 
     /// Time from the disk's own time `t` until it leaves its cell (its extent widened
     /// by the skin), and whether it leaves through a vertical (x) boundary. Ties go
-    /// to x.
+    /// to x. Written as selects, not branches: the signs of the velocity are a coin
+    /// toss for the branch predictor.
     #[inline(always)]
     fn crossing(&self, i: usize) -> (R, bool) {
         let d = &self.disks[i];
         let (cx, cy) = unpack_cell(self.cell[i]);
         let g = &self.grid;
-        let zero = R::ZERO;
-        let tx = if d.vx > zero {
-            ((g.hi_x::<R>(cx) + R::from_f64(g.skin_x)) - d.x) / d.vx
-        } else if d.vx < zero {
-            ((g.lo_x::<R>(cx) - R::from_f64(g.skin_x)) - d.x) / d.vx
-        } else {
-            R::INFINITY
-        };
-        let ty = if d.vy > zero {
-            ((g.hi_y::<R>(cy) + R::from_f64(g.skin_y)) - d.y) / d.vy
-        } else if d.vy < zero {
-            ((g.lo_y::<R>(cy) - R::from_f64(g.skin_y)) - d.y) / d.vy
-        } else {
-            R::INFINITY
-        };
-        let tx = if tx > zero { tx } else { zero };
-        let ty = if ty > zero { ty } else { zero };
+        let tx = exit_time(d.x, d.vx, g.lo_x(cx), g.hi_x(cx), R::from_f64(g.skin_x));
+        let ty = exit_time(d.y, d.vy, g.lo_y(cy), g.hi_y(cy), R::from_f64(g.skin_y));
         if tx <= ty {
             (tx, true)
         } else {
@@ -1053,6 +1039,23 @@ pub(crate) fn prefetch<T>(r: &T) {
     }
     #[cfg(not(target_arch = "x86_64"))]
     let _ = r;
+}
+
+/// Time until a coordinate p moving at speed v leaves [lo − skin, hi + skin]; +∞ for
+/// v = 0, and 0 once past the bound (by rounding). Both bounds' times are computed
+/// and one is selected, so the result depends on no branch.
+#[inline(always)]
+fn exit_time<R: Real>(p: R, v: R, lo: R, hi: R, skin: R) -> R {
+    let zero = R::ZERO;
+    let up = v > zero;
+    let bound = if up { hi + skin } else { lo - skin };
+    let t = (bound - p) / v;
+    let t = if t > zero { t } else { zero };
+    if v == zero {
+        R::INFINITY
+    } else {
+        t
+    }
 }
 
 /// Wraps a coordinate that is at most one box length outside [0, l) back into it.
