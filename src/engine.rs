@@ -406,6 +406,50 @@ impl<S: Species, R: Real> Engine<S, R> {
         }
     }
 
+    /// Tests disk i (state `me`) against disk j seen at image shift (sx, sy), and
+    /// keeps the earlier collision in `best` (ties to the lower partner code, so the
+    /// result never depends on the order in which candidates are tested).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn test_pair<const SHIFTED: bool>(
+        &self,
+        me: &Disk<R>,
+        i: usize,
+        j: u32,
+        sx: i32,
+        sy: i32,
+        exclude: u32,
+        best: &mut Prediction<R>,
+    ) {
+        let t = me.t;
+        let o = &self.disks[j as usize];
+        let dtj = t - o.t;
+        let mut xj = o.x + o.vx * dtj;
+        let mut yj = o.y + o.vy * dtj;
+        if SHIFTED {
+            xj += R::from_f64(sx as f64 * self.grid.lx);
+            yj += R::from_f64(sy as f64 * self.grid.ly);
+        }
+        let dt = collision_time(
+            me.x - xj,
+            me.y - yj,
+            me.vx - o.vx,
+            me.vy - o.vy,
+            self.species.contact2(i, j as usize),
+        );
+        if dt < R::INFINITY {
+            let tc = t + dt;
+            let code = pack_partner(j, sx, sy);
+            if (tc < best.time || (tc == best.time && code < best.partner)) && code != exclude {
+                *best = Prediction {
+                    time: tc,
+                    partner: code,
+                    stamp: o.stamp,
+                };
+            }
+        }
+    }
+
     /// Scans one cell (seen at image shift sx, sy) for disk i's earliest collision.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
@@ -419,36 +463,55 @@ impl<S: Species, R: Real> Engine<S, R> {
         exclude: u32,
         best: &mut Prediction<R>,
     ) {
-        let t = me.t;
         let mut j = self.head[c];
         while j != NONE {
-            let o = &self.disks[j as usize];
-            let dtj = t - o.t;
-            let mut xj = o.x + o.vx * dtj;
-            let mut yj = o.y + o.vy * dtj;
-            if SHIFTED {
-                xj += R::from_f64(sx as f64 * self.grid.lx);
-                yj += R::from_f64(sy as f64 * self.grid.ly);
-            }
-            let dt = collision_time(
-                me.x - xj,
-                me.y - yj,
-                me.vx - o.vx,
-                me.vy - o.vy,
-                self.species.contact2(i, j as usize),
-            );
-            if dt < R::INFINITY {
-                let tc = t + dt;
-                let code = pack_partner(j, sx, sy);
-                if (tc < best.time || (tc == best.time && code < best.partner)) && code != exclude {
-                    *best = Prediction {
-                        time: tc,
-                        partner: code,
-                        stamp: o.stamp,
-                    };
+            self.test_pair::<SHIFTED>(me, i, j, sx, sy, exclude, best);
+            j = self.disks[j as usize].next;
+        }
+    }
+
+    /// Scans interior cells (no periodic images) for disk i's earliest collision, as
+    /// one loop over their disks rather than a loop per cell: most cells hold no
+    /// disk or one, and whether a cell is empty is a coin toss for the branch
+    /// predictor. The cells' first disks are collected without a branch; a tested
+    /// disk's successor in its cell (rare) joins the queue as it is met.
+    #[inline(always)]
+    fn scan_block<const K: usize>(
+        &self,
+        me: &Disk<R>,
+        i: usize,
+        cells: [usize; K],
+        exclude: u32,
+        best: &mut Prediction<R>,
+    ) {
+        const CAP: usize = 16;
+        let mut queue = [NONE; CAP];
+        let mut n = 0;
+        for c in cells {
+            let j = self.head[c];
+            queue[n] = j;
+            n += (j != NONE) as usize;
+        }
+        let mut k = 0;
+        while k < n {
+            let j = queue[k];
+            self.test_pair::<false>(me, i, j, 0, 0, exclude, best);
+            let next = self.disks[j as usize].next;
+            if next != NONE {
+                if n < CAP {
+                    queue[n] = next;
+                    n += 1;
+                } else {
+                    // A crowded block (small disks of a mixture): the rest of this
+                    // cell's list directly.
+                    let mut j = next;
+                    while j != NONE {
+                        self.test_pair::<false>(me, i, j, 0, 0, exclude, best);
+                        j = self.disks[j as usize].next;
+                    }
                 }
             }
-            j = o.next;
+            k += 1;
         }
     }
 
@@ -462,11 +525,9 @@ impl<S: Species, R: Real> Engine<S, R> {
             // Interior cell: no periodic images, plain index arithmetic.
             let mx = g.mx as usize;
             let centre = g.index(cx, cy);
-            for row in [centre - mx, centre, centre + mx] {
-                for c in [row - 1, row, row + 1] {
-                    self.scan_cell::<false>(&me, i, c, 0, 0, exclude, &mut best);
-                }
-            }
+            let (a, b) = (centre - mx, centre + mx);
+            let block = [a - 1, a, a + 1, centre - 1, centre, centre + 1, b - 1, b, b + 1];
+            self.scan_block(&me, i, block, exclude, &mut best);
             return best;
         }
         for oy in -1..=1 {
@@ -622,9 +683,8 @@ impl<S: Species, R: Real> Engine<S, R> {
             } else {
                 (centre + dir as isize * mx, 1)
             };
-            for c in [first - step, first, first + step] {
-                self.scan_cell::<false>(&me, i, c as usize, 0, 0, NONE, &mut best);
-            }
+            let block = [first - step, first, first + step].map(|c| c as usize);
+            self.scan_block(&me, i, block, NONE, &mut best);
             self.disks[i].pred = best;
             let k = self.event_key(i);
             self.calendar.schedule(i, k);
