@@ -384,11 +384,8 @@ impl<S: Species, R: Real> Engine<S, R> {
         let g = &self.grid;
         let tx = exit_time(d.x, d.vx, g.lo_x(cx), g.hi_x(cx), R::from_f64(g.skin_x));
         let ty = exit_time(d.y, d.vy, g.lo_y(cy), g.hi_y(cy), R::from_f64(g.skin_y));
-        if tx <= ty {
-            (tx, true)
-        } else {
-            (ty, false)
-        }
+        let through_x = tx <= ty;
+        (if through_x { tx } else { ty }, through_x)
     }
 
     /// The calendar key of disk i: its collision, or its crossing if earlier. Records
@@ -396,7 +393,7 @@ impl<S: Species, R: Real> Engine<S, R> {
     #[inline(always)]
     fn event_key(&mut self, i: usize) -> R {
         let (dt, through_x) = self.crossing(i);
-        self.cell[i] = (self.cell[i] & !THROUGH_X) | if through_x { THROUGH_X } else { 0 };
+        self.cell[i] = (self.cell[i] & !THROUGH_X) | (through_x as u32 * THROUGH_X);
         let cross = self.disks[i].t + dt;
         let coll = self.disks[i].pred.time;
         if coll <= cross {
