@@ -260,6 +260,17 @@ impl<K: Real> Calendar<K> {
         self.file(i);
     }
 
+    /// Reschedules the disk that [`first`](Self::first) returned, before anything
+    /// else was scheduled: it is the current array's front, so it leaves without the
+    /// search for where it is filed.
+    #[inline(always)]
+    pub fn reschedule_first(&mut self, i: usize, t: K) {
+        debug_assert!(self.front < self.current.len() && self.current[self.front].1 == i as u32);
+        self.front += 1;
+        self.e[i].key = t;
+        self.file(i);
+    }
+
     /// The disk with the earliest event, or `None` if nothing is scheduled.
     #[inline]
     pub fn first(&mut self) -> Option<usize> {
@@ -422,8 +433,9 @@ mod tests {
         assert_eq!(c.first(), Some(0));
     }
 
-    /// A simulated event loop: pop the first, reschedule it and a random other disk
-    /// later (some far beyond the ring, some never); the order always matches a scan.
+    /// A simulated event loop: pop the first, reschedule it (as any disk, or as the
+    /// first) and a random other disk later (some far beyond the ring, some never);
+    /// the order always matches a scan.
     #[test]
     fn matches_brute_force_under_an_event_loop() {
         for &n in &[1usize, 2, 3, 37, 500] {
@@ -454,7 +466,12 @@ mod tests {
                     2 => f64::INFINITY,
                     _ => (r % 1000) as f64 * 0.003,
                 };
-                c.schedule(i, now + dt);
+                // The popped disk leaves by either path.
+                if step % 2 == 0 {
+                    c.schedule(i, now + dt);
+                } else {
+                    c.reschedule_first(i, now + dt);
+                }
                 let j = (rnd() as usize) % n;
                 if c.key(j) < f64::INFINITY || r % 3 == 0 {
                     c.schedule(j, now + (rnd() % 500) as f64 * 0.002);

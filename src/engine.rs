@@ -523,7 +523,17 @@ impl<S: Species, R: Real> Engine<S, R> {
             let mx = g.mx as usize;
             let centre = g.index(cx, cy);
             let (a, b) = (centre - mx, centre + mx);
-            let block = [a - 1, a, a + 1, centre - 1, centre, centre + 1, b - 1, b, b + 1];
+            let block = [
+                a - 1,
+                a,
+                a + 1,
+                centre - 1,
+                centre,
+                centre + 1,
+                b - 1,
+                b,
+                b + 1,
+            ];
             self.scan_block(&me, i, block, exclude, &mut best);
             return best;
         }
@@ -538,10 +548,15 @@ impl<S: Species, R: Real> Engine<S, R> {
     }
 
     /// Full prediction for disk i (stored at the current time), then reschedule.
-    fn predict(&mut self, i: usize, exclude: u32) {
+    /// `POPPED`: i is the disk whose event is being processed (the calendar's first).
+    fn predict<const POPPED: bool>(&mut self, i: usize, exclude: u32) {
         self.disks[i].pred = self.scan_all(i, exclude);
         let k = self.event_key(i);
-        self.calendar.schedule(i, k);
+        if POPPED {
+            self.calendar.reschedule_first(i, k);
+        } else {
+            self.calendar.schedule(i, k);
+        }
     }
 
     // ---- events -------------------------------------------------------------------
@@ -592,8 +607,8 @@ impl<S: Species, R: Real> Engine<S, R> {
 
         let collapse = self.detect_collapse(i, j, dti, dtj, t);
 
-        self.predict(i, code);
-        self.predict(j, pack_partner(i as u32, -sx, -sy));
+        self.predict::<true>(i, code);
+        self.predict::<false>(j, pack_partner(i as u32, -sx, -sy));
         collapse
     }
 
@@ -660,7 +675,7 @@ impl<S: Species, R: Real> Engine<S, R> {
             // prediction made against it names the wrong periodic image now: bump its
             // stamp to make them stale (as a collision would), and predict afresh.
             self.disks[i].stamp = self.disks[i].stamp.wrapping_add(1);
-            self.predict(i, NONE);
+            self.predict::<true>(i, NONE);
             return;
         }
         // Only the three cells that just became adjacent are new. The stored collision
@@ -684,7 +699,7 @@ impl<S: Species, R: Real> Engine<S, R> {
             self.scan_block(&me, i, block, NONE, &mut best);
             self.disks[i].pred = best;
             let k = self.event_key(i);
-            self.calendar.schedule(i, k);
+            self.calendar.reschedule_first(i, k);
             return;
         }
         for o in -1..=1 {
@@ -701,7 +716,7 @@ impl<S: Species, R: Real> Engine<S, R> {
         }
         self.disks[i].pred = best;
         let k = self.event_key(i);
-        self.calendar.schedule(i, k);
+        self.calendar.reschedule_first(i, k);
     }
 
     /// Asks the memory system for what the coming events will read first while this
@@ -761,7 +776,7 @@ impl<S: Species, R: Real> Engine<S, R> {
             let (j, _, _) = unpack_partner(p.partner);
             if self.disks[j].stamp != p.stamp {
                 self.move_to(i, t);
-                self.predict(i, NONE);
+                self.predict::<true>(i, NONE);
                 self.counters.invalidated += 1;
                 return (Event::Invalidated { disk: i }, None);
             }
