@@ -8,7 +8,8 @@
 //! through two images in turn) with the quadratic formula (smaller root, in its
 //! cancellation-free form c/(−b + √(b² − ac))), advances *every* disk to
 //! the event, and applies the contact-velocity rule along the image it predicted
-//!   v₁' = v₁ − ½(1 + r)(k·g)k,  v₂' = v₂ + ½(1 + r)(k·g)k.
+//!   v₁' = v₁ − (1 + r) m₂/(m₁ + m₂) (k·g)k,  v₂' = v₂ + (1 + r) m₁/(m₁ + m₂) (k·g)k
+//! (½(1 + r) for equal masses), with contact at (σ₁ + σ₂)/2.
 //!
 //! Both are run from the same random, non-overlapping state (a simple LCG, random
 //! sequential addition) and must produce the same sequence of colliding pairs
@@ -41,7 +42,14 @@ impl Lcg {
 
 /// N disks of diameter 1 placed at random (rejecting any closer than 1.001 in the
 /// minimum image) in an L × Ly box, velocities uniform in [−1, 1]².
-fn random_state(n: usize, [l, ly]: [f64; 2], seed: u64) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+fn random_state(n: usize, l: [f64; 2], seed: u64) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+    random_mixture(&vec![1.0; n], l, seed)
+}
+
+/// Disks of the given diameters placed at random (rejecting any pair closer than
+/// 1.001 × contact in the minimum image), velocities uniform in [−1, 1]².
+fn random_mixture(d: &[f64], [l, ly]: [f64; 2], seed: u64) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+    let n = d.len();
     let mut rng = Lcg(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ 0x1234_5678);
     let mut pos: Vec<[f64; 2]> = Vec::with_capacity(n);
     let mut tries = 0;
@@ -52,10 +60,12 @@ fn random_state(n: usize, [l, ly]: [f64; 2], seed: u64) -> (Vec<[f64; 2]>, Vec<[
         if p[0] >= l || p[1] >= ly {
             continue;
         }
-        let ok = pos.iter().all(|q| {
+        let k = pos.len();
+        let ok = pos.iter().enumerate().all(|(j, q)| {
             let dx = min_image(p[0] - q[0], l);
             let dy = min_image(p[1] - q[1], ly);
-            dx * dx + dy * dy > 1.001 * 1.001
+            let c = 1.001 * 0.5 * (d[k] + d[j]);
+            dx * dx + dy * dy > c * c
         });
         if ok {
             pos.push(p);
@@ -71,7 +81,7 @@ fn min_image(d: f64, l: f64) -> f64 {
     d - l * (d / l).round()
 }
 
-/// The naive reference simulator (σ = 1, equal masses).
+/// The naive reference simulator (per-disk diameters and masses).
 struct Naive {
     l: f64,
     ly: f64,
@@ -81,6 +91,8 @@ struct Naive {
     t: f64,
     pos: Vec<[f64; 2]>,
     vel: Vec<[f64; 2]>,
+    diam: Vec<f64>,
+    mass: Vec<f64>,
 }
 
 impl Naive {
@@ -92,7 +104,8 @@ impl Naive {
         let gy = self.vel[i][1] - self.vel[j][1];
         let a = gx * gx + gy * gy;
         let b = rx * gx + ry * gy;
-        let c = rx * rx + ry * ry - 1.0;
+        let contact = 0.5 * (self.diam[i] + self.diam[j]);
+        let c = rx * rx + ry * ry - contact * contact;
         if b >= 0.0 || a == 0.0 {
             return None;
         }
@@ -142,11 +155,15 @@ impl Naive {
         let gx = self.vel[i][0] - self.vel[j][0];
         let gy = self.vel[i][1] - self.vel[j][1];
         let kg = kx * gx + ky * gy;
-        let f = 0.5 * (1.0 + self.r) * kg;
-        self.vel[i][0] -= f * kx;
-        self.vel[i][1] -= f * ky;
-        self.vel[j][0] += f * kx;
-        self.vel[j][1] += f * ky;
+        // Impulse (1 + r) μ (k·g) along k, μ the reduced mass: disk i changes by
+        // (1 + r) m_j/(m_i + m_j) (k·g), disk j by (1 + r) m_i/(m_i + m_j) (k·g).
+        let (mi, mj) = (self.mass[i], self.mass[j]);
+        let fi = (1.0 + self.r) * (mj / (mi + mj)) * kg;
+        let fj = (1.0 + self.r) * (mi / (mi + mj)) * kg;
+        self.vel[i][0] -= fi * kx;
+        self.vel[i][1] -= fi * ky;
+        self.vel[j][0] += fj * kx;
+        self.vel[j][1] += fj * ky;
         (i, j, self.t)
     }
 }
@@ -175,20 +192,38 @@ fn engine_collisions(sim: &mut Simulation, k: usize) -> Vec<(usize, usize, f64)>
 
 /// Compares the first `collisions` collisions of N random disks in a box of sides
 /// [l, ly] (σ = 1), the reference searching `images` images beyond the nearest.
-fn compare_in(n: usize, [l, ly]: [f64; 2], images: i32, r: f64, seed: u64, collisions: usize) {
-    let (pos, vel) = random_state(n, [l, ly], seed);
+fn compare_in(n: usize, l: [f64; 2], images: i32, r: f64, seed: u64, collisions: usize) {
+    let (pos, vel) = random_state(n, l, seed);
+    compare_state(l, images, r, seed, collisions, pos, vel, None);
+}
+
+/// Compares the first `collisions` collisions from a given state; `species` gives
+/// per-disk diameters and masses (None: σ = 1, m = 1).
+#[allow(clippy::too_many_arguments)]
+fn compare_state(
+    [l, ly]: [f64; 2],
+    images: i32,
+    r: f64,
+    seed: u64,
+    collisions: usize,
+    pos: Vec<[f64; 2]>,
+    vel: Vec<[f64; 2]>,
+    species: Option<(Vec<f64>, Vec<f64>)>,
+) {
+    let n = pos.len();
     let law = if r == 1.0 {
         Restitution::Elastic
     } else {
         Restitution::ContactVelocity(r)
     };
+    let (diam, mass) = species.clone().unwrap_or((vec![1.0; n], vec![1.0; n]));
     let scene = Scene::given(
         [l, ly],
         State {
             positions: pos.clone(),
             velocities: vel.clone(),
-            diameters: None,
-            masses: None,
+            diameters: species.as_ref().map(|s| s.0.clone()),
+            masses: species.as_ref().map(|s| s.1.clone()),
             diameter: 1.0,
             mass: 1.0,
         },
@@ -206,6 +241,8 @@ fn compare_in(n: usize, [l, ly]: [f64; 2], images: i32, r: f64, seed: u64, colli
         t: 0.0,
         pos,
         vel,
+        diam,
+        mass,
     };
     for (idx, &(a, b, t)) in got.iter().enumerate() {
         let (i, j, tn) = naive.next_collision();
@@ -279,6 +316,30 @@ fn thin_and_small_boxes_match_the_naive_reference() {
         for seed in 1..=10 {
             compare_in(n, l, 40, 1.0, seed, 2 * n);
             compare_in(n, l, 40, 0.8, seed + 100, 2 * n);
+        }
+    }
+}
+
+/// A mixture of 10 large disks (σ = 1, m = 1) and 60 small ones (σ = 0.3, m = 0.09)
+/// at area fraction 0.25: the cells are sized by the large disks, so a 3×3 block
+/// holds some 20–30 disks (more than the engine's scan queue, whose overflow path
+/// this exercises), and unequal masses take the weighted collision rule. 6 seeds,
+/// elastic and r = 0.8, 2 collisions per particle.
+#[test]
+fn mixture_matches_the_naive_reference() {
+    let mut diam = vec![1.0; 10];
+    diam.extend(vec![0.3; 60]);
+    let mass: Vec<f64> = diam.iter().map(|d| d * d).collect();
+    let area: f64 = diam
+        .iter()
+        .map(|d| std::f64::consts::PI * d * d / 4.0)
+        .sum();
+    let l = (area / 0.25).sqrt();
+    for seed in 1..=6 {
+        for r in [1.0, 0.8] {
+            let (pos, vel) = random_mixture(&diam, [l, l], seed);
+            let species = Some((diam.clone(), mass.clone()));
+            compare_state([l, l], 1, r, seed, 2 * diam.len(), pos, vel, species);
         }
     }
 }
