@@ -147,8 +147,8 @@ fn covered_area_in_passes(
     (total.get(), covered_early)
 }
 
-/// Examines neighbour b (radius rb, displacement (dx, dy)) of circle a, once a
-/// circle is known to be buried no more.
+/// Examines neighbour b (radius rb, displacement (dx, dy)) of circle a: adds the
+/// arc of a it covers, or marks a as buried (nothing is left to do then).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn consider(
@@ -238,10 +238,13 @@ fn cover(
     false
 }
 
-/// The order in which covered arcs are merged: by start, then end, so the merge
-/// never depends on the order in which the arcs were found.
+/// The order in which covered arcs are merged: by start, then end, then the end's
+/// direction, so the merge never depends on the order in which the arcs were found.
 fn piece_order(p: &Piece, q: &Piece) -> core::cmp::Ordering {
-    p.ps.total_cmp(&q.ps).then(p.pe.total_cmp(&q.pe))
+    p.ps.total_cmp(&q.ps)
+        .then(p.pe.total_cmp(&q.pe))
+        .then(p.e[0].total_cmp(&q.e[0]))
+        .then(p.e[1].total_cmp(&q.e[1]))
 }
 
 /// Whether sorted arcs leave no gap on the circle, decided exactly as the merge in
