@@ -290,6 +290,18 @@ mod tests {
     use super::*;
     use crate::random::Random;
 
+    /// n uniform points strictly inside an lx × ly box.
+    fn random_points(r: &mut Random, n: usize, l: [f64; 2]) -> Vec<[f64; 2]> {
+        (0..n)
+            .map(|_| {
+                [
+                    r.uniform() * l[0] * 0.999_999,
+                    r.uniform() * l[1] * 0.999_999,
+                ]
+            })
+            .collect()
+    }
+
     /// Every pair within the cutoff is proposed exactly once, for cell lists that
     /// wrap onto themselves (few cells) and ones that do not.
     #[test]
@@ -302,14 +314,7 @@ mod tests {
             (50, [2.0, 0.3], 0.12, 3),
             (1, [1.0, 1.0], 0.1, 1),
         ] {
-            let pts: Vec<[f64; 2]> = (0..n)
-                .map(|_| {
-                    [
-                        r.uniform() * l[0] * 0.999_999,
-                        r.uniform() * l[1] * 0.999_999,
-                    ]
-                })
-                .collect();
+            let pts = random_points(&mut r, n, l);
             let list = CellList::new(&pts, l, cut, k);
             let mut seen = vec![0u32; n * n];
             list.for_each_pair(|a, b, dx, dy, _, _| {
@@ -359,14 +364,7 @@ mod tests {
             (200, [1.0, 1.0], 0.45, 1),
             (50, [2.0, 0.3], 0.12, 3),
         ] {
-            let pts: Vec<[f64; 2]> = (0..n)
-                .map(|_| {
-                    [
-                        r.uniform() * l[0] * 0.999_999,
-                        r.uniform() * l[1] * 0.999_999,
-                    ]
-                })
-                .collect();
+            let pts = random_points(&mut r, n, l);
             let list = CellList::new(&pts, l, cut, k);
             for inner in 0..=MAX_REACH {
                 for a in (0..n).step_by(7) {
