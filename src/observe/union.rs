@@ -46,7 +46,8 @@ pub(crate) fn covered_area(cells: &CellList, l: [f64; 2], radius: impl Fn(usize)
 
 /// [`covered_area`], visiting the cells within `inner` cells of each centre first
 /// (`None`: all cells in one pass, nothing skipped); also returns how many circles
-/// those cells alone showed to be covered. The area is the same to the bit for
+/// the arcs from those cells alone showed to be covered (not counting circles
+/// buried inside one neighbour, which skip the rest in either mode). The area is the same to the bit for
 /// every `inner`: arcs are merged in an order of their own, and a circle skipped
 /// after the first pass has no exposed arc in the full merge either.
 fn covered_area_in_passes(
@@ -238,13 +239,17 @@ fn cover(
     false
 }
 
-/// The order in which covered arcs are merged: by start, then end, then the end's
-/// direction, so the merge never depends on the order in which the arcs were found.
+/// The order in which covered arcs are merged: by every field (start, end, then
+/// the end's and the start's direction vectors, which the merge reads), so the merge
+/// never depends on the order in which the arcs were found. Two arcs from one triple
+/// point tie on the pseudo-angles and differ in the vectors.
 fn piece_order(p: &Piece, q: &Piece) -> core::cmp::Ordering {
     p.ps.total_cmp(&q.ps)
         .then(p.pe.total_cmp(&q.pe))
         .then(p.e[0].total_cmp(&q.e[0]))
         .then(p.e[1].total_cmp(&q.e[1]))
+        .then(p.s[0].total_cmp(&q.s[0]))
+        .then(p.s[1].total_cmp(&q.s[1]))
 }
 
 /// Whether sorted arcs leave no gap on the circle, decided exactly as the merge in
@@ -471,25 +476,97 @@ mod tests {
                 ]
             })
             .collect();
+        // Equal radii, and radii from 0.3 to 1 times the largest (small circles
+        // buried inside large ones, found in the inner or the outer cells).
+        let spread = |i: usize| 0.3 + 0.07 * ((i * 7919) % 11) as f64;
         for pts in [&fluid, &clustered] {
-            let mut most_skipped = 0.0f64;
-            for &rad in &[0.002, 0.01, 0.02, 0.04, 0.08] {
-                let cells = CellList::new(pts, l, 2.0 * rad, 4);
-                let (one_pass, none) = covered_area_in_passes(&cells, l, |_| rad, None);
-                assert_eq!(none, 0);
-                for inner in 0..=MAX_REACH {
-                    let (two, early) = covered_area_in_passes(&cells, l, |_| rad, Some(inner));
-                    assert_eq!(two.to_bits(), one_pass.to_bits(), "r={rad} inner={inner}");
-                    if inner == 1 {
-                        most_skipped = most_skipped.max(early as f64 / pts.len() as f64);
+            for mixed in [false, true] {
+                let mut most_skipped = 0.0f64;
+                for &rad in &[0.002, 0.01, 0.02, 0.04, 0.08] {
+                    let radius = |i: usize| if mixed { rad * spread(i) } else { rad };
+                    let cells = CellList::new(pts, l, 2.0 * rad, 4);
+                    let (one_pass, none) = covered_area_in_passes(&cells, l, radius, None);
+                    assert_eq!(none, 0);
+                    for inner in 0..=MAX_REACH {
+                        let (two, early) = covered_area_in_passes(&cells, l, radius, Some(inner));
+                        assert_eq!(
+                            two.to_bits(),
+                            one_pass.to_bits(),
+                            "r={rad} mixed={mixed} inner={inner}"
+                        );
+                        if inner == 1 {
+                            most_skipped = most_skipped.max(early as f64 / pts.len() as f64);
+                        }
                     }
                 }
+                // Measured: 0.5–0.7 with equal radii, 0.37 mixed (small circles
+                // leave gaps that only the outer cells close).
+                assert!(
+                    most_skipped > if mixed { 0.3 } else { 0.5 },
+                    "the early skip is exercised (mixed={mixed}): {most_skipped}"
+                );
             }
-            assert!(
-                most_skipped > 0.5,
-                "the early skip is exercised: {most_skipped}"
-            );
         }
+    }
+
+    /// Two neighbours whose arcs of circle a start at one triple point and both run
+    /// past east: the pieces tie on both pseudo-angles and the end vector and differ
+    /// only in the start vector, which the merge reads. Found in either order (one
+    /// pass, or the outer neighbour after the inner one), they give the same bits.
+    #[test]
+    fn arcs_from_one_triple_point_merge_in_either_order() {
+        let l = [1.0, 1.0];
+        let (a, ra) = ([0.5, 0.5], 0.05);
+        let angle = -30f64.to_radians();
+        let p = [a[0] + ra * angle.cos(), a[1] + ra * angle.sin()];
+        let mut r = crate::random::Random::new(1);
+        let mut ties = 0;
+        for _ in 0..20_000 {
+            // b1 in a's cell, b2 in the row below; both circles through p.
+            let b1 = [
+                a[0] + 0.012 * r.uniform(),
+                a[1] + 0.01 * (r.uniform() - 0.5),
+            ];
+            let b2 = [
+                a[0] + 0.06 + 0.015 * r.uniform(),
+                a[1] - 0.016 - 0.004 * r.uniform(),
+            ];
+            let rad = [
+                ra,
+                libm::hypot(b1[0] - p[0], b1[1] - p[1]),
+                libm::hypot(b2[0] - p[0], b2[1] - p[1]),
+            ];
+            let pts = [a, b1, b2];
+            let cells = CellList::new(&pts, l, 2.0 * rad[0].max(rad[1]).max(rad[2]), 4);
+            let mut pieces = Vec::new();
+            for b in [1, 2] {
+                let d = [pts[b][0] - a[0], pts[b][1] - a[1]];
+                let d2 = d[0] * d[0] + d[1] * d[1];
+                if d2 < (ra + rad[b]) * (ra + rad[b]) {
+                    cover(&mut pieces, 0, b, ra, rad[b], d, d2);
+                }
+            }
+            let east: Vec<&Piece> = pieces.iter().filter(|q| q.pe == 4.0).collect();
+            if !cells.has_outer(0)
+                || east.len() != 2
+                || east[0].ps != east[1].ps
+                || east[0].s == east[1].s
+            {
+                continue;
+            }
+            ties += 1;
+            let (one, _) = covered_area_in_passes(&cells, l, |i| rad[i], None);
+            let (two, _) = covered_area_in_passes(&cells, l, |i| rad[i], Some(0));
+            assert_eq!(
+                one.to_bits(),
+                two.to_bits(),
+                "b1 {b1:?}, b2 {b2:?}: {one:e} vs {two:e}"
+            );
+            if ties == 200 {
+                return;
+            }
+        }
+        panic!("only {ties} tied pairs of arcs found");
     }
 
     #[test]
