@@ -1115,7 +1115,8 @@ pub(crate) fn prefetch<T>(r: &T) {
 
 /// Time until a coordinate p moving at speed v leaves [lo − skin, hi + skin]; +∞ for
 /// v = 0, and 0 once past the bound (by rounding). Both bounds' times are computed
-/// and one is selected, so the result depends on no branch.
+/// and one is selected, so that for f64 and f32 the selection needs no branch (the
+/// double-double division branches anyway).
 #[inline(always)]
 fn exit_time<R: Real>(p: R, v: R, lo: R, hi: R, skin: R) -> R {
     let zero = R::ZERO;
@@ -1235,6 +1236,109 @@ impl<S: Species, R: Real> Engine<S, R> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::simulation::{Body, Simulation};
+    use crate::{Scene, State};
+    use alloc::vec::Vec;
+
+    /// A crowded mixture: 36 disks of σ = 1 on a coarse lattice, small disks of
+    /// σ = 0.05 on a fine one around them (some 20 a cell), random velocities.
+    fn crowded_mixture() -> Simulation {
+        let l = 13.5;
+        let mut r = crate::random::Random::new(3);
+        let big: Vec<[f64; 2]> = (0..36)
+            .map(|k| {
+                [
+                    (2 * (k % 6) + 1) as f64 * l / 12.0,
+                    (2 * (k / 6) + 1) as f64 * l / 12.0,
+                ]
+            })
+            .collect();
+        let mut positions = big.clone();
+        for a in 0..60 {
+            for b in 0..60 {
+                let p = [(a as f64 + 0.5) * l / 60.0, (b as f64 + 0.5) * l / 60.0];
+                if big.iter().all(|c| (p[0] - c[0]).hypot(p[1] - c[1]) > 0.6) {
+                    positions.push(p);
+                }
+            }
+        }
+        let diameters: Vec<f64> = (0..positions.len())
+            .map(|k| if k < 36 { 1.0 } else { 0.05 })
+            .collect();
+        let masses = diameters.iter().map(|d| d * d).collect();
+        let velocities = (0..positions.len())
+            .map(|_| [r.uniform() - 0.5, r.uniform() - 0.5])
+            .collect();
+        let state = State {
+            positions,
+            velocities,
+            diameters: Some(diameters),
+            masses: Some(masses),
+            diameter: 1.0,
+            mass: 1.0,
+        };
+        Simulation::new(&Scene::given([l, l], state)).unwrap()
+    }
+
+    /// The queue scan of an interior block (the 3×3 block of a prediction, and the
+    /// three cells a crossing newly faces) finds the same prediction, to the bit, as
+    /// scanning the block's cells one by one, also when the block holds more disks
+    /// than the queue and the scan takes its overflow path.
+    #[test]
+    fn queue_scans_match_the_per_cell_scan_in_crowded_blocks() {
+        let mut sim = crowded_mixture();
+        sim.advance_collisions(3000);
+        let Body::Poly(e) = &sim.body else {
+            panic!("a mixture runs on the polydisperse engine")
+        };
+        let count = |c: usize| {
+            let (mut k, mut j) = (0, e.head[c]);
+            while j != NONE {
+                k += 1;
+                j = e.disks[j as usize].next;
+            }
+            k
+        };
+        let (mut overflows, mut found) = ([0; 2], 0);
+        for i in 0..e.n() {
+            let (cx, cy) = unpack_cell(e.cell[i]);
+            let g = &e.grid;
+            if !(cx >= 1 && cx + 1 < g.mx && cy >= 1 && cy + 1 < g.my) {
+                continue;
+            }
+            let me = e.disks[i];
+            let (mx, c) = (g.mx as usize, g.index(cx, cy));
+            let rows = [c - mx, c, c + mx];
+            let block: [usize; 9] = core::array::from_fn(|k| rows[k / 3] + k % 3 - 1);
+            let strips: [[usize; 3]; 4] = [
+                rows.map(|r| r - 1),
+                rows.map(|r| r + 1),
+                [c - mx - 1, c - mx, c - mx + 1],
+                [c + mx - 1, c + mx, c + mx + 1],
+            ];
+            let per_cell = |cells: &[usize]| {
+                let mut best = Prediction::NONE;
+                for &c in cells {
+                    e.scan_cell::<false>(&me, i, c, 0, 0, NONE, &mut best);
+                }
+                best
+            };
+            let mut best = Prediction::NONE;
+            e.scan_block(&me, i, block, NONE, &mut best);
+            assert_eq!(best, per_cell(&block), "disk {i}, 3×3 block");
+            found += (best.partner != NONE) as usize;
+            overflows[0] += (block.iter().map(|&c| count(c)).sum::<usize>() > 16) as usize;
+            for strip in strips {
+                let mut best = Prediction::NONE;
+                e.scan_block(&me, i, strip, NONE, &mut best);
+                assert_eq!(best, per_cell(&strip), "disk {i}, strip {strip:?}");
+                overflows[1] += (strip.iter().map(|&c| count(c)).sum::<usize>() > 16) as usize;
+            }
+        }
+        // The overflow paths are taken, and the scans find collisions.
+        assert!(overflows[0] > 1000 && overflows[1] > 1000, "{overflows:?}");
+        assert!(found > 1000, "{found}");
+    }
 
     /// An f64 record is one cache line; an f32 record packs into 40 bytes; a
     /// double-double record two lines.

@@ -28,6 +28,9 @@
 
 use granular::{Event, Outcome, Restitution, Scene, Simulation, State};
 
+mod common;
+use common::min_image;
+
 /// A 64-bit linear congruential generator (Knuth's MMIX constants).
 struct Lcg(u64);
 impl Lcg {
@@ -75,10 +78,6 @@ fn random_mixture(d: &[f64], [l, ly]: [f64; 2], seed: u64) -> (Vec<[f64; 2]>, Ve
         .map(|_| [2.0 * rng.next() - 1.0, 2.0 * rng.next() - 1.0])
         .collect();
     (pos, vel)
-}
-
-fn min_image(d: f64, l: f64) -> f64 {
-    d - l * (d / l).round()
 }
 
 /// The naive reference simulator (per-disk diameters and masses).
@@ -320,28 +319,52 @@ fn thin_and_small_boxes_match_the_naive_reference() {
     }
 }
 
-/// A mixture of 10 large disks (σ = 1, m = 1) and 60 small ones (σ = 0.3, m = 0.09)
-/// at area fraction 0.25: the cells are sized by the large disks, so a 3×3 block
-/// holds some 20–30 disks (more than the engine's scan queue, whose overflow path
-/// this exercises), and unequal masses take the weighted collision rule. 6 seeds,
-/// elastic and r = 0.8, 2 collisions per particle.
-#[test]
-fn mixture_matches_the_naive_reference() {
-    let mut diam = vec![1.0; 10];
-    diam.extend(vec![0.3; 60]);
+/// A mixture of `large` disks (σ = 1, m = 1) and `small` ones (diameter `d`, mass
+/// d²) at area fraction `phi`, against the naive reference: elastic and r = 0.8,
+/// `per_disk` collisions per particle, for each seed.
+fn compare_mixture(
+    (large, small, d): (usize, usize, f64),
+    phi: f64,
+    per_disk: usize,
+    seeds: std::ops::RangeInclusive<u64>,
+) {
+    let mut diam = vec![1.0; large];
+    diam.extend(vec![d; small]);
     let mass: Vec<f64> = diam.iter().map(|d| d * d).collect();
     let area: f64 = diam
         .iter()
         .map(|d| std::f64::consts::PI * d * d / 4.0)
         .sum();
-    let l = (area / 0.25).sqrt();
-    for seed in 1..=6 {
+    let l = (area / phi).sqrt();
+    for seed in seeds {
         for r in [1.0, 0.8] {
             let (pos, vel) = random_mixture(&diam, [l, l], seed);
             let species = Some((diam.clone(), mass.clone()));
-            compare_state([l, l], 1, r, seed, 2 * diam.len(), pos, vel, species);
+            compare_state([l, l], 1, r, seed, per_disk * diam.len(), pos, vel, species);
         }
     }
+}
+
+/// 10 large disks and 60 of σ = 0.3 at area fraction 0.25: the cells are sized by
+/// the large disks (a 6×6 grid), so a 3×3 block holds about 17 disks on average,
+/// often more than the engine's scan queue (16), whose overflow path this
+/// exercises; unequal masses take the weighted collision rule. 6 seeds, 2
+/// collisions per particle.
+#[test]
+fn mixture_matches_the_naive_reference() {
+    compare_mixture((10, 60, 0.3), 0.25, 2, 1..=6);
+}
+
+/// 6 large disks and 400 of σ = 0.1 at area fraction 0.16 (a 6×6 grid, some 11
+/// small disks a cell): the scans of a crossing's three new cells overflow the
+/// queue too. (Whether an overflowing scan misses a disk is decided directly, in
+/// `engine::tests`: a missed candidate rarely matters before the next full scan
+/// finds it, so this comparison would not show it.) 2 seeds, 1 collision per
+/// particle (the small disks' many collisions part the two simulators' roundings by
+/// 10⁻⁹ after about 2 per particle).
+#[test]
+fn crowded_mixture_matches_the_naive_reference() {
+    compare_mixture((6, 400, 0.1), 0.16, 1, 1..=2);
 }
 
 /// Between events every disk flies freely, and an event changes the velocities of its
