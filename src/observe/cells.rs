@@ -239,7 +239,6 @@ impl CellList {
         mut f: impl FnMut(usize, f64, f64),
     ) {
         let [mx, _] = self.m;
-        let [lx, ly] = self.l;
         let xs = self.axis(0, self.coord(p[0], 0));
         let ys = self.axis(1, self.coord(p[1], 1));
         // Along an axis whose block lists all its cells (once each), every cell is near.
@@ -252,14 +251,21 @@ impl CellList {
                 if (y_in && near(0, kx)) != (region == Region::Inner) {
                     continue;
                 }
-                let c = yy as usize * mx + xx as usize;
-                for b in self.start[c] as usize..self.start[c + 1] as usize {
-                    let pb = self.pts[b];
-                    let (dx, _) = minimum_image_shift(pb[0] - p[0], lx);
-                    let (dy, _) = minimum_image_shift(pb[1] - p[1], ly);
-                    f(b, dx, dy);
-                }
+                self.visit_cell(yy as usize * mx + xx as usize, p, &mut f);
             }
+        }
+    }
+
+    /// Calls `f(slot, dx, dy)` for the slots of cell c, with their minimum-image
+    /// displacements from p.
+    #[inline(always)]
+    fn visit_cell(&self, c: usize, p: [f64; 2], f: &mut impl FnMut(usize, f64, f64)) {
+        let [lx, ly] = self.l;
+        for b in self.start[c] as usize..self.start[c + 1] as usize {
+            let pb = self.pts[b];
+            let (dx, _) = minimum_image_shift(pb[0] - p[0], lx);
+            let (dy, _) = minimum_image_shift(pb[1] - p[1], ly);
+            f(b, dx, dy);
         }
     }
 
@@ -268,18 +274,11 @@ impl CellList {
     #[inline]
     pub fn for_each_near(&self, p: [f64; 2], mut f: impl FnMut(usize, f64, f64)) {
         let [mx, _] = self.m;
-        let [lx, ly] = self.l;
         let xs = self.axis(0, self.coord(p[0], 0));
         let ys = self.axis(1, self.coord(p[1], 1));
         for &yy in &ys.c[..ys.len] {
             for &xx in &xs.c[..xs.len] {
-                let c = yy as usize * mx + xx as usize;
-                for b in self.start[c] as usize..self.start[c + 1] as usize {
-                    let pb = self.pts[b];
-                    let (dx, _) = minimum_image_shift(pb[0] - p[0], lx);
-                    let (dy, _) = minimum_image_shift(pb[1] - p[1], ly);
-                    f(b, dx, dy);
-                }
+                self.visit_cell(yy as usize * mx + xx as usize, p, &mut f);
             }
         }
     }
