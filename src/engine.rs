@@ -460,7 +460,22 @@ impl<S: Species, R: Real> Engine<S, R> {
         exclude: u32,
         best: &mut Prediction<R>,
     ) {
-        let mut j = self.head[c];
+        self.scan_list::<SHIFTED>(me, i, self.head[c], sx, sy, exclude, best);
+    }
+
+    /// Tests disk i against disk j and the disks after it in its cell's list.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn scan_list<const SHIFTED: bool>(
+        &self,
+        me: &Disk<R>,
+        i: usize,
+        mut j: u32,
+        sx: i32,
+        sy: i32,
+        exclude: u32,
+        best: &mut Prediction<R>,
+    ) {
         while j != NONE {
             self.test_pair::<SHIFTED>(me, i, j, sx, sy, exclude, best);
             j = self.disks[j as usize].next;
@@ -501,11 +516,7 @@ impl<S: Species, R: Real> Engine<S, R> {
                 } else {
                     // A crowded block (small disks of a mixture): the rest of this
                     // cell's list directly.
-                    let mut j = next;
-                    while j != NONE {
-                        self.test_pair::<false>(me, i, j, 0, 0, exclude, best);
-                        j = self.disks[j as usize].next;
-                    }
+                    self.scan_list::<false>(me, i, next, 0, 0, exclude, best);
                 }
             }
             k += 1;
