@@ -529,7 +529,7 @@ impl<S: Species, R: Real> Engine<S, R> {
         let (cx, cy) = unpack_cell(self.cell[i]);
         let mut best = Prediction::NONE;
         let g = &self.grid;
-        if cx >= 1 && cx + 1 < g.mx && cy >= 1 && cy + 1 < g.my {
+        if g.is_interior(cx, cy) {
             // Interior cell: no periodic images, plain index arithmetic.
             let mx = g.mx as usize;
             let centre = g.index(cx, cy);
@@ -697,7 +697,7 @@ impl<S: Species, R: Real> Engine<S, R> {
         let mut best = me.pred;
         let (cx, cy) = unpack_cell(self.cell[i]);
         let g = &self.grid;
-        if cx >= 1 && cx + 1 < g.mx && cy >= 1 && cy + 1 < g.my {
+        if g.is_interior(cx, cy) {
             // Interior cell: the new cells have no periodic images.
             let mx = g.mx as isize;
             let centre = g.index(cx, cy) as isize;
@@ -1314,7 +1314,7 @@ mod tests {
         for i in 0..e.n() {
             let (cx, cy) = unpack_cell(e.cell[i]);
             let g = &e.grid;
-            if !(cx >= 1 && cx + 1 < g.mx && cy >= 1 && cy + 1 < g.my) {
+            if !g.is_interior(cx, cy) {
                 continue;
             }
             let me = e.disks[i];

@@ -201,6 +201,13 @@ impl Grid {
     pub fn index(&self, cx: u32, cy: u32) -> usize {
         cy as usize * self.mx as usize + cx as usize
     }
+
+    /// Whether the cell's 3×3 block lies inside the grid, so that no cell of it is a
+    /// periodic image (plain index arithmetic reaches its neighbours).
+    #[inline(always)]
+    pub fn is_interior(&self, cx: u32, cy: u32) -> bool {
+        cx >= 1 && cx + 1 < self.mx && cy >= 1 && cy + 1 < self.my
+    }
 }
 
 /// A cell's coordinates packed into one u32 (column in bits 0–15, row in 16–30).
