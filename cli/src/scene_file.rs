@@ -1,7 +1,7 @@
 //! The scene file: what to simulate, what to sample and what to write, as the user
 //! writes it (TOML or JSON, chosen by the file's extension). Every table denies
 //! unknown fields, so a typo is an error instead of a silently ignored setting.
-//! Ranges are checked in `validate`, which turns this into a [`crate::study::Study`].
+//! Ranges are checked in [`crate::plan::validate`], which turns this into a [`crate::plan::Plan`].
 
 use serde::Deserialize;
 use std::path::Path;
@@ -206,7 +206,7 @@ pub struct CollisionCurves {
     #[serde(default = "default_points")]
     pub points: u64,
     /// One family of curves per TC model duration t_c (0 = off, the paper's model;
-    /// > 0 is Luding & McNamara's cure for the inelastic collapse). Default [0].
+    /// > 0 is Luding & McNamara's cure for the inelastic collapse). Default `[0]`.
     #[serde(default = "default_curve_tc")]
     pub tc: Vec<f64>,
 }
