@@ -144,6 +144,9 @@ impl End {
             Outcome::BudgetExhausted => Some(End::Budget),
             Outcome::NoCollisions { .. } => Some(End::NoCollisions),
             Outcome::Stalled => Some(End::Stalled),
+            // `Outcome` is non-exhaustive: an outcome this program does not know
+            // stops the run like a stall (the state is consistent either way).
+            _ => Some(End::Stalled),
         }
     }
 }
