@@ -1,31 +1,160 @@
 //! # libgranular
 //!
-//! A deterministic, event-driven simulation engine for two-dimensional granular
-//! gases: N inelastic hard disks in a doubly periodic box, free flight between
-//! strictly binary collisions, processed exactly in time order (Chrzanowska,
-//! Traczuk & Fornal 2007, Sections 2–2.2).
+//! An event-driven simulation engine for two-dimensional granular gases: N inelastic
+//! hard disks in a doubly periodic box, in free flight between strictly binary
+//! collisions processed exactly in time order. It follows Chrzanowska, Traczuk &
+//! Fornal, *Clusterization in two-dimensional system of hard spheres* (2007): the
+//! contact-velocity and momentum-exchange laws, a thermalised lattice start, free
+//! cooling into clusters, and inelastic collapse detected and reported, with the TC
+//! model as its cure. Runs are bit-reproducible: the same [`Scene`] gives the same bits
+//! however the run is chunked, whenever it is observed, across checkpoint and restore,
+//! and in debug or release builds.
+//!
+//! The repository's `docs/` folder has the physics (`physics.md`), every check against
+//! theory with its tolerance (`validation.md`), the measured speed (`performance.md`)
+//! and the engine's map (`architecture.md`).
+//!
+//! # A first run
 //!
 //! ```
-//! use granular::{Restitution, Scene, Simulation, Outcome};
-//! let scene = Scene::lattice(400, 0.25).seed(7).thermalise(5.0)
+//! use granular::{Outcome, Restitution, Scene, Simulation};
+//!
+//! let scene = Scene::lattice(1000, 0.25)                   // N disks at ρ* = Nσ²/A = 0.25, unit box
+//!     .seed(42)
+//!     .thermalise(10.0)                                    // elastic collisions per particle first
+//!     .restitution(Restitution::MomentumExchange(0.9));    // r_M = 0.9, i.e. r = 0.8
+//! let mut sim = Simulation::new(&scene)?;                  // a typed SceneError on bad input
+//! match sim.advance_collisions(100_000) {
+//!     Outcome::Reached => println!("E/E0 = {}", sim.kinetic_energy() / sim.initial_energy()),
+//!     Outcome::Collapse(c) => println!("inelastic collapse at t = {}", c.time),
+//!     other => println!("stopped early: {other:?}"),
+//! }
+//! # Ok::<(), granular::SceneError>(())
+//! ```
+//!
+//! # Building a scene
+//!
+//! [`Scene::lattice`] is the paper's start: a square (or [`Arrangement::Triangular`])
+//! array, Maxwellian velocities with zero total momentum rescaled to kT, then an
+//! elastic thermalisation of the given number of collisions per particle; the end of
+//! it is time zero. [`Scene::given`] takes the host's own state. Every invalid value is
+//! a [`SceneError`] naming the field or the disk.
+//!
+//! ```
+//! use granular::{Outcome, Restitution, Scene, SceneError, Simulation, State};
+//!
+//! // Two disks of diameter 1 in a 10 × 10 box, approaching head on.
+//! let state = State {
+//!     positions: vec![[2.0, 5.0], [5.0, 5.0]],
+//!     velocities: vec![[1.0, 0.0], [-1.0, 0.0]],
+//!     diameters: None, // all alike: `diameter` and `mass` below
+//!     masses: None,
+//!     diameter: 1.0,
+//!     mass: 1.0,
+//! };
+//! let scene = Scene::given([10.0, 10.0], state).restitution(Restitution::ContactVelocity(0.5));
+//! let mut sim = Simulation::new(&scene)?;
+//! assert_eq!(sim.advance_collisions(1), Outcome::Reached);
+//! assert_eq!(sim.time(), 1.0); // they touch when the gap of 2 has closed at speed 2
+//! assert_eq!(sim.velocities(), vec![[-0.5, 0.0], [0.5, 0.0]]); // k·g' = −r k·g
+//!
+//! // r_M below 0.5 would leave the disks overlapping: refused.
+//! let bad = Scene::lattice(100, 0.25).restitution(Restitution::MomentumExchange(0.4));
+//! assert!(matches!(Simulation::new(&bad), Err(SceneError::InvalidParameter { .. })));
+//! # Ok::<(), SceneError>(())
+//! ```
+//!
+//! # Driving a run and reading its outcome
+//!
+//! [`Simulation::step`] processes one event, [`Simulation::advance_to`] every event up to
+//! a time (leaving the state observable at exactly that time), and
+//! [`Simulation::advance_collisions`] a number of collisions; the `*_bounded` variants
+//! take an event budget. No call hangs: each returns an [`Outcome`]. A dense, strongly
+//! inelastic gas collapses; the state stays consistent, and the TC model set on the
+//! running simulation cures it.
+//!
+//! ```
+//! use granular::{Outcome, Restitution, Scene, Simulation};
+//!
+//! let dense = Scene::lattice(400, 0.7).seed(1).thermalise(5.0)
+//!     .restitution(Restitution::ContactVelocity(0.0));
+//! let mut sim = Simulation::new(&dense)?;
+//! match sim.advance_collisions_bounded(1_000_000, 10_000_000) {
+//!     Outcome::Collapse(c) => {
+//!         assert_eq!(c.time, sim.time());
+//!         assert!(c.burst >= 1000); // consecutive collisions faster than c.stall_dt
+//!     }
+//!     other => panic!("expected an inelastic collapse, got {other:?}"),
+//! }
+//! // Collisions of disks that collided less than t_c ago are elastic from now on.
+//! sim.set_restitution(Restitution::ContactVelocity(0.0), 1e-6)?;
+//! assert_eq!(sim.advance_collisions(10_000), Outcome::Reached);
+//!
+//! // advance_to stops at exactly the target time.
+//! let t = sim.time() + 1e-3;
+//! assert_eq!(sim.advance_to(t), Ok(Outcome::Reached));
+//! assert_eq!(sim.time(), t);
+//! # Ok::<(), granular::SceneError>(())
+//! ```
+//!
+//! # Checkpoint and restore
+//!
+//! [`Simulation::checkpoint`] writes versioned, checksummed bytes;
+//! [`Simulation::restore`] validates them and continues bit for bit.
+//!
+//! ```
+//! use granular::{Restitution, Scene, Simulation};
+//!
+//! let scene = Scene::lattice(500, 0.25).seed(3).thermalise(2.0)
 //!     .restitution(Restitution::MomentumExchange(0.9));
 //! let mut sim = Simulation::new(&scene).unwrap();
-//! assert_eq!(sim.advance_collisions(2000), Outcome::Reached);
-//! assert!(sim.kinetic_energy() < sim.initial_energy());
+//! let _ = sim.advance_collisions(2_000);
+//! let bytes = sim.checkpoint();
+//! let mut again = Simulation::restore(&bytes).unwrap();
+//! assert_eq!(again.state_hash(), sim.state_hash());
+//! let _ = (sim.advance_collisions(5_000), again.advance_collisions(5_000));
+//! assert_eq!(again.state_hash(), sim.state_hash()); // the same bits from here on
+//! assert!(Simulation::restore(&bytes[..bytes.len() - 1]).is_err());
 //! ```
 //!
-//! Architecture (one concern per file):
-//! - [`scene`](crate::Scene): what to simulate; `build`: validation and the initial state;
-//! - `species`: mono/polydisperse disks, a compile-time parameter of the engine;
-//! - `law`: restitution models and the TC model;
-//! - `grid`: the periodic box and its cells; `predict`: when two disks touch;
-//! - `calendar`: the event queue; `engine`: the event loop and its invariants;
-//! - [`Simulation`]: the public handle; `checkpoint`, `hash`: persistence and golden tests;
-//! - `real`: the state's scalar (f64, f32 or double-double), a compile-time parameter;
-//! - `random`, `math`: the only sources of randomness and floating-point functions.
+//! # Observables
 //!
-//! The C ABI (`libgranular.a`, `libgranular.so`, `include/granular.h`) is the
-//! workspace crate `capi/`, which wraps this one; the main job is `cli/`.
+//! [`observe`] measures the paper's quantities on plain data, or on a running
+//! simulation through [`observe::sim`], never changing the trajectory.
+//!
+//! ```
+//! use granular::observe::{self, sim::Snapshot, CentralDisk, TauConvention};
+//! use granular::{Scene, Simulation};
+//!
+//! let mut sim = Simulation::new(&Scene::lattice(1000, 0.25).seed(1).thermalise(2.0)).unwrap();
+//! let _ = sim.advance_collisions(1000);
+//! let before = sim.state_hash();
+//! let snap = Snapshot::of(&sim);
+//! let disks = snap.disks().unwrap();
+//! // Clusters (the paper's Eq. 1): bonds for a surface gap below 0.1 σ.
+//! let c = observe::clusters(&disks, observe::DEFAULT_GAP).unwrap();
+//! assert_eq!(c.sizes.iter().sum::<u32>(), 1000);
+//! assert!(c.moment(1) >= 1.0);
+//! // Anti-percolation: the exact P(σ_B) is 1 − ν at σ_B = 0, and falls with σ_B.
+//! let sigma = snap.diameters[0];
+//! let p0 = observe::anti_percolation(&disks, 0.0).unwrap();
+//! assert!((p0 - (1.0 - disks.area_fraction())).abs() < 1e-12);
+//! assert!(observe::anti_percolation(&disks, sigma).unwrap() < p0);
+//! // Nearest-neighbourhood density within R = 4σ, and the dimensionless time τ.
+//! let n = observe::neighbourhood(&disks, 4.0, CentralDisk::Counted).unwrap();
+//! assert!(n.mean_density() > 0.2 && n.mean_density() < 0.3);
+//! assert!(observe::sim::tau(&sim, TauConvention::InitialEnergy).unwrap() > 0.0);
+//! assert_eq!(sim.state_hash(), before); // observing changed nothing
+//! ```
+//!
+//! # Precision and the C ABI
+//!
+//! The state is f64 by default; [`Scene::precision`] selects [`Precision::F32`] or
+//! [`Precision::DoubleDouble`] (about 106 bits, the reference f64 is checked against),
+//! each a separately compiled engine. The C ABI (`libgranular.a`, `libgranular.so`,
+//! `include/granular.h`) is the workspace crate `capi/`, which wraps this one, with
+//! C++ and Fortran bindings in `bindings/`; the main job is the `granular` program of
+//! `cli/`. This crate is `no_std` (with `alloc`) without its default `std` feature.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 // `!(x < y)` is deliberate where a NaN must take the "no" branch.
