@@ -288,7 +288,7 @@ fn precision(size: Size) -> Vec<Row> {
         let rate = median3(|| {
             let mut s = Simulation::new(&scene).expect("valid scene");
             let t0 = Instant::now();
-            s.advance_collisions(speed_collisions);
+            assert_eq!(s.advance_collisions(speed_collisions), Outcome::Reached);
             speed_collisions as f64 / t0.elapsed().as_secs_f64()
         });
         let bytes = Simulation::new(&scene).unwrap().heap_bytes() as f64 / 90_000.0;
@@ -310,7 +310,7 @@ fn precision(size: Size) -> Vec<Row> {
                     .precision(p),
             )
             .expect("valid scene");
-            s.advance_collisions(drift_collisions);
+            assert_eq!(s.advance_collisions(drift_collisions), Outcome::Reached);
             (s.kinetic_energy() - s.initial_energy()).abs() / s.initial_energy()
         })
         .collect();
@@ -329,9 +329,9 @@ fn precision(size: Size) -> Vec<Row> {
     let steps = if size == Size::Quick { 60 } else { 120 };
     for k in 0..=steps {
         let t = k as f64 * dt;
-        reference.advance_to(t).unwrap();
+        assert_eq!(reference.advance_to(t).unwrap(), Outcome::Reached);
         for (s, out) in runs.iter_mut().zip(series.iter_mut()) {
-            s.advance_to(t).unwrap();
+            assert_eq!(s.advance_to(t).unwrap(), Outcome::Reached);
             out.push((
                 measure::collisions_per_particle(&reference),
                 max_separation(s, &reference),
@@ -390,7 +390,7 @@ fn precision(size: Size) -> Vec<Row> {
 fn collision_frequency(s: &Simulation) -> f64 {
     let mut c = s.clone();
     let (t0, n0) = (c.time(), c.collisions());
-    c.advance_collisions(20 * c.n() as u64);
+    assert_eq!(c.advance_collisions(20 * c.n() as u64), Outcome::Reached);
     2.0 * (c.collisions() - n0) as f64 / c.n() as f64 / (c.time() - t0)
 }
 
@@ -490,7 +490,10 @@ fn tc_model(size: Size) -> Vec<Row> {
     };
     let factors = [0.0, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1];
     let mut probe = Simulation::new(&base(8, factors[1] * t_free)).unwrap();
-    probe.advance_collisions(reference_collisions);
+    assert_eq!(
+        probe.advance_collisions(reference_collisions),
+        Outcome::Reached
+    );
     let t_end = probe.time();
     let mut rows = Vec::new();
     for &f in &factors {
@@ -562,11 +565,12 @@ fn tc_model(size: Size) -> Vec<Row> {
 fn monte_carlo(size: Size) -> Vec<Row> {
     // A clustered state: the paper's cooling after 10⁶ collisions (fewer when quick).
     let mut s = Simulation::new(&Scene::paper(2007)).unwrap();
-    s.advance_collisions(if size == Size::Quick {
+    let warm = if size == Size::Quick {
         200_000
     } else {
         1_000_000
-    });
+    };
+    assert_eq!(s.advance_collisions(warm), Outcome::Reached);
     let sigma = s.diameters()[0];
     let sizes: Vec<f64> = [0.5, 1.0, 2.0].iter().map(|k| k * sigma).collect();
     let t0 = Instant::now();
@@ -637,7 +641,8 @@ fn sampling(size: Size) -> Vec<Row> {
                 .moment(2),
         )];
         while s.collisions() < total {
-            s.advance_collisions(every.min(total - s.collisions()));
+            let step = every.min(total - s.collisions());
+            assert_eq!(s.advance_collisions(step), Outcome::Reached);
             let m2 = measure::clusters(&s, observe::DEFAULT_GAP)
                 .unwrap()
                 .moment(2);
@@ -650,7 +655,7 @@ fn sampling(size: Size) -> Vec<Row> {
     let unsampled = median3(|| {
         let mut s = Simulation::new(&Scene::paper(2007)).unwrap();
         let t0 = Instant::now();
-        s.advance_collisions(total);
+        assert_eq!(s.advance_collisions(total), Outcome::Reached);
         t0.elapsed().as_secs_f64()
     });
     let (_, fine) = run(finest);
@@ -727,7 +732,7 @@ fn cell_size(size: Size) -> Vec<Row> {
         let rate = median3(|| {
             let mut s = Simulation::new(&scene).unwrap();
             let t0 = Instant::now();
-            s.advance_collisions(collisions);
+            assert_eq!(s.advance_collisions(collisions), Outcome::Reached);
             let r = collisions as f64 / t0.elapsed().as_secs_f64();
             drift = (s.kinetic_energy() - s.initial_energy()).abs() / s.initial_energy();
             crossings = s.counters().crossings as f64 / collisions as f64;

@@ -1,5 +1,5 @@
 //! The animated GIF of the whole cooling, written frame by frame as the run goes
-//! (no frames kept in memory).
+//! (no frames kept in memory), under a temporary name until its last frame.
 //!
 //! GIF holds 256 colours. The frames are viridis disks blended over white plus
 //! black text, so one fixed global palette covers them well: 128 pure viridis
@@ -7,10 +7,9 @@
 //! precomputed 15-bit nearest-colour table: fast, deterministic, no quantiser crate.
 
 use crate::colour::viridis;
+use crate::output::atomic::AtomicFile;
 use crate::picture::Image;
 use std::borrow::Cow;
-use std::fs::File;
-use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
 fn palette() -> Vec<[u8; 3]> {
@@ -54,7 +53,7 @@ pub struct Animation {
     delay: u16,
     table: Vec<u8>,
     flat_palette: Vec<u8>,
-    encoder: Option<(gif::Encoder<BufWriter<File>>, u32, u32)>,
+    encoder: Option<(gif::Encoder<AtomicFile>, u32, u32)>,
     frames: u32,
 }
 
@@ -79,9 +78,9 @@ impl Animation {
     /// Appends a frame (all frames must have the first frame's size).
     pub fn push(&mut self, img: &Image) -> Result<(), String> {
         if self.encoder.is_none() {
-            let file = File::create(&self.path).map_err(|e| self.err(e))?;
+            let file = AtomicFile::create(&self.path)?;
             let mut enc = gif::Encoder::new(
-                BufWriter::new(file),
+                file,
                 img.width as u16,
                 img.height as u16,
                 &self.flat_palette,
@@ -127,13 +126,14 @@ impl Animation {
         Ok(())
     }
 
-    /// Finishes the file; returns the number of frames written.
+    /// Finishes the file (it gets its real name); returns the number of frames
+    /// written.
     pub fn finish(self) -> Result<u32, String> {
         if let Some((enc, _, _)) = self.encoder {
-            let mut w = enc
+            let file = enc
                 .into_inner()
                 .map_err(|e| format!("{}: {e}", self.path.display()))?;
-            std::io::Write::flush(&mut w).map_err(|e| format!("{}: {e}", self.path.display()))?;
+            file.commit()?;
         }
         Ok(self.frames)
     }

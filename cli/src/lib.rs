@@ -4,6 +4,8 @@
 pub mod analysis;
 pub mod animation;
 pub mod colour;
+pub mod folder;
+pub mod memory;
 pub mod output;
 pub mod paper;
 pub mod picture;

@@ -3,13 +3,15 @@
 //! its data, figures, pictures, animation and configurations into the scene's
 //! output folder.
 
-use granular_cli::{output, plan, plot, progress::Progress, scene_file, study, table};
+use granular_cli::{
+    folder, memory, output, plan, plot, progress::Progress, scene_file, study, table,
+};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
 const USAGE: &str = "\
-usage: granular [SCENE.toml | SCENE.json] [--quiet] [--output DIR]
+usage: granular [SCENE.toml | SCENE.json] [--quiet] [--output DIR] [--force]
 
 Runs the scene file, or with no file the paper's study (scenes/paper.toml, built in:
 N = 90000, rho* = 0.25, r_M = 0.9 for 4 million collisions, and Fig. 1's curves).
@@ -17,12 +19,19 @@ Writes CSV tables, PNG figures, configuration pictures, an animated GIF and
 extended-XYZ files into the scene's output folder, and prints the final table.
 
   --quiet         no progress on stderr (the final table still goes to stdout)
-  --output DIR    write into DIR instead of the scene's `output`
-  --help          this text";
+  --output DIR    write into DIR instead of the scene's `output` (which may then
+                  be left out of the scene file)
+  --force         run a scene even when its estimated memory exceeds the memory
+                  the machine has available
+  --help          this text
+
+Every output file is written under a temporary name and renamed when complete.
+Errors exit with status 2.";
 
 struct Args {
     scene: Option<PathBuf>,
     quiet: bool,
+    force: bool,
     output: Option<PathBuf>,
 }
 
@@ -30,6 +39,7 @@ fn parse_args() -> Result<Option<Args>, String> {
     let mut args = Args {
         scene: None,
         quiet: false,
+        force: false,
         output: None,
     };
     let mut it = std::env::args_os().skip(1);
@@ -37,6 +47,7 @@ fn parse_args() -> Result<Option<Args>, String> {
         match a.to_str() {
             Some("--help") | Some("-h") => return Ok(None),
             Some("--quiet") | Some("-q") => args.quiet = true,
+            Some("--force") => args.force = true,
             Some("--output") | Some("-o") => {
                 let dir = it.next().ok_or("--output needs a folder")?;
                 args.output = Some(PathBuf::from(dir));
@@ -59,21 +70,31 @@ fn run() -> Result<(), String> {
         return Ok(());
     };
     let progress = Progress { quiet: args.quiet };
-    let mut plan = match &args.scene {
-        Some(path) => plan::validate(scene_file::read(path)?)?,
+    let plan = match &args.scene {
+        Some(path) => plan::validate(scene_file::read(path)?, args.output)?,
         None => {
             progress.note(&format!(
                 "no scene file given: running the paper's study (the built-in {})",
                 scene_file::DEFAULT_SCENE_NAME
             ));
-            plan::default_plan()?
+            plan::default_plan(args.output)?
         }
     };
-    if let Some(dir) = args.output {
-        plan.output = dir;
-    }
+    // Before anything is built: the memory the scene needs, and a folder that takes
+    // the outputs.
+    let need = memory::estimate(&plan);
+    memory::check(&plan, need, memory::available(), args.force)?;
+    let folder = folder::prepare(&plan.output, plan.output_from)?;
     let t0 = Instant::now();
-    let outcome = study::run(&plan, &progress)?;
+    let outcome = match study::run(&plan, &progress) {
+        Ok(o) => o,
+        Err(e) => {
+            // Folders this run created and left empty (a scene the library refused)
+            // go again.
+            folder.abandon();
+            return Err(e);
+        }
+    };
     let mut files = outcome.written;
     files.extend(output::tables::write_all(
         &plan,
@@ -92,10 +113,17 @@ fn run() -> Result<(), String> {
     println!(
         "{} files in {}; main run {:.2} M collisions/s with its sampling; total {:.1} s",
         files.len(),
-        plan.output.display(),
+        folder.path().display(),
         outcome.rate / 1e6,
         t0.elapsed().as_secs_f64()
     );
+    if let Some(peak) = memory::peak() {
+        println!(
+            "peak memory {} (estimated beforehand: at most {})",
+            memory::human(peak),
+            memory::human(need.bytes)
+        );
+    }
     Ok(())
 }
 

@@ -7,10 +7,32 @@ use granular::{Arrangement, Restitution, Scene, Sizes};
 use std::fmt::Display;
 use std::path::PathBuf;
 
+/// Where the output folder was named, for messages about it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum OutputFrom {
+    /// The scene file's `output`.
+    Scene,
+    /// The command line's `--output`.
+    CommandLine,
+}
+
+impl OutputFrom {
+    /// How the user wrote the folder, e.g. `output = "out"` or `--output out`.
+    pub fn describe(&self, dir: &std::path::Path) -> String {
+        match self {
+            OutputFrom::Scene => format!("output = {:?}", dir.display().to_string()),
+            OutputFrom::CommandLine => format!("--output {}", dir.display()),
+        }
+    }
+}
+
 /// What to run and what to write, checked.
 #[derive(Clone, Debug)]
 pub struct Plan {
     pub output: PathBuf,
+    pub output_from: OutputFrom,
+    /// The initial arrangement asked for (its name in messages).
+    pub lattice: Lattice,
     pub scene: Scene,
     pub n: usize,
     pub sigma: f64,
@@ -112,17 +134,43 @@ fn reach_limit(box_size: [f64; 2], sigma: f64) -> f64 {
     0.5 * box_size[0].min(box_size[1]) / sigma
 }
 
-/// Checks every value of the scene file and fills in the defaults.
-pub fn validate(f: SceneFile) -> Result<Plan, String> {
+/// Checks every value of the scene file and fills in the defaults. `output`, the
+/// command line's `--output`, replaces the file's `output`, which is then optional.
+pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
     let s = &f.system;
-    need(
-        "output",
-        format!("{:?}", f.output),
-        !f.output.trim().is_empty(),
-        "a folder name",
-    )?;
+    let (output, output_from) =
+        match (output, &f.output) {
+            (Some(dir), _) => {
+                need(
+                    "--output",
+                    format!("{:?}", dir.display().to_string()),
+                    !dir.as_os_str().is_empty(),
+                    "a folder name",
+                )?;
+                (dir, OutputFrom::CommandLine)
+            }
+            (None, Some(dir)) => {
+                need(
+                    "output",
+                    format!("{dir:?}"),
+                    !dir.trim().is_empty(),
+                    "a folder name",
+                )?;
+                (PathBuf::from(dir), OutputFrom::Scene)
+            }
+            (None, None) => return Err(
+                "output: missing: name the output folder in the scene file (`output = \"DIR\"`, \
+                 before the first table) or on the command line (`--output DIR`)"
+                    .into(),
+            ),
+        };
     need("system.n", s.n, s.n >= 2, ">= 2")?;
-    need("system.n", s.n, s.n <= u32::MAX as u64, "<= 4294967295")?;
+    need(
+        "system.n",
+        s.n,
+        s.n <= granular::MAX_DISKS as u64,
+        &format!("<= {} (the library's maximum)", granular::MAX_DISKS),
+    )?;
     let n = s.n as usize;
     for (k, &side) in s.box_size.iter().enumerate() {
         need(
@@ -514,7 +562,9 @@ pub fn validate(f: SceneFile) -> Result<Plan, String> {
         .restitution(restitution)
         .tc(r.tc);
     Ok(Plan {
-        output: PathBuf::from(&f.output),
+        output,
+        output_from,
+        lattice: s.lattice,
         scene,
         n,
         sigma,
@@ -541,10 +591,10 @@ pub fn validate(f: SceneFile) -> Result<Plan, String> {
     })
 }
 
-/// The built-in default study.
-pub fn default_plan() -> Result<Plan, String> {
-    validate(scene_file::parse(
-        scene_file::DEFAULT_SCENE,
-        scene_file::DEFAULT_SCENE_NAME,
-    )?)
+/// The built-in default study (`output` replaces its output folder).
+pub fn default_plan(output: Option<PathBuf>) -> Result<Plan, String> {
+    validate(
+        scene_file::parse(scene_file::DEFAULT_SCENE, scene_file::DEFAULT_SCENE_NAME)?,
+        output,
+    )
 }

@@ -107,6 +107,8 @@ pub enum End {
     NoCollisions,
     /// Time stopped progressing.
     Stalled,
+    /// An early stop of a kind this program does not know (a newer library).
+    Other,
 }
 
 impl End {
@@ -122,6 +124,7 @@ impl End {
             End::Budget => "stopped: event budget exhausted (run.max_events_per_collision)".into(),
             End::NoCollisions => "stopped: no collision can happen any more".into(),
             End::Stalled => "stopped: time stalled".into(),
+            End::Other => "stopped early for a reason this program does not know".into(),
         }
     }
 
@@ -134,6 +137,7 @@ impl End {
             End::Budget => "budget",
             End::NoCollisions => "no_collisions",
             End::Stalled => "stalled",
+            End::Other => "other",
         }
     }
 
@@ -145,8 +149,8 @@ impl End {
             Outcome::NoCollisions { .. } => Some(End::NoCollisions),
             Outcome::Stalled => Some(End::Stalled),
             // `Outcome` is non-exhaustive: an outcome this program does not know
-            // stops the run like a stall (the state is consistent either way).
-            _ => Some(End::Stalled),
+            // stops the run (the state is consistent either way).
+            _ => Some(End::Other),
         }
     }
 }
@@ -273,9 +277,9 @@ mod tests {
             .restitution(Restitution::MomentumExchange(0.9));
         let start = Simulation::new(&scene).unwrap();
         let mut reference = start.clone();
-        reference.advance_collisions(700);
+        assert_eq!(reference.advance_collisions(700), Outcome::Reached);
         let t = 0.999 * reference.time();
-        reference.advance_collisions(1300);
+        assert_eq!(reference.advance_collisions(1300), Outcome::Reached);
 
         let mut sim = start.clone();
         let schedule = Schedule::new(2000, None, Some(500), &[], &[t], None, 100);

@@ -15,8 +15,8 @@ pub const DEFAULT_SCENE_NAME: &str = "scenes/paper.toml";
 #[serde(deny_unknown_fields)]
 pub struct SceneFile {
     /// Output folder (created if missing); relative paths are relative to the
-    /// current directory.
-    pub output: String,
+    /// current directory. Optional when the command line gives `--output DIR`.
+    pub output: Option<String>,
     pub system: System,
     #[serde(default)]
     pub restitution: RestitutionFile,
@@ -251,15 +251,25 @@ fn default_points() -> u64 {
     200
 }
 
-/// Parses scene text; `name` (a file name) chooses the format by its extension.
+/// Parses scene text; `name` (a file name) chooses the format by its extension,
+/// and a parse error says which format the file was read as, and why.
 pub fn parse(text: &str, name: &str) -> Result<SceneFile, String> {
     let ext = Path::new(name)
         .extension()
         .and_then(|e| e.to_str())
         .map(|e| e.to_ascii_lowercase());
     match ext.as_deref() {
-        Some("toml") => toml::from_str(text).map_err(|e| format!("{name}: {e}")),
-        Some("json") => serde_json::from_str(text).map_err(|e| format!("{name}: {e}")),
+        Some("toml") => toml::from_str(text)
+            .map_err(|e| format!("{name} (read as TOML, by its .toml extension): {e}")),
+        Some("json") => serde_json::from_str(text).map_err(|e| {
+            // A syntax error in the first line usually means the file is not JSON.
+            let hint = if e.is_syntax() && e.line() == 1 && !text.trim_start().starts_with('{') {
+                " (a JSON scene is one object, `{ ... }`; a TOML scene needs a .toml name)"
+            } else {
+                ""
+            };
+            format!("{name} (read as JSON, by its .json extension): {e}{hint}")
+        }),
         _ => Err(format!(
             "{name}: unknown scene format: the file name must end in .toml or .json"
         )),

@@ -12,9 +12,9 @@ use crate::plan::Plan;
 use crate::progress::Progress;
 use crate::results::{Curve, CurvePoint, Results, SeriesRow};
 use crate::sampling::{self, drive, End, Marks, Schedule};
-use crate::scene_file::Colour;
+use crate::scene_file::{Colour, Lattice};
 use granular::observe::sim::Snapshot;
-use granular::{Restitution, Simulation};
+use granular::{Restitution, SceneError, Simulation};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -151,7 +151,10 @@ impl Looker<'_> {
 }
 
 /// Runs one Fig. 1 curve from the thermalised `start`: N_col(t) in `points`
-/// chunks until its collision count or time limit, or an inelastic collapse.
+/// chunks until its collision count or time limit, or an inelastic collapse. The
+/// time limit is met exactly: the chunk that would pass it is redone from a copy
+/// with `advance_to` (chunking never changes the trajectory, so every point before
+/// the limit is the same as without the limit).
 fn curve(
     plan: &Plan,
     start: &Simulation,
@@ -161,19 +164,26 @@ fn curve(
 ) -> Result<Curve, String> {
     let c = plan.curves.as_ref().expect("called for a plan with curves");
     let chunk = (c.collisions / c.points).max(1);
-    let mut sim = start.clone();
     let law = if r_m == 1.0 {
         Restitution::Elastic
     } else {
         Restitution::MomentumExchange(r_m)
     };
-    sim.set_restitution(law, tc)
-        .map_err(|e| format!("collision_curves (r_m = {r_m}, tc = {tc}): {e}"))?;
+    let begin = || -> Result<Simulation, String> {
+        let mut sim = start.clone();
+        sim.set_restitution(law, tc)
+            .map_err(|e| format!("collision_curves (r_m = {r_m}, tc = {tc}): {e}"))?;
+        Ok(sim)
+    };
+    let mut sim = begin()?;
     let mut points = vec![CurvePoint {
         at: Scalars::of(&sim)?,
         rate: None,
     }];
     let mut collapse = None;
+    // The time the previous chunk took: a copy is kept before a chunk that may
+    // reach the limit (twice the previous chunk's time from it, and the first).
+    let mut last_dt: Option<f64> = None;
     let end = loop {
         let done = sim.collisions();
         if done >= c.collisions {
@@ -183,13 +193,42 @@ fn curve(
             break End::Time;
         }
         let step = chunk.min(c.collisions - done);
-        let outcome = sim.advance_collisions_bounded(
-            step,
-            sampling::budget(plan.max_events_per_collision, step),
-        );
-        let at = Scalars::of(&sim)?;
+        let events = sampling::budget(plan.max_events_per_collision, step);
+        let near = last_dt.is_none_or(|dt| sim.time() + 2.0 * dt >= c.time);
+        let before = near.then(|| sim.clone());
         let prev = points.last().expect("starts with one point").at;
+        let mut outcome = sim.advance_collisions_bounded(step, events);
+        let mut at_limit = false;
+        if sim.time() > c.time {
+            // Past the limit: redo this chunk from its start up to the limit. Without
+            // a copy (the chunk took more than twice as long as the one before), the
+            // run is replayed from the start to that point: the same bits.
+            let mut redo = match before {
+                Some(b) => b,
+                None => {
+                    let mut r = begin()?;
+                    let replay = r.advance_collisions_bounded(
+                        prev.collisions,
+                        sampling::budget(plan.max_events_per_collision, prev.collisions),
+                    );
+                    if End::from(replay).is_some() || r.collisions() != prev.collisions {
+                        return Err(format!(
+                            "internal: collision_curves (r_m = {r_m}, tc = {tc}): the replay to N_col = {} did not retrace the run",
+                            prev.collisions
+                        ));
+                    }
+                    r
+                }
+            };
+            outcome = redo
+                .advance_to_bounded(c.time, events)
+                .map_err(|e| format!("internal: {e}"))?;
+            sim = redo;
+            at_limit = true;
+        }
+        let at = Scalars::of(&sim)?;
         let dt = at.time - prev.time;
+        last_dt = Some(dt);
         let rate = (dt > 0.0).then(|| (at.collisions - prev.collisions) as f64 / dt);
         points.push(CurvePoint { at, rate });
         tick(sim.collisions());
@@ -198,6 +237,9 @@ fn curve(
                 collapse = Some((info, sim.collisions()));
             }
             break end;
+        }
+        if at_limit {
+            break End::Time;
         }
     };
     Ok(Curve {
@@ -255,7 +297,22 @@ pub struct Outcome {
     pub rate: f64,
 }
 
-/// Runs the plan, writing pictures, XYZ files and the animation as it goes.
+/// The library's refusal of the scene, with advice where there is some.
+fn scene_error(plan: &Plan, e: SceneError) -> String {
+    match e {
+        SceneError::TooDenseForLattice { .. } if plan.lattice == Lattice::Square => format!(
+            "scene: {e}. The square lattice holds less than a triangular one: \
+             try `lattice = \"triangular\"` in [system], or a lower system.rho"
+        ),
+        SceneError::TooDenseForLattice { .. } => {
+            format!("scene: {e}. Give a lower system.rho (or a larger box)")
+        }
+        e => format!("scene: {e}"),
+    }
+}
+
+/// Runs the plan, writing pictures, XYZ files and the animation as it goes, into
+/// the output folder (which must exist: see [`crate::folder::prepare`]).
 pub fn run(plan: &Plan, progress: &Progress) -> Result<Outcome, String> {
     let dir = plan.output.as_path();
     let t0 = Instant::now();
@@ -267,15 +324,8 @@ pub fn run(plan: &Plan, progress: &Progress) -> Result<Outcome, String> {
             granular::Initial::Given(_) => 0.0,
         }
     ));
-    let mut sim = Simulation::new(&plan.scene).map_err(|e| format!("scene: {e}"))?;
+    let mut sim = Simulation::new(&plan.scene).map_err(|e| scene_error(plan, e))?;
     progress.note(&format!("  ready in {:.1} s", t0.elapsed().as_secs_f64()));
-    // Only a scene the engine accepts gets an output folder.
-    std::fs::create_dir_all(dir).map_err(|e| {
-        format!(
-            "output = {:?}: cannot create the folder: {e}",
-            dir.display().to_string()
-        )
-    })?;
     let start_state = plan.curves.is_some().then(|| sim.clone());
 
     let o = &plan.outputs;
@@ -368,6 +418,9 @@ pub fn run(plan: &Plan, progress: &Progress) -> Result<Outcome, String> {
             looker.written.push(dir.join("cooling.gif"));
         }
     }
+    // The main run's state is not needed any more: its memory goes before the
+    // Fig. 1 runs take theirs.
+    drop(sim);
     let curves = match &start_state {
         Some(s) => curves(plan, s, progress)?,
         None => Vec::new(),

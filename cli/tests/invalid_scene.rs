@@ -14,12 +14,19 @@ const SYSTEM: &str = "n = 100\nrho = 0.25";
 
 /// Runs the binary on `text` saved as `name`; returns stderr, asserting failure.
 fn refused(name: &str, text: &str) -> String {
+    refused_with(name, text, &[])
+}
+
+/// As `refused`, with more arguments (relative paths are inside the test's folder).
+fn refused_with(name: &str, text: &str, args: &[&str]) -> String {
     let tmp = tempfile::tempdir().unwrap();
     let path = tmp.path().join(name);
     fs::write(&path, text).unwrap();
+    fs::write(tmp.path().join("a_file"), "not a folder\n").unwrap();
     let o = Command::new(env!("CARGO_BIN_EXE_granular"))
         .arg(&path)
         .arg("--quiet")
+        .args(args)
         .current_dir(tmp.path())
         .output()
         .expect("the binary runs");
@@ -30,11 +37,14 @@ fn refused(name: &str, text: &str) -> String {
         !err.contains("panicked"),
         "panic instead of an error: {err}"
     );
+    assert_eq!(o.status.code(), Some(2), "{name}: {err}");
     // Nothing was run: no output folder.
-    assert!(
-        !tmp.path().join("out").exists(),
-        "{name}: ran despite the error"
-    );
+    for folder in ["out", "elsewhere"] {
+        assert!(
+            !tmp.path().join(folder).exists(),
+            "{name}: ran despite the error, or left its folder {folder}"
+        );
+    }
     err
 }
 
@@ -162,9 +172,124 @@ fn unknown_fields_and_values_are_errors() {
 
 #[test]
 fn library_errors_pass_through_with_their_message() {
-    // 100 disks of diameter 0.2 cannot sit on a square array in the unit box.
+    // 100 disks of diameter 0.2 cannot sit on a square array in the unit box; the
+    // folder checked before the build is removed again.
     let err = refused("dense.toml", &scene("n = 100\nsigma = 0.2", ""));
     assert_says(&err, "scene: disks do not fit on the regular array");
+}
+
+#[test]
+fn a_density_too_high_for_the_square_lattice_suggests_the_triangular_one() {
+    // rho* = 1.05 > 1: 100 disks overlap on the 10 x 10 square array.
+    let err = refused("dense.toml", &scene("n = 100\nrho = 1.05", ""));
+    assert_says(&err, "scene: disks do not fit on the regular array");
+    assert_says(&err, "lattice = \"triangular\"");
+    // Asked for already, the advice is another density.
+    let err = refused(
+        "dense.toml",
+        &scene("n = 100\nsigma = 0.2\nlattice = \"triangular\"", ""),
+    );
+    assert_says(&err, "scene: disks do not fit on the regular array");
+    assert!(!err.contains("try `lattice"), "{err}");
+    assert_says(&err, "lower system.rho");
+}
+
+#[test]
+fn the_largest_n_is_the_library_s() {
+    let max = granular::MAX_DISKS;
+    let err = refused(
+        "many.toml",
+        &scene(&format!("n = {}\nrho = 0.25", max + 1), ""),
+    );
+    assert_says(
+        &err,
+        &format!(
+            "system.n = {}: must be <= {max} (the library's maximum)",
+            max + 1
+        ),
+    );
+    let err = refused("many.toml", &scene("n = 4294967296\nrho = 0.25", ""));
+    assert_says(&err, &format!("must be <= {max}"));
+}
+
+/// MemAvailable of /proc/meminfo in bytes, where there is one.
+fn mem_available() -> Option<u64> {
+    let text = fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+#[test]
+fn a_scene_too_large_for_the_memory_is_refused_before_it_is_built() {
+    let Some(free) = mem_available() else {
+        eprintln!("no /proc/meminfo: the memory check is not made here");
+        return;
+    };
+    // The library's largest N with every sampled output and Fig. 1 runs: three
+    // engine copies, about 150 GB.
+    let n = granular::MAX_DISKS;
+    if (n as u64) * 500 < free {
+        eprintln!("{} GB available: too much to test the refusal", free >> 30);
+        return;
+    }
+    let text = scene(
+        &format!("n = {n}\nrho = 0.25"),
+        "[sampling]\nat_collisions = [500]\n[outputs]\nseries = true\n\
+         [outputs.clusters]\n[outputs.pictures]\n\
+         [collision_curves]\nr_m = [0.9]\ncollisions = 1000\ntime = 1.0\npoints = 10",
+    );
+    let err = refused("huge.toml", &text);
+    assert_says(&err, &format!("system.n = {n}: this scene needs about"));
+    assert_says(&err, "3 copies of the engine");
+    assert_says(&err, "available (MemAvailable in /proc/meminfo)");
+    assert_says(&err, "--force");
+    assert!(!err.contains("memory allocation"), "{err}");
+}
+
+#[test]
+fn the_output_folder_is_named_in_the_file_or_on_the_command_line() {
+    let no_output = "[system]\nn = 100\nrho = 0.25\n[run]\ncollisions = 1000\n";
+    let err = refused("nowhere.toml", no_output);
+    assert_says(&err, "output: missing");
+    assert_says(&err, "--output DIR");
+    assert!(!err.contains("missing field"), "{err}");
+    // --output naming a file: the message blames --output, not the scene's output.
+    let err = refused_with("scene.toml", no_output, &["--output", "a_file"]);
+    assert_says(&err, "--output a_file: --output names a file, not a folder");
+    let err = refused_with("scene.toml", &scene(SYSTEM, ""), &["--output", "a_file"]);
+    assert!(!err.contains("output = "), "{err}");
+    assert_says(&err, "--output names a file");
+    // The scene's own output naming a file.
+    let err = refused(
+        "scene.toml",
+        &scene(SYSTEM, "").replace("output = \"out\"", "output = \"a_file\""),
+    );
+    assert_says(&err, "output = \"a_file\": names a file, not a folder");
+    // A folder that cannot be made or written into is found before the build.
+    if std::path::Path::new("/proc/self").exists() {
+        let err = refused_with("scene.toml", no_output, &["--output", "/proc/granular/out"]);
+        assert_says(
+            &err,
+            "--output /proc/granular/out: cannot create the folder",
+        );
+        let err = refused_with("scene.toml", no_output, &["--output", "/proc"]);
+        assert_says(&err, "--output /proc: cannot write into the folder");
+    }
+}
+
+#[test]
+fn a_parse_error_says_which_format_the_file_was_read_as() {
+    // TOML in a .json file.
+    let err = refused("scene.json", &scene(SYSTEM, ""));
+    assert_says(&err, "scene.json (read as JSON, by its .json extension)");
+    assert_says(&err, "a TOML scene needs a .toml name");
+    // JSON in a .toml file.
+    let err = refused(
+        "scene.toml",
+        r#"{"output": "out", "system": {"n": 100, "rho": 0.25}, "run": {"collisions": 10}}"#,
+    );
+    assert_says(&err, "scene.toml (read as TOML, by its .toml extension)");
 }
 
 #[test]

@@ -2,8 +2,8 @@
 //! integers, floats as Rust's shortest round-trip `{:e}` (the same bits always give
 //! the same text, and reading it back gives the same bits). No timestamps.
 
-use std::fs::File;
-use std::io::{BufWriter, Write};
+use super::atomic::AtomicFile;
+use std::io::Write;
 use std::path::Path;
 
 /// One cell.
@@ -43,18 +43,18 @@ pub fn float(x: f64) -> String {
 }
 
 pub struct Csv {
-    out: BufWriter<File>,
+    out: AtomicFile,
     columns: usize,
     name: String,
 }
 
 impl Csv {
-    /// Creates the file and writes the header.
+    /// Starts the file (under a temporary name until [`Csv::finish`]) and writes
+    /// the header.
     pub fn create(path: &Path, header: &[&str]) -> Result<Csv, String> {
         let name = path.display().to_string();
-        let file = File::create(path).map_err(|e| format!("{name}: {e}"))?;
         let mut csv = Csv {
-            out: BufWriter::new(file),
+            out: AtomicFile::create(path)?,
             columns: header.len(),
             name,
         };
@@ -80,7 +80,8 @@ impl Csv {
         writeln!(self.out, "{line}").map_err(|e| format!("{}: {e}", self.name))
     }
 
-    pub fn finish(mut self) -> Result<(), String> {
-        self.out.flush().map_err(|e| format!("{}: {e}", self.name))
+    /// Completes the file: it gets its real name.
+    pub fn finish(self) -> Result<(), String> {
+        self.out.commit()
     }
 }

@@ -2,16 +2,16 @@
 //! as a 3D cell with a thin z side of one diameter and pbc="T T F", every disk
 //! at z = 0 with its radius and velocity.
 
+use crate::output::atomic::AtomicFile;
 use crate::output::csv::float;
 use granular::observe::sim::Snapshot;
-use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::Path;
 
 pub fn write(path: &Path, snap: &Snapshot, collisions: u64, tau: f64) -> Result<(), String> {
     let name = path.display().to_string();
     let err = |e: std::io::Error| format!("{name}: {e}");
-    let mut out = BufWriter::new(File::create(path).map_err(err)?);
+    let mut out = AtomicFile::create(path)?;
     let [lx, ly] = snap.box_size;
     let lz = snap.diameters.iter().copied().fold(0.0, f64::max);
     writeln!(out, "{}", snap.positions.len()).map_err(err)?;
@@ -39,5 +39,5 @@ pub fn write(path: &Path, snap: &Snapshot, collisions: u64, tau: f64) -> Result<
         )
         .map_err(err)?;
     }
-    out.flush().map_err(err)
+    out.commit()
 }

@@ -7,8 +7,6 @@
 pub mod chart;
 pub mod figures;
 
-use std::fs::File;
-use std::io::BufWriter;
 use std::path::Path;
 use std::sync::Once;
 
@@ -33,16 +31,18 @@ pub fn init_fonts() {
     });
 }
 
-/// Writes an RGB buffer as an 8-bit RGB PNG.
+/// Writes an RGB buffer as an 8-bit RGB PNG (complete or not at all).
 pub fn save_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(), String> {
     let name = path.display().to_string();
-    let file = File::create(path).map_err(|e| format!("{name}: {e}"))?;
-    let mut enc = png::Encoder::new(BufWriter::new(file), width, height);
+    // Encoded in memory (a few MB at most), then written atomically.
+    let mut bytes = Vec::new();
+    let mut enc = png::Encoder::new(&mut bytes, width, height);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
     enc.set_compression(png::Compression::Best);
     let mut w = enc.write_header().map_err(|e| format!("{name}: {e}"))?;
     w.write_image_data(rgb)
         .map_err(|e| format!("{name}: {e}"))?;
-    w.finish().map_err(|e| format!("{name}: {e}"))
+    w.finish().map_err(|e| format!("{name}: {e}"))?;
+    crate::output::atomic::write(path, &bytes)
 }
