@@ -33,7 +33,10 @@ fn main() {
         .unwrap_or(1_000_000);
     let t = Instant::now();
     let mut sim = Simulation::new(&Scene::lattice(n, 0.25).seed(1).thermalise(1.0)).unwrap();
-    sim.advance_collisions(n as u64 / 2);
+    assert_eq!(
+        sim.advance_collisions(n as u64 / 2),
+        granular::Outcome::Reached
+    );
     let snap = Snapshot::of(&sim);
     let disks = snap.disks().unwrap();
     let sigma = snap.diameters[0];

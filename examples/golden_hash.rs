@@ -52,7 +52,7 @@ pub fn golden_scenes() -> Vec<(&'static str, Scene, u64)> {
 fn main() {
     for (name, scene, collisions) in golden_scenes() {
         let mut s = Simulation::new(&scene).expect("valid scene");
-        s.advance_collisions(collisions);
+        assert_eq!(s.advance_collisions(collisions), granular::Outcome::Reached);
         println!("{name} {:016x}", s.state_hash());
     }
 }

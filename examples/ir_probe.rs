@@ -13,7 +13,7 @@ fn main() {
         .map(|a| a.parse().expect("N must be an integer"))
         .unwrap_or(90_000);
     let mut s = Simulation::new(&Scene::lattice(n, 0.25).seed(3)).expect("valid scene");
-    s.advance_collisions(collisions);
+    assert_eq!(s.advance_collisions(collisions), granular::Outcome::Reached);
     println!(
         "{:016x} {} {:016x} {:016x}",
         s.state_hash(),

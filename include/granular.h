@@ -18,6 +18,15 @@
  *   GR_ERR_BUFFER_TOO_SMALL.
  * - Pointer arguments must be non-NULL unless documented otherwise.
  * - A handle must not be used by two threads at once.
+ * - Units: lengths in the box's units (the default box is the unit square), masses
+ *   in the scene's mass unit, energies with kT in those units; time is in the unit
+ *   these set, sqrt(mass * length^2 / energy): with the defaults (unit box, m = 1,
+ *   kT = 1) a disk at the thermal speed sqrt(2 kT / m) crosses the box in 1/sqrt(2).
+ * - The last error message stays until the next call that fails or succeeds;
+ *   the *_destroy calls never change it, so a host may clean up before it reports.
+ * - Sizes a host passes (bins, bullets, wave vectors, moment orders, thermalisation)
+ *   have limits (GR_MAX_*): beyond them a call returns GR_ERR_INVALID_ARGUMENT, and an
+ *   allocation that fails within them is reported, never an abort of the host.
  *
  * Link: cc host.c $(pkg-config --cflags --libs granular); see bindings/README.md.
  */
@@ -210,6 +219,12 @@
 
 
 /**
+ * The longest thermalisation `gr_scene_set_thermalise` accepts, in collisions per
+ * particle (a gas equilibrates within about ten; the paper uses twenty).
+ */
+#define GR_MAX_THERMALISE 1e4
+
+/**
  * Neighbourhood convention: the central disk is counted in its own box (the
  * paper's convention, whose peaks it reproduces).
  */
@@ -240,6 +255,29 @@
  * The paper's number of Monte Carlo bullets per bullet size.
  */
 #define GR_PAPER_BULLETS 10000
+
+/**
+ * The highest moment order `gr_clusters_moments` computes.
+ */
+#define GR_MAX_MOMENT_ORDER 1024
+
+/**
+ * The most bins of `gr_observe_radial_distribution` and
+ * `gr_observe_speed_histogram` (2^20).
+ */
+#define GR_MAX_BINS (1 << 20)
+
+/**
+ * The most wave vectors of `gr_observe_structure_factor` (2^20).
+ */
+#define GR_MAX_WAVE_VECTORS (1 << 20)
+
+/**
+ * The floor of the bullet limit of `gr_observe_anti_percolation_mc`: at most
+ * max(N, GR_MIN_BULLET_LIMIT) bullets (2^20), so no request allocates more than
+ * the configuration itself holds or a few tens of MB.
+ */
+#define GR_MIN_BULLET_LIMIT (1 << 20)
 
 /**
  * The clusters of one configuration (opaque). Create it with `gr_clusters_new`
@@ -448,7 +486,8 @@ int32_t gr_scene_from_simulation(const GrSimulation *sim, GrScene **out);
 
 /**
  * Releases a scene. NULL is accepted and ignored. Simulations created from the
- * scene are independent of it. Always returns `GR_OK`.
+ * scene are independent of it. Always returns `GR_OK`, and leaves the thread's
+ * last error message as it was.
  *
  * # Safety
  * `scene` must be NULL or a live scene handle, not used afterwards.
@@ -559,7 +598,8 @@ int32_t gr_scene_set_kt(GrScene *scene, double kt);
 
 /**
  * Sets the elastic thermalisation run before time zero, in collisions per particle
- * (τ_c = 2 N_col / N; finite, >= 0; lattice scenes only).
+ * (τ_c = 2 N_col / N; 0 ..= `GR_MAX_THERMALISE`, else `GR_ERR_INVALID_ARGUMENT`;
+ * lattice scenes only). `gr_simulation_new` runs it in one call, hence the bound.
  *
  * # Safety
  * `scene` must be NULL or a live scene handle.
@@ -624,7 +664,7 @@ int32_t gr_simulation_clone(const GrSimulation *sim, GrSimulation **out);
 
 /**
  * Releases a simulation (also a poisoned one). NULL is accepted and ignored.
- * Always returns `GR_OK`.
+ * Always returns `GR_OK`, and leaves the thread's last error message as it was.
  *
  * # Safety
  * `sim` must be NULL or a live simulation handle, not used afterwards.
@@ -915,8 +955,11 @@ int32_t gr_masses(const GrSimulation *sim, double *buf, size_t len, size_t *writ
  *
  * Size convention: `*written` receives the checkpoint's size in bytes; with
  * `buf == NULL` and `len == 0` nothing else happens; a `len` below it returns
- * `GR_ERR_BUFFER_TOO_SMALL` and writes nothing. The size depends only on N, the
- * species and whether the TC model is on.
+ * `GR_ERR_BUFFER_TOO_SMALL` and writes nothing. The size is computed, not
+ * produced: a size query allocates nothing. It depends on N, the species (one
+ * diameter and mass for all disks, or per disk), the precision (double-double
+ * values take two 64-bit words, f32 and f64 one) and whether the TC model is on;
+ * it does not change as the simulation runs.
  *
  * # Safety
  * `sim` must be NULL or a live simulation handle; `buf` NULL (with `len == 0`) or
@@ -975,7 +1018,8 @@ int32_t gr_clusters_new(const GrSimulation *sim, double gap, GrClusters **out);
 int32_t gr_clusters_new_arrays(const double *positions, size_t n, double lx, double ly, const double *diameters, double diameter, double gap, GrClusters **out);
 
 /**
- * Releases a clusters handle. NULL is accepted (and does nothing).
+ * Releases a clusters handle. NULL is accepted (and does nothing). Always returns
+ * `GR_OK`, and leaves the thread's last error message as it was.
  *
  * # Safety
  * `clusters` must be NULL or a live clusters handle, not used afterwards.
@@ -993,19 +1037,19 @@ int32_t gr_clusters_destroy(GrClusters *clusters);
 int32_t gr_clusters_summary(const GrClusters *clusters, GrClusterSummary *out);
 
 /**
- * Copies the moments M_1, …, M_kmax (the paper's Eq. 1, M_k = (1/n_c) Σ_i i^k n_i,
- * so M_1 = N / n_c) into `buf`: `k_max` doubles (k_max ≥ 1).
+ * Copies the moments M_1, …, M_max_order (the paper's Eq. 1,
+ * M_k = (1/n_c) Σ_i i^k n_i, so M_1 = N / n_c) into `buf`: `max_order` doubles,
+ * 1 ≤ max_order ≤ `GR_MAX_MOMENT_ORDER` (else `GR_ERR_INVALID_ARGUMENT`).
  *
  * Size convention: `*written` receives the required length; with `buf == NULL`
  * and `len == 0` nothing else happens; a `len` below it returns
- * `GR_ERR_BUFFER_TOO_SMALL` and writes nothing. `k_max == 0` is
- * `GR_ERR_INVALID_ARGUMENT`.
+ * `GR_ERR_BUFFER_TOO_SMALL` and writes nothing.
  *
  * # Safety
  * `clusters` must be NULL or a live clusters handle; `buf` NULL (with `len == 0`)
  * or `len` writable doubles; `written` a writable `size_t`.
  */
-int32_t gr_clusters_moments(const GrClusters *clusters, uint32_t k_max, double *buf, size_t len, size_t *written);
+int32_t gr_clusters_moments(const GrClusters *clusters, uint32_t max_order, double *buf, size_t len, size_t *written);
 
 /**
  * Copies the size distribution into `buf`: entry i is n_i, the number of clusters

@@ -17,6 +17,11 @@ use alloc::vec::Vec;
 /// (rounding), not as overlapping.
 pub(crate) const OVERLAP_TOLERANCE: f64 = 1e-12;
 
+/// The longest thermalisation a scene may ask for, in collisions per particle:
+/// building a scene is one call that cannot be interrupted, so its length is
+/// bounded (a gas equilibrates within about ten; the paper uses twenty).
+pub const MAX_THERMALISE: f64 = 1e4;
+
 enum Kind {
     Mono(Mono),
     Poly(Poly),
@@ -45,8 +50,8 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
             check_param(
                 "thermalise",
                 *thermalise,
-                *thermalise >= 0.0,
-                "finite, >= 0 collisions per particle",
+                (0.0..=MAX_THERMALISE).contains(thermalise),
+                "0 ..= 1e4 collisions per particle",
             )?;
             let kind = lattice_species(n, sizes, lx * ly)?;
             let dmax = match &kind {
@@ -275,23 +280,24 @@ pub(crate) fn lattice_positions(
     };
     // nx columns of spacing a = lx/nx and ny rows of spacing h·a fill the box when
     // nx / ny = lx h / ly, i.e. nx² = N lx h / ly.
-    let nx = libm::ceil(sqrt(n as f64 * lx * row_height / ly)).max(1.0) as usize;
-    let ny = n.div_ceil(nx);
-    let (ax, ay) = (lx / nx as f64, ly / ny as f64);
-    let spacing = match arrangement {
-        Arrangement::Square => ax.min(ay),
-        Arrangement::Triangular => {
-            let diag = sqrt(0.25 * ax * ax + ay * ay);
-            let wrap = if ny % 2 == 1 && ny > 1 {
-                ay
-            } else {
-                f64::INFINITY
-            };
-            ax.min(diag)
-                .min(wrap)
-                .min(if ny == 1 { ly } else { f64::INFINITY })
+    let estimate = libm::ceil(sqrt(n as f64 * lx * row_height / ly)).max(1.0) as usize;
+    let (mut nx, mut ny) = (estimate, n.div_ceil(estimate));
+    let mut spacing = array_spacing(nx, ny, lx, ly, arrangement);
+    if spacing < dmax && arrangement == Arrangement::Triangular {
+        // The estimate can leave an odd number of rows, whose wrap puts two unshifted
+        // rows one row apart: search the column counts, each with the fewest rows
+        // and with one more, for the widest array. Only when the estimate does not
+        // fit, so that every array that fitted before keeps its positions.
+        for cols in (estimate / 2).max(1)..=(2 * estimate).min(n) {
+            for r in [n.div_ceil(cols), n.div_ceil(cols) + 1] {
+                let s = array_spacing(cols, r, lx, ly, arrangement);
+                if s > spacing {
+                    (nx, ny, spacing) = (cols, r, s);
+                }
+            }
         }
-    };
+    }
+    let (ax, ay) = (lx / nx as f64, ly / ny as f64);
     if spacing < dmax {
         return Err(SceneError::TooDenseForLattice {
             spacing,
@@ -308,6 +314,29 @@ pub(crate) fn lattice_positions(
             [(i as f64 + 0.5 + shift) * ax % lx, (j as f64 + 0.5) * ay]
         })
         .collect())
+}
+
+/// The closest distance between two sites of an array of `nx` columns and `ny`
+/// rows filling the periodic box.
+fn array_spacing(nx: usize, ny: usize, lx: f64, ly: f64, arrangement: Arrangement) -> f64 {
+    let (ax, ay) = (lx / nx as f64, ly / ny as f64);
+    match arrangement {
+        Arrangement::Square => ax.min(ay),
+        Arrangement::Triangular => {
+            // Neighbours in the next row (shifted by half a column) and two rows on
+            // (unshifted, straight above).
+            let diag = sqrt(0.25 * ax * ax + ay * ay).min(2.0 * ay);
+            // An odd number of rows puts two unshifted rows ay apart across the wrap.
+            let wrap = if ny % 2 == 1 && ny > 1 {
+                ay
+            } else {
+                f64::INFINITY
+            };
+            ax.min(diag)
+                .min(wrap)
+                .min(if ny == 1 { ly } else { f64::INFINITY })
+        }
+    }
 }
 
 /// Maxwellian velocities at temperature kT, total momentum removed, rescaled so
@@ -408,7 +437,9 @@ fn assemble<S: Species>(
     if thermalise > 0.0 {
         let collisions = libm::round(thermalise * n as f64 / 2.0) as u64;
         e.law = Law::new(Restitution::Elastic, 0.0).expect("elastic law is valid");
-        e.advance(Until::Collisions(collisions), u64::MAX);
+        // Elastic, so never a collapse; a gas that cannot collide (kT = 0) ends
+        // NoCollisions after the engine's quiet limit, and starts as it is.
+        let _ = e.advance(Until::Collisions(collisions), u64::MAX);
         e.law = law;
         e.restart_clock();
     }

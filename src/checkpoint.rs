@@ -72,13 +72,25 @@ fn checksum(bytes: &[u8]) -> u64 {
     h.finish()
 }
 
-struct W(Vec<u8>);
+/// The writer. With `keep` false it only counts, so the size of a checkpoint comes
+/// from the same code that writes one, without the bytes.
+struct W {
+    buf: Vec<u8>,
+    len: usize,
+    keep: bool,
+}
 impl W {
+    fn put(&mut self, b: &[u8]) {
+        self.len += b.len();
+        if self.keep {
+            self.buf.extend_from_slice(b);
+        }
+    }
     fn u32(&mut self, x: u32) {
-        self.0.extend_from_slice(&x.to_le_bytes());
+        self.put(&x.to_le_bytes());
     }
     fn u64(&mut self, x: u64) {
-        self.0.extend_from_slice(&x.to_le_bytes());
+        self.put(&x.to_le_bytes());
     }
     fn f64(&mut self, x: f64) {
         self.u64(x.to_bits());
@@ -91,21 +103,42 @@ impl W {
     }
 }
 
+/// The size in bytes of [`write`]'s result, counted without producing it.
+pub(crate) fn size(sim: &Simulation) -> usize {
+    let mut w = W {
+        buf: Vec::new(),
+        len: 0,
+        keep: false,
+    };
+    write_body(&mut w, sim);
+    w.len + 8
+}
+
 pub(crate) fn write(sim: &Simulation) -> Vec<u8> {
-    let mut w = W(Vec::new());
-    w.0.extend_from_slice(MAGIC);
-    w.u32(FORMAT_VERSION);
-    w.u64(0); // total length, filled in below
-    w.u64(0); // header checksum, filled in below
-    with_body!(&sim.body, e => write_engine(&mut w, e, sim.e0));
+    let mut w = W {
+        buf: Vec::with_capacity(size(sim)),
+        len: 0,
+        keep: true,
+    };
+    write_body(&mut w, sim);
     // Fill in the total length and the header's own checksum, then seal the body.
-    let total = (w.0.len() + 8) as u64;
-    w.0[12..20].copy_from_slice(&total.to_le_bytes());
-    let hs = checksum(&w.0[..20]);
-    w.0[20..28].copy_from_slice(&hs.to_le_bytes());
-    let c = checksum(&w.0);
+    let total = (w.len + 8) as u64;
+    w.buf[12..20].copy_from_slice(&total.to_le_bytes());
+    let hs = checksum(&w.buf[..20]);
+    w.buf[20..28].copy_from_slice(&hs.to_le_bytes());
+    let c = checksum(&w.buf);
     w.u64(c);
-    w.0
+    w.buf
+}
+
+/// Everything but the final checksum, with the total length and the header's
+/// checksum left zero.
+fn write_body(w: &mut W, sim: &Simulation) {
+    w.put(MAGIC);
+    w.u32(FORMAT_VERSION);
+    w.u64(0); // total length
+    w.u64(0); // header checksum
+    with_body!(&sim.body, e => write_engine(w, e, sim.e0));
 }
 
 fn write_engine<S: Persist, R: Real>(w: &mut W, e: &Engine<S, R>, e0: f64) {
@@ -560,7 +593,7 @@ mod tests {
     #[test]
     fn forged_states_are_refused() {
         let mut sim = Simulation::new(&Scene::lattice(200, 0.3).seed(4)).unwrap();
-        sim.advance_collisions(1000);
+        assert_eq!(sim.advance_collisions(1000), crate::Outcome::Reached);
         read(&write(&sim)).expect("the untouched state restores");
         fn own_time_far_back<S: Species, R: Real>(e: &mut Engine<S, R>) {
             // Same stored position, but 50 time units older: at the present the
@@ -626,8 +659,8 @@ mod tests {
                     let mut back = read(&write(&sim))
                         .unwrap_or_else(|e| panic!("n {n} seed {seed} step {step}: {e}"));
                     let mut ahead = sim.clone();
-                    back.advance_collisions(50);
-                    ahead.advance_collisions(50);
+                    assert_eq!(back.advance_collisions(50), crate::Outcome::Reached);
+                    assert_eq!(ahead.advance_collisions(50), crate::Outcome::Reached);
                     assert_eq!(back.state_hash(), ahead.state_hash());
                 }
             }

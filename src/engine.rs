@@ -112,6 +112,7 @@ pub(crate) fn unpack_partner(p: u32) -> (usize, i32, i32) {
 
 /// What one processed event was.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Event {
     /// Disks `a` and `b` collided.
     Collision {
@@ -160,8 +161,11 @@ pub struct CollapseInfo {
     pub stall_dt: f64,
 }
 
-/// Why an advance call stopped.
+/// Why an advance call stopped. A run that ignores it may miss a collapse or an
+/// exhausted budget, hence `#[must_use]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+#[must_use = "an advance call can end early (collapse, budget, no collisions): check the outcome"]
 pub enum Outcome {
     /// The requested time or number of collisions was reached.
     Reached,
@@ -1298,7 +1302,7 @@ mod tests {
     #[test]
     fn queue_scans_match_the_per_cell_scan_in_crowded_blocks() {
         let mut sim = crowded_mixture();
-        sim.advance_collisions(3000);
+        assert_eq!(sim.advance_collisions(3000), crate::Outcome::Reached);
         let Body::Poly(e) = &sim.body else {
             panic!("a mixture runs on the polydisperse engine")
         };

@@ -1,10 +1,12 @@
 //! Typed errors. Every invalid input names what is wrong and, where it applies,
 //! the offending disk.
 
+use crate::math::Short;
 use core::fmt;
 
 /// Why a scene or a state supplied by the user was rejected.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum SceneError {
     /// N = 0.
     NoDisks,
@@ -82,29 +84,68 @@ impl fmt::Display for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             SceneError::NoDisks => write!(f, "a scene needs at least one disk (N >= 1)"),
-            SceneError::InvalidParameter { name, value, allowed } => {
-                write!(f, "parameter `{name}` = {value} is invalid: allowed {allowed}")
+            SceneError::InvalidParameter {
+                name,
+                value,
+                allowed,
+            } => {
+                write!(
+                    f,
+                    "parameter `{name}` = {} is invalid: allowed {allowed}",
+                    Short(*value)
+                )
             }
-            SceneError::LengthMismatch { name, len, expected } => {
+            SceneError::LengthMismatch {
+                name,
+                len,
+                expected,
+            } => {
                 write!(f, "array `{name}` has length {len}, expected {expected}")
             }
             SceneError::InvalidDisk { disk, what, value } => {
-                write!(f, "disk {disk}: {what} = {value} is invalid (must be finite{})",
-                    if *what == "diameter" || *what == "mass" { " and > 0" } else { "" })
+                write!(
+                    f,
+                    "disk {disk}: {what} = {} is invalid (must be finite{})",
+                    Short(*value),
+                    if *what == "diameter" || *what == "mass" {
+                        " and > 0"
+                    } else {
+                        ""
+                    }
+                )
             }
             SceneError::OutsideBox { disk, x, y } => {
-                write!(f, "disk {disk}: centre ({x}, {y}) lies outside the box")
+                write!(
+                    f,
+                    "disk {disk}: centre ({}, {}) lies outside the box",
+                    Short(*x),
+                    Short(*y)
+                )
             }
-            SceneError::Overlap { first, second, distance, contact } => write!(
+            SceneError::Overlap {
+                first,
+                second,
+                distance,
+                contact,
+            } => write!(
                 f,
-                "disks {first} and {second} overlap: centre distance {distance} < contact distance {contact}"
+                "disks {first} and {second} overlap: centre distance {} < contact distance {}",
+                Short(*distance),
+                Short(*contact)
             ),
             SceneError::BoxTooSmall { side, diameter } => {
-                write!(f, "box side {side} is not larger than the disk diameter {diameter}")
+                write!(
+                    f,
+                    "box side {} is not larger than the disk diameter {}",
+                    Short(*side),
+                    Short(*diameter)
+                )
             }
             SceneError::TooDenseForLattice { spacing, diameter } => write!(
                 f,
-                "disks do not fit on the regular array: spacing {spacing} < diameter {diameter}"
+                "disks do not fit on the regular array: spacing {} < diameter {}",
+                Short(*spacing),
+                Short(*diameter)
             ),
             SceneError::TooManyDisks { n, max } => {
                 write!(f, "N = {n} disks is more than the supported maximum {max}")
@@ -115,6 +156,7 @@ impl fmt::Display for SceneError {
 
 /// Why a call that drives the simulation was refused before it started.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum AdvanceError {
     /// The target time is NaN or earlier than the current time.
     InvalidTarget {
@@ -130,7 +172,8 @@ impl fmt::Display for AdvanceError {
         match self {
             AdvanceError::InvalidTarget { target, now } => write!(
                 f,
-                "target time {target} is invalid: it must be a number not earlier than the current time {now}"
+                "target time {} is invalid: it must be a number not earlier than the current time {}",
+                Short(*target), Short(*now)
             ),
         }
     }
@@ -138,6 +181,7 @@ impl fmt::Display for AdvanceError {
 
 /// Why a checkpoint could not be restored.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum CheckpointError {
     /// The buffer ended before the checkpoint did.
     Truncated,

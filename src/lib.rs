@@ -189,10 +189,12 @@ mod species;
 
 pub mod observe;
 
+pub use build::MAX_THERMALISE;
 pub use checkpoint::FORMAT_VERSION as CHECKPOINT_VERSION;
 pub use engine::{CollapseInfo, Counters, Event, Outcome, MAX_DISKS};
 pub use error::{AdvanceError, CheckpointError, SceneError};
 pub use law::Restitution;
+pub use math::Short;
 pub use real::Precision;
 pub use scene::{Arrangement, EngineOptions, Initial, Scene, Sizes, State};
 pub use simulation::{Simulation, Step};

@@ -32,3 +32,39 @@ pub(crate) fn two_sum(a: f64, b: f64) -> (f64, f64) {
     let e = (a - (s - bb)) + (b - bb);
     (s, e)
 }
+
+/// A float for messages: Rust's shortest round-trip form where it is short
+/// (0.3, 1024, 0), the `{:e}` form elsewhere (1e300, 2.5e-12), so no message
+/// prints a number with hundreds of digits.
+/// The library's messages use it; hosts that word their own may too.
+#[derive(Clone, Copy, Debug)]
+pub struct Short(pub f64);
+
+impl core::fmt::Display for Short {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let x = self.0;
+        let a = if x < 0.0 { -x } else { x };
+        if x == 0.0 || !x.is_finite() || (1e-4..1e6).contains(&a) {
+            write!(f, "{x}")
+        } else {
+            write!(f, "{x:e}")
+        }
+    }
+}
+
+#[cfg(test)]
+mod short_tests {
+    use super::Short;
+    use alloc::format;
+
+    #[test]
+    fn messages_print_floats_short() {
+        assert_eq!(format!("{}", Short(0.3)), "0.3");
+        assert_eq!(format!("{}", Short(1e300)), "1e300");
+        assert_eq!(format!("{}", Short(-2.5e-12)), "-2.5e-12");
+        assert_eq!(format!("{}", Short(f64::NAN)), "NaN");
+        assert_eq!(format!("{}", Short(f64::INFINITY)), "inf");
+        assert_eq!(format!("{}", Short(0.0)), "0");
+        assert!(format!("{}", Short(f64::MAX)).len() < 30);
+    }
+}

@@ -328,6 +328,14 @@ impl Simulation {
         crate::checkpoint::write(self)
     }
 
+    /// The length of [`checkpoint`](Self::checkpoint)'s bytes, computed without
+    /// producing them (O(1) memory): it depends on N, the species (one diameter and
+    /// mass, or one per disk), the precision (double-double values take two words)
+    /// and whether the TC model is on.
+    pub fn checkpoint_size(&self) -> usize {
+        crate::checkpoint::size(self)
+    }
+
     /// Rebuilds a simulation from [`checkpoint`](Self::checkpoint) bytes. It continues
     /// bit-identically to the one that wrote them. Corrupt bytes are rejected.
     pub fn restore(bytes: &[u8]) -> Result<Simulation, CheckpointError> {
@@ -424,7 +432,7 @@ mod tests {
                         "{precision:?} cells {cell_factor}/{max_cells} mixture {mixture}"
                     );
                     for _ in 0..10 {
-                        s.advance_collisions(2000);
+                        assert_eq!(s.advance_collisions(2000), crate::Outcome::Reached);
                         let outside = with!(s, e => e.disk_outside_its_cell());
                         assert_eq!(outside, None, "{case}");
                         let worst = common::closest_pair_ratio(&s);

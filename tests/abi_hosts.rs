@@ -198,6 +198,32 @@ fn fortran_host_prints_the_rust_hash_with_static_and_shared_library() {
     );
 }
 
+/// The Fortran module's `message` arguments: the library's text after a refused
+/// call (also after the host destroys a handle), empty after GR_OK, from a host
+/// that prints and checks them (tests/fortran/messages.f90).
+#[test]
+fn fortran_messages_carry_the_library_text() {
+    let Some(fc) = tool("FC", "gfortran") else {
+        return missing("gfortran", "fortran_messages");
+    };
+    let sources = [
+        "bindings/fortran/granular.f90",
+        "tests/fortran/messages.f90",
+    ];
+    for link in [Link::Static, Link::Shared] {
+        let exe = compile(&fc, F_FLAGS, &sources, link, "fortran_messages");
+        let out = run(&mut Command::new(&exe));
+        let text = String::from_utf8_lossy(&out.stdout);
+        let last = text.lines().last().unwrap_or("");
+        assert_eq!(last, "messages: 11 passed, 0 failed", "{link:?}:\n{text}");
+        // The text is the library's own (the Rust API words the same refusal).
+        let rust = Simulation::new(&Scene::lattice(100, 5.0))
+            .unwrap_err()
+            .to_string();
+        assert!(text.contains(&rust), "{link:?}: {text}\nexpected: {rust}");
+    }
+}
+
 fn bad_input(link: Link) -> Option<PathBuf> {
     let cc = tool("CC", "cc")?;
     let mut flags = C_FLAGS.to_vec();

@@ -352,8 +352,8 @@ fn set_restitution_rejects_bad_values_and_keeps_the_simulation_usable() {
     }
     assert_eq!(sim.restitution(), Restitution::Elastic);
     assert_eq!(sim.tc(), 0.0);
-    sim.advance_collisions(1000);
-    twin.advance_collisions(1000);
+    assert_eq!(sim.advance_collisions(1000), granular::Outcome::Reached);
+    assert_eq!(twin.advance_collisions(1000), granular::Outcome::Reached);
     assert_eq!(sim.state_hash(), twin.state_hash());
 }
 
@@ -547,8 +547,8 @@ fn invalid_advance_targets_are_refused_and_the_simulation_stays_usable() {
     let scene = Scene::lattice(200, 0.25).seed(2).thermalise(1.0);
     let mut twin = Simulation::new(&scene).unwrap();
     let mut sim = Simulation::new(&scene).unwrap();
-    sim.advance_to(0.5).unwrap();
-    twin.advance_to(0.5).unwrap();
+    assert_eq!(sim.advance_to(0.5).unwrap(), granular::Outcome::Reached);
+    assert_eq!(twin.advance_to(0.5).unwrap(), granular::Outcome::Reached);
     let h = sim.state_hash();
     for t in [f64::NAN, 0.4, -1.0, f64::NEG_INFINITY, f64::INFINITY] {
         match sim.advance_to(t) {
@@ -569,7 +569,7 @@ fn invalid_advance_targets_are_refused_and_the_simulation_stays_usable() {
     }
     // Usable afterwards, and on the same trajectory as a twin that never saw bad calls.
     assert_eq!(sim.advance_to(1.0), Ok(Outcome::Reached));
-    twin.advance_to(1.0).unwrap();
+    assert_eq!(twin.advance_to(1.0).unwrap(), granular::Outcome::Reached);
     assert_eq!(sim.state_hash(), twin.state_hash());
     // The present time itself is a valid target.
     assert_eq!(sim.advance_to(1.0), Ok(Outcome::Reached));
@@ -661,7 +661,7 @@ fn small_checkpoint() -> Vec<u8> {
         mass: 1.0,
     };
     let mut sim = build(s).unwrap();
-    sim.advance_to(3.0).unwrap();
+    assert_eq!(sim.advance_to(3.0).unwrap(), granular::Outcome::Reached);
     let bytes = sim.checkpoint();
     assert!(
         Simulation::restore(&bytes).is_ok(),
@@ -835,4 +835,143 @@ fn restore_of_forged_checkpoints_never_panics() {
         restored < patterns.len() * (body_len - 28) / 4,
         "nothing was rejected"
     );
+}
+
+#[test]
+fn an_unbounded_thermalisation_is_refused() {
+    for t in [1e300, f64::INFINITY, 1.5 * granular::MAX_THERMALISE] {
+        let e = scene_err(&Scene::lattice(100, 0.25).thermalise(t));
+        assert!(
+            matches!(
+                e,
+                SceneError::InvalidParameter {
+                    name: "thermalise",
+                    ..
+                }
+            ),
+            "{e:?}"
+        );
+        assert!(e.to_string().len() < 120, "{e}");
+    }
+}
+
+#[test]
+fn messages_print_extreme_numbers_short() {
+    let e = scene_err(&Scene::lattice(100, 0.25).kt(-1e300));
+    let m = e.to_string();
+    assert!(m.contains("-1e300"), "{m}");
+    assert!(m.len() < 120, "{m}");
+    let mut sim = Simulation::new(&Scene::lattice(16, 0.2)).unwrap();
+    let m = sim.advance_to(-1e300).unwrap_err().to_string();
+    assert!(m.contains("-1e300") && m.len() < 150, "{m}");
+}
+
+/// Measurements whose value is undefined report an error, never NaN or ∞.
+#[test]
+fn undefined_measurements_are_errors_not_nan() {
+    use granular::observe::{self, ObserveError, Sample};
+    // a2 of one disk, and of disks that all move alike (⟨c²⟩ = 0).
+    assert!(matches!(
+        observe::a2(&[[1.0, 2.0]]),
+        Err(ObserveError::TooFewDisks { n: 1, needed: 2 })
+    ));
+    assert!(observe::a2(&[[1.0, 2.0], [1.0, 2.0]]).is_err());
+    assert!(observe::a2(&[[1.0, 2.0], [-1.0, 2.0]]).unwrap().is_finite());
+    // τ at zero energy: the time unit σ/v is infinite.
+    assert!(observe::tau(1.0, 0.01, 0.0, 1.0).is_err());
+    assert!(observe::tau(1.0, 0.01, 1.0, 1.0).is_ok());
+    let at_rest = Simulation::new(&Scene::lattice(16, 0.2).kt(0.0)).unwrap();
+    let tau = observe::sim::tau(&at_rest, observe::TauConvention::CurrentEnergy);
+    assert!(tau.is_err(), "{tau:?}");
+    // Samples: a window at kT = 0 has no Z; hand-filled samples are validated.
+    let s = |t: f64, e: f64, n: usize, lx: f64| Sample {
+        time: t,
+        collisions: 0,
+        virial: 0.0,
+        kinetic_energy: e,
+        momentum: [0.0; 2],
+        total_mass: n as f64,
+        n,
+        box_size: [lx, 1.0],
+    };
+    assert!(observe::virial_pressure(&s(0.0, 0.0, 10, 1.0), &s(1.0, 0.0, 10, 1.0)).is_err());
+    assert!(observe::virial_pressure(&s(0.0, 9.0, 10, 1.0), &s(1.0, 9.0, 10, 1.0)).is_ok());
+    for (a, b) in [
+        (s(0.0, 9.0, 0, 1.0), s(1.0, 9.0, 0, 1.0)),
+        (s(0.0, f64::NAN, 10, 1.0), s(1.0, 9.0, 10, 1.0)),
+        (s(0.0, 9.0, 10, 0.0), s(1.0, 9.0, 10, 0.0)),
+        (s(0.0, 9.0, 10, 1.0), s(f64::INFINITY, 9.0, 10, 1.0)),
+    ] {
+        for r in [
+            observe::virial_pressure(&a, &b).map(|p| p.z),
+            observe::collision_rate(&a, &b),
+            observe::collision_frequency(&a, &b),
+            a.temperature().and(b.temperature()),
+        ] {
+            assert!(r.is_err(), "accepted {a:?} .. {b:?}: {r:?}");
+        }
+    }
+}
+
+/// Counts a host passes must not ask for more than a configuration holds.
+#[test]
+fn requests_beyond_their_limits_are_typed_errors() {
+    use granular::observe::{self, sim::Snapshot, MonteCarlo, ObserveError};
+    let sim = Simulation::new(&Scene::lattice(400, 0.25).seed(3)).unwrap();
+    let snap = Snapshot::of(&sim);
+    let d = snap.disks().unwrap();
+    let big = |r: Result<(), ObserveError>| {
+        assert!(
+            matches!(
+                r,
+                Err(ObserveError::TooLarge { .. } | ObserveError::InvalidParameter { .. })
+            ),
+            "{r:?}"
+        )
+    };
+    for bins in [observe::MAX_BINS + 1, 1 << 32, usize::MAX] {
+        big(observe::radial_distribution(&d, 0.0, 0.01, bins).map(|_| ()));
+        big(observe::RadialDistribution::new(0.0, 0.01, bins).map(|_| ()));
+        big(observe::speed_distribution(&sim.velocities(), 5.0, bins).map(|_| ()));
+        big(observe::component_distribution(&sim.velocities(), 5.0, bins).map(|_| ()));
+    }
+    for bullets in [observe::item_limit(400) + 1, usize::MAX] {
+        let mc = MonteCarlo { bullets, seed: 1 };
+        big(observe::anti_percolation_mc(&d, &[0.01], mc).map(|_| ()));
+    }
+    for k_max in [1e300, f64::MAX, 1e7] {
+        big(observe::structure_factor(&d, k_max).map(|_| ()));
+    }
+    assert!(observe::radial_distribution(&d, 0.0, 0.01, observe::MAX_BINS).is_ok());
+}
+
+/// The triangular array is the denser packing: it starts every N the square one
+/// starts and more, up to an area fraction of about 0.9 (the close packing is
+/// π/(2√3) = 0.9069) where N is large enough to fill the box evenly.
+#[test]
+fn the_triangular_lattice_reaches_higher_densities_than_the_square() {
+    let tri = |n: usize, nu: f64| {
+        Simulation::new(
+            &Scene::lattice(n, 4.0 * nu / std::f64::consts::PI)
+                .arrangement(Arrangement::Triangular),
+        )
+    };
+    // The case that used to be refused: N = 10⁴ at ρ* = 0.874 and above.
+    for nu in [0.70, 0.80, 0.85, 0.89, 0.90] {
+        assert!(
+            tri(10_000, nu).is_ok(),
+            "N = 10000, nu = {nu}: {:?}",
+            tri(10_000, nu).err()
+        );
+    }
+    assert!(tri(90_000, 0.90).is_ok());
+    assert!(tri(10_000, 0.91).is_err(), "beyond close packing");
+    // Wherever the square array fits, the triangular one fits too.
+    for n in [10, 100, 400, 1000, 2500, 9999, 12345] {
+        let nu = std::f64::consts::PI / 4.0 * 0.999;
+        let square = Simulation::new(&Scene::lattice(n, 4.0 * nu / std::f64::consts::PI));
+        if square.is_ok() {
+            assert!(tri(n, nu).is_ok(), "N = {n}: {:?}", tri(n, nu).err());
+        }
+    }
 }

@@ -92,6 +92,11 @@ struct Naive {
     vel: Vec<[f64; 2]>,
     diam: Vec<f64>,
     mass: Vec<f64>,
+    /// TC model duration (0 = off) and each disk's last collision time.
+    tc: f64,
+    last: Vec<f64>,
+    /// Collisions made elastic by the TC rule.
+    tc_elastic: usize,
 }
 
 impl Naive {
@@ -156,9 +161,20 @@ impl Naive {
         let kg = kx * gx + ky * gy;
         // Impulse (1 + r) μ (k·g) along k, μ the reduced mass: disk i changes by
         // (1 + r) m_j/(m_i + m_j) (k·g), disk j by (1 + r) m_i/(m_i + m_j) (k·g).
+        // The TC model (Luding & McNamara): elastic when either disk collided less
+        // than t_c before.
+        let mut r = self.r;
+        if self.tc > 0.0 {
+            if self.t - self.last[i] < self.tc || self.t - self.last[j] < self.tc {
+                r = 1.0;
+                self.tc_elastic += 1;
+            }
+            self.last[i] = self.t;
+            self.last[j] = self.t;
+        }
         let (mi, mj) = (self.mass[i], self.mass[j]);
-        let fi = (1.0 + self.r) * (mj / (mi + mj)) * kg;
-        let fj = (1.0 + self.r) * (mi / (mi + mj)) * kg;
+        let fi = (1.0 + r) * (mj / (mi + mj)) * kg;
+        let fj = (1.0 + r) * (mi / (mi + mj)) * kg;
         self.vel[i][0] -= fi * kx;
         self.vel[i][1] -= fi * ky;
         self.vel[j][0] += fj * kx;
@@ -200,7 +216,7 @@ fn compare_in(n: usize, l: [f64; 2], images: i32, r: f64, seed: u64, collisions:
 /// per-disk diameters and masses (None: σ = 1, m = 1).
 #[allow(clippy::too_many_arguments)]
 fn compare_state(
-    [l, ly]: [f64; 2],
+    l: [f64; 2],
     images: i32,
     r: f64,
     seed: u64,
@@ -209,6 +225,23 @@ fn compare_state(
     vel: Vec<[f64; 2]>,
     species: Option<(Vec<f64>, Vec<f64>)>,
 ) {
+    compare_state_tc(l, images, r, 0.0, seed, collisions, pos, vel, species);
+}
+
+/// As [`compare_state`] with the TC model at duration `tc`; returns how many of the
+/// reference's collisions the TC rule made elastic.
+#[allow(clippy::too_many_arguments)]
+fn compare_state_tc(
+    [l, ly]: [f64; 2],
+    images: i32,
+    r: f64,
+    tc: f64,
+    seed: u64,
+    collisions: usize,
+    pos: Vec<[f64; 2]>,
+    vel: Vec<[f64; 2]>,
+    species: Option<(Vec<f64>, Vec<f64>)>,
+) -> usize {
     let n = pos.len();
     let law = if r == 1.0 {
         Restitution::Elastic
@@ -227,7 +260,8 @@ fn compare_state(
             mass: 1.0,
         },
     )
-    .restitution(law);
+    .restitution(law)
+    .tc(tc);
     let mut sim = Simulation::new(&scene).expect("valid random state");
     let got = engine_collisions(&mut sim, collisions);
 
@@ -242,6 +276,9 @@ fn compare_state(
         vel,
         diam,
         mass,
+        tc,
+        last: vec![f64::NEG_INFINITY; n],
+        tc_elastic: 0,
     };
     for (idx, &(a, b, t)) in got.iter().enumerate() {
         let (i, j, tn) = naive.next_collision();
@@ -256,6 +293,7 @@ fn compare_state(
             (t - tn).abs() / tn
         );
     }
+    naive.tc_elastic
 }
 
 /// A square box of N disks at density ρ* (boxes wider than 2σ: the nearest 3×3
@@ -423,4 +461,26 @@ fn observed_state_is_consistent_with_reported_events_across_rebases() {
         (p0, v0, t0) = (p1, v1, t1);
     }
     assert!(sim.counters().rebases >= 3, "{:?}", sim.counters());
+}
+
+/// The TC model against the reference's own reading of the rule (elastic when
+/// either disk collided less than t_c before): a rule read as "both", or `<=`, or
+/// last-collision times shifted by a rebase, changes which collisions dissipate
+/// and with them the pair sequence. t_c is set near the mean time between a
+/// disk's collisions, so the rule decides a good share of the collisions either way.
+#[test]
+fn tc_model_collision_sequence_matches_naive_reference() {
+    let (mut elastic, mut total) = (0, 0);
+    for &(n, seed) in &RUNS {
+        let l = (n as f64 / 0.25).sqrt();
+        let (pos, vel) = random_state(n, [l, l], seed);
+        let k = COLLISIONS_PER_DISK * n;
+        elastic += compare_state_tc([l, l], 1, 0.5, 0.8, seed, k, pos, vel, None);
+        total += k;
+    }
+    // Both branches of the rule are exercised in every way it can be misread.
+    assert!(
+        elastic > total / 10 && elastic < 9 * total / 10,
+        "{elastic} of {total} collisions made elastic by t_c"
+    );
 }

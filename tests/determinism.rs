@@ -89,7 +89,7 @@ fn state_hash_distinguishes_states() {
     let b = sim(&elastic().seed(99));
     assert_ne!(a.state_hash(), b.state_hash());
     let h0 = a.state_hash();
-    a.advance_collisions(1);
+    assert_eq!(a.advance_collisions(1), granular::Outcome::Reached);
     assert_ne!(a.state_hash(), h0);
 }
 
@@ -136,7 +136,7 @@ fn advance_to_in_two_chunks_equals_one_call() {
 fn advance_to_in_100_chunks_equals_one_call() {
     for (name, scene) in scenes() {
         let mut one = sim(&scene);
-        one.advance_to(T2).unwrap();
+        assert_eq!(one.advance_to(T2).unwrap(), granular::Outcome::Reached);
         let mut many = sim(&scene);
         for k in 1..=100 {
             let t = T2 * k as f64 / 100.0;
@@ -170,21 +170,33 @@ fn advance_collisions_in_two_chunks_equals_one_call() {
 fn observing_between_chunks_changes_nothing() {
     for (name, scene) in scenes() {
         let mut quiet = sim(&scene);
-        quiet.advance_to(T1).unwrap();
-        quiet.advance_collisions(B);
-        quiet.advance_to(quiet.time() + 0.01).unwrap();
+        assert_eq!(quiet.advance_to(T1).unwrap(), granular::Outcome::Reached);
+        assert_eq!(quiet.advance_collisions(B), granular::Outcome::Reached);
+        assert_eq!(
+            quiet.advance_to(quiet.time() + 0.01).unwrap(),
+            granular::Outcome::Reached
+        );
 
         let mut watched = sim(&scene);
         observe_everything(&watched);
         for k in 1..=10 {
-            watched.advance_to(T1 * k as f64 / 10.0).unwrap();
+            assert_eq!(
+                watched.advance_to(T1 * k as f64 / 10.0).unwrap(),
+                granular::Outcome::Reached
+            );
             observe_everything(&watched);
         }
         for _ in 0..10 {
-            watched.advance_collisions(B / 10);
+            assert_eq!(
+                watched.advance_collisions(B / 10),
+                granular::Outcome::Reached
+            );
             observe_everything(&watched);
         }
-        watched.advance_to(watched.time() + 0.01).unwrap();
+        assert_eq!(
+            watched.advance_to(watched.time() + 0.01).unwrap(),
+            granular::Outcome::Reached
+        );
         assert_eq!(observe_everything(&watched), quiet.state_hash(), "{name}");
     }
 }
@@ -193,10 +205,10 @@ fn observing_between_chunks_changes_nothing() {
 fn checkpoint_restore_mid_advance_to_continues_identically() {
     for (name, scene) in scenes() {
         let mut straight = sim(&scene);
-        straight.advance_to(T2).unwrap();
+        assert_eq!(straight.advance_to(T2).unwrap(), granular::Outcome::Reached);
 
         let mut first = sim(&scene);
-        first.advance_to(T1).unwrap();
+        assert_eq!(first.advance_to(T1).unwrap(), granular::Outcome::Reached);
         let bytes = first.checkpoint();
         let mut restored = Simulation::restore(&bytes).expect("own checkpoint restores");
         assert_eq!(
@@ -210,8 +222,8 @@ fn checkpoint_restore_mid_advance_to_continues_identically() {
             bytes,
             "{name}: checkpoint of the restored state"
         );
-        restored.advance_to(T2).unwrap();
-        first.advance_to(T2).unwrap();
+        assert_eq!(restored.advance_to(T2).unwrap(), granular::Outcome::Reached);
+        assert_eq!(first.advance_to(T2).unwrap(), granular::Outcome::Reached);
         assert_eq!(restored.state_hash(), straight.state_hash(), "{name}");
         assert_eq!(first.state_hash(), straight.state_hash(), "{name}");
     }
@@ -221,10 +233,13 @@ fn checkpoint_restore_mid_advance_to_continues_identically() {
 fn checkpoint_restore_mid_advance_collisions_continues_identically() {
     for (name, scene) in scenes() {
         let mut straight = sim(&scene);
-        straight.advance_collisions(A + B);
+        assert_eq!(
+            straight.advance_collisions(A + B),
+            granular::Outcome::Reached
+        );
 
         let mut first = sim(&scene);
-        first.advance_collisions(A);
+        assert_eq!(first.advance_collisions(A), granular::Outcome::Reached);
         let mut restored =
             Simulation::restore(&first.checkpoint()).expect("own checkpoint restores");
         assert_eq!(restored.advance_collisions(B), Outcome::Reached, "{name}");
@@ -247,10 +262,13 @@ fn checkpoint_restore_mid_advance_collisions_continues_identically() {
 fn serde_json_round_trip_continues_identically() {
     for (name, scene) in scenes() {
         let mut straight = sim(&scene);
-        straight.advance_collisions(A + B);
+        assert_eq!(
+            straight.advance_collisions(A + B),
+            granular::Outcome::Reached
+        );
 
         let mut first = sim(&scene);
-        first.advance_collisions(A);
+        assert_eq!(first.advance_collisions(A), granular::Outcome::Reached);
         let json = serde_json::to_string(&first).expect("serialises");
         let mut back: Simulation = serde_json::from_str(&json).expect("deserialises");
         assert_eq!(
@@ -258,7 +276,7 @@ fn serde_json_round_trip_continues_identically() {
             first.state_hash(),
             "{name}: after the round trip"
         );
-        back.advance_collisions(B);
+        assert_eq!(back.advance_collisions(B), granular::Outcome::Reached);
         assert_eq!(back.state_hash(), straight.state_hash(), "{name}");
     }
 }

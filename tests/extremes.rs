@@ -2,7 +2,7 @@
 //! collision, NaN, hang or panic, and end with its documented outcome.
 
 mod common;
-use common::{closest_pair_ratio, closest_pair_ratio_cells};
+use common::{advance_checked, closest_pair_ratio, closest_pair_ratio_cells};
 use granular::{Arrangement, EngineOptions, Outcome, Restitution, Scene, Simulation, State};
 
 fn assert_sane(s: &Simulation, what: &str) {
@@ -39,7 +39,10 @@ fn restitution_just_below_one_behaves_like_elastic_with_a_tiny_loss() {
     )
     .expect("valid scene");
     let e0 = s.kinetic_energy();
-    assert_eq!(s.advance_collisions(50_000), Outcome::Reached);
+    assert_eq!(
+        advance_checked(&mut s, 50_000, u64::MAX, 1),
+        Outcome::Reached
+    );
     let lost = 1.0 - s.kinetic_energy() / e0;
     // Haff: per collision about (1 − r²) kT is lost, i.e. a relative loss ~ 2e-12 × 2 N_col / N.
     let expected = (1.0 - r * r) * 2.0 * 50_000.0 / 400.0 / 2.0;
@@ -58,7 +61,7 @@ fn momentum_exchange_one_half_exactly_is_perfectly_inelastic_and_collapses_a_den
         .thermalise(2.0)
         .restitution(Restitution::MomentumExchange(0.5));
     let mut s = Simulation::new(&scene).expect("r_M = 0.5 is allowed");
-    match s.advance_collisions_bounded(1_000_000, 5_000_000) {
+    match advance_checked(&mut s, 1_000_000, 5_000_000, 1) {
         Outcome::Collapse(c) => assert!(c.burst >= 1000 && c.disks.0 != c.disks.1),
         other => panic!("expected the collapse status, got {other:?}"),
     }
@@ -74,7 +77,10 @@ fn very_dilute_gas_area_fraction_1e_minus_4() {
         (cells[0] as u64 * cells[1] as u64) <= 450,
         "cells capped at 2.25 per disk: {cells:?}"
     );
-    assert_eq!(s.advance_collisions(2_000), Outcome::Reached);
+    assert_eq!(
+        advance_checked(&mut s, 2_000, u64::MAX, 1),
+        Outcome::Reached
+    );
     elastic_energy_conserved(&s, "nu = 1e-4");
     assert_sane(&s, "nu = 1e-4");
 }
@@ -89,7 +95,10 @@ fn dense_triangular_start_at_area_fraction_0_85() {
         .arrangement(Arrangement::Triangular)
         .seed(4);
     let mut s = Simulation::new(&scene).expect("a triangular array holds 0.85");
-    assert_eq!(s.advance_collisions(100_000), Outcome::Reached);
+    assert_eq!(
+        advance_checked(&mut s, 100_000, u64::MAX, 1),
+        Outcome::Reached
+    );
     elastic_energy_conserved(&s, "nu = 0.85");
     assert_sane(&s, "nu = 0.85");
 }
@@ -128,7 +137,10 @@ fn two_disks_bounce_forever_in_a_small_periodic_box() {
         vec![[1.0, 0.0], [-1.0, 0.0]],
     ))
     .expect("valid");
-    assert_eq!(s.advance_collisions(10_000), Outcome::Reached);
+    assert_eq!(
+        advance_checked(&mut s, 10_000, u64::MAX, 1),
+        Outcome::Reached
+    );
     elastic_energy_conserved(&s, "N = 2");
     assert_sane(&s, "N = 2");
     // Head-on in a box of 3σ: the first contact after (1.5 − 1)/2 = 0.25, then one every
@@ -152,7 +164,10 @@ fn box_of_two_by_two_cells() {
     ))
     .expect("valid");
     assert_eq!(s.cells(), [2, 2]);
-    assert_eq!(s.advance_collisions(20_000), Outcome::Reached);
+    assert_eq!(
+        advance_checked(&mut s, 20_000, u64::MAX, 1),
+        Outcome::Reached
+    );
     elastic_energy_conserved(&s, "2x2 cells");
     assert_sane(&s, "2x2 cells");
 }
@@ -177,7 +192,10 @@ fn one_fast_disk_in_a_frozen_gas() {
         });
     }
     let mut s = Simulation::new(&given(l, sigma, pos, vel)).expect("valid");
-    assert_eq!(s.advance_collisions(20_000), Outcome::Reached);
+    assert_eq!(
+        advance_checked(&mut s, 20_000, u64::MAX, 1),
+        Outcome::Reached
+    );
     elastic_energy_conserved(&s, "fast disk");
     assert_sane(&s, "fast disk");
 }
@@ -211,7 +229,10 @@ fn coordinates_on_the_box_edge_and_on_cell_boundaries() {
     };
     let mut s = Simulation::new(&given(1.0, sigma, pos, vel).options(opts)).expect("valid");
     assert_eq!(s.cells(), [10, 10]);
-    assert_eq!(s.advance_collisions(20_000), Outcome::Reached);
+    assert_eq!(
+        advance_checked(&mut s, 20_000, u64::MAX, 1),
+        Outcome::Reached
+    );
     elastic_energy_conserved(&s, "boundaries");
     assert_sane(&s, "boundaries");
 }
@@ -267,7 +288,10 @@ fn a_block_of_disks_all_in_contact_at_the_start() {
     // A 12 × 12 block in contact everywhere, inside a larger box: the zero-time
     // cascade of binary collisions ends and the gas expands.
     let mut s = Simulation::new(&contact_block(12, 20.0)).expect("touching is not overlapping");
-    assert_eq!(s.advance_collisions(20_000), Outcome::Reached);
+    assert_eq!(
+        advance_checked(&mut s, 20_000, u64::MAX, 1),
+        Outcome::Reached
+    );
     assert!(s.time() > 0.0);
     elastic_energy_conserved(&s, "contact block");
     assert_sane(&s, "contact block");
@@ -279,7 +303,7 @@ fn rings_of_touching_disks_around_the_box_are_a_collapse() {
     // ring is passed on at zero time forever (Newton's cradle on a torus). The
     // collision rate is infinite, so the documented outcome is the collapse status.
     let mut s = Simulation::new(&contact_block(12, 12.0)).expect("touching is not overlapping");
-    match s.advance_collisions_bounded(10_000_000, 10_000_000) {
+    match advance_checked(&mut s, 10_000_000, 10_000_000, 10) {
         Outcome::Collapse(c) => {
             assert_eq!(c.time, 0.0);
             assert!(c.burst >= 1000);
@@ -302,7 +326,12 @@ fn ten_million_disks_stay_under_100_bytes_each_and_run() {
         s.heap_bytes() as f64 / 1e6
     );
     assert!(per_disk <= 100.0, "{per_disk} bytes per disk");
-    assert_eq!(s.advance_collisions(1_000_000), Outcome::Reached);
+    // A check costs O(N) here: every 500000 events (a lost collision's overlap
+    // lasts about N events, see docs/validation.md).
+    assert_eq!(
+        advance_checked(&mut s, 1_000_000, u64::MAX, 500_000),
+        Outcome::Reached
+    );
     elastic_energy_conserved(&s, "10^7 disks");
     let ratio = closest_pair_ratio_cells(&s);
     assert!(

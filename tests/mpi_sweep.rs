@@ -174,6 +174,7 @@ fn rust_rows(i: u64) -> Vec<String> {
             Outcome::NoCollisions { .. } => "no_collisions",
             Outcome::Stalled => "stalled",
             Outcome::BudgetExhausted => unreachable!("no budget was given"),
+            other => panic!("an outcome the sweep does not know: {other:?}"),
         };
         rows.push(row(i, rm, k, status, &s));
         if status != "ok" {

@@ -201,7 +201,10 @@ fn elastic_fluid_insertion_probability_is_0_360() {
         let mut sim = fluid(n, 0.25, seed);
         let mut sum = 0.0;
         for _ in 0..10 {
-            sim.advance_collisions(4 * n as u64);
+            assert_eq!(
+                sim.advance_collisions(4 * n as u64),
+                granular::Outcome::Reached
+            );
             let snap = Snapshot::of(&sim);
             let disks = snap.disks().unwrap();
             sum += observe::anti_percolation(&disks, snap.diameters[0]).unwrap();

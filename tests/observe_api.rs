@@ -15,8 +15,8 @@ fn observing_does_not_perturb_the_trajectory() {
     let mut watched = Simulation::new(&scene).unwrap();
     let sigma = watched.diameters()[0];
     for _ in 0..5 {
-        quiet.advance_collisions(1000);
-        watched.advance_collisions(1000);
+        assert_eq!(quiet.advance_collisions(1000), granular::Outcome::Reached);
+        assert_eq!(watched.advance_collisions(1000), granular::Outcome::Reached);
         let before = watched.state_hash();
         sim::clusters(&watched, observe::DEFAULT_GAP).unwrap();
         sim::neighbourhood(&watched, 4.0, observe::CentralDisk::Counted).unwrap();

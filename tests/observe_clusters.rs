@@ -213,7 +213,7 @@ fn elastic_fluid_is_mostly_monomers() {
     let mut bonded = 0.0;
     for _ in 0..4 {
         let t = sim.time() + dt;
-        sim.advance_to(t).unwrap();
+        assert_eq!(sim.advance_to(t).unwrap(), granular::Outcome::Reached);
         let c = observe::sim::clusters(&sim, observe::DEFAULT_GAP).unwrap();
         bonded += 2.0 * c.bonds as f64 / n as f64 / 4.0;
         let dist = c.size_distribution();

@@ -72,9 +72,15 @@ fn tau_conventions_and_rates_on_a_cooling_run() {
         .restitution(Restitution::MomentumExchange(0.9));
     let mut sim = Simulation::new(&scene).unwrap();
     let a = Sample::of(&sim);
-    sim.advance_collisions(5 * N as u64);
+    assert_eq!(
+        sim.advance_collisions(5 * N as u64),
+        granular::Outcome::Reached
+    );
     let b = Sample::of(&sim);
-    sim.advance_collisions(5 * N as u64);
+    assert_eq!(
+        sim.advance_collisions(5 * N as u64),
+        granular::Outcome::Reached
+    );
     let c = Sample::of(&sim);
     let sigma = sim.diameters()[0];
     let e0 = sim.initial_energy() / N as f64;

@@ -25,7 +25,7 @@ fn elastic_fluid_neighbourhood_density_peaks_at_the_papers_values() {
     let snaps: Vec<Snapshot> = (0..8)
         .map(|_| {
             let t = sim.time() + dt;
-            sim.advance_to(t).unwrap();
+            assert_eq!(sim.advance_to(t).unwrap(), granular::Outcome::Reached);
             Snapshot::of(&sim)
         })
         .collect();

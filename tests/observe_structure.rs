@@ -50,7 +50,7 @@ fn fluid_snapshots(n: usize, count: usize, seed: u64) -> Vec<Snapshot> {
     (0..count)
         .map(|_| {
             let t = sim.time() + dt;
-            sim.advance_to(t).unwrap();
+            assert_eq!(sim.advance_to(t).unwrap(), granular::Outcome::Reached);
             Snapshot::of(&sim)
         })
         .collect()

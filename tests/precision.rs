@@ -110,7 +110,10 @@ fn f64_follows_the_double_double_reference_until_chaos_separates_them() {
     for k in 1..=50 {
         let t = k as f64 * 1e-2;
         for s in [&mut f64_run, &mut reference, &mut f32_run] {
-            s.advance_to(t).expect("valid target");
+            assert_eq!(
+                s.advance_to(t).expect("valid target"),
+                granular::Outcome::Reached
+            );
         }
         f64_sep.push(max_separation(&f64_run, &reference));
         f32_sep.push(max_separation(&f32_run, &reference));
@@ -136,7 +139,7 @@ fn f64_follows_the_double_double_reference_until_chaos_separates_them() {
 fn precision_is_part_of_the_checkpoint() {
     for p in [Precision::F32, Precision::F64, Precision::DoubleDouble] {
         let mut s = sim(p);
-        s.advance_collisions(3000);
+        assert_eq!(s.advance_collisions(3000), granular::Outcome::Reached);
         let back = Simulation::restore(&s.checkpoint()).expect("own checkpoint");
         assert_eq!(back.precision(), p);
         assert_eq!(back.state_hash(), s.state_hash());

@@ -134,9 +134,12 @@ fn check_random_scenes(cases: core::ops::Range<u64>, p: Precision, tol: &Toleran
         // The same events in chunks, with a checkpoint in the middle, give the same bits.
         if let Outcome::Reached = out {
             let mut two = start.clone();
-            two.advance_collisions(k / 3);
+            assert_eq!(two.advance_collisions(k / 3), granular::Outcome::Reached);
             let mut two = Simulation::restore(&two.checkpoint()).expect("own checkpoint restores");
-            two.advance_collisions(k - k / 3);
+            assert_eq!(
+                two.advance_collisions(k - k / 3),
+                granular::Outcome::Reached
+            );
             assert_eq!(
                 two.state_hash(),
                 one.state_hash(),

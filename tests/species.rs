@@ -19,8 +19,8 @@ fn polydisperse_path_with_equal_disks_reproduces_monodisperse_bits() {
         let mut a = Simulation::new(&mono).expect("valid scene");
         let mut b = Simulation::new(&poly).expect("valid scene");
         assert!(!a.is_polydisperse() && b.is_polydisperse());
-        a.advance_collisions(30_000);
-        b.advance_collisions(30_000);
+        assert_eq!(a.advance_collisions(30_000), granular::Outcome::Reached);
+        assert_eq!(b.advance_collisions(30_000), granular::Outcome::Reached);
         // Same diameters and masses enter the hash, so equal hashes mean equal bits.
         assert_eq!(a.state_hash(), b.state_hash(), "{law:?}");
         assert_eq!(a.time().to_bits(), b.time().to_bits());

@@ -81,6 +81,12 @@ module granular
   integer(c_int32_t), parameter, public :: GR_TAU_INITIAL_ENERGY = 0
   integer(c_int32_t), parameter, public :: GR_TAU_CURRENT_ENERGY = 1
   integer(c_int64_t), parameter, public :: GR_PAPER_BULLETS = 10000
+  ! Limits of host-supplied sizes (beyond them a call returns GR_ERR_INVALID_ARGUMENT).
+  integer(c_int32_t), parameter, public :: GR_MAX_MOMENT_ORDER = 1024
+  integer(c_size_t), parameter, public :: GR_MAX_BINS = 1048576
+  integer(c_size_t), parameter, public :: GR_MAX_WAVE_VECTORS = 1048576
+  integer(c_int64_t), parameter, public :: GR_MIN_BULLET_LIMIT = 1048576
+  real(c_double), parameter, public :: GR_MAX_THERMALISE = 1.0e4_c_double
   real(c_double), parameter, public :: GR_DEFAULT_GAP = 0.1_c_double
 
   !> The clusters of one configuration (release with gr_clusters_destroy).
@@ -136,8 +142,8 @@ module granular
      end function c_check_abi
      function c_last_error_message(buf, len, written) bind(c, name='gr_last_error_message') &
           result(st)
-       import :: c_char, c_size_t, c_int32_t
-       character(kind=c_char), intent(out) :: buf(*)
+       import :: c_ptr, c_size_t, c_int32_t
+       type(c_ptr), value :: buf
        integer(c_size_t), value :: len
        integer(c_size_t), intent(out) :: written
        integer(c_int32_t) :: st
@@ -459,11 +465,11 @@ module granular
        type(gr_cluster_summary_t), intent(out) :: out
        integer(c_int32_t) :: st
      end function c_clusters_summary
-     function c_clusters_moments(c, k_max, buf, len, written) &
+     function c_clusters_moments(c, max_order, buf, len, written) &
           bind(c, name='gr_clusters_moments') result(st)
        import :: c_ptr, c_int32_t, c_double, c_size_t
        type(c_ptr), value :: c
-       integer(c_int32_t), value :: k_max
+       integer(c_int32_t), value :: max_order
        real(c_double), intent(out) :: buf(*)
        integer(c_size_t), value :: len
        integer(c_size_t), intent(out) :: written
@@ -642,29 +648,32 @@ contains
     end do
   end function from_c_string
 
-  !> Stores the calling thread's last error message in `message`, if present.
-  subroutine take_message(message)
-    character(len=:), allocatable, intent(out), optional :: message
-    character(kind=c_char), allocatable :: buf(:)
-    character(kind=c_char) :: none(1)
+  !> The calling thread's last error message ('' after GR_OK).
+  !>
+  !> The wrappers assign it to their own `message` argument (`if (present(message))
+  !> message = last_message()`) rather than forwarding that optional deferred-length
+  !> argument to a helper: gfortran 12 does not pass a forwarded one's new length
+  !> back. The size query passes NULL, as the C convention asks.
+  function last_message() result(m)
+    character(len=:), allocatable :: m
+    character(kind=c_char), allocatable, target :: buf(:)
     integer(c_size_t) :: nbytes, written
     integer(c_int32_t) :: st
     integer :: i
-    if (.not. present(message)) return
-    message = ''
+    m = ''
     nbytes = 0
-    st = c_last_error_message(none, 0_c_size_t, nbytes)
+    st = c_last_error_message(c_null_ptr, 0_c_size_t, nbytes)
     if (st /= GR_OK .or. nbytes <= 1) return
     allocate (buf(nbytes))
     written = 0
-    st = c_last_error_message(buf, nbytes, written)
+    st = c_last_error_message(c_loc(buf), nbytes, written)
     if (st /= GR_OK) return
-    deallocate (message)
-    allocate (character(len=nbytes - 1) :: message)
+    deallocate (m)
+    allocate (character(len=nbytes - 1) :: m)
     do i = 1, int(nbytes) - 1
-       message(i:i) = buf(i)
+       m(i:i) = buf(i)
     end do
-  end subroutine take_message
+  end function last_message
 
   ! ---- version and status -----------------------------------------------------
 
@@ -691,7 +700,7 @@ contains
     else
        st = c_check_abi(GR_ABI_VERSION)
     end if
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_check_abi
 
   ! ---- scene ------------------------------------------------------------------
@@ -708,7 +717,7 @@ contains
     else
        st = c_scene_new_lattice(int(n, c_size_t), rho, scene%ptr)
     end if
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_scene_new_lattice
 
   !> Host-given disks: positions x(2, n) and velocities v(2, n).
@@ -723,7 +732,7 @@ contains
        return
     end if
     st = c_scene_new_given(int(size(x, 2), c_size_t), x, v, scene%ptr)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_scene_new_given
 
   !> The current state of a simulation as a scene of given disks.
@@ -733,7 +742,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_scene_from_simulation(sim%ptr, scene%ptr)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_scene_from_simulation
 
   !> Releases a scene (a released or never-created one is accepted).
@@ -750,7 +759,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_scene_set_box(scene%ptr, lx, ly)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_scene_set_box
 
   !> model: GR_LAW_ELASTIC, GR_LAW_CONTACT_VELOCITY (value r) or
@@ -762,7 +771,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_scene_set_restitution(scene%ptr, model, value)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_scene_set_restitution
 
   !> precision: GR_PRECISION_F32, GR_PRECISION_F64 (default) or GR_PRECISION_DOUBLE_DOUBLE.
@@ -772,7 +781,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_scene_set_precision(scene%ptr, precision)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_scene_set_precision
 
   function gr_scene_set_tc(scene, tc, message) result(st)
@@ -781,7 +790,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_scene_set_double(scene%ptr, tc)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_scene_set_tc
 
   function gr_scene_set_diameter(scene, sigma, message) result(st)
@@ -790,7 +799,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_scene_set_diameter(scene%ptr, sigma)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_scene_set_diameter
 
   function gr_scene_set_density(scene, rho, message) result(st)
@@ -799,7 +808,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_scene_set_density(scene%ptr, rho)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_scene_set_density
 
   function gr_scene_set_mass(scene, mass, message) result(st)
@@ -808,7 +817,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_scene_set_mass(scene%ptr, mass)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_scene_set_mass
 
   !> Per-disk diameters and/or masses (n each; an absent one keeps the common value).
@@ -836,7 +845,7 @@ contains
        n = size(masses, kind=c_size_t)
     end if
     st = c_scene_set_per_disk(scene%ptr, d, m, n)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_scene_set_per_disk
 
   function c_loc_double(a) result(p)
@@ -856,7 +865,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_scene_set_seed(scene%ptr, seed)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_scene_set_seed
 
   function gr_scene_set_kt(scene, kt, message) result(st)
@@ -865,7 +874,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_scene_set_kt(scene%ptr, kt)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_scene_set_kt
 
   !> Elastic thermalisation before time zero, in collisions per particle.
@@ -875,7 +884,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_scene_set_thermalise(scene%ptr, per_particle)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_scene_set_thermalise
 
   !> GR_ARRAY_SQUARE or GR_ARRAY_TRIANGULAR.
@@ -885,7 +894,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_scene_set_arrangement(scene%ptr, arrangement)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_scene_set_arrangement
 
   function gr_scene_set_engine_options(scene, cell_factor, max_cells_per_disk, collapse_rel, &
@@ -897,7 +906,7 @@ contains
     integer(c_int32_t) :: st
     st = c_scene_set_engine_options(scene%ptr, cell_factor, max_cells_per_disk, collapse_rel, &
          int(collapse_limit, c_int32_t))
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_scene_set_engine_options
 
   ! ---- simulation -------------------------------------------------------------
@@ -909,7 +918,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_simulation_new(scene%ptr, sim%ptr)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_simulation_new
 
   function gr_simulation_clone(copy, sim, message) result(st)
@@ -918,7 +927,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_simulation_clone(sim%ptr, copy%ptr)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_simulation_clone
 
   !> Releases a simulation (a released or never-created one is accepted).
@@ -940,7 +949,7 @@ contains
     st = c_step(sim%ptr, kind, ca, cb)
     a = disk_index(ca)
     b = disk_index(cb)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_step
 
   elemental function disk_index(c) result(i)
@@ -965,7 +974,7 @@ contains
     else
        st = c_advance_to_bounded(sim%ptr, t, GR_UNLIMITED)
     end if
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_advance_to
 
   !> Exactly n more collisions; at most max_events events if given.
@@ -980,7 +989,7 @@ contains
     else
        st = c_advance_collisions_bounded(sim%ptr, n, GR_UNLIMITED)
     end if
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_advance_collisions
 
   function gr_set_restitution(sim, model, value, tc, message) result(st)
@@ -990,7 +999,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_set_restitution(sim%ptr, model, value, tc)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_set_restitution
 
   !> The collapse reported by the last advance call (detected = .false. if none).
@@ -1007,7 +1016,7 @@ contains
     detected = d /= 0
     a = disk_index(ca)
     b = disk_index(cb)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_collapse_info
 
   ! ---- getters ----------------------------------------------------------------
@@ -1020,7 +1029,7 @@ contains
     integer(c_int32_t) :: st
     p = 0
     st = c_precision(sim%ptr, p)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_precision
 
   function gr_n(sim, n, message) result(st)
@@ -1032,7 +1041,7 @@ contains
     cn = 0
     st = c_n(sim%ptr, cn)
     n = int(cn)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_n
 
   function gr_time(sim, t, message) result(st)
@@ -1041,7 +1050,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_time(sim%ptr, t)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_time
 
   function gr_collisions(sim, n, message) result(st)
@@ -1050,7 +1059,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_collisions(sim%ptr, n)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_collisions
 
   function gr_kinetic_energy(sim, e, message) result(st)
@@ -1059,7 +1068,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_kinetic_energy(sim%ptr, e)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_kinetic_energy
 
   function gr_initial_energy(sim, e, message) result(st)
@@ -1068,7 +1077,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_initial_energy(sim%ptr, e)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_initial_energy
 
   function gr_collision_virial(sim, w, message) result(st)
@@ -1077,7 +1086,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_collision_virial(sim%ptr, w)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_collision_virial
 
   !> The 64-bit state hash (as a signed integer with the same bits; print it with
@@ -1088,7 +1097,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_state_hash(sim%ptr, hash)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_state_hash
 
   function gr_counters(sim, collisions, crossings, invalidated, rebases, message) result(st)
@@ -1097,7 +1106,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_counters(sim%ptr, collisions, crossings, invalidated, rebases)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_counters
 
   function gr_momentum(sim, p, message) result(st)
@@ -1106,7 +1115,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_momentum(sim%ptr, p(1), p(2))
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_momentum
 
   function gr_box_size(sim, l, message) result(st)
@@ -1115,7 +1124,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_box_size(sim%ptr, l(1), l(2))
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_box_size
 
   !> Positions into x(2, n) (n = N; a smaller x gives GR_ERR_BUFFER_TOO_SMALL).
@@ -1126,7 +1135,7 @@ contains
     integer(c_int32_t) :: st
     integer(c_size_t) :: written
     st = c_positions(sim%ptr, x, size(x, kind=c_size_t), written)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_positions
 
   !> Velocities into v(2, n).
@@ -1137,7 +1146,7 @@ contains
     integer(c_int32_t) :: st
     integer(c_size_t) :: written
     st = c_velocities(sim%ptr, v, size(v, kind=c_size_t), written)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_velocities
 
   !> Diameters into d(n).
@@ -1148,7 +1157,7 @@ contains
     integer(c_int32_t) :: st
     integer(c_size_t) :: written
     st = c_diameters(sim%ptr, d, size(d, kind=c_size_t), written)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_diameters
 
   !> Masses into m(n).
@@ -1159,7 +1168,7 @@ contains
     integer(c_int32_t) :: st
     integer(c_size_t) :: written
     st = c_masses(sim%ptr, m, size(m, kind=c_size_t), written)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_masses
 
   ! ---- checkpoint ---------------------------------------------------------------
@@ -1180,7 +1189,7 @@ contains
     else
        allocate (bytes(0))
     end if
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_checkpoint
 
   !> A simulation rebuilt from checkpoint bytes.
@@ -1190,7 +1199,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_restore(bytes, size(bytes, kind=c_size_t), sim%ptr)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_restore
 
   ! ---- observables --------------------------------------------------------------
@@ -1225,7 +1234,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_clusters_new(sim%ptr, gap, clusters%ptr)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_clusters_new
 
   !> The clusters of host arrays x(2, n), box lx x ly, diameters d(n) or `diameter`.
@@ -1238,7 +1247,7 @@ contains
     integer(c_int32_t) :: st
     st = c_clusters_new_arrays(positions_ptr(x), size(x, 2, kind=c_size_t), lx, ly, &
          diameters_ptr(d), diameter, gap, clusters%ptr)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_clusters_new_arrays
 
   !> Releases a clusters handle (a null one is accepted).
@@ -1256,7 +1265,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_clusters_summary(clusters%ptr, summary)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_clusters_summary
 
   !> The moments m(k) = M_k for k = 1..size(m) (the paper's Eq. 1).
@@ -1268,7 +1277,7 @@ contains
     integer(c_size_t) :: written
     st = c_clusters_moments(clusters%ptr, int(size(m), c_int32_t), m, size(m, kind=c_size_t), &
          written)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_clusters_moments
 
   !> The size distribution: nd(i + 1) = n_i, the number of clusters of size i,
@@ -1284,7 +1293,7 @@ contains
        allocate (nd(n))
        if (n > 0) st = c_clusters_size_distribution(clusters%ptr, c_loc(nd), n, written)
     end if
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_clusters_size_distribution
 
   !> The cluster label of every disk (0-based labels, as in C; allocated here).
@@ -1299,7 +1308,7 @@ contains
        allocate (labels(n))
        if (n > 0) st = c_clusters_labels(clusters%ptr, c_loc(labels), n, written)
     end if
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_clusters_labels
 
   !> The histogram of neighbourhood counts within R = alpha*sigma: hist(k + 1) is
@@ -1319,7 +1328,7 @@ contains
        if (n > 0) st = c_neighbourhood_histogram(sim%ptr, alpha, central, c_loc(hist), n, &
             written)
     end if
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_observe_neighbourhood_histogram
 
   !> The neighbourhood count of every disk, counts(n) (caller-sized: n disks).
@@ -1335,7 +1344,7 @@ contains
     p = c_null_ptr
     if (size(counts) > 0) p = c_loc(counts)
     st = c_neighbourhood_counts(sim%ptr, alpha, central, p, size(counts, kind=c_size_t), n)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_observe_neighbourhood_counts
 
   !> The neighbourhood histogram of host arrays (allocated here).
@@ -1357,7 +1366,7 @@ contains
        if (n > 0) st = c_neighbourhood_histogram_arrays(positions_ptr(x), nd, lx, ly, &
             diameters_ptr(d), diameter, alpha, central, c_loc(hist), n, written)
     end if
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_observe_neighbourhood_histogram_arrays
 
   !> Exact anti-percolation p(i) = P(sigma_b(i)); p must have size(sigma_b) entries.
@@ -1373,7 +1382,7 @@ contains
        return
     end if
     st = c_anti_percolation(sim%ptr, sigma_b, size(sigma_b, kind=c_size_t), p)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_observe_anti_percolation
 
   !> Exact anti-percolation of host arrays.
@@ -1393,7 +1402,7 @@ contains
     end if
     st = c_anti_percolation_arrays(positions_ptr(x), size(x, 2, kind=c_size_t), lx, ly, &
          diameters_ptr(d), diameter, sigma_b, size(sigma_b, kind=c_size_t), p)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_observe_anti_percolation_arrays
 
   !> The paper's Monte Carlo P(sigma_B): p and its standard error se, one per
@@ -1413,7 +1422,7 @@ contains
     end if
     st = c_anti_percolation_mc(sim%ptr, sigma_b, size(sigma_b, kind=c_size_t), bullets, &
          seed, p, se)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_observe_anti_percolation_mc
 
   !> g(r) over size(g) equal bins of [r_min, r_max).
@@ -1426,7 +1435,7 @@ contains
     integer(c_size_t) :: written
     st = c_radial_distribution(sim%ptr, r_min, r_max, size(g, kind=c_size_t), g, &
          size(g, kind=c_size_t), written)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_observe_radial_distribution
 
   !> g(r) of host arrays over size(g) bins.
@@ -1442,7 +1451,7 @@ contains
     st = c_radial_distribution_arrays(positions_ptr(x), size(x, 2, kind=c_size_t), lx, ly, &
          diameters_ptr(d), diameter, r_min, r_max, size(g, kind=c_size_t), g, &
          size(g, kind=c_size_t), written)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_observe_radial_distribution_arrays
 
   !> S(k) for 0 < |k| <= k_max: sk(:, j) = (kx, ky, |k|, S) (allocated here).
@@ -1458,7 +1467,7 @@ contains
        allocate (sk(4, n / 4))
        if (n > 0) st = c_structure_factor(sim%ptr, k_max, c_loc(sk), n, written)
     end if
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_observe_structure_factor
 
   !> The fourth cumulant a2 of the peculiar velocities.
@@ -1468,7 +1477,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_observe_a2(sim%ptr, a2)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_observe_a2
 
   !> The granular temperature kT (centre-of-mass frame).
@@ -1478,7 +1487,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_observe_temperature(sim%ptr, kt)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_observe_temperature
 
   !> Collisions per particle 2 N_col / N.
@@ -1488,7 +1497,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_observe_collisions_per_particle(sim%ptr, tc)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_observe_collisions_per_particle
 
   !> The paper's tau; convention GR_TAU_INITIAL_ENERGY or GR_TAU_CURRENT_ENERGY.
@@ -1499,7 +1508,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_observe_tau(sim%ptr, convention, tau)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_observe_tau
 
   !> The simulation's scalar state now (one end of a pressure window).
@@ -1509,7 +1518,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_observe_sample(sim%ptr, sample)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_observe_sample
 
   !> The virial pressure P, the kT used and Z = PA/(NkT) over the window a -> b.
@@ -1519,7 +1528,7 @@ contains
     character(len=:), allocatable, intent(out), optional :: message
     integer(c_int32_t) :: st
     st = c_observe_virial_pressure(a, b, pressure, kt, z)
-    call take_message(message)
+    if (present(message)) message = last_message()
   end function gr_observe_virial_pressure
 
 end module granular

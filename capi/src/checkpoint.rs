@@ -12,8 +12,11 @@ use granular_core::Simulation;
 ///
 /// Size convention: `*written` receives the checkpoint's size in bytes; with
 /// `buf == NULL` and `len == 0` nothing else happens; a `len` below it returns
-/// `GR_ERR_BUFFER_TOO_SMALL` and writes nothing. The size depends only on N, the
-/// species and whether the TC model is on.
+/// `GR_ERR_BUFFER_TOO_SMALL` and writes nothing. The size is computed, not
+/// produced: a size query allocates nothing. It depends on N, the species (one
+/// diameter and mass for all disks, or per disk), the precision (double-double
+/// values take two 64-bit words, f32 and f64 one) and whether the TC model is on;
+/// it does not change as the simulation runs.
 ///
 /// # Safety
 /// `sim` must be NULL or a live simulation handle; `buf` NULL (with `len == 0`) or
@@ -28,9 +31,9 @@ pub unsafe extern "C" fn gr_checkpoint(
     // SAFETY: per the contract.
     unsafe {
         with_sim(sim, |g| {
-            let bytes = g.sim.checkpoint();
-            output(buf, len, written, "buf", bytes.len(), |out| {
-                out.copy_from_slice(&bytes)
+            let size = g.sim.checkpoint_size();
+            output(buf, len, written, "buf", size, |out| {
+                out.copy_from_slice(&g.sim.checkpoint())
             })
         })
     }

@@ -1,7 +1,7 @@
 //! The thread-local last-error message and the mapping of Rust errors to statuses.
 
 use super::status::*;
-use granular_core::{CheckpointError, CollapseInfo, Outcome, SceneError};
+use granular_core::{CheckpointError, CollapseInfo, Outcome, SceneError, Short};
 use std::cell::RefCell;
 use std::ffi::c_char;
 
@@ -138,6 +138,12 @@ pub(crate) fn outcome(o: Outcome) -> Result<(), Report> {
             "time stopped progressing without collisions (a disk's cell crossings fell \
              below the time resolution)",
         )),
+        // `Outcome` is non-exhaustive: one added to the core without a status here
+        // is reported as such, never as success.
+        other => Err(Report::new(
+            GR_ERR_INTERNAL,
+            format!("the outcome {other:?} has no status in this ABI"),
+        )),
     }
 }
 
@@ -146,6 +152,10 @@ fn collapse_message(c: &CollapseInfo) -> String {
         "inelastic collapse detected at t = {} in the collision of disks {} and {}: {} \
          consecutive collision intervals below the stall threshold {}; the state is \
          consistent (see gr_collapse_info)",
-        c.time, c.disks.0, c.disks.1, c.burst, c.stall_dt
+        Short(c.time),
+        c.disks.0,
+        c.disks.1,
+        c.burst,
+        Short(c.stall_dt)
     )
 }

@@ -4,7 +4,44 @@ use super::error::{clear_last_error, set_last_error, Report};
 use super::simulation::GrSimulation;
 use super::status::*;
 use std::any::Any;
+use std::cell::Cell;
 use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
+use std::sync::Once;
+
+thread_local! {
+    /// How deep this thread is inside entry points (nested calls count once each).
+    static INSIDE: Cell<u32> = const { Cell::new(0) };
+}
+
+/// Installs, once per process, a panic hook that stays silent for panics inside an
+/// entry point (they become `GR_ERR_INTERNAL` with the message in
+/// `gr_last_error_message`, never text on the host's stderr) and hands every other
+/// panic to the hook that was there before, so a Rust host keeps its own reports.
+fn silence_boundary_panics() {
+    static HOOK: Once = Once::new();
+    HOOK.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if INSIDE.try_with(|d| d.get()).unwrap_or(0) == 0 {
+                previous(info);
+            }
+        }));
+    });
+}
+
+/// Marks the thread as inside an entry point for as long as it lives.
+struct Inside;
+impl Inside {
+    fn enter() -> Inside {
+        let _ = INSIDE.try_with(|d| d.set(d.get() + 1));
+        Inside
+    }
+}
+impl Drop for Inside {
+    fn drop(&mut self) {
+        let _ = INSIDE.try_with(|d| d.set(d.get().saturating_sub(1)));
+    }
+}
 
 fn panic_text(payload: &(dyn Any + Send)) -> &str {
     if let Some(s) = payload.downcast_ref::<&str>() {
@@ -20,7 +57,11 @@ fn panic_text(payload: &(dyn Any + Send)) -> &str {
 /// turns the body's result into a status (setting the message when it is not OK).
 pub(crate) fn guard<F: FnOnce() -> Result<(), Report>>(f: F) -> i32 {
     clear_last_error();
-    match catch_unwind(AssertUnwindSafe(f)) {
+    silence_boundary_panics();
+    let inside = Inside::enter();
+    let result = catch_unwind(AssertUnwindSafe(f));
+    drop(inside);
+    match result {
         Ok(Ok(())) => GR_OK,
         Ok(Err(r)) => {
             set_last_error(&r.message);
@@ -34,6 +75,23 @@ pub(crate) fn guard<F: FnOnce() -> Result<(), Report>>(f: F) -> i32 {
             GR_ERR_INTERNAL
         }
     }
+}
+
+/// Releases a handle made by `Box::into_raw` (NULL is a no-op). The `*_destroy`
+/// calls use it instead of [`guard`]: they cannot fail, so they leave the thread's
+/// last error message alone and a host may clean up before it reports.
+///
+/// # Safety
+/// `p` must be NULL or a live handle from `Box::into_raw`, not used afterwards.
+pub(crate) unsafe fn release<T>(p: *mut T) -> i32 {
+    if !p.is_null() {
+        let _inside = Inside::enter();
+        silence_boundary_panics();
+        // A panic in a destructor (none is known) must still not unwind into C.
+        // SAFETY: per the contract, released once.
+        let _ = catch_unwind(AssertUnwindSafe(|| drop(unsafe { Box::from_raw(p) })));
+    }
+    GR_OK
 }
 
 /// A shared reference to a live, unpoisoned simulation.

@@ -15,7 +15,7 @@
 #![allow(clippy::too_many_arguments)]
 
 use super::error::Report;
-use super::guard::{guard, input, output, put, require, sim_ref, with_sim};
+use super::guard::{guard, input, output, put, release, require, sim_ref, with_sim};
 use super::simulation::GrSimulation;
 use granular_core::observe::{
     self, sim::Snapshot, CentralDisk, Clusters, Disks, MonteCarlo, ObserveError, PerDisk, Sample,
@@ -38,6 +38,20 @@ pub const GR_TAU_CURRENT_ENERGY: i32 = 1;
 pub const GR_DEFAULT_GAP: f64 = 0.1;
 /// The paper's number of Monte Carlo bullets per bullet size.
 pub const GR_PAPER_BULLETS: u64 = 10000;
+// The GR_MAX_* values are literals so that cbindgen writes them into the header;
+// capi/src/tests/hardening.rs checks each against the core's constant.
+
+/// The highest moment order `gr_clusters_moments` computes.
+pub const GR_MAX_MOMENT_ORDER: u32 = 1024;
+/// The most bins of `gr_observe_radial_distribution` and
+/// `gr_observe_speed_histogram` (2^20).
+pub const GR_MAX_BINS: usize = 1 << 20;
+/// The most wave vectors of `gr_observe_structure_factor` (2^20).
+pub const GR_MAX_WAVE_VECTORS: usize = 1 << 20;
+/// The floor of the bullet limit of `gr_observe_anti_percolation_mc`: at most
+/// max(N, GR_MIN_BULLET_LIMIT) bullets (2^20), so no request allocates more than
+/// the configuration itself holds or a few tens of MB.
+pub const GR_MIN_BULLET_LIMIT: u64 = 1 << 20;
 
 /// The clusters of one configuration (opaque). Create it with `gr_clusters_new`
 /// or `gr_clusters_new_arrays`, read it with `gr_clusters_*`, release it with
@@ -282,19 +296,15 @@ pub unsafe extern "C" fn gr_clusters_new_arrays(
     })
 }
 
-/// Releases a clusters handle. NULL is accepted (and does nothing).
+/// Releases a clusters handle. NULL is accepted (and does nothing). Always returns
+/// `GR_OK`, and leaves the thread's last error message as it was.
 ///
 /// # Safety
 /// `clusters` must be NULL or a live clusters handle, not used afterwards.
 #[no_mangle]
 pub unsafe extern "C" fn gr_clusters_destroy(clusters: *mut GrClusters) -> i32 {
-    guard(|| {
-        if !clusters.is_null() {
-            // SAFETY: a live handle from `Box::into_raw`, released once.
-            drop(unsafe { Box::from_raw(clusters) });
-        }
-        Ok(())
-    })
+    // SAFETY: per the contract.
+    unsafe { release(clusters) }
 }
 
 /// Stores the summary of a cluster analysis (n_c, largest cluster and how it
@@ -329,13 +339,13 @@ pub unsafe extern "C" fn gr_clusters_summary(
     })
 }
 
-/// Copies the moments M_1, …, M_kmax (the paper's Eq. 1, M_k = (1/n_c) Σ_i i^k n_i,
-/// so M_1 = N / n_c) into `buf`: `k_max` doubles (k_max ≥ 1).
+/// Copies the moments M_1, …, M_max_order (the paper's Eq. 1,
+/// M_k = (1/n_c) Σ_i i^k n_i, so M_1 = N / n_c) into `buf`: `max_order` doubles,
+/// 1 ≤ max_order ≤ `GR_MAX_MOMENT_ORDER` (else `GR_ERR_INVALID_ARGUMENT`).
 ///
 /// Size convention: `*written` receives the required length; with `buf == NULL`
 /// and `len == 0` nothing else happens; a `len` below it returns
-/// `GR_ERR_BUFFER_TOO_SMALL` and writes nothing. `k_max == 0` is
-/// `GR_ERR_INVALID_ARGUMENT`.
+/// `GR_ERR_BUFFER_TOO_SMALL` and writes nothing.
 ///
 /// # Safety
 /// `clusters` must be NULL or a live clusters handle; `buf` NULL (with `len == 0`)
@@ -343,7 +353,7 @@ pub unsafe extern "C" fn gr_clusters_summary(
 #[no_mangle]
 pub unsafe extern "C" fn gr_clusters_moments(
     clusters: *const GrClusters,
-    k_max: u32,
+    max_order: u32,
     buf: *mut f64,
     len: usize,
     written: *mut usize,
@@ -351,15 +361,16 @@ pub unsafe extern "C" fn gr_clusters_moments(
     guard(|| {
         // SAFETY: per the contract.
         let c = unsafe { clusters_ref(clusters) }?;
-        if k_max == 0 {
-            return Err(Report::invalid(
-                "argument `k_max` = 0 is invalid: it must be >= 1",
-            ));
+        if !(1..=GR_MAX_MOMENT_ORDER).contains(&max_order) {
+            return Err(Report::invalid(format!(
+                "argument `max_order` = {max_order} is invalid: it must be in 1 ..= \
+                 {GR_MAX_MOMENT_ORDER} (GR_MAX_MOMENT_ORDER)"
+            )));
         }
         // SAFETY: per the contract.
         unsafe {
-            output(buf, len, written, "buf", k_max as usize, |o| {
-                o.copy_from_slice(&c.moments(k_max))
+            output(buf, len, written, "buf", max_order as usize, |o| {
+                o.copy_from_slice(&c.moments(max_order))
             })
         }
     })
@@ -730,8 +741,9 @@ fn mc_write(
 }
 
 fn mc_settings(bullets: u64, seed: u64) -> Result<MonteCarlo, Report> {
-    let bullets = usize::try_from(bullets)
-        .map_err(|_| Report::invalid(format!("argument `bullets` = {bullets} is too large")))?;
+    // Above usize (32-bit hosts) it is over the limit anyway: saturate, and let the
+    // library name the limit.
+    let bullets = usize::try_from(bullets).unwrap_or(usize::MAX);
     Ok(MonteCarlo { bullets, seed })
 }
 
@@ -833,6 +845,12 @@ pub unsafe extern "C" fn gr_observe_radial_distribution(
     unsafe {
         with_sim(sim, |s| {
             require(written, "written")?;
+            if buf.is_null() && len == 0 {
+                // A size query validates the request but computes nothing.
+                observe::RadialDistribution::for_box(s.sim.box_size(), r_min, r_max, bins)
+                    .map_err(obs)?;
+                return output(buf, len, written, "buf", bins, |_| {});
+            }
             let g = on_sim(s, |d| observe::radial_distribution(d, r_min, r_max, bins))?.g();
             output(buf, len, written, "buf", g.len(), |o| o.copy_from_slice(&g))
         })
@@ -962,7 +980,7 @@ pub unsafe extern "C" fn gr_observe_a2(sim: *const GrSimulation, out: *mut f64) 
     unsafe {
         with_sim(sim, |s| {
             require(out, "out")?;
-            let a2 = observe::sim::velocity_stats(&s.sim).map_err(obs)?.a2();
+            let a2 = observe::a2(&s.sim.velocities()).map_err(obs)?;
             put(out, "out", a2)
         })
     }

@@ -1,11 +1,11 @@
 //! The scene builder: what to simulate, assembled call by call.
 
 use super::error::{scene_error, Report};
-use super::guard::{finite, guard, input, put, sim_ref};
+use super::guard::{finite, guard, input, put, release, sim_ref};
 use super::simulation::GrSimulation;
 use super::status::*;
 use granular_core::{
-    Arrangement, EngineOptions, Initial, Precision, Restitution, Scene, Sizes, State,
+    Arrangement, EngineOptions, Initial, Precision, Restitution, Scene, Short, Sizes, State,
 };
 
 /// A scene being built (opaque). Create it with `gr_scene_new_lattice` or
@@ -159,7 +159,8 @@ fn positive(name: &str, x: f64) -> Result<f64, Report> {
         Ok(x)
     } else {
         Err(Report::invalid(format!(
-            "argument `{name}` = {x} is invalid: it must be finite and > 0"
+            "argument `{name}` = {} is invalid: it must be finite and > 0",
+            Short(x)
         )))
     }
 }
@@ -169,7 +170,8 @@ fn non_negative(name: &str, x: f64) -> Result<f64, Report> {
         Ok(x)
     } else {
         Err(Report::invalid(format!(
-            "argument `{name}` = {x} is invalid: it must be finite and >= 0"
+            "argument `{name}` = {} is invalid: it must be finite and >= 0",
+            Short(x)
         )))
     }
 }
@@ -353,19 +355,15 @@ pub unsafe extern "C" fn gr_scene_from_simulation(
 }
 
 /// Releases a scene. NULL is accepted and ignored. Simulations created from the
-/// scene are independent of it. Always returns `GR_OK`.
+/// scene are independent of it. Always returns `GR_OK`, and leaves the thread's
+/// last error message as it was.
 ///
 /// # Safety
 /// `scene` must be NULL or a live scene handle, not used afterwards.
 #[no_mangle]
 pub unsafe extern "C" fn gr_scene_destroy(scene: *mut GrScene) -> i32 {
-    guard(|| {
-        if !scene.is_null() {
-            // SAFETY: a live handle from `Box::into_raw`, released once.
-            drop(unsafe { Box::from_raw(scene) });
-        }
-        Ok(())
-    })
+    // SAFETY: per the contract.
+    unsafe { release(scene) }
 }
 
 /// Sets the box sides `lx` × `ly` (doubly periodic; both finite and > 0). For a
@@ -552,7 +550,7 @@ pub unsafe extern "C" fn gr_scene_set_per_disk(
                 if let Some(i) = a.iter().position(|x| !(x.is_finite() && *x > 0.0)) {
                     return Err(Report::invalid(format!(
                         "{what}[{i}] = {} is invalid: it must be finite and > 0",
-                        a[i]
+                        Short(a[i])
                     )));
                 }
                 Ok(Some(a.to_vec()))
@@ -623,8 +621,13 @@ pub unsafe extern "C" fn gr_scene_set_kt(scene: *mut GrScene, kt: f64) -> i32 {
     }
 }
 
+/// The longest thermalisation `gr_scene_set_thermalise` accepts, in collisions per
+/// particle (a gas equilibrates within about ten; the paper uses twenty).
+pub const GR_MAX_THERMALISE: f64 = 1e4;
+
 /// Sets the elastic thermalisation run before time zero, in collisions per particle
-/// (τ_c = 2 N_col / N; finite, >= 0; lattice scenes only).
+/// (τ_c = 2 N_col / N; 0 ..= `GR_MAX_THERMALISE`, else `GR_ERR_INVALID_ARGUMENT`;
+/// lattice scenes only). `gr_simulation_new` runs it in one call, hence the bound.
 ///
 /// # Safety
 /// `scene` must be NULL or a live scene handle.
@@ -634,7 +637,16 @@ pub unsafe extern "C" fn gr_scene_set_thermalise(scene: *mut GrScene, per_partic
     unsafe {
         with_scene(scene, |s| {
             lattice_only(s, "gr_scene_set_thermalise")?;
-            *lattice_field!(s, thermalise) = non_negative("per_particle", per_particle)?;
+            let t = non_negative("per_particle", per_particle)?;
+            if t > GR_MAX_THERMALISE {
+                return Err(Report::invalid(format!(
+                    "argument `per_particle` = {} is invalid: at most {} collisions per \
+                     particle (GR_MAX_THERMALISE)",
+                    Short(t),
+                    GR_MAX_THERMALISE
+                )));
+            }
+            *lattice_field!(s, thermalise) = t;
             Ok(())
         })
     }
@@ -690,7 +702,8 @@ pub unsafe extern "C" fn gr_scene_set_engine_options(
         with_scene(scene, |s| {
             if finite("cell_factor", cell_factor)? < 1.0 {
                 return Err(Report::invalid(format!(
-                    "argument `cell_factor` = {cell_factor} is invalid: it must be >= 1"
+                    "argument `cell_factor` = {} is invalid: it must be >= 1",
+                    Short(cell_factor)
                 )));
             }
             positive("max_cells_per_disk", max_cells_per_disk)?;

@@ -1,7 +1,7 @@
 //! Simulation handles: create, step, advance, and the collision law in force.
 
 use super::error::{outcome, scene_error, Report};
-use super::guard::{guard, put, require, sim_ref, with_sim, with_sim_mut};
+use super::guard::{guard, put, release, require, sim_ref, with_sim, with_sim_mut};
 use super::scene::{clear_out, law, GrScene};
 use super::status::*;
 use granular_core::{CollapseInfo, Event, Outcome, Restitution, Simulation};
@@ -95,19 +95,14 @@ pub unsafe extern "C" fn gr_simulation_clone(
 }
 
 /// Releases a simulation (also a poisoned one). NULL is accepted and ignored.
-/// Always returns `GR_OK`.
+/// Always returns `GR_OK`, and leaves the thread's last error message as it was.
 ///
 /// # Safety
 /// `sim` must be NULL or a live simulation handle, not used afterwards.
 #[no_mangle]
 pub unsafe extern "C" fn gr_simulation_destroy(sim: *mut GrSimulation) -> i32 {
-    guard(|| {
-        if !sim.is_null() {
-            // SAFETY: a live handle from `Box::into_raw`, released once.
-            drop(unsafe { Box::from_raw(sim) });
-        }
-        Ok(())
-    })
+    // SAFETY: per the contract.
+    unsafe { release(sim) }
 }
 
 /// Processes exactly one event (a collision, a cell crossing or the renewal of a
@@ -137,6 +132,14 @@ pub unsafe extern "C" fn gr_step(
                 Some(Event::Collision { a, b }) => (GR_EVENT_COLLISION, a, b),
                 Some(Event::CellCrossing { disk }) => (GR_EVENT_CELL_CROSSING, disk, GR_NO_DISK),
                 Some(Event::Invalidated { disk }) => (GR_EVENT_INVALIDATED, disk, GR_NO_DISK),
+                // `Event` is non-exhaustive: a kind added to the core without a
+                // GR_EVENT_* constant here is reported, not passed off as another.
+                Some(other) => {
+                    return Err(Report::new(
+                        GR_ERR_INTERNAL,
+                        format!("the event {other:?} has no GR_EVENT_* kind in this ABI"),
+                    ))
+                }
             };
             // SAFETY: each pointer is NULL or writable per the contract.
             if !kind.is_null() {

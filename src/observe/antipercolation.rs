@@ -43,7 +43,7 @@ pub fn uncovered_fraction<'a>(
     let limit = 0.5 * box_size[0].min(box_size[1]);
     if 2.0 * r_max >= limit {
         return Err(ObserveError::RangeTooLarge {
-            what: "covering disk diameter 2*rho",
+            what: "the largest covering disk's diameter (twice its radius)",
             value: 2.0 * r_max,
             limit,
         });
@@ -63,6 +63,10 @@ pub fn uncovered_fraction<'a>(
 /// the smaller box side.
 pub fn anti_percolation(disks: &Disks<'_>, sigma_b: f64) -> Result<f64, ObserveError> {
     check("sigma_b", sigma_b, sigma_b >= 0.0, "finite, >= 0")?;
+    disks.check_range(
+        "largest disk diameter + sigma_b",
+        disks.max_diameter() + sigma_b,
+    )?;
     let d = disks.diameters();
     match d {
         PerDisk::All(s) => {
@@ -95,6 +99,13 @@ pub fn uniform_points(
     seed: u64,
 ) -> Result<Vec<[f64; 2]>, ObserveError> {
     check_box(box_size)?;
+    let mut points = Vec::new();
+    points
+        .try_reserve_exact(count)
+        .map_err(|_| ObserveError::OutOfMemory {
+            what: "the uniform points",
+            bytes: (count as u64).saturating_mul(16),
+        })?;
     let mut r = Random::new(seed);
     let mut unit = move |l: f64| {
         let x = (r.next_u64() >> 11) as f64 * (1.0 / 9_007_199_254_740_992.0) * l;
@@ -104,13 +115,12 @@ pub fn uniform_points(
             super::disks::f64_below(l)
         }
     };
-    Ok((0..count)
-        .map(|_| {
-            let x = unit(box_size[0]);
-            let y = unit(box_size[1]);
-            [x, y]
-        })
-        .collect())
+    points.extend((0..count).map(|_| {
+        let x = unit(box_size[0]);
+        let y = unit(box_size[1]);
+        [x, y]
+    }));
+    Ok(points)
 }
 
 /// How many of the `bullets` (points inside the box) pass, for each bullet
@@ -206,6 +216,7 @@ pub fn anti_percolation_mc(
     if mc.bullets == 0 {
         return Err(ObserveError::Empty { what: "bullets" });
     }
+    super::error::within("bullets", mc.bullets as u64, super::item_limit(disks.n()))?;
     let bullets = uniform_points(disks.box_size(), mc.bullets, mc.seed)?;
     let passed = count_passing(disks, sigma_b, &bullets)?;
     let m = mc.bullets as u64;

@@ -83,7 +83,8 @@ impl Clusters {
             / nc
     }
 
-    /// M_1, …, M_kmax.
+    /// M_1, …, M_kmax (callers bound `k_max`: the C ABI by
+    /// [`MAX_MOMENT_ORDER`](super::MAX_MOMENT_ORDER)).
     pub fn moments(&self, k_max: u32) -> Vec<f64> {
         (1..=k_max).map(|k| self.moment(k)).collect()
     }

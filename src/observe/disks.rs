@@ -182,12 +182,7 @@ impl<'a> Disks<'a> {
     }
     /// `Ok` if `value < half_min_side()`, else [`ObserveError::RangeTooLarge`].
     pub(crate) fn check_range(&self, what: &'static str, value: f64) -> Result<(), ObserveError> {
-        let limit = self.half_min_side();
-        if value < limit {
-            Ok(())
-        } else {
-            Err(ObserveError::RangeTooLarge { what, value, limit })
-        }
+        check_range_in(self.box_size, what, value)
     }
 }
 
@@ -340,5 +335,20 @@ mod tests {
             Disks::new(&p, [1.0, 1.0], &d[..]),
             Err(ObserveError::InvalidDisk { index: 1, .. })
         ));
+    }
+}
+
+/// `Ok` if `value` is below half the smaller side of `box_size`, else
+/// [`ObserveError::RangeTooLarge`].
+pub(crate) fn check_range_in(
+    box_size: [f64; 2],
+    what: &'static str,
+    value: f64,
+) -> Result<(), ObserveError> {
+    let limit = 0.5 * box_size[0].min(box_size[1]);
+    if value < limit {
+        Ok(())
+    } else {
+        Err(ObserveError::RangeTooLarge { what, value, limit })
     }
 }

@@ -1,10 +1,12 @@
 //! Why an observable refused its input.
 
+use crate::math::Short;
 use core::fmt;
 
 /// Why a measurement could not be made. Every metric validates its arguments
 /// before it touches the data and names what is wrong.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum ObserveError {
     /// An input that must not be empty is empty (e.g. no disks, no bullets, no bins).
     Empty {
@@ -73,6 +75,25 @@ pub enum ObserveError {
         /// Why, in words.
         why: &'static str,
     },
+    /// A requested count (bins, bullets, wave vectors, moment orders) is above
+    /// its limit (see [`item_limit`](super::item_limit)): no request may allocate
+    /// more than a configuration of that many disks does.
+    TooLarge {
+        /// The parameter, as the API names it.
+        name: &'static str,
+        /// The count requested (saturated at `u64::MAX`).
+        requested: u64,
+        /// The largest count allowed.
+        limit: u64,
+    },
+    /// An allocation for the result failed (the request was within its limit,
+    /// but the memory is not there). Nothing was computed.
+    OutOfMemory {
+        /// What was being allocated.
+        what: &'static str,
+        /// Its size in bytes.
+        bytes: u64,
+    },
 }
 
 impl fmt::Display for ObserveError {
@@ -82,7 +103,8 @@ impl fmt::Display for ObserveError {
             ObserveError::InvalidBox { box_size } => write!(
                 f,
                 "box sides ({}, {}) are invalid: both must be finite and > 0",
-                box_size[0], box_size[1]
+                Short(box_size[0]),
+                Short(box_size[1])
             ),
             ObserveError::LengthMismatch {
                 name,
@@ -93,12 +115,13 @@ impl fmt::Display for ObserveError {
                 "array `{name}` has length {len}, expected {expected} (one per disk)"
             ),
             ObserveError::InvalidDisk { index, what, value } => {
-                write!(f, "disk {index}: {what} = {value} is invalid")
+                write!(f, "disk {index}: {what} = {} is invalid", Short(*value))
             }
             ObserveError::OutsideBox { index, position } => write!(
                 f,
                 "disk {index}: centre ({}, {}) lies outside the box [0, Lx) x [0, Ly)",
-                position[0], position[1]
+                Short(position[0]),
+                Short(position[1])
             ),
             ObserveError::InvalidParameter {
                 name,
@@ -106,16 +129,31 @@ impl fmt::Display for ObserveError {
                 allowed,
             } => write!(
                 f,
-                "parameter `{name}` = {value} is invalid: allowed {allowed}"
+                "parameter `{name}` = {} is invalid: allowed {allowed}",
+                Short(*value)
             ),
             ObserveError::RangeTooLarge { what, value, limit } => write!(
                 f,
-                "{what} = {value} must be below half the smaller box side ({limit})"
+                "{what} = {} must be below half the smaller box side ({})",
+                Short(*value),
+                Short(*limit)
             ),
             ObserveError::TooFewDisks { n, needed } => {
                 write!(f, "{n} disks given, this quantity needs at least {needed}")
             }
             ObserveError::InvalidWindow { why } => write!(f, "invalid sample window: {why}"),
+            ObserveError::TooLarge {
+                name,
+                requested,
+                limit,
+            } => write!(
+                f,
+                "parameter `{name}` = {requested} is too large: at most {limit} allowed"
+            ),
+            ObserveError::OutOfMemory { what, bytes } => write!(
+                f,
+                "could not allocate {bytes} bytes for {what}: out of memory"
+            ),
         }
     }
 }
@@ -136,6 +174,35 @@ pub(crate) fn check(
             name,
             value,
             allowed,
+        })
+    }
+}
+
+/// A zero-filled vector of `len` elements, allocated fallibly: a failed allocation
+/// is an [`ObserveError::OutOfMemory`], never an abort.
+pub(crate) fn zeroed<T: Clone + Default>(
+    len: usize,
+    what: &'static str,
+) -> Result<alloc::vec::Vec<T>, ObserveError> {
+    let mut v = alloc::vec::Vec::new();
+    v.try_reserve_exact(len)
+        .map_err(|_| ObserveError::OutOfMemory {
+            what,
+            bytes: (len as u64).saturating_mul(core::mem::size_of::<T>() as u64),
+        })?;
+    v.resize(len, T::default());
+    Ok(v)
+}
+
+/// `Ok` if `requested` ≤ `limit`, else [`ObserveError::TooLarge`].
+pub(crate) fn within(name: &'static str, requested: u64, limit: usize) -> Result<(), ObserveError> {
+    if requested <= limit as u64 {
+        Ok(())
+    } else {
+        Err(ObserveError::TooLarge {
+            name,
+            requested,
+            limit: limit as u64,
         })
     }
 }

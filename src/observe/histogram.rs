@@ -1,5 +1,6 @@
 //! A fixed-width histogram.
 
+use super::error::{within, zeroed, ObserveError};
 use alloc::vec;
 use alloc::vec::Vec;
 
@@ -29,6 +30,22 @@ impl Histogram {
             below: 0,
             above: 0,
         }
+    }
+
+    /// [`Histogram::new`] for a caller's bin count: at most [`MAX_BINS`](super::MAX_BINS),
+    /// allocated fallibly.
+    pub(crate) fn checked(lo: f64, hi: f64, bins: usize) -> Result<Histogram, ObserveError> {
+        if bins == 0 {
+            return Err(ObserveError::Empty { what: "bins" });
+        }
+        within("bins", bins as u64, super::MAX_BINS)?;
+        Ok(Histogram {
+            lo,
+            width: (hi - lo) / bins as f64,
+            counts: zeroed(bins, "the histogram's bins")?,
+            below: 0,
+            above: 0,
+        })
     }
 
     /// Counts one sample: bin ⌊(x − lo) / width⌋.

@@ -64,6 +64,22 @@ pub use antipercolation::{
 pub use clusters::{clusters, Clusters, Wrapping, DEFAULT_GAP};
 pub use disks::{minimum_image, wrap_into_box, Disks, PerDisk};
 pub use error::ObserveError;
+
+/// The most bins a histogram or [`RadialDistribution`] may have.
+pub const MAX_BINS: usize = 1 << 20;
+
+/// The highest moment order [`Clusters::moments`] computes in one call.
+pub const MAX_MOMENT_ORDER: u32 = 1024;
+
+/// The most Monte Carlo bullets ([`anti_percolation_mc`]) for a configuration of
+/// `n` disks: max(n, 2²⁰). With [`MAX_BINS`], [`MAX_WAVE_VECTORS`] and
+/// [`MAX_MOMENT_ORDER`] it bounds what one request allocates by about what the
+/// configuration itself holds (or 32 MB for small ones), so no host-supplied count
+/// can exhaust the memory: a larger request is [`ObserveError::TooLarge`], and an
+/// allocation within the limit that still fails is [`ObserveError::OutOfMemory`].
+pub fn item_limit(n: usize) -> usize {
+    n.max(1 << 20)
+}
 pub use histogram::Histogram;
 pub use neighbourhood::{neighbourhood, CentralDisk, Neighbourhood};
 pub use series::{

@@ -2,7 +2,7 @@
 //! temperature, the dimensionless time τ of Eqs. (14)–(15), and the pressure from
 //! the collision virial over a window between two [`Sample`]s.
 
-use super::disks::PerDisk;
+use super::disks::{check_box, PerDisk};
 use super::error::{check, ObserveError};
 use crate::Simulation;
 
@@ -46,8 +46,10 @@ impl Sample {
 
     /// Granular temperature kT = (E_kin − |P|²/(2M)) / (N − 1): the kinetic energy
     /// in the centre-of-mass frame shared by the 2(N − 1) degrees of freedom left
-    /// once the total momentum is fixed (physics.md). Needs N ≥ 2.
+    /// once the total momentum is fixed (docs/physics.md). Needs N ≥ 2 and a
+    /// valid sample ([`Sample::validate`]).
     pub fn temperature(&self) -> Result<f64, ObserveError> {
+        self.validate()?;
         if self.n < 2 {
             return Err(ObserveError::TooFewDisks {
                 n: self.n,
@@ -55,15 +57,37 @@ impl Sample {
             });
         }
         let [px, py] = self.momentum;
-        let internal = if self.total_mass > 0.0 {
-            self.kinetic_energy - (px * px + py * py) / (2.0 * self.total_mass)
-        } else {
-            self.kinetic_energy
-        };
+        let internal = self.kinetic_energy - (px * px + py * py) / (2.0 * self.total_mass);
         Ok(internal / (self.n as f64 - 1.0))
     }
 
-    /// Kinetic energy per particle E_kin / N.
+    /// `Ok` for a sample a measurement can use: N ≥ 1, a valid box, and finite
+    /// time, virial, energy (≥ 0), momentum and total mass (> 0). Every function
+    /// of samples checks it, so a hand-filled sample never yields NaN or ∞.
+    pub fn validate(&self) -> Result<(), ObserveError> {
+        if self.n == 0 {
+            return Err(ObserveError::TooFewDisks { n: 0, needed: 1 });
+        }
+        check_box(self.box_size)?;
+        check("sample time", self.time, true, "finite")?;
+        check("sample virial", self.virial, true, "finite")?;
+        check(
+            "sample kinetic_energy",
+            self.kinetic_energy,
+            self.kinetic_energy >= 0.0,
+            "finite, >= 0",
+        )?;
+        check("sample momentum[0]", self.momentum[0], true, "finite")?;
+        check("sample momentum[1]", self.momentum[1], true, "finite")?;
+        check(
+            "sample total_mass",
+            self.total_mass,
+            self.total_mass > 0.0,
+            "finite, > 0",
+        )
+    }
+
+    /// Kinetic energy per particle E_kin / N (N ≥ 1).
     pub fn energy_per_particle(&self) -> f64 {
         self.kinetic_energy / self.n as f64
     }
@@ -124,6 +148,8 @@ pub(crate) fn check_velocities(velocities: &[[f64; 2]]) -> Result<(), ObserveErr
 }
 
 fn window(a: &Sample, b: &Sample) -> Result<f64, ObserveError> {
+    a.validate()?;
+    b.validate()?;
     if a.n != b.n || a.box_size != b.box_size {
         return Err(ObserveError::InvalidWindow {
             why: "the samples describe different systems (N or box differ)",
@@ -172,9 +198,13 @@ pub struct Pressure {
 /// ([`Sample::temperature`]): exact for an elastic run, a trapezoid estimate of the
 /// time average for a cooling one (keep the window short compared with the cooling
 /// time there).
+///
+/// It needs kT > 0 ([`ObserveError::InvalidParameter`] otherwise): Z is a ratio
+/// over N kT, and a gas at rest has no collisions to measure a pressure from.
 pub fn virial_pressure(a: &Sample, b: &Sample) -> Result<Pressure, ObserveError> {
     let dt = window(a, b)?;
     let kt = 0.5 * (a.temperature()? + b.temperature()?);
+    check("kT over the window", kt, kt > 0.0, "> 0 (Z = PA/(N kT))")?;
     let area = a.box_size[0] * a.box_size[1];
     let n = a.n as f64;
     let pa = n * kt + (b.virial - a.virial) / (2.0 * dt);
@@ -202,6 +232,7 @@ pub enum TauConvention {
 /// The dimensionless time of Eqs. (14)–(15): τ = t / t_aver with
 /// t_aver = σ / v_mean, v_mean = √(2 E_kin / m), E_kin the kinetic energy per
 /// particle (so v_mean = √(2kT/m) in 2D, the paper's √(2kT) at m = 1).
+/// E_kin must be > 0: at rest t_aver is infinite and τ undefined.
 pub fn tau(
     time: f64,
     sigma: f64,
@@ -213,8 +244,8 @@ pub fn tau(
     check(
         "energy_per_particle",
         energy_per_particle,
-        energy_per_particle >= 0.0,
-        "finite, >= 0",
+        energy_per_particle > 0.0,
+        "finite, > 0 (the time unit sigma / v_mean is infinite at rest)",
     )?;
     check("mass", mass, mass > 0.0, "finite, > 0")?;
     Ok(time * crate::math::sqrt(2.0 * energy_per_particle / mass) / sigma)

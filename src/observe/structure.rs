@@ -43,10 +43,11 @@ impl RadialDistribution {
         if bins == 0 {
             return Err(ObserveError::Empty { what: "bins" });
         }
+        super::error::within("bins", bins as u64, super::MAX_BINS)?;
         Ok(RadialDistribution {
             r_min,
             r_max,
-            pair_counts: vec![0; bins],
+            pair_counts: super::error::zeroed(bins, "the g(r) bins")?,
             snapshots: 0,
             pair_density: 0.0,
         })
@@ -72,6 +73,19 @@ impl RadialDistribution {
         (0..self.bins())
             .map(|k| self.r_min + (k as f64 + 0.5) * self.width())
             .collect()
+    }
+
+    /// [`new`](Self::new) for configurations in a box of sides `box_size`: r_max
+    /// below half its smaller side, as [`add`](Self::add) requires.
+    pub fn for_box(
+        box_size: [f64; 2],
+        r_min: f64,
+        r_max: f64,
+        bins: usize,
+    ) -> Result<RadialDistribution, ObserveError> {
+        let g = RadialDistribution::new(r_min, r_max, bins)?;
+        super::disks::check_range_in(box_size, "g(r) range r_max", r_max)?;
+        Ok(g)
     }
 
     /// Adds the pairs of one configuration (O(N) with a cell list). r_max must be
@@ -188,6 +202,14 @@ pub struct SkPoint {
 /// Most wave vectors [`structure_factor`] evaluates in one call.
 pub const MAX_WAVE_VECTORS: usize = 1 << 20;
 
+fn too_many_wave_vectors(k_max: f64) -> ObserveError {
+    ObserveError::InvalidParameter {
+        name: "k_max",
+        value: k_max,
+        allowed: "a wavenumber with at most 1048576 wave vectors 0 < |k| <= k_max",
+    }
+}
+
 /// The static structure factor S(k) = |Σ_j exp(i k·r_j)|² / N at every wave
 /// vector of the box's reciprocal lattice, k = 2π (n_x / Lx, n_y / Ly), with
 /// 0 < |k| ≤ k_max, one of each ±k pair (n_x > 0, or n_x = 0 and n_y > 0).
@@ -203,16 +225,16 @@ pub fn structure_factor(disks: &Disks<'_>, k_max: f64) -> Result<Vec<SkPoint>, O
         k_max >= qx.min(qy),
         "finite, >= 2*pi / (longer box side)",
     )?;
+    // The half-plane's bounding rectangle holds about 4 × the wave vectors within
+    // k_max; refusing it in floating point first keeps the integers below from
+    // overflowing for any k_max.
+    let rect = (k_max / qx + 2.0) * (2.0 * (k_max / qy) + 3.0);
+    if !(rect <= 4.0 * MAX_WAVE_VECTORS as f64) {
+        return Err(too_many_wave_vectors(k_max));
+    }
     // One more than k_max/q rounds to: the |k| ≤ k_max test decides.
     let nx_max = libm::floor(k_max / qx) as i64 + 1;
     let ny_max = libm::floor(k_max / qy) as i64 + 1;
-    if (nx_max + 1) * (2 * ny_max + 1) > 4 * MAX_WAVE_VECTORS as i64 {
-        return Err(ObserveError::InvalidParameter {
-            name: "k_max",
-            value: k_max,
-            allowed: "at most MAX_WAVE_VECTORS wave vectors",
-        });
-    }
     // Wave vectors row by row: for each n_x the n_y with |k| ≤ k_max form one
     // contiguous range (n_y ≥ 1 on the row n_x = 0, the other half of ±k).
     let inside = |nx: i64, ny: i64| {
@@ -239,11 +261,7 @@ pub fn structure_factor(disks: &Disks<'_>, k_max: f64) -> Result<Vec<SkPoint>, O
         }
     }
     if total > MAX_WAVE_VECTORS {
-        return Err(ObserveError::InvalidParameter {
-            name: "k_max",
-            value: k_max,
-            allowed: "at most MAX_WAVE_VECTORS wave vectors",
-        });
+        return Err(too_many_wave_vectors(k_max));
     }
     let (nxm, nym) = (nx_max as usize, ny_max as usize);
     let mut ex = vec![(0.0, 0.0); nxm + 1];

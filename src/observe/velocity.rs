@@ -1,7 +1,7 @@
 //! The velocity distribution and its fourth cumulant a₂ = ⟨c⁴⟩/(2⟨c²⟩²) − 1 (2D),
 //! with c = v − V the peculiar velocity (V the mean velocity of the configuration).
 //! For the 2D Maxwell distribution a₂ = 0; a homogeneously cooling gas has the
-//! small Sonine value of physics.md.
+//! small Sonine value of docs/physics.md.
 
 use super::error::{check, ObserveError};
 use super::histogram::Histogram;
@@ -57,16 +57,33 @@ impl VelocityStats {
         self.sum_c2 / self.n as f64
     }
 
-    /// a₂ = ⟨c⁴⟩ / (2⟨c²⟩²) − 1.
+    /// a₂ = ⟨c⁴⟩ / (2⟨c²⟩²) − 1, NaN when ⟨c²⟩ = 0 (no velocities, or all equal:
+    /// [`a2`] reports that case as an error instead).
     pub fn a2(&self) -> f64 {
         let m2 = self.mean_square();
         (self.sum_c4 / self.n as f64) / (2.0 * m2 * m2) - 1.0
     }
 }
 
-/// a₂ of one configuration.
+/// a₂ of one configuration. It needs N ≥ 2 and velocities that are not all equal
+/// (a₂ is a ratio over ⟨c²⟩): else [`ObserveError::TooFewDisks`] or
+/// [`ObserveError::InvalidParameter`], never NaN.
 pub fn a2(velocities: &[[f64; 2]]) -> Result<f64, ObserveError> {
-    Ok(VelocityStats::of(velocities)?.a2())
+    if velocities.len() < 2 {
+        return Err(ObserveError::TooFewDisks {
+            n: velocities.len(),
+            needed: 2,
+        });
+    }
+    let s = VelocityStats::of(velocities)?;
+    let m2 = s.mean_square();
+    check(
+        "mean square peculiar speed <c^2>",
+        m2,
+        m2 > 0.0,
+        "> 0 (a2 is undefined when every disk moves with the mean velocity)",
+    )?;
+    Ok(s.a2())
 }
 
 /// Validates a histogram request and returns the mean velocity to subtract.
@@ -88,7 +105,7 @@ fn check_range(v_max: f64, bins: usize) -> Result<(), ObserveError> {
     if bins == 0 {
         return Err(ObserveError::Empty { what: "bins" });
     }
-    Ok(())
+    super::error::within("bins", bins as u64, super::MAX_BINS)
 }
 
 /// Histogram of the peculiar speeds |c| over [0, v_max); compare its
@@ -99,7 +116,7 @@ pub fn speed_distribution(
     bins: usize,
 ) -> Result<Histogram, ObserveError> {
     let m = checked_mean(velocities, v_max, bins)?;
-    let mut h = Histogram::new(0.0, v_max, bins);
+    let mut h = Histogram::checked(0.0, v_max, bins)?;
     for v in velocities {
         let (cx, cy) = (v[0] - m[0], v[1] - m[1]);
         h.add(crate::math::sqrt(cx * cx + cy * cy));
@@ -115,7 +132,7 @@ pub fn component_distribution(
     bins: usize,
 ) -> Result<Histogram, ObserveError> {
     let m = checked_mean(velocities, v_max, bins)?;
-    let mut h = Histogram::new(-v_max, v_max, bins);
+    let mut h = Histogram::checked(-v_max, v_max, bins)?;
     for v in velocities {
         h.add(v[0] - m[0]);
         h.add(v[1] - m[1]);

@@ -47,6 +47,23 @@ static void expect_at(int32_t got, int32_t want, const char *call, int line) {
 }
 #define EXPECT(call, want) expect_at((call), (want), #call, __LINE__)
 
+/* A *_destroy call: GR_OK, and the last error message as it was before. */
+static void keeps_message_at(int32_t got, const char *before, const char *call, int line) {
+    if (got == GR_OK && strcmp(message(), before) == 0) {
+        passed++;
+    } else {
+        failed++;
+        printf("FAIL line %d: %s\n  returned %d, message \"%s\" (was \"%s\")\n", line, call,
+               (int)got, message(), before);
+    }
+}
+#define KEEPS_MESSAGE(call)                                                        \
+    do {                                                                           \
+        char before_[1024];                                                        \
+        snprintf(before_, sizeof before_, "%s", message());                       \
+        keeps_message_at((call), before_, #call, __LINE__);                        \
+    } while (0)
+
 static void check_at(int cond, const char *what, int line) {
     if (cond) {
         passed++;
@@ -149,7 +166,7 @@ static void scene_builder(void) {
     EXPECT(gr_scene_new_given(2, pos, vel, NULL), GR_ERR_NULL_POINTER);
     CHECK(s == NULL);
     EXPECT(gr_scene_from_simulation(NULL, &s), GR_ERR_NULL_POINTER);
-    EXPECT(gr_scene_destroy(NULL), GR_OK);
+    KEEPS_MESSAGE(gr_scene_destroy(NULL));
 
     /* Every setter with a NULL scene. */
     EXPECT(gr_scene_set_box(NULL, 1, 1), GR_ERR_NULL_POINTER);
@@ -282,7 +299,7 @@ static void null_simulation(void) {
 
     EXPECT(gr_simulation_clone(NULL, &out), GR_ERR_NULL_POINTER);
     CHECK(out == NULL);
-    EXPECT(gr_simulation_destroy(NULL), GR_OK);
+    KEEPS_MESSAGE(gr_simulation_destroy(NULL));
     EXPECT(gr_scene_from_simulation(NULL, &scene), GR_ERR_NULL_POINTER);
     EXPECT(gr_step(NULL, &k, &a, &b), GR_ERR_NULL_POINTER);
     EXPECT(gr_advance_to(NULL, 1.0), GR_ERR_NULL_POINTER);
@@ -565,7 +582,7 @@ static void observables(void) {
     EXPECT(gr_clusters_new(NULL, GR_DEFAULT_GAP, &cl), GR_ERR_NULL_POINTER);
     CHECK(cl == NULL);
     EXPECT(gr_clusters_new(sim, GR_DEFAULT_GAP, NULL), GR_ERR_NULL_POINTER);
-    EXPECT(gr_clusters_destroy(NULL), GR_OK);
+    KEEPS_MESSAGE(gr_clusters_destroy(NULL));
     EXPECT(gr_clusters_summary(NULL, &sum), GR_ERR_NULL_POINTER);
     EXPECT(gr_clusters_moments(NULL, 3, fbuf, 3, &written), GR_ERR_NULL_POINTER);
     EXPECT(gr_clusters_size_distribution(NULL, ubuf, 10, &written), GR_ERR_NULL_POINTER);
@@ -702,7 +719,7 @@ static void observables(void) {
     CHECK(need == sum.largest + 1);
     EXPECT(gr_clusters_size_distribution(cl, ubuf, need - 1, &written), GR_ERR_BUFFER_TOO_SMALL);
     EXPECT(gr_clusters_labels(cl, lbuf, 100, NULL), GR_ERR_NULL_POINTER);
-    EXPECT(gr_clusters_destroy(cl), GR_OK);
+    KEEPS_MESSAGE(gr_clusters_destroy(cl));
 
     /* Host arrays: N = 0, NULL, NaN, outside the box, bad box and diameters. */
     cl = (GrClusters *)&passed;
@@ -773,6 +790,58 @@ static void observables(void) {
     gr_simulation_destroy(sim);
 }
 
+/* Sizes that would exhaust memory, unbounded thermalisation, undefined measurements:
+ * each a status with a message, never an abort of this process. */
+static void hardening(void) {
+    GrScene *scene = small_scene();
+    GrSimulation *sim = NULL;
+    EXPECT(gr_simulation_new(scene, &sim), GR_OK);
+    size_t w = 0;
+    uint64_t outside = 0, ubuf[4];
+    double fbuf[4], p[1], e[1], sb[1] = {0.01}, x = 0;
+    size_t huge[] = {(size_t)1 << 32, (size_t)-1, GR_MAX_BINS + 1};
+    for (int i = 0; i < 3; i++) {
+        EXPECT(gr_observe_radial_distribution(sim, 0.0, 0.01, huge[i], NULL, 0, &w),
+               GR_ERR_INVALID_ARGUMENT);
+        EXPECT(gr_observe_radial_distribution(sim, 0.0, 0.01, huge[i], fbuf, 4, &w),
+               GR_ERR_INVALID_ARGUMENT);
+        EXPECT(gr_observe_speed_histogram(sim, 5.0, huge[i], ubuf, 4, &w, &outside),
+               GR_ERR_INVALID_ARGUMENT);
+    }
+    EXPECT(gr_observe_anti_percolation_mc(sim, sb, 1, (uint64_t)1 << 31, 1, p, e),
+           GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_observe_anti_percolation_mc(sim, sb, 1, UINT64_MAX, 1, p, e), GR_ERR_INVALID_ARGUMENT);
+    EXPECT(gr_observe_structure_factor(sim, 1e300, NULL, 0, &w), GR_ERR_INVALID_ARGUMENT);
+    CHECK(strstr(message(), "k_max") != NULL && strlen(message()) < 200);
+    EXPECT(gr_scene_set_thermalise(scene, 1e300), GR_ERR_INVALID_ARGUMENT);
+    CHECK(strstr(message(), "1e300") != NULL && strlen(message()) < 200);
+    EXPECT(gr_scene_set_thermalise(scene, GR_MAX_THERMALISE), GR_OK);
+    /* A checkpoint's size is the size of the bytes. */
+    EXPECT(gr_checkpoint(sim, NULL, 0, &w), GR_OK);
+    unsigned char *bytes = malloc(w);
+    size_t w2 = 0;
+    EXPECT(gr_checkpoint(sim, bytes, w, &w2), GR_OK);
+    CHECK(w2 == w);
+    free(bytes);
+    EXPECT(gr_simulation_destroy(sim), GR_OK);
+    EXPECT(gr_scene_destroy(scene), GR_OK);
+    /* One disk: a2 is undefined; a gas at rest: tau (current energy) is undefined. */
+    double pos[2] = {0.5, 0.5}, vel[2] = {1.0, 0.0};
+    EXPECT(gr_scene_new_given(1, pos, vel, &scene), GR_OK);
+    EXPECT(gr_scene_set_diameter(scene, 0.1), GR_OK);
+    EXPECT(gr_simulation_new(scene, &sim), GR_OK);
+    EXPECT(gr_observe_a2(sim, &x), GR_ERR_INVALID_ARGUMENT);
+    KEEPS_MESSAGE(gr_simulation_destroy(sim));
+    KEEPS_MESSAGE(gr_scene_destroy(scene));
+    vel[0] = 0.0;
+    EXPECT(gr_scene_new_given(1, pos, vel, &scene), GR_OK);
+    EXPECT(gr_scene_set_diameter(scene, 0.1), GR_OK);
+    EXPECT(gr_simulation_new(scene, &sim), GR_OK);
+    EXPECT(gr_observe_tau(sim, GR_TAU_CURRENT_ENERGY, &x), GR_ERR_INVALID_ARGUMENT);
+    KEEPS_MESSAGE(gr_simulation_destroy(sim));
+    KEEPS_MESSAGE(gr_scene_destroy(scene));
+}
+
 int main(void) {
     versions_and_messages();
     scene_builder();
@@ -781,6 +850,7 @@ int main(void) {
     checkpoints();
     collapse();
     observables();
+    hardening();
     printf("bad_input: %d passed, %d failed\n", passed, failed);
     return failed == 0 ? 0 : 1;
 }

@@ -82,3 +82,55 @@ pub fn bidisperse(n: usize, sigma: f64) -> granular::Sizes {
         .collect();
     granular::Sizes::PerDisk { diameters, masses }
 }
+
+/// Advances `s` until `collisions` more collisions have happened (or another
+/// outcome ends it, or `budget` events are spent: `BudgetExhausted`), one event at
+/// a time, and after every `every`-th event checks the whole configuration: no pair
+/// closer than contact (1 − 1e-9), every position and velocity finite. A lost
+/// collision lets two disks pass through each other and separate again, so a check
+/// at the end alone would miss it; the pair overlaps for about the mean free time,
+/// during which the gas processes of order N events (docs/validation.md, "No
+/// overlap, every event").
+#[allow(dead_code)]
+pub fn advance_checked(
+    s: &mut Simulation,
+    collisions: u64,
+    budget: u64,
+    every: u64,
+) -> granular::Outcome {
+    let target = s.collisions() + collisions;
+    let mono = s.diameters().iter().all(|&d| d == s.diameters()[0]);
+    for event in 1..=budget {
+        if s.collisions() >= target {
+            return granular::Outcome::Reached;
+        }
+        let step = s.step();
+        if event % every == 0 || step.outcome != granular::Outcome::Reached {
+            let ratio = if mono {
+                closest_pair_ratio_cells(s)
+            } else {
+                closest_pair_ratio(s)
+            };
+            assert!(
+                ratio >= 1.0 - 1e-9,
+                "after event {event} ({:?}) at t = {}: closest pair at {ratio} contact distances",
+                step.event,
+                s.time()
+            );
+            for (i, (p, v)) in s.positions().iter().zip(s.velocities()).enumerate() {
+                assert!(
+                    p.iter().chain(v.iter()).all(|x| x.is_finite()),
+                    "after event {event}: disk {i} not finite"
+                );
+            }
+        }
+        if step.outcome != granular::Outcome::Reached {
+            return step.outcome;
+        }
+    }
+    if s.collisions() >= target {
+        granular::Outcome::Reached
+    } else {
+        granular::Outcome::BudgetExhausted
+    }
+}

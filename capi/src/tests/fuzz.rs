@@ -64,7 +64,8 @@ fn checkpoints() -> Vec<Vec<u8>> {
         .iter()
         .map(|s| {
             let mut sim = Simulation::new(s).unwrap();
-            sim.advance_collisions(500);
+            // (N = 1 cannot collide: that scene ends NoCollisions at once.)
+            let _ = sim.advance_collisions(500);
             sim.checkpoint()
         })
         .collect()
@@ -162,9 +163,9 @@ fn restore_never_panics_and_never_accepts_corrupt_bytes() {
         .seed(3)
         .restitution(Restitution::MomentumExchange(0.9));
     let mut sim = Simulation::new(&scene).unwrap();
-    sim.advance_collisions(300);
+    assert_eq!(sim.advance_collisions(300), granular_core::Outcome::Reached);
     let early = sim.checkpoint();
-    sim.advance_collisions(300);
+    assert_eq!(sim.advance_collisions(300), granular_core::Outcome::Reached);
     let late = sim.checkpoint();
     assert_eq!(early.len(), late.len());
     for cut in [110, early.len() / 2, early.len() - 8] {

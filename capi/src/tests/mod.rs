@@ -10,6 +10,8 @@ mod support;
 mod boundary;
 // Checkpoint restore fed corrupt bytes.
 mod fuzz;
+// Host-supplied sizes, silent panics, size queries, messages kept by destroys.
+mod hardening;
 // The observables against `granular::observe`.
 mod observe;
 // Statuses, messages, buffers, and the Rust API's bits for every way to build a scene.

@@ -200,7 +200,7 @@ fn a_lattice_scene_gives_the_rust_apis_bits() {
     let mut r = Simulation::new(&rust).unwrap();
     assert_eq!(sim.hash(), r.state_hash());
     ok(unsafe { gr_advance_collisions(sim.0, 5000) });
-    r.advance_collisions(5000);
+    assert_eq!(r.advance_collisions(5000), granular_core::Outcome::Reached);
     assert_eq!(sim.hash(), r.state_hash());
     assert_eq!(sim.read(gr_positions), flat(&r.positions()));
     assert_eq!(sim.read(gr_velocities), flat(&r.velocities()));
@@ -294,6 +294,7 @@ fn a_given_scene_and_advance_to_give_the_rust_apis_bits() {
             Some(Event::CellCrossing { disk }) => (GR_EVENT_CELL_CROSSING, disk, GR_NO_DISK),
             Some(Event::Invalidated { disk }) => (GR_EVENT_INVALIDATED, disk, GR_NO_DISK),
             None => (GR_EVENT_NONE, GR_NO_DISK, GR_NO_DISK),
+            Some(other) => panic!("an event kind the ABI does not map: {other:?}"),
         };
         assert_eq!((kind, a, b), want);
     }
@@ -324,7 +325,7 @@ fn scene_from_simulation_reproduces_the_state() {
 #[test]
 fn checkpoints_cross_between_the_abi_and_the_rust_api() {
     let mut r = Simulation::new(&Scene::lattice(100, 0.25).seed(2).thermalise(1.0)).unwrap();
-    r.advance_collisions(1000);
+    assert_eq!(r.advance_collisions(1000), granular_core::Outcome::Reached);
     let bytes = r.checkpoint();
     let mut p = null_mut();
     ok(unsafe { gr_restore(bytes.as_ptr(), bytes.len(), &mut p) });
@@ -405,7 +406,7 @@ fn the_precision_of_the_state_is_chosen_and_reported_over_the_abi() {
         ok(unsafe { gr_precision(sim.0, &mut got) });
         assert_eq!(got, code);
         ok(unsafe { gr_advance_collisions(sim.0, 2000) });
-        r.advance_collisions(2000);
+        assert_eq!(r.advance_collisions(2000), granular_core::Outcome::Reached);
         assert_eq!(sim.hash(), r.state_hash(), "{p:?}");
     }
     let mut s = null_mut();

@@ -1,0 +1,294 @@
+//! What a hostile or careless host can pass: sizes that would exhaust memory, panics
+//! that must stay silent, size queries that must not serialise, destroy calls that
+//! must keep the message. Each test fails without the mend it names.
+
+use super::support::{message, ok};
+use crate::*;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::ptr::null_mut;
+
+/// Counts the bytes this thread allocates, so a test can show that a call
+/// allocates nothing large (other tests' threads do not disturb the count).
+struct Counting;
+thread_local! {
+    static ALLOCATED: Cell<usize> = const { Cell::new(0) };
+}
+// SAFETY: forwards to the system allocator; the counter is a const thread-local
+// that needs no allocation.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        let _ = ALLOCATED.try_with(|a| a.set(a.get() + l.size()));
+        // SAFETY: per GlobalAlloc's contract.
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        // SAFETY: per GlobalAlloc's contract.
+        unsafe { System.dealloc(p, l) }
+    }
+}
+#[global_allocator]
+static COUNTING: Counting = Counting;
+
+fn allocated() -> usize {
+    ALLOCATED.with(|a| a.get())
+}
+
+struct Sim(*mut GrSimulation);
+impl Drop for Sim {
+    fn drop(&mut self) {
+        // SAFETY: a live handle, released once.
+        unsafe { gr_simulation_destroy(self.0) };
+    }
+}
+
+fn sim(n: usize) -> Sim {
+    let mut scene = null_mut();
+    // SAFETY: `scene` and `sim` are writable out-parameters; handles are live.
+    unsafe {
+        ok(gr_scene_new_lattice(n, 0.25, &mut scene));
+        ok(gr_scene_set_thermalise(scene, 1.0));
+        let mut sim = null_mut();
+        ok(gr_simulation_new(scene, &mut sim));
+        ok(gr_scene_destroy(scene));
+        Sim(sim)
+    }
+}
+
+/// An invalid-argument status whose message names `name`, in a short form.
+fn refused(st: i32, name: &str) {
+    let m = message();
+    assert_eq!(st, GR_ERR_INVALID_ARGUMENT, "status {st}: {m}");
+    assert!(m.contains(name), "message does not name `{name}`: {m}");
+    assert!(m.len() < 240, "message too long: {m}");
+    let longest_digits = m
+        .split(|c: char| !c.is_ascii_digit())
+        .map(str::len)
+        .max()
+        .unwrap_or(0);
+    assert!(longest_digits <= 20, "a number printed in full: {m}");
+}
+
+#[test]
+fn host_sizes_beyond_their_limits_are_refused_not_aborts() {
+    let s = sim(400);
+    let (mut w, mut out) = (0usize, 0u64);
+    let mut buf = vec![0.0f64; 16];
+    let mut counts = vec![0u64; 16];
+    for bins in [1usize << 32, usize::MAX, GR_MAX_BINS + 1] {
+        // SAFETY: live handle; NULL/0 is the size query; out-parameters writable.
+        unsafe {
+            refused(
+                gr_observe_radial_distribution(s.0, 0.0, 0.01, bins, null_mut(), 0, &mut w),
+                "bins",
+            );
+            refused(
+                gr_observe_radial_distribution(s.0, 0.0, 0.01, bins, buf.as_mut_ptr(), 16, &mut w),
+                "bins",
+            );
+            refused(
+                gr_observe_speed_histogram(s.0, 5.0, bins, null_mut(), 0, &mut w, &mut out),
+                "bins",
+            );
+            refused(
+                gr_observe_speed_histogram(
+                    s.0,
+                    5.0,
+                    bins,
+                    counts.as_mut_ptr(),
+                    16,
+                    &mut w,
+                    &mut out,
+                ),
+                "bins",
+            );
+        }
+    }
+    let sb = [0.5 * (0.25f64 / 400.0).sqrt()];
+    let (mut p, mut e) = ([0.0f64], [0.0f64]);
+    for bullets in [1u64 << 31, u64::MAX, GR_MIN_BULLET_LIMIT + 1] {
+        // SAFETY: live handle; one bullet size; outputs of one double each.
+        refused(
+            unsafe {
+                gr_observe_anti_percolation_mc(
+                    s.0,
+                    sb.as_ptr(),
+                    1,
+                    bullets,
+                    7,
+                    p.as_mut_ptr(),
+                    e.as_mut_ptr(),
+                )
+            },
+            "bullets",
+        );
+    }
+    for k_max in [1e300, f64::MAX, 1e7] {
+        // SAFETY: live handle; size query.
+        refused(
+            unsafe { gr_observe_structure_factor(s.0, k_max, null_mut(), 0, &mut w) },
+            "k_max",
+        );
+    }
+    let mut c = null_mut();
+    // SAFETY: live handle; writable out-parameter; the clusters handle is released.
+    unsafe {
+        ok(gr_clusters_new(s.0, GR_DEFAULT_GAP, &mut c));
+        for order in [0, u32::MAX, GR_MAX_MOMENT_ORDER + 1] {
+            refused(
+                gr_clusters_moments(c, order, null_mut(), 0, &mut w),
+                "max_order",
+            );
+        }
+        ok(gr_clusters_moments(
+            c,
+            GR_MAX_MOMENT_ORDER,
+            null_mut(),
+            0,
+            &mut w,
+        ));
+        assert_eq!(w, GR_MAX_MOMENT_ORDER as usize);
+        gr_clusters_destroy(c);
+    }
+    // At the limits the calls work.
+    // SAFETY: as above.
+    unsafe {
+        ok(gr_observe_radial_distribution(
+            s.0,
+            0.0,
+            0.01,
+            GR_MAX_BINS,
+            null_mut(),
+            0,
+            &mut w,
+        ));
+        assert_eq!(w, GR_MAX_BINS);
+    }
+}
+
+#[test]
+fn a_radial_distribution_size_query_computes_nothing() {
+    let s = sim(20_000);
+    let mut w = 0usize;
+    let before = allocated();
+    // SAFETY: live handle; size query.
+    ok(unsafe { gr_observe_radial_distribution(s.0, 0.0, 0.01, 1000, null_mut(), 0, &mut w) });
+    assert_eq!(w, 1000);
+    // The metric itself would build a cell list over 20000 disks (> 100 kB).
+    assert!(
+        allocated() - before < 16_384,
+        "{} bytes",
+        allocated() - before
+    );
+    // A size query validates all the same.
+    // SAFETY: as above.
+    refused(
+        unsafe { gr_observe_radial_distribution(s.0, 0.0, 0.9, 1000, null_mut(), 0, &mut w) },
+        "r_max",
+    );
+}
+
+#[test]
+fn a_checkpoint_size_query_serialises_nothing() {
+    let s = sim(20_000);
+    let mut w = 0usize;
+    let before = allocated();
+    // SAFETY: live handle; size query.
+    ok(unsafe { gr_checkpoint(s.0, null_mut(), 0, &mut w) });
+    let spent = allocated() - before;
+    assert!(w > 20_000 * 60, "{w}");
+    assert!(
+        spent < 4096,
+        "the size query allocated {spent} bytes for a {w}-byte checkpoint"
+    );
+    let mut bytes = vec![0u8; w];
+    let mut w2 = 0usize;
+    // SAFETY: live handle; `w` writable bytes.
+    ok(unsafe { gr_checkpoint(s.0, bytes.as_mut_ptr(), w, &mut w2) });
+    assert_eq!(w2, w);
+}
+
+#[test]
+fn an_unbounded_thermalisation_is_refused() {
+    let mut scene = null_mut();
+    // SAFETY: writable out-parameter; the scene is released.
+    unsafe {
+        ok(gr_scene_new_lattice(100, 0.25, &mut scene));
+        for t in [1e300, f64::MAX, GR_MAX_THERMALISE * 1.5] {
+            refused(gr_scene_set_thermalise(scene, t), "per_particle");
+        }
+        ok(gr_scene_set_thermalise(scene, GR_MAX_THERMALISE));
+        gr_scene_destroy(scene);
+    }
+}
+
+#[test]
+fn destroy_calls_keep_the_last_error_message() {
+    let s = sim(16);
+    let (mut scene, mut w) = (null_mut(), 0usize);
+    // SAFETY: live handles, each released once; writable out-parameters.
+    let failed = unsafe {
+        ok(gr_scene_new_lattice(16, 0.2, &mut scene));
+        refused(
+            gr_observe_radial_distribution(s.0, 0.0, 0.01, 0, null_mut(), 0, &mut w),
+            "bins",
+        );
+        let failed = message();
+        assert_eq!(gr_scene_destroy(scene), GR_OK);
+        assert_eq!(gr_clusters_destroy(null_mut()), GR_OK);
+        assert_eq!(gr_simulation_destroy(null_mut()), GR_OK);
+        failed
+    };
+    assert_eq!(message(), failed);
+    drop(s); // destroys a live simulation
+    assert_eq!(message(), failed);
+}
+
+/// A panic inside an entry point must not print to the host's stderr: this test
+/// runs itself in a child process, where it makes an entry point panic, and reads
+/// the child's stderr.
+#[test]
+fn panics_inside_entry_points_print_nothing() {
+    if std::env::var_os("GRANULAR_PANIC_CHILD").is_some() {
+        let st = crate::guard::guard(|| -> Result<(), crate::error::Report> {
+            panic!("a planted panic")
+        });
+        assert_eq!(st, GR_ERR_INTERNAL);
+        assert!(message().contains("a planted panic"));
+        println!("child done");
+        return;
+    }
+    let exe = std::env::current_exe().unwrap();
+    let out = std::process::Command::new(exe)
+        .args([
+            "--exact",
+            "tests::hardening::panics_inside_entry_points_print_nothing",
+            "--nocapture",
+            "--test-threads=1",
+        ])
+        .env("GRANULAR_PANIC_CHILD", "1")
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "child failed: {stdout}\n{stderr}");
+    assert!(
+        stdout.contains("child done"),
+        "the child did not run: {stdout}"
+    );
+    assert!(
+        !stderr.contains("panicked") && !stderr.contains("a planted panic"),
+        "a caught panic reached stderr: {stderr}"
+    );
+}
+
+#[test]
+fn the_header_limits_are_the_core_limits() {
+    use granular_core::observe;
+    assert_eq!(GR_MAX_BINS, observe::MAX_BINS);
+    assert_eq!(GR_MAX_WAVE_VECTORS, observe::MAX_WAVE_VECTORS);
+    assert_eq!(GR_MAX_MOMENT_ORDER, observe::MAX_MOMENT_ORDER);
+    assert_eq!(GR_MIN_BULLET_LIMIT as usize, observe::item_limit(0));
+    assert_eq!(GR_MAX_THERMALISE, granular_core::MAX_THERMALISE);
+}
