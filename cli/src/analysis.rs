@@ -104,9 +104,21 @@ pub fn analyse(
     if let Some(ap) = &o.anti_percolation {
         let sigma = plan.sigma;
         let sizes: Vec<f64> = ap.sizes.iter().map(|s| s * sigma).collect();
+        // An independent bullet set for each size (seed = the size's index): the
+        // estimates' errors are independent, not one shared fluctuation.
         let mc = match ap.monte_carlo {
             Some(bullets) => Some(
-                observe::anti_percolation_mc(&disks, &sizes, MonteCarlo { bullets, seed: 0 })
+                sizes
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &size)| {
+                        let mc = MonteCarlo {
+                            bullets,
+                            seed: k as u64,
+                        };
+                        observe::anti_percolation_mc(&disks, &[size], mc).map(|m| m[0])
+                    })
+                    .collect::<Result<Vec<McEstimate>, _>>()
                     .map_err(|e| format!("anti-percolation (Monte Carlo): {e}"))?,
             ),
             None => None,

@@ -12,7 +12,8 @@ use crate::picture::Image;
 use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 
-fn palette() -> Vec<[u8; 3]> {
+/// The 256 colours of the animation (and of the reduced pictures in docs/).
+pub fn palette() -> Vec<[u8; 3]> {
     let mut p = Vec::with_capacity(256);
     for k in 0..128 {
         p.push(viridis(k as f64 / 127.0));
@@ -32,7 +33,7 @@ fn palette() -> Vec<[u8; 3]> {
 }
 
 /// Nearest palette entry for every 5-bit-per-channel colour.
-fn lookup(palette: &[[u8; 3]]) -> Vec<u8> {
+pub fn lookup(palette: &[[u8; 3]]) -> Vec<u8> {
     let mut table = vec![0u8; 1 << 15];
     for (key, slot) in table.iter_mut().enumerate() {
         let c = [(key >> 10) & 31, (key >> 5) & 31, key & 31].map(|v| (v * 255 / 31) as i32);
@@ -46,6 +47,17 @@ fn lookup(palette: &[[u8; 3]]) -> Vec<u8> {
         *slot = best.1;
     }
     table
+}
+
+/// Palette indices of RGB pixels through a [`lookup`] table.
+pub fn indexed(table: &[u8], rgb: &[u8]) -> Vec<u8> {
+    rgb.chunks_exact(3)
+        .map(|c| {
+            let key =
+                ((c[0] as usize >> 3) << 10) | ((c[1] as usize >> 3) << 5) | (c[2] as usize >> 3);
+            table[key]
+        })
+        .collect()
 }
 
 pub struct Animation {
@@ -90,17 +102,7 @@ impl Animation {
                 .map_err(|e| self.err(e))?;
             self.encoder = Some((enc, img.width, img.height));
         }
-        let table = &self.table;
-        let indices: Vec<u8> = img
-            .rgb
-            .chunks_exact(3)
-            .map(|c| {
-                let key = ((c[0] as usize >> 3) << 10)
-                    | ((c[1] as usize >> 3) << 5)
-                    | (c[2] as usize >> 3);
-                table[key]
-            })
-            .collect();
+        let indices = indexed(&self.table, &img.rgb);
         let delay = self.delay;
         let (enc, w, h) = self.encoder.as_mut().expect("created above");
         if (img.width, img.height) != (*w, *h) {

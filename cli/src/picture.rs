@@ -19,16 +19,58 @@ pub struct Image {
     pub rgb: Vec<u8>,
 }
 
+/// The reduced density of hexagonal close packing, 2/√3: the most a local ρ* can
+/// reach, the top of the density colour bar.
+pub const CLOSE_PACKING: f64 = 1.154_700_538_379_251_5;
+
+/// The colour bar: the value range, the label (one or two lines) and the ticks
+/// with their text.
+#[derive(Clone, Debug)]
+pub struct Bar {
+    pub scale: Scale,
+    pub label: &'static [&'static str],
+    pub ticks: Vec<(f64, String)>,
+}
+
+impl Bar {
+    /// Local reduced density from 0 to hexagonal close packing.
+    pub fn density() -> Bar {
+        let mut ticks: Vec<(f64, String)> = [0.0, 0.25, 0.5, 0.75, 1.0]
+            .iter()
+            .map(|&v| (v, crate::plot::chart::tick(v)))
+            .collect();
+        ticks.push((CLOSE_PACKING, "2/√3".into()));
+        Bar {
+            scale: Scale {
+                lo: 0.0,
+                hi: CLOSE_PACKING,
+            },
+            label: &["local ρ*", "within 4σ"],
+            ticks,
+        }
+    }
+
+    /// Speed over the rms speed, from 0 to 2.5.
+    pub fn speed() -> Bar {
+        Bar {
+            scale: Scale { lo: 0.0, hi: 2.5 },
+            label: &["|v| / v_rms"],
+            ticks: (0..=5)
+                .map(|k| (0.5 * k as f64, crate::plot::chart::tick(0.5 * k as f64)))
+                .collect(),
+        }
+    }
+}
+
 /// What to draw.
 pub struct Scene<'a> {
     pub positions: &'a [[f64; 2]],
     pub diameters: &'a [f64],
     pub box_size: [f64; 2],
-    /// One value per disk, mapped through `scale`.
+    /// One value per disk, mapped through the bar's scale.
     pub values: &'a [f64],
-    pub scale: Scale,
+    pub bar: &'a Bar,
     pub title: &'a str,
-    pub bar_label: &'a str,
 }
 
 /// Accumulates disk coverage and colour per pixel, then composites on white.
@@ -40,7 +82,7 @@ fn rasterise(s: &Scene, w: usize, h: usize) -> Vec<u8> {
     let mut touched: Vec<(usize, f32)> = Vec::with_capacity(64);
     for (i, p) in s.positions.iter().enumerate() {
         let r = 0.5 * s.diameters[i] * sx;
-        let c = s.scale.colour(s.values[i]).map(|v| v as f32);
+        let c = s.bar.scale.colour(s.values[i]).map(|v| v as f32);
         // Pixel coordinates with y up, as in the paper's pictures.
         let cx = p[0] * sx;
         let cy = h as f64 - p[1] * sy;
@@ -120,7 +162,8 @@ pub fn render(s: &Scene, pixels: u32) -> Result<Image, String> {
     let w = pixels as usize;
     let h = ((pixels as f64 * s.box_size[1] / s.box_size[0]).round() as usize).max(16);
     let font = (pixels as f64 / 40.0).clamp(12.0, 30.0);
-    let header = (2.2 * font).round() as usize;
+    // Room for the title and for a two-line colour-bar label above the bar.
+    let header = (2.7 * font).round() as usize;
     let margin = (0.8 * font).round() as usize;
     let bar_w = (4.5 * font).round() as usize;
     let width = margin + w + margin + bar_w + margin;
@@ -132,9 +175,10 @@ pub fn render(s: &Scene, pixels: u32) -> Result<Image, String> {
     let bar_x = margin + w + margin;
     let bar_wide = (font * 1.1).round() as usize;
     let (bar_top, bar_h) = (header, h);
+    let scale = s.bar.scale;
     for y in 0..bar_h {
-        let v = s.scale.hi - (s.scale.hi - s.scale.lo) * y as f64 / (bar_h - 1).max(1) as f64;
-        let c = s.scale.colour(v);
+        let v = scale.hi - (scale.hi - scale.lo) * y as f64 / (bar_h - 1).max(1) as f64;
+        let c = scale.colour(v);
         for x in 0..bar_wide {
             let k = 3 * ((bar_top + y) * width + bar_x + x);
             rgb[k..k + 3].copy_from_slice(&c);
@@ -168,9 +212,9 @@ pub fn render(s: &Scene, pixels: u32) -> Result<Image, String> {
         ))
         .map_err(err)?;
         let small = 0.8 * font;
-        for k in 0..=4 {
-            let v = s.scale.lo + (s.scale.hi - s.scale.lo) * k as f64 / 4.0;
-            let y = bar_top as f64 + bar_h as f64 * (1.0 - k as f64 / 4.0);
+        for (v, label) in &s.bar.ticks {
+            let f = (v - scale.lo) / (scale.hi - scale.lo);
+            let y = bar_top as f64 + bar_h as f64 * (1.0 - f);
             let yi = y.round() as i32;
             root.draw(&PathElement::new(
                 vec![
@@ -181,21 +225,24 @@ pub fn render(s: &Scene, pixels: u32) -> Result<Image, String> {
             ))
             .map_err(err)?;
             root.draw(&Text::new(
-                crate::plot::chart::tick(v),
+                label.clone(),
                 ((bar_x + bar_wide) as i32 + 6 + (0.25 * font) as i32, yi),
                 text(small).pos(Pos::new(HPos::Left, VPos::Center)),
             ))
             .map_err(err)?;
         }
-        root.draw(&Text::new(
-            s.bar_label.to_string(),
-            (
-                (bar_x + bar_wide / 2) as i32,
-                (header / 2) as i32 + (0.35 * font) as i32,
-            ),
-            text(small).pos(Pos::new(HPos::Center, VPos::Center)),
-        ))
-        .map_err(err)?;
+        // The label above the bar, its last line just above the bar's top.
+        let lines = s.bar.label.len();
+        for (k, line) in s.bar.label.iter().enumerate() {
+            let from_bottom = (lines - 1 - k) as f64;
+            let y = header as f64 - 0.6 * font - from_bottom * 1.1 * small;
+            root.draw(&Text::new(
+                line.to_string(),
+                ((bar_x + bar_wide / 2) as i32, y.round() as i32),
+                text(small).pos(Pos::new(HPos::Center, VPos::Bottom)),
+            ))
+            .map_err(err)?;
+        }
         root.present().map_err(err)?;
     }
     Ok(Image {
@@ -203,4 +250,40 @@ pub fn render(s: &Scene, pixels: u32) -> Result<Image, String> {
         height: height as u32,
         rgb,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The density bar reaches close packing, so a close-packed core (ρ* ≈ 1.15)
+    /// and ρ* = 1 get different colours; the label is spelled out.
+    #[test]
+    fn the_density_bar_reaches_close_packing() {
+        let bar = Bar::density();
+        assert!(bar.scale.hi >= 2.0 / 3f64.sqrt() - 1e-12);
+        assert!(bar.scale.hi < 1.16);
+        assert_ne!(bar.scale.colour(1.0), bar.scale.colour(CLOSE_PACKING));
+        assert_eq!(bar.label, ["local ρ*", "within 4σ"]);
+        let top = bar.ticks.last().unwrap();
+        assert_eq!((top.0, top.1.as_str()), (CLOSE_PACKING, "2/√3"));
+        // The drawn bar's top row has the colour of close packing.
+        let img = render(
+            &Scene {
+                positions: &[[0.5, 0.5]],
+                diameters: &[0.1],
+                box_size: [1.0, 1.0],
+                values: &[1.0],
+                bar: &bar,
+                title: "t",
+            },
+            200,
+        )
+        .unwrap();
+        let font = (200.0f64 / 40.0).clamp(12.0, 30.0);
+        let (header, margin) = ((2.7 * font).round() as usize, (0.8 * font).round() as usize);
+        let x = margin + 200 + margin + 2;
+        let k = 3 * (header * img.width as usize + x);
+        assert_eq!(img.rgb[k..k + 3], bar.scale.colour(CLOSE_PACKING));
+    }
 }

@@ -5,7 +5,6 @@
 
 use crate::analysis::{self, ClusterStats, Scalars};
 use crate::animation::Animation;
-use crate::colour::Scale;
 use crate::output::xyz;
 use crate::picture;
 use crate::plan::Plan;
@@ -18,7 +17,6 @@ use granular::{Restitution, SceneError, Simulation};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// Per-disk colour values and their scale and label.
 /// The configuration drawn to scale, coloured as asked (pictures and frames alike).
 fn draw(
     snap: &Snapshot,
@@ -26,34 +24,27 @@ fn draw(
     title: &str,
     pixels: u32,
 ) -> Result<picture::Image, String> {
-    let (values, scale, label) = colouring(snap, colour)?;
+    let (values, bar) = colouring(snap, colour)?;
     picture::render(
         &picture::Scene {
             positions: &snap.positions,
             diameters: &snap.diameters,
             box_size: snap.box_size,
             values: &values,
-            scale,
+            bar: &bar,
             title,
-            bar_label: label,
         },
         pixels,
     )
 }
 
-fn colouring(snap: &Snapshot, colour: Colour) -> Result<(Vec<f64>, Scale, &'static str), String> {
+/// Per-disk colour values and their colour bar. The fixed scales keep pictures
+/// and frames comparable; the density's reaches close packing, 2/√3, so that
+/// cluster cores do not saturate.
+fn colouring(snap: &Snapshot, colour: Colour) -> Result<(Vec<f64>, picture::Bar), String> {
     Ok(match colour {
-        // Close-packed clusters reach ρ* ≈ 1; the fixed scale keeps frames comparable.
-        Colour::Density => (
-            analysis::local_density(snap)?,
-            Scale { lo: 0.0, hi: 1.0 },
-            "ρ* (4σ)",
-        ),
-        Colour::Speed => (
-            analysis::relative_speed(snap),
-            Scale { lo: 0.0, hi: 2.5 },
-            "|v|/v_rms",
-        ),
+        Colour::Density => (analysis::local_density(snap)?, picture::Bar::density()),
+        Colour::Speed => (analysis::relative_speed(snap), picture::Bar::speed()),
     })
 }
 
@@ -150,8 +141,13 @@ impl Looker<'_> {
     }
 }
 
+/// Points of a Fig. 1 curve before the end of its first chunk, at most.
+pub const EARLY_POINTS: u32 = 8;
+
 /// Runs one Fig. 1 curve from the thermalised `start`: N_col(t) in `points`
-/// chunks until its collision count or time limit, or an inelastic collapse. The
+/// chunks (and up to [`EARLY_POINTS`] points halving the first chunk: at chunk/2,
+/// chunk/4, … down to 100 collisions) until its collision count or time limit, or
+/// an inelastic collapse. The
 /// time limit is met exactly: the chunk that would pass it is redone from a copy
 /// with `advance_to` (chunking never changes the trajectory, so every point before
 /// the limit is the same as without the limit).
@@ -181,6 +177,16 @@ fn curve(
         rate: None,
     }];
     let mut collapse = None;
+    // Points at chunk/2, chunk/4, … (down to 100 collisions) before the first
+    // chunk's end, so that a run that stops early still has a curve on Fig. 1's
+    // logarithmic panel.
+    let early: Vec<u64> = (1..=EARLY_POINTS)
+        .map(|k| chunk >> k)
+        .take_while(|&e| e >= 100)
+        .collect::<Vec<_>>()
+        .into_iter()
+        .rev()
+        .collect();
     // The time the previous chunk took: a copy is kept before a chunk that may
     // reach the limit (twice the previous chunk's time from it, and the first).
     let mut last_dt: Option<f64> = None;
@@ -192,7 +198,13 @@ fn curve(
         if sim.time() >= c.time {
             break End::Time;
         }
-        let step = chunk.min(c.collisions - done);
+        // The next point: an early one, else the next multiple of the chunk.
+        let next = early
+            .iter()
+            .copied()
+            .find(|&e| e > done)
+            .unwrap_or((done / chunk + 1) * chunk);
+        let step = next.min(c.collisions) - done;
         let events = sampling::budget(plan.max_events_per_collision, step);
         let near = last_dt.is_none_or(|dt| sim.time() + 2.0 * dt >= c.time);
         let before = near.then(|| sim.clone());

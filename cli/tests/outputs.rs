@@ -256,9 +256,12 @@ fn time_limits_are_met_exactly() {
         assert_eq!(*times.last().unwrap(), 0.83, "r_M = {law}");
         assert!(times.iter().all(|&x| x <= 0.83), "r_M = {law}: {times:?}");
         assert!(curve.len() > 10, "r_M = {law}: {} points", curve.len());
-        // Every point before the limit is on the chunk grid (200 collisions).
-        for r in &curve[..curve.len() - 1] {
-            assert_eq!(r[n].parse::<u64>().unwrap() % 200, 0, "{r:?}");
+        // Every point before the limit is on the chunk grid (200 collisions), or
+        // the early point at half a chunk.
+        let counts: Vec<u64> = curve.iter().map(|r| r[n].parse().unwrap()).collect();
+        assert_eq!(counts[..3], [0, 100, 200], "r_M = {law}");
+        for &c in &counts[2..counts.len() - 1] {
+            assert_eq!(c % 200, 0, "r_M = {law}: {counts:?}");
         }
     }
     assert!(report.contains("reached its time limit"), "{report}");

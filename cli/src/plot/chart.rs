@@ -6,6 +6,7 @@ use super::{init_fonts, save_png, FONT};
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 
 /// Distinct colours (Tableau 10), readable on white.
@@ -27,7 +28,12 @@ pub enum Style {
     Line,
     /// Line with a marker at every point.
     LineMarkers,
+    /// Filled circles.
     Markers,
+    /// Hollow circles (e.g. points at a floor of the method).
+    Open,
+    /// Large diagonal crosses (e.g. where a run stopped).
+    Cross,
     Dashed,
 }
 
@@ -78,6 +84,10 @@ pub enum Legend {
     UpperRight,
     LowerLeft,
     LowerRight,
+    /// In a column to the right of the plot, over no data.
+    Outside,
+    /// None drawn (e.g. a panel beside another that carries the legend).
+    Hidden,
 }
 
 #[derive(Clone, Debug)]
@@ -230,6 +240,50 @@ fn data_range(p: &Panel, x: bool) -> (f64, f64) {
 
 type DrawResult = Result<(), String>;
 
+/// Superscript digits and minus sign for powers of ten.
+fn superscript(e: i32) -> String {
+    e.to_string()
+        .chars()
+        .map(|c| match c {
+            '-' => '⁻',
+            '0' => '⁰',
+            '1' => '¹',
+            '2' => '²',
+            '3' => '³',
+            '4' => '⁴',
+            '5' => '⁵',
+            '6' => '⁶',
+            '7' => '⁷',
+            '8' => '⁸',
+            _ => '⁹',
+        })
+        .collect()
+}
+
+/// A log-axis tick label: the whole axis in one format, plain numbers ("0.2", "1",
+/// "50") where every label of the axis is plain anyway (between 0.01 and 10⁴),
+/// powers of ten ("10⁻³", "2·10⁻³") otherwise.
+pub fn log_tick(v: f64, lo: f64, hi: f64) -> String {
+    let plain = lo >= 0.01 * (1.0 - 1e-9) && hi <= 1e4 * (1.0 + 1e-9);
+    if plain || v <= 0.0 {
+        return tick(v);
+    }
+    let e = v.log10().floor() as i32;
+    let m = v / 10f64.powi(e);
+    // Rounding may leave the mantissa just below 10 or 1.
+    let (m, e) = if (m - 10.0).abs() < 1e-6 {
+        (1.0, e + 1)
+    } else {
+        (m, e)
+    };
+    let power = format!("10{}", superscript(e));
+    if (m - 1.0).abs() < 1e-6 {
+        power
+    } else {
+        format!("{}·{power}", trim(&format!("{m:.2}")))
+    }
+}
+
 /// Tick labels and how many key points to ask plotters for. A log axis over few
 /// decades gets the classic 1…9 grid with labels at 1, 2 and 5 only (plotters
 /// otherwise labels powers of ten alone, one or two labels for such an axis).
@@ -248,7 +302,7 @@ fn axis_ticks(axis: Axis, lo: f64, hi: f64) -> (impl Fn(&f64) -> String, usize) 
         let m = *v / 10f64.powf(v.log10().floor());
         let keep = [1.0, 2.0, 5.0].iter().any(|&k| (m - k).abs() < 1e-6 * k);
         if !fine || keep {
-            tick(*v)
+            log_tick(*v, lo, hi)
         } else {
             String::new()
         }
@@ -275,8 +329,12 @@ where
     Y::CoordDescType: ValueFormatter<f64>,
 {
     let px = |v: f64| (v * scale).round() as u32;
-    let mut chart = ChartBuilder::on(area)
-        .caption(&p.title, (FONT, px(26.0)))
+    let mut builder = ChartBuilder::on(area);
+    // With the legend outside, the title spans plot and legend (drawn by `render`).
+    if p.legend != Legend::Outside {
+        builder.caption(&p.title, (FONT, px(26.0)));
+    }
+    let mut chart = builder
         .margin(px(14.0))
         .x_label_area_size(px(62.0))
         .y_label_area_size(px(92.0))
@@ -345,8 +403,29 @@ where
             Style::Markers => chart
                 .draw_series(pts.iter().map(|&q| Circle::new(q, r + 1, colour.filled())))
                 .map_err(err)?,
+            Style::Open => chart
+                .draw_series(
+                    pts.iter()
+                        .map(|&q| Circle::new(q, r + 1, colour.stroke_width(px(2.0).max(1)))),
+                )
+                .map_err(err)?,
+            Style::Cross => {
+                // A white halo first, so that the cross reads on top of its curve.
+                chart
+                    .draw_series(
+                        pts.iter()
+                            .map(|&q| Cross::new(q, 2 * r + 2, WHITE.stroke_width(px(7.0)))),
+                    )
+                    .map_err(err)?;
+                chart
+                    .draw_series(
+                        pts.iter()
+                            .map(|&q| Cross::new(q, 2 * r + 1, colour.stroke_width(px(3.5)))),
+                    )
+                    .map_err(err)?
+            }
         };
-        if !s.label.is_empty() {
+        if !s.label.is_empty() && !matches!(p.legend, Legend::Outside | Legend::Hidden) {
             labelled = true;
             let style = s.style;
             let w = px(28.0) as i32;
@@ -355,6 +434,8 @@ where
                 // the unused parts invisible.
                 let on = colour.stroke_width(3);
                 let off = colour.mix(0.0).stroke_width(0);
+                let c = (r + 2) as i32;
+                let mid = w / 2;
                 let (left, right, dot) = match style {
                     Style::Line => (
                         (vec![(0, 0), (w, 0)], on),
@@ -371,15 +452,21 @@ where
                         (vec![(0, 0), (0, 0)], off),
                         Some(r),
                     ),
-                    Style::Markers => (
+                    Style::Markers | Style::Open => (
                         (vec![(0, 0), (0, 0)], off),
                         (vec![(0, 0), (0, 0)], off),
                         Some(r + 1),
                     ),
+                    Style::Cross => (
+                        (vec![(mid - c, -c), (mid + c, c)], on),
+                        (vec![(mid - c, c), (mid + c, -c)], on),
+                        None,
+                    ),
                 };
-                let marker = match dot {
-                    Some(rad) => Circle::new((w / 2, 0), rad, colour.filled()),
-                    None => Circle::new((w / 2, 0), 0, colour.mix(0.0).filled()),
+                let marker = match (dot, style) {
+                    (Some(rad), Style::Open) => Circle::new((mid, 0), rad, colour.stroke_width(2)),
+                    (Some(rad), _) => Circle::new((mid, 0), rad, colour.filled()),
+                    (None, _) => Circle::new((mid, 0), 0, colour.mix(0.0).filled()),
                 };
                 EmptyElement::at((x, y))
                     + PathElement::new(left.0, left.1)
@@ -393,7 +480,9 @@ where
             Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
             Legend::UpperRight => SeriesLabelPosition::UpperRight,
             Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
-            Legend::LowerRight => SeriesLabelPosition::LowerRight,
+            Legend::LowerRight | Legend::Outside | Legend::Hidden => {
+                SeriesLabelPosition::LowerRight
+            }
         };
         chart
             .configure_series_labels()
@@ -409,6 +498,96 @@ where
     Ok(())
 }
 
+/// The legend entries of a panel: its labelled series.
+fn entries(p: &Panel) -> impl Iterator<Item = &Series> {
+    p.series.iter().filter(|s| !s.label.is_empty())
+}
+
+/// The font of legend text at a figure's scale.
+fn legend_font(scale: f64) -> u32 {
+    (18.0 * scale).round() as u32
+}
+
+/// The width of an outside legend column: its longest label, its glyph and
+/// margins, at most 45 % of the panel.
+fn legend_width<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel, scale: f64) -> u32 {
+    let font: TextStyle = (FONT, legend_font(scale)).into();
+    let text = entries(p)
+        .map(|s| {
+            area.estimate_text_size(&s.label, &font)
+                .map_or(0, |(w, _)| w)
+        })
+        .max()
+        .unwrap_or(0);
+    let (w, _) = area.dim_in_pixel();
+    let glyph = (44.0 * scale) as u32;
+    (text + glyph + (24.0 * scale) as u32).min(w * 45 / 100)
+}
+
+/// An outside legend: one line per labelled series (its glyph, then its label),
+/// from the height of the plot's top.
+fn draw_outside_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    p: &Panel,
+    scale: f64,
+) -> DrawResult {
+    let px = |v: f64| (v * scale).round() as i32;
+    let size = legend_font(scale);
+    let style = (FONT, size).into_font().color(&BLACK);
+    let line_h = px(30.0);
+    let (x0, mut y) = (px(4.0), px(24.0));
+    let w = px(28.0);
+    let r = px(4.0).max(2);
+    for s in entries(p) {
+        let c = s.colour;
+        let on = c.stroke_width(px(s.width as f64).max(1) as u32);
+        let mid = x0 + w / 2;
+        match s.style {
+            Style::Line => area
+                .draw(&PathElement::new(vec![(x0, y), (x0 + w, y)], on))
+                .map_err(err)?,
+            Style::Dashed => {
+                for k in 0..3 {
+                    let a = x0 + k * w * 2 / 5;
+                    area.draw(&PathElement::new(vec![(a, y), (a + w / 5, y)], on))
+                        .map_err(err)?;
+                }
+            }
+            Style::LineMarkers => {
+                area.draw(&PathElement::new(vec![(x0, y), (x0 + w, y)], on))
+                    .map_err(err)?;
+                area.draw(&Circle::new((mid, y), r, c.filled()))
+                    .map_err(err)?;
+            }
+            Style::Markers => area
+                .draw(&Circle::new((mid, y), r + 1, c.filled()))
+                .map_err(err)?,
+            Style::Open => area
+                .draw(&Circle::new(
+                    (mid, y),
+                    r + 1,
+                    c.stroke_width(px(2.0).max(1) as u32),
+                ))
+                .map_err(err)?,
+            Style::Cross => area
+                .draw(&Cross::new(
+                    (mid, y),
+                    2 * r + 1,
+                    c.stroke_width(px(3.5) as u32),
+                ))
+                .map_err(err)?,
+        }
+        area.draw(&Text::new(
+            s.label.clone(),
+            (x0 + w + px(10.0), y),
+            style.pos(Pos::new(HPos::Left, VPos::Center)),
+        ))
+        .map_err(err)?;
+        y += line_h;
+    }
+    Ok(())
+}
+
 /// Draws `panels` in a grid of `cols` columns, each `w` × `h` pixels, into a PNG.
 pub fn render(path: &Path, panels: &[Panel], cols: usize, w: u32, h: u32) -> Result<(), String> {
     init_fonts();
@@ -420,7 +599,21 @@ pub fn render(path: &Path, panels: &[Panel], cols: usize, w: u32, h: u32) -> Res
     {
         let root = BitMapBackend::with_buffer(&mut buf, (width, height)).into_drawing_area();
         let areas = root.split_evenly((rows, cols));
-        for (area, p) in areas.iter().zip(panels) {
+        for (whole, p) in areas.iter().zip(panels) {
+            let area = if p.legend == Legend::Outside {
+                let title = (FONT, (26.0 * scale).round() as u32);
+                let top = (8.0 * scale).round() as u32;
+                let body = whole
+                    .margin(top, 0, 0, 0)
+                    .titled(&p.title, title)
+                    .map_err(err)?;
+                let (plot, legend) = body.split_horizontally(w - legend_width(whole, p, scale));
+                draw_outside_legend(&legend, p, scale)?;
+                plot
+            } else {
+                whole.clone()
+            };
+            let area = &area;
             let (x0, x1) = data_range(p, true);
             let (y0, y1) = data_range(p, false);
             match (p.x_axis, p.y_axis) {
@@ -443,7 +636,7 @@ pub fn render(path: &Path, panels: &[Panel], cols: usize, w: u32, h: u32) -> Res
 
 #[cfg(test)]
 mod tests {
-    use super::{tick, Axis, Legend, Panel, Series, Style};
+    use super::{log_tick, tick, Axis, Legend, Panel, Series, Style};
 
     /// The legend goes to the corner with the fewest points, on linear and log axes.
     #[test]
@@ -469,6 +662,28 @@ mod tests {
         assert_eq!(panel(top, Axis::Linear), Legend::LowerRight);
         // No data: the default corner.
         assert_eq!(panel(Vec::new(), Axis::Linear), Legend::UpperRight);
+    }
+
+    /// A log axis labels all its ticks in one format: plain numbers when every
+    /// label is plain, powers of ten otherwise (energy_haff had 1, 0.1, 0.01, 1e-3).
+    #[test]
+    fn log_axes_label_in_one_format() {
+        let energy: Vec<String> = (0..8)
+            .map(|k| log_tick(10f64.powi(-k), 1e-7, 1.0))
+            .collect();
+        assert_eq!(
+            energy,
+            [
+                "10⁰", "10⁻¹", "10⁻²", "10⁻³", "10⁻⁴", "10⁻⁵", "10⁻⁶", "10⁻⁷"
+            ]
+        );
+        assert_eq!(log_tick(2e-3, 1e-7, 1.0), "2·10⁻³");
+        assert_eq!(log_tick(5e7, 1e6, 1e8), "5·10⁷");
+        let plain: Vec<String> = [0.1, 0.2, 1.0, 10.0, 50.0]
+            .iter()
+            .map(|&v| log_tick(v, 0.1, 100.0))
+            .collect();
+        assert_eq!(plain, ["0.1", "0.2", "1", "10", "50"]);
     }
 
     #[test]
