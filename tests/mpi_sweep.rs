@@ -8,8 +8,11 @@
 //! checkpoints without redoing finished runs and writes the same bytes. Bad sweep
 //! files are rejected with the line and key.
 //!
-//! A missing `mpicc` or `mpirun` makes a test print a loud SKIP and pass, unless
-//! `GRANULAR_REQUIRE_HOSTS=1` (set by .ci/run), which makes it fail.
+//! A missing `mpicc` or `mpirun` makes every test print a loud SKIP, unless
+//! `GRANULAR_REQUIRE_HOSTS=1` (set by .ci/run), which makes them fail. So that a
+//! skip is not counted as a pass, this file has its own small test harness
+//! (`harness = false` in Cargo.toml, `main` below): skipped tests are reported as
+//! `ignored, ...: no mpicc` and counted as ignored in the `test result:` line.
 
 #[path = "common/hosts.rs"]
 mod hosts;
@@ -211,7 +214,6 @@ fn reference(m: &Mpi) -> &'static [u8] {
     })
 }
 
-#[test]
 fn one_two_and_three_ranks_write_the_same_csv_and_the_rust_bits() {
     let Some(m) = mpi("mpi_sweep") else { return };
     let want = reference(m);
@@ -271,7 +273,6 @@ fn tallies(file: &Path) -> [u64; 4] {
     sum
 }
 
-#[test]
 fn a_killed_sweep_resumes_from_its_checkpoints_and_writes_the_same_bytes() {
     let Some(m) = mpi("mpi_sweep") else { return };
     let want = reference(m);
@@ -334,7 +335,6 @@ fn a_killed_sweep_resumes_from_its_checkpoints_and_writes_the_same_bytes() {
     );
 }
 
-#[test]
 fn bad_sweep_files_are_rejected_with_the_line_and_key() {
     let Some(m) = mpi("mpi_sweep") else { return };
     let dir = out_dir("bad");
@@ -422,7 +422,6 @@ fn bad_sweep_files_are_rejected_with_the_line_and_key() {
 /// A value only the library can judge (a lattice too dense for its disks) stops the
 /// job before any run starts, with the library's reason, and writes no CSV; the
 /// sample points of a run near 2⁶⁴ collisions are computed without overflow.
-#[test]
 fn scenes_the_library_refuses_stop_the_job_at_start() {
     let Some(m) = mpi("mpi_sweep") else { return };
     let dir = out_dir("refused");
@@ -443,4 +442,152 @@ fn scenes_the_library_refuses_stop_the_job_at_start() {
         "wanted a refusal at start, got {}:\n{err}",
         out.status
     );
+}
+
+// ---- The harness -----------------------------------------------------------------
+
+/// The tests, in the order they are reported.
+const TESTS: [(&str, fn()); 4] = [
+    (
+        "one_two_and_three_ranks_write_the_same_csv_and_the_rust_bits",
+        one_two_and_three_ranks_write_the_same_csv_and_the_rust_bits,
+    ),
+    (
+        "a_killed_sweep_resumes_from_its_checkpoints_and_writes_the_same_bytes",
+        a_killed_sweep_resumes_from_its_checkpoints_and_writes_the_same_bytes,
+    ),
+    (
+        "bad_sweep_files_are_rejected_with_the_line_and_key",
+        bad_sweep_files_are_rejected_with_the_line_and_key,
+    ),
+    (
+        "scenes_the_library_refuses_stop_the_job_at_start",
+        scenes_the_library_refuses_stop_the_job_at_start,
+    ),
+];
+
+/// Why the MPI tests cannot run here, if they cannot: the first missing tool.
+fn unavailable() -> Option<&'static str> {
+    if tool("MPICC", "mpicc").is_none() {
+        return Some("mpicc");
+    }
+    let Some(mpirun) = tool("MPIRUN", "mpirun") else {
+        return Some("mpirun");
+    };
+    let version = Command::new(&mpirun).arg("--version").output();
+    if !version.is_ok_and(|o| String::from_utf8_lossy(&o.stdout).contains("Open MPI")) {
+        return Some("OpenMPI's mpirun");
+    }
+    None
+}
+
+/// The libtest options this harness understands: name filters, `--exact`, `--skip`,
+/// `--list` (with `--format terse`, as nextest asks); the others (`--nocapture`,
+/// `--test-threads N`, `--quiet`, ...) change nothing here.
+struct Options {
+    filters: Vec<String>,
+    skip: Vec<String>,
+    exact: bool,
+    list: bool,
+    terse: bool,
+}
+
+fn options() -> Options {
+    let mut o = Options {
+        filters: Vec::new(),
+        skip: Vec::new(),
+        exact: false,
+        list: false,
+        terse: false,
+    };
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--exact" => o.exact = true,
+            "--list" => o.list = true,
+            "--skip" => o.skip.extend(args.next()),
+            "--format" => o.terse = args.next().as_deref() == Some("terse"),
+            "--test-threads" | "--color" | "--logfile" | "-Z" | "--shuffle-seed" => {
+                args.next();
+            }
+            s if s.starts_with('-') => {}
+            s => o.filters.push(s.to_string()),
+        }
+    }
+    o
+}
+
+impl Options {
+    fn selects(&self, name: &str) -> bool {
+        let hit = |f: &String| {
+            if self.exact {
+                name == f
+            } else {
+                name.contains(f.as_str())
+            }
+        };
+        (self.filters.is_empty() || self.filters.iter().any(hit))
+            && !self.skip.iter().any(|f| name.contains(f.as_str()))
+    }
+}
+
+fn main() {
+    let o = options();
+    let chosen: Vec<(&str, fn())> = TESTS
+        .iter()
+        .copied()
+        .filter(|(n, _)| o.selects(n))
+        .collect();
+    if o.list {
+        for (name, _) in &chosen {
+            println!("{name}: test");
+        }
+        if !o.terse {
+            println!("\n{} tests, 0 benchmarks", chosen.len());
+        }
+        return;
+    }
+    let t0 = std::time::Instant::now();
+    let filtered = TESTS.len() - chosen.len();
+    println!("\nrunning {} tests", chosen.len());
+    let (mut passed, mut failed, mut ignored) = (0, 0, 0);
+    let missing_tool = unavailable();
+    if let (Some(tool), false, false) = (missing_tool, hosts::require_hosts(), chosen.is_empty()) {
+        // Skipped, and counted as such: the loud banner once, `ignored` per test.
+        missing(tool, "mpi_sweep");
+        for (name, _) in &chosen {
+            println!("test {name} ... ignored, skipped: no {tool}");
+            ignored += 1;
+        }
+    } else {
+        // Run in parallel as libtest would; a panic is the test's failure (under
+        // GRANULAR_REQUIRE_HOSTS=1 a missing tool panics in `mpi`).
+        let results: Vec<(&str, bool)> = std::thread::scope(|scope| {
+            let handles: Vec<_> = chosen
+                .iter()
+                .map(|&(name, test)| (name, scope.spawn(test)))
+                .collect();
+            handles
+                .into_iter()
+                .map(|(name, h)| (name, h.join().is_ok()))
+                .collect()
+        });
+        for (name, ok) in results {
+            println!("test {name} ... {}", if ok { "ok" } else { "FAILED" });
+            if ok {
+                passed += 1;
+            } else {
+                failed += 1;
+            }
+        }
+    }
+    println!(
+        "\ntest result: {}. {passed} passed; {failed} failed; {ignored} ignored; 0 measured; \
+         {filtered} filtered out; finished in {:.2}s\n",
+        if failed == 0 { "ok" } else { "FAILED" },
+        t0.elapsed().as_secs_f64()
+    );
+    if failed > 0 {
+        std::process::exit(101);
+    }
 }
