@@ -2,7 +2,8 @@
 //! same bits whatever the optimisation level.
 //!
 //! Both checks run nested cargo commands in one target directory that persists
-//! across test runs (`target/nested`: the outer `cargo test` holds the main one),
+//! across test runs (`target/nested`, or `nested` in `$CARGO_TARGET_DIR`: the outer
+//! `cargo test` holds the main one),
 //! and build only what they need: `cargo check` of the core without `std`, and the
 //! golden-hash program (examples/golden_hash.rs) as a package of its own that
 //! depends on the core alone. As an example of the root package it would also build
@@ -23,8 +24,13 @@ fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// `nested` in the outer build's target directory (`$CARGO_TARGET_DIR` when that is
+/// set, else `target/`).
 fn nested_target() -> PathBuf {
-    root().join("target/nested")
+    match std::env::var_os("CARGO_TARGET_DIR") {
+        Some(dir) => root().join(dir).join("nested"),
+        None => root().join("target/nested"),
+    }
 }
 
 fn exhaustive() -> bool {
