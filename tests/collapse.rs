@@ -29,10 +29,6 @@ fn check_collapse(sim: &Simulation, c: &CollapseInfo) {
     );
     let (a, b) = c.disks;
     assert!(a != b && a < N && b < N, "{c:?}");
-    assert!(
-        c.burst >= EngineOptions::default().collapse_limit as u32,
-        "{c:?}"
-    );
     assert!(c.stall_dt.is_finite() && c.stall_dt > 0.0, "{c:?}");
     // The two disks of the triggering collision are at contact.
     let p = sim.positions();
@@ -52,7 +48,10 @@ fn check_collapse(sim: &Simulation, c: &CollapseInfo) {
 fn dense_r_0_1_gas_reports_collapse_not_budget_exhausted() {
     let mut sim = Simulation::new(&dense(0.1)).unwrap();
     match sim.advance_collisions_bounded(10_000_000, 20_000_000) {
-        Outcome::Collapse(c) => check_collapse(&sim, &c),
+        Outcome::Collapse(c) => {
+            check_collapse(&sim, &c);
+            common::collapse_is_real(&dense(0.1), &sim);
+        }
         other => panic!(
             "expected Collapse, got {other:?} after {} collisions",
             sim.collisions()
@@ -75,7 +74,10 @@ fn dense_r_0_1_gas_reports_collapse_not_budget_exhausted() {
 fn dense_r_0_gas_collapses_promptly() {
     let mut sim = Simulation::new(&dense(0.0)).unwrap();
     match sim.advance_collisions_bounded(10_000_000, 20_000_000) {
-        Outcome::Collapse(c) => check_collapse(&sim, &c),
+        Outcome::Collapse(c) => {
+            check_collapse(&sim, &c);
+            common::collapse_is_real(&dense(0.0), &sim);
+        }
         other => panic!("expected Collapse, got {other:?}"),
     }
     // "Promptly": within 250 collisions per particle (it takes ~6 here).

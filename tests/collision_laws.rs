@@ -1,4 +1,4 @@
-//! The binary collision rules (physics.md, "Collision rules"), checked on isolated
+//! The binary collision rules (docs/validation.md, "Collision rules"), checked on isolated
 //! two-disk collisions, plus the equivalence of the two restitution models.
 //!
 //! Set-up: two disks (σ = 1) in a 10 × 10 periodic box on oblique, approaching paths.

@@ -8,9 +8,11 @@
 //!   pair's energy to a few ulps; 10⁶ random-walk roundings give ~1e-13 at most);
 //! - total momentum: |P| ≤ 1e-12 · √(N m kT) (the scale of a single thermal fluctuation
 //!   of P; rounding leaves ~1e-14 of it);
-//! - no overlap: every pair's minimum-image centre distance ≥ σ (1 − 1e-9), checked by
-//!   brute force over all N(N − 1)/2 pairs (the engine's own grid is not trusted).
+//! - no overlap: every pair's minimum-image centre distance ≥ σ (1 − 1e-9), checked
+//!   every N events through the run by a cell sweep of the test's own, and at the end
+//!   by brute force over all N(N − 1)/2 pairs (the engine's own grid is not trusted).
 
+mod common;
 use granular::{Outcome, Scene, Simulation};
 use std::sync::OnceLock;
 
@@ -39,7 +41,10 @@ fn run() -> &'static Run {
         let mut sim = Simulation::new(&scene).expect("valid scene");
         let e0 = sim.kinetic_energy();
         assert_eq!(e0, sim.initial_energy());
-        let outcome = sim.advance_collisions(COLLISIONS);
+        // The whole configuration is checked every N events on the way (a lost
+        // collision's overlap lasts about N events, docs/validation.md,
+        // "No overlap, every event"); the end state is checked below by brute force.
+        let outcome = common::advance_checked(&mut sim, COLLISIONS, u64::MAX, N as u64);
         let mass = sim.masses()[0];
         let e1 = sim.kinetic_energy();
         Run {

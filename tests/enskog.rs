@@ -1,5 +1,5 @@
 //! Equilibrium collision rate of the elastic hard-disk fluid against Enskog theory
-//! (physics.md, "Equilibrium (elastic) fluid"):
+//! (docs/validation.md, "Enskog collision rate"):
 //!   ω_E = 2 n σ g(σ) √(π kT / m),  g(σ) = (1 − 7ν/16)/(1 − ν)²  (Henderson),  ν = π ρ*/4,
 //! with kT = Σ m v² / (2 (N − 1)) (zero total momentum).
 //!
@@ -23,16 +23,39 @@ fn enskog_rate(n: usize, rho: f64, area: f64, kt: f64, m: f64) -> f64 {
     2.0 * number_density * sigma * henderson_g(nu) * (PI * kt / m).sqrt()
 }
 
+/// The paper's scene (N = 90000, ρ* = 0.25 in the unit box, σ = 1/600, kT = m = 1)
+/// collides at Enskog's ω_E ≈ 752.6 per disk and unit time, so its mean free path
+/// v̄/ω is about σ: measured over 10⁶ collisions of the engine, within the 0.5 % of
+/// the test below.
 #[test]
-fn paper_case_enskog_rate_is_752_6() {
-    // N = 90000, ρ* = 0.25 in the unit box (σ = 1/600), kT = m = 1.
-    let sigma = (0.25f64 / 90_000.0).sqrt();
+fn the_papers_scene_collides_at_the_enskog_rate() {
+    let n = 90_000;
+    let mut sim =
+        Simulation::new(&Scene::lattice(n, 0.25).seed(2007).thermalise(5.0)).expect("valid scene");
+    let sigma = sim.diameters()[0];
     assert!((sigma - 1.0 / 600.0).abs() < 1e-15);
-    let w = enskog_rate(90_000, 0.25, 1.0, 1.0, 1.0);
-    assert!((w - 752.6).abs() < 0.05, "ω_E = {w}");
-    // Mean free path λ = v̄/ω_E with the mean speed v̄ = √(π kT/(2m)): ≈ σ (physics.md).
-    let v_mean = (PI / 2.0f64).sqrt();
-    let mfp = v_mean / w;
+    let (t0, c0) = (sim.time(), sim.collisions());
+    assert_eq!(sim.advance_collisions(1_000_000), Outcome::Reached);
+    let omega = 2.0 * (sim.collisions() - c0) as f64 / (n as f64 * (sim.time() - t0));
+    let kt = sim.kinetic_energy() / (n as f64 - 1.0);
+    let predicted = enskog_rate(n, 0.25, 1.0, kt, 1.0);
+    assert!((enskog_rate(n, 0.25, 1.0, 1.0, 1.0) - 752.6).abs() < 0.05);
+    assert!(
+        (omega / predicted - 1.0).abs() <= 5e-3,
+        "measured ω = {omega}, Enskog {predicted} at kT = {kt}"
+    );
+    // Mean free path: the mean speed over the collision frequency, about σ.
+    let v = sim.velocities();
+    let v_mean = v
+        .iter()
+        .map(|v| (v[0] * v[0] + v[1] * v[1]).sqrt())
+        .sum::<f64>()
+        / n as f64;
+    let mfp = v_mean / omega;
+    eprintln!(
+        "omega {omega} (Enskog {predicted}), mean free path {} sigma",
+        mfp / sigma
+    );
     assert!(
         (mfp / sigma - 1.0).abs() < 0.1,
         "mean free path {mfp} vs σ {sigma}"
@@ -61,6 +84,7 @@ fn elastic_collision_rate_matches_enskog_within_half_a_percent() {
     let measured = 2.0 * ncol as f64 / (N as f64 * dt);
     let predicted = enskog_rate(N, RHO, lx * ly, kt, m);
     let rel = measured / predicted - 1.0;
+    eprintln!("rate {measured} vs Enskog {predicted}: {rel:+e}");
     assert!(
         rel.abs() <= 5e-3,
         "rate {measured} vs Enskog {predicted} (relative {rel:+e}, kT = {kt})"

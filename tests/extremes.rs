@@ -2,7 +2,7 @@
 //! collision, NaN, hang or panic, and end with its documented outcome.
 
 mod common;
-use common::{advance_checked, closest_pair_ratio, closest_pair_ratio_cells};
+use common::{advance_checked, closest_pair_ratio, closest_pair_ratio_cells, collapse_is_real};
 use granular::{Arrangement, EngineOptions, Outcome, Restitution, Scene, Simulation, State};
 
 fn assert_sane(s: &Simulation, what: &str) {
@@ -62,7 +62,10 @@ fn momentum_exchange_one_half_exactly_is_perfectly_inelastic_and_collapses_a_den
         .restitution(Restitution::MomentumExchange(0.5));
     let mut s = Simulation::new(&scene).expect("r_M = 0.5 is allowed");
     match advance_checked(&mut s, 1_000_000, 5_000_000, 1) {
-        Outcome::Collapse(c) => assert!(c.burst >= 1000 && c.disks.0 != c.disks.1),
+        Outcome::Collapse(c) => {
+            assert!(c.disks.0 != c.disks.1);
+            collapse_is_real(&scene, &s);
+        }
         other => panic!("expected the collapse status, got {other:?}"),
     }
     assert_sane(&s, "r_M = 0.5");
@@ -306,7 +309,7 @@ fn rings_of_touching_disks_around_the_box_are_a_collapse() {
     match advance_checked(&mut s, 10_000_000, 10_000_000, 10) {
         Outcome::Collapse(c) => {
             assert_eq!(c.time, 0.0);
-            assert!(c.burst >= 1000);
+            collapse_is_real(&contact_block(12, 12.0), &s);
         }
         other => panic!("expected collapse, got {other:?}"),
     }

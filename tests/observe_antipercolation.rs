@@ -1,5 +1,5 @@
 //! The anti-percolation function P(σ_B) (the paper's Section 5) against theory
-//! (physics.md, "Anti-percolation function"):
+//! (docs/validation.md, "Anti-percolation"):
 //! - σ_B → 0: the exact method gives 1 − ν to rounding (1e-13 absolute);
 //! - square lattice: the analytic uncovered fraction in all three regimes
 //!   (disjoint, overlapping pairs, fully covered) to 1e-12 absolute, and relative
@@ -186,8 +186,8 @@ fn monte_carlo_agrees_with_exact_within_three_standard_errors() {
 
 /// Elastic fluid at ρ* = 0.25 (ν = 0.19635): P(σ_B = σ) is the Widom insertion
 /// probability of one more disk, exp(−βμ_ex). From Henderson's equation of state,
-/// βμ_ex = (Z − 1) + ∫₀^ν (Z − 1)/ν' dν' = 1.0219, P = 0.3599 (physics.md: 0.360;
-/// scaled-particle theory 0.364). Four independent fluids of N = 4000 (seeds), ten
+/// βμ_ex = (Z − 1) + ∫₀^ν (Z − 1)/ν' dν' = 1.0219, P = 0.3599 (docs/validation.md,
+/// "Insertion probability": 0.360; scaled-particle theory 0.364). Four independent fluids of N = 4000 (seeds), ten
 /// snapshots each, 4N collisions apart: snapshots of one fluid are correlated, so
 /// the standard error is taken over the fluids' means (≈ 0.0003, printed; six fluids
 /// gave 0.35989 ± 0.00021). Tolerance ±0.0015: five of those standard errors, the

@@ -197,7 +197,7 @@ fn bad_arguments_are_typed_errors() {
     ));
 }
 
-/// The elastic fluid at ρ* = 0.25 (physics.md, "Cluster moments"): mostly
+/// The elastic fluid at ρ* = 0.25 (docs/validation.md, "Cluster moments"): mostly
 /// monomers, ≈ 0.22 bonded neighbours per disk (n ∫_σ^{1.1σ} g(r) 2πr dr with
 /// g ≈ 1.36 over the shell: 0.25 · 1.36 · π · 0.21 = 0.224), far from percolation.
 /// Tolerance ±0.02: the count over 4 snapshots of N = 4000 has a statistical

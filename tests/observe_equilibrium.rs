@@ -1,5 +1,6 @@
 //! The elastic hard-disk fluid at area fractions ν = 0.1, 0.2, 0.3, 0.4 against
-//! equilibrium theory (physics.md, "Equilibrium (elastic) fluid"). One run per
+//! equilibrium theory (docs/validation.md, "Equation of state", "Collision-frequency
+//! identity", "Contact theorem", "Maxwell velocity distribution"). One run per
 //! density (N = 2000 from the square lattice, 10 elastic collisions per particle
 //! of thermalisation, then ≈ 6·10⁵ collisions = 600 per particle measured, with a
 //! snapshot at fixed time steps of about a quarter collision per particle), shared by
@@ -119,8 +120,9 @@ fn runs() -> &'static [Run] {
 }
 
 /// Henderson's equation of state is 0.11 % above the accurate one at ν = 0.4
-/// (physics.md) and closer below; the statistical error of Z over 6·10⁵
-/// collisions is ≈ 0.1 %; finite-N corrections are O(1/N). 0.5 % is the spec.
+/// (docs/validation.md, "Equation of state") and closer below; the statistical
+/// error of Z over 6·10⁵ collisions is ≈ 0.1 %; finite-N corrections are O(1/N).
+/// 0.5 % is five statistical errors and four times Henderson's own error.
 #[test]
 fn virial_pressure_is_henderson_within_half_a_percent() {
     for r in runs() {

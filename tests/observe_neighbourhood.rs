@@ -2,7 +2,7 @@
 //! elastic fluid at ρ* = 0.25: for α = 4, 7, 10 a Gaussian-like peak at the
 //! paper's densities 0.258, 0.252, 0.251.
 //!
-//! Theory (physics.md): with the central disk counted, the mean count is
+//! Theory (docs/validation.md, "Neighbourhood counts"): with the central disk counted, the mean count is
 //! 1 + nπR² − (1 − S(0)) = nπR² + S(0), S(0) ≈ 0.429, so the mean density
 //! ⟨k⟩/(πα²) is 0.2585, 0.2528, 0.2514 — the paper's peaks, which also fixes the
 //! paper's convention (not counting it would give 0.239, 0.246, 0.248).

@@ -30,9 +30,12 @@ pub fn closest_pair_ratio_cells(s: &Simulation) -> f64 {
     let p = s.positions();
     let sigma = s.diameters()[0];
     let [lx, ly] = s.box_size();
+    // Cells at least σ wide (so a closer pair shares a 3×3 block), and no more
+    // of them per side than √N: a dilute gas gets wide cells, not millions.
+    let cap = (p.len() as f64).sqrt().ceil() as usize;
     let (mx, my) = (
-        ((lx / sigma).floor() as usize).max(1),
-        ((ly / sigma).floor() as usize).max(1),
+        ((lx / sigma).floor() as usize).clamp(1, cap.max(1)),
+        ((ly / sigma).floor() as usize).clamp(1, cap.max(1)),
     );
     let (wx, wy) = (lx / mx as f64, ly / my as f64);
     let mut head = vec![u32::MAX; mx * my];
@@ -84,13 +87,14 @@ pub fn bidisperse(n: usize, sigma: f64) -> granular::Sizes {
 }
 
 /// Advances `s` until `collisions` more collisions have happened (or another
-/// outcome ends it, or `budget` events are spent: `BudgetExhausted`), one event at
-/// a time, and after every `every`-th event checks the whole configuration: no pair
-/// closer than contact (1 − 1e-9), every position and velocity finite. A lost
-/// collision lets two disks pass through each other and separate again, so a check
-/// at the end alone would miss it; the pair overlaps for about the mean free time,
-/// during which the gas processes of order N events (docs/validation.md, "No
-/// overlap, every event").
+/// outcome ends it, or `budget` events are spent: `BudgetExhausted`), `every`
+/// events at a time, and after each stretch checks the whole configuration: no
+/// pair closer than contact (1 − 1e-9), every position and velocity finite. With
+/// `every` = 1 that is after every event. A lost collision lets two disks pass
+/// through each other and separate again, so a check at the end alone would miss
+/// it; the pair overlaps for about the mean free time, during which the gas
+/// processes of order N events, so `every` up to about N still sees every such
+/// overlap (docs/validation.md, "No overlap, every event").
 #[allow(dead_code)]
 pub fn advance_checked(
     s: &mut Simulation,
@@ -99,38 +103,87 @@ pub fn advance_checked(
     every: u64,
 ) -> granular::Outcome {
     let target = s.collisions() + collisions;
-    let mono = s.diameters().iter().all(|&d| d == s.diameters()[0]);
-    for event in 1..=budget {
-        if s.collisions() >= target {
-            return granular::Outcome::Reached;
-        }
-        let step = s.step();
-        if event % every == 0 || step.outcome != granular::Outcome::Reached {
-            let ratio = if mono {
-                closest_pair_ratio_cells(s)
-            } else {
-                closest_pair_ratio(s)
-            };
+    let d = s.diameters();
+    let mono = d.iter().all(|&x| x == d[0]);
+    let mut spent = 0u64;
+    loop {
+        let stretch = every.min(budget - spent);
+        let outcome = s.advance_collisions_bounded(target - s.collisions(), stretch);
+        // A stretch that ran out of budget processed exactly `stretch` events; any
+        // other outcome ends the loop below.
+        spent += stretch;
+        let ratio = if mono {
+            closest_pair_ratio_cells(s)
+        } else {
+            closest_pair_ratio(s)
+        };
+        assert!(
+            ratio >= 1.0 - 1e-9,
+            "after {spent} events (t = {}): closest pair at {ratio} contact distances",
+            s.time()
+        );
+        for (i, (p, v)) in s.positions().iter().zip(s.velocities()).enumerate() {
             assert!(
-                ratio >= 1.0 - 1e-9,
-                "after event {event} ({:?}) at t = {}: closest pair at {ratio} contact distances",
-                step.event,
-                s.time()
+                p.iter().chain(v.iter()).all(|x| x.is_finite()),
+                "after {spent} events: disk {i} not finite"
             );
-            for (i, (p, v)) in s.positions().iter().zip(s.velocities()).enumerate() {
-                assert!(
-                    p.iter().chain(v.iter()).all(|x| x.is_finite()),
-                    "after event {event}: disk {i} not finite"
-                );
-            }
         }
-        if step.outcome != granular::Outcome::Reached {
-            return step.outcome;
+        match outcome {
+            granular::Outcome::BudgetExhausted if spent < budget => continue,
+            other => return other,
         }
     }
-    if s.collisions() >= target {
-        granular::Outcome::Reached
-    } else {
-        granular::Outcome::BudgetExhausted
+}
+
+/// The report is a real collapse, judged without the detector: a twin of the run
+/// whose detector would need 65535 stalls in a row (it reports nothing in the
+/// stretch compared, and the detector never changes the trajectory) reaches the reported collision with
+/// the same bits, and its last (up to) 1000 collisions before it took a time that is
+/// vanishing against the gas's mean interval between collisions, 2/(N ω), among a
+/// small group of disks (docs/validation.md, "Inelastic collapse").
+#[allow(dead_code)]
+pub fn collapse_is_real(scene: &granular::Scene, sim: &Simulation) {
+    use granular::{EngineOptions, Outcome};
+    let n = sim.n();
+    let mut twin = Simulation::new(&scene.clone().options(EngineOptions {
+        collapse_limit: u16::MAX,
+        ..scene.options
+    }))
+    .unwrap();
+    let at = sim.collisions();
+    // The last k collisions (k = 1000, or half of them for a prompt collapse).
+    let k = (at / 2).min(1000);
+    assert!(k >= 200, "collapse after only {at} collisions");
+    assert_eq!(twin.advance_collisions(at - k), Outcome::Reached);
+    let (t_before, c_before) = (twin.time(), twin.collisions());
+    // The gas's own pace before the burst: collisions per unit time per disk.
+    let omega = 2.0 * c_before as f64 / (n as f64 * t_before);
+    let mut disks = std::collections::BTreeSet::new();
+    while twin.collisions() < at {
+        let step = twin.step();
+        assert_eq!(step.outcome, Outcome::Reached);
+        if let Some(granular::Event::Collision { a, b }) = step.event {
+            disks.insert(a);
+            disks.insert(b);
+        }
     }
+    assert_eq!(
+        twin.state_hash(),
+        sim.state_hash(),
+        "the detector changed the run"
+    );
+    let burst_time = twin.time() - t_before;
+    let interval = 2.0 / (n as f64 * omega);
+    // (A gas collapsed from the start, t = 0 throughout, has no pace: its burst
+    // must take no time at all.)
+    assert!(
+        burst_time < 1e-3 * k as f64 * interval || (t_before == 0.0 && burst_time == 0.0),
+        "{k} collisions took {burst_time:e}, {:e} mean intervals",
+        burst_time / interval
+    );
+    assert!(
+        disks.len() < n.div_ceil(10),
+        "{} disks took part",
+        disks.len()
+    );
 }
