@@ -18,6 +18,11 @@
  *   GR_ERR_BUFFER_TOO_SMALL.
  * - Pointer arguments must be non-NULL unless documented otherwise.
  * - A handle must not be used by two threads at once.
+ * - Names: gr_scene_* build scenes, gr_clusters_* read cluster handles, gr_observe_*
+ *   measure; the calls that move or read a simulation keep short verbs (gr_step,
+ *   gr_advance_*, gr_time, gr_positions, ...), always with the handle first, plus
+ *   gr_simulation_* for its lifetime and law. k_max is always a wavenumber (moment
+ *   orders are max_order); a reader's extra outputs follow its (buf, len, written).
  * - Units: lengths in the box's units (the default box is the unit square), masses
  *   in the scene's mass unit, energies with kT in those units; time is in the unit
  *   these set, sqrt(mass * length^2 / energy): with the defaults (unit box, m = 1,
@@ -732,9 +737,13 @@ int32_t gr_advance_collisions(GrSimulation *sim, uint64_t n);
 int32_t gr_advance_collisions_bounded(GrSimulation *sim, uint64_t n, uint64_t max_events);
 
 /**
- * Changes the collision law from now on (e.g. after an elastic preparation):
- * `model` and `value` as in `gr_scene_set_restitution`, and the TC duration `tc`
- * (finite, >= 0; 0 = off).
+ * Changes the collision law and the TC duration together from now on: `model` and
+ * `value` as in `gr_scene_set_restitution`, `tc` as in `gr_scene_set_tc`.
+ *
+ * Deprecated (kept for existing hosts): its name lacks the `gr_simulation_` prefix
+ * and, unlike the scene's setter, it takes `tc` too. Use
+ * `gr_simulation_set_restitution` and `gr_simulation_set_tc`, which mirror the
+ * scene's setters.
  *
  * Returns `GR_ERR_INVALID_ARGUMENT` (nothing changed) for an unknown model or a
  * value out of range.
@@ -743,6 +752,28 @@ int32_t gr_advance_collisions_bounded(GrSimulation *sim, uint64_t n, uint64_t ma
  * `sim` must be NULL or a live simulation handle.
  */
 int32_t gr_set_restitution(GrSimulation *sim, int32_t model, double value, double tc);
+
+/**
+ * Changes the collision law from now on (e.g. after an elastic preparation), as
+ * `gr_scene_set_restitution` does for a scene; the TC duration stays as it is.
+ * Either change starts the collapse detector afresh.
+ *
+ * Returns `GR_ERR_INVALID_ARGUMENT` (nothing changed) for an unknown model or a
+ * value out of range.
+ *
+ * # Safety
+ * `sim` must be NULL or a live simulation handle.
+ */
+int32_t gr_simulation_set_restitution(GrSimulation *sim, int32_t model, double value);
+
+/**
+ * Sets the TC model's duration t_c from now on (finite, >= 0; 0 = off), as
+ * `gr_scene_set_tc` does for a scene; the collision law stays as it is.
+ *
+ * # Safety
+ * `sim` must be NULL or a live simulation handle.
+ */
+int32_t gr_simulation_set_tc(GrSimulation *sim, double tc);
 
 /**
  * The collision law in force: `*model` a `GR_LAW_*` constant, `*value` its

@@ -227,9 +227,13 @@ pub unsafe extern "C" fn gr_advance_collisions_bounded(
     }
 }
 
-/// Changes the collision law from now on (e.g. after an elastic preparation):
-/// `model` and `value` as in `gr_scene_set_restitution`, and the TC duration `tc`
-/// (finite, >= 0; 0 = off).
+/// Changes the collision law and the TC duration together from now on: `model` and
+/// `value` as in `gr_scene_set_restitution`, `tc` as in `gr_scene_set_tc`.
+///
+/// Deprecated (kept for existing hosts): its name lacks the `gr_simulation_` prefix
+/// and, unlike the scene's setter, it takes `tc` too. Use
+/// `gr_simulation_set_restitution` and `gr_simulation_set_tc`, which mirror the
+/// scene's setters.
 ///
 /// Returns `GR_ERR_INVALID_ARGUMENT` (nothing changed) for an unknown model or a
 /// value out of range.
@@ -247,6 +251,47 @@ pub unsafe extern "C" fn gr_set_restitution(
     unsafe {
         with_sim_mut(sim, |s| {
             let r = law(model, value, tc)?;
+            s.sim.set_restitution(r, tc).map_err(|e| scene_error(&e))
+        })
+    }
+}
+
+/// Changes the collision law from now on (e.g. after an elastic preparation), as
+/// `gr_scene_set_restitution` does for a scene; the TC duration stays as it is.
+/// Either change starts the collapse detector afresh.
+///
+/// Returns `GR_ERR_INVALID_ARGUMENT` (nothing changed) for an unknown model or a
+/// value out of range.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_simulation_set_restitution(
+    sim: *mut GrSimulation,
+    model: i32,
+    value: f64,
+) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_sim_mut(sim, |s| {
+            let tc = s.sim.tc();
+            let r = law(model, value, tc)?;
+            s.sim.set_restitution(r, tc).map_err(|e| scene_error(&e))
+        })
+    }
+}
+
+/// Sets the TC model's duration t_c from now on (finite, >= 0; 0 = off), as
+/// `gr_scene_set_tc` does for a scene; the collision law stays as it is.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_simulation_set_tc(sim: *mut GrSimulation, tc: f64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_sim_mut(sim, |s| {
+            let r = s.sim.restitution();
             s.sim.set_restitution(r, tc).map_err(|e| scene_error(&e))
         })
     }

@@ -292,3 +292,40 @@ fn the_header_limits_are_the_core_limits() {
     assert_eq!(GR_MIN_BULLET_LIMIT as usize, observe::item_limit(0));
     assert_eq!(GR_MAX_THERMALISE, granular_core::MAX_THERMALISE);
 }
+
+#[test]
+fn the_simulation_setters_mirror_the_scenes() {
+    let s = sim(100);
+    let (mut model, mut value, mut tc) = (0i32, 0.0f64, 0.0f64);
+    // SAFETY: live handle; writable out-parameters.
+    unsafe {
+        ok(gr_simulation_set_tc(s.0, 1e-5));
+        ok(gr_simulation_set_restitution(
+            s.0,
+            GR_LAW_MOMENTUM_EXCHANGE,
+            0.9,
+        ));
+        ok(gr_restitution(s.0, &mut model, &mut value, &mut tc));
+        assert_eq!((model, value, tc), (GR_LAW_MOMENTUM_EXCHANGE, 0.9, 1e-5));
+        refused(
+            gr_simulation_set_restitution(s.0, GR_LAW_MOMENTUM_EXCHANGE, 0.3),
+            "r_M",
+        );
+        refused(gr_simulation_set_tc(s.0, -1.0), "tc");
+        ok(gr_restitution(s.0, &mut model, &mut value, &mut tc));
+        assert_eq!((model, value, tc), (GR_LAW_MOMENTUM_EXCHANGE, 0.9, 1e-5));
+    }
+    // The same bits as the one call that sets both.
+    let t = sim(100);
+    // SAFETY: live handles.
+    unsafe {
+        // (the older call that sets both at once)
+        ok(gr_set_restitution(t.0, GR_LAW_MOMENTUM_EXCHANGE, 0.9, 1e-5));
+        ok(gr_advance_collisions(s.0, 2000));
+        ok(gr_advance_collisions(t.0, 2000));
+        let (mut a, mut b) = (0u64, 0u64);
+        ok(gr_state_hash(s.0, &mut a));
+        ok(gr_state_hash(t.0, &mut b));
+        assert_eq!(a, b);
+    }
+}
