@@ -88,7 +88,10 @@ pub struct GrClusterSummary {
 }
 
 /// The scalar state of a system at one instant, for rates and the virial pressure
-/// over a window. Fill it with `gr_observe_sample`, or by hand from another code.
+/// over a window. Fill it with `gr_observe_sample`, or by hand from another code:
+/// the calls that take samples refuse one with n = 0, a non-finite field, a
+/// negative energy, a total mass <= 0 or a box side <= 0 (`GR_ERR_INVALID_ARGUMENT`),
+/// and the virial pressure needs kT > 0.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct GrSample {
