@@ -69,13 +69,13 @@ impl VelocityStats {
 /// (a₂ is a ratio over ⟨c²⟩): else [`ObserveError::TooFewDisks`] or
 /// [`ObserveError::InvalidParameter`], never NaN.
 pub fn a2(velocities: &[[f64; 2]]) -> Result<f64, ObserveError> {
+    let s = VelocityStats::of(velocities)?;
     if velocities.len() < 2 {
         return Err(ObserveError::TooFewDisks {
             n: velocities.len(),
             needed: 2,
         });
     }
-    let s = VelocityStats::of(velocities)?;
     let m2 = s.mean_square();
     check(
         "mean square peculiar speed <c^2>",
