@@ -66,7 +66,7 @@ fn parse_args() -> Result<Option<Args>, String> {
 
 fn run() -> Result<(), String> {
     let Some(args) = parse_args()? else {
-        println!("{USAGE}");
+        say(&format!("{USAGE}\n"));
         return Ok(());
     };
     let progress = Progress { quiet: args.quiet };
@@ -109,22 +109,30 @@ fn run() -> Result<(), String> {
             &plan.output,
         )?);
     }
-    print!("{}", table::report(&plan, &outcome.results));
-    println!(
-        "{} files in {}; main run {:.2} M collisions/s with its sampling; total {:.1} s",
+    say(&table::report(&plan, &outcome.results));
+    say(&format!(
+        "{} files in {}; main run {:.2} M collisions/s with its sampling; total {:.1} s\n",
         files.len(),
         folder.path().display(),
         outcome.rate / 1e6,
         t0.elapsed().as_secs_f64()
-    );
+    ));
     if let Some(peak) = memory::peak() {
-        println!(
-            "peak memory {} (estimated beforehand: at most {})",
+        say(&format!(
+            "peak memory {} (estimated beforehand: at most {})\n",
             memory::human(peak),
             memory::human(need.bytes)
-        );
+        ));
     }
     Ok(())
+}
+
+/// Writes to stdout. A reader that has gone (`granular --help | head`) ends the
+/// output quietly: the files are written by then, and `println!` would panic.
+fn say(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    let _ = out.write_all(text.as_bytes()).and_then(|()| out.flush());
 }
 
 fn main() -> ExitCode {

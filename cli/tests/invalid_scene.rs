@@ -314,3 +314,19 @@ fn bad_files_are_reported() {
         "unknown option --bogus",
     );
 }
+
+/// `granular --help | head -1`: a reader that closes the pipe early ends the
+/// output quietly (exit 0, nothing on stderr), not with a panic.
+#[test]
+fn a_closed_stdout_is_no_panic() {
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader); // closed before the program writes a byte
+    let o = Command::new(env!("CARGO_BIN_EXE_granular"))
+        .arg("--help")
+        .stdout(writer)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{:?}: {stderr}", o.status);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
