@@ -587,6 +587,34 @@ mod tests {
     use super::*;
     use crate::scene::Scene;
 
+    /// The counted size is the written size, in every precision, for one species
+    /// and per-disk species, with the TC model on and off, and it does not change as
+    /// the run goes on.
+    #[test]
+    fn the_counted_size_is_the_written_size() {
+        let d: Vec<f64> = (0..100).map(|i| 0.02 + 0.002 * (i % 3) as f64).collect();
+        let poly = crate::Sizes::PerDisk {
+            diameters: d.clone(),
+            masses: d.iter().map(|x| x * x).collect(),
+        };
+        for p in [Precision::F32, Precision::F64, Precision::DoubleDouble] {
+            for per_disk in [false, true] {
+                for tc in [0.0, 1e-4] {
+                    let mut scene = Scene::lattice(100, 0.2).seed(5).precision(p).tc(tc);
+                    if per_disk {
+                        scene = scene.sizes(poly.clone());
+                    }
+                    let mut sim = Simulation::new(&scene).unwrap();
+                    let before = size(&sim);
+                    assert_eq!(before, write(&sim).len(), "{p:?} {per_disk} {tc}");
+                    assert_eq!(sim.advance_collisions(300), crate::Outcome::Reached);
+                    assert_eq!(size(&sim), before);
+                    assert_eq!(size(&sim), write(&sim).len());
+                }
+            }
+        }
+    }
+
     /// A restored checkpoint must describe a state the engine could have reached:
     /// each forged change below breaks the 3×3 guarantee or the clock, and is refused.
     /// (Only the written bytes matter: the forged engine is never run.)
