@@ -975,3 +975,22 @@ fn the_triangular_lattice_reaches_higher_densities_than_the_square() {
         }
     }
 }
+
+/// More disks than the engine indexes are refused before anything is allocated.
+#[test]
+fn more_disks_than_the_engine_holds_is_too_many_disks() {
+    let n = granular::MAX_DISKS + 1;
+    let e = scene_err(&Scene::lattice(n, 0.25));
+    assert!(
+        matches!(e, SceneError::TooManyDisks { n: m, max } if m == n && max == granular::MAX_DISKS),
+        "{e:?}"
+    );
+}
+
+/// A checkpoint with bytes after its end is refused, not silently truncated.
+#[test]
+fn restore_with_trailing_bytes_is_refused() {
+    let mut bytes = small_checkpoint();
+    bytes.push(0);
+    assert!(Simulation::restore(&bytes).is_err());
+}
