@@ -119,8 +119,9 @@ fn main() {
                     let mut s = start.clone();
                     let c0 = s.counters();
                     let t0 = Instant::now();
-                    s.advance_collisions(collisions);
+                    let outcome = s.advance_collisions(collisions);
                     let dt = t0.elapsed().as_secs_f64();
+                    assert_eq!(outcome, granular::Outcome::Reached);
                     let c = s.counters();
                     let events = (c.collisions + c.crossings + c.invalidated)
                         - (c0.collisions + c0.crossings + c0.invalidated);

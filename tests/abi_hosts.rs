@@ -153,10 +153,16 @@ const F_FLAGS: &[&str] = &["-std=f2008", "-O2", "-Wall", "-Wextra", "-Werror"];
 fn rust_reference_is_independent_of_chunking_and_checkpoints() {
     let mut sim = Simulation::new(&driver_scene()).unwrap();
     for _ in 0..7 {
-        sim.advance_collisions(COLLISIONS / 10);
+        assert_eq!(
+            sim.advance_collisions(COLLISIONS / 10),
+            granular::Outcome::Reached
+        );
     }
     let mut sim = Simulation::restore(&sim.checkpoint()).unwrap();
-    sim.advance_collisions(COLLISIONS - 7 * (COLLISIONS / 10));
+    assert_eq!(
+        sim.advance_collisions(COLLISIONS - 7 * (COLLISIONS / 10)),
+        granular::Outcome::Reached
+    );
     assert_eq!(format!("{:016x}", sim.state_hash()), expected_hash());
 }
 
@@ -215,7 +221,7 @@ fn fortran_messages_carry_the_library_text() {
         let out = run(&mut Command::new(&exe));
         let text = String::from_utf8_lossy(&out.stdout);
         let last = text.lines().last().unwrap_or("");
-        assert_eq!(last, "messages: 11 passed, 0 failed", "{link:?}:\n{text}");
+        assert_eq!(last, "messages: 17 passed, 0 failed", "{link:?}:\n{text}");
         // The text is the library's own (the Rust API words the same refusal).
         let rust = Simulation::new(&Scene::lattice(100, 5.0))
             .unwrap_err()
@@ -553,7 +559,7 @@ fn observe_expected() -> Vec<(&'static str, Vec<f64>)> {
             .restitution(Restitution::MomentumExchange(0.95)),
     )
     .unwrap();
-    r.advance_to(0.7).unwrap();
+    assert_eq!(r.advance_to(0.7).unwrap(), granular::Outcome::Reached);
     let s = r.diameters()[0];
     let sb = [0.0, s, 2.0 * s];
     let c = sim::clusters(&r, observe::DEFAULT_GAP).unwrap();
@@ -582,7 +588,7 @@ fn observe_expected() -> Vec<(&'static str, Vec<f64>)> {
         sim::tau(&r, TauConvention::CurrentEnergy).unwrap(),
     ];
     let a = observe::Sample::of(&r);
-    r.advance_to(1.0).unwrap();
+    assert_eq!(r.advance_to(1.0).unwrap(), granular::Outcome::Reached);
     let z = observe::virial_pressure(&a, &observe::Sample::of(&r))
         .unwrap()
         .z;

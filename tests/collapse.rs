@@ -6,7 +6,7 @@
 //! Luding & McNamara 1998) must prevent it.
 
 mod common;
-use granular::{CollapseInfo, EngineOptions, Outcome, Restitution, Scene, Simulation, State};
+use granular::{CollapseInfo, Outcome, Restitution, Scene, Simulation, State};
 use std::f64::consts::PI;
 
 const N: usize = 400;

@@ -307,10 +307,19 @@ public:
         return static_cast<Outcome>(detail::check(
             gr_advance_collisions_bounded(p_, n, max_events), "gr_advance_collisions"));
     }
+    /// The law and the TC duration together (gr_set_restitution; tc defaults to off).
     void set_restitution(Law model, double value, double tc = 0.0) {
         detail::check(gr_set_restitution(p_, static_cast<std::int32_t>(model), value, tc),
                       "gr_set_restitution");
     }
+    /// The collision law from now on; the TC duration stays (gr_simulation_set_restitution).
+    void set_law(Law model, double value) {
+        detail::check(
+            gr_simulation_set_restitution(p_, static_cast<std::int32_t>(model), value),
+            "gr_simulation_set_restitution");
+    }
+    /// The TC duration from now on; the law stays (gr_simulation_set_tc).
+    void set_tc(double tc) { detail::check(gr_simulation_set_tc(p_, tc), "gr_simulation_set_tc"); }
 
     std::size_t n() const { return scalar<std::size_t>(gr_n, "gr_n"); }
     double time() const { return scalar<double>(gr_time, "gr_time"); }

@@ -70,6 +70,7 @@ module granular
   public :: gr_scene_set_engine_options, gr_scene_set_precision, gr_precision
   public :: gr_simulation_new, gr_simulation_clone, gr_simulation_destroy
   public :: gr_step, gr_advance_to, gr_advance_collisions, gr_set_restitution, gr_collapse_info
+  public :: gr_simulation_set_restitution, gr_simulation_set_tc
   public :: gr_n, gr_time, gr_collisions, gr_kinetic_energy, gr_initial_energy
   public :: gr_collision_virial, gr_state_hash, gr_counters, gr_momentum, gr_box_size
   public :: gr_positions, gr_velocities, gr_diameters, gr_masses
@@ -301,6 +302,20 @@ module granular
        real(c_double), value :: value, tc
        integer(c_int32_t) :: st
      end function c_set_restitution
+     function c_simulation_set_restitution(sim, model, value) &
+          bind(c, name='gr_simulation_set_restitution') result(st)
+       import :: c_ptr, c_int32_t, c_double
+       type(c_ptr), value :: sim
+       integer(c_int32_t), value :: model
+       real(c_double), value :: value
+       integer(c_int32_t) :: st
+     end function c_simulation_set_restitution
+     function c_simulation_set_tc(sim, tc) bind(c, name='gr_simulation_set_tc') result(st)
+       import :: c_ptr, c_int32_t, c_double
+       type(c_ptr), value :: sim
+       real(c_double), value :: tc
+       integer(c_int32_t) :: st
+     end function c_simulation_set_tc
      function c_collapse_info(sim, detected, time, a, b, burst, stall_dt) &
           bind(c, name='gr_collapse_info') result(st)
        import :: c_ptr, c_int32_t, c_double, c_size_t
@@ -1001,6 +1016,27 @@ contains
     st = c_set_restitution(sim%ptr, model, value, tc)
     if (present(message)) message = last_message()
   end function gr_set_restitution
+
+  !> The collision law from now on; the TC duration stays as it is.
+  function gr_simulation_set_restitution(sim, model, value, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    integer(c_int32_t), intent(in) :: model
+    real(c_double), intent(in) :: value
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_simulation_set_restitution(sim%ptr, model, value)
+    if (present(message)) message = last_message()
+  end function gr_simulation_set_restitution
+
+  !> The TC duration from now on (0 = off); the collision law stays as it is.
+  function gr_simulation_set_tc(sim, tc, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(in) :: tc
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_simulation_set_tc(sim%ptr, tc)
+    if (present(message)) message = last_message()
+  end function gr_simulation_set_tc
 
   !> The collapse reported by the last advance call (detected = .false. if none).
   function gr_collapse_info(sim, detected, time, a, b, burst, stall_dt, message) result(st)

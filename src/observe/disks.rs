@@ -283,6 +283,21 @@ pub(crate) fn check_positions(
     Ok(())
 }
 
+/// `Ok` if `value` is below half the smaller side of `box_size`, else
+/// [`ObserveError::RangeTooLarge`].
+pub(crate) fn check_range_in(
+    box_size: [f64; 2],
+    what: &'static str,
+    value: f64,
+) -> Result<(), ObserveError> {
+    let limit = 0.5 * box_size[0].min(box_size[1]);
+    if value < limit {
+        Ok(())
+    } else {
+        Err(ObserveError::RangeTooLarge { what, value, limit })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -335,20 +350,5 @@ mod tests {
             Disks::new(&p, [1.0, 1.0], &d[..]),
             Err(ObserveError::InvalidDisk { index: 1, .. })
         ));
-    }
-}
-
-/// `Ok` if `value` is below half the smaller side of `box_size`, else
-/// [`ObserveError::RangeTooLarge`].
-pub(crate) fn check_range_in(
-    box_size: [f64; 2],
-    what: &'static str,
-    value: f64,
-) -> Result<(), ObserveError> {
-    let limit = 0.5 * box_size[0].min(box_size[1]);
-    if value < limit {
-        Ok(())
-    } else {
-        Err(ObserveError::RangeTooLarge { what, value, limit })
     }
 }

@@ -34,6 +34,17 @@ program messages
   call expect_text('1e300')
   call expect(gr_scene_set_seed(scene, 3_c_int64_t, message), GR_OK, 'set_seed')
   call expect_empty('after GR_OK again')
+
+  ! The simulation's setters refuse with the library's text too.
+  call expect(gr_simulation_new(sim, scene, message), GR_OK, 'simulation_new')
+  call expect(gr_simulation_set_tc(sim, -1.0_c_double, message), GR_ERR_INVALID_ARGUMENT, &
+       'simulation_set_tc (-1)')
+  call expect_text('tc')
+  call expect(gr_simulation_set_restitution(sim, GR_LAW_MOMENTUM_EXCHANGE, 0.3_c_double, &
+       message), GR_ERR_INVALID_ARGUMENT, 'simulation_set_restitution (r_M = 0.3)')
+  call expect_text('r_M')
+  call expect(gr_simulation_set_tc(sim, 1.0e-6_c_double, message), GR_OK, 'simulation_set_tc')
+  call gr_simulation_destroy(sim)
   call gr_scene_destroy(scene)
 
   write (*, '(a,i0,a,i0,a)') 'messages: ', passed, ' passed, ', failed, ' failed'
