@@ -3,7 +3,6 @@
 //! the outputs stops the program at once instead of after the work.
 
 use crate::plan::OutputFrom;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// A folder that exists and takes files.
@@ -37,11 +36,10 @@ pub fn prepare(dir: &Path, from: OutputFrom) -> Result<Folder, String> {
         path: dir.to_path_buf(),
         created,
     };
+    // The probe is written as every output is (a temporary name, synced, renamed),
+    // so it proves the same operations the outputs need.
     let test = dir.join(format!(".granular-write-test.{}", std::process::id()));
-    let written = std::fs::File::create(&test).and_then(|mut f| {
-        f.write_all(b"granular\n")?;
-        f.sync_all()
-    });
+    let written = crate::output::atomic::write(&test, b"granular\n");
     let _ = std::fs::remove_file(&test);
     if let Err(e) = written {
         folder.abandon();

@@ -18,7 +18,7 @@
 //!   program itself ([`FIXED`]);
 //! - the time series and Fig. 1 rows kept for the tables and figures.
 //!
-//! `cli/tests/memory.rs` runs scenes of several sizes and checks that the peak the
+//! `cli/tests/outputs.rs` runs scenes of several sizes and checks that the peak the
 //! program reports stays below the estimate and above a third of it.
 
 use crate::plan::Plan;

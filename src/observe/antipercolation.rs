@@ -43,7 +43,7 @@ pub fn uncovered_fraction<'a>(
     let limit = 0.5 * box_size[0].min(box_size[1]);
     if 2.0 * r_max >= limit {
         return Err(ObserveError::RangeTooLarge {
-            what: "the largest covering disk's diameter (twice its radius)",
+            what: "the largest covering disk's diameter (for P(sigma_B): sigma_max + sigma_b)",
             value: 2.0 * r_max,
             limit,
         });
@@ -63,10 +63,6 @@ pub fn uncovered_fraction<'a>(
 /// the smaller box side.
 pub fn anti_percolation(disks: &Disks<'_>, sigma_b: f64) -> Result<f64, ObserveError> {
     check("sigma_b", sigma_b, sigma_b >= 0.0, "finite, >= 0")?;
-    disks.check_range(
-        "largest disk diameter + sigma_b",
-        disks.max_diameter() + sigma_b,
-    )?;
     let d = disks.diameters();
     match d {
         PerDisk::All(s) => {
