@@ -10,6 +10,7 @@ use crate::real::Precision;
 use crate::scene::{check_param, Arrangement, EngineOptions, Initial, Scene, Sizes};
 use crate::simulation::{Body, Simulation};
 use crate::species::{Mono, Poly, Species};
+use crate::world::{General, Periodic, Surroundings, Walls, World};
 use alloc::vec;
 use alloc::vec::Vec;
 
@@ -34,6 +35,21 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
     let law = Law::new(scene.restitution, scene.tc)?;
     let o = scene.options;
     check_options(&o)?;
+    crate::world::check_walls(&scene.walls)?;
+    crate::world::check_gravity(scene.gravity, &scene.walls)?;
+    if let Some(t) = &scene.thermostat {
+        crate::world::check_thermostat(t)?;
+    }
+    let general = scene.walls != Walls::default()
+        || scene.gravity != [0.0; 2]
+        || scene.thermostat.is_some();
+    if general && o.precision != Precision::F64 {
+        return Err(SceneError::InvalidParameter {
+            name: "precision",
+            value: o.precision.significand_bits() as f64,
+            allowed: "f64 (53 bits) for scenes with walls, gravity or a thermostat",
+        });
+    }
 
     let (kind, pos, vel, therm) = match &scene.initial {
         Initial::Lattice {
@@ -133,21 +149,70 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
         }
     };
 
+    if general {
+        let world = Surroundings::new(scene.walls, scene.gravity, scene.thermostat, scene.drive_seed);
+        let field = scene.gravity != [0.0; 2];
+        let diameter = |i: usize| match &kind {
+            Kind::Mono(m) => m.diameter(i),
+            Kind::Poly(p) => p.diameter(i),
+        };
+        check_walls_clear(&world, lx, ly, &pos, diameter)?;
+        let body: Body = match (kind, field) {
+            (Kind::Mono(m), false) => {
+                assemble(m, General::<false>(world), law, &o, lx, ly, &pos, &vel, therm)?.into()
+            }
+            (Kind::Poly(p), false) => {
+                assemble(p, General::<false>(world), law, &o, lx, ly, &pos, &vel, therm)?.into()
+            }
+            (Kind::Mono(m), true) => {
+                assemble(m, General::<true>(world), law, &o, lx, ly, &pos, &vel, therm)?.into()
+            }
+            (Kind::Poly(p), true) => {
+                assemble(p, General::<true>(world), law, &o, lx, ly, &pos, &vel, therm)?.into()
+            }
+        };
+        return Ok(Simulation::from_body(body));
+    }
     let body = match kind {
         Kind::Mono(m) => in_precision(
-            assemble(m, law, &o, lx, ly, &pos, &vel, therm)?,
+            assemble(m, Periodic, law, &o, lx, ly, &pos, &vel, therm)?,
             o.precision,
         ),
         Kind::Poly(p) => in_precision(
-            assemble(p, law, &o, lx, ly, &pos, &vel, therm)?,
+            assemble(p, Periodic, law, &o, lx, ly, &pos, &vel, therm)?,
             o.precision,
         ),
     };
     Ok(Simulation::from_body(body))
 }
 
+/// Rejects centres closer to a wall than their radius (the lattice's included).
+fn check_walls_clear(
+    w: &Surroundings,
+    lx: f64,
+    ly: f64,
+    pos: &[[f64; 2]],
+    diameter: impl Fn(usize) -> f64,
+) -> Result<(), SceneError> {
+    for (i, p) in pos.iter().enumerate() {
+        let half = 0.5 * diameter(i);
+        for (axis, name, l) in [(0, "x", lx), (1, "y", ly)] {
+            let c = p[axis];
+            if w.walls_of(axis).is_some() && !(c >= half && c <= l - half) {
+                return Err(SceneError::BeyondWall {
+                    disk: i,
+                    axis: name,
+                    coordinate: c,
+                    radius: half,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 /// The built (f64) engine in the scene's precision.
-fn in_precision<S: Species>(e: Engine<S, f64>, p: Precision) -> Body
+fn in_precision<S: Species>(e: Engine<S, f64, Periodic>, p: Precision) -> Body
 where
     Body: From<Engine<S, f64>> + From<Engine<S, f32>> + From<Engine<S, crate::real::Dd>>,
 {
@@ -387,8 +452,9 @@ pub(crate) fn thermal_velocities(masses: &[f64], kt: f64, seed: u64) -> Vec<[f64
 }
 
 #[allow(clippy::too_many_arguments)]
-fn assemble<S: Species>(
+fn assemble<S: Species, W: World>(
     species: S,
+    world: W,
     law: Law,
     o: &EngineOptions,
     lx: f64,
@@ -396,12 +462,23 @@ fn assemble<S: Species>(
     pos: &[[f64; 2]],
     vel: &[[f64; 2]],
     thermalise: f64,
-) -> Result<Engine<S, f64>, SceneError> {
+) -> Result<Engine<S, f64, W>, SceneError> {
     let n = pos.len();
     let dmax = species.max_diameter();
     let max_cells = ((n as f64 * o.max_cells_per_disk) as u64).max(9);
     let grid = Grid::new(lx, ly, dmax, o.cell_factor, max_cells);
-    check_overlaps(&species, &grid, pos)?;
+    let periodic = match world.get() {
+        Some(w) => [w.walls.x.is_none(), w.walls.y.is_none()],
+        None => [true, true],
+    };
+    check_overlaps(&species, &grid, pos, periodic)?;
+    // The thermalisation is elastic: hard elastic walls, no thermostat (and so no
+    // draws from the driving stream before time zero).
+    let driven = world.get().cloned();
+    let mut world = world;
+    if let Some(w) = world.get_mut() {
+        *w = w.elastic();
+    }
     let disks = pos
         .iter()
         .zip(vel)
@@ -410,6 +487,7 @@ fn assemble<S: Species>(
     let t_scale = initial_time_scale(&species, &disks);
     let mut e = Engine::assemble(Parts {
         species,
+        world,
         law,
         grid,
         disks,
@@ -443,6 +521,11 @@ fn assemble<S: Species>(
         e.law = law;
         e.restart_clock();
     }
+    if let (Some(w), Some(driven)) = (e.world.get_mut(), driven) {
+        // Wall kinds do not change when disks touch them, so every key stands.
+        *w = driven;
+        e.start_driving();
+    }
     if law.tc > 0.0 {
         e.last_collision = vec![f64::NEG_INFINITY; n];
     }
@@ -461,7 +544,12 @@ fn initial_time_scale<S: Species>(s: &S, disks: &[Disk<f64>]) -> f64 {
 }
 
 /// Rejects overlapping disks, in O(N) with the engine's own grid.
-fn check_overlaps<S: Species>(s: &S, grid: &Grid, pos: &[[f64; 2]]) -> Result<(), SceneError> {
+fn check_overlaps<S: Species>(
+    s: &S,
+    grid: &Grid,
+    pos: &[[f64; 2]],
+    periodic: [bool; 2],
+) -> Result<(), SceneError> {
     const NIL: u32 = u32::MAX;
     let mut head = vec![NIL; grid.cells()];
     let mut next = vec![NIL; pos.len()];
@@ -477,8 +565,14 @@ fn check_overlaps<S: Species>(s: &S, grid: &Grid, pos: &[[f64; 2]]) -> Result<()
     for (i, &(cx, cy)) in cells.iter().enumerate() {
         for oy in -1..=1 {
             let (ny, sy) = grid.wrap_y(cy as i32 + oy);
+            if sy != 0 && !periodic[1] {
+                continue;
+            }
             for ox in -1..=1 {
                 let (nx, sx) = grid.wrap_x(cx as i32 + ox);
+                if sx != 0 && !periodic[0] {
+                    continue;
+                }
                 let mut j = head[grid.index(nx, ny)];
                 while j != NIL {
                     let ju = j as usize;

@@ -2,10 +2,13 @@
 //!
 //! Layout: magic `GRANULAR`, format version (u32), total length (u64) and a checksum
 //! of those three (so a truncated checkpoint is told from a corrupt one), species
-//! kind, the state's precision (significand bits), N, the box and grid,
+//! kind, the state's precision (significand bits), the world kind (0 periodic, 1
+//! walls and driving, 2 the same with a field; absent in version 3), N, the box and grid,
 //! the law, the clock (with the local time limit of the last rebase) and counters,
 //! the species data, then per disk the lazy state,
-//! its prediction and stamps, the TC times if the model is on, and last a 64-bit
+//! its prediction and stamps, the TC times if the model is on, a general world's
+//! surroundings and their state (walls, field, thermostat, random stream, next kick,
+//! wall impulses, energy input, wall and kick counts), and last a 64-bit
 //! checksum of everything before it. Values of the state take one 64-bit word
 //! (f64, and f32 widened exactly) or two (double-double: high, low). Derivable structures (cell lists, calendar)
 //! are rebuilt on restore. Restore validates every field, so no byte string can
@@ -19,13 +22,17 @@ use crate::law::{Law, Restitution};
 use crate::real::{Dd, Precision, Real};
 use crate::simulation::{with_body, Body, Simulation};
 use crate::species::{Mono, Poly, Species};
+use crate::world::{General, Periodic, Surroundings, Thermostat, Wall, WallPair, Walls, World};
 use alloc::vec::Vec;
 
 const MAGIC: &[u8; 8] = b"GRANULAR";
 /// Bump on any layout change, and on any change of the dynamics (a checkpoint must
 /// continue bit-identically): versions 1 and 2 were written by libgranular 0.1,
-/// whose cells had no skin, and are refused.
-pub const FORMAT_VERSION: u32 = 3;
+/// whose cells had no skin, and are refused; version 3 (libgranular 0.2, periodic
+/// boxes only) is read as a periodic world; version 4 adds the world.
+pub const FORMAT_VERSION: u32 = 4;
+/// The oldest version read.
+const OLDEST_READ: u32 = 3;
 const HEADER_BYTES: usize = 8 + 4 + 8 + 8;
 
 /// Bytes per disk: six values of the state and six 32-bit words.
@@ -141,15 +148,56 @@ fn write_body(w: &mut W, sim: &Simulation) {
     with_body!(&sim.body, e => write_engine(w, e, sim.e0));
 }
 
-fn write_engine<S: Persist, R: Real>(w: &mut W, e: &Engine<S, R>, e0: f64) {
+fn write_engine<S: Persist, R: Real, Wo: World>(w: &mut W, e: &Engine<S, R, Wo>, e0: f64) {
     w.u32(S::KIND);
     w.u32(R::PRECISION.significand_bits());
+    w.u32(Wo::KIND);
     write_common(w, e, e0);
     e.species.write(w);
+    if let Some(s) = e.world.get() {
+        write_world(w, s, &e.counters);
+    }
     write_disks(w, e);
 }
 
-fn write_common<S: Species, R: Real>(w: &mut W, e: &Engine<S, R>, e0: f64) {
+fn write_world(w: &mut W, s: &Surroundings, c: &Counters) {
+    for p in [s.walls.x, s.walls.y] {
+        match p {
+            None => w.u32(0),
+            Some(p) => {
+                w.u32(1);
+                for wall in [p.lower, p.upper] {
+                    let (kind, value) = wall.code();
+                    w.u32(kind);
+                    w.f64(value);
+                }
+            }
+        }
+    }
+    w.f64(s.gravity[0]);
+    w.f64(s.gravity[1]);
+    match s.thermostat {
+        None => w.u32(0),
+        Some(t) => {
+            w.u32(1);
+            w.f64(t.rate);
+            w.f64(t.strength);
+        }
+    }
+    let (seed, word) = s.random.position();
+    w.put(&seed);
+    w.u64(word as u64);
+    w.u64((word >> 64) as u64);
+    w.f64(s.next_kick);
+    for x in s.impulse.iter().flatten() {
+        w.f64(*x);
+    }
+    w.f64(s.injected);
+    w.u64(c.walls);
+    w.u64(c.kicks);
+}
+
+fn write_common<S: Species, R: Real, Wo: World>(w: &mut W, e: &Engine<S, R, Wo>, e0: f64) {
     w.u64(e.n() as u64);
     w.f64(e.grid.lx);
     w.f64(e.grid.ly);
@@ -185,7 +233,7 @@ fn write_common<S: Species, R: Real>(w: &mut W, e: &Engine<S, R>, e0: f64) {
     }
 }
 
-fn write_disks<S: Species, R: Real>(w: &mut W, e: &Engine<S, R>) {
+fn write_disks<S: Species, R: Real, Wo: World>(w: &mut W, e: &Engine<S, R, Wo>) {
     for i in 0..e.n() {
         let d = e.disks[i];
         for x in [d.x, d.y, d.vx, d.vy, d.t, d.pred.time] {
@@ -277,7 +325,7 @@ pub(crate) fn read(bytes: &[u8]) -> Result<Simulation, CheckpointError> {
         return Err(CheckpointError::Truncated);
     }
     let version = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]);
-    if version != FORMAT_VERSION {
+    if !(OLDEST_READ..=FORMAT_VERSION).contains(&version) {
         return Err(CheckpointError::UnsupportedVersion(version));
     }
     if bytes.len() < HEADER_BYTES {
@@ -317,19 +365,30 @@ pub(crate) fn read(bytes: &[u8]) -> Result<Simulation, CheckpointError> {
         106 => Precision::DoubleDouble,
         _ => return Err(CheckpointError::Invalid("unknown precision")),
     };
-    let (body, e0) = match precision {
-        Precision::F64 => read_engine::<f64>(&mut r, kind)?,
-        Precision::F32 => read_engine::<f32>(&mut r, kind)?,
-        Precision::DoubleDouble => read_engine::<Dd>(&mut r, kind)?,
+    let world = if version >= 4 { r.u32()? } else { Periodic::KIND };
+    let (body, e0) = match (precision, world) {
+        (Precision::F64, Periodic::KIND) => read_engine::<f64, Periodic>(&mut r, kind)?,
+        (Precision::F32, Periodic::KIND) => read_engine::<f32, Periodic>(&mut r, kind)?,
+        (Precision::DoubleDouble, Periodic::KIND) => read_engine::<Dd, Periodic>(&mut r, kind)?,
+        (Precision::F64, General::<false>::KIND) => {
+            read_engine::<f64, General<false>>(&mut r, kind)?
+        }
+        (Precision::F64, General::<true>::KIND) => read_engine::<f64, General<true>>(&mut r, kind)?,
+        (_, 1 | 2) => {
+            return Err(CheckpointError::Invalid(
+                "walls, fields and driving run f64 states only",
+            ))
+        }
+        _ => return Err(CheckpointError::Invalid("unknown world kind")),
     };
     invalid(r.left() == 0, "trailing bytes")?;
     Ok(Simulation { body, e0 })
 }
 
 /// Everything after the precision word, for a state of precision R.
-fn read_engine<R: Real>(r: &mut Rd, kind: u32) -> Result<(Body, f64), CheckpointError>
+fn read_engine<R: Real, Wo: World>(r: &mut Rd, kind: u32) -> Result<(Body, f64), CheckpointError>
 where
-    Body: From<Engine<Mono, R>> + From<Engine<Poly, R>>,
+    Body: From<Engine<Mono, R, Wo>> + From<Engine<Poly, R, Wo>>,
 {
     let c = read_common::<R>(r)?;
     let n = c.n;
@@ -338,7 +397,8 @@ where
             let sigma = r.finite("diameter")?;
             let mass = r.finite("mass")?;
             invalid(sigma > 0.0 && mass > 0.0, "diameter and mass must be > 0")?;
-            read_disks(r, Mono::new(sigma, mass), c)?.into()
+            let world = if Wo::PLAIN { None } else { Some(read_world(r)?) };
+            read_disks::<_, R, Wo>(r, Mono::new(sigma, mass), c, world)?.into()
         }
         1 => {
             invalid(r.left() / 16 >= n, "disk count exceeds the data")?;
@@ -354,7 +414,8 @@ where
                 d.iter().chain(&m).all(|&x| x > 0.0),
                 "diameters and masses must be > 0",
             )?;
-            read_disks(r, Poly::new(d, m), c)?.into()
+            let world = if Wo::PLAIN { None } else { Some(read_world(r)?) };
+            read_disks::<_, R, Wo>(r, Poly::new(d, m), c, world)?.into()
         }
         _ => return Err(CheckpointError::Invalid("unknown species kind")),
     };
@@ -448,11 +509,88 @@ fn read_common<R: Real>(r: &mut Rd) -> Result<Common<R>, CheckpointError> {
     })
 }
 
-fn read_disks<S: Species, R: Real>(
+/// A general world's surroundings and their counters (walls, kicks).
+fn read_world(r: &mut Rd) -> Result<(Surroundings, [u64; 2]), CheckpointError> {
+    let mut sides = [None, None];
+    for side in sides.iter_mut() {
+        match r.u32()? {
+            0 => {}
+            1 => {
+                let mut wall = || -> Result<Wall, CheckpointError> {
+                    let kind = r.u32()?;
+                    let value = r.finite("wall")?;
+                    let w = match kind {
+                        0 => Wall::Hard { restitution: value },
+                        1 => Wall::Thermal { kt: value },
+                        _ => return Err(CheckpointError::Invalid("unknown wall kind")),
+                    };
+                    crate::world::check_wall("wall", &w).map_err(CheckpointError::Scene)?;
+                    Ok(w)
+                };
+                let lower = wall()?;
+                let upper = wall()?;
+                *side = Some(WallPair { lower, upper });
+            }
+            _ => return Err(CheckpointError::Invalid("unknown axis kind")),
+        }
+    }
+    let walls = Walls {
+        x: sides[0],
+        y: sides[1],
+    };
+    let gravity = [r.finite("gravity")?, r.finite("gravity")?];
+    crate::world::check_gravity(gravity, &walls).map_err(CheckpointError::Scene)?;
+    let thermostat = match r.u32()? {
+        0 => None,
+        1 => {
+            let t = Thermostat {
+                rate: r.finite("thermostat")?,
+                strength: r.finite("thermostat")?,
+            };
+            crate::world::check_thermostat(&t).map_err(CheckpointError::Scene)?;
+            Some(t)
+        }
+        _ => return Err(CheckpointError::Invalid("unknown thermostat kind")),
+    };
+    let mut seed = [0u8; 32];
+    seed.copy_from_slice(r.take(32)?);
+    let word = r.u64()? as u128 | (r.u64()? as u128) << 64;
+    let next_kick = r.f64()?;
+    invalid(
+        !next_kick.is_nan() && (next_kick == f64::INFINITY) == thermostat.is_none(),
+        "next kick does not match the thermostat",
+    )?;
+    let mut impulse = [[0.0; 2]; 2];
+    for x in impulse.iter_mut().flatten() {
+        *x = r.finite("wall impulse")?;
+    }
+    let injected = r.finite("energy injected")?;
+    let counts = [r.u64()?, r.u64()?];
+    let mut s = Surroundings::new(walls, gravity, thermostat, 0);
+    s.random = crate::random::Random::at_position(seed, word);
+    s.next_kick = next_kick;
+    s.impulse = impulse;
+    s.injected = injected;
+    Ok((s, counts))
+}
+
+fn read_disks<S: Species, R: Real, Wo: World>(
     r: &mut Rd,
     species: S,
     c: Common<R>,
-) -> Result<Engine<S, R>, CheckpointError> {
+    world: Option<(Surroundings, [u64; 2])>,
+) -> Result<Engine<S, R, Wo>, CheckpointError> {
+    invalid(world.is_some() != Wo::PLAIN, "world data does not match the world kind")?;
+    if let Some((w, _)) = &world {
+        invalid(
+            Wo::FIELD == (w.gravity != [0.0; 2]),
+            "field does not match the world kind",
+        )?;
+    }
+    let (pending_world, world_counts) = match world {
+        Some((w, k)) => (Some(w), k),
+        None => (None, [0, 0]),
+    };
     let n = c.n;
     invalid(
         r.left() / per_disk_bytes::<R>() >= n,
@@ -504,14 +642,24 @@ fn read_disks<S: Species, R: Real>(
         // path in between): farther out, a partner could hide outside the 3×3 block.
         let slack = 0.5 * rounding_margin(lx, ly, dmax);
         let dt = c.now - d.t;
-        for (x, y) in [
-            (d.x.to_f64(), d.y.to_f64()),
-            ((d.x + d.vx * dt).to_f64(), (d.y + d.vy * dt).to_f64()),
-        ] {
+        // Under a field the path is a parabola; its extreme lies at one end or the
+        // apex, so the apexes along the way are checked too (`path_points`).
+        let points = path_points(&d, dt, pending_world.as_ref());
+        for &(x, y) in points.iter().flatten() {
             invalid(
                 grid.within_widened(cx, cy, x, y, slack),
                 "disk outside its cell",
             )?;
+            // Between walls a centre keeps σᵢ/2 from each wall, to rounding.
+            if let Some(w) = &pending_world {
+                let half = 0.5 * species.diameter(disks.len());
+                for (axis, p, l) in [(0, x, lx), (1, y, ly)] {
+                    if w.walls_of(axis).is_some() {
+                        let tol = 1e-9 * half + 4.0 * f64::EPSILON * l;
+                        invalid(p >= half - tol && p <= l - half + tol, "disk beyond a wall")?;
+                    }
+                }
+            }
         }
         let id = r.u32()? as usize;
         invalid(id < n && !seen[id], "disk numbers are not a permutation")?;
@@ -546,6 +694,7 @@ fn read_disks<S: Species, R: Real>(
     let [since, collisions, crossings, invalidated, rebases, window_start, same] = c.counts;
     let e = Engine::assemble(Parts {
         species,
+        world: Wo::from_surroundings(pending_world),
         law: c.law,
         grid,
         disks,
@@ -565,6 +714,8 @@ fn read_disks<S: Species, R: Real>(
             crossings,
             invalidated,
             rebases,
+            walls: world_counts[0],
+            kicks: world_counts[1],
         },
         virial,
         collapse: c.collapse,
@@ -575,11 +726,37 @@ fn read_disks<S: Species, R: Real>(
     // The clock limit was set at the last rebase from the energy then; the energy
     // never grows, so the limit the present state gives is no smaller (1 % slack for
     // the rounding of the energy in long runs). A larger one is a forged limit.
+    // Driving and fields may add energy: their bound includes what they can add,
+    // and a general world's limit (f64 only) is some 10⁹ box crossings anyway.
     invalid(
-        e.rebase_before.to_f64() <= 1.01 * e.clock_limit().to_f64(),
+        !Wo::PLAIN || e.rebase_before.to_f64() <= 1.01 * e.clock_limit().to_f64(),
         "clock limit beyond what the state allows",
     )?;
     Ok(e)
+}
+
+/// Points of a disk's path from its own time to the present (`dt` later) whose
+/// hull bounds it: both ends, and under a field each axis's apex in between.
+fn path_points<R: Real>(d: &Disk<R>, dt: R, w: Option<&Surroundings>) -> [Option<(f64, f64)>; 4] {
+    let a = match w {
+        Some(w) => w.gravity,
+        None => [0.0; 2],
+    };
+    let at = |t: R| {
+        let (x, _) = crate::world::at(d.x, d.vx, R::from_f64(a[0]), t);
+        let (y, _) = crate::world::at(d.y, d.vy, R::from_f64(a[1]), t);
+        (x.to_f64(), y.to_f64())
+    };
+    let mut out = [Some((d.x.to_f64(), d.y.to_f64())), Some(at(dt)), None, None];
+    for (k, (v, acc)) in [(d.vx, a[0]), (d.vy, a[1])].into_iter().enumerate() {
+        if acc != 0.0 {
+            let apex = -v.to_f64() / acc;
+            if apex > 0.0 && apex < dt.to_f64() {
+                out[2 + k] = Some(at(R::from_f64(apex)));
+            }
+        }
+    }
+    out
 }
 
 #[cfg(test)]
@@ -623,18 +800,18 @@ mod tests {
         let mut sim = Simulation::new(&Scene::lattice(200, 0.3).seed(4)).unwrap();
         assert_eq!(sim.advance_collisions(1000), crate::Outcome::Reached);
         read(&write(&sim)).expect("the untouched state restores");
-        fn own_time_far_back<S: Species, R: Real>(e: &mut Engine<S, R>) {
+        fn own_time_far_back<S: Species, R: Real, Wo: World>(e: &mut Engine<S, R, Wo>) {
             // Same stored position, but 50 time units older: at the present the
             // disk is far outside its cell.
             e.disks[0].t = e.now - R::from_f64(50.0);
         }
-        fn prediction_in_the_past<S: Species, R: Real>(e: &mut Engine<S, R>) {
+        fn prediction_in_the_past<S: Species, R: Real, Wo: World>(e: &mut Engine<S, R, Wo>) {
             e.disks[1].pred.time = e.now - R::from_f64(1.0);
         }
-        fn no_clock_limit<S: Species, R: Real>(e: &mut Engine<S, R>) {
+        fn no_clock_limit<S: Species, R: Real, Wo: World>(e: &mut Engine<S, R, Wo>) {
             e.rebase_before = R::INFINITY;
         }
-        fn cells_narrower_than_a_disk<S: Species, R: Real>(e: &mut Engine<S, R>) {
+        fn cells_narrower_than_a_disk<S: Species, R: Real, Wo: World>(e: &mut Engine<S, R, Wo>) {
             let (l, dmax) = (e.grid.lx, e.species.max_diameter());
             let mx = (l / dmax).ceil() as u32;
             e.grid = Grid::with_counts(l, e.grid.ly, mx, e.grid.my, dmax);

@@ -34,6 +34,7 @@ use crate::predict::collision_time;
 use crate::real::Real;
 use crate::slots::permute_in_place;
 use crate::species::Species;
+use crate::world::{self, Motion, Periodic, World};
 use alloc::vec;
 use alloc::vec::Vec;
 
@@ -132,6 +133,16 @@ pub enum Event {
         /// The disk.
         disk: usize,
     },
+    /// A disk touched a wall.
+    Wall {
+        /// The disk.
+        disk: usize,
+    },
+    /// The thermostat kicked a disk.
+    Kick {
+        /// The disk.
+        disk: usize,
+    },
 }
 
 /// Event counts since the simulation was created (or since thermalisation ended).
@@ -145,6 +156,10 @@ pub struct Counters {
     pub invalidated: u64,
     /// Clock rebases done.
     pub rebases: u64,
+    /// Wall contacts processed.
+    pub walls: u64,
+    /// Thermostat kicks processed.
+    pub kicks: u64,
 }
 
 /// Diagnostics of a detected inelastic collapse.
@@ -206,8 +221,10 @@ pub(crate) struct CollapseRule {
 }
 
 #[derive(Clone, Debug)]
-pub(crate) struct Engine<S: Species, R: Real> {
+pub(crate) struct Engine<S: Species, R: Real, W: World = Periodic> {
     pub species: S,
+    /// Boundaries, field and driving (nothing for the periodic box).
+    pub world: W,
     pub law: Law,
     pub grid: Grid,
     pub disks: Vec<Disk<R>>,
@@ -247,8 +264,9 @@ pub(crate) struct Engine<S: Species, R: Real> {
 }
 
 /// The engine's state minus everything derivable (cell lists, calendar).
-pub(crate) struct Parts<S, R: Real> {
+pub(crate) struct Parts<S, R: Real, W = Periodic> {
     pub species: S,
+    pub world: W,
     pub law: Law,
     pub grid: Grid,
     /// Disks; with `fresh`, their predictions are computed here.
@@ -273,13 +291,15 @@ pub(crate) struct Parts<S, R: Real> {
     pub same_time_events: u64,
 }
 
-impl<S: Species, R: Real> Engine<S, R> {
+impl<S: Species, R: Real, W: World> Engine<S, R, W> {
     /// Assembles an engine. Without stored predictions and cells (a fresh scene), all
     /// disks must be at time `now`; they are placed in cells and predicted.
-    pub fn assemble(p: Parts<S, R>) -> Engine<S, R> {
+    pub fn assemble(p: Parts<S, R, W>) -> Engine<S, R, W> {
         let n = p.disks.len();
         let fresh = p.fresh;
         let grid = p.grid;
+        // A general world's system events (the thermostat's kicks) take slot N.
+        let slots = n + !W::PLAIN as usize;
         let cell = p.cell.unwrap_or_else(|| {
             p.disks
                 .iter()
@@ -288,6 +308,7 @@ impl<S: Species, R: Real> Engine<S, R> {
         });
         let mut e = Engine {
             species: p.species,
+            world: p.world,
             law: p.law,
             head: vec![NONE; grid.cells()],
             grid,
@@ -296,7 +317,7 @@ impl<S: Species, R: Real> Engine<S, R> {
             last_collision: p.last_collision,
             cell,
             ids: p.ids,
-            calendar: Calendar::new(n),
+            calendar: Calendar::new(slots),
             now: p.now,
             obs: p.obs,
             obs_abs: p.obs_abs,
@@ -328,6 +349,7 @@ impl<S: Species, R: Real> Engine<S, R> {
             let k = e.event_key(i);
             e.calendar.set_key_only(i, k);
         }
+        e.key_system_slot();
         let origin = e.now.to_f64();
         e.calendar.rebuild(origin);
         e
@@ -370,11 +392,40 @@ impl<S: Species, R: Real> Engine<S, R> {
 
     #[inline(always)]
     fn move_to(&mut self, i: usize, t: R) {
+        let a = self.acceleration();
         let d = &mut self.disks[i];
         let dt = t - d.t;
-        d.x += d.vx * dt;
-        d.y += d.vy * dt;
+        if W::FIELD {
+            world::advance(&mut d.x, &mut d.vx, a.0, dt);
+            world::advance(&mut d.y, &mut d.vy, a.1, dt);
+        } else {
+            d.x += d.vx * dt;
+            d.y += d.vy * dt;
+        }
         d.t = t;
+    }
+
+    /// The field's acceleration in the state's arithmetic ((0, 0) without a field).
+    #[inline(always)]
+    fn acceleration(&self) -> (R, R) {
+        match self.world.get() {
+            Some(w) if W::FIELD => (R::from_f64(w.gravity[0]), R::from_f64(w.gravity[1])),
+            _ => (R::ZERO, R::ZERO),
+        }
+    }
+
+    /// Disk i's position and velocity at time `t` (no change to it).
+    #[inline(always)]
+    fn state_at(&self, d: &Disk<R>, t: R) -> (R, R, R, R) {
+        let dt = t - d.t;
+        if W::FIELD {
+            let a = self.acceleration();
+            let (x, vx) = world::at(d.x, d.vx, a.0, dt);
+            let (y, vy) = world::at(d.y, d.vy, a.1, dt);
+            (x, y, vx, vy)
+        } else {
+            (d.x + d.vx * dt, d.y + d.vy * dt, d.vx, d.vy)
+        }
     }
 
     /// Time from the disk's own time `t` until it leaves its cell (its extent widened
@@ -396,6 +447,12 @@ impl<S: Species, R: Real> Engine<S, R> {
     /// the crossing's direction in the cell word, for when the crossing fires.
     #[inline(always)]
     fn event_key(&mut self, i: usize) -> R {
+        if !W::PLAIN {
+            let (dt, _) = self.motion(i);
+            let cross = self.disks[i].t + dt;
+            let coll = self.disks[i].pred.time;
+            return if coll <= cross { coll } else { cross };
+        }
         let (dt, through_x) = self.crossing(i);
         self.cell[i] = (self.cell[i] & !THROUGH_X) | (through_x as u32 * THROUGH_X);
         let cross = self.disks[i].t + dt;
@@ -405,6 +462,56 @@ impl<S: Species, R: Real> Engine<S, R> {
         } else {
             cross
         }
+    }
+
+    /// A general world's next event of disk i other than a collision, from its stored
+    /// state: the time from the disk's own time and what it is. Along each axis the
+    /// disk leaves its widened cell, or, in the first or last cell of a walled axis,
+    /// touches the wall at distance σᵢ/2 instead. Ties go to x, then to the upper end.
+    #[inline(always)]
+    fn motion(&self, i: usize) -> (R, Motion) {
+        let w = self.world.get().expect("a general world");
+        let d = &self.disks[i];
+        let (cx, cy) = unpack_cell(self.cell[i]);
+        let g = &self.grid;
+        let a = self.acceleration();
+        let mut best = (R::INFINITY, Motion::Cross { axis: 0, up: true });
+        for axis in 0..2 {
+            let (p, v, acc, c, m, skin, lo, hi, l) = if axis == 0 {
+                (d.x, d.vx, a.0, cx, g.mx, g.skin_x, g.lo_x::<R>(cx), g.hi_x::<R>(cx), g.lx)
+            } else {
+                (d.y, d.vy, a.1, cy, g.my, g.skin_y, g.lo_y::<R>(cy), g.hi_y::<R>(cy), g.ly)
+            };
+            let skin = R::from_f64(skin);
+            let walled = w.walls_of(axis).is_some();
+            let half = R::from_f64(0.5 * self.species.diameter(i));
+            // The upper plane: the wall contact in the last cell of a walled axis.
+            let (hi_plane, hi_wall) = if walled && c + 1 == m {
+                (R::from_f64(l) - half, true)
+            } else {
+                (hi + skin, false)
+            };
+            let (lo_plane, lo_wall) = if walled && c == 0 {
+                (half, true)
+            } else {
+                (lo - skin, false)
+            };
+            let (t, up) = if W::FIELD {
+                world::exit(p, v, acc, lo_plane, hi_plane)
+            } else {
+                (exit_time(p, v, lo_plane, hi_plane, R::ZERO), v > R::ZERO)
+            };
+            if t < best.0 {
+                let wall = if up { hi_wall } else { lo_wall };
+                let what = if wall {
+                    Motion::Wall { axis, upper: up }
+                } else {
+                    Motion::Cross { axis, up }
+                };
+                best = (t, what);
+            }
+        }
+        best
     }
 
     /// Tests disk i (state `me`) against disk j seen at image shift (sx, sy), and
@@ -424,9 +531,12 @@ impl<S: Species, R: Real> Engine<S, R> {
     ) {
         let t = me.t;
         let o = &self.disks[j as usize];
-        let dtj = t - o.t;
-        let mut xj = o.x + o.vx * dtj;
-        let mut yj = o.y + o.vy * dtj;
+        let (mut xj, mut yj, vxj, vyj) = if W::FIELD {
+            self.state_at(o, t)
+        } else {
+            let dtj = t - o.t;
+            (o.x + o.vx * dtj, o.y + o.vy * dtj, o.vx, o.vy)
+        };
         if SHIFTED {
             xj += R::from_f64(sx as f64 * self.grid.lx);
             yj += R::from_f64(sy as f64 * self.grid.ly);
@@ -434,8 +544,8 @@ impl<S: Species, R: Real> Engine<S, R> {
         let dt = collision_time(
             me.x - xj,
             me.y - yj,
-            me.vx - o.vx,
-            me.vy - o.vy,
+            me.vx - vxj,
+            me.vy - vyj,
             self.species.contact2(i, j as usize),
         );
         if dt < R::INFINITY {
@@ -552,6 +662,19 @@ impl<S: Species, R: Real> Engine<S, R> {
             self.scan_block(&me, i, block, exclude, &mut best);
             return best;
         }
+        if let Some(w) = self.world.get() {
+            for oy in -1..=1 {
+                let Some((ny, sy)) = w.neighbour(1, cy as i32 + oy, g.my) else {
+                    continue;
+                };
+                for ox in -1..=1 {
+                    if let Some((nx, sx)) = w.neighbour(0, cx as i32 + ox, g.mx) {
+                        self.scan_cell::<true>(&me, i, g.index(nx, ny), sx, sy, exclude, &mut best);
+                    }
+                }
+            }
+            return best;
+        }
         for oy in -1..=1 {
             let (ny, sy) = self.grid.wrap_y(cy as i32 + oy);
             for ox in -1..=1 {
@@ -661,6 +784,181 @@ impl<S: Species, R: Real> Engine<S, R> {
         } else {
             None
         }
+    }
+
+    /// A general world's cell crossing along `axis`: as [`cross`](Self::cross), with
+    /// the direction from the recomputed motion (under a field the velocity's sign
+    /// at the crossing says nothing about which side was reached), and the new cells
+    /// found through the world's neighbours.
+    fn cross_general(&mut self, i: usize, t: R, axis: usize, up: bool) {
+        self.move_to(i, t);
+        self.unlink(i);
+        let (cx, cy) = unpack_cell(self.cell[i]);
+        let dir: i32 = if up { 1 } else { -1 };
+        let w = self.world.get().expect("a general world");
+        let (mx, my) = (self.grid.mx, self.grid.my);
+        let wrapped = if axis == 0 {
+            let (nx, sx) = w.neighbour(0, cx as i32 + dir, mx).expect("a crossing never leads through a wall");
+            self.cell[i] = pack_cell(nx, cy);
+            self.disks[i].x -= R::from_f64(sx as f64 * self.grid.lx);
+            sx != 0
+        } else {
+            let (ny, sy) = w.neighbour(1, cy as i32 + dir, my).expect("a crossing never leads through a wall");
+            self.cell[i] = pack_cell(cx, ny);
+            self.disks[i].y -= R::from_f64(sy as f64 * self.grid.ly);
+            sy != 0
+        };
+        self.link(i);
+        self.counters.crossings += 1;
+        if wrapped {
+            self.disks[i].stamp = self.disks[i].stamp.wrapping_add(1);
+            self.predict::<true>(i, NONE);
+            return;
+        }
+        let me = self.disks[i];
+        let mut best = me.pred;
+        let (cx, cy) = unpack_cell(self.cell[i]);
+        let w = self.world.get().expect("a general world");
+        for o in -1..=1 {
+            let (nx, ny) = if axis == 0 {
+                (w.neighbour(0, cx as i32 + dir, mx), w.neighbour(1, cy as i32 + o, my))
+            } else {
+                (w.neighbour(0, cx as i32 + o, mx), w.neighbour(1, cy as i32 + dir, my))
+            };
+            if let (Some((nx, sx)), Some((ny, sy))) = (nx, ny) {
+                self.scan_cell::<true>(&me, i, self.grid.index(nx, ny), sx, sy, NONE, &mut best);
+            }
+        }
+        self.disks[i].pred = best;
+        let k = self.event_key(i);
+        self.calendar.reschedule_first(i, k);
+    }
+
+    /// Disk i touches a wall of `axis` (the upper one if `upper`) at time t: a hard
+    /// wall reverses and scales its normal velocity (elastic under the TC rule when
+    /// the disk collided less than t_c before), a thermal wall re-emits it. The push
+    /// on the wall, and for a thermal wall the energy exchanged, are accumulated.
+    /// Hits of one disk faster than the stall threshold count towards a collapse,
+    /// as collisions do: a disk bouncing to rest on an inelastic floor under
+    /// gravity makes infinitely many contacts in a finite time.
+    fn hit_wall(&mut self, i: usize, t: R, axis: usize, upper: bool) -> (Event, Option<CollapseInfo>) {
+        let dti = t - self.disks[i].t;
+        self.move_to(i, t);
+        let mass = self.species.mass(i);
+        let tc = self.law.tc;
+        let tc_elastic = tc > 0.0 && t - self.last_collision[i] < R::from_f64(tc);
+        if tc > 0.0 {
+            self.last_collision[i] = t;
+        }
+        let w = self.world.get_mut().expect("a general world");
+        let pair = *w.walls_of(axis).expect("a wall on this axis");
+        let wall = if upper { pair.upper } else { pair.lower };
+        let d = &mut self.disks[i];
+        let (vn, vt) = if axis == 0 { (&mut d.vx, &mut d.vy) } else { (&mut d.vy, &mut d.vx) };
+        // Velocities towards the wall are positive in `toward`.
+        let sign = if upper { R::from_f64(1.0) } else { R::from_f64(-1.0) };
+        let toward = *vn * sign;
+        let before = (*vn * *vn + *vt * *vt).to_f64();
+        let inelastic = match wall {
+            world::Wall::Hard { restitution } => {
+                let e = if tc_elastic { 1.0 } else { restitution };
+                if toward > R::ZERO {
+                    *vn = -(R::from_f64(e) * toward) * sign;
+                }
+                e < 1.0
+            }
+            world::Wall::Thermal { kt } => {
+                let (speed, tangential) = world::reemit(&mut w.random, kt, mass);
+                *vn = -(R::from_f64(speed) * sign);
+                *vt = R::from_f64(tangential);
+                false
+            }
+        };
+        let after_toward = *vn * sign;
+        w.impulse[axis][upper as usize] += mass * (toward - after_toward).to_f64();
+        if wall.is_thermal() {
+            let after = (*vn * *vn + *vt * *vt).to_f64();
+            w.injected += 0.5 * mass * (after - before);
+        }
+        self.counters.walls += 1;
+        d.stamp = d.stamp.wrapping_add(1);
+        let collapse = if inelastic { self.detect_wall_collapse(i, dti, t) } else { None };
+        self.predict::<true>(i, NONE);
+        (Event::Wall { disk: i }, collapse)
+    }
+
+    /// The collapse detector for one disk's wall contacts (see `detect_collapse`).
+    fn detect_wall_collapse(&mut self, i: usize, dti: R, t: R) -> Option<CollapseInfo> {
+        let stall = self.collapse.rel * self.t_scale;
+        let b = &mut self.burst[i];
+        if dti.to_f64() <= stall {
+            *b = b.saturating_add(1);
+        } else {
+            *b = 0;
+        }
+        if *b >= self.collapse.limit {
+            let burst = *b as u32;
+            *b = 0;
+            Some(CollapseInfo {
+                time: self.absolute(t),
+                disks: (i, i),
+                burst,
+                stall_dt: stall,
+            })
+        } else {
+            None
+        }
+    }
+
+    /// The thermostat's kick at time t (the calendar's slot N): one disk drawn
+    /// uniformly gets a Gaussian velocity kick, and the next kick is drawn an
+    /// exponential time later. Draws, in order: the disk, the kick, the interval.
+    fn kick(&mut self, t: R) -> Event {
+        let n = self.n();
+        let w = self.world.get_mut().expect("a general world");
+        let th = w.thermostat.expect("kicks come from a thermostat");
+        let k = w.random.below(n);
+        let (gx, gy) = w.random.gaussian_pair();
+        let wait = -libm::log(w.random.uniform()) / (th.rate * n as f64);
+        w.next_kick = t.to_f64() + wait;
+        self.counters.kicks += 1;
+        let next = R::from_f64(w.next_kick);
+        // The system slot is the calendar's front: rescheduled before anything else.
+        self.calendar.reschedule_first(n, next);
+        self.move_to(k, t);
+        let mass = self.species.mass(k);
+        let d = &mut self.disks[k];
+        let before = (d.vx * d.vx + d.vy * d.vy).to_f64();
+        d.vx += R::from_f64(gx * th.strength);
+        d.vy += R::from_f64(gy * th.strength);
+        let after = (d.vx * d.vx + d.vy * d.vy).to_f64();
+        d.stamp = d.stamp.wrapping_add(1);
+        let w = self.world.get_mut().expect("a general world");
+        w.injected += 0.5 * mass * (after - before);
+        self.predict::<false>(k, NONE);
+        Event::Kick { disk: k }
+    }
+
+    /// Keys the calendar's system slot (general worlds) with the next kick; the
+    /// caller rebuilds or reschedules.
+    fn key_system_slot(&mut self) {
+        let n = self.n();
+        if let Some(w) = self.world.get() {
+            let t = R::from_f64(w.next_kick);
+            self.calendar.set_key_only(n, t);
+        }
+    }
+
+    /// Draws the first kick of a thermostat (at time zero of a built scene).
+    pub fn start_driving(&mut self) {
+        let n = self.n();
+        let now = self.now.to_f64();
+        let Some(w) = self.world.get_mut() else { return };
+        let Some(th) = w.thermostat else { return };
+        let wait = -libm::log(w.random.uniform()) / (th.rate * n as f64);
+        w.next_kick = now + wait;
+        let t = R::from_f64(w.next_kick);
+        self.calendar.schedule(n, t);
     }
 
     fn cross(&mut self, i: usize, t: R) {
@@ -786,6 +1084,9 @@ impl<S: Species, R: Real> Engine<S, R> {
         }
         self.now = t;
         self.events_since_rebase += 1;
+        if !W::PLAIN && i == self.n() {
+            return (self.kick(t), None);
+        }
         let p = self.disks[i].pred;
         if p.partner != NONE && p.time == t {
             let (j, _, _) = unpack_partner(p.partner);
@@ -797,6 +1098,19 @@ impl<S: Species, R: Real> Engine<S, R> {
             }
             let c = self.collide(i, p.partner, t);
             return (Event::Collision { a: i, b: j }, c);
+        }
+        if !W::PLAIN {
+            // The motion that was keyed, recomputed from the unchanged stored state.
+            match self.motion(i).1 {
+                Motion::Wall { axis, upper } => return self.hit_wall(i, t, axis, upper),
+                Motion::Cross { axis, up } => {
+                    if !progressed {
+                        self.same_time_events += 1;
+                    }
+                    self.cross_general(i, t, axis, up);
+                    return (Event::CellCrossing { disk: i }, None);
+                }
+            }
         }
         // Only crossings count towards the zero-progress guard: collisions and the
         // renewals they cause at one instant are the collapse detector's business.
@@ -844,12 +1158,20 @@ impl<S: Species, R: Real> Engine<S, R> {
             self.t_scale = now.to_f64() * n / (2.0 * window as f64);
         }
         self.window_start = self.counters.collisions;
+        if W::FIELD {
+            for i in 0..self.disks.len() {
+                self.move_to(i, now);
+            }
+        }
         for d in self.disks.iter_mut() {
             let dt = now - d.t;
             d.x += d.vx * dt;
             d.y += d.vy * dt;
             d.t = R::ZERO;
             d.pred.time -= now;
+        }
+        if let Some(w) = self.world.get_mut() {
+            w.next_kick -= now.to_f64();
         }
         for t in self.last_collision.iter_mut() {
             *t -= now;
@@ -870,6 +1192,7 @@ impl<S: Species, R: Real> Engine<S, R> {
             let k = self.event_key(i);
             self.calendar.set_key_only(i, k);
         }
+        self.key_system_slot();
         self.calendar.rebuild(0.0);
         self.events_since_rebase = 0;
         self.counters.rebases += 1;
@@ -894,7 +1217,25 @@ impl<S: Species, R: Real> Engine<S, R> {
             e2 += m * (vx * vx + vy * vy);
             m_min = m_min.min(m);
         }
-        let v_bound = crate::math::sqrt(e2 / m_min);
+        let mut v2 = e2 / m_min;
+        if let Some(w) = self.world.get() {
+            // Energy a disk may gain before the next rebase: falling across the box,
+            // re-emission by a thermal wall or kicks (each bounded by ten standard
+            // deviations of its distribution, where the stream's 53-bit variates end).
+            let gain = |kt: f64| 100.0 * kt / m_min;
+            v2 += 2.0 * (libm::fabs(w.gravity[0]) * g.lx + libm::fabs(w.gravity[1]) * g.ly);
+            for p in [w.walls.x, w.walls.y].into_iter().flatten() {
+                for wall in [p.lower, p.upper] {
+                    if let world::Wall::Thermal { kt } = wall {
+                        v2 += gain(kt);
+                    }
+                }
+            }
+            if let Some(th) = w.thermostat {
+                v2 += 100.0 * th.strength * th.strength;
+            }
+        }
+        let v_bound = crate::math::sqrt(v2);
         let margin = crate::grid::rounding_margin(g.lx, g.ly, self.species.max_diameter());
         let limit = margin / (16.0 * R::EPSILON * v_bound);
         if limit.is_finite() {
@@ -1066,6 +1407,12 @@ impl<S: Species, R: Real> Engine<S, R> {
             Event::Invalidated { disk } => Event::Invalidated {
                 disk: self.ids[disk] as usize,
             },
+            Event::Wall { disk } => Event::Wall {
+                disk: self.ids[disk] as usize,
+            },
+            Event::Kick { disk } => Event::Kick {
+                disk: self.ids[disk] as usize,
+            },
         }
     }
 
@@ -1086,14 +1433,53 @@ impl<S: Species, R: Real> Engine<S, R> {
     /// Position of disk i at the observation time, wrapped into the box.
     pub fn position(&self, i: usize) -> (f64, f64) {
         let d = &self.disks[i];
-        let dt = self.obs - d.t;
         let (lx, ly) = (self.grid.lx, self.grid.ly);
+        if let Some(w) = self.world.get() {
+            // Wrapped along periodic axes only; between walls a centre stays inside.
+            let (x, y, _, _) = self.state_at(d, self.obs);
+            let fold = |p: R, axis: usize, l: f64| {
+                if w.walls_of(axis).is_some() {
+                    p.to_f64()
+                } else {
+                    wrap(wrap(p, R::from_f64(l)).to_f64(), l)
+                }
+            };
+            return (fold(x, 0, lx), fold(y, 1, ly));
+        }
+        let dt = self.obs - d.t;
         // Wrapped in the state's precision, then again in f64 (a no-op for f64
         // states; rounding a wider value can land on the box side).
         (
             wrap(wrap(d.x + d.vx * dt, R::from_f64(lx)).to_f64(), lx),
             wrap(wrap(d.y + d.vy * dt, R::from_f64(ly)).to_f64(), ly),
         )
+    }
+
+    /// Velocity of disk i at the observation time (its stored one without a field).
+    #[inline]
+    pub fn velocity(&self, i: usize) -> (R, R) {
+        let d = &self.disks[i];
+        if W::FIELD {
+            let (_, _, vx, vy) = self.state_at(d, self.obs);
+            (vx, vy)
+        } else {
+            (d.vx, d.vy)
+        }
+    }
+
+    /// Potential energy Σ −m g·x at the observation time (0 without a field), with
+    /// the origin at the box's corner (0, 0).
+    pub fn potential_energy(&self) -> f64 {
+        let Some(w) = self.world.get() else { return 0.0 };
+        if !W::FIELD {
+            return 0.0;
+        }
+        let mut sum = 0.0;
+        for i in 0..self.n() {
+            let (x, y) = self.position(i);
+            sum -= self.species.mass(i) * (w.gravity[0] * x + w.gravity[1] * y);
+        }
+        sum
     }
 
     /// Bytes of heap memory held by the engine's own arrays.
@@ -1163,12 +1549,12 @@ pub(crate) fn wrap<R: Real>(p: R, l: R) -> R {
     }
 }
 
-impl<S: Species> Engine<S, f64> {
+impl<S: Species, W: World> Engine<S, f64, W> {
     /// The same scene in another precision, started afresh at the present: positions
     /// and velocities rounded to R, cells and predictions recomputed. Used once, when
     /// a scene is built (the clock has just been restarted, so every disk is at the
     /// present, time zero).
-    pub fn into_precision<R: Real>(self) -> Engine<S, R> {
+    pub fn into_precision<R: Real>(self) -> Engine<S, R, W> {
         debug_assert!(self.now == 0.0 && self.disks.iter().all(|d| d.t == 0.0));
         let (lx, ly) = (R::from_f64(self.grid.lx), R::from_f64(self.grid.ly));
         let disks = self
@@ -1186,6 +1572,7 @@ impl<S: Species> Engine<S, f64> {
         let n = self.n();
         Engine::assemble(Parts {
             species: self.species,
+            world: self.world,
             law: self.law,
             grid: self.grid,
             disks,
@@ -1214,7 +1601,7 @@ impl<S: Species> Engine<S, f64> {
     }
 }
 
-impl<S: Species, R: Real> Engine<S, R> {
+impl<S: Species, R: Real, W: World> Engine<S, R, W> {
     /// Makes the present time zero and clears the counters (end of thermalisation).
     pub fn restart_clock(&mut self) {
         self.rebase();
@@ -1228,11 +1615,15 @@ impl<S: Species, R: Real> Engine<S, R> {
         for b in self.burst.iter_mut() {
             *b = 0;
         }
+        if let Some(w) = self.world.get_mut() {
+            w.impulse = [[0.0; 2]; 2];
+            w.injected = 0.0;
+        }
     }
 }
 
 #[cfg(test)]
-impl<S: Species, R: Real> Engine<S, R> {
+impl<S: Species, R: Real, W: World> Engine<S, R, W> {
     /// The first disk found outside its cell's extent widened by the skin (plus half
     /// the rounding margin) at the present: the bound the 3×3 guarantee rests on.
     pub(crate) fn disk_outside_its_cell(&self) -> Option<usize> {

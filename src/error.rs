@@ -71,6 +71,17 @@ pub enum SceneError {
         /// The largest diameter.
         diameter: f64,
     },
+    /// A disk centre lies closer to a wall than the disk's radius.
+    BeyondWall {
+        /// The disk's index.
+        disk: usize,
+        /// The walled axis ("x" or "y").
+        axis: &'static str,
+        /// The centre's coordinate along it.
+        coordinate: f64,
+        /// The disk's radius.
+        radius: f64,
+    },
     /// More disks than the engine's index type addresses.
     TooManyDisks {
         /// N asked for.
@@ -114,6 +125,17 @@ impl fmt::Display for SceneError {
                     }
                 )
             }
+            SceneError::BeyondWall {
+                disk,
+                axis,
+                coordinate,
+                radius,
+            } => write!(
+                f,
+                "disk {disk}: centre at {axis} = {} is closer than its radius {} to a wall",
+                Short(*coordinate),
+                Short(*radius)
+            ),
             SceneError::OutsideBox { disk, x, y } => {
                 write!(
                     f,

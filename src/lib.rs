@@ -186,6 +186,7 @@ mod scene;
 mod simulation;
 mod slots;
 mod species;
+mod world;
 
 pub mod observe;
 
@@ -198,3 +199,4 @@ pub use math::Short;
 pub use real::Precision;
 pub use scene::{Arrangement, EngineOptions, Initial, Scene, Sizes, State};
 pub use simulation::{Simulation, Step};
+pub use world::{Thermostat, Wall, WallPair, Walls};

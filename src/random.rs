@@ -5,11 +5,30 @@
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha20Rng;
 
+#[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Random(ChaCha20Rng);
 
 impl Random {
     pub fn new(seed: u64) -> Random {
         Random(ChaCha20Rng::seed_from_u64(seed))
+    }
+
+    /// The stream's position, for checkpoints: its seed and the number of 32-bit
+    /// words consumed.
+    pub fn position(&self) -> ([u8; 32], u128) {
+        (self.0.get_seed(), self.0.get_word_pos())
+    }
+
+    /// The stream at a position that [`position`](Self::position) returned.
+    pub fn at_position(seed: [u8; 32], word: u128) -> Random {
+        let mut r = ChaCha20Rng::from_seed(seed);
+        r.set_word_pos(word);
+        Random(r)
+    }
+
+    /// A disk index uniform on 0..n (multiply-shift: no modulo bias worth a bit).
+    pub fn below(&mut self, n: usize) -> usize {
+        ((self.next_u64() as u128 * n as u128) >> 64) as usize
     }
 
     pub fn next_u64(&mut self) -> u64 {

@@ -3,6 +3,7 @@
 use crate::error::SceneError;
 use crate::law::Restitution;
 use crate::real::Precision;
+use crate::world::{Thermostat, WallPair, Walls};
 use alloc::vec::Vec;
 use serde::{Deserialize, Serialize};
 
@@ -116,8 +117,23 @@ impl Default for EngineOptions {
 /// A complete description of a simulation.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Scene {
-    /// Box sides (Lx, Ly); doubly periodic.
+    /// Box sides (Lx, Ly).
     pub box_size: [f64; 2],
+    /// Walls bounding either axis; an axis without them is periodic (the default:
+    /// doubly periodic).
+    #[serde(default)]
+    pub walls: Walls,
+    /// A constant acceleration (gravity) acting on every disk; only along axes
+    /// bounded by walls. Zero by default.
+    #[serde(default)]
+    pub gravity: [f64; 2],
+    /// White-noise driving; `None` by default.
+    #[serde(default)]
+    pub thermostat: Option<Thermostat>,
+    /// Seed of the stream that thermal walls and the thermostat draw from (apart from
+    /// the lattice's velocity seed, so adding a thermostat leaves the start alone).
+    #[serde(default)]
+    pub drive_seed: u64,
     /// The collision law.
     pub restitution: Restitution,
     /// TC model duration t_c (0 = off).
@@ -134,6 +150,10 @@ impl Scene {
     pub fn lattice(n: usize, rho: f64) -> Scene {
         Scene {
             box_size: [1.0, 1.0],
+            walls: Walls::default(),
+            gravity: [0.0; 2],
+            thermostat: None,
+            drive_seed: 0,
             restitution: Restitution::Elastic,
             tc: 0.0,
             initial: Initial::Lattice {
@@ -161,6 +181,10 @@ impl Scene {
     pub fn given(box_size: [f64; 2], state: State) -> Scene {
         Scene {
             box_size,
+            walls: Walls::default(),
+            gravity: [0.0; 2],
+            thermostat: None,
+            drive_seed: 0,
             restitution: Restitution::Elastic,
             tc: 0.0,
             initial: Initial::Given(state),
@@ -181,6 +205,31 @@ impl Scene {
     /// Sets the box sides.
     pub fn box_size(mut self, lx: f64, ly: f64) -> Scene {
         self.box_size = [lx, ly];
+        self
+    }
+    /// Bounds x by walls at x = 0 and x = Lx (`None`: periodic).
+    pub fn walls_x(mut self, walls: Option<WallPair>) -> Scene {
+        self.walls.x = walls;
+        self
+    }
+    /// Bounds y by walls at y = 0 and y = Ly (`None`: periodic).
+    pub fn walls_y(mut self, walls: Option<WallPair>) -> Scene {
+        self.walls.y = walls;
+        self
+    }
+    /// Sets the constant acceleration (gravity), e.g. `[0.0, -9.81]`.
+    pub fn gravity(mut self, g: [f64; 2]) -> Scene {
+        self.gravity = g;
+        self
+    }
+    /// Drives the gas with random kicks.
+    pub fn thermostat(mut self, t: Option<Thermostat>) -> Scene {
+        self.thermostat = t;
+        self
+    }
+    /// Sets the seed of the thermal walls' and the thermostat's stream.
+    pub fn drive_seed(mut self, s: u64) -> Scene {
+        self.drive_seed = s;
         self
     }
     /// Sets the engine options.

@@ -7,11 +7,13 @@ use crate::law::{Law, Restitution};
 use crate::real::{Dd, Precision, Real};
 use crate::scene::Scene;
 use crate::species::{Mono, Poly, Species};
+use crate::world::{General, Thermostat, Walls, World};
 use alloc::vec;
 use alloc::vec::Vec;
 
-/// The engine, specialised at compile time for the scene's species and the
-/// precision of its state.
+/// The engine, specialised at compile time for the scene's species, the precision
+/// of its state and its world: the periodic box in every precision; walls, fields
+/// and driving (`General`) in f64.
 #[derive(Clone, Debug)]
 pub(crate) enum Body {
     Mono(Engine<Mono, f64>),
@@ -20,24 +22,32 @@ pub(crate) enum Body {
     PolyF32(Engine<Poly, f32>),
     MonoDd(Engine<Mono, Dd>),
     PolyDd(Engine<Poly, Dd>),
+    MonoGeneral(Engine<Mono, f64, General<false>>),
+    PolyGeneral(Engine<Poly, f64, General<false>>),
+    MonoField(Engine<Mono, f64, General<true>>),
+    PolyField(Engine<Poly, f64, General<true>>),
 }
 
 macro_rules! body_from {
-    ($($variant:ident: $s:ty, $r:ty;)*) => {
-        $(impl From<Engine<$s, $r>> for Body {
-            fn from(e: Engine<$s, $r>) -> Body {
+    ($($variant:ident: $s:ty, $r:ty, $w:ty;)*) => {
+        $(impl From<Engine<$s, $r, $w>> for Body {
+            fn from(e: Engine<$s, $r, $w>) -> Body {
                 Body::$variant(e)
             }
         })*
     };
 }
 body_from! {
-    Mono: Mono, f64;
-    Poly: Poly, f64;
-    MonoF32: Mono, f32;
-    PolyF32: Poly, f32;
-    MonoDd: Mono, Dd;
-    PolyDd: Poly, Dd;
+    Mono: Mono, f64, crate::world::Periodic;
+    Poly: Poly, f64, crate::world::Periodic;
+    MonoF32: Mono, f32, crate::world::Periodic;
+    PolyF32: Poly, f32, crate::world::Periodic;
+    MonoDd: Mono, Dd, crate::world::Periodic;
+    PolyDd: Poly, Dd, crate::world::Periodic;
+    MonoGeneral: Mono, f64, General<false>;
+    PolyGeneral: Poly, f64, General<false>;
+    MonoField: Mono, f64, General<true>;
+    PolyField: Poly, f64, General<true>;
 }
 
 /// Runs `$body` with `$e` bound to the engine, whatever its type.
@@ -50,6 +60,10 @@ macro_rules! with_body {
             Body::PolyF32($e) => $body,
             Body::MonoDd($e) => $body,
             Body::PolyDd($e) => $body,
+            Body::MonoGeneral($e) => $body,
+            Body::PolyGeneral($e) => $body,
+            Body::MonoField($e) => $body,
+            Body::PolyField($e) => $body,
         }
     };
 }
@@ -176,13 +190,17 @@ impl Simulation {
     pub fn is_polydisperse(&self) -> bool {
         matches!(
             self.body,
-            Body::Poly(_) | Body::PolyF32(_) | Body::PolyDd(_)
+            Body::Poly(_)
+                | Body::PolyF32(_)
+                | Body::PolyDd(_)
+                | Body::PolyGeneral(_)
+                | Body::PolyField(_)
         )
     }
 
     /// The floating-point format of the dynamical state.
     pub fn precision(&self) -> Precision {
-        fn of<S: Species, R: Real>(_: &Engine<S, R>) -> Precision {
+        fn of<S: Species, R: Real, W: World>(_: &Engine<S, R, W>) -> Precision {
             R::PRECISION
         }
         with!(self, e => of(e))
@@ -215,9 +233,9 @@ impl Simulation {
         with!(self, e => e.in_host_order(|k| { let (x, y) = e.position(k); [x, y] }))
     }
 
-    /// Velocities (constant between events).
+    /// Velocities at the observation time (constant between events without a field).
     pub fn velocities(&self) -> Vec<[f64; 2]> {
-        with!(self, e => e.in_host_order(|k| [e.disks[k].vx.to_f64(), e.disks[k].vy.to_f64()]))
+        with!(self, e => e.in_host_order(|k| { let (vx, vy) = e.velocity(k); [vx.to_f64(), vy.to_f64()] }))
     }
 
     /// Diameters.
@@ -232,10 +250,11 @@ impl Simulation {
 
     /// Total kinetic energy Σ ½ m v².
     pub fn kinetic_energy(&self) -> f64 {
-        fn energy<S: Species, R: Real>(e: &Engine<S, R>) -> f64 {
+        fn energy<S: Species, R: Real, W: World>(e: &Engine<S, R, W>) -> f64 {
             let mut sum = R::ZERO;
-            for (i, d) in e.disks.iter().enumerate() {
-                sum += R::from_f64(0.5 * e.species.mass(i)) * (d.vx * d.vx + d.vy * d.vy);
+            for i in 0..e.n() {
+                let (vx, vy) = e.velocity(i);
+                sum += R::from_f64(0.5 * e.species.mass(i)) * (vx * vx + vy * vy);
             }
             sum.to_f64()
         }
@@ -249,16 +268,51 @@ impl Simulation {
 
     /// Total momentum Σ m v.
     pub fn momentum(&self) -> [f64; 2] {
-        fn momentum<S: Species, R: Real>(e: &Engine<S, R>) -> [f64; 2] {
+        fn momentum<S: Species, R: Real, W: World>(e: &Engine<S, R, W>) -> [f64; 2] {
             let mut p = [R::ZERO, R::ZERO];
-            for (i, d) in e.disks.iter().enumerate() {
+            for i in 0..e.n() {
+                let (vx, vy) = e.velocity(i);
                 let m = R::from_f64(e.species.mass(i));
-                p[0] += m * d.vx;
-                p[1] += m * d.vy;
+                p[0] += m * vx;
+                p[1] += m * vy;
             }
             [p[0].to_f64(), p[1].to_f64()]
         }
         with!(self, e => momentum(e))
+    }
+
+    /// Which axes are bounded by walls, and what the walls are (none: periodic).
+    pub fn walls(&self) -> Walls {
+        with!(self, e => e.world.get().map(|w| w.walls).unwrap_or_default())
+    }
+
+    /// The constant field's acceleration (zero without one).
+    pub fn gravity(&self) -> [f64; 2] {
+        with!(self, e => e.world.get().map(|w| w.gravity).unwrap_or([0.0; 2]))
+    }
+
+    /// The thermostat, if the scene is driven.
+    pub fn thermostat(&self) -> Option<Thermostat> {
+        with!(self, e => e.world.get().and_then(|w| w.thermostat))
+    }
+
+    /// Normal momentum the disks have given each wall since time zero,
+    /// `[axis][0 = lower, 1 = upper]` (axis 0 is x); zero for periodic axes. Over a
+    /// window Δt the pressure on a wall of length L is Δ(impulse) / (L Δt).
+    pub fn wall_impulse(&self) -> [[f64; 2]; 2] {
+        with!(self, e => e.world.get().map(|w| w.impulse).unwrap_or([[0.0; 2]; 2]))
+    }
+
+    /// Potential energy in the field, Σ −m g·x with the origin at the box corner
+    /// (0 without a field). The total energy is `kinetic_energy() + potential_energy()`.
+    pub fn potential_energy(&self) -> f64 {
+        with!(self, e => e.potential_energy())
+    }
+
+    /// Energy put in since time zero by thermal walls and the thermostat (negative
+    /// when thermal walls took out more than they gave).
+    pub fn energy_injected(&self) -> f64 {
+        with!(self, e => e.world.get().map(|w| w.injected).unwrap_or(0.0))
     }
 
     /// Heap bytes held by the engine (all its per-disk and per-cell arrays).
@@ -276,7 +330,7 @@ impl Simulation {
     /// cell and host number.
     /// Two simulations with equal hashes continue identically.
     pub fn state_hash(&self) -> u64 {
-        fn hash<S: Species, R: Real>(e: &Engine<S, R>, h: &mut StateHasher) {
+        fn hash<S: Species, R: Real, W: World>(e: &Engine<S, R, W>, h: &mut StateHasher) {
             // Every word of a value; an f64 state hashes exactly as it always has.
             let real = |h: &mut StateHasher, x: R| {
                 let w = x.to_words();
@@ -311,6 +365,12 @@ impl Simulation {
             }
             for &t in &e.last_collision {
                 real(h, t);
+            }
+            if let Some(w) = e.world.get() {
+                h.u64(W::KIND as u64);
+                w.hash(h);
+                h.u64(e.counters.walls);
+                h.u64(e.counters.kicks);
             }
         }
         let mut h = StateHasher::new();

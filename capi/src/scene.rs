@@ -6,6 +6,7 @@ use super::simulation::GrSimulation;
 use super::status::*;
 use granular_core::{
     Arrangement, EngineOptions, Initial, Precision, Restitution, Scene, Short, Sizes, State,
+    Thermostat, Walls,
 };
 
 /// A scene being built (opaque). Create it with `gr_scene_new_lattice` or
@@ -23,6 +24,10 @@ pub struct GrScene {
     mass: f64,
     diameters: Option<Vec<f64>>,
     masses: Option<Vec<f64>>,
+    walls: Walls,
+    gravity: [f64; 2],
+    thermostat: Option<Thermostat>,
+    drive_seed: u64,
 }
 
 #[derive(Clone, Copy)]
@@ -129,6 +134,10 @@ impl GrScene {
         };
         Ok(Scene {
             box_size: self.box_size,
+            walls: self.walls,
+            gravity: self.gravity,
+            thermostat: self.thermostat,
+            drive_seed: self.drive_seed,
             restitution: self.restitution,
             tc: self.tc,
             initial,
@@ -250,6 +259,10 @@ pub unsafe extern "C" fn gr_scene_new_lattice(n: usize, rho: f64, out: *mut *mut
             mass: 1.0,
             diameters: None,
             masses: None,
+            walls: Walls::default(),
+            gravity: [0.0; 2],
+            thermostat: None,
+            drive_seed: 0,
         };
         // SAFETY: `out` is non-NULL (checked by clear_out).
         unsafe { *out = new_handle(s) };
@@ -305,6 +318,10 @@ pub unsafe extern "C" fn gr_scene_new_given(
             mass: 1.0,
             diameters: None,
             masses: None,
+            walls: Walls::default(),
+            gravity: [0.0; 2],
+            thermostat: None,
+            drive_seed: 0,
         };
         // SAFETY: `out` is non-NULL.
         unsafe { *out = new_handle(s) };
@@ -347,6 +364,10 @@ pub unsafe extern "C" fn gr_scene_from_simulation(
             mass: m[0],
             diameters: if poly { Some(d) } else { None },
             masses: if poly { Some(m) } else { None },
+            walls: s.walls(),
+            gravity: s.gravity(),
+            thermostat: s.thermostat(),
+            drive_seed: 0,
         };
         // SAFETY: `out` is non-NULL.
         unsafe { *out = new_handle(scene) };

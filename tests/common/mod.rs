@@ -8,16 +8,51 @@ pub fn min_image(d: f64, l: f64) -> f64 {
     d - l * (d / l).round()
 }
 
+/// The separation along an axis: minimum image if periodic, plain between walls.
+pub fn separation(d: f64, l: f64, periodic: bool) -> f64 {
+    if periodic {
+        min_image(d, l)
+    } else {
+        d
+    }
+}
+
+/// Which axes of the simulation are periodic.
+pub fn periodic_axes(s: &Simulation) -> [bool; 2] {
+    let w = s.walls();
+    [w.x.is_none(), w.y.is_none()]
+}
+
+/// The smallest distance from a disk's rim to a wall, in diameters (+∞ without
+/// walls): negative would mean a disk reaching through a wall.
+pub fn wall_clearance(s: &Simulation) -> f64 {
+    let p = s.positions();
+    let d = s.diameters();
+    let [lx, ly] = s.box_size();
+    let per = periodic_axes(s);
+    let mut worst = f64::INFINITY;
+    for (q, &di) in p.iter().zip(&d) {
+        for (axis, l) in [(0, lx), (1, ly)] {
+            if !per[axis] {
+                let gap = (q[axis] - 0.5 * di).min(l - 0.5 * di - q[axis]);
+                worst = worst.min(gap / di);
+            }
+        }
+    }
+    worst
+}
+
 /// Smallest centre distance over contact distance, by brute force over all pairs.
 pub fn closest_pair_ratio(s: &Simulation) -> f64 {
     let p = s.positions();
     let d = s.diameters();
     let [lx, ly] = s.box_size();
+    let per = periodic_axes(s);
     let mut worst = f64::INFINITY;
     for i in 0..p.len() {
         for j in 0..i {
-            let dx = min_image(p[i][0] - p[j][0], lx);
-            let dy = min_image(p[i][1] - p[j][1], ly);
+            let dx = separation(p[i][0] - p[j][0], lx, per[0]);
+            let dy = separation(p[i][1] - p[j][1], ly, per[1]);
             worst = worst.min((dx * dx + dy * dy).sqrt() / (0.5 * (d[i] + d[j])));
         }
     }
@@ -30,6 +65,7 @@ pub fn closest_pair_ratio_cells(s: &Simulation) -> f64 {
     let p = s.positions();
     let sigma = s.diameters()[0];
     let [lx, ly] = s.box_size();
+    let per = periodic_axes(s);
     // Cells at least σ wide (so a closer pair shares a 3×3 block), and no more
     // of them per side than √N: a dilute gas gets wide cells, not millions.
     let cap = (p.len() as f64).sqrt().ceil() as usize;
@@ -60,8 +96,8 @@ pub fn closest_pair_ratio_cells(s: &Simulation) -> f64 {
                 while j != u32::MAX {
                     let ju = j as usize;
                     if ju > i {
-                        let dx = min_image(q[0] - p[ju][0], lx);
-                        let dy = min_image(q[1] - p[ju][1], ly);
+                        let dx = separation(q[0] - p[ju][0], lx, per[0]);
+                        let dy = separation(q[1] - p[ju][1], ly, per[1]);
                         worst = worst.min((dx * dx + dy * dy).sqrt() / sigma);
                     }
                     j = next[ju];
@@ -120,6 +156,12 @@ pub fn advance_checked(
         assert!(
             ratio >= 1.0 - 1e-9,
             "after {spent} events (t = {}): closest pair at {ratio} contact distances",
+            s.time()
+        );
+        let clearance = wall_clearance(s);
+        assert!(
+            clearance >= -1e-9,
+            "after {spent} events (t = {}): a disk reaches {clearance} diameters into a wall",
             s.time()
         );
         for (i, (p, v)) in s.positions().iter().zip(s.velocities()).enumerate() {

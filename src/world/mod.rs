@@ -1,0 +1,224 @@
+//! What surrounds the disks: the box's boundaries, the external field and the energy
+//! input. A compile-time parameter of the engine, like the species and the scalar.
+//!
+//! Two worlds are compiled:
+//! - [`Periodic`]: both axes periodic, no field, no driving (the paper's box). It has
+//!   no data, and every `if !W::PLAIN` branch of the engine folds away, so it runs
+//!   exactly the code and the bits it always ran.
+//! - [`General`]: walls on either axis (hard or thermal), a constant field
+//!   (`FIELD`, a const parameter, so a scene without one keeps straight flights), a
+//!   thermostat. Its features are read from [`Surroundings`] at run time; each
+//!   check is a branch on a value fixed for the run.
+//!
+//! # Adding a boundary, a field or an event kind
+//! - The boundary's neighbours: [`Surroundings::neighbour`] says which cell lies
+//!   beyond an edge and at which periodic image, or that none does (a wall).
+//! - The disk's own events that are not pair collisions: [`Surroundings::motion`]
+//!   returns the earliest (a cell crossing or a wall contact) from the stored state,
+//!   so the engine can recompute it bit for bit when it fires; the engine's
+//!   `General` branch of `process` dispatches on the [`Motion`] it names.
+//! - Events of the whole system (the thermostat's kicks) use the calendar's extra
+//!   slot N; their time is [`Surroundings::next_kick`], rebased with the clock.
+//! - State the world owns (random stream, wall impulses, energy input) is written in
+//!   checkpoints by `checkpoint.rs` (`write_world`/`read_world`), hashed by
+//!   `Simulation::state_hash`, and reset at time zero by `restart_clock`.
+//! - Observation: `Engine::position`/`Engine::velocity` give the state at the
+//!   observation time; `observe` refuses walled scenes where periodic images matter.
+
+mod flight;
+mod spec;
+mod walls;
+
+pub(crate) use flight::{advance, at, exit};
+pub use spec::{Thermostat, Wall, WallPair, Walls};
+pub(crate) use spec::{check_gravity, check_thermostat, check_wall, check_walls};
+pub(crate) use walls::reemit;
+
+use crate::random::Random;
+
+/// The engine's compile-time view of its world.
+pub(crate) trait World: Clone + core::fmt::Debug + Send + Sync {
+    /// The paper's box: both axes periodic, nothing else (the original engine).
+    const PLAIN: bool;
+    /// A constant field acts: flights are parabolas.
+    const FIELD: bool;
+    /// Checkpoint code of the world.
+    const KIND: u32;
+    /// The surroundings of a general world; `None` for the plain one.
+    fn get(&self) -> Option<&Surroundings>;
+    fn get_mut(&mut self) -> Option<&mut Surroundings>;
+    fn from_surroundings(s: Option<Surroundings>) -> Self;
+}
+
+/// Both axes periodic, no field, no energy input.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Periodic;
+
+impl World for Periodic {
+    const PLAIN: bool = true;
+    const FIELD: bool = false;
+    const KIND: u32 = 0;
+    #[inline(always)]
+    fn get(&self) -> Option<&Surroundings> {
+        None
+    }
+    #[inline(always)]
+    fn get_mut(&mut self) -> Option<&mut Surroundings> {
+        None
+    }
+    fn from_surroundings(_: Option<Surroundings>) -> Self {
+        Periodic
+    }
+}
+
+/// Walls, a field (`FIELD`) and driving, as [`Surroundings`] says.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct General<const FIELD: bool>(pub Surroundings);
+
+impl<const FIELD: bool> World for General<FIELD> {
+    const PLAIN: bool = false;
+    const FIELD: bool = FIELD;
+    const KIND: u32 = 1 + FIELD as u32;
+    #[inline(always)]
+    fn get(&self) -> Option<&Surroundings> {
+        Some(&self.0)
+    }
+    #[inline(always)]
+    fn get_mut(&mut self) -> Option<&mut Surroundings> {
+        Some(&mut self.0)
+    }
+    fn from_surroundings(s: Option<Surroundings>) -> Self {
+        General(s.expect("a general world has surroundings"))
+    }
+}
+
+/// The surroundings as the engine uses them: the scene's choices and the state
+/// they carry through a run.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Surroundings {
+    pub walls: Walls,
+    pub gravity: [f64; 2],
+    pub thermostat: Option<Thermostat>,
+    /// The stream of thermal walls and kicks, consumed in event order.
+    pub random: Random,
+    /// Local time of the next thermostat kick (+∞ without one), in f64: general
+    /// worlds run f64 states.
+    pub next_kick: f64,
+    /// Normal momentum given to each wall since time zero, `[axis][0 lower, 1 upper]`
+    /// (always ≥ 0: the push of the disks on the wall).
+    pub impulse: [[f64; 2]; 2],
+    /// Energy put in by thermal walls and kicks since time zero (negative when a
+    /// thermal wall takes more than it gives).
+    pub injected: f64,
+}
+
+/// What a disk does next, other than colliding with another disk.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Motion {
+    /// It leaves its cell along `axis` (0 = x), upwards if `up`.
+    Cross { axis: usize, up: bool },
+    /// It touches the wall of `axis` at its upper end if `upper`.
+    Wall { axis: usize, upper: bool },
+}
+
+impl Surroundings {
+    pub fn new(
+        walls: Walls,
+        gravity: [f64; 2],
+        thermostat: Option<Thermostat>,
+        seed: u64,
+    ) -> Surroundings {
+        Surroundings {
+            walls,
+            gravity,
+            thermostat,
+            random: Random::new(seed),
+            next_kick: f64::INFINITY,
+            impulse: [[0.0; 2]; 2],
+            injected: 0.0,
+        }
+    }
+
+    /// The walls of an axis, `None` if it is periodic.
+    #[inline(always)]
+    pub fn walls_of(&self, axis: usize) -> Option<&WallPair> {
+        if axis == 0 {
+            self.walls.x.as_ref()
+        } else {
+            self.walls.y.as_ref()
+        }
+    }
+
+    /// The cell index `c` ∈ [−1, m] along `axis` (of `m` cells) wrapped into the
+    /// grid with its image shift, or `None` beyond a wall.
+    #[inline(always)]
+    pub fn neighbour(&self, axis: usize, c: i32, m: u32) -> Option<(u32, i32)> {
+        let walled = self.walls_of(axis).is_some();
+        if c < 0 {
+            if walled {
+                None
+            } else {
+                Some((m - 1, -1))
+            }
+        } else if c as u32 >= m {
+            if walled {
+                None
+            } else {
+                Some((0, 1))
+            }
+        } else {
+            Some((c as u32, 0))
+        }
+    }
+
+    /// Feeds every bit of the surroundings and their state to a state hash.
+    pub fn hash(&self, h: &mut crate::hash::StateHasher) {
+        for p in [self.walls.x, self.walls.y] {
+            match p {
+                None => h.u64(0),
+                Some(p) => {
+                    h.u64(1);
+                    for wall in [p.lower, p.upper] {
+                        let (kind, value) = wall.code();
+                        h.u64(kind as u64);
+                        h.f64(value);
+                    }
+                }
+            }
+        }
+        h.f64(self.gravity[0]);
+        h.f64(self.gravity[1]);
+        match self.thermostat {
+            None => h.u64(0),
+            Some(t) => {
+                h.u64(1);
+                h.f64(t.rate);
+                h.f64(t.strength);
+            }
+        }
+        let (seed, word) = self.random.position();
+        for c in seed.chunks_exact(8) {
+            h.u64(u64::from_le_bytes(c.try_into().unwrap_or([0; 8])));
+        }
+        h.u64(word as u64);
+        h.u64((word >> 64) as u64);
+        h.f64(self.next_kick);
+        for x in self.impulse.iter().flatten() {
+            h.f64(*x);
+        }
+        h.f64(self.injected);
+    }
+
+    /// The same surroundings with every wall hard and elastic and no thermostat: the
+    /// elastic thermalisation before time zero.
+    pub fn elastic(&self) -> Surroundings {
+        let hard = |p: &Option<WallPair>| p.map(|_| WallPair::hard(1.0));
+        let mut s = self.clone();
+        s.walls = Walls {
+            x: hard(&self.walls.x),
+            y: hard(&self.walls.y),
+        };
+        s.thermostat = None;
+        s
+    }
+}

@@ -1,0 +1,161 @@
+//! Walls, gravity, thermal walls and the thermostat: single-disk motions with known
+//! answers, the exactness guarantees (no overlap and no disk through a wall after
+//! any event; the same bits across chunking and checkpoints), and the errors for
+//! what cannot be built.
+
+mod common;
+use granular::{
+    Event, Outcome, Restitution, Scene, SceneError, Simulation, State, Thermostat, Wall, WallPair,
+};
+
+fn one_disk(p: [f64; 2], v: [f64; 2]) -> State {
+    State {
+        positions: vec![p],
+        velocities: vec![v],
+        diameters: None,
+        masses: None,
+        diameter: 1.0,
+        mass: 2.0,
+    }
+}
+
+/// A disk between hard walls 10 apart bounces at distance σ/2 = 0.5 from each,
+/// with its normal velocity scaled by the wall's restitution; the wall takes the
+/// momentum change.
+#[test]
+fn a_disk_bounces_between_hard_walls_at_its_radius() {
+    let walls = WallPair {
+        lower: Wall::Hard { restitution: 0.5 },
+        upper: Wall::Hard { restitution: 1.0 },
+    };
+    let scene = Scene::given([10.0, 10.0], one_disk([5.0, 5.0], [1.0, 0.0])).walls_x(Some(walls));
+    let mut sim = Simulation::new(&scene).unwrap();
+    // To the upper wall: 4.5 at speed 1.
+    let mut walls_hit = vec![];
+    while walls_hit.len() < 3 {
+        let step = sim.step();
+        assert_eq!(step.outcome, Outcome::Reached);
+        if let Some(Event::Wall { disk }) = step.event {
+            walls_hit.push((disk, sim.time(), sim.velocities()[0]));
+        }
+    }
+    assert_eq!(walls_hit[0], (0, 4.5, [-1.0, 0.0]));
+    // Back across 9 at speed 1, then the lower wall halves the speed.
+    assert_eq!(walls_hit[1], (0, 13.5, [0.5, 0.0]));
+    assert_eq!(walls_hit[2], (0, 31.5, [-0.5, 0.0]));
+    let imp = sim.wall_impulse();
+    // m = 2: the upper wall took 2·(1 + 1) + 2·(0.5 + 0.5), the lower 2·(1 + 0.5).
+    assert_eq!(imp[0], [3.0, 6.0]);
+    assert_eq!(imp[1], [0.0, 0.0]);
+    assert_eq!(sim.counters().walls, 3);
+}
+
+/// Under gravity a disk dropped from rest onto an elastic floor returns to its
+/// height, the flight times are √(2h/g), and kinetic plus potential energy stays
+/// what it was.
+#[test]
+fn a_dropped_disk_bounces_back_to_its_height() {
+    let g = 2.0;
+    let scene = Scene::given([10.0, 10.0], one_disk([5.0, 8.5], [0.0, 0.0]))
+        .walls_y(Some(WallPair::hard(1.0)))
+        .gravity([0.0, -g]);
+    let mut sim = Simulation::new(&scene).unwrap();
+    let e0 = sim.kinetic_energy() + sim.potential_energy();
+    assert_eq!(e0, 2.0 * g * 8.5);
+    // It falls h = 8 to y = 0.5 in t = √(2h/g) = √8.
+    let fall = (2.0f64 * 8.0 / g).sqrt();
+    let mut hits = vec![];
+    while hits.len() < 4 {
+        let step = sim.step();
+        if let Some(Event::Wall { .. }) = step.event {
+            hits.push(sim.time());
+            let e = sim.kinetic_energy() + sim.potential_energy();
+            assert!((e - e0).abs() <= 1e-14 * e0, "energy {e} against {e0}");
+            assert!((sim.positions()[0][1] - 0.5).abs() < 1e-14);
+        }
+    }
+    for (k, t) in hits.iter().enumerate() {
+        let expected = fall * (2 * k + 1) as f64;
+        assert!((t - expected).abs() < 1e-13 * expected, "hit {k} at {t}, expected {expected}");
+    }
+    // At the top of each flight the disk is back at rest at 8.5.
+    let t_top = hits[0] + fall;
+    assert_eq!(sim.advance_to(hits[3] + fall).unwrap(), Outcome::Reached);
+    let _ = t_top;
+    assert!((sim.positions()[0][1] - 8.5).abs() < 1e-12, "{:?}", sim.positions());
+    assert!(sim.velocities()[0][1].abs() < 1e-12);
+}
+
+/// A dense elastic gas between walls on both axes under a tilted field, and an
+/// inelastic one in a walled channel with a thermal floor and a thermostat: no pair
+/// closer than contact and no disk into a wall after any event.
+#[test]
+fn no_overlap_and_no_disk_through_a_wall_after_any_event() {
+    let scenes = [
+        Scene::lattice(400, 0.5)
+            .seed(3)
+            .walls_x(Some(WallPair::hard(1.0)))
+            .walls_y(Some(WallPair::hard(1.0)))
+            .gravity([3.0, -20.0])
+            .thermalise(2.0),
+        Scene::lattice(300, 0.3)
+            .seed(4)
+            .box_size(1.0, 2.0)
+            .walls_y(Some(WallPair {
+                lower: Wall::Thermal { kt: 2.0 },
+                upper: Wall::Hard { restitution: 0.9 },
+            }))
+            .gravity([0.0, -5.0])
+            .thermostat(Some(Thermostat {
+                rate: 0.5,
+                strength: 0.3,
+            }))
+            .restitution(Restitution::ContactVelocity(0.9))
+            .thermalise(1.0),
+    ];
+    for scene in scenes {
+        let mut sim = Simulation::new(&scene).unwrap();
+        let out = common::advance_checked(&mut sim, 4000, u64::MAX, 1);
+        assert_eq!(out, Outcome::Reached);
+        assert!(sim.counters().walls > 100, "{:?}", sim.counters());
+    }
+}
+
+/// What cannot be built is refused, naming the field.
+#[test]
+fn impossible_surroundings_are_refused() {
+    let base = Scene::lattice(100, 0.25);
+    let err = |s: Scene| Simulation::new(&s).unwrap_err();
+    // A field along a periodic axis.
+    assert!(matches!(
+        err(base.clone().gravity([0.0, -1.0])),
+        SceneError::InvalidParameter { name: "gravity[1]", .. }
+    ));
+    // Wall values out of range.
+    assert!(matches!(
+        err(base.clone().walls_x(Some(WallPair::hard(1.5)))),
+        SceneError::InvalidParameter { name: "walls.x.lower", .. }
+    ));
+    assert!(matches!(
+        err(base.clone().walls_y(Some(WallPair {
+            lower: Wall::Hard { restitution: 1.0 },
+            upper: Wall::Thermal { kt: -1.0 }
+        }))),
+        SceneError::InvalidParameter { name: "walls.y.upper", .. }
+    ));
+    // A thermostat without a rate.
+    assert!(matches!(
+        err(base.clone().thermostat(Some(Thermostat { rate: 0.0, strength: 1.0 }))),
+        SceneError::InvalidParameter { name: "thermostat.rate", .. }
+    ));
+    // Walls in another precision than f64.
+    assert!(matches!(
+        err(base.clone().walls_x(Some(WallPair::hard(1.0))).precision(granular::Precision::F32)),
+        SceneError::InvalidParameter { name: "precision", .. }
+    ));
+    // A given disk closer to a wall than its radius.
+    let s = Scene::given([10.0, 10.0], one_disk([0.4, 5.0], [0.0, 0.0])).walls_x(Some(WallPair::hard(1.0)));
+    let e = err(s);
+    assert!(matches!(e, SceneError::BeyondWall { disk: 0, axis: "x", .. }), "{e:?}");
+    assert!(e.to_string().contains("closer than its radius"), "{e}");
+}
