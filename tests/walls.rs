@@ -159,3 +159,84 @@ fn impossible_surroundings_are_refused() {
     assert!(matches!(e, SceneError::BeyondWall { disk: 0, axis: "x", .. }), "{e:?}");
     assert!(e.to_string().contains("closer than its radius"), "{e}");
 }
+
+/// A driven scene with every feature: thermal floor, hard lid, gravity, thermostat.
+fn everything() -> Scene {
+    Scene::lattice(300, 0.3)
+        .seed(21)
+        .drive_seed(22)
+        .box_size(1.0, 1.5)
+        .walls_y(Some(WallPair {
+            lower: Wall::Thermal { kt: 1.5 },
+            upper: Wall::Hard { restitution: 0.8 },
+        }))
+        .walls_x(Some(WallPair::hard(0.95)))
+        .gravity([0.5, -3.0])
+        .thermostat(Some(Thermostat {
+            rate: 1.0,
+            strength: 0.2,
+        }))
+        .restitution(Restitution::MomentumExchange(0.9))
+        .thermalise(2.0)
+}
+
+/// The same bits however the run is chunked, through a checkpoint taken mid-run
+/// (the random stream's position included), and the same trajectory from the same
+/// seeds; another drive seed gives another one.
+#[test]
+fn driven_walled_runs_are_bit_reproducible() {
+    let mut whole = Simulation::new(&everything()).unwrap();
+    assert_eq!(whole.advance_collisions(20_000), Outcome::Reached);
+    let mut chunked = Simulation::new(&everything()).unwrap();
+    let mut restored = None;
+    for k in 0..40 {
+        assert_eq!(chunked.advance_collisions(500), Outcome::Reached);
+        let t = chunked.time() + 1e-4;
+        assert_eq!(chunked.advance_to(t), Ok(Outcome::Reached));
+        if k == 19 {
+            restored = Some(Simulation::restore(&chunked.checkpoint()).unwrap());
+            let r = restored.as_ref().unwrap();
+            assert_eq!(r.state_hash(), chunked.state_hash());
+            assert_eq!(r.checkpoint_size(), chunked.checkpoint().len());
+        }
+    }
+    // advance_to stops between events; the event sequence is the same.
+    let mut restored = restored.unwrap();
+    let target = chunked.collisions();
+    assert_eq!(restored.advance_collisions(target - restored.collisions()), Outcome::Reached);
+    // Observed at the last event (advance_collisions(0) moves the observation
+    // time back to it), the chunked run is the whole run.
+    let mut c = chunked.clone();
+    assert_eq!(c.advance_collisions(0), Outcome::Reached);
+    assert_eq!(c.state_hash(), whole.state_hash());
+    assert_eq!(restored.state_hash(), whole.state_hash());
+    assert!(whole.counters().kicks > 100 && whole.counters().walls > 1000, "{:?}", whole.counters());
+    let other = {
+        let mut s = Simulation::new(&everything().drive_seed(23)).unwrap();
+        let _ = s.advance_collisions(20_000);
+        s.state_hash()
+    };
+    assert_ne!(other, whole.state_hash());
+}
+
+/// Checkpoints of libgranular 0.2 (format 3, a periodic box) still restore and
+/// continue with the bits that version gave: the fixtures were written by it with
+/// their state hashes and the hashes 1000 collisions on.
+#[test]
+fn format_3_checkpoints_restore_and_continue_identically() {
+    for (file, now, later) in [
+        ("checkpoint_v3_mono.bin", 0x1e39036facdcb057u64, 0x69b707b49dce601eu64),
+        ("checkpoint_v3_tc.bin", 0xd2f52ded35f74cfe, 0x53f3cbea6f77ac36),
+    ] {
+        let bytes = std::fs::read(format!("{}/tests/fixtures/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+        assert_eq!(u32::from_le_bytes(bytes[8..12].try_into().unwrap()), 3);
+        let mut sim = Simulation::restore(&bytes).unwrap();
+        assert_eq!(sim.state_hash(), now, "{file}");
+        assert_eq!(sim.advance_collisions(1000), Outcome::Reached);
+        assert_eq!(sim.state_hash(), later, "{file}");
+        // Written again, it is format 4.
+        let again = sim.checkpoint();
+        assert_eq!(u32::from_le_bytes(again[8..12].try_into().unwrap()), granular::CHECKPOINT_VERSION);
+        assert_eq!(Simulation::restore(&again).unwrap().state_hash(), later);
+    }
+}
