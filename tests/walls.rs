@@ -189,8 +189,9 @@ fn driven_walled_runs_are_bit_reproducible() {
     assert_eq!(whole.advance_collisions(20_000), Outcome::Reached);
     let mut chunked = Simulation::new(&everything()).unwrap();
     let mut restored = None;
-    for k in 0..40 {
+    for k in 0..39 {
         assert_eq!(chunked.advance_collisions(500), Outcome::Reached);
+        // A stop between events, at a time of the host's choosing.
         let t = chunked.time() + 1e-4;
         assert_eq!(chunked.advance_to(t), Ok(Outcome::Reached));
         if k == 19 {
@@ -200,15 +201,12 @@ fn driven_walled_runs_are_bit_reproducible() {
             assert_eq!(r.checkpoint_size(), chunked.checkpoint().len());
         }
     }
-    // advance_to stops between events; the event sequence is the same.
+    let rest = 20_000 - chunked.collisions();
+    assert_eq!(chunked.advance_collisions(rest), Outcome::Reached);
+    assert_eq!(chunked.state_hash(), whole.state_hash());
     let mut restored = restored.unwrap();
-    let target = chunked.collisions();
-    assert_eq!(restored.advance_collisions(target - restored.collisions()), Outcome::Reached);
-    // Observed at the last event (advance_collisions(0) moves the observation
-    // time back to it), the chunked run is the whole run.
-    let mut c = chunked.clone();
-    assert_eq!(c.advance_collisions(0), Outcome::Reached);
-    assert_eq!(c.state_hash(), whole.state_hash());
+    let rest = 20_000 - restored.collisions();
+    assert_eq!(restored.advance_collisions(rest), Outcome::Reached);
     assert_eq!(restored.state_hash(), whole.state_hash());
     assert!(whole.counters().kicks > 100 && whole.counters().walls > 1000, "{:?}", whole.counters());
     let other = {
