@@ -6,7 +6,7 @@ use super::simulation::GrSimulation;
 use super::status::*;
 use granular_core::{
     Arrangement, EngineOptions, Initial, Precision, Restitution, Scene, Short, Sizes, State,
-    Thermostat, Walls,
+    Thermostat, Wall, WallPair, Walls,
 };
 
 /// A scene being built (opaque). Create it with `gr_scene_new_lattice` or
@@ -439,6 +439,132 @@ pub unsafe extern "C" fn gr_scene_set_tc(scene: *mut GrScene, tc: f64) -> i32 {
     unsafe {
         with_scene(scene, |s| {
             s.tc = non_negative("tc", tc)?;
+            Ok(())
+        })
+    }
+}
+
+/// Bounds `axis` (`GR_AXIS_X` or `GR_AXIS_Y`) by walls at 0 (`lower_*`) and at the
+/// box side (`upper_*`): each a `GR_WALL_HARD` with its normal restitution in
+/// [0, 1], or a `GR_WALL_THERMAL` with its temperature kT > 0. `GR_WALL_NONE` for
+/// both makes the axis periodic again (the default). Walls, gravity and the
+/// thermostat run f64 states only: `gr_simulation_new` refuses them with another
+/// precision. A disk touches a wall when its centre is σᵢ/2 from it.
+///
+/// # Safety
+/// `scene` must be NULL or a live scene handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_set_walls(
+    scene: *mut GrScene,
+    axis: i32,
+    lower_kind: i32,
+    lower_value: f64,
+    upper_kind: i32,
+    upper_value: f64,
+) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_scene(scene, |s| {
+            let wall = |end: &str, kind: i32, value: f64| -> Result<Option<Wall>, Report> {
+                match kind {
+                    GR_WALL_NONE => Ok(None),
+                    GR_WALL_HARD => {
+                        let r = finite(end, value)?;
+                        if !(0.0..=1.0).contains(&r) {
+                            return Err(Report::invalid(format!(
+                                "{end} = {} is invalid: a hard wall's restitution is in [0, 1]",
+                                Short(value)
+                            )));
+                        }
+                        Ok(Some(Wall::Hard { restitution: r }))
+                    }
+                    GR_WALL_THERMAL => Ok(Some(Wall::Thermal {
+                        kt: positive(end, value)?,
+                    })),
+                    _ => Err(Report::invalid(format!(
+                        "{end}: wall kind {kind} is unknown: use GR_WALL_NONE, GR_WALL_HARD or GR_WALL_THERMAL"
+                    ))),
+                }
+            };
+            let lower = wall("lower_value", lower_kind, lower_value)?;
+            let upper = wall("upper_value", upper_kind, upper_value)?;
+            let pair = match (lower, upper) {
+                (None, None) => None,
+                (Some(lower), Some(upper)) => Some(WallPair { lower, upper }),
+                _ => {
+                    return Err(Report::invalid(
+                        "an axis has walls at both ends or none (GR_WALL_NONE for both: periodic)",
+                    ))
+                }
+            };
+            match axis {
+                GR_AXIS_X => s.walls.x = pair,
+                GR_AXIS_Y => s.walls.y = pair,
+                _ => {
+                    return Err(Report::invalid(format!(
+                        "axis {axis} is unknown: use GR_AXIS_X or GR_AXIS_Y"
+                    )))
+                }
+            }
+            Ok(())
+        })
+    }
+}
+
+/// Sets a constant acceleration (gravity) `(gx, gy)` acting on every disk; each
+/// nonzero component needs walls on its axis (checked by `gr_simulation_new`).
+/// Flights between events are then parabolas.
+///
+/// # Safety
+/// `scene` must be NULL or a live scene handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_set_gravity(scene: *mut GrScene, gx: f64, gy: f64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_scene(scene, |s| {
+            s.gravity = [finite("gx", gx)?, finite("gy", gy)?];
+            Ok(())
+        })
+    }
+}
+
+/// Drives the gas with white noise: at Poisson times of total rate N × `rate`, one
+/// disk drawn uniformly gets a velocity kick with independent Gaussian components
+/// of standard deviation `strength` (each disk gains energy at the mean rate
+/// m · strength² · rate). `rate` = 0 switches the thermostat off; otherwise both
+/// must be finite and > 0.
+///
+/// # Safety
+/// `scene` must be NULL or a live scene handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_set_thermostat(scene: *mut GrScene, rate: f64, strength: f64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_scene(scene, |s| {
+            s.thermostat = if rate == 0.0 {
+                None
+            } else {
+                Some(Thermostat {
+                    rate: positive("rate", rate)?,
+                    strength: positive("strength", strength)?,
+                })
+            };
+            Ok(())
+        })
+    }
+}
+
+/// Sets the seed of the random stream that thermal walls and the thermostat draw
+/// from (0 by default; independent of the lattice's velocity seed).
+///
+/// # Safety
+/// `scene` must be NULL or a live scene handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_set_drive_seed(scene: *mut GrScene, seed: u64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_scene(scene, |s| {
+            s.drive_seed = seed;
             Ok(())
         })
     }

@@ -132,6 +132,8 @@ pub unsafe extern "C" fn gr_step(
                 Some(Event::Collision { a, b }) => (GR_EVENT_COLLISION, a, b),
                 Some(Event::CellCrossing { disk }) => (GR_EVENT_CELL_CROSSING, disk, GR_NO_DISK),
                 Some(Event::Invalidated { disk }) => (GR_EVENT_INVALIDATED, disk, GR_NO_DISK),
+                Some(Event::Wall { disk }) => (GR_EVENT_WALL, disk, GR_NO_DISK),
+                Some(Event::Kick { disk }) => (GR_EVENT_KICK, disk, GR_NO_DISK),
                 // `Event` is non-exhaustive: a kind added to the core without a
                 // GR_EVENT_* constant here is reported, not passed off as another.
                 Some(other) => {

@@ -153,6 +153,73 @@ pub unsafe extern "C" fn gr_counters(
     }
 }
 
+/// Stores the normal momentum the disks have given each wall since time zero in
+/// `out[0..4]`: x lower, x upper, y lower, y upper (zero on periodic axes). Over a
+/// window Δt, a wall's pressure is the change of its entry / (wall length × Δt).
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; `out` must point to 4 writable
+/// doubles.
+#[no_mangle]
+pub unsafe extern "C" fn gr_wall_impulse(sim: *const GrSimulation, out: *mut f64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_sim(sim, |g| {
+            require(out, "out")?;
+            let i = g.sim.wall_impulse();
+            for (k, x) in [i[0][0], i[0][1], i[1][0], i[1][1]].into_iter().enumerate() {
+                // `out` points to 4 writable doubles (checked non-NULL), per the contract.
+                out.add(k).write(x);
+            }
+            Ok(())
+        })
+    }
+}
+
+/// Stores the potential energy in the field, Σ −m g·x with the origin at the box
+/// corner (0 without a field); the total energy is kinetic + potential.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; `out` writable.
+#[no_mangle]
+pub unsafe extern "C" fn gr_potential_energy(sim: *const GrSimulation, out: *mut f64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe { with_sim(sim, |s| put(out, "out", s.sim.potential_energy())) }
+}
+
+/// Stores the energy put in since time zero by thermal walls and the thermostat
+/// (negative when thermal walls took out more than they gave).
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; `out` writable.
+#[no_mangle]
+pub unsafe extern "C" fn gr_energy_injected(sim: *const GrSimulation, out: *mut f64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe { with_sim(sim, |s| put(out, "out", s.sim.energy_injected())) }
+}
+
+/// Stores the wall contacts and thermostat kicks processed since time zero.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; the out-pointers writable.
+#[no_mangle]
+pub unsafe extern "C" fn gr_wall_and_kick_counts(
+    sim: *const GrSimulation,
+    walls: *mut u64,
+    kicks: *mut u64,
+) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_sim(sim, |g| {
+            require(walls, "walls")?;
+            require(kicks, "kicks")?;
+            let c = g.sim.counters();
+            put(walls, "walls", c.walls)?;
+            put(kicks, "kicks", c.kicks)
+        })
+    }
+}
+
 /// Stores the total momentum Σ m v in `*px`, `*py`.
 ///
 /// # Safety

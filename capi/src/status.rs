@@ -79,6 +79,21 @@ pub const GR_EVENT_COLLISION: i32 = 1;
 pub const GR_EVENT_CELL_CROSSING: i32 = 2;
 /// Event kind: a disk's predicted collision was stale and was predicted afresh.
 pub const GR_EVENT_INVALIDATED: i32 = 3;
+/// Event kind: a disk touched a wall.
+pub const GR_EVENT_WALL: i32 = 4;
+/// Event kind: the thermostat kicked a disk.
+pub const GR_EVENT_KICK: i32 = 5;
+
+/// Axis x, for `gr_scene_set_walls`.
+pub const GR_AXIS_X: i32 = 0;
+/// Axis y.
+pub const GR_AXIS_Y: i32 = 1;
+/// No wall: the axis is periodic (both ends must say so).
+pub const GR_WALL_NONE: i32 = 0;
+/// A hard wall; its value is the normal restitution, in [0, 1].
+pub const GR_WALL_HARD: i32 = 1;
+/// A thermal wall; its value is the wall temperature kT, > 0.
+pub const GR_WALL_THERMAL: i32 = 2;
 
 /// Disk index meaning "no disk" (`SIZE_MAX`), e.g. the partner of a cell crossing.
 /// (cbindgen cannot spell `usize::MAX`: the header's `#define GR_NO_DISK SIZE_MAX`

@@ -1,0 +1,100 @@
+//! Walls, gravity and the thermostat through the C ABI: the same bits as the Rust
+//! API's scene, the observables, and a message for every invalid setting.
+
+use super::support::{message, ok};
+use crate::*;
+use granular_core::{Restitution, Scene, Simulation, Thermostat, Wall, WallPair};
+use std::ptr::null_mut;
+
+#[test]
+fn a_walled_driven_scene_gives_the_rust_apis_bits() {
+    let rust = Scene::lattice(200, 0.3)
+        .seed(5)
+        .drive_seed(6)
+        .walls_y(Some(WallPair {
+            lower: Wall::Thermal { kt: 2.0 },
+            upper: Wall::Hard { restitution: 0.9 },
+        }))
+        .gravity([0.0, -2.0])
+        .thermostat(Some(Thermostat {
+            rate: 0.5,
+            strength: 0.1,
+        }))
+        .restitution(Restitution::MomentumExchange(0.95))
+        .thermalise(1.0);
+    let mut r = Simulation::new(&rust).unwrap();
+    assert_eq!(r.advance_collisions(5000), granular_core::Outcome::Reached);
+    unsafe {
+        let mut s = null_mut();
+        ok(gr_scene_new_lattice(200, 0.3, &mut s));
+        ok(gr_scene_set_seed(s, 5));
+        ok(gr_scene_set_drive_seed(s, 6));
+        ok(gr_scene_set_walls(s, GR_AXIS_Y, GR_WALL_THERMAL, 2.0, GR_WALL_HARD, 0.9));
+        ok(gr_scene_set_gravity(s, 0.0, -2.0));
+        ok(gr_scene_set_thermostat(s, 0.5, 0.1));
+        ok(gr_scene_set_restitution(s, GR_LAW_MOMENTUM_EXCHANGE, 0.95));
+        ok(gr_scene_set_thermalise(s, 1.0));
+        let mut sim = null_mut();
+        ok(gr_simulation_new(s, &mut sim));
+        ok(gr_advance_collisions(sim, 5000));
+        let mut h = 0u64;
+        ok(gr_state_hash(sim, &mut h));
+        assert_eq!(h, r.state_hash());
+        let mut imp = [0.0; 4];
+        ok(gr_wall_impulse(sim, imp.as_mut_ptr()));
+        let ri = r.wall_impulse();
+        assert_eq!(imp, [ri[0][0], ri[0][1], ri[1][0], ri[1][1]]);
+        assert!(imp[2] > 0.0 && imp[3] > 0.0 && imp[0] == 0.0);
+        let (mut pe, mut inj) = (0.0, 0.0);
+        ok(gr_potential_energy(sim, &mut pe));
+        ok(gr_energy_injected(sim, &mut inj));
+        assert_eq!((pe, inj), (r.potential_energy(), r.energy_injected()));
+        let (mut walls, mut kicks) = (0u64, 0u64);
+        ok(gr_wall_and_kick_counts(sim, &mut walls, &mut kicks));
+        assert_eq!((walls, kicks), (r.counters().walls, r.counters().kicks));
+        assert!(walls > 0 && kicks > 0);
+        // A checkpoint carries the world.
+        let mut n = 0usize;
+        assert_eq!(gr_checkpoint(sim, null_mut(), 0, &mut n), GR_OK);
+        let mut buf = vec![0u8; n];
+        ok(gr_checkpoint(sim, buf.as_mut_ptr(), n, &mut n));
+        let back = Simulation::restore(&buf).unwrap();
+        assert_eq!(back.state_hash(), h);
+        gr_simulation_destroy(sim);
+        gr_scene_destroy(s);
+    }
+}
+
+#[test]
+fn invalid_surroundings_are_refused_with_a_message() {
+    unsafe {
+        let mut s = null_mut();
+        ok(gr_scene_new_lattice(100, 0.25, &mut s));
+        let bad = |st: i32, words: &str| {
+            assert_eq!(st, GR_ERR_INVALID_ARGUMENT);
+            let m = message();
+            assert!(m.contains(words), "{m}");
+        };
+        bad(gr_scene_set_walls(s, 2, GR_WALL_HARD, 1.0, GR_WALL_HARD, 1.0), "axis 2");
+        bad(gr_scene_set_walls(s, GR_AXIS_X, 7, 1.0, GR_WALL_HARD, 1.0), "wall kind 7");
+        bad(gr_scene_set_walls(s, GR_AXIS_X, GR_WALL_HARD, 1.5, GR_WALL_HARD, 1.0), "restitution");
+        bad(gr_scene_set_walls(s, GR_AXIS_X, GR_WALL_THERMAL, 0.0, GR_WALL_HARD, 1.0), "lower_value");
+        bad(gr_scene_set_walls(s, GR_AXIS_X, GR_WALL_NONE, 0.0, GR_WALL_HARD, 1.0), "both ends");
+        bad(gr_scene_set_gravity(s, f64::NAN, 0.0), "gx");
+        bad(gr_scene_set_thermostat(s, 1.0, -1.0), "strength");
+        // Valid settings that cannot be built together: the simulation says why.
+        ok(gr_scene_set_gravity(s, 0.0, -1.0));
+        let mut sim = null_mut();
+        assert_eq!(gr_simulation_new(s, &mut sim), GR_ERR_INVALID_ARGUMENT);
+        assert!(message().contains("gravity[1]"), "{}", message());
+        assert!(sim.is_null());
+        ok(gr_scene_set_walls(s, GR_AXIS_Y, GR_WALL_HARD, 1.0, GR_WALL_HARD, 1.0));
+        ok(gr_scene_set_precision(s, GR_PRECISION_F32));
+        assert_eq!(gr_simulation_new(s, &mut sim), GR_ERR_INVALID_ARGUMENT);
+        assert!(message().contains("precision"), "{}", message());
+        ok(gr_scene_set_precision(s, GR_PRECISION_F64));
+        ok(gr_simulation_new(s, &mut sim));
+        gr_simulation_destroy(sim);
+        gr_scene_destroy(s);
+    }
+}
