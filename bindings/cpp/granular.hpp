@@ -20,6 +20,7 @@
 #include <granular.h>
 
 #include <cstddef>
+#include <array>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -192,6 +193,27 @@ public:
         detail::check(gr_scene_set_tc(p_, t), "gr_scene_set_tc");
         return *this;
     }
+    /// Walls on `axis` (GR_AXIS_X or GR_AXIS_Y): kinds GR_WALL_HARD (value: the
+    /// restitution) or GR_WALL_THERMAL (value: kT); GR_WALL_NONE for both: periodic.
+    Scene &walls(std::int32_t axis, std::int32_t lower_kind, double lower_value,
+                 std::int32_t upper_kind, double upper_value) {
+        detail::check(gr_scene_set_walls(p_, axis, lower_kind, lower_value, upper_kind, upper_value),
+                      "gr_scene_set_walls");
+        return *this;
+    }
+    Scene &gravity(double gx, double gy) {
+        detail::check(gr_scene_set_gravity(p_, gx, gy), "gr_scene_set_gravity");
+        return *this;
+    }
+    /// White-noise kicks at `rate` per disk per unit time, components of deviation `strength`.
+    Scene &thermostat(double rate, double strength) {
+        detail::check(gr_scene_set_thermostat(p_, rate, strength), "gr_scene_set_thermostat");
+        return *this;
+    }
+    Scene &drive_seed(std::uint64_t seed) {
+        detail::check(gr_scene_set_drive_seed(p_, seed), "gr_scene_set_drive_seed");
+        return *this;
+    }
     Scene &precision(Precision p) {
         detail::check(gr_scene_set_precision(p_, static_cast<std::int32_t>(p)),
                       "gr_scene_set_precision");
@@ -326,6 +348,16 @@ public:
     std::uint64_t collisions() const { return scalar<std::uint64_t>(gr_collisions, "gr_collisions"); }
     double kinetic_energy() const { return scalar<double>(gr_kinetic_energy, "gr_kinetic_energy"); }
     double initial_energy() const { return scalar<double>(gr_initial_energy, "gr_initial_energy"); }
+    double potential_energy() const {
+        return scalar<double>(gr_potential_energy, "gr_potential_energy");
+    }
+    double energy_injected() const { return scalar<double>(gr_energy_injected, "gr_energy_injected"); }
+    /// Normal momentum given to each wall since time zero: x lower, x upper, y lower, y upper.
+    std::array<double, 4> wall_impulse() const {
+        std::array<double, 4> out{};
+        detail::check(gr_wall_impulse(p_, out.data()), "gr_wall_impulse");
+        return out;
+    }
     double collision_virial() const {
         return scalar<double>(gr_collision_virial, "gr_collision_virial");
     }

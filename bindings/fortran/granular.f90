@@ -45,6 +45,13 @@ module granular
   integer(c_int32_t), parameter, public :: GR_EVENT_COLLISION = 1
   integer(c_int32_t), parameter, public :: GR_EVENT_CELL_CROSSING = 2
   integer(c_int32_t), parameter, public :: GR_EVENT_INVALIDATED = 3
+  integer(c_int32_t), parameter, public :: GR_EVENT_WALL = 4
+  integer(c_int32_t), parameter, public :: GR_EVENT_KICK = 5
+  integer(c_int32_t), parameter, public :: GR_AXIS_X = 0
+  integer(c_int32_t), parameter, public :: GR_AXIS_Y = 1
+  integer(c_int32_t), parameter, public :: GR_WALL_NONE = 0
+  integer(c_int32_t), parameter, public :: GR_WALL_HARD = 1
+  integer(c_int32_t), parameter, public :: GR_WALL_THERMAL = 2
   integer(c_int32_t), parameter, public :: GR_VERSION_MAJOR = 0
   integer(c_int32_t), parameter, public :: GR_VERSION_MINOR = 2
   integer(c_int32_t), parameter, public :: GR_VERSION_PATCH = 0
@@ -71,6 +78,9 @@ module granular
   public :: gr_simulation_new, gr_simulation_clone, gr_simulation_destroy
   public :: gr_step, gr_advance_to, gr_advance_collisions, gr_set_restitution, gr_collapse_info
   public :: gr_simulation_set_restitution, gr_simulation_set_tc
+  public :: gr_scene_set_walls, gr_scene_set_gravity, gr_scene_set_thermostat
+  public :: gr_scene_set_drive_seed, gr_wall_impulse, gr_potential_energy
+  public :: gr_energy_injected, gr_wall_and_kick_counts
   public :: gr_n, gr_time, gr_collisions, gr_kinetic_energy, gr_initial_energy
   public :: gr_collision_virial, gr_state_hash, gr_counters, gr_momentum, gr_box_size
   public :: gr_positions, gr_velocities, gr_diameters, gr_masses
@@ -635,6 +645,59 @@ module granular
        real(c_double), intent(out) :: pressure, kt, z
        integer(c_int32_t) :: st
      end function c_observe_virial_pressure
+     ! Walls, gravity and driving.
+     function c_scene_set_walls(scene, axis, lk, lv, uk, uv) &
+          bind(c, name='gr_scene_set_walls') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: scene
+       integer(c_int32_t), value :: axis, lk, uk
+       real(c_double), value :: lv, uv
+       integer(c_int32_t) :: st
+     end function c_scene_set_walls
+     function c_scene_set_gravity(scene, gx, gy) bind(c, name='gr_scene_set_gravity') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: scene
+       real(c_double), value :: gx, gy
+       integer(c_int32_t) :: st
+     end function c_scene_set_gravity
+     function c_scene_set_thermostat(scene, rate, strength) &
+          bind(c, name='gr_scene_set_thermostat') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: scene
+       real(c_double), value :: rate, strength
+       integer(c_int32_t) :: st
+     end function c_scene_set_thermostat
+     function c_scene_set_drive_seed(scene, seed) bind(c, name='gr_scene_set_drive_seed') result(st)
+       import :: c_ptr, c_int64_t, c_int32_t
+       type(c_ptr), value :: scene
+       integer(c_int64_t), value :: seed
+       integer(c_int32_t) :: st
+     end function c_scene_set_drive_seed
+     function c_wall_impulse(sim, out) bind(c, name='gr_wall_impulse') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: sim
+       real(c_double), intent(out) :: out(4)
+       integer(c_int32_t) :: st
+     end function c_wall_impulse
+     function c_potential_energy(sim, out) bind(c, name='gr_potential_energy') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: sim
+       real(c_double), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_potential_energy
+     function c_energy_injected(sim, out) bind(c, name='gr_energy_injected') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: sim
+       real(c_double), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_energy_injected
+     function c_wall_and_kick_counts(sim, walls, kicks) &
+          bind(c, name='gr_wall_and_kick_counts') result(st)
+       import :: c_ptr, c_int64_t, c_int32_t
+       type(c_ptr), value :: sim
+       integer(c_int64_t), intent(out) :: walls, kicks
+       integer(c_int32_t) :: st
+     end function c_wall_and_kick_counts
   end interface
 
 contains
@@ -1566,5 +1629,84 @@ contains
     st = c_observe_virial_pressure(a, b, pressure, kt, z)
     if (present(message)) message = last_message()
   end function gr_observe_virial_pressure
+
+  ! ---- walls, gravity and driving ----
+
+  !> Bounds an axis (GR_AXIS_X, GR_AXIS_Y) by walls: kinds GR_WALL_HARD (value: the
+  !> restitution) or GR_WALL_THERMAL (value: kT); GR_WALL_NONE at both ends: periodic.
+  function gr_scene_set_walls(scene, axis, lower_kind, lower_value, upper_kind, upper_value, &
+       message) result(st)
+    type(gr_scene_t), intent(in) :: scene
+    integer(c_int32_t), intent(in) :: axis, lower_kind, upper_kind
+    real(c_double), intent(in) :: lower_value, upper_value
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_scene_set_walls(scene%ptr, axis, lower_kind, lower_value, upper_kind, upper_value)
+    if (present(message)) message = last_message()
+  end function gr_scene_set_walls
+
+  function gr_scene_set_gravity(scene, gx, gy, message) result(st)
+    type(gr_scene_t), intent(in) :: scene
+    real(c_double), intent(in) :: gx, gy
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_scene_set_gravity(scene%ptr, gx, gy)
+    if (present(message)) message = last_message()
+  end function gr_scene_set_gravity
+
+  function gr_scene_set_thermostat(scene, rate, strength, message) result(st)
+    type(gr_scene_t), intent(in) :: scene
+    real(c_double), intent(in) :: rate, strength
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_scene_set_thermostat(scene%ptr, rate, strength)
+    if (present(message)) message = last_message()
+  end function gr_scene_set_thermostat
+
+  function gr_scene_set_drive_seed(scene, seed, message) result(st)
+    type(gr_scene_t), intent(in) :: scene
+    integer(c_int64_t), intent(in) :: seed
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_scene_set_drive_seed(scene%ptr, seed)
+    if (present(message)) message = last_message()
+  end function gr_scene_set_drive_seed
+
+  !> Normal momentum given to each wall since time zero: x lower, x upper, y lower, y upper.
+  function gr_wall_impulse(sim, impulse, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(out) :: impulse(4)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_wall_impulse(sim%ptr, impulse)
+    if (present(message)) message = last_message()
+  end function gr_wall_impulse
+
+  function gr_potential_energy(sim, e, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(out) :: e
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_potential_energy(sim%ptr, e)
+    if (present(message)) message = last_message()
+  end function gr_potential_energy
+
+  function gr_energy_injected(sim, e, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(out) :: e
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_energy_injected(sim%ptr, e)
+    if (present(message)) message = last_message()
+  end function gr_energy_injected
+
+  function gr_wall_and_kick_counts(sim, walls, kicks, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    integer(c_int64_t), intent(out) :: walls, kicks
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_wall_and_kick_counts(sim%ptr, walls, kicks)
+    if (present(message)) message = last_message()
+  end function gr_wall_and_kick_counts
 
 end module granular
