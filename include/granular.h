@@ -232,6 +232,11 @@
 #define GR_EVENT_KICK 5
 
 /**
+ * Event kind: the Lees–Edwards offset moved a cell width (no disk).
+ */
+#define GR_EVENT_SHEAR_WINDOW 6
+
+/**
  * Axis x, for `gr_scene_set_walls`.
  */
 #define GR_AXIS_X 0
@@ -603,6 +608,17 @@ int32_t gr_scene_set_gravity(GrScene *scene, double gx, double gy);
  * `scene` must be NULL or a live scene handle.
  */
 int32_t gr_scene_set_thermostat(GrScene *scene, double rate, double strength);
+
+/**
+ * Shears the gas at rate γ̇ (finite; 0 switches it off, the default) through
+ * Lees–Edwards boundaries: the images above and below slide at ±γ̇ Ly along x. Both
+ * axes must be periodic (checked by `gr_simulation_new`, with a box of at least
+ * 5 × 3 cells); the start gets the flow's profile v_x += γ̇ (y − Ly/2).
+ *
+ * # Safety
+ * `scene` must be NULL or a live scene handle.
+ */
+int32_t gr_scene_set_shear_rate(GrScene *scene, double rate);
 
 /**
  * Sets the seed of the random stream that thermal walls and the thermostat draw
@@ -1012,6 +1028,18 @@ int32_t gr_potential_energy(const GrSimulation *sim, double *out);
  * `sim` must be NULL or a live simulation handle; `out` writable.
  */
 int32_t gr_energy_injected(const GrSimulation *sim, double *out);
+
+/**
+ * Stores the collision stress Σ r_ij ⊗ Δp_i since time zero in `out[0..3]` as
+ * (xx, xy, yy) (zero for a doubly periodic box without walls, shear or driving,
+ * whose scalar virial is `gr_collision_virial`), and the Lees–Edwards offset δ at
+ * the observation time in `*offset` (0 without shear).
+ *
+ * # Safety
+ * `sim` must be NULL or a live simulation handle; `out` must point to 3 writable
+ * doubles, `offset` to one.
+ */
+int32_t gr_collision_stress(const GrSimulation *sim, double *out, double *offset);
 
 /**
  * Stores the wall contacts and thermostat kicks processed since time zero.

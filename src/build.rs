@@ -40,9 +40,11 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
     if let Some(t) = &scene.thermostat {
         crate::world::check_thermostat(t)?;
     }
+    crate::world::check_shear(scene.shear_rate, &scene.walls)?;
     let general = scene.walls != Walls::default()
         || scene.gravity != [0.0; 2]
-        || scene.thermostat.is_some();
+        || scene.thermostat.is_some()
+        || scene.shear_rate != 0.0;
     if general && o.precision != Precision::F64 {
         return Err(SceneError::InvalidParameter {
             name: "precision",
@@ -150,7 +152,10 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
     };
 
     if general {
-        let world = Surroundings::new(scene.walls, scene.gravity, scene.thermostat, scene.drive_seed);
+        let mut world = Surroundings::new(scene.walls, scene.gravity, scene.thermostat, scene.drive_seed);
+        if scene.shear_rate != 0.0 {
+            world.shear = Some(crate::world::LeesEdwards::new(scene.shear_rate, ly));
+        }
         let field = scene.gravity != [0.0; 2];
         let diameter = |i: usize| match &kind {
             Kind::Mono(m) => m.diameter(i),
@@ -467,6 +472,13 @@ fn assemble<S: Species, W: World>(
     let dmax = species.max_diameter();
     let max_cells = ((n as f64 * o.max_cells_per_disk) as u64).max(9);
     let grid = Grid::new(lx, ly, dmax, o.cell_factor, max_cells);
+    if world.get().is_some_and(|w| w.shear.is_some()) && (grid.mx < 5 || grid.my < 3) {
+        return Err(SceneError::InvalidParameter {
+            name: "shear_rate",
+            value: world.get().and_then(|w| w.shear).map_or(0.0, |le| le.rate),
+            allowed: "a box of at least 5 x 3 cells (about 5 x 3 diameters) for Lees-Edwards boundaries",
+        });
+    }
     let periodic = match world.get() {
         Some(w) => [w.walls.x.is_none(), w.walls.y.is_none()],
         None => [true, true],
@@ -524,6 +536,14 @@ fn assemble<S: Species, W: World>(
     if let (Some(w), Some(driven)) = (e.world.get_mut(), driven) {
         // Wall kinds do not change when disks touch them, so every key stands.
         *w = driven;
+        if let Some(le) = w.shear {
+            // The shear flow starts with its profile: every disk predicted afresh.
+            let (rate, half) = (le.rate, 0.5 * e.grid.ly);
+            for d in e.disks.iter_mut() {
+                d.vx += rate * (d.y - half);
+            }
+            e.predict_all();
+        }
         e.start_driving();
     }
     if law.tc > 0.0 {

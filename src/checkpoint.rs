@@ -195,6 +195,18 @@ fn write_world(w: &mut W, s: &Surroundings, c: &Counters) {
     w.f64(s.injected);
     w.u64(c.walls);
     w.u64(c.kicks);
+    match s.shear {
+        None => w.u32(0),
+        Some(le) => {
+            w.u32(1);
+            w.f64(le.rate);
+            w.f64(le.offset0);
+            w.u64(le.window as u64);
+        }
+    }
+    for x in s.stress {
+        w.f64(x);
+    }
 }
 
 fn write_common<S: Species, R: Real, Wo: World>(w: &mut W, e: &Engine<S, R, Wo>, e0: f64) {
@@ -566,7 +578,33 @@ fn read_world(r: &mut Rd) -> Result<(Surroundings, [u64; 2]), CheckpointError> {
     }
     let injected = r.finite("energy injected")?;
     let counts = [r.u64()?, r.u64()?];
+    let shear = match r.u32()? {
+        0 => None,
+        1 => {
+            let rate = r.finite("shear rate")?;
+            crate::world::check_shear(rate, &walls).map_err(CheckpointError::Scene)?;
+            let offset0 = r.finite("shear offset")?;
+            let window = r.u64()? as i64;
+            invalid(rate != 0.0, "a shear flow of rate 0")?;
+            Some((rate, offset0, window))
+        }
+        _ => return Err(CheckpointError::Invalid("unknown shear kind")),
+    };
+    let mut stress = [0.0; 3];
+    for x in stress.iter_mut() {
+        *x = r.finite("collision stress")?;
+    }
     let mut s = Surroundings::new(walls, gravity, thermostat, 0);
+    s.stress = stress;
+    if let Some((rate, offset0, window)) = shear {
+        // The box side is checked against the offset by the caller, which knows it.
+        s.shear = Some(crate::world::LeesEdwards {
+            rate,
+            u: 0.0,
+            offset0,
+            window,
+        });
+    }
     s.random = crate::random::Random::at_position(seed, word);
     s.next_kick = next_kick;
     s.impulse = impulse;
@@ -587,10 +625,28 @@ fn read_disks<S: Species, R: Real, Wo: World>(
             "field does not match the world kind",
         )?;
     }
-    let (pending_world, world_counts) = match world {
+    let (mut pending_world, world_counts) = match world {
         Some((w, k)) => (Some(w), k),
         None => (None, [0, 0]),
     };
+    if let Some(le) = pending_world.as_mut().and_then(|w| w.shear.as_mut()) {
+        let (lx, ly) = c.grid_l;
+        let (mx, my) = c.grid_m;
+        le.u = le.rate * ly;
+        // The offset within its window's cells, on the branch the windows keep.
+        let wx = lx / mx as f64;
+        let k = le.window as f64;
+        let slack = 1e-9 * lx;
+        invalid(
+            mx >= 5 && my >= 3 && le.window.unsigned_abs() <= mx as u64,
+            "shear window out of range",
+        )?;
+        let at = le.offset0 + le.u * c.now.to_f64();
+        invalid(
+            at >= k * wx - slack && at <= (k + 1.0) * wx + slack,
+            "shear offset outside its window",
+        )?;
+    }
     let n = c.n;
     invalid(
         r.left() / per_disk_bytes::<R>() >= n,

@@ -143,6 +143,9 @@ pub enum Event {
         /// The disk.
         disk: usize,
     },
+    /// The Lees–Edwards offset moved by a cell width: the two rows along the
+    /// sliding boundary were predicted afresh.
+    ShearWindow,
 }
 
 /// Event counts since the simulation was created (or since thermalisation ended).
@@ -531,7 +534,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
     ) {
         let t = me.t;
         let o = &self.disks[j as usize];
-        let (mut xj, mut yj, vxj, vyj) = if W::FIELD {
+        let (mut xj, mut yj, mut vxj, vyj) = if W::FIELD {
             self.state_at(o, t)
         } else {
             let dtj = t - o.t;
@@ -540,6 +543,14 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         if SHIFTED {
             xj += R::from_f64(sx as f64 * self.grid.lx);
             yj += R::from_f64(sy as f64 * self.grid.ly);
+            if !W::PLAIN && sy != 0 {
+                if let Some(le) = self.world.get().and_then(|w| w.shear) {
+                    // The image across the sliding boundary: offset and faster by ±u.
+                    let s = R::from_f64(sy as f64);
+                    xj += s * le.offset(t);
+                    vxj += s * R::from_f64(le.u);
+                }
+            }
         }
         let dt = collision_time(
             me.x - xj,
@@ -667,6 +678,15 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
                 let Some((ny, sy)) = w.neighbour(1, cy as i32 + oy, g.my) else {
                     continue;
                 };
+                if sy != 0 {
+                    if let Some(le) = w.shear {
+                        // Across the sliding boundary: the four columns it faces.
+                        for (nx, sx) in le.facing(cx, sy, g.mx) {
+                            self.scan_cell::<true>(&me, i, g.index(nx, ny), sx, sy, exclude, &mut best);
+                        }
+                        continue;
+                    }
+                }
                 for ox in -1..=1 {
                     if let Some((nx, sx)) = w.neighbour(0, cx as i32 + ox, g.mx) {
                         self.scan_cell::<true>(&me, i, g.index(nx, ny), sx, sy, exclude, &mut best);
@@ -706,9 +726,17 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         self.move_to(i, t);
         self.move_to(j, t);
         let (a, b) = (self.disks[i], self.disks[j]);
-        let dx = a.x - (b.x + R::from_f64(sx as f64 * self.grid.lx));
+        let (mut bx, mut bvx) = (b.x + R::from_f64(sx as f64 * self.grid.lx), b.vx);
+        if !W::PLAIN && sy != 0 {
+            if let Some(le) = self.world.get().and_then(|w| w.shear) {
+                let s = R::from_f64(sy as f64);
+                bx += s * le.offset(t);
+                bvx += s * R::from_f64(le.u);
+            }
+        }
+        let dx = a.x - bx;
         let dy = a.y - (b.y + R::from_f64(sy as f64 * self.grid.ly));
-        let gx = a.vx - b.vx;
+        let gx = a.vx - bvx;
         let gy = a.vy - b.vy;
         let rg = dx * gx + dy * gy;
         let mut alpha = R::from_f64(self.law.alpha);
@@ -732,6 +760,13 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
             };
             // Collision virial: r_ij · Δp_i = −m_i f_i r², accumulated for the pressure.
             self.virial -= (R::from_f64(self.species.mass(i)) * fi * r2).to_f64();
+            if let Some(w) = self.world.get_mut() {
+                // And its tensor r_ij ⊗ Δp_i (xx, xy, yy), for the shear stress.
+                let mf = R::from_f64(self.species.mass(i)) * fi;
+                w.stress[0] -= (mf * dx * dx).to_f64();
+                w.stress[1] -= (mf * dx * dy).to_f64();
+                w.stress[2] -= (mf * dy * dy).to_f64();
+            }
             let di = &mut self.disks[i];
             di.vx -= fi * dx;
             di.vy -= fi * dy;
@@ -806,12 +841,39 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
             let (ny, sy) = w.neighbour(1, cy as i32 + dir, my).expect("a crossing never leads through a wall");
             self.cell[i] = pack_cell(cx, ny);
             self.disks[i].y -= R::from_f64(sy as f64 * self.grid.ly);
+            if sy != 0 {
+                if let Some(le) = w.shear {
+                    // Through the sliding boundary: into the image's frame, where the
+                    // disk lands at another column.
+                    let s = R::from_f64(sy as f64);
+                    let lx = R::from_f64(self.grid.lx);
+                    let d = &mut self.disks[i];
+                    d.x -= s * le.offset(t);
+                    d.vx -= s * R::from_f64(le.u);
+                    while d.x >= lx {
+                        d.x -= lx;
+                    }
+                    while d.x < R::ZERO {
+                        d.x += lx;
+                    }
+                    let nx = self.grid.column(d.x);
+                    self.cell[i] = pack_cell(nx, ny);
+                }
+            }
             sy != 0
         };
         self.link(i);
         self.counters.crossings += 1;
         if wrapped {
             self.disks[i].stamp = self.disks[i].stamp.wrapping_add(1);
+            self.predict::<true>(i, NONE);
+            return;
+        }
+        let (_, ny) = unpack_cell(self.cell[i]);
+        let sheared = self.world.get().is_some_and(|w| w.shear.is_some());
+        if sheared && (ny == 0 || ny + 1 == my) {
+            // Into or along a row by the sliding boundary: the cells faced across it
+            // are not the three a periodic box adds; scan all.
             self.predict::<true>(i, NONE);
             return;
         }
@@ -922,7 +984,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         let wait = -libm::log(w.random.uniform()) / (th.rate * n as f64);
         w.next_kick = t.to_f64() + wait;
         self.counters.kicks += 1;
-        let next = R::from_f64(w.next_kick);
+        let next = R::from_f64(w.next_system(self.grid.wx).0);
         // The system slot is the calendar's front: rescheduled before anything else.
         self.calendar.reschedule_first(n, next);
         self.move_to(k, t);
@@ -939,14 +1001,64 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         Event::Kick { disk: k }
     }
 
-    /// Keys the calendar's system slot (general worlds) with the next kick; the
-    /// caller rebuilds or reschedules.
+    /// Keys the calendar's system slot (general worlds) with the next kick or
+    /// shear window; the caller rebuilds or reschedules.
     fn key_system_slot(&mut self) {
         let n = self.n();
         if let Some(w) = self.world.get() {
-            let t = R::from_f64(w.next_kick);
+            let t = R::from_f64(w.next_system(self.grid.wx).0);
             self.calendar.set_key_only(n, t);
         }
+    }
+
+    /// The Lees–Edwards offset leaves its cell-width window (the calendar's slot N):
+    /// the next window starts, and every disk in the two rows along the sliding
+    /// boundary is predicted afresh against the columns it now faces. When the
+    /// offset's branch moves by Lx, their stamps are bumped too, so that no stored
+    /// prediction names an image by the old branch.
+    fn shear_window(&mut self, t: R) -> Event {
+        let n = self.n();
+        let (mx, my, lx, wx) = (self.grid.mx, self.grid.my, self.grid.lx, self.grid.wx);
+        let w = self.world.get_mut().expect("a general world");
+        let le = w.shear.as_mut().expect("windows come from a shear flow");
+        let moved = le.advance_window(mx, lx);
+        let next = R::from_f64(w.next_system(wx).0);
+        self.calendar.reschedule_first(n, next);
+        let mut rows = Vec::new();
+        for cy in [0, my - 1] {
+            for cx in 0..mx {
+                let mut j = self.head[self.grid.index(cx, cy)];
+                while j != NONE {
+                    rows.push(j as usize);
+                    j = self.disks[j as usize].next;
+                }
+            }
+            if my == 1 {
+                break;
+            }
+        }
+        for i in rows {
+            self.move_to(i, t);
+            if moved {
+                self.disks[i].stamp = self.disks[i].stamp.wrapping_add(1);
+            }
+            self.predict::<false>(i, NONE);
+        }
+        Event::ShearWindow
+    }
+
+    /// Predicts every disk afresh from its stored state and rebuilds the calendar
+    /// (when the surroundings change under a running engine, at the start of a
+    /// sheared scene).
+    pub fn predict_all(&mut self) {
+        for i in 0..self.n() {
+            self.disks[i].pred = self.scan_all(i, NONE);
+            let k = self.event_key(i);
+            self.calendar.set_key_only(i, k);
+        }
+        self.key_system_slot();
+        let origin = self.now.to_f64();
+        self.calendar.rebuild(origin);
     }
 
     /// Draws the first kick of a thermostat (at time zero of a built scene).
@@ -957,7 +1069,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         let Some(th) = w.thermostat else { return };
         let wait = -libm::log(w.random.uniform()) / (th.rate * n as f64);
         w.next_kick = now + wait;
-        let t = R::from_f64(w.next_kick);
+        let t = R::from_f64(w.next_system(self.grid.wx).0);
         self.calendar.schedule(n, t);
     }
 
@@ -1085,7 +1197,9 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         self.now = t;
         self.events_since_rebase += 1;
         if !W::PLAIN && i == self.n() {
-            return (self.kick(t), None);
+            let (_, window) = self.world.get().expect("a general world").next_system(self.grid.wx);
+            let ev = if window { self.shear_window(t) } else { self.kick(t) };
+            return (ev, None);
         }
         let p = self.disks[i].pred;
         if p.partner != NONE && p.time == t {
@@ -1186,6 +1300,11 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
             (self.base.1 + e) + l
         };
         self.base = two_sum(s, low);
+        let (base, lx) = (self.base, self.grid.lx);
+        if let Some(le) = self.world.get_mut().and_then(|w| w.shear.as_mut()) {
+            let continued = le.offset0 + le.u * now.to_f64();
+            le.offset0 = le.rebased(base, continued, lx);
+        }
         self.now = R::ZERO;
         self.sort_by_cell();
         for i in 0..self.disks.len() {
@@ -1233,6 +1352,10 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
             }
             if let Some(th) = w.thermostat {
                 v2 += 100.0 * th.strength * th.strength;
+            }
+            if let Some(le) = w.shear {
+                // Each pass through the sliding boundary changes v_x by u.
+                v2 += 100.0 * le.u * le.u;
             }
         }
         let v_bound = crate::math::sqrt(v2);
@@ -1413,6 +1536,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
             Event::Kick { disk } => Event::Kick {
                 disk: self.ids[disk] as usize,
             },
+            Event::ShearWindow => Event::ShearWindow,
         }
     }
 
@@ -1436,7 +1560,24 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         let (lx, ly) = (self.grid.lx, self.grid.ly);
         if let Some(w) = self.world.get() {
             // Wrapped along periodic axes only; between walls a centre stays inside.
-            let (x, y, _, _) = self.state_at(d, self.obs);
+            let (mut x, mut y, _, _) = self.state_at(d, self.obs);
+            if let Some(le) = w.shear {
+                // A disk in the skin beyond the sliding boundary is shown in the box,
+                // in the frame of the image it is in (see `velocity`).
+                let ky = self.sliding_image(y);
+                if ky != 0 {
+                    let k = R::from_f64(ky as f64);
+                    y -= k * R::from_f64(ly);
+                    x -= k * le.offset(self.obs);
+                    let l = R::from_f64(lx);
+                    while x >= l {
+                        x -= l;
+                    }
+                    while x < R::ZERO {
+                        x += l;
+                    }
+                }
+            }
             let fold = |p: R, axis: usize, l: f64| {
                 if w.walls_of(axis).is_some() {
                     p.to_f64()
@@ -1455,15 +1596,35 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         )
     }
 
-    /// Velocity of disk i at the observation time (its stored one without a field).
+    /// Velocity of disk i at the observation time (its stored one without a field),
+    /// in the frame of the box: a disk in the skin beyond a sliding boundary moves
+    /// with its image's frame, ∓u.
     #[inline]
     pub fn velocity(&self, i: usize) -> (R, R) {
         let d = &self.disks[i];
-        if W::FIELD {
+        let (vx, vy) = if W::FIELD {
             let (_, _, vx, vy) = self.state_at(d, self.obs);
             (vx, vy)
         } else {
             (d.vx, d.vy)
+        };
+        if let Some(le) = self.world.get().and_then(|w| w.shear) {
+            let (_, y, _, _) = self.state_at(d, self.obs);
+            let ky = self.sliding_image(y);
+            return (vx - R::from_f64(ky as f64 * le.u), vy);
+        }
+        (vx, vy)
+    }
+
+    /// Which box along y (−1 below, 0, +1 above) a coordinate lies in.
+    #[inline]
+    fn sliding_image(&self, y: R) -> i32 {
+        if y < R::ZERO {
+            -1
+        } else if y >= R::from_f64(self.grid.ly) {
+            1
+        } else {
+            0
         }
     }
 
@@ -1618,6 +1779,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         if let Some(w) = self.world.get_mut() {
             w.impulse = [[0.0; 2]; 2];
             w.injected = 0.0;
+            w.stress = [0.0; 3];
         }
     }
 }

@@ -209,7 +209,6 @@ fn two_prod(a: f64, b: f64) -> (f64, f64) {
 
 impl Dd {
     /// The double-double hi + lo (normalised).
-    #[cfg(test)]
     pub fn new(hi: f64, lo: f64) -> Dd {
         let (hi, lo) = two_sum(hi, lo);
         Dd::finish(hi, lo)

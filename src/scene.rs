@@ -130,6 +130,11 @@ pub struct Scene {
     /// White-noise driving; `None` by default.
     #[serde(default)]
     pub thermostat: Option<Thermostat>,
+    /// Uniform shear flow at rate γ̇ (Lees–Edwards boundaries: the images above and
+    /// below slide at ±γ̇ Ly along x); 0 (the default) for none. Needs both axes
+    /// periodic. The start gets the flow's profile v_x += γ̇ (y − Ly/2).
+    #[serde(default)]
+    pub shear_rate: f64,
     /// Seed of the stream that thermal walls and the thermostat draw from (apart from
     /// the lattice's velocity seed, so adding a thermostat leaves the start alone).
     #[serde(default)]
@@ -153,6 +158,7 @@ impl Scene {
             walls: Walls::default(),
             gravity: [0.0; 2],
             thermostat: None,
+            shear_rate: 0.0,
             drive_seed: 0,
             restitution: Restitution::Elastic,
             tc: 0.0,
@@ -184,6 +190,7 @@ impl Scene {
             walls: Walls::default(),
             gravity: [0.0; 2],
             thermostat: None,
+            shear_rate: 0.0,
             drive_seed: 0,
             restitution: Restitution::Elastic,
             tc: 0.0,
@@ -225,6 +232,11 @@ impl Scene {
     /// Drives the gas with random kicks.
     pub fn thermostat(mut self, t: Option<Thermostat>) -> Scene {
         self.thermostat = t;
+        self
+    }
+    /// Shears the gas at rate γ̇ through Lees–Edwards boundaries (0: none).
+    pub fn shear_rate(mut self, rate: f64) -> Scene {
+        self.shear_rate = rate;
         self
     }
     /// Sets the seed of the thermal walls' and the thermostat's stream.

@@ -296,6 +296,26 @@ impl Simulation {
         with!(self, e => e.world.get().and_then(|w| w.thermostat))
     }
 
+    /// The Lees–Edwards offset δ at the observation time: the image one box up sits
+    /// δ further along x (0 without shear). It stays within about Lx/2 of zero.
+    pub fn shear_offset(&self) -> f64 {
+        with!(self, e => e.world.get().and_then(|w| w.shear).map_or(0.0, |le| le.offset(e.obs).to_f64()))
+    }
+
+    /// The Lees–Edwards shear rate γ̇ (0 without shear).
+    pub fn shear_rate(&self) -> f64 {
+        with!(self, e => e.world.get().and_then(|w| w.shear).map_or(0.0, |le| le.rate))
+    }
+
+    /// The collision stress Σ r_ij ⊗ Δp_i summed over every collision since time
+    /// zero, as (xx, xy, yy): r_ij the contact vector from j to i, Δp_i the impulse
+    /// on i. Over a window Δt the pressure tensor is P A = Σ m c ⊗ c + ΔW / Δt, with
+    /// c the velocities relative to the flow (`observe::sim::kinetic_stress`).
+    /// Zero for the periodic box, whose scalar virial is `collision_virial`.
+    pub fn collision_stress(&self) -> [f64; 3] {
+        with!(self, e => e.world.get().map_or([0.0; 3], |w| w.stress))
+    }
+
     /// Normal momentum the disks have given each wall since time zero,
     /// `[axis][0 = lower, 1 = upper]` (axis 0 is x); zero for periodic axes. Over a
     /// window Δt the pressure on a wall of length L is Δ(impulse) / (L Δt).

@@ -238,3 +238,59 @@ fn format_3_checkpoints_restore_and_continue_identically() {
         assert_eq!(Simulation::restore(&again).unwrap().state_hash(), later);
     }
 }
+
+/// Lees–Edwards: a disk passing through the sliding boundary lands shifted by the
+/// offset with its x velocity changed by ∓γ̇ Ly; a sheared dense gas keeps every
+/// pair apart after every event, across chunking and checkpoints.
+#[test]
+fn lees_edwards_shifts_disks_through_the_sliding_boundary() {
+    let rate = 0.1;
+    let state = State {
+        positions: vec![[2.0, 9.0]],
+        velocities: vec![[0.0, 1.0]],
+        diameters: None,
+        masses: None,
+        diameter: 1.0,
+        mass: 1.0,
+    };
+    let cells = granular::EngineOptions {
+        max_cells_per_disk: 100.0,
+        ..Default::default()
+    };
+    let scene = Scene::given([10.0, 10.0], state).shear_rate(rate).options(cells);
+    let mut sim = Simulation::new(&scene).unwrap();
+    // The start adds the profile: v_x = γ̇ (y − Ly/2) = 0.4.
+    assert_eq!(sim.velocities()[0], [0.4, 1.0]);
+    // It reaches y = 10 at t = 1: x = 2.4, and the image frame is δ = γ̇ Ly t = 1 ahead.
+    assert_eq!(sim.advance_to(1.5), Ok(Outcome::Reached));
+    let p = sim.positions()[0];
+    let v = sim.velocities()[0];
+    assert!((v[0] - (0.4 - 1.0)).abs() < 1e-15, "{v:?}");
+    // At t = 1.5: x = 2.4 − 1 + (−0.6)(0.5) = 1.1, y = 0.5.
+    assert!((p[0] - 1.1).abs() < 1e-12 && (p[1] - 0.5).abs() < 1e-12, "{p:?}");
+}
+
+#[test]
+fn sheared_gases_keep_disks_apart_and_their_bits() {
+    let scene = Scene::lattice(300, 0.45)
+        .seed(30)
+        .shear_rate(2.0)
+        .restitution(Restitution::ContactVelocity(0.9))
+        .thermalise(2.0);
+    let mut sim = Simulation::new(&scene).unwrap();
+    // Past several shear windows (δ moves a cell width every wx/u ≈ 0.02 here).
+    assert_eq!(common::advance_checked(&mut sim, 4000, u64::MAX, 1), Outcome::Reached);
+    assert!(sim.time() > 0.1, "{}", sim.time());
+    let mut whole = Simulation::new(&scene).unwrap();
+    assert_eq!(whole.advance_collisions(30_000), Outcome::Reached);
+    let mut chunked = Simulation::new(&scene).unwrap();
+    for _ in 0..29 {
+        assert_eq!(chunked.advance_collisions(1000), Outcome::Reached);
+        let t = chunked.time() + 1e-3;
+        assert_eq!(chunked.advance_to(t), Ok(Outcome::Reached));
+        chunked = Simulation::restore(&chunked.checkpoint()).unwrap();
+    }
+    let rest = 30_000 - chunked.collisions();
+    assert_eq!(chunked.advance_collisions(rest), Outcome::Reached);
+    assert_eq!(chunked.state_hash(), whole.state_hash());
+}

@@ -210,6 +210,11 @@ public:
         detail::check(gr_scene_set_thermostat(p_, rate, strength), "gr_scene_set_thermostat");
         return *this;
     }
+    /// Lees–Edwards shear at rate γ̇ (0: none).
+    Scene &shear_rate(double rate) {
+        detail::check(gr_scene_set_shear_rate(p_, rate), "gr_scene_set_shear_rate");
+        return *this;
+    }
     Scene &drive_seed(std::uint64_t seed) {
         detail::check(gr_scene_set_drive_seed(p_, seed), "gr_scene_set_drive_seed");
         return *this;
@@ -352,6 +357,20 @@ public:
         return scalar<double>(gr_potential_energy, "gr_potential_energy");
     }
     double energy_injected() const { return scalar<double>(gr_energy_injected, "gr_energy_injected"); }
+    /// The collision stress Σ r ⊗ Δp since time zero: xx, xy, yy.
+    std::array<double, 3> collision_stress() const {
+        std::array<double, 3> out{};
+        double offset = 0.0;
+        detail::check(gr_collision_stress(p_, out.data(), &offset), "gr_collision_stress");
+        return out;
+    }
+    /// The Lees–Edwards offset δ now (0 without shear).
+    double shear_offset() const {
+        std::array<double, 3> out{};
+        double offset = 0.0;
+        detail::check(gr_collision_stress(p_, out.data(), &offset), "gr_collision_stress");
+        return offset;
+    }
     /// Normal momentum given to each wall since time zero: x lower, x upper, y lower, y upper.
     std::array<double, 4> wall_impulse() const {
         std::array<double, 4> out{};

@@ -47,6 +47,7 @@ module granular
   integer(c_int32_t), parameter, public :: GR_EVENT_INVALIDATED = 3
   integer(c_int32_t), parameter, public :: GR_EVENT_WALL = 4
   integer(c_int32_t), parameter, public :: GR_EVENT_KICK = 5
+  integer(c_int32_t), parameter, public :: GR_EVENT_SHEAR_WINDOW = 6
   integer(c_int32_t), parameter, public :: GR_AXIS_X = 0
   integer(c_int32_t), parameter, public :: GR_AXIS_Y = 1
   integer(c_int32_t), parameter, public :: GR_WALL_NONE = 0
@@ -80,7 +81,8 @@ module granular
   public :: gr_simulation_set_restitution, gr_simulation_set_tc
   public :: gr_scene_set_walls, gr_scene_set_gravity, gr_scene_set_thermostat
   public :: gr_scene_set_drive_seed, gr_wall_impulse, gr_potential_energy
-  public :: gr_energy_injected, gr_wall_and_kick_counts
+  public :: gr_energy_injected, gr_wall_and_kick_counts, gr_scene_set_shear_rate
+  public :: gr_collision_stress
   public :: gr_n, gr_time, gr_collisions, gr_kinetic_energy, gr_initial_energy
   public :: gr_collision_virial, gr_state_hash, gr_counters, gr_momentum, gr_box_size
   public :: gr_positions, gr_velocities, gr_diameters, gr_masses
@@ -673,6 +675,18 @@ module granular
        integer(c_int64_t), value :: seed
        integer(c_int32_t) :: st
      end function c_scene_set_drive_seed
+     function c_scene_set_shear_rate(scene, rate) bind(c, name='gr_scene_set_shear_rate') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: scene
+       real(c_double), value :: rate
+       integer(c_int32_t) :: st
+     end function c_scene_set_shear_rate
+     function c_collision_stress(sim, out, offset) bind(c, name='gr_collision_stress') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: sim
+       real(c_double), intent(out) :: out(3), offset
+       integer(c_int32_t) :: st
+     end function c_collision_stress
      function c_wall_impulse(sim, out) bind(c, name='gr_wall_impulse') result(st)
        import :: c_ptr, c_double, c_int32_t
        type(c_ptr), value :: sim
@@ -1671,6 +1685,26 @@ contains
     st = c_scene_set_drive_seed(scene%ptr, seed)
     if (present(message)) message = last_message()
   end function gr_scene_set_drive_seed
+
+  !> Lees-Edwards shear at rate gamma-dot (0: none); both axes periodic.
+  function gr_scene_set_shear_rate(scene, rate, message) result(st)
+    type(gr_scene_t), intent(in) :: scene
+    real(c_double), intent(in) :: rate
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_scene_set_shear_rate(scene%ptr, rate)
+    if (present(message)) message = last_message()
+  end function gr_scene_set_shear_rate
+
+  !> The collision stress (xx, xy, yy) since time zero and the Lees-Edwards offset.
+  function gr_collision_stress(sim, stress, offset, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(out) :: stress(3), offset
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_collision_stress(sim%ptr, stress, offset)
+    if (present(message)) message = last_message()
+  end function gr_collision_stress
 
   !> Normal momentum given to each wall since time zero: x lower, x upper, y lower, y upper.
   function gr_wall_impulse(sim, impulse, message) result(st)

@@ -27,6 +27,7 @@ pub struct GrScene {
     walls: Walls,
     gravity: [f64; 2],
     thermostat: Option<Thermostat>,
+    shear_rate: f64,
     drive_seed: u64,
 }
 
@@ -137,6 +138,7 @@ impl GrScene {
             walls: self.walls,
             gravity: self.gravity,
             thermostat: self.thermostat,
+            shear_rate: self.shear_rate,
             drive_seed: self.drive_seed,
             restitution: self.restitution,
             tc: self.tc,
@@ -262,6 +264,7 @@ pub unsafe extern "C" fn gr_scene_new_lattice(n: usize, rho: f64, out: *mut *mut
             walls: Walls::default(),
             gravity: [0.0; 2],
             thermostat: None,
+            shear_rate: 0.0,
             drive_seed: 0,
         };
         // SAFETY: `out` is non-NULL (checked by clear_out).
@@ -321,6 +324,7 @@ pub unsafe extern "C" fn gr_scene_new_given(
             walls: Walls::default(),
             gravity: [0.0; 2],
             thermostat: None,
+            shear_rate: 0.0,
             drive_seed: 0,
         };
         // SAFETY: `out` is non-NULL.
@@ -367,6 +371,7 @@ pub unsafe extern "C" fn gr_scene_from_simulation(
             walls: s.walls(),
             gravity: s.gravity(),
             thermostat: s.thermostat(),
+            shear_rate: s.shear_rate(),
             drive_seed: 0,
         };
         // SAFETY: `out` is non-NULL.
@@ -549,6 +554,24 @@ pub unsafe extern "C" fn gr_scene_set_thermostat(scene: *mut GrScene, rate: f64,
                     strength: positive("strength", strength)?,
                 })
             };
+            Ok(())
+        })
+    }
+}
+
+/// Shears the gas at rate γ̇ (finite; 0 switches it off, the default) through
+/// Lees–Edwards boundaries: the images above and below slide at ±γ̇ Ly along x. Both
+/// axes must be periodic (checked by `gr_simulation_new`, with a box of at least
+/// 5 × 3 cells); the start gets the flow's profile v_x += γ̇ (y − Ly/2).
+///
+/// # Safety
+/// `scene` must be NULL or a live scene handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_set_shear_rate(scene: *mut GrScene, rate: f64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_scene(scene, |s| {
+            s.shear_rate = finite("rate", rate)?;
             Ok(())
         })
     }

@@ -134,6 +134,7 @@ pub unsafe extern "C" fn gr_step(
                 Some(Event::Invalidated { disk }) => (GR_EVENT_INVALIDATED, disk, GR_NO_DISK),
                 Some(Event::Wall { disk }) => (GR_EVENT_WALL, disk, GR_NO_DISK),
                 Some(Event::Kick { disk }) => (GR_EVENT_KICK, disk, GR_NO_DISK),
+                Some(Event::ShearWindow) => (GR_EVENT_SHEAR_WINDOW, GR_NO_DISK, GR_NO_DISK),
                 // `Event` is non-exhaustive: a kind added to the core without a
                 // GR_EVENT_* constant here is reported, not passed off as another.
                 Some(other) => {

@@ -198,6 +198,34 @@ pub unsafe extern "C" fn gr_energy_injected(sim: *const GrSimulation, out: *mut 
     unsafe { with_sim(sim, |s| put(out, "out", s.sim.energy_injected())) }
 }
 
+/// Stores the collision stress Σ r_ij ⊗ Δp_i since time zero in `out[0..3]` as
+/// (xx, xy, yy) (zero for a doubly periodic box without walls, shear or driving,
+/// whose scalar virial is `gr_collision_virial`), and the Lees–Edwards offset δ at
+/// the observation time in `*offset` (0 without shear).
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; `out` must point to 3 writable
+/// doubles, `offset` to one.
+#[no_mangle]
+pub unsafe extern "C" fn gr_collision_stress(
+    sim: *const GrSimulation,
+    out: *mut f64,
+    offset: *mut f64,
+) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_sim(sim, |g| {
+            require(out, "out")?;
+            require(offset, "offset")?;
+            for (k, x) in g.sim.collision_stress().into_iter().enumerate() {
+                // `out` points to 3 writable doubles (checked non-NULL), per the contract.
+                out.add(k).write(x);
+            }
+            put(offset, "offset", g.sim.shear_offset())
+        })
+    }
+}
+
 /// Stores the wall contacts and thermostat kicks processed since time zero.
 ///
 /// # Safety

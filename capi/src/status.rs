@@ -83,6 +83,8 @@ pub const GR_EVENT_INVALIDATED: i32 = 3;
 pub const GR_EVENT_WALL: i32 = 4;
 /// Event kind: the thermostat kicked a disk.
 pub const GR_EVENT_KICK: i32 = 5;
+/// Event kind: the Lees–Edwards offset moved a cell width (no disk).
+pub const GR_EVENT_SHEAR_WINDOW: i32 = 6;
 
 /// Axis x, for `gr_scene_set_walls`.
 pub const GR_AXIS_X: i32 = 0;

@@ -8,6 +8,12 @@ use core::fmt;
 #[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum ObserveError {
+    /// The metric measures distances through periodic images, and the simulation's
+    /// box has walls or a sliding (Lees–Edwards) boundary.
+    NotPeriodic {
+        /// What the box has instead.
+        boundary: &'static str,
+    },
     /// An input that must not be empty is empty (e.g. no disks, no bullets, no bins).
     Empty {
         /// What is empty.
@@ -100,6 +106,11 @@ impl fmt::Display for ObserveError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             ObserveError::Empty { what } => write!(f, "{what} must not be empty"),
+            ObserveError::NotPeriodic { boundary } => write!(
+                f,
+                "the structural metrics measure distances through the images of a doubly \
+                 periodic box, and this box has {boundary}: measure its positions() directly"
+            ),
             ObserveError::InvalidBox { box_size } => write!(
                 f,
                 "box sides ({}, {}) are invalid: both must be finite and > 0",

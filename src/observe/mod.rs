@@ -48,6 +48,7 @@ mod cells;
 mod clusters;
 mod disks;
 mod error;
+mod flow;
 mod histogram;
 mod neighbourhood;
 mod numeric;
@@ -64,6 +65,7 @@ pub use antipercolation::{
 pub use clusters::{clusters, Clusters, Wrapping, DEFAULT_GAP};
 pub use disks::{minimum_image, wrap_into_box, Disks, PerDisk};
 pub use error::ObserveError;
+pub use flow::{peculiar, Peculiar};
 
 /// The most bins a histogram or [`RadialDistribution`] may have.
 pub const MAX_BINS: usize = 1 << 20;

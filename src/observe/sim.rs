@@ -32,6 +32,10 @@ pub struct Snapshot {
     pub sample: Sample,
     /// Whether all disks have one diameter and one mass.
     pub monodisperse: bool,
+    /// What the box has instead of plain periodic images ("walls", "a sliding
+    /// Lees-Edwards boundary"), or `None` for a doubly periodic box: the structural
+    /// metrics ([`Snapshot::disks`]) refuse the others.
+    pub boundary: Option<&'static str>,
 }
 
 impl Snapshot {
@@ -45,11 +49,21 @@ impl Snapshot {
             box_size: sim.box_size(),
             sample: Sample::of(sim),
             monodisperse: !sim.is_polydisperse(),
+            boundary: if sim.walls() != crate::Walls::default() {
+                Some("walls")
+            } else if sim.shear_rate() != 0.0 {
+                Some("a sliding Lees-Edwards boundary")
+            } else {
+                None
+            },
         }
     }
 
     /// The configuration as the metrics' input.
     pub fn disks(&self) -> Result<Disks<'_>, ObserveError> {
+        if let Some(boundary) = self.boundary {
+            return Err(ObserveError::NotPeriodic { boundary });
+        }
         let d = if self.monodisperse {
             PerDisk::All(self.diameters[0])
         } else {
@@ -67,6 +81,18 @@ impl Snapshot {
     pub fn mean_mass(&self) -> f64 {
         self.masses.iter().sum::<f64>() / self.masses.len() as f64
     }
+}
+
+/// [`super::peculiar`] of the current configuration, relative to the scene's
+/// shear flow (none without Lees–Edwards shear).
+pub fn peculiar(sim: &Simulation) -> Result<super::Peculiar, ObserveError> {
+    super::peculiar(
+        &sim.positions(),
+        &sim.velocities(),
+        &sim.masses(),
+        sim.shear_rate(),
+        sim.box_size()[1],
+    )
 }
 
 /// [`super::clusters`] of the current configuration.

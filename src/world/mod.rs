@@ -26,12 +26,14 @@
 //!   observation time; `observe` refuses walled scenes where periodic images matter.
 
 mod flight;
+mod shear;
 mod spec;
 mod walls;
 
 pub(crate) use flight::{advance, at, exit};
 pub use spec::{Thermostat, Wall, WallPair, Walls};
-pub(crate) use spec::{check_gravity, check_thermostat, check_wall, check_walls};
+pub(crate) use spec::{check_gravity, check_shear, check_thermostat, check_wall, check_walls};
+pub(crate) use shear::LeesEdwards;
 pub(crate) use walls::reemit;
 
 use crate::random::Random;
@@ -99,6 +101,8 @@ pub(crate) struct Surroundings {
     pub walls: Walls,
     pub gravity: [f64; 2],
     pub thermostat: Option<Thermostat>,
+    /// Lees–Edwards shear flow, if any.
+    pub shear: Option<LeesEdwards>,
     /// The stream of thermal walls and kicks, consumed in event order.
     pub random: Random,
     /// Local time of the next thermostat kick (+∞ without one), in f64: general
@@ -110,6 +114,8 @@ pub(crate) struct Surroundings {
     /// Energy put in by thermal walls and kicks since time zero (negative when a
     /// thermal wall takes more than it gives).
     pub injected: f64,
+    /// The collision stress Σ r_ij ⊗ Δp_i since time zero: (xx, xy, yy).
+    pub stress: [f64; 3],
 }
 
 /// What a disk does next, other than colliding with another disk.
@@ -132,10 +138,23 @@ impl Surroundings {
             walls,
             gravity,
             thermostat,
+            shear: None,
             random: Random::new(seed),
             next_kick: f64::INFINITY,
             impulse: [[0.0; 2]; 2],
             injected: 0.0,
+            stress: [0.0; 3],
+        }
+    }
+
+    /// Local time of the next system event: a kick or a Lees–Edwards window, and
+    /// whether it is the window (ties go to the window).
+    pub fn next_system(&self, wx: f64) -> (f64, bool) {
+        let window = self.shear.map_or(f64::INFINITY, |le| le.next_window(wx));
+        if window <= self.next_kick {
+            (window, true)
+        } else {
+            (self.next_kick, false)
         }
     }
 
@@ -207,6 +226,14 @@ impl Surroundings {
             h.f64(*x);
         }
         h.f64(self.injected);
+        if let Some(le) = self.shear {
+            h.f64(le.rate);
+            h.f64(le.offset0);
+            h.u64(le.window as u64);
+        }
+        for x in self.stress {
+            h.f64(x);
+        }
     }
 
     /// The same surroundings with every wall hard and elastic and no thermostat: the
@@ -219,6 +246,7 @@ impl Surroundings {
             y: hard(&self.walls.y),
         };
         s.thermostat = None;
+        s.shear = None;
         s
     }
 }

@@ -114,3 +114,17 @@ pub(crate) fn check_thermostat(t: &Thermostat) -> Result<(), SceneError> {
     check_param("thermostat.rate", t.rate, t.rate > 0.0, "finite, > 0 kicks per disk per unit time")?;
     check_param("thermostat.strength", t.strength, t.strength > 0.0, "finite, > 0")
 }
+
+/// Lees–Edwards shear needs both axes periodic (the images slide along x across
+/// the y boundary) and a finite rate.
+pub(crate) fn check_shear(rate: f64, w: &Walls) -> Result<(), SceneError> {
+    check_param("shear_rate", rate, true, "finite")?;
+    if rate != 0.0 && (w.x.is_some() || w.y.is_some()) {
+        return Err(SceneError::InvalidParameter {
+            name: "shear_rate",
+            value: rate,
+            allowed: "0 unless both axes are periodic (Lees-Edwards boundaries replace the y walls)",
+        });
+    }
+    Ok(())
+}

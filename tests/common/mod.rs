@@ -42,17 +42,30 @@ pub fn wall_clearance(s: &Simulation) -> f64 {
     worst
 }
 
+/// The displacement from j to i: minimum image along periodic axes, plain between
+/// walls, and across a Lees–Edwards boundary (offset δ) from the slid image.
+pub fn displacement(pi: [f64; 2], pj: [f64; 2], l: [f64; 2], per: [bool; 2], delta: f64) -> (f64, f64) {
+    let mut dy = pi[1] - pj[1];
+    let mut dx = pi[0] - pj[0];
+    if per[1] {
+        let k = (dy / l[1]).round();
+        dy -= k * l[1];
+        dx -= k * delta;
+    }
+    (separation(dx, l[0], per[0]), dy)
+}
+
 /// Smallest centre distance over contact distance, by brute force over all pairs.
 pub fn closest_pair_ratio(s: &Simulation) -> f64 {
     let p = s.positions();
     let d = s.diameters();
     let [lx, ly] = s.box_size();
     let per = periodic_axes(s);
+    let delta = s.shear_offset();
     let mut worst = f64::INFINITY;
     for i in 0..p.len() {
         for j in 0..i {
-            let dx = separation(p[i][0] - p[j][0], lx, per[0]);
-            let dy = separation(p[i][1] - p[j][1], ly, per[1]);
+            let (dx, dy) = displacement(p[i], p[j], [lx, ly], per, delta);
             worst = worst.min((dx * dx + dy * dy).sqrt() / (0.5 * (d[i] + d[j])));
         }
     }
@@ -66,6 +79,10 @@ pub fn closest_pair_ratio_cells(s: &Simulation) -> f64 {
     let sigma = s.diameters()[0];
     let [lx, ly] = s.box_size();
     let per = periodic_axes(s);
+    if s.shear_rate() != 0.0 {
+        // The slid images break the cell sweep's wrap: all pairs instead.
+        return closest_pair_ratio(s);
+    }
     // Cells at least σ wide (so a closer pair shares a 3×3 block), and no more
     // of them per side than √N: a dilute gas gets wide cells, not millions.
     let cap = (p.len() as f64).sqrt().ceil() as usize;

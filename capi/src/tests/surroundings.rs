@@ -82,6 +82,7 @@ fn invalid_surroundings_are_refused_with_a_message() {
         bad(gr_scene_set_walls(s, GR_AXIS_X, GR_WALL_NONE, 0.0, GR_WALL_HARD, 1.0), "both ends");
         bad(gr_scene_set_gravity(s, f64::NAN, 0.0), "gx");
         bad(gr_scene_set_thermostat(s, 1.0, -1.0), "strength");
+        bad(gr_scene_set_shear_rate(s, f64::INFINITY), "rate");
         // Valid settings that cannot be built together: the simulation says why.
         ok(gr_scene_set_gravity(s, 0.0, -1.0));
         let mut sim = null_mut();
@@ -94,6 +95,32 @@ fn invalid_surroundings_are_refused_with_a_message() {
         assert!(message().contains("precision"), "{}", message());
         ok(gr_scene_set_precision(s, GR_PRECISION_F64));
         ok(gr_simulation_new(s, &mut sim));
+        gr_simulation_destroy(sim);
+        gr_scene_destroy(s);
+    }
+}
+
+#[test]
+fn a_sheared_scene_gives_the_rust_apis_bits() {
+    let rust = Scene::lattice(300, 0.3).seed(7).shear_rate(1.5).thermalise(1.0);
+    let mut r = Simulation::new(&rust).unwrap();
+    assert_eq!(r.advance_collisions(3000), granular_core::Outcome::Reached);
+    unsafe {
+        let mut s = null_mut();
+        ok(gr_scene_new_lattice(300, 0.3, &mut s));
+        ok(gr_scene_set_seed(s, 7));
+        ok(gr_scene_set_shear_rate(s, 1.5));
+        ok(gr_scene_set_thermalise(s, 1.0));
+        let mut sim = null_mut();
+        ok(gr_simulation_new(s, &mut sim));
+        ok(gr_advance_collisions(sim, 3000));
+        let mut h = 0u64;
+        ok(gr_state_hash(sim, &mut h));
+        assert_eq!(h, r.state_hash());
+        let (mut w, mut delta) = ([0.0; 3], 0.0);
+        ok(gr_collision_stress(sim, w.as_mut_ptr(), &mut delta));
+        assert_eq!((w, delta), (r.collision_stress(), r.shear_offset()));
+        assert!(w[1] != 0.0 && delta != 0.0);
         gr_simulation_destroy(sim);
         gr_scene_destroy(s);
     }
