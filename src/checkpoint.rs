@@ -193,6 +193,9 @@ fn write_world(w: &mut W, s: &Surroundings, c: &Counters) {
         w.f64(*x);
     }
     w.f64(s.injected);
+    for x in s.heat.iter().flatten() {
+        w.f64(*x);
+    }
     w.u64(c.walls);
     w.u64(c.kicks);
     match s.shear {
@@ -577,6 +580,10 @@ fn read_world(r: &mut Rd) -> Result<(Surroundings, [u64; 2]), CheckpointError> {
         *x = r.finite("wall impulse")?;
     }
     let injected = r.finite("energy injected")?;
+    let mut heat = [[0.0; 2]; 2];
+    for x in heat.iter_mut().flatten() {
+        *x = r.finite("wall heat")?;
+    }
     let counts = [r.u64()?, r.u64()?];
     let shear = match r.u32()? {
         0 => None,
@@ -596,6 +603,7 @@ fn read_world(r: &mut Rd) -> Result<(Surroundings, [u64; 2]), CheckpointError> {
     }
     let mut s = Surroundings::new(walls, gravity, thermostat, 0);
     s.stress = stress;
+    s.heat = heat;
     if let Some((rate, offset0, window)) = shear {
         // The box side is checked against the offset by the caller, which knows it.
         s.shear = Some(crate::world::LeesEdwards {

@@ -940,7 +940,9 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         w.impulse[axis][upper as usize] += mass * (toward - after_toward).to_f64();
         if wall.is_thermal() {
             let after = (*vn * *vn + *vt * *vt).to_f64();
-            w.injected += 0.5 * mass * (after - before);
+            let given = 0.5 * mass * (after - before);
+            w.injected += given;
+            w.heat[axis][upper as usize] += given;
         }
         self.counters.walls += 1;
         d.stamp = d.stamp.wrapping_add(1);
@@ -1779,6 +1781,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         if let Some(w) = self.world.get_mut() {
             w.impulse = [[0.0; 2]; 2];
             w.injected = 0.0;
+            w.heat = [[0.0; 2]; 2];
             w.stress = [0.0; 3];
         }
     }

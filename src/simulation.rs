@@ -329,6 +329,14 @@ impl Simulation {
         with!(self, e => e.potential_energy())
     }
 
+    /// Energy each thermal wall has given the gas since time zero, `[axis][0 = lower,
+    /// 1 = upper]` (negative for a wall that took more than it gave; zero for hard
+    /// walls and periodic axes). Over a window Δt, a wall's heat flux into the gas is
+    /// Δ(heat) / (wall length × Δt).
+    pub fn wall_heat(&self) -> [[f64; 2]; 2] {
+        with!(self, e => e.world.get().map(|w| w.heat).unwrap_or([[0.0; 2]; 2]))
+    }
+
     /// Energy put in since time zero by thermal walls and the thermostat (negative
     /// when thermal walls took out more than they gave).
     pub fn energy_injected(&self) -> f64 {

@@ -304,3 +304,76 @@ fn a_driven_gas_reaches_the_temperature_of_its_energy_balance() {
     assert!((kt / kt_pred - 1.0).abs() < 0.02, "kT {kt} against {kt_pred}");
     assert!((power / (th.strength * th.strength * th.rate) - 1.0).abs() < 0.03, "power {power}");
 }
+
+/// Enskog's thermal conductivity of hard disks over √kT (k_B = 1):
+/// κ = κ₀ [1/χ + 3ν + (9/4 + 4/π) ν² χ], κ₀ = (2/σ) √(kT/(π m)).
+fn kappa1(nu: f64, sigma: f64) -> f64 {
+    (2.0 / sigma) * (1.0 / PI).sqrt() * (1.0 / chi(nu) + 3.0 * nu + (9.0 / 4.0 + 4.0 / PI) * nu * nu * chi(nu))
+}
+
+/// An elastic gas between a cold (kT = 1) and a hot (kT = 2) thermal wall, periodic
+/// along the walls: in the steady state the heat the hot wall gives, per unit
+/// length and time, crosses the gas against the bulk temperature gradient (away
+/// from the walls' Knudsen layers), q = −κ dT/dy, with κ Enskog's at the local
+/// density and temperature, within 10 %.
+#[test]
+fn heat_flows_between_thermal_walls_at_enskogs_conductivity() {
+    let (n, lx, ly) = (2000usize, 1.0, 2.0);
+    let nu_mean = 0.1;
+    let sigma = (nu_mean * lx * ly * 4.0 / (PI * n as f64)).sqrt();
+    let scene = Scene::lattice(n, 0.0)
+        .sizes(granular::Sizes::Diameter { sigma, mass: 1.0 })
+        .box_size(lx, ly)
+        .walls_y(Some(WallPair {
+            lower: Wall::Thermal { kt: 1.0 },
+            upper: Wall::Thermal { kt: 2.0 },
+        }))
+        .kt(1.5)
+        .seed(50)
+        .drive_seed(51);
+    let mut sim = Simulation::new(&scene).unwrap();
+    assert_eq!(sim.advance_to(20.0), Ok(Outcome::Reached));
+    let (t0, h0) = (sim.time(), sim.wall_heat()[1]);
+    let bins = 40usize;
+    let h = ly / bins as f64;
+    let (mut count, mut energy) = (vec![0.0f64; bins], vec![0.0f64; bins]);
+    let samples = 4000;
+    for k in 1..=samples {
+        assert_eq!(sim.advance_to(t0 + 0.01 * k as f64), Ok(Outcome::Reached));
+        for (p, v) in sim.positions().iter().zip(sim.velocities()) {
+            let b = ((p[1] / h) as usize).min(bins - 1);
+            count[b] += 1.0;
+            energy[b] += 0.5 * (v[0] * v[0] + v[1] * v[1]);
+        }
+    }
+    let dt = sim.time() - t0;
+    let heat = sim.wall_heat()[1];
+    let (q_hot, q_cold) = ((heat[1] - h0[1]) / (lx * dt), (heat[0] - h0[0]) / (lx * dt));
+    // Steady: what the hot wall gives, the cold one takes.
+    assert!((q_hot + q_cold).abs() < 0.05 * q_hot, "hot {q_hot}, cold {q_cold}");
+    let q = 0.5 * (q_hot - q_cold);
+    // kT per bin (two degrees of freedom), and a straight line through the middle
+    // half of the channel.
+    let kt: Vec<f64> = (0..bins).map(|b| energy[b] / count[b]).collect();
+    let mid: Vec<usize> = (bins / 4..3 * bins / 4).collect();
+    let ys: Vec<f64> = mid.iter().map(|&b| (b as f64 + 0.5) * h).collect();
+    let ts: Vec<f64> = mid.iter().map(|&b| kt[b]).collect();
+    let (my, mt) = (ys.iter().sum::<f64>() / ys.len() as f64, ts.iter().sum::<f64>() / ts.len() as f64);
+    let slope = ys.iter().zip(&ts).map(|(y, t)| (y - my) * (t - mt)).sum::<f64>()
+        / ys.iter().map(|y| (y - my).powi(2)).sum::<f64>();
+    // Local density and temperature at the centre.
+    let centre = bins / 2;
+    let n_c = 0.5 * (count[centre - 1] + count[centre]) / (lx * h * samples as f64);
+    let kt_c = 0.5 * (kt[centre - 1] + kt[centre]);
+    let nu_c = n_c * PI * sigma * sigma / 4.0;
+    let kappa = q / slope;
+    let theory = kappa1(nu_c, sigma) * kt_c.sqrt();
+    eprintln!(
+        "conduction: q {q:.4} (hot {q_hot:.4}, cold {q_cold:.4}), dT/dy {slope:.4}, centre ν {nu_c:.4} kT {kt_c:.4}: \
+         κ {kappa:.3} against Enskog {theory:.3} ({:+.2} %); kT at the walls' bins {:.3}, {:.3}",
+        100.0 * (kappa / theory - 1.0),
+        kt[0],
+        kt[bins - 1]
+    );
+    assert!((kappa / theory - 1.0).abs() < 0.10, "κ {kappa} against {theory}");
+}

@@ -114,6 +114,9 @@ pub(crate) struct Surroundings {
     /// Energy put in by thermal walls and kicks since time zero (negative when a
     /// thermal wall takes more than it gives).
     pub injected: f64,
+    /// Of it, what each thermal wall gave, `[axis][0 lower, 1 upper]`: the heat flux
+    /// through the gas, from a hot wall to a cold one.
+    pub heat: [[f64; 2]; 2],
     /// The collision stress Σ r_ij ⊗ Δp_i since time zero: (xx, xy, yy).
     pub stress: [f64; 3],
 }
@@ -143,6 +146,7 @@ impl Surroundings {
             next_kick: f64::INFINITY,
             impulse: [[0.0; 2]; 2],
             injected: 0.0,
+            heat: [[0.0; 2]; 2],
             stress: [0.0; 3],
         }
     }
@@ -226,6 +230,9 @@ impl Surroundings {
             h.f64(*x);
         }
         h.f64(self.injected);
+        for x in self.heat.iter().flatten() {
+            h.f64(*x);
+        }
         if let Some(le) = self.shear {
             h.f64(le.rate);
             h.f64(le.offset0);
