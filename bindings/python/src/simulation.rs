@@ -1,0 +1,352 @@
+//! `Simulation`: the core's `Simulation`, driven in chunks with the GIL released.
+
+use crate::arrays::{self, points_out, vec_out};
+use crate::errors;
+use crate::outcome::{Counters, Event, Outcome, Step};
+use crate::scene::{precision_name, Restitution, Scene};
+use pyo3::prelude::*;
+use pyo3::types::{PyBytes, PyTuple};
+
+/// Collisions per uninterrupted call of the core in `advance_collisions`, and
+/// events per call in `advance_to`: between two calls the GIL is taken back, Ctrl-C
+/// is checked and the progress callback runs. The core gives the same bits however
+/// a run is chunked; these sizes only trade the reaction time (a chunk takes
+/// milliseconds to tens of milliseconds) against the cost of the switches
+/// (microseconds per chunk, docs/python.md).
+const COLLISION_CHUNK: u64 = 1 << 16;
+const EVENT_CHUNK: u64 = 1 << 18;
+
+/// A running simulation of N hard disks in a doubly periodic box.
+///
+/// ``Simulation(scene)`` validates and builds the scene (``SceneError`` names what
+/// is wrong) and runs its thermalisation. ``step``, ``advance_to`` and
+/// ``advance_collisions`` move it and return an ``Outcome``; the state is read as
+/// read-only numpy copies. The same scene gives the same bits however the calls
+/// are chunked, whenever the state is read, and across ``checkpoint()`` /
+/// ``Simulation.restore(bytes)`` (which pickling uses). Long calls release the
+/// GIL, so threads can run independent simulations in parallel; a simulation is
+/// busy while one thread advances it (another thread's access then raises
+/// RuntimeError).
+#[pyclass(module = "granular")]
+#[derive(Clone)]
+pub struct Simulation {
+    pub inner: granular::Simulation,
+}
+
+/// Events processed so far: every event is a collision, a cell crossing or a
+/// renewed prediction.
+fn events(c: granular::Counters) -> u64 {
+    c.collisions + c.crossings + c.invalidated
+}
+
+enum Target {
+    Collisions(u64),
+    Time(f64),
+}
+
+/// Runs the core in chunks until the target, the budget or a status that ends
+/// the call, returning what one uninterrupted call of the core would have.
+fn drive(
+    slf: &Bound<'_, Simulation>,
+    target: Target,
+    max_events: u64,
+    progress: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Outcome> {
+    let py = slf.py();
+    let start = slf.borrow().inner.counters();
+    let mut done = 0u64; // events of this call so far
+    loop {
+        let budget = max_events - done;
+        let (outcome, before, after) = {
+            let mut guard = slf.try_borrow_mut()?;
+            let sim = &mut guard.inner;
+            py.detach(|| {
+                let before = sim.counters();
+                let outcome = match target {
+                    Target::Collisions(n) => {
+                        let left = n - (sim.collisions() - start.collisions);
+                        Ok(sim.advance_collisions_bounded(left.min(COLLISION_CHUNK), budget))
+                    }
+                    Target::Time(t) => sim.advance_to_bounded(t, budget.min(EVENT_CHUNK)),
+                };
+                (outcome, before, sim.counters())
+            })
+        };
+        let outcome = outcome.map_err(errors::advance)?;
+        let chunk = events(after) - events(before);
+        done += chunk;
+        let finished = match (&target, outcome) {
+            (Target::Collisions(n), granular::Outcome::Reached) => {
+                after.collisions - start.collisions == *n
+            }
+            (Target::Time(_), granular::Outcome::BudgetExhausted) => done == max_events,
+            _ => true,
+        };
+        if let Some(f) = progress {
+            match target {
+                Target::Collisions(n) => f.call1((after.collisions - start.collisions, n))?,
+                Target::Time(t) => f.call1((slf.borrow().inner.time(), t))?,
+            };
+        }
+        if finished {
+            let outcome = match outcome {
+                // The core counts the events of its own call when nothing at all is
+                // scheduled (`events == chunk`; with no collision in the chunk only
+                // if it processed none, since moving disks always cross cells), and
+                // the events since the last collision otherwise (a chunk starts at
+                // a collision, so that count needs no correction).
+                granular::Outcome::NoCollisions { events }
+                    if events == chunk && (after.collisions > before.collisions || chunk == 0) =>
+                {
+                    granular::Outcome::NoCollisions { events: done }
+                }
+                o => o,
+            };
+            return Ok(outcome.into());
+        }
+        py.check_signals()?;
+    }
+}
+
+fn budget(max_events: Option<i128>) -> PyResult<u64> {
+    max_events.map_or(Ok(u64::MAX), |m| arrays::count(m, "max_events"))
+}
+
+#[pymethods]
+impl Simulation {
+    /// Builds the scene: validates it (``SceneError``), lays out the initial
+    /// state and thermalises it (with the GIL released).
+    #[new]
+    fn new(py: Python<'_>, scene: &Scene) -> PyResult<Simulation> {
+        let scene = scene.0.clone();
+        let inner = py
+            .detach(|| granular::Simulation::new(&scene))
+            .map_err(errors::scene)?;
+        Ok(Simulation { inner })
+    }
+
+    /// Processes exactly one event and returns a ``Step`` (the event and the
+    /// outcome).
+    fn step(&mut self) -> Step {
+        let s = self.inner.step();
+        Step {
+            event: s.event.and_then(Event::of),
+            outcome: s.outcome.into(),
+        }
+    }
+
+    /// Processes every event up to and including time ``t`` and leaves the state
+    /// observable at exactly ``t``. ``max_events`` bounds the events processed
+    /// ("budget_exhausted" when it runs out first). ``progress(time, t)``, if
+    /// given, is called between chunks. A ``t`` that is NaN or in the past raises
+    /// ``AdvanceError``; Ctrl-C raises KeyboardInterrupt between chunks, leaving a
+    /// consistent state at an event time.
+    #[pyo3(signature = (t, max_events=None, *, progress=None))]
+    fn advance_to(
+        slf: &Bound<'_, Self>,
+        t: f64,
+        max_events: Option<i128>,
+        progress: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Outcome> {
+        drive(slf, Target::Time(t), budget(max_events)?, progress)
+    }
+
+    /// ``advance_to`` with an event budget (the core's ``advance_to_bounded``).
+    #[pyo3(signature = (t, max_events, *, progress=None))]
+    fn advance_to_bounded(
+        slf: &Bound<'_, Self>,
+        t: f64,
+        max_events: i128,
+        progress: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Outcome> {
+        drive(slf, Target::Time(t), budget(Some(max_events))?, progress)
+    }
+
+    /// Processes events until exactly ``n`` more collisions have happened (or
+    /// a collapse, the budget ``max_events``, or the end of all collisions stops
+    /// it: see ``Outcome``). ``progress(done, n)``, if given, is called between
+    /// chunks. Ctrl-C raises KeyboardInterrupt between chunks, leaving a consistent
+    /// state right after a collision.
+    #[pyo3(signature = (n, max_events=None, *, progress=None))]
+    fn advance_collisions(
+        slf: &Bound<'_, Self>,
+        n: i128,
+        max_events: Option<i128>,
+        progress: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Outcome> {
+        let n = arrays::count(n, "n")?;
+        drive(slf, Target::Collisions(n), budget(max_events)?, progress)
+    }
+
+    /// ``advance_collisions`` with an event budget (the core's
+    /// ``advance_collisions_bounded``).
+    #[pyo3(signature = (n, max_events, *, progress=None))]
+    fn advance_collisions_bounded(
+        slf: &Bound<'_, Self>,
+        n: i128,
+        max_events: i128,
+        progress: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Outcome> {
+        let n = arrays::count(n, "n")?;
+        drive(slf, Target::Collisions(n), budget(Some(max_events))?, progress)
+    }
+
+    /// Changes the collision law from now on (e.g. the TC model with ``tc`` > 0
+    /// after a reported collapse); the collapse detector starts afresh.
+    #[pyo3(signature = (restitution, tc=0.0))]
+    fn set_restitution(&mut self, restitution: PyRef<'_, Restitution>, tc: f64) -> PyResult<()> {
+        self.inner
+            .set_restitution(restitution.0, tc)
+            .map_err(errors::scene)
+    }
+
+    /// The collision law in force.
+    #[getter]
+    fn restitution(&self) -> Restitution {
+        Restitution(self.inner.restitution())
+    }
+    /// The TC model's duration in force (0 = off).
+    #[getter]
+    fn tc(&self) -> f64 {
+        self.inner.tc()
+    }
+    /// Number of disks N.
+    #[getter]
+    fn n(&self) -> usize {
+        self.inner.n()
+    }
+    /// Box sides (Lx, Ly).
+    #[getter]
+    fn r#box(&self) -> (f64, f64) {
+        let b = self.inner.box_size();
+        (b[0], b[1])
+    }
+    /// Whether the disks have per-disk sizes or masses.
+    #[getter]
+    fn is_polydisperse(&self) -> bool {
+        self.inner.is_polydisperse()
+    }
+    /// The state's floating-point format: "f32", "f64" or "double_double".
+    #[getter]
+    fn precision(&self) -> &'static str {
+        precision_name(self.inner.precision())
+    }
+    /// The time at which the state is observed.
+    #[getter]
+    fn time(&self) -> f64 {
+        self.inner.time()
+    }
+    /// Collisions since time zero.
+    #[getter]
+    fn collisions(&self) -> u64 {
+        self.inner.collisions()
+    }
+    /// The collision virial summed since time zero (see ``observe.virial_pressure``).
+    #[getter]
+    fn collision_virial(&self) -> f64 {
+        self.inner.collision_virial()
+    }
+    /// Event counts since time zero.
+    #[getter]
+    fn counters(&self) -> Counters {
+        self.inner.counters().into()
+    }
+    /// Centres at the observation time, wrapped into the box: a read-only
+    /// float64 copy of shape (N, 2).
+    #[getter]
+    fn positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        points_out(py, self.inner.positions())
+    }
+    /// Velocities: a read-only float64 copy of shape (N, 2).
+    #[getter]
+    fn velocities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        points_out(py, self.inner.velocities())
+    }
+    /// Diameters: a read-only float64 copy of shape (N,).
+    #[getter]
+    fn diameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        vec_out(py, self.inner.diameters())
+    }
+    /// Masses: a read-only float64 copy of shape (N,).
+    #[getter]
+    fn masses<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        vec_out(py, self.inner.masses())
+    }
+    /// Total kinetic energy, the sum of m v^2 / 2.
+    #[getter]
+    fn kinetic_energy(&self) -> f64 {
+        self.inner.kinetic_energy()
+    }
+    /// Kinetic energy at time zero (after thermalisation).
+    #[getter]
+    fn initial_energy(&self) -> f64 {
+        self.inner.initial_energy()
+    }
+    /// Total momentum (Px, Py).
+    #[getter]
+    fn momentum(&self) -> (f64, f64) {
+        let p = self.inner.momentum();
+        (p[0], p[1])
+    }
+    /// Heap bytes held by the engine.
+    #[getter]
+    fn heap_bytes(&self) -> usize {
+        self.inner.heap_bytes()
+    }
+    /// Cells along each side of the engine's cell grid.
+    #[getter]
+    fn cells(&self) -> (u32, u32) {
+        let c = self.inner.cells();
+        (c[0], c[1])
+    }
+    /// A 64-bit hash of the exact bits of the whole dynamical state: equal
+    /// hashes continue identically. The same value as the Rust and C APIs give.
+    #[getter]
+    fn state_hash(&self) -> u64 {
+        self.inner.state_hash()
+    }
+
+    /// The whole state as bytes (versioned, checksummed).
+    fn checkpoint<'py>(&self, py: Python<'py>) -> Bound<'py, PyBytes> {
+        PyBytes::new(py, &self.inner.checkpoint())
+    }
+    /// The length of ``checkpoint()``'s bytes, computed without producing them.
+    #[getter]
+    fn checkpoint_size(&self) -> usize {
+        self.inner.checkpoint_size()
+    }
+    /// Rebuilds a simulation from ``checkpoint()`` bytes; it continues bit for
+    /// bit. Truncated, corrupt or foreign bytes raise ``CheckpointError``.
+    #[staticmethod]
+    fn restore(py: Python<'_>, data: &[u8]) -> PyResult<Simulation> {
+        let inner = py
+            .detach(|| granular::Simulation::restore(data))
+            .map_err(errors::checkpoint)?;
+        Ok(Simulation { inner })
+    }
+
+    /// Pickles through the checkpoint bytes.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        let py = slf.py();
+        let restore = slf.get_type().getattr("restore")?;
+        let bytes = slf.borrow().checkpoint(py);
+        PyTuple::new(py, [restore, PyTuple::new(py, [bytes])?.into_any()])
+    }
+    fn __copy__(&self) -> Simulation {
+        self.clone()
+    }
+    fn __deepcopy__(&self, _memo: &Bound<'_, PyAny>) -> Simulation {
+        self.clone()
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "<Simulation: {} disks, t = {:?}, {} collisions, {}, tc = {:?}, {}>",
+            self.inner.n(),
+            self.inner.time(),
+            self.inner.collisions(),
+            Restitution(self.inner.restitution()).__repr__(),
+            self.inner.tc(),
+            precision_name(self.inner.precision())
+        )
+    }
+}
