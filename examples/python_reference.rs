@@ -97,6 +97,7 @@ fn observables(sim: &Simulation) -> Value {
         "speed_distribution": {"counts": speeds.counts, "density": all_bits(speeds.density())},
         "a2": bits(observe::a2(&snap.velocities).unwrap()),
         "temperature": bits(observe::sim::temperature(sim).unwrap()),
+        "granular_temperature": bits(observe::granular_temperature(&snap.velocities, 1.0).unwrap()),
         "tau_initial": bits(observe::sim::tau(sim, TauConvention::InitialEnergy).unwrap()),
         "tau_current": bits(observe::sim::tau(sim, TauConvention::CurrentEnergy).unwrap()),
     })
