@@ -129,7 +129,7 @@ fn finish(
 
 #[pymethods]
 impl Scene {
-    /// N disks on a regular array in the box (unit square by default), Maxwellian
+    /// N disks on a regular array in ``box`` (the unit square by default), Maxwellian
     /// velocities with zero momentum rescaled to kT, then ``thermalise`` elastic
     /// collisions per particle; the end of that is time zero.
     ///
@@ -142,7 +142,7 @@ impl Scene {
     #[staticmethod]
     #[pyo3(signature = (n, rho=None, *, seed=0, thermalise=0.0, restitution=None, tc=0.0,
         precision="f64", kt=1.0, sigma=None, mass=1.0, diameters=None, masses=None,
-        arrangement="square", box_size=(1.0, 1.0), cell_factor=None, max_cells_per_disk=None,
+        arrangement="square", r#box=(1.0, 1.0), cell_factor=None, max_cells_per_disk=None,
         collapse_rel=None, collapse_limit=None))]
     #[allow(clippy::too_many_arguments)]
     fn lattice(
@@ -159,7 +159,7 @@ impl Scene {
         diameters: Option<&Bound<'_, PyAny>>,
         masses: Option<&Bound<'_, PyAny>>,
         arrangement: &str,
-        box_size: (f64, f64),
+        r#box: (f64, f64),
         cell_factor: Option<f64>,
         max_cells_per_disk: Option<f64>,
         collapse_rel: Option<f64>,
@@ -191,7 +191,7 @@ impl Scene {
             .thermalise(thermalise)
             .kt(kt)
             .arrangement(arrangement_from(arrangement)?)
-            .box_size(box_size.0, box_size.1);
+            .box_size(r#box.0, r#box.1);
         Ok(Scene(finish(
             s,
             restitution.map(|r| r.0),
