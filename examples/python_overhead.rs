@@ -15,7 +15,9 @@ fn main() {
     let num = |i: usize| -> u64 { args[i].parse().expect("a number") };
     match args.first().map(String::as_str) {
         Some("advance") => {
-            let scene = Scene::lattice(num(1) as usize, 0.25).seed(2007).thermalise(2.0);
+            let scene = Scene::lattice(num(1) as usize, 0.25)
+                .seed(2007)
+                .thermalise(2.0);
             let mut sim = Simulation::new(&scene).expect("valid scene");
             let start = Instant::now();
             let outcome = sim.advance_collisions(num(2));

@@ -112,10 +112,13 @@ pub fn reference() -> Value {
         .collect();
     let m: Vec<f64> = d.iter().map(|x| x * x / (sigma * sigma)).collect();
     let lattice = Scene::lattice(n, 0.3).seed(11).thermalise(2.0);
-    let poly = Scene::lattice(n, 0.3).seed(3).thermalise(1.0).sizes(Sizes::PerDisk {
-        diameters: d,
-        masses: m,
-    });
+    let poly = Scene::lattice(n, 0.3)
+        .seed(3)
+        .thermalise(1.0)
+        .sizes(Sizes::PerDisk {
+            diameters: d,
+            masses: m,
+        });
     let golden_hash = json!({
         "elastic": hash_after(&lattice, 20_000),
         "rM=0.9": hash_after(&lattice.clone().restitution(Restitution::MomentumExchange(0.9)), 20_000),

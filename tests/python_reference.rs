@@ -8,7 +8,10 @@ mod python_reference;
 
 #[test]
 fn pinned_python_reference_is_the_rust_api_output() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/bindings/python/tests/reference.json");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/bindings/python/tests/reference.json"
+    );
     let pinned: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(path).expect("reference.json")).unwrap();
     assert!(

@@ -30,7 +30,10 @@ fn float_array<'py>(
         )));
     }
     let ok = a.ndim() == shape.len()
-        && a.shape().iter().zip(shape).all(|(&s, want)| want.is_none_or(|w| w == s));
+        && a.shape()
+            .iter()
+            .zip(shape)
+            .all(|(&s, want)| want.is_none_or(|w| w == s));
     if !ok {
         return Err(PyValueError::new_err(format!(
             "array `{name}` has shape {:?}, expected {shape_text}",

@@ -365,7 +365,10 @@ fn count_passing<'py>(
     let sizes = arrays::values(sigma_b, "sigma_b")?;
     let points = arrays::points(bullets, "bullets")?;
     let c = Config::extract(source, r#box, diameters)?;
-    vec_out(py, measure(py, &c, |d| o::count_passing(d, &sizes, &points))?)
+    vec_out(
+        py,
+        measure(py, &c, |d| o::count_passing(d, &sizes, &points))?,
+    )
 }
 
 /// The fraction of the periodic box not covered by disks of ``radii`` (a float
@@ -631,7 +634,10 @@ impl Histogram {
     /// Bin centres (float64).
     #[getter]
     fn centres<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        vec_out(py, (0..self.0.counts.len()).map(|k| self.0.centre(k)).collect())
+        vec_out(
+            py,
+            (0..self.0.counts.len()).map(|k| self.0.centre(k)).collect(),
+        )
     }
     /// The probability density per bin (float64).
     fn density<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
@@ -679,10 +685,7 @@ fn maxwell_speed_density(v: f64, kt: f64, mass: f64) -> f64 {
 /// of a velocities array with ``masses`` (a float or an array of shape (N,)).
 #[pyfunction]
 #[pyo3(signature = (source, masses=None))]
-fn temperature(
-    source: &Bound<'_, PyAny>,
-    masses: Option<&Bound<'_, PyAny>>,
-) -> PyResult<f64> {
+fn temperature(source: &Bound<'_, PyAny>, masses: Option<&Bound<'_, PyAny>>) -> PyResult<f64> {
     if let Ok(sim) = source.cast::<Simulation>() {
         if masses.is_some() {
             return Err(PyTypeError::new_err(
@@ -895,7 +898,9 @@ fn collisions_per_particle(source: &Bound<'_, PyAny>, n: Option<i128>) -> PyResu
         return Ok(o::sim::collisions_per_particle(&sim.try_borrow()?.inner));
     }
     let Some(n) = n else {
-        return Err(PyTypeError::new_err("collisions_per_particle of a count needs n="));
+        return Err(PyTypeError::new_err(
+            "collisions_per_particle of a count needs n=",
+        ));
     };
     let c = arrays::count(source.extract::<i128>()?, "collisions")?;
     Ok(o::collisions_per_particle(c, count(n, "n")?))

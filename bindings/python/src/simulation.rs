@@ -188,7 +188,12 @@ impl Simulation {
         progress: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Outcome> {
         let n = arrays::count(n, "n")?;
-        drive(slf, Target::Collisions(n), budget(Some(max_events))?, progress)
+        drive(
+            slf,
+            Target::Collisions(n),
+            budget(Some(max_events))?,
+            progress,
+        )
     }
 
     /// Changes the collision law from now on (e.g. the TC model with ``tc`` > 0
