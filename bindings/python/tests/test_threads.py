@@ -55,26 +55,50 @@ def test_threads_run_independent_simulations_with_the_same_bits():
         assert sims[s].state_hash == alone.state_hash
 
 
-@pytest.mark.skipif(threading.current_thread() is not threading.main_thread(), reason="signals reach the main thread")
 def test_ctrl_c_interrupts_between_chunks_leaving_a_consistent_state():
-    """A SIGINT sent during the first chunk raises KeyboardInterrupt at the end
-    of it; the state is that of an uninterrupted run to the same collision count."""
+    """A SIGINT that arrives while the library runs (another thread sends it once
+    it finds the simulation busy) raises KeyboardInterrupt after that chunk; the
+    state is that of an uninterrupted run to the same collision count."""
+    assert threading.current_thread() is threading.main_thread()  # signals go there
     sim = granular.Simulation(scene())
-    calls = []
 
-    def progress(done, total):
-        calls.append(done)
-        if len(calls) == 1:
-            os.kill(os.getpid(), signal.SIGINT)
+    def interrupt_when_busy():
+        while True:
+            try:
+                sim.time
+            except RuntimeError:
+                os.kill(os.getpid(), signal.SIGINT)
+                return
 
+    sender = threading.Thread(target=interrupt_when_busy)
+    sender.start()
     with pytest.raises(KeyboardInterrupt):
-        sim.advance_collisions(10**9, progress=progress)
-    assert len(calls) == 1 and 0 < sim.collisions == calls[0] < 10**9
+        sim.advance_collisions(10**9)
+    sender.join()
+    assert 0 < sim.collisions < 10**9
+    assert sim.collisions % (1 << 16) == 0  # stopped at the end of a chunk
     again = granular.Simulation(scene())
     assert again.advance_collisions(sim.collisions).reached
     assert sim.state_hash == again.state_hash
     # The interrupted simulation continues like the uninterrupted one.
     assert sim.advance_collisions(1000).reached and again.advance_collisions(1000).reached
+    assert sim.state_hash == again.state_hash
+
+
+def test_interrupt_in_the_progress_callback():
+    """A KeyboardInterrupt raised in the progress callback ends the advance too."""
+    sim = granular.Simulation(scene())
+    calls = []
+
+    def progress(done, total):
+        calls.append(done)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    with pytest.raises(KeyboardInterrupt):
+        sim.advance_collisions(10**9, progress=progress)
+    assert calls == [sim.collisions] == [1 << 16]
+    again = granular.Simulation(scene())
+    assert again.advance_collisions(sim.collisions).reached
     assert sim.state_hash == again.state_hash
 
 
