@@ -402,14 +402,6 @@ fn uniform_points(
     seed: u64,
 ) -> PyResult<Bound<'_, PyAny>> {
     let n = self::count(count, "count")?;
-    let limit = o::item_limit(0);
-    if n > limit {
-        return Err(errors::observe(ObserveError::TooLarge {
-            name: "count",
-            requested: n as u64,
-            limit: limit as u64,
-        }));
-    }
     let p = py
         .detach(|| o::uniform_points([r#box.0, r#box.1], n, seed))
         .map_err(errors::observe)?;

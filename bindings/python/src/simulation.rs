@@ -53,23 +53,23 @@ fn drive(
     progress: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Outcome> {
     let py = slf.py();
-    let start = slf.borrow().inner.counters();
+    let start = slf.try_borrow()?.inner.counters();
     let mut done = 0u64; // events of this call so far
     loop {
-        let budget = max_events - done;
-        let (outcome, before, after) = {
+        let budget = max_events.saturating_sub(done);
+        let (outcome, before, after, after_time) = {
             let mut guard = slf.try_borrow_mut()?;
             let sim = &mut guard.inner;
             py.detach(|| {
                 let before = sim.counters();
                 let outcome = match target {
                     Target::Collisions(n) => {
-                        let left = n - (sim.collisions() - start.collisions);
+                        let left = n.saturating_sub(sim.collisions() - start.collisions);
                         Ok(sim.advance_collisions_bounded(left.min(COLLISION_CHUNK), budget))
                     }
                     Target::Time(t) => sim.advance_to_bounded(t, budget.min(EVENT_CHUNK)),
                 };
-                (outcome, before, sim.counters())
+                (outcome, before, sim.counters(), sim.time())
             })
         };
         let outcome = outcome.map_err(errors::advance)?;
@@ -77,15 +77,15 @@ fn drive(
         done += chunk;
         let finished = match (&target, outcome) {
             (Target::Collisions(n), granular::Outcome::Reached) => {
-                after.collisions - start.collisions == *n
+                after.collisions - start.collisions >= *n
             }
-            (Target::Time(_), granular::Outcome::BudgetExhausted) => done == max_events,
+            (Target::Time(_), granular::Outcome::BudgetExhausted) => done >= max_events,
             _ => true,
         };
         if let Some(f) = progress {
             match target {
                 Target::Collisions(n) => f.call1((after.collisions - start.collisions, n))?,
-                Target::Time(t) => f.call1((slf.borrow().inner.time(), t))?,
+                Target::Time(t) => f.call1((after_time, t))?,
             };
         }
         if finished {
@@ -334,7 +334,7 @@ impl Simulation {
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let py = slf.py();
         let restore = slf.get_type().getattr("restore")?;
-        let bytes = slf.borrow().checkpoint(py);
+        let bytes = slf.try_borrow()?.checkpoint(py);
         PyTuple::new(py, [restore, PyTuple::new(py, [bytes])?.into_any()])
     }
     fn __copy__(&self) -> Simulation {
