@@ -24,8 +24,8 @@ def pinned(reference):
     sim = granular.Simulation(scene)
     assert sim.advance_collisions(reference["pinned"]["collisions"]).reached
     a = observe.Sample.of(sim)
-    extra = np.array([int(reference["pinned"]["extra_time"], 16)], dtype=np.uint64).view(np.float64)[0]
-    assert sim.advance_to(sim.time + float(extra)).reached
+    extra = float(as_floats([reference["pinned"]["extra_time"]])[0])
+    assert sim.advance_to(sim.time + extra).reached
     b = observe.Sample.of(sim)
     return sim, a, b
 
