@@ -1,4 +1,4 @@
-"""Shared helpers: the repository root, the pinned Rust reference values, and
+"""Shared by the tests: the repository root, the pinned Rust reference values, and
 floats compared by their bits."""
 
 import json
@@ -21,7 +21,7 @@ def all_bits(a):
     return [f"{u:016x}" for u in np.ascontiguousarray(a, dtype=np.float64).view(np.uint64)]
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def reference():
     """The Rust API's values (examples/python_reference.rs; tests/python_reference.rs
     checks that the pinned file is its output)."""
