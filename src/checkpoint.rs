@@ -198,6 +198,7 @@ fn write_world(w: &mut W, s: &Surroundings, c: &Counters) {
     }
     w.u64(c.walls);
     w.u64(c.kicks);
+    w.u64(c.shear_windows);
     match s.shear {
         None => w.u32(0),
         Some(le) => {
@@ -524,8 +525,8 @@ fn read_common<R: Real>(r: &mut Rd) -> Result<Common<R>, CheckpointError> {
     })
 }
 
-/// A general world's surroundings and their counters (walls, kicks).
-fn read_world(r: &mut Rd) -> Result<(Surroundings, [u64; 2]), CheckpointError> {
+/// A general world's surroundings and their counters (walls, kicks, shear windows).
+fn read_world(r: &mut Rd) -> Result<(Surroundings, [u64; 3]), CheckpointError> {
     let mut sides = [None, None];
     for side in sides.iter_mut() {
         match r.u32()? {
@@ -584,7 +585,7 @@ fn read_world(r: &mut Rd) -> Result<(Surroundings, [u64; 2]), CheckpointError> {
     for x in heat.iter_mut().flatten() {
         *x = r.finite("wall heat")?;
     }
-    let counts = [r.u64()?, r.u64()?];
+    let counts = [r.u64()?, r.u64()?, r.u64()?];
     let shear = match r.u32()? {
         0 => None,
         1 => {
@@ -624,7 +625,7 @@ fn read_disks<S: Species, R: Real, Wo: World>(
     r: &mut Rd,
     species: S,
     c: Common<R>,
-    world: Option<(Surroundings, [u64; 2])>,
+    world: Option<(Surroundings, [u64; 3])>,
 ) -> Result<Engine<S, R, Wo>, CheckpointError> {
     invalid(world.is_some() != Wo::PLAIN, "world data does not match the world kind")?;
     if let Some((w, _)) = &world {
@@ -635,7 +636,7 @@ fn read_disks<S: Species, R: Real, Wo: World>(
     }
     let (mut pending_world, world_counts) = match world {
         Some((w, k)) => (Some(w), k),
-        None => (None, [0, 0]),
+        None => (None, [0, 0, 0]),
     };
     if let Some(le) = pending_world.as_mut().and_then(|w| w.shear.as_mut()) {
         let (lx, ly) = c.grid_l;
@@ -780,6 +781,7 @@ fn read_disks<S: Species, R: Real, Wo: World>(
             rebases,
             walls: world_counts[0],
             kicks: world_counts[1],
+            shear_windows: world_counts[2],
         },
         virial,
         collapse: c.collapse,

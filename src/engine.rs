@@ -163,6 +163,8 @@ pub struct Counters {
     pub walls: u64,
     /// Thermostat kicks processed.
     pub kicks: u64,
+    /// Lees–Edwards window events processed.
+    pub shear_windows: u64,
 }
 
 /// Diagnostics of a detected inelastic collapse.
@@ -1024,6 +1026,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         let w = self.world.get_mut().expect("a general world");
         let le = w.shear.as_mut().expect("windows come from a shear flow");
         let moved = le.advance_window(mx, lx);
+        self.counters.shear_windows += 1;
         let next = R::from_f64(w.next_system(wx).0);
         self.calendar.reschedule_first(n, next);
         let mut rows = Vec::new();

@@ -399,6 +399,7 @@ impl Simulation {
                 w.hash(h);
                 h.u64(e.counters.walls);
                 h.u64(e.counters.kicks);
+                h.u64(e.counters.shear_windows);
             }
         }
         let mut h = StateHasher::new();

@@ -148,6 +148,16 @@ impl Event {
                 a: disk,
                 b: None,
             }),
+            granular::Event::Wall { disk } => Some(Event {
+                kind: "wall",
+                a: disk,
+                b: None,
+            }),
+            granular::Event::Kick { disk } => Some(Event {
+                kind: "kick",
+                a: disk,
+                b: None,
+            }),
             // An event kind added to the core after these bindings.
             _ => Some(Event {
                 kind: "other",

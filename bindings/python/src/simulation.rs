@@ -36,7 +36,7 @@ pub struct Simulation {
 /// Events processed so far: every event is a collision, a cell crossing or a
 /// renewed prediction.
 fn events(c: granular::Counters) -> u64 {
-    c.collisions + c.crossings + c.invalidated
+    c.collisions + c.crossings + c.invalidated + c.walls + c.kicks + c.shear_windows
 }
 
 enum Target {
