@@ -294,3 +294,55 @@ fn sheared_gases_keep_disks_apart_and_their_bits() {
     assert_eq!(chunked.advance_collisions(rest), Outcome::Reached);
     assert_eq!(chunked.state_hash(), whole.state_hash());
 }
+
+/// A disk dropped on an inelastic floor bounces infinitely often in a finite
+/// time: the engine reports it as a collapse (a status, never a hang) at the
+/// geometric series' limit, and the TC model turns the late bounces elastic.
+#[test]
+fn a_disk_bouncing_to_rest_is_a_collapse_and_tc_cures_it() {
+    let drop = |tc: f64| {
+        Scene::given([10.0, 10.0], one_disk([5.0, 3.0], [0.0, 0.0]))
+            .walls_y(Some(WallPair::hard(0.5)))
+            .gravity([0.0, -1.0])
+            .tc(tc)
+    };
+    let mut sim = Simulation::new(&drop(0.0)).unwrap();
+    // h = 2.5 above contact: the first fall takes √5, then flights of 2√5·eᵏ.
+    let t_rest = 5f64.sqrt() * (1.0 + 2.0 * 0.5 / (1.0 - 0.5));
+    match sim.advance_to_bounded(100.0, 1_000_000) {
+        Ok(Outcome::Collapse(c)) => {
+            assert_eq!(c.disks, (0, 0));
+            assert!((c.time - t_rest).abs() < 1e-6 * t_rest, "{} against {t_rest}", c.time);
+        }
+        other => panic!("expected a collapse, got {other:?}"),
+    }
+    // With t_c, a bounce that follows the last one within t_c is elastic: the
+    // disk keeps bouncing at a small height instead.
+    let mut cured = Simulation::new(&drop(1e-3)).unwrap();
+    assert_eq!(cured.advance_to_bounded(100.0, 10_000_000), Ok(Outcome::Reached));
+    let e = cured.kinetic_energy() + cured.potential_energy();
+    let floor = 2.0 * 1.0 * 0.5; // m g σ/2: at rest on the floor
+    assert!(e > floor && e < floor * (1.0 + 1e-2), "energy {e}");
+}
+
+/// A dense, strongly inelastic gas between walls collapses as in the periodic box:
+/// reported, with the state consistent.
+#[test]
+fn collapse_is_reported_between_walls() {
+    let scene = Scene::lattice(400, 0.7)
+        .seed(31)
+        .walls_x(Some(WallPair::hard(1.0)))
+        .walls_y(Some(WallPair::hard(1.0)))
+        .thermalise(5.0)
+        .restitution(Restitution::ContactVelocity(0.0));
+    let mut sim = Simulation::new(&scene).unwrap();
+    match sim.advance_collisions_bounded(1_000_000, 20_000_000) {
+        Outcome::Collapse(c) => {
+            assert_eq!(c.time, sim.time());
+            assert!(c.burst >= 1000);
+        }
+        other => panic!("expected a collapse, got {other:?}"),
+    }
+    assert!(common::closest_pair_ratio(&sim) >= 1.0 - 1e-9);
+    assert!(common::wall_clearance(&sim) >= -1e-9);
+}
