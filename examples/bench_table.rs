@@ -6,7 +6,13 @@
 //! cargo run --release --example bench_table -- quick mono cell=1.5  # mono rows, cells of 1.5 σ
 //! cargo run --release --example bench_table -- quick mono max_cells=4  # cells down to 1 σ
 //! cargo run --release --example bench_table -- quick mono rho=0.5  # another density
+//! cargo run --release --example bench_table -- scenes  # what walls, gravity, shear, driving cost
 //! ```
+//! "scenes" rows: the periodic box against the same gas (elastic, ρ* = 0.25) with
+//! hard walls on both axes, a floor and lid with gravity (scale height kT/mg = Ly),
+//! thermal walls, the white-noise thermostat (one kick per disk per 10 collisions)
+//! and Lees–Edwards shear (γ̇ at 1 % of the collision rate); each is compiled as the
+//! general engine, the periodic box as its own.
 //! Each row: a scene at ρ* = 0.25 (or `rho=F`) in the unit box, thermalised for 2 collisions per
 //! particle, then timed over `collisions` collisions, 3 repeats from the same start;
 //! the median is shown. "poly=" rows use per-disk sizes and masses: "poly=equal"
@@ -14,7 +20,7 @@
 //! path, so it shows what per-disk data costs), "poly=1:1.4" a 50/50 bidisperse
 //! mixture at the same area fraction.
 
-use granular::{EngineOptions, Restitution, Scene, Simulation, Sizes};
+use granular::{EngineOptions, Restitution, Scene, Simulation, Sizes, Thermostat, Wall, WallPair};
 use std::time::Instant;
 
 fn scene(n: usize, rho: f64, law: Restitution, poly: &str, options: EngineOptions) -> Scene {
@@ -41,6 +47,95 @@ fn scene(n: usize, rho: f64, law: Restitution, poly: &str, options: EngineOption
                 diameters: d,
                 masses: m,
             })
+        }
+    }
+}
+
+/// The "scenes" rows' scenes: the periodic box and each feature on the same gas.
+fn feature_scene(n: usize, feature: &str) -> Scene {
+    let base = Scene::lattice(n, 0.25).seed(2007).thermalise(2.0);
+    // kT = 1, m = 1: Enskog's collision rate per disk, ω = 2 n σ χ √π, sets the
+    // kick rate and the shear rate.
+    let sigma = (0.25 / n as f64).sqrt();
+    let nu = std::f64::consts::PI * 0.25 / 4.0;
+    let chi = (1.0 - 7.0 * nu / 16.0) / ((1.0 - nu) * (1.0 - nu));
+    let omega = 2.0 * n as f64 * sigma * chi * std::f64::consts::PI.sqrt();
+    match feature {
+        "periodic" => base,
+        "walls" => base
+            .walls_x(Some(WallPair::hard(1.0)))
+            .walls_y(Some(WallPair::hard(1.0))),
+        "gravity" => base.walls_y(Some(WallPair::hard(1.0))).gravity([0.0, -1.0]),
+        "thermal" => base.walls_y(Some(WallPair {
+            lower: Wall::Thermal { kt: 1.0 },
+            upper: Wall::Thermal { kt: 1.0 },
+        })),
+        "thermostat" => base.thermostat(Some(Thermostat {
+            rate: 0.1 * omega,
+            strength: 0.1,
+        })),
+        "shear" => base.shear_rate(0.01 * omega),
+        _ => unreachable!("unknown feature {feature}"),
+    }
+}
+
+/// Times `collisions` collisions from `start`, three times: (median Mcoll/s,
+/// median Mevents/s, the last run's counters difference, heap bytes).
+fn time_runs(start: &Simulation, collisions: u64) -> (f64, f64, granular::Counters, usize) {
+    let total = |c: granular::Counters| {
+        c.collisions + c.crossings + c.invalidated + c.walls + c.kicks + c.shear_windows
+    };
+    let (mut rates, mut erates, mut last) = (Vec::new(), Vec::new(), None);
+    for _ in 0..3 {
+        let mut s = start.clone();
+        let c0 = s.counters();
+        let t0 = Instant::now();
+        let outcome = s.advance_collisions(collisions);
+        let dt = t0.elapsed().as_secs_f64();
+        assert_eq!(outcome, granular::Outcome::Reached);
+        let c = s.counters();
+        rates.push((c.collisions - c0.collisions) as f64 / dt / 1e6);
+        erates.push((total(c) - total(c0)) as f64 / dt / 1e6);
+        last = Some((
+            granular::Counters {
+                collisions: c.collisions - c0.collisions,
+                crossings: c.crossings - c0.crossings,
+                invalidated: c.invalidated - c0.invalidated,
+                rebases: c.rebases - c0.rebases,
+                walls: c.walls - c0.walls,
+                kicks: c.kicks - c0.kicks,
+                shear_windows: c.shear_windows - c0.shear_windows,
+            },
+            s.heap_bytes(),
+        ));
+    }
+    let (c, bytes) = last.expect("three repeats ran");
+    (median(rates), median(erates), c, bytes)
+}
+
+fn scenes_table(sizes: &[usize]) {
+    println!(
+        "{:>9} {:>11} {:>9} {:>11} {:>10} {:>10} {:>10} {:>9}",
+        "N", "scene", "Mcoll/s", "Mevents/s", "cross/col", "other/col", "events/col", "B/disk"
+    );
+    for &n in sizes {
+        for feature in ["periodic", "walls", "gravity", "thermal", "thermostat", "shear"] {
+            let start = Simulation::new(&feature_scene(n, feature)).expect("valid scene");
+            let collisions = (n as u64 * 10).clamp(1_000_000, 2_000_000);
+            let (rate, erate, c, bytes) = time_runs(&start, collisions);
+            let per = |x: u64| x as f64 / collisions as f64;
+            let events = c.collisions + c.crossings + c.invalidated + c.walls + c.kicks + c.shear_windows;
+            println!(
+                "{:>9} {:>11} {:>9.3} {:>11.3} {:>10.3} {:>10.4} {:>10.3} {:>9.1}",
+                n,
+                feature,
+                rate,
+                erate,
+                per(c.crossings),
+                per(c.walls + c.kicks + c.shear_windows),
+                per(events),
+                bytes as f64 / n as f64
+            );
         }
     }
 }
@@ -88,6 +183,10 @@ fn main() {
     } else {
         &[10_000, 90_000, 1_000_000]
     };
+    if args.iter().any(|a| a == "scenes") {
+        scenes_table(&sizes[..2]);
+        return;
+    }
     println!(
         "{:>9} {:>8} {:>10} {:>11} {:>11} {:>10} {:>10} {:>10} {:>9}",
         "N",

@@ -452,7 +452,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
     /// the crossing's direction in the cell word, for when the crossing fires.
     #[inline(always)]
     fn event_key(&mut self, i: usize) -> R {
-        if !W::PLAIN {
+        if !W::PLAIN && (W::FIELD || self.by_a_wall(self.cell[i])) {
             let (dt, _) = self.motion(i);
             let cross = self.disks[i].t + dt;
             let coll = self.disks[i].pred.time;
@@ -467,6 +467,17 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         } else {
             cross
         }
+    }
+
+    /// Whether a cell lies at a walled end of an axis (where a general world's disks
+    /// may touch a wall; elsewhere, without a field, they move as in the periodic box).
+    #[inline(always)]
+    fn by_a_wall(&self, cell: u32) -> bool {
+        let Some(w) = self.world.get() else { return false };
+        let (cx, cy) = unpack_cell(cell);
+        let g = &self.grid;
+        (w.walls.x.is_some() && (cx == 0 || cx + 1 == g.mx))
+            || (w.walls.y.is_some() && (cy == 0 || cy + 1 == g.my))
     }
 
     /// A general world's next event of disk i other than a collision, from its stored
@@ -871,7 +882,27 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
             self.predict::<true>(i, NONE);
             return;
         }
-        let (_, ny) = unpack_cell(self.cell[i]);
+        let (nx, ny) = unpack_cell(self.cell[i]);
+        if self.grid.is_interior(nx, ny) {
+            // No image, wall or sliding boundary near: the three new cells as in the
+            // periodic box.
+            let me = self.disks[i];
+            let mut best = me.pred;
+            let g = &self.grid;
+            let mx = g.mx as isize;
+            let centre = g.index(nx, ny) as isize;
+            let (first, step) = if axis == 0 {
+                (centre + dir as isize, mx)
+            } else {
+                (centre + dir as isize * mx, 1)
+            };
+            let block = [first - step, first, first + step].map(|c| c as usize);
+            self.scan_block(&me, i, block, NONE, &mut best);
+            self.disks[i].pred = best;
+            let k = self.event_key(i);
+            self.calendar.reschedule_first(i, k);
+            return;
+        }
         let sheared = self.world.get().is_some_and(|w| w.shear.is_some());
         if sheared && (ny == 0 || ny + 1 == my) {
             // Into or along a row by the sliding boundary: the cells faced across it
@@ -1219,6 +1250,17 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
             return (Event::Collision { a: i, b: j }, c);
         }
         if !W::PLAIN {
+            if !W::FIELD && !self.by_a_wall(self.cell[i]) {
+                // Keyed as in the periodic box: the crossing's axis is in the cell word.
+                let through_x = self.cell[i] & THROUGH_X != 0;
+                let d = &self.disks[i];
+                let (axis, up) = if through_x { (0, d.vx > R::ZERO) } else { (1, d.vy > R::ZERO) };
+                if !progressed {
+                    self.same_time_events += 1;
+                }
+                self.cross_general(i, t, axis, up);
+                return (Event::CellCrossing { disk: i }, None);
+            }
             // The motion that was keyed, recomputed from the unchanged stored state.
             match self.motion(i).1 {
                 Motion::Wall { axis, upper } => return self.hit_wall(i, t, axis, upper),
