@@ -97,3 +97,43 @@ fn golden_double_double_state() {
         .precision(Precision::DoubleDouble);
     insta::assert_snapshot!("double_double", fingerprint(&scene));
 }
+
+#[test]
+fn golden_walls_and_gravity() {
+    let scene = Scene::lattice(1000, 0.25)
+        .seed(1)
+        .walls_x(Some(granular::WallPair::hard(0.9)))
+        .walls_y(Some(granular::WallPair::hard(1.0)))
+        .gravity([0.3, -2.0])
+        .thermalise(2.0)
+        .restitution(Restitution::MomentumExchange(0.9));
+    insta::assert_snapshot!("walls_gravity", fingerprint(&scene));
+}
+
+#[test]
+fn golden_thermal_walls_and_thermostat() {
+    let scene = Scene::lattice(1000, 0.25)
+        .seed(1)
+        .drive_seed(2)
+        .walls_y(Some(granular::WallPair {
+            lower: granular::Wall::Thermal { kt: 2.0 },
+            upper: granular::Wall::Thermal { kt: 0.5 },
+        }))
+        .thermostat(Some(granular::Thermostat {
+            rate: 1.0,
+            strength: 0.2,
+        }))
+        .thermalise(2.0)
+        .restitution(Restitution::ContactVelocity(0.8));
+    insta::assert_snapshot!("thermal_thermostat", fingerprint(&scene));
+}
+
+#[test]
+fn golden_lees_edwards() {
+    let scene = Scene::lattice(1000, 0.25)
+        .seed(1)
+        .shear_rate(5.0)
+        .thermalise(2.0)
+        .restitution(Restitution::ContactVelocity(0.9));
+    insta::assert_snapshot!("lees_edwards", fingerprint(&scene));
+}
