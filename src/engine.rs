@@ -1,7 +1,14 @@
 //! The event loop: lazy disk states, one prediction per disk, a cell list and the
 //! calendar, processed in exact time order. Generic over the species `S` (mono- or
-//! polydisperse) and the scalar `R` of the state (f64, f32 or double-double), each
-//! combination compiled on its own.
+//! polydisperse), the scalar `R` of the state (f64, f32 or double-double) and the
+//! world `W` (the periodic box, or walls, a field, driving and shear: `world/`),
+//! each combination compiled on its own. The periodic box's paths are the ones under
+//! `W::PLAIN`; a general world's additions sit behind `!W::PLAIN` (and `W::FIELD` for
+//! parabolic flights) in `event_key`/`motion` (wall contacts), `test_pair` and
+//! `collide` (images across a sliding boundary), `scan_all` and `cross_general` (cells
+//! beyond walls and across the sliding boundary), `hit_wall`, `kick` and
+//! `shear_window` (the new events), and `rebase` (the offset and the kick time). The
+//! map of what a new boundary, field or event kind implements is in `world/mod.rs`.
 //!
 //! Invariants (each one is what makes a rule below safe):
 //! - A disk's stored state (x, v) is valid at its own time `t`, the time of its last
