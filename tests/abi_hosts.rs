@@ -204,6 +204,68 @@ fn fortran_host_prints_the_rust_hash_with_static_and_shared_library() {
     );
 }
 
+/// The scenes beyond the periodic box (walls with gravity, thermal walls with the
+/// thermostat, Lees–Edwards shear), built and run from C in chunks with a checkpoint
+/// (tests/c/scenes.c): the Rust API's bits, with both libraries.
+#[test]
+fn c_host_runs_walled_driven_and_sheared_scenes_with_the_rust_bits() {
+    use granular::{Thermostat, Wall, WallPair};
+    let Some(cc) = tool("CC", "cc") else {
+        return missing("cc", "c_scenes");
+    };
+    let scenes = [
+        (
+            "walls_gravity",
+            Scene::lattice(1000, 0.25)
+                .seed(1)
+                .walls_x(Some(WallPair::hard(0.9)))
+                .walls_y(Some(WallPair::hard(1.0)))
+                .gravity([0.3, -2.0])
+                .thermalise(2.0)
+                .restitution(Restitution::MomentumExchange(0.9)),
+        ),
+        (
+            "thermal_thermostat",
+            Scene::lattice(1000, 0.25)
+                .seed(1)
+                .drive_seed(2)
+                .walls_y(Some(WallPair {
+                    lower: Wall::Thermal { kt: 2.0 },
+                    upper: Wall::Thermal { kt: 0.5 },
+                }))
+                .thermostat(Some(Thermostat {
+                    rate: 1.0,
+                    strength: 0.2,
+                }))
+                .thermalise(2.0)
+                .restitution(Restitution::ContactVelocity(0.8)),
+        ),
+        (
+            "lees_edwards",
+            Scene::lattice(1000, 0.25)
+                .seed(1)
+                .shear_rate(5.0)
+                .thermalise(2.0)
+                .restitution(Restitution::ContactVelocity(0.9)),
+        ),
+    ];
+    let want: Vec<String> = scenes
+        .iter()
+        .map(|(name, scene)| {
+            let mut sim = Simulation::new(scene).unwrap();
+            assert_eq!(sim.advance_collisions(20_000), granular::Outcome::Reached);
+            format!("{name} {:016x} 20000", sim.state_hash())
+        })
+        .collect();
+    for link in [Link::Static, Link::Shared] {
+        let exe = compile(&cc, C_FLAGS, &["tests/c/scenes.c"], link, "c_scenes");
+        let out = run(Command::new(&exe).env_remove("LD_LIBRARY_PATH"));
+        let text = String::from_utf8_lossy(&out.stdout);
+        let got: Vec<&str> = text.lines().collect();
+        assert_eq!(got, want, "{link:?} library");
+    }
+}
+
 /// The Fortran module's `message` arguments: the library's text after a refused
 /// call (also after the host destroys a handle), empty after GR_OK, from a host
 /// that prints and checks them (tests/fortran/messages.f90).
