@@ -62,6 +62,9 @@ pub fn uncovered_fraction<'a>(
 /// (σ_B = 0 gives 1 − ν for non-overlapping disks), and σ_max + σ_B below half
 /// the smaller box side.
 pub fn anti_percolation(disks: &Disks<'_>, sigma_b: f64) -> Result<f64, ObserveError> {
+    // The exact area is integrated over the torus; between walls the Monte Carlo
+    // estimate ([`anti_percolation_mc`]) applies.
+    disks.require_periodic()?;
     check("sigma_b", sigma_b, sigma_b >= 0.0, "finite, >= 0")?;
     let d = disks.diameters();
     match d {
@@ -142,7 +145,7 @@ pub fn count_passing(
     disks.check_range("bullet reach (sigma + sigma_b)/2", reach)?;
     let spacing = crate::math::sqrt(disks.area() / disks.n() as f64);
     let k = libm::round(reach / spacing).clamp(1.0, 4.0) as usize;
-    let cells = CellList::new(disks.positions(), disks.box_size(), reach, k);
+    let cells = CellList::with_axes(disks.positions(), disks.box_size(), disks.periodic(), reach, k);
     // Candidates beyond reach·(1 + 10⁻⁶) cannot decide any size (their gap exceeds
     // σ_B,max/2 by far more than rounding), so skipping them changes no count.
     let reach2 = (reach * (1.0 + 1e-6)) * (reach * (1.0 + 1e-6));

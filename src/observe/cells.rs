@@ -20,6 +20,8 @@ const SLACK: f64 = 1e-9;
 
 pub(crate) struct CellList {
     l: [f64; 2],
+    /// Which axes wrap (an axis between walls has no images: plain differences).
+    periodic: [bool; 2],
     m: [usize; 2],
     inv_w: [f64; 2],
     reach: [usize; 2],
@@ -51,6 +53,18 @@ impl CellList {
     /// Sorts `points` (inside [0, L)) into cells of side ≥ `cutoff / subdivide`,
     /// at most about 4N + 64 cells in all.
     pub fn new(points: &[[f64; 2]], l: [f64; 2], cutoff: f64, subdivide: usize) -> CellList {
+        CellList::with_axes(points, l, [true, true], cutoff, subdivide)
+    }
+
+    /// As [`new`](Self::new), with the axes that are not `periodic` bounded (their
+    /// blocks end at the box side, and displacements along them are not wrapped).
+    pub fn with_axes(
+        points: &[[f64; 2]],
+        l: [f64; 2],
+        periodic: [bool; 2],
+        cutoff: f64,
+        subdivide: usize,
+    ) -> CellList {
         let k = subdivide.clamp(1, MAX_REACH) as f64;
         let target = cutoff * (1.0 + SLACK) / k;
         let fit = |side: f64| -> usize {
@@ -98,6 +112,7 @@ impl CellList {
         let inv_w = [m[0] as f64 / l[0], m[1] as f64 / l[1]];
         let mut list = CellList {
             l,
+            periodic,
             m,
             inv_w,
             reach,
@@ -156,6 +171,12 @@ impl CellList {
                 out.c[i] = i as u32;
             }
             out.len = m;
+        } else if !self.periodic[a] {
+            // Bounded: the block stops at the box sides.
+            for i in c.saturating_sub(r)..(c + r + 1).min(m) {
+                out.c[out.len] = i as u32;
+                out.len += 1;
+            }
         } else {
             for i in 0..2 * r + 1 {
                 out.c[i] = ((c + m - r + i) % m) as u32;
@@ -163,6 +184,17 @@ impl CellList {
             out.len = 2 * r + 1;
         }
         out
+    }
+
+    /// The displacement along axis `a` and its image shift: minimum image on a
+    /// periodic axis, the plain difference between walls.
+    #[inline(always)]
+    fn image(&self, a: usize, d: f64, l: f64) -> (f64, i32) {
+        if self.periodic[a] {
+            minimum_image_shift(d, l)
+        } else {
+            (d, 0)
+        }
     }
 
     /// Number of points.
@@ -210,8 +242,8 @@ impl CellList {
                             let from = if c2 == c { a + 1 } else { b0 };
                             for b in from..b1 {
                                 let pb = self.pts[b];
-                                let (dx, kx) = minimum_image_shift(pb[0] - pa[0], lx);
-                                let (dy, ky) = minimum_image_shift(pb[1] - pa[1], ly);
+                                let (dx, kx) = self.image(0, pb[0] - pa[0], lx);
+                                let (dy, ky) = self.image(1, pb[1] - pa[1], ly);
                                 f(a, b, dx, dy, kx, ky);
                             }
                         }
@@ -263,8 +295,8 @@ impl CellList {
         let [lx, ly] = self.l;
         for b in self.start[c] as usize..self.start[c + 1] as usize {
             let pb = self.pts[b];
-            let (dx, _) = minimum_image_shift(pb[0] - p[0], lx);
-            let (dy, _) = minimum_image_shift(pb[1] - p[1], ly);
+            let (dx, _) = self.image(0, pb[0] - p[0], lx);
+            let (dy, _) = self.image(1, pb[1] - p[1], ly);
             f(b, dx, dy);
         }
     }

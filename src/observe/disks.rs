@@ -107,6 +107,8 @@ impl<'a> From<&'a alloc::vec::Vec<f64>> for PerDisk<'a> {
 pub struct Disks<'a> {
     positions: &'a [[f64; 2]],
     box_size: [f64; 2],
+    /// Which axes are periodic (both, unless built with [`Disks::with_walls`]).
+    periodic: [bool; 2],
     diameters: PerDisk<'a>,
     max_diameter: f64,
 }
@@ -126,9 +128,34 @@ impl<'a> Disks<'a> {
         Ok(Disks {
             positions,
             box_size,
+            periodic: [true, true],
             diameters,
             max_diameter: diameters.max(),
         })
+    }
+
+    /// The same disks in a box bounded by walls along the axes that are not
+    /// `periodic`: displacements along those are plain differences, never an image.
+    /// Clusters and neighbourhood counts take such boxes (a neighbourhood circle
+    /// reaching past a wall counts no disks there); the metrics that integrate over
+    /// the torus (g(r), S(k), P(σ_B)) refuse them with [`ObserveError::NotPeriodic`].
+    pub fn with_walls(mut self, periodic: [bool; 2]) -> Disks<'a> {
+        self.periodic = periodic;
+        self
+    }
+
+    /// Which axes are periodic.
+    pub fn periodic(&self) -> [bool; 2] {
+        self.periodic
+    }
+
+    /// `Ok` for a doubly periodic box, else [`ObserveError::NotPeriodic`].
+    pub(crate) fn require_periodic(&self) -> Result<(), ObserveError> {
+        if self.periodic == [true, true] {
+            Ok(())
+        } else {
+            Err(ObserveError::NotPeriodic { boundary: "walls" })
+        }
     }
 
     /// Number of disks N.

@@ -108,8 +108,9 @@ impl fmt::Display for ObserveError {
             ObserveError::Empty { what } => write!(f, "{what} must not be empty"),
             ObserveError::NotPeriodic { boundary } => write!(
                 f,
-                "the structural metrics measure distances through the images of a doubly \
-                 periodic box, and this box has {boundary}: measure its positions() directly"
+                "this metric measures through the images of a doubly periodic box, and this \
+                 box has {boundary} (clusters, neighbourhoods and the Monte Carlo P(sigma_B) \
+                 take walls; nothing here takes a sliding boundary)"
             ),
             ObserveError::InvalidBox { box_size } => write!(
                 f,

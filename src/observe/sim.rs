@@ -32,10 +32,11 @@ pub struct Snapshot {
     pub sample: Sample,
     /// Whether all disks have one diameter and one mass.
     pub monodisperse: bool,
-    /// What the box has instead of plain periodic images ("walls", "a sliding
-    /// Lees-Edwards boundary"), or `None` for a doubly periodic box: the structural
-    /// metrics ([`Snapshot::disks`]) refuse the others.
-    pub boundary: Option<&'static str>,
+    /// Which axes are periodic (an axis between walls is not).
+    pub periodic: [bool; 2],
+    /// Whether the box has a sliding (Lees–Edwards) boundary: its images are offset,
+    /// so [`Snapshot::disks`] refuses it.
+    pub sheared: bool,
 }
 
 impl Snapshot {
@@ -49,27 +50,27 @@ impl Snapshot {
             box_size: sim.box_size(),
             sample: Sample::of(sim),
             monodisperse: !sim.is_polydisperse(),
-            boundary: if sim.walls() != crate::Walls::default() {
-                Some("walls")
-            } else if sim.shear_rate() != 0.0 {
-                Some("a sliding Lees-Edwards boundary")
-            } else {
-                None
+            periodic: {
+                let w = sim.walls();
+                [w.x.is_none(), w.y.is_none()]
             },
+            sheared: sim.shear_rate() != 0.0,
         }
     }
 
     /// The configuration as the metrics' input.
     pub fn disks(&self) -> Result<Disks<'_>, ObserveError> {
-        if let Some(boundary) = self.boundary {
-            return Err(ObserveError::NotPeriodic { boundary });
+        if self.sheared {
+            return Err(ObserveError::NotPeriodic {
+                boundary: "a sliding Lees-Edwards boundary",
+            });
         }
         let d = if self.monodisperse {
             PerDisk::All(self.diameters[0])
         } else {
             PerDisk::Each(&self.diameters)
         };
-        Disks::new(&self.positions, self.box_size, d)
+        Ok(Disks::new(&self.positions, self.box_size, d)?.with_walls(self.periodic))
     }
 
     /// Mean diameter.

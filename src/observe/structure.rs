@@ -91,6 +91,8 @@ impl RadialDistribution {
     /// Adds the pairs of one configuration (O(N) with a cell list). r_max must be
     /// below half its smaller box side.
     pub fn add(&mut self, disks: &Disks<'_>) -> Result<(), ObserveError> {
+        // Its normalisation assumes every shell lies in the box: no walls.
+        disks.require_periodic()?;
         disks.check_range("g(r) range r_max", self.r_max)?;
         let n = disks.n();
         let spacing = crate::math::sqrt(disks.area() / n as f64);
@@ -217,6 +219,8 @@ fn too_many_wave_vectors(k_max: f64) -> ObserveError {
 /// cos/sin, refreshed every 16 powers, complex products in between: error
 /// ≲ 10⁻¹⁵), then one complex product per wave vector. Sorted by |k|, then n.
 pub fn structure_factor(disks: &Disks<'_>, k_max: f64) -> Result<Vec<SkPoint>, ObserveError> {
+    // Its wave vectors are those of the periodic box.
+    disks.require_periodic()?;
     let [lx, ly] = disks.box_size();
     let (qx, qy) = (2.0 * PI / lx, 2.0 * PI / ly);
     check(
