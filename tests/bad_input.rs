@@ -788,7 +788,46 @@ fn forge_checksum(body: &[u8]) -> [u8; 8] {
 /// (any variant but `ChecksumMismatch`) or give a simulation that runs without panicking.
 #[test]
 fn restore_of_forged_checkpoints_never_panics() {
-    let bytes = small_checkpoint();
+    use granular::{Thermostat, Wall, WallPair};
+    // The periodic box, a general world (walls hard and thermal, gravity, the
+    // thermostat) and a sheared one.
+    let general = |scene: Scene| {
+        let mut sim = Simulation::new(&scene).unwrap();
+        let _ = sim.advance_collisions(200);
+        sim.checkpoint()
+    };
+    let walled = general(
+        Scene::lattice(20, 0.2)
+            .seed(4)
+            .walls_x(Some(WallPair::hard(0.9)))
+            .walls_y(Some(WallPair {
+                lower: Wall::Thermal { kt: 1.5 },
+                upper: Wall::Hard { restitution: 1.0 },
+            }))
+            .gravity([0.2, -1.0])
+            .thermostat(Some(Thermostat {
+                rate: 1.0,
+                strength: 0.1,
+            })),
+    );
+    let sheared = general(
+        Scene::lattice(30, 0.2)
+            .seed(5)
+            .shear_rate(3.0)
+            .options(granular::EngineOptions {
+                max_cells_per_disk: 4.0,
+                ..Default::default()
+            }),
+    );
+    for bytes in [small_checkpoint(), walled, sheared] {
+        forge_each_field(&bytes);
+    }
+}
+
+/// Forges every 4-byte position of a checkpoint's body with nasty values under a
+/// good checksum: restore refuses or gives a simulation that runs.
+fn forge_each_field(bytes: &[u8]) {
+    let bytes = bytes.to_vec();
     let body_len = bytes.len() - 8;
     // Sanity: the forged checksum of the intact body is the real one.
     assert_eq!(

@@ -6,7 +6,7 @@
 //! version is unsupported, anything else is corrupt.
 
 use crate::*;
-use granular_core::{Restitution, Scene, Simulation, Sizes};
+use granular_core::{Restitution, Scene, Simulation, Sizes, Thermostat, Wall, WallPair};
 
 /// A small deterministic generator (xorshift64*).
 struct Rng(u64);
@@ -59,6 +59,22 @@ fn checkpoints() -> Vec<Vec<u8>> {
             .restitution(Restitution::ContactVelocity(0.5))
             .tc(1e-4),
         Scene::lattice(1, 0.01),
+        // A general world: walls (hard and thermal), gravity, the thermostat.
+        Scene::lattice(n, 0.2)
+            .seed(4)
+            .walls_x(Some(WallPair::hard(0.9)))
+            .walls_y(Some(WallPair {
+                lower: Wall::Thermal { kt: 1.5 },
+                upper: Wall::Hard { restitution: 1.0 },
+            }))
+            .gravity([0.2, -1.0])
+            .thermostat(Some(Thermostat {
+                rate: 1.0,
+                strength: 0.1,
+            }))
+            .restitution(Restitution::ContactVelocity(0.9)),
+        // Lees–Edwards shear.
+        Scene::lattice(n, 0.2).seed(5).shear_rate(3.0),
     ];
     scenes
         .iter()
