@@ -188,6 +188,7 @@ mod slots;
 mod species;
 
 pub mod observe;
+pub mod trace;
 
 pub use build::MAX_THERMALISE;
 pub use checkpoint::FORMAT_VERSION as CHECKPOINT_VERSION;

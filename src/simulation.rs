@@ -336,6 +336,24 @@ impl Simulation {
         crate::checkpoint::size(self)
     }
 
+    /// Test-only: adds `ulps` f64 units in the last place to one velocity component
+    /// (0 = x, 1 = y) of host disk `disk`, predictions left as they are: a planted
+    /// divergence for `trace`'s tests. False if there is no such disk.
+    #[cfg(feature = "test-hooks")]
+    #[doc(hidden)]
+    pub fn nudge_velocity(&mut self, disk: usize, component: usize, ulps: i64) -> bool {
+        fn nudge<S: Species, R: Real>(e: &mut Engine<S, R>, disk: usize, c: usize, ulps: i64) -> bool {
+            let Some(k) = e.ids.iter().position(|&id| id as usize == disk) else {
+                return false;
+            };
+            let v = if c == 0 { &mut e.disks[k].vx } else { &mut e.disks[k].vy };
+            let bits = (v.to_f64().to_bits() as i64).wrapping_add(ulps) as u64;
+            *v = R::from_f64(f64::from_bits(bits));
+            true
+        }
+        component < 2 && with_mut!(self, e => nudge(e, disk, component, ulps))
+    }
+
     /// Rebuilds a simulation from [`checkpoint`](Self::checkpoint) bytes. It continues
     /// bit-identically to the one that wrote them. Corrupt bytes are rejected.
     pub fn restore(bytes: &[u8]) -> Result<Simulation, CheckpointError> {

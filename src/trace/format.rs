@@ -1,0 +1,578 @@
+//! The trace file's bytes: header, checksummed blocks of records, end block.
+//!
+//! Layout (little-endian throughout):
+//!
+//! - header: magic `GRTRACE\0`, format version (u32), payload length (u32), the
+//!   payload, and a checksum (u64) of everything before it. The payload holds the
+//!   library version, the precision (significand bits), the detail, K and M, the
+//!   scene as text, the initial checkpoint and its state hash.
+//! - blocks: tag `B`, payload length (u32), records, checksum (u64) of the block.
+//! - the end block: tag `E`, the same framing, one end record. Nothing may follow.
+//!
+//! A record starts with a varint `(advance << 3) | kind`, `advance` being the number
+//! of events processed since the previous record's position. Event records take the
+//! time as the zigzag varint of the difference of its bit pattern from the previous
+//! event's, then the disks as varints (13 bytes a collision at N = 9·10⁴).
+
+use super::{Detail, TraceError};
+use crate::hash::StateHasher;
+use crate::law::Restitution;
+use crate::{Event, Precision};
+use alloc::string::{String, ToString};
+use alloc::vec::Vec;
+
+pub(crate) const MAGIC: &[u8; 8] = b"GRTRACE\0";
+/// Bump on any change of the layout or of what a record means.
+pub const FORMAT_VERSION: u32 = 1;
+/// Records are flushed in blocks of about this many bytes (bounded writer memory).
+pub(crate) const BLOCK_BYTES: usize = 1 << 16;
+/// The largest block payload a reader accepts (a checkpoint record of the largest
+/// state fits: 2²⁴ disks of double-double values).
+const MAX_BLOCK: u64 = 1 << 34;
+
+pub(crate) const K_COLLISION: u64 = 0;
+pub(crate) const K_CROSSING: u64 = 1;
+pub(crate) const K_INVALIDATED: u64 = 2;
+pub(crate) const K_HASH: u64 = 3;
+pub(crate) const K_CHECKPOINT: u64 = 4;
+pub(crate) const K_LAW: u64 = 5;
+pub(crate) const K_NUDGE: u64 = 6;
+pub(crate) const K_END: u64 = 7;
+
+/// A checksum of bytes (the words of `StateHasher`, length first).
+pub(crate) fn checksum(bytes: &[u8]) -> u64 {
+    let mut h = StateHasher::new();
+    h.u64(bytes.len() as u64);
+    let mut chunks = bytes.chunks_exact(8);
+    for c in &mut chunks {
+        let mut w = [0u8; 8];
+        w.copy_from_slice(c);
+        h.u64(u64::from_le_bytes(w));
+    }
+    let mut tail = [0u8; 8];
+    tail[..chunks.remainder().len()].copy_from_slice(chunks.remainder());
+    h.u64(u64::from_le_bytes(tail));
+    h.finish()
+}
+
+pub(crate) fn put_varint(out: &mut Vec<u8>, mut x: u64) {
+    while x >= 0x80 {
+        out.push((x as u8) | 0x80);
+        x >>= 7;
+    }
+    out.push(x as u8);
+}
+
+pub(crate) fn zigzag(x: i64) -> u64 {
+    ((x << 1) ^ (x >> 63)) as u64
+}
+
+fn unzigzag(x: u64) -> i64 {
+    ((x >> 1) as i64) ^ -((x & 1) as i64)
+}
+
+pub(crate) fn put_u64(out: &mut Vec<u8>, x: u64) {
+    out.extend_from_slice(&x.to_le_bytes());
+}
+
+pub(crate) fn put_bytes(out: &mut Vec<u8>, b: &[u8]) {
+    put_varint(out, b.len() as u64);
+    out.extend_from_slice(b);
+}
+
+/// What the header says.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Header {
+    /// The library version that wrote the trace.
+    pub library: String,
+    /// The precision of the recorded state.
+    pub precision: Precision,
+    /// What was recorded per event.
+    pub detail: Detail,
+    /// The trace hash was recorded every this many events (0: never).
+    pub hash_every: u64,
+    /// A checkpoint was recorded every this many events (0: never).
+    pub checkpoint_every: u64,
+    /// The scene, as text for people (the replay starts from the initial checkpoint).
+    pub scene: String,
+    /// The state hash of the initial state.
+    pub initial_hash: u64,
+}
+
+pub(crate) fn precision_code(p: Precision) -> u32 {
+    p.significand_bits()
+}
+
+fn precision_of(bits: u32) -> Option<Precision> {
+    [Precision::F32, Precision::F64, Precision::DoubleDouble]
+        .into_iter()
+        .find(|p| p.significand_bits() == bits)
+}
+
+pub(crate) fn detail_code(d: Detail) -> u8 {
+    match d {
+        Detail::Hashes => 0,
+        Detail::Collisions => 1,
+        Detail::Events => 2,
+    }
+}
+
+fn detail_of(c: u8) -> Option<Detail> {
+    match c {
+        0 => Some(Detail::Hashes),
+        1 => Some(Detail::Collisions),
+        2 => Some(Detail::Events),
+        _ => None,
+    }
+}
+
+pub(crate) fn law_code(r: Restitution) -> (u8, f64) {
+    match r {
+        Restitution::Elastic => (0, 1.0),
+        Restitution::ContactVelocity(x) => (1, x),
+        Restitution::MomentumExchange(x) => (2, x),
+    }
+}
+
+/// The header block's bytes.
+pub(crate) fn header_bytes(h: &Header, initial: &[u8]) -> Vec<u8> {
+    let mut p = Vec::new();
+    put_bytes(&mut p, h.library.as_bytes());
+    p.extend_from_slice(&precision_code(h.precision).to_le_bytes());
+    p.push(detail_code(h.detail));
+    put_varint(&mut p, h.hash_every);
+    put_varint(&mut p, h.checkpoint_every);
+    put_bytes(&mut p, h.scene.as_bytes());
+    put_bytes(&mut p, initial);
+    put_u64(&mut p, h.initial_hash);
+    let mut out = Vec::with_capacity(p.len() + 24);
+    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    out.extend_from_slice(&(p.len() as u32).to_le_bytes());
+    out.extend_from_slice(&p);
+    let c = checksum(&out);
+    put_u64(&mut out, c);
+    out
+}
+
+/// A block's framing around its records.
+pub(crate) fn block_bytes(tag: u8, payload: &[u8], out: &mut Vec<u8>) {
+    let start = out.len();
+    out.push(tag);
+    out.extend_from_slice(&(payload.len() as u32).to_le_bytes());
+    out.extend_from_slice(payload);
+    let c = checksum(&out[start..]);
+    put_u64(out, c);
+}
+
+/// One record, as read. `at` is the number of events processed before it applies:
+/// an event record is event number `at` (counting from 1); any other record
+/// describes the state after event `at`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Record<'a> {
+    /// An event.
+    Event {
+        /// Its number.
+        at: u64,
+        /// What it was.
+        event: Event,
+        /// The time after it.
+        time: f64,
+    },
+    /// The trace hash (every event since the start, chained).
+    Hash {
+        /// After this many events.
+        at: u64,
+        /// The hash.
+        value: u64,
+    },
+    /// A full checkpoint.
+    Checkpoint {
+        /// After this many events.
+        at: u64,
+        /// `Simulation::state_hash` of the state.
+        state_hash: u64,
+        /// The trace hash's running state there.
+        chain: u64,
+        /// The checkpoint bytes.
+        bytes: &'a [u8],
+    },
+    /// The collision law was changed.
+    Law {
+        /// After this many events.
+        at: u64,
+        /// The new law.
+        restitution: Restitution,
+        /// The new TC duration.
+        tc: f64,
+    },
+    /// A test-only change of one velocity component by a number of f64 ulps.
+    Nudge {
+        /// After this many events.
+        at: u64,
+        /// The disk.
+        disk: u64,
+        /// 0 for x, 1 for y.
+        component: u8,
+        /// Ulps added.
+        ulps: i64,
+    },
+    /// The end of the run.
+    End {
+        /// Events processed.
+        at: u64,
+        /// Collisions since time zero.
+        collisions: u64,
+        /// The time.
+        time: f64,
+        /// `Simulation::state_hash` of the final state.
+        state_hash: u64,
+    },
+}
+
+impl Record<'_> {
+    /// The record's position: the number of events processed before it.
+    pub fn at(&self) -> u64 {
+        match *self {
+            Record::Event { at, .. }
+            | Record::Hash { at, .. }
+            | Record::Checkpoint { at, .. }
+            | Record::Law { at, .. }
+            | Record::Nudge { at, .. }
+            | Record::End { at, .. } => at,
+        }
+    }
+}
+
+/// A cursor over the file's bytes that names the offset of whatever fails.
+struct Cur<'a> {
+    b: &'a [u8],
+    at: usize,
+    end: usize,
+}
+
+impl<'a> Cur<'a> {
+    fn truncated(&self, what: &str) -> TraceError {
+        TraceError::Truncated {
+            offset: self.at as u64,
+            what: what.to_string(),
+        }
+    }
+    fn take(&mut self, k: usize, what: &str) -> Result<&'a [u8], TraceError> {
+        match self.at.checked_add(k) {
+            Some(e) if e <= self.end => {
+                let s = &self.b[self.at..e];
+                self.at = e;
+                Ok(s)
+            }
+            _ => Err(self.truncated(what)),
+        }
+    }
+    fn u8(&mut self, what: &str) -> Result<u8, TraceError> {
+        Ok(self.take(1, what)?[0])
+    }
+    fn u32(&mut self, what: &str) -> Result<u32, TraceError> {
+        let s = self.take(4, what)?;
+        Ok(u32::from_le_bytes([s[0], s[1], s[2], s[3]]))
+    }
+    fn u64(&mut self, what: &str) -> Result<u64, TraceError> {
+        let s = self.take(8, what)?;
+        let mut w = [0u8; 8];
+        w.copy_from_slice(s);
+        Ok(u64::from_le_bytes(w))
+    }
+    fn varint(&mut self, what: &str) -> Result<u64, TraceError> {
+        let start = self.at;
+        let mut x = 0u64;
+        for shift in (0..64).step_by(7) {
+            let byte = self.u8(what)?;
+            let bits = (byte & 0x7f) as u64;
+            if shift == 63 && bits > 1 {
+                break;
+            }
+            x |= bits << shift;
+            if byte & 0x80 == 0 {
+                return Ok(x);
+            }
+        }
+        Err(TraceError::corrupt(start, alloc::format!("{what}: varint longer than 64 bits")))
+    }
+    fn bytes(&mut self, what: &str) -> Result<&'a [u8], TraceError> {
+        let at = self.at;
+        let n = self.varint(what)?;
+        let n = usize::try_from(n).map_err(|_| TraceError::corrupt(at, alloc::format!("{what}: impossible length {n}")))?;
+        self.take(n, what)
+    }
+    fn text(&mut self, what: &str) -> Result<String, TraceError> {
+        let at = self.at;
+        let b = self.bytes(what)?;
+        core::str::from_utf8(b)
+            .map(|s| s.to_string())
+            .map_err(|_| TraceError::corrupt(at, alloc::format!("{what} is not UTF-8")))
+    }
+}
+
+/// Reads and checks the header: returns it, the initial checkpoint and where the
+/// blocks start.
+pub(crate) fn read_header(b: &[u8]) -> Result<(Header, &[u8], usize), TraceError> {
+    let mut c = Cur { b, at: 0, end: b.len() };
+    let magic = c.take(8, "the magic bytes")?;
+    if magic != MAGIC {
+        return Err(TraceError::corrupt(0, "not a libgranular trace (bad magic bytes)".to_string()));
+    }
+    let version = c.u32("the format version")?;
+    if version != FORMAT_VERSION {
+        return Err(TraceError::Version {
+            offset: 8,
+            found: version,
+            supported: FORMAT_VERSION,
+        });
+    }
+    let len = c.u32("the header length")? as usize;
+    let payload_start = c.at;
+    c.take(len, "the header")?;
+    let sum = c.u64("the header checksum")?;
+    if checksum(&b[..payload_start + len]) != sum {
+        return Err(TraceError::corrupt(payload_start + len, "header checksum mismatch".to_string()));
+    }
+    let blocks = c.at;
+    let mut p = Cur { b, at: payload_start, end: payload_start + len };
+    let library = p.text("the library version")?;
+    let at = p.at;
+    let bits = p.u32("the precision")?;
+    let precision = precision_of(bits)
+        .ok_or_else(|| TraceError::corrupt(at, alloc::format!("unknown precision of {bits} bits")))?;
+    let at = p.at;
+    let d = p.u8("the detail")?;
+    let detail = detail_of(d).ok_or_else(|| TraceError::corrupt(at, alloc::format!("unknown detail {d}")))?;
+    let hash_every = p.varint("the hash interval")?;
+    let checkpoint_every = p.varint("the checkpoint interval")?;
+    let scene = p.text("the scene")?;
+    let initial = p.bytes("the initial checkpoint")?;
+    let initial_hash = p.u64("the initial state hash")?;
+    if p.at != p.end {
+        return Err(TraceError::corrupt(p.at, "unexpected bytes at the end of the header".to_string()));
+    }
+    let h = Header {
+        library,
+        precision,
+        detail,
+        hash_every,
+        checkpoint_every,
+        scene,
+        initial_hash,
+    };
+    Ok((h, initial, blocks))
+}
+
+/// Decodes the records after the header, in order, checking every block's framing
+/// and checksum and every record's structure as it goes.
+pub(crate) struct Records<'a> {
+    b: &'a [u8],
+    /// Next block's offset.
+    next_block: usize,
+    /// The current block's records: offset and end.
+    cur: usize,
+    cur_end: usize,
+    in_end_block: bool,
+    done: bool,
+    pos: u64,
+    time_bits: u64,
+    detail: Detail,
+    hash_every: u64,
+}
+
+impl<'a> Records<'a> {
+    pub(crate) fn new(b: &'a [u8], start: usize, header: &Header) -> Records<'a> {
+        Records {
+            b,
+            next_block: start,
+            cur: start,
+            cur_end: start,
+            in_end_block: false,
+            done: false,
+            pos: 0,
+            time_bits: 0,
+            detail: header.detail,
+            hash_every: header.hash_every,
+        }
+    }
+
+    fn open_block(&mut self) -> Result<(), TraceError> {
+        let mut c = Cur { b: self.b, at: self.next_block, end: self.b.len() };
+        if c.at == c.end {
+            return Err(c.truncated("the end block (the trace stops before its end)"));
+        }
+        let start = c.at;
+        let tag = c.u8("a block tag")?;
+        if tag != b'B' && tag != b'E' {
+            return Err(TraceError::corrupt(start, alloc::format!("bad block tag {tag:#04x}")));
+        }
+        let len = c.u32("a block length")? as u64;
+        if len > MAX_BLOCK {
+            return Err(TraceError::corrupt(start + 1, alloc::format!("impossible block length {len}")));
+        }
+        let body = c.at;
+        c.take(len as usize, "a block")?;
+        let sum_at = c.at;
+        let sum = c.u64("a block checksum")?;
+        if checksum(&self.b[start..sum_at]) != sum {
+            return Err(TraceError::corrupt(start, "block checksum mismatch".to_string()));
+        }
+        self.cur = body;
+        self.cur_end = sum_at;
+        self.next_block = c.at;
+        self.in_end_block = tag == b'E';
+        Ok(())
+    }
+
+    fn record(&mut self) -> Result<(usize, Record<'a>), TraceError> {
+        let mut c = Cur { b: self.b, at: self.cur, end: self.cur_end };
+        let start = c.at;
+        let head = c.varint("a record")?;
+        let kind = head & 7;
+        let advance = head >> 3;
+        let bad = |m: String| TraceError::corrupt(start, m);
+        let at = self
+            .pos
+            .checked_add(advance)
+            .ok_or_else(|| bad("event count overflows".to_string()))?;
+        let is_event = kind <= K_INVALIDATED;
+        if is_event && advance == 0 {
+            return Err(bad("an event record that does not advance".to_string()));
+        }
+        // Every event recorded: events follow one another, the rest sits between.
+        if self.detail == Detail::Events && advance != is_event as u64 {
+            return Err(bad(alloc::format!("a gap of {advance} events in a trace of every event")));
+        }
+        if (kind == K_END) != self.in_end_block {
+            return Err(bad(if kind == K_END {
+                "an end record outside the end block".to_string()
+            } else {
+                "a record other than the end record in the end block".to_string()
+            }));
+        }
+        let rec = match kind {
+            K_COLLISION | K_CROSSING | K_INVALIDATED => {
+                match self.detail {
+                    Detail::Hashes => return Err(bad("an event record in a trace of hashes only".to_string())),
+                    Detail::Collisions if kind != K_COLLISION => {
+                        return Err(bad("a non-collision event in a trace of collisions".to_string()))
+                    }
+                    _ => {}
+                }
+                let d = unzigzag(c.varint("an event time")?);
+                let bits = self.time_bits.wrapping_add(d as u64);
+                let time = f64::from_bits(bits);
+                if !time.is_finite() {
+                    return Err(bad(alloc::format!("event time {time} is not finite")));
+                }
+                let first = c.varint("a disk")?;
+                let event = if kind == K_COLLISION {
+                    let second = c.varint("a disk")?;
+                    Event::Collision { a: disk(first, start)?, b: disk(second, start)? }
+                } else if kind == K_CROSSING {
+                    Event::CellCrossing { disk: disk(first, start)? }
+                } else {
+                    Event::Invalidated { disk: disk(first, start)? }
+                };
+                self.time_bits = bits;
+                Record::Event { at, event, time }
+            }
+            K_HASH => {
+                let k = self.hash_every;
+                if k == 0 || at % k != 0 {
+                    return Err(bad(alloc::format!("a hash record after event {at}, not a multiple of {k}")));
+                }
+                Record::Hash { at, value: c.u64("a hash")? }
+            }
+            K_CHECKPOINT => {
+                let state_hash = c.u64("a state hash")?;
+                let chain = c.u64("a trace hash state")?;
+                let bytes = c.bytes("a checkpoint")?;
+                Record::Checkpoint { at, state_hash, chain, bytes }
+            }
+            K_LAW => {
+                let kind_at = c.at;
+                let code = c.u8("a law")?;
+                let value = f64::from_bits(c.u64("a restitution")?);
+                let tc = f64::from_bits(c.u64("a TC duration")?);
+                let restitution = match code {
+                    0 => Restitution::Elastic,
+                    1 => Restitution::ContactVelocity(value),
+                    2 => Restitution::MomentumExchange(value),
+                    _ => return Err(TraceError::corrupt(kind_at, alloc::format!("unknown law {code}"))),
+                };
+                Record::Law { at, restitution, tc }
+            }
+            K_NUDGE => {
+                let disk = c.varint("a disk")?;
+                let component = c.u8("a component")?;
+                if component > 1 {
+                    return Err(bad(alloc::format!("velocity component {component}")));
+                }
+                let ulps = unzigzag(c.varint("ulps")?);
+                Record::Nudge { at, disk, component, ulps }
+            }
+            _ => {
+                let collisions = c.varint("the collision count")?;
+                let time = f64::from_bits(c.u64("the final time")?);
+                let state_hash = c.u64("the final state hash")?;
+                Record::End { at, collisions, time, state_hash }
+            }
+        };
+        self.pos = at;
+        self.cur = c.at;
+        Ok((start, rec))
+    }
+}
+
+fn disk(x: u64, offset: usize) -> Result<usize, TraceError> {
+    if x >= crate::MAX_DISKS as u64 {
+        return Err(TraceError::corrupt(offset, alloc::format!("disk {x} beyond the largest N")));
+    }
+    Ok(x as usize)
+}
+
+impl<'a> Iterator for Records<'a> {
+    /// The record's offset in the file, and the record.
+    type Item = Result<(usize, Record<'a>), TraceError>;
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.done {
+            return None;
+        }
+        let r = (|| {
+            while self.cur == self.cur_end {
+                if self.in_end_block {
+                    return Ok(None);
+                }
+                self.open_block()?;
+            }
+            self.record().map(Some)
+        })();
+        match r {
+            Ok(Some(x)) => {
+                if matches!(x.1, Record::End { .. }) {
+                    // The end block holds exactly this record, and nothing follows it.
+                    if self.cur != self.cur_end {
+                        self.done = true;
+                        return Some(Err(TraceError::corrupt(self.cur, "bytes after the end record".to_string())));
+                    }
+                    if self.next_block != self.b.len() {
+                        self.done = true;
+                        return Some(Err(TraceError::corrupt(self.next_block, "bytes after the end block".to_string())));
+                    }
+                }
+                Some(Ok(x))
+            }
+            Ok(None) => {
+                self.done = true;
+                None
+            }
+            Err(e) => {
+                self.done = true;
+                Some(Err(e))
+            }
+        }
+    }
+}

@@ -1,0 +1,528 @@
+//! Golden trajectories: record a run into a trace file, replay it with this build,
+//! and find the first event where two runs part.
+//!
+//! A trace is versioned, checksummed and self-describing (see [`format`] for the
+//! bytes): the library version, the precision, the scene as text, the initial state
+//! as a checkpoint, then the events at a chosen [`Detail`], the *trace hash* every K
+//! events, a full checkpoint every M events, every change of the collision law, and
+//! an end record with the final state hash. The trace hash chains every event's
+//! kind, disks and time bits since the start: it costs O(1) an event, where a state
+//! hash costs O(N), so it can be taken often; the state hash is taken with each
+//! checkpoint and at the end.
+//!
+//! [`verify`] replays a trace with this build and compares everything recorded;
+//! [`diff`] compares two traces. Both return the first [`Divergence`]. When the
+//! runs being compared can both be regenerated from a checkpoint where they agree
+//! (two traces, each replayed with its own law changes; or a trace and a run with
+//! a [`Driver`]), the divergence is then narrowed by bisection over state hashes to
+//! the exact first event after which the states differ.
+//!
+//! ```
+//! use granular::trace::{self, Detail, Options, Recorder};
+//! use granular::{Restitution, Scene, Simulation};
+//!
+//! let scene = Scene::lattice(400, 0.25).seed(7).thermalise(1.0)
+//!     .restitution(Restitution::MomentumExchange(0.9));
+//! let sim = Simulation::new(&scene)?;
+//! let options = Options { detail: Detail::Hashes, hash_every: 1000, checkpoint_every: 10_000 };
+//! let mut rec = Recorder::new(sim, options, "400 disks", Vec::new())?;
+//! let _ = rec.advance_collisions(5_000)?;
+//! let (_, bytes) = rec.finish()?;
+//! let golden = trace::Trace::parse(&bytes)?;
+//! assert!(trace::verify(&golden)?.divergence.is_none());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+pub mod format;
+mod recorder;
+mod replay;
+
+pub use format::{Header, Record, FORMAT_VERSION};
+pub use recorder::{Recorder, Sink};
+pub use replay::{diff, verify, verify_with, Driver};
+
+use crate::{CheckpointError, Event, SceneError, Simulation};
+use alloc::string::String;
+use core::fmt;
+
+/// The library version written into every trace.
+pub fn library_version() -> &'static str {
+    env!("CARGO_PKG_VERSION")
+}
+
+/// What a trace records per event.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Detail {
+    /// No events: the trace hash every K events, checkpoints and the end.
+    Hashes,
+    /// Every collision (number, time bits, the pair), and the hashes.
+    Collisions,
+    /// Every event (collisions, cell crossings, renewed predictions), and the hashes.
+    Events,
+}
+
+/// What a [`Recorder`] writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Options {
+    /// Events recorded one by one.
+    pub detail: Detail,
+    /// The trace hash every this many events (0: never).
+    pub hash_every: u64,
+    /// A full checkpoint every this many events (0: never), so that a replay can
+    /// start near any point.
+    pub checkpoint_every: u64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            detail: Detail::Hashes,
+            hash_every: 1000,
+            checkpoint_every: 1_000_000,
+        }
+    }
+}
+
+/// Why a trace could not be written, read or replayed.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum TraceError {
+    /// The bytes end before the trace does.
+    Truncated {
+        /// Byte offset where more was needed.
+        offset: u64,
+        /// What was being read.
+        what: String,
+    },
+    /// The bytes are not a valid trace.
+    Corrupt {
+        /// Byte offset of the offending header, block or record.
+        offset: u64,
+        /// What is wrong.
+        message: String,
+    },
+    /// Another format version.
+    Version {
+        /// Byte offset of the version field.
+        offset: u64,
+        /// The version in the file.
+        found: u32,
+        /// The version this library reads.
+        supported: u32,
+    },
+    /// A checkpoint inside the trace is rejected by this library.
+    Checkpoint {
+        /// Byte offset of the checkpoint's record (or the header).
+        offset: u64,
+        /// Why.
+        error: CheckpointError,
+    },
+    /// A recorded law change is refused by this library.
+    Law {
+        /// Byte offset of the record.
+        offset: u64,
+        /// Why.
+        error: SceneError,
+    },
+    /// The sink refused bytes.
+    Write(String),
+    /// The trace asks for something this build cannot replay.
+    Unsupported(String),
+}
+
+impl TraceError {
+    pub(crate) fn corrupt(offset: usize, message: String) -> TraceError {
+        TraceError::Corrupt {
+            offset: offset as u64,
+            message,
+        }
+    }
+}
+
+impl fmt::Display for TraceError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            TraceError::Truncated { offset, what } => {
+                write!(f, "truncated at byte {offset}: the file ends inside {what}")
+            }
+            TraceError::Corrupt { offset, message } => write!(f, "corrupt at byte {offset}: {message}"),
+            TraceError::Version { offset, found, supported } => write!(
+                f,
+                "unsupported trace format version {found} at byte {offset} (this library reads version {supported})"
+            ),
+            TraceError::Checkpoint { offset, error } => {
+                write!(f, "the checkpoint at byte {offset} is rejected: {error}")
+            }
+            TraceError::Law { offset, error } => write!(f, "the law change at byte {offset} is rejected: {error}"),
+            TraceError::Write(m) => write!(f, "cannot write the trace: {m}"),
+            TraceError::Unsupported(m) => write!(f, "cannot replay: {m}"),
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for TraceError {}
+
+/// A parsed and checked trace over its bytes.
+#[derive(Clone, Debug)]
+pub struct Trace<'a> {
+    bytes: &'a [u8],
+    header: Header,
+    initial: &'a [u8],
+    blocks: usize,
+    events: u64,
+    collisions: u64,
+    records: u64,
+}
+
+impl<'a> Trace<'a> {
+    /// Checks every byte: the header, the initial checkpoint (restored), every
+    /// block's checksum, every record, and that the trace ends with its end record.
+    /// The records are decoded again, lazily, by [`records`](Self::records).
+    pub fn parse(bytes: &'a [u8]) -> Result<Trace<'a>, TraceError> {
+        let (header, initial, blocks) = format::read_header(bytes)?;
+        let sim = Simulation::restore(initial).map_err(|error| TraceError::Checkpoint { offset: 0, error })?;
+        if sim.precision() != header.precision {
+            return Err(TraceError::corrupt(12, "the initial checkpoint's precision is not the header's".into()));
+        }
+        if sim.state_hash() != header.initial_hash {
+            return Err(TraceError::corrupt(12, "the initial checkpoint's state hash is not the header's".into()));
+        }
+        let mut t = Trace {
+            bytes,
+            header,
+            initial,
+            blocks,
+            events: 0,
+            collisions: 0,
+            records: 0,
+        };
+        let mut ended = false;
+        let mut seen = 0;
+        for r in format::Records::new(bytes, blocks, &t.header) {
+            let (_, rec) = r?;
+            seen += 1;
+            if let Record::Event { event: Event::Collision { .. }, .. } = rec {
+                t.collisions += 1;
+            }
+            if let Record::End { at, .. } = rec {
+                t.events = at;
+                ended = true;
+            }
+        }
+        if !ended {
+            return Err(TraceError::Truncated {
+                offset: bytes.len() as u64,
+                what: "the end record (the trace stops before its end)".into(),
+            });
+        }
+        t.records = seen;
+        Ok(t)
+    }
+
+    /// The header.
+    pub fn header(&self) -> &Header {
+        &self.header
+    }
+
+    /// The initial state's checkpoint bytes.
+    pub fn initial_checkpoint(&self) -> &'a [u8] {
+        self.initial
+    }
+
+    /// The initial state.
+    pub fn initial(&self) -> Result<Simulation, TraceError> {
+        Simulation::restore(self.initial).map_err(|error| TraceError::Checkpoint { offset: 0, error })
+    }
+
+    /// Events recorded (the position of the end record).
+    pub fn events(&self) -> u64 {
+        self.events
+    }
+
+    /// Collision records in the trace (0 for a trace of hashes only).
+    pub fn collision_records(&self) -> u64 {
+        self.collisions
+    }
+
+    /// The file's size in bytes.
+    pub fn len(&self) -> usize {
+        self.bytes.len()
+    }
+
+    /// Whether the file is empty (never, for a parsed trace).
+    pub fn is_empty(&self) -> bool {
+        self.bytes.is_empty()
+    }
+
+    /// The records in order, each with its byte offset.
+    pub fn records(&self) -> impl Iterator<Item = Result<(usize, Record<'a>), TraceError>> + '_ {
+        format::Records::new(self.bytes, self.blocks, &self.header)
+    }
+}
+
+/// The trace hash's running state: every event's kind, disks and time bits, and
+/// every law change, chained from the start.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Chain(pub u64);
+
+impl Chain {
+    pub const START: Chain = Chain(0x6772_7472_6163_6531);
+    /// `crate::hash`'s word mix, kept here because a checkpoint record carries the
+    /// running state (a `StateHasher` does not expose it).
+    pub(crate) fn mix(self, words: &[u64]) -> Chain {
+        let mut s = self.0;
+        for &w in words {
+            s = (s ^ w).wrapping_mul(0x0000_0100_0000_01b3);
+            s ^= s >> 29;
+        }
+        Chain(s)
+    }
+    pub fn event(self, ev: &Event, time: f64) -> Chain {
+        let (k, a, b) = event_parts(ev);
+        self.mix(&[k | (a << 2), b, time.to_bits()])
+    }
+    pub fn law(self, code: u8, value: f64, tc: f64) -> Chain {
+        self.mix(&[4 | ((code as u64) << 3), value.to_bits(), tc.to_bits()])
+    }
+    #[cfg_attr(not(feature = "test-hooks"), allow(dead_code))]
+    pub fn nudge(self, disk: u64, component: u8, ulps: i64) -> Chain {
+        self.mix(&[5 | ((component as u64) << 3), disk, ulps as u64])
+    }
+    /// The hash recorded: the running state through the splitmix64 finaliser.
+    pub fn value(self) -> u64 {
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+}
+
+/// Kind code (0 collision, 1 crossing, 2 invalidated) and disks (the second is
+/// `u64::MAX` for one-disk events).
+pub(crate) fn event_parts(ev: &Event) -> (u64, u64, u64) {
+    match *ev {
+        Event::Collision { a, b } => (0, a as u64, b as u64),
+        Event::CellCrossing { disk } => (1, disk as u64, u64::MAX),
+        Event::Invalidated { disk } => (2, disk as u64, u64::MAX),
+    }
+}
+
+/// The kind of an event, for reports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EventKind {
+    /// A collision.
+    Collision,
+    /// A cell crossing.
+    CellCrossing,
+    /// A renewed stale prediction.
+    Invalidated,
+    /// Not known (only hashes were recorded there, or no event happened).
+    Unknown,
+}
+
+impl EventKind {
+    pub(crate) fn of(ev: Option<&Event>) -> EventKind {
+        match ev {
+            Some(Event::Collision { .. }) => EventKind::Collision,
+            Some(Event::CellCrossing { .. }) => EventKind::CellCrossing,
+            Some(Event::Invalidated { .. }) => EventKind::Invalidated,
+            None => EventKind::Unknown,
+        }
+    }
+    /// A lower-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            EventKind::Collision => "collision",
+            EventKind::CellCrossing => "cell crossing",
+            EventKind::Invalidated => "renewed prediction",
+            EventKind::Unknown => "unknown",
+        }
+    }
+}
+
+/// What differs at the first divergence.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Field {
+    /// The kind of event.
+    Kind,
+    /// The disks of the event.
+    Disks,
+    /// The time after the event.
+    Time,
+    /// A velocity component of one disk (`disk`, `component` set).
+    Velocity,
+    /// A position component of one disk.
+    Position,
+    /// The collision law.
+    Law,
+    /// The precision of the state.
+    Precision,
+    /// The trace hash (the events since the last agreement are not recorded).
+    TraceHash,
+    /// The state hash, over fields not reported separately (predictions, stamps).
+    StateHash,
+    /// The collision count.
+    Collisions,
+    /// One run has no event here: it ended (or could not continue).
+    Ended,
+}
+
+impl Field {
+    /// A lower-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Field::Kind => "event kind",
+            Field::Disks => "disks",
+            Field::Time => "time",
+            Field::Velocity => "velocity",
+            Field::Position => "position",
+            Field::Law => "collision law",
+            Field::Precision => "precision",
+            Field::TraceHash => "trace hash",
+            Field::StateHash => "state hash",
+            Field::Collisions => "collision count",
+            Field::Ended => "end of run",
+        }
+    }
+}
+
+/// One side's view of the event at a divergence.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Seen {
+    /// The event there, if known.
+    pub kind: EventKind,
+    /// Its disks (`None` where unknown or not applicable).
+    pub disks: [Option<usize>; 2],
+    /// The time after it (NaN where unknown).
+    pub time: f64,
+    /// The differing field's value on this side (a time, a velocity, a law's
+    /// coefficient, a disk number; a hash's bits as `f64::from_bits`; NaN if none).
+    pub value: f64,
+}
+
+impl Seen {
+    pub(crate) fn of(ev: Option<&Event>, time: f64) -> Seen {
+        let disks = match ev {
+            Some(Event::Collision { a, b }) => [Some(*a), Some(*b)],
+            Some(Event::CellCrossing { disk }) | Some(Event::Invalidated { disk }) => [Some(*disk), None],
+            None => [None, None],
+        };
+        Seen {
+            kind: EventKind::of(ev),
+            disks,
+            time,
+            value: f64::NAN,
+        }
+    }
+    pub(crate) const UNKNOWN: Seen = Seen {
+        kind: EventKind::Unknown,
+        disks: [None, None],
+        time: f64::NAN,
+        value: f64::NAN,
+    };
+}
+
+/// The first divergence of two runs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Divergence {
+    /// The number (from 1) of the first event after which the runs differ; with
+    /// `exact` false, the first point where a difference was seen (the runs parted
+    /// after `last_agreeing` and at or before this event).
+    pub event: u64,
+    /// Whether `event` is known to be the first: everything compared agreed after
+    /// event `event − 1`, and differs after `event`.
+    pub exact: bool,
+    /// The last event after which everything compared agreed (0: the initial states).
+    pub last_agreeing: u64,
+    /// What differs.
+    pub field: Field,
+    /// The disk of a differing position or velocity.
+    pub disk: Option<usize>,
+    /// Its component (0 = x, 1 = y).
+    pub component: Option<u8>,
+    /// The recorded (or first) run, at `event`.
+    pub expected: Seen,
+    /// The replayed (or second) run, at `event`.
+    pub actual: Seen,
+    /// `actual.value − expected.value` (NaN where not a number).
+    pub difference: f64,
+    /// The difference in f64 units in the last place (0 where not a number).
+    pub ulps: u64,
+}
+
+impl fmt::Display for Divergence {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let at = if self.exact { "at" } else { "by" };
+        write!(f, "first divergence {at} event {}: {}", self.event, self.field.name())?;
+        if let Some(d) = self.disk {
+            write!(f, " of disk {d}")?;
+            if let Some(c) = self.component {
+                write!(f, " ({})", if c == 0 { "x" } else { "y" })?;
+            }
+        }
+        let side = |f: &mut fmt::Formatter<'_>, name: &str, s: &Seen| -> fmt::Result {
+            write!(f, "\n  {name}: {}", s.kind.name())?;
+            match s.disks {
+                [Some(a), Some(b)] => write!(f, " of disks {a} and {b}")?,
+                [Some(a), None] => write!(f, " of disk {a}")?,
+                _ => {}
+            }
+            if s.time.is_finite() {
+                write!(f, " at t = {:e}", s.time)?;
+            }
+            if !s.value.is_nan() {
+                write!(f, ", {} = {:e}", self.field.name(), s.value)?;
+            }
+            Ok(())
+        };
+        side(f, "expected", &self.expected)?;
+        side(f, "actual  ", &self.actual)?;
+        if !self.difference.is_nan() {
+            write!(f, "\n  difference {:e} ({} ulp)", self.difference, self.ulps)?;
+        }
+        write!(f, "\n  last agreeing: after event {}", self.last_agreeing)?;
+        if !self.exact {
+            write!(
+                f,
+                " (only hashes were recorded in between, and this build cannot regenerate the \
+                 recorded run there: record every collision to see the event)"
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// What a comparison found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Report {
+    /// Events compared (the shorter run's, where the runs differ in length).
+    pub events: u64,
+    /// Event records compared one by one.
+    pub event_records: u64,
+    /// Trace hashes compared.
+    pub hashes: u64,
+    /// State hashes compared (checkpoints, and the end).
+    pub state_hashes: u64,
+    /// The first divergence, if any.
+    pub divergence: Option<Divergence>,
+    /// What else the comparison found worth saying (e.g. different precisions).
+    pub notes: alloc::vec::Vec<String>,
+}
+
+/// Units in the last place between two f64 (0 if equal; `u64::MAX` across NaN).
+pub(crate) fn ulps(a: f64, b: f64) -> u64 {
+    if a.is_nan() || b.is_nan() {
+        return u64::MAX;
+    }
+    // Order the bit patterns so that adjacent doubles differ by 1 across zero too.
+    let key = |x: f64| {
+        let b = x.to_bits() as i64;
+        if b < 0 {
+            i64::MIN - b
+        } else {
+            b
+        }
+    };
+    key(a).abs_diff(key(b))
+}

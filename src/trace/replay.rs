@@ -1,0 +1,821 @@
+//! Replays: `verify` (a trace against this build) and `diff` (two traces), and the
+//! bisection that narrows a divergence down to its exact event.
+
+use super::format::Record;
+use super::{ulps, Chain, Detail, Divergence, EventKind, Field, Report, Seen, Trace, TraceError};
+use crate::{Event, Restitution, Simulation};
+use alloc::format;
+use alloc::vec::Vec;
+
+/// Host code that acts on a replayed run after each event (a changed driver, or a
+/// planted perturbation). It must act by event number alone: a bisection replays
+/// some events more than once, on copies of the simulation.
+pub trait Driver {
+    /// Called after event `event` (counting from 1) of the replay.
+    fn after_event(&mut self, sim: &mut Simulation, event: u64);
+}
+
+impl<F: FnMut(&mut Simulation, u64)> Driver for F {
+    fn after_event(&mut self, sim: &mut Simulation, event: u64) {
+        self(sim, event)
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Control {
+    Law { restitution: Restitution, tc: f64, offset: usize },
+    Nudge { disk: u64, component: u8, ulps: i64 },
+}
+
+/// Every law change (and test-only nudge) of a trace, by position.
+fn controls(t: &Trace) -> Result<Vec<(u64, Control)>, TraceError> {
+    let mut out = Vec::new();
+    for r in t.records() {
+        let (offset, rec) = r?;
+        match rec {
+            Record::Law { at, restitution, tc } => out.push((at, Control::Law { restitution, tc, offset })),
+            Record::Nudge { at, disk, component, ulps } => out.push((at, Control::Nudge { disk, component, ulps })),
+            _ => {}
+        }
+    }
+    Ok(out)
+}
+
+/// One run being regenerated: a simulation, its event count, its trace hash, and
+/// the law changes still to make (made just before the next event).
+#[derive(Clone)]
+struct Side<'c> {
+    sim: Simulation,
+    events: u64,
+    chain: Chain,
+    controls: &'c [(u64, Control)],
+    next: usize,
+    last: Option<Event>,
+    time: f64,
+    ended: bool,
+}
+
+type Drv<'d> = Option<&'d mut dyn Driver>;
+
+fn reborrow<'a>(d: &'a mut Drv<'_>) -> Option<&'a mut dyn Driver> {
+    match d {
+        Some(d) => Some(&mut **d),
+        None => None,
+    }
+}
+
+impl<'c> Side<'c> {
+    fn start(
+        bytes: &[u8],
+        offset: usize,
+        at: u64,
+        chain: Chain,
+        controls: &'c [(u64, Control)],
+    ) -> Result<Side<'c>, TraceError> {
+        let sim = Simulation::restore(bytes).map_err(|error| TraceError::Checkpoint {
+            offset: offset as u64,
+            error,
+        })?;
+        let time = sim.time();
+        Ok(Side {
+            sim,
+            events: at,
+            chain,
+            controls,
+            next: controls.partition_point(|c| c.0 < at),
+            last: None,
+            time,
+            ended: false,
+        })
+    }
+
+    /// Makes the law changes recorded after the present event.
+    fn apply_pending(&mut self) -> Result<(), TraceError> {
+        while let Some(&(at, c)) = self.controls.get(self.next) {
+            if at > self.events {
+                break;
+            }
+            self.next += 1;
+            match c {
+                Control::Law { restitution, tc, offset } => {
+                    self.sim.set_restitution(restitution, tc).map_err(|error| TraceError::Law {
+                        offset: offset as u64,
+                        error,
+                    })?;
+                    let (code, value) = super::format::law_code(restitution);
+                    self.chain = self.chain.law(code, value, tc);
+                }
+                Control::Nudge { disk, component, ulps } => self.nudge(disk, component, ulps)?,
+            }
+        }
+        Ok(())
+    }
+
+    #[cfg(feature = "test-hooks")]
+    fn nudge(&mut self, disk: u64, component: u8, ulps: i64) -> Result<(), TraceError> {
+        if !self.sim.nudge_velocity(disk as usize, component as usize, ulps) {
+            return Err(TraceError::Unsupported(format!("the trace nudges disk {disk}, which does not exist")));
+        }
+        self.chain = self.chain.nudge(disk, component, ulps);
+        Ok(())
+    }
+
+    #[cfg(not(feature = "test-hooks"))]
+    fn nudge(&mut self, _: u64, _: u8, _: i64) -> Result<(), TraceError> {
+        Err(TraceError::Unsupported(
+            "the trace holds a test-only velocity nudge, which this build (without the \
+             `test-hooks` feature) cannot make"
+                .into(),
+        ))
+    }
+
+    /// One event; false if none could happen.
+    fn step(&mut self, driver: Option<&mut dyn Driver>) -> Result<bool, TraceError> {
+        if self.ended {
+            return Ok(false);
+        }
+        self.apply_pending()?;
+        let s = self.sim.step();
+        let Some(ev) = s.event else {
+            self.ended = true;
+            self.last = None;
+            return Ok(false);
+        };
+        self.events += 1;
+        self.time = self.sim.time();
+        self.chain = self.chain.event(&ev, self.time);
+        self.last = Some(ev);
+        if let Some(d) = driver {
+            d.after_event(&mut self.sim, self.events);
+        }
+        Ok(true)
+    }
+
+    fn advance_to(&mut self, at: u64, mut driver: Drv<'_>) -> Result<bool, TraceError> {
+        while self.events < at {
+            if !self.step(reborrow(&mut driver))? {
+                return Ok(false);
+            }
+        }
+        Ok(true)
+    }
+
+    fn view(&self) -> View<'_> {
+        View {
+            sim: Some(&self.sim),
+            event: if self.ended { None } else { self.last },
+            time: if self.ended { f64::NAN } else { self.time },
+            known: true,
+            ended: self.ended,
+        }
+    }
+}
+
+/// What is known of one run at a point: its state (if at hand) and its last event.
+#[derive(Clone, Copy)]
+struct View<'a> {
+    sim: Option<&'a Simulation>,
+    event: Option<Event>,
+    time: f64,
+    /// Whether `event` and `time` are known (not for a trace of hashes only).
+    known: bool,
+    ended: bool,
+}
+
+/// The first difference between two views, field by field.
+struct Found {
+    field: Field,
+    disk: Option<usize>,
+    component: Option<u8>,
+    expected: Seen,
+    actual: Seen,
+    difference: f64,
+    ulps: u64,
+}
+
+fn numbers(field: Field, e: &mut Seen, a: &mut Seen, x: f64, y: f64) -> (Field, f64, u64) {
+    e.value = x;
+    a.value = y;
+    (field, y - x, ulps(x, y))
+}
+
+fn compare(e: View<'_>, a: View<'_>) -> Option<Found> {
+    let mut se = if e.known { Seen::of(e.event.as_ref(), e.time) } else { Seen::UNKNOWN };
+    let mut sa = if a.known { Seen::of(a.event.as_ref(), a.time) } else { Seen::UNKNOWN };
+    let mut disk = None;
+    let mut component = None;
+    let (field, difference, u) = if e.ended != a.ended {
+        (Field::Ended, f64::NAN, 0)
+    } else if e.known && a.known && se.kind != sa.kind {
+        (Field::Kind, f64::NAN, 0)
+    } else if e.known && a.known && se.disks != sa.disks {
+        let (x, y) = if se.disks[0] != sa.disks[0] { (se.disks[0], sa.disks[0]) } else { (se.disks[1], sa.disks[1]) };
+        let f = |d: Option<usize>| d.map_or(f64::NAN, |d| d as f64);
+        numbers(Field::Disks, &mut se, &mut sa, f(x), f(y))
+    } else if e.known && a.known && se.time.to_bits() != sa.time.to_bits() {
+        numbers(Field::Time, &mut se, &mut sa, e.time, a.time)
+    } else if let (Some(x), Some(y)) = (e.sim, a.sim) {
+        if x.precision() != y.precision() {
+            let b = |s: &Simulation| s.precision().significand_bits() as f64;
+            numbers(Field::Precision, &mut se, &mut sa, b(x), b(y))
+        } else if x.restitution() != y.restitution() {
+            let r = |s: &Simulation| super::format::law_code(s.restitution()).1;
+            numbers(Field::Law, &mut se, &mut sa, r(x), r(y))
+        } else if x.tc().to_bits() != y.tc().to_bits() {
+            numbers(Field::Law, &mut se, &mut sa, x.tc(), y.tc())
+        } else if let Some((i, c, p, q)) = first_difference(&x.velocities(), &y.velocities()) {
+            (disk, component) = (Some(i), Some(c));
+            numbers(Field::Velocity, &mut se, &mut sa, p, q)
+        } else if let Some((i, c, p, q)) = first_difference(&x.positions(), &y.positions()) {
+            (disk, component) = (Some(i), Some(c));
+            numbers(Field::Position, &mut se, &mut sa, p, q)
+        } else if x.collisions() != y.collisions() {
+            numbers(Field::Collisions, &mut se, &mut sa, x.collisions() as f64, y.collisions() as f64)
+        } else if x.state_hash() != y.state_hash() {
+            (Field::StateHash, f64::NAN, 0)
+        } else {
+            return None;
+        }
+    } else {
+        return None;
+    };
+    Some(Found { field, disk, component, expected: se, actual: sa, difference, ulps: u })
+}
+
+fn first_difference(p: &[[f64; 2]], q: &[[f64; 2]]) -> Option<(usize, u8, f64, f64)> {
+    for (i, (a, b)) in p.iter().zip(q).enumerate() {
+        for c in 0..2 {
+            if a[c].to_bits() != b[c].to_bits() {
+                return Some((i, c as u8, a[c], b[c]));
+            }
+        }
+    }
+    None
+}
+
+fn divergence(event: u64, last_agreeing: u64, f: Found) -> Divergence {
+    Divergence {
+        event,
+        exact: last_agreeing + 1 == event,
+        last_agreeing,
+        field: f.field,
+        disk: f.disk,
+        component: f.component,
+        expected: f.expected,
+        actual: f.actual,
+        difference: f.difference,
+        ulps: f.ulps,
+    }
+}
+
+/// A divergence seen only through a hash (nothing else at hand to compare).
+fn hash_divergence(event: u64, last_agreeing: u64, field: Field) -> Divergence {
+    divergence(
+        event,
+        last_agreeing,
+        Found {
+            field,
+            disk: None,
+            component: None,
+            expected: Seen::UNKNOWN,
+            actual: Seen::UNKNOWN,
+            difference: f64::NAN,
+            ulps: 0,
+        },
+    )
+}
+
+/// A recorded item to compare, at a position. The rank orders items at one
+/// position as the recorder writes them.
+#[derive(Clone, Debug)]
+enum Item<'a> {
+    Event { event: Event, time: f64 },
+    Hash(u64),
+    State { state_hash: u64, chain: Chain, bytes: &'a [u8], offset: usize },
+    End { collisions: u64, time: f64, state_hash: u64 },
+}
+
+impl Item<'_> {
+    fn rank(&self) -> u8 {
+        match self {
+            Item::Event { .. } => 0,
+            Item::Hash(_) => 1,
+            Item::State { .. } => 2,
+            Item::End { .. } => 3,
+        }
+    }
+}
+
+fn level(d: Detail) -> u8 {
+    match d {
+        Detail::Hashes => 0,
+        Detail::Collisions => 1,
+        Detail::Events => 2,
+    }
+}
+
+/// The items of a trace that are compared at `detail`.
+fn items<'t, 'a>(
+    t: &'t Trace<'a>,
+    detail: Detail,
+) -> impl Iterator<Item = Result<(u64, Item<'a>), TraceError>> + 't {
+    t.records().filter_map(move |r| {
+        let (offset, rec) = match r {
+            Ok(x) => x,
+            Err(e) => return Some(Err(e)),
+        };
+        let item = match rec {
+            Record::Event { at, event, time } => {
+                let keep = match detail {
+                    Detail::Hashes => false,
+                    Detail::Collisions => matches!(event, Event::Collision { .. }),
+                    Detail::Events => true,
+                };
+                keep.then_some((at, Item::Event { event, time }))
+            }
+            Record::Hash { at, value } => Some((at, Item::Hash(value))),
+            Record::Checkpoint { at, state_hash, chain, bytes } => Some((
+                at,
+                Item::State { state_hash, chain: Chain(chain), bytes, offset },
+            )),
+            Record::End { at, collisions, time, state_hash } => Some((at, Item::End { collisions, time, state_hash })),
+            Record::Law { .. } | Record::Nudge { .. } => None,
+        };
+        item.map(Ok)
+    })
+}
+
+/// Whether a regenerated run reproduces a recorded item (states compared only when
+/// `states`, i.e. between runs of one precision).
+fn reproduces(s: &Side<'_>, item: &Item<'_>, states: bool) -> bool {
+    if s.ended && !matches!(item, Item::End { .. }) {
+        return false;
+    }
+    match *item {
+        Item::Event { event, time } => s.last == Some(event) && s.time.to_bits() == time.to_bits(),
+        Item::Hash(v) => s.chain.value() == v,
+        Item::State { state_hash, chain, .. } => s.chain == chain && (!states || s.sim.state_hash() == state_hash),
+        Item::End { collisions, time, state_hash } => {
+            s.sim.collisions() == collisions
+                && s.sim.time().to_bits() == time.to_bits()
+                && (!states || s.sim.state_hash() == state_hash)
+        }
+    }
+}
+
+/// Where both runs last agreed in full state: a checkpoint (or the initial state)
+/// each can restart from.
+#[derive(Clone, Copy)]
+struct Anchor<'a> {
+    at: u64,
+    bytes: &'a [u8],
+    offset: usize,
+    chain: Chain,
+}
+
+/// Narrows a divergence seen at `p` to the first event after which the states of
+/// the two runs differ: both restart from their anchors (at one position, with
+/// equal state hashes) and are bisected over state hashes. Each run must reproduce
+/// its own record at `p` (`check_a`, `check_b`), so the runs bisected are the ones
+/// compared; otherwise (a run this build cannot regenerate) there is no answer.
+#[allow(clippy::too_many_arguments)]
+fn bisect(
+    a: Side<'_>,
+    b: Side<'_>,
+    p: u64,
+    mut drv_b: Drv<'_>,
+    check_a: &dyn Fn(&Side<'_>) -> bool,
+    check_b: &dyn Fn(&Side<'_>) -> bool,
+) -> Result<Option<Divergence>, TraceError> {
+    if a.events != b.events || a.events >= p || a.sim.state_hash() != b.sim.state_hash() {
+        return Ok(None);
+    }
+    let (mut a_hi, mut b_hi) = (a.clone(), b.clone());
+    a_hi.advance_to(p, None)?;
+    b_hi.advance_to(p, reborrow(&mut drv_b))?;
+    let same = |x: &Side<'_>, y: &Side<'_>| !x.ended && !y.ended && x.sim.state_hash() == y.sim.state_hash();
+    if !check_a(&a_hi) || !check_b(&b_hi) || same(&a_hi, &b_hi) {
+        return Ok(None);
+    }
+    // Invariant: the states agree at lo (the sides held) and differ at hi.
+    let (mut lo_a, mut lo_b, mut hi) = (a, b, p);
+    while hi - lo_a.events > 1 {
+        let mid = lo_a.events + (hi - lo_a.events) / 2;
+        let (mut ma, mut mb) = (lo_a.clone(), lo_b.clone());
+        ma.advance_to(mid, None)?;
+        mb.advance_to(mid, reborrow(&mut drv_b))?;
+        if same(&ma, &mb) {
+            (lo_a, lo_b) = (ma, mb);
+        } else {
+            hi = mid;
+        }
+    }
+    let last = lo_a.events;
+    lo_a.step(None)?;
+    lo_b.step(reborrow(&mut drv_b))?;
+    let found = compare(lo_a.view(), lo_b.view());
+    Ok(found.map(|f| {
+        let mut d = divergence(hi, last, f);
+        d.exact = true;
+        d
+    }))
+}
+
+/// Narrows a divergence seen at `p` between runs of different precisions, whose
+/// states never agree bit for bit: both replay from their initial states and the
+/// first event whose kind, disks or time differ is reported.
+fn lockstep(mut a: Side<'_>, mut b: Side<'_>, p: u64) -> Result<Option<Divergence>, TraceError> {
+    while a.events < p {
+        let last = a.events;
+        a.step(None)?;
+        b.step(None)?;
+        let (va, vb) = (a.view(), b.view());
+        let events_differ = a.ended != b.ended
+            || a.last != b.last
+            || a.time.to_bits() != b.time.to_bits();
+        if events_differ {
+            let va = View { sim: None, ..va };
+            let vb = View { sim: None, ..vb };
+            return Ok(compare(va, vb).map(|f| divergence(last + 1, last, f)));
+        }
+        if a.ended {
+            break;
+        }
+    }
+    Ok(None)
+}
+
+/// Replays `trace` with this build and compares everything it recorded.
+pub fn verify(trace: &Trace<'_>) -> Result<Report, TraceError> {
+    run_verify(trace, None)
+}
+
+/// As [`verify`], with `driver` acting on the replay after every event (the host's
+/// changed code, or a planted perturbation). A divergence is narrowed by bisection
+/// against a replay without the driver, so it is found at its exact event even
+/// when only hashes were recorded.
+pub fn verify_with(trace: &Trace<'_>, driver: &mut dyn Driver) -> Result<Report, TraceError> {
+    run_verify(trace, Some(driver))
+}
+
+fn new_report() -> Report {
+    Report {
+        events: 0,
+        event_records: 0,
+        hashes: 0,
+        state_hashes: 0,
+        divergence: None,
+        notes: Vec::new(),
+    }
+}
+
+fn run_verify(trace: &Trace<'_>, mut driver: Drv<'_>) -> Result<Report, TraceError> {
+    let ctl = controls(trace)?;
+    let initial = trace.initial_checkpoint();
+    let mut side = Side::start(initial, 0, 0, Chain::START, &ctl)?;
+    let mut report = new_report();
+    let mut anchor = Anchor { at: 0, bytes: initial, offset: 0, chain: Chain::START };
+    let mut agree = 0u64;
+    let detail = trace.header().detail;
+    for r in items(trace, detail) {
+        let (at, item) = r?;
+        let mut seen: Option<Divergence> = None;
+        while side.events < at && seen.is_none() {
+            if !side.step(reborrow(&mut driver))? {
+                let mut d = divergence(side.events + 1, agree, compare_found(&side, &item));
+                d.field = Field::Ended;
+                seen = Some(d);
+            } else if detail != Detail::Hashes
+                && matches!(side.last, Some(Event::Collision { .. }))
+                && !(side.events == at && matches!(item, Item::Event { .. }))
+            {
+                // A collision where the trace recorded none.
+                let found = Found {
+                    field: Field::Kind,
+                    disk: None,
+                    component: None,
+                    expected: Seen::UNKNOWN,
+                    actual: Seen::of(side.last.as_ref(), side.time),
+                    difference: f64::NAN,
+                    ulps: 0,
+                };
+                seen = Some(divergence(side.events, agree, found));
+            } else if detail == Detail::Collisions && side.events < at {
+                agree = side.events;
+            }
+        }
+        if seen.is_none() {
+            if let Item::End { .. } = item {
+                side.apply_pending()?;
+            }
+            if reproduces(&side, &item, true) {
+                agree = at;
+                report.events = at;
+                match item {
+                    Item::Event { .. } => report.event_records += 1,
+                    Item::Hash(_) => report.hashes += 1,
+                    Item::State { bytes, offset, chain, .. } => {
+                        report.state_hashes += 1;
+                        anchor = Anchor { at, bytes, offset, chain };
+                    }
+                    Item::End { .. } => report.state_hashes += 1,
+                }
+                continue;
+            }
+            seen = Some(divergence(at, agree, compare_found(&side, &item)));
+        }
+        let mut d = seen.unwrap_or_else(|| hash_divergence(at, agree, Field::TraceHash));
+        report.events = agree;
+        // With a driver, the recorded run can be told from the checked one: a
+        // replay without the driver must reproduce the record at the divergence.
+        if driver.is_some() {
+            let p = d.event;
+            let start = || Side::start(anchor.bytes, anchor.offset, anchor.at, anchor.chain, &ctl);
+            let rec = item.clone();
+            let check_ref = move |s: &Side<'_>| s.events < at || reproduces(s, &rec, true);
+            if let Some(exact) = bisect(start()?, start()?, p, reborrow(&mut driver), &check_ref, &|_| true)? {
+                d = exact;
+            } else {
+                report.notes.push(format!(
+                    "this build without the driver does not reproduce the recording by event {p}: \
+                     the build itself differs from the one that recorded"
+                ));
+            }
+        }
+        report.divergence = Some(d);
+        return Ok(report);
+    }
+    Ok(report)
+}
+
+/// The difference between a replay and a recorded item.
+fn compare_found(side: &Side<'_>, item: &Item<'_>) -> Found {
+    let replay = side.view();
+    let mut replay_no_event = replay;
+    replay_no_event.known = false;
+    let hash_only = |field| Found {
+        field,
+        disk: None,
+        component: None,
+        expected: Seen::UNKNOWN,
+        actual: Seen::of(replay.event.as_ref(), replay.time),
+        difference: f64::NAN,
+        ulps: 0,
+    };
+    match *item {
+        Item::Event { event, time } => {
+            let rec = View { sim: None, event: Some(event), time, known: true, ended: false };
+            compare(rec, View { sim: None, ..replay }).unwrap_or_else(|| hash_only(Field::StateHash))
+        }
+        Item::Hash(_) => hash_only(Field::TraceHash),
+        Item::State { bytes, .. } => match Simulation::restore(bytes) {
+            Ok(sim) => {
+                let rec = View { sim: Some(&sim), event: None, time: f64::NAN, known: false, ended: false };
+                let mut f = compare(rec, replay_no_event).unwrap_or_else(|| hash_only(Field::TraceHash));
+                f.actual.kind = EventKind::of(replay.event.as_ref());
+                f
+            }
+            Err(_) => hash_only(Field::StateHash),
+        },
+        Item::End { collisions, time, .. } => {
+            if side.ended {
+                hash_only(Field::Ended)
+            } else if side.sim.collisions() != collisions {
+                let mut f = hash_only(Field::Collisions);
+                f.expected.value = collisions as f64;
+                f.actual.value = side.sim.collisions() as f64;
+                f.difference = f.actual.value - f.expected.value;
+                f
+            } else if side.sim.time().to_bits() != time.to_bits() {
+                let mut f = hash_only(Field::Time);
+                f.expected.value = time;
+                f.actual.value = side.sim.time();
+                f.difference = f.actual.value - time;
+                f.ulps = ulps(time, f.actual.value);
+                f
+            } else {
+                hash_only(Field::StateHash)
+            }
+        }
+    }
+}
+
+/// The difference between two recorded items at one position.
+fn item_found(a: &Item<'_>, b: &Item<'_>) -> Found {
+    let none = |field| Found {
+        field,
+        disk: None,
+        component: None,
+        expected: Seen::UNKNOWN,
+        actual: Seen::UNKNOWN,
+        difference: f64::NAN,
+        ulps: 0,
+    };
+    let ev = |e: Option<Event>, t: f64| View { sim: None, event: e, time: t, known: true, ended: false };
+    match (a, b) {
+        (Item::Event { event: e, time: t }, Item::Event { event: f, time: u }) => {
+            compare(ev(Some(*e), *t), ev(Some(*f), *u)).unwrap_or_else(|| none(Field::StateHash))
+        }
+        (Item::State { bytes: x, .. }, Item::State { bytes: y, .. }) => {
+            match (Simulation::restore(x), Simulation::restore(y)) {
+                (Ok(x), Ok(y)) => {
+                    let v = |s| View { sim: Some(s), event: None, time: f64::NAN, known: false, ended: false };
+                    compare(v(&x), v(&y)).unwrap_or_else(|| none(Field::TraceHash))
+                }
+                _ => none(Field::StateHash),
+            }
+        }
+        (Item::End { collisions: c, time: t, .. }, Item::End { collisions: d, time: u, .. }) => {
+            let mut f = none(Field::StateHash);
+            if c != d {
+                f.field = Field::Collisions;
+                (f.expected.value, f.actual.value) = (*c as f64, *d as f64);
+                f.difference = f.actual.value - f.expected.value;
+            } else if t.to_bits() != u.to_bits() {
+                f.field = Field::Time;
+                (f.expected.value, f.actual.value) = (*t, *u);
+                f.difference = u - t;
+                f.ulps = ulps(*t, *u);
+            }
+            f
+        }
+        (Item::Event { event, time }, _) => Found {
+            expected: Seen::of(Some(event), *time),
+            ..none(Field::Kind)
+        },
+        (_, Item::Event { event, time }) => Found {
+            actual: Seen::of(Some(event), *time),
+            ..none(Field::Kind)
+        },
+        (Item::End { .. }, _) | (_, Item::End { .. }) => none(Field::Ended),
+        _ => none(Field::TraceHash),
+    }
+}
+
+fn items_agree(a: &Item<'_>, b: &Item<'_>, states: bool) -> bool {
+    match (a, b) {
+        (Item::Event { event: e, time: t }, Item::Event { event: f, time: u }) => e == f && t.to_bits() == u.to_bits(),
+        (Item::Hash(x), Item::Hash(y)) => x == y,
+        (Item::State { state_hash: x, chain: c, .. }, Item::State { state_hash: y, chain: d, .. }) => {
+            c == d && (!states || x == y)
+        }
+        (
+            Item::End { collisions: c, time: t, state_hash: x },
+            Item::End { collisions: d, time: u, state_hash: y },
+        ) => c == d && t.to_bits() == u.to_bits() && (!states || x == y),
+        _ => false,
+    }
+}
+
+/// Compares two traces: everything both recorded at the same points, then, at a
+/// difference, narrows it down by regenerating both runs (each with its own law
+/// changes) with this build.
+pub fn diff(a: &Trace<'_>, b: &Trace<'_>) -> Result<Report, TraceError> {
+    let mut report = new_report();
+    let (ha, hb) = (a.header(), b.header());
+    let states = ha.precision == hb.precision;
+    if !states {
+        report.notes.push(format!(
+            "the traces differ in precision ({} and {} significand bits): their states are never \
+             equal bit for bit, so the runs are compared through their events and trace hashes",
+            ha.precision.significand_bits(),
+            hb.precision.significand_bits()
+        ));
+    }
+    if ha.library != hb.library {
+        report.notes.push(format!("recorded by libgranular {} and {}", ha.library, hb.library));
+    }
+    let (ca, cb) = (controls(a)?, controls(b)?);
+    // The initial states.
+    if states && ha.initial_hash != hb.initial_hash {
+        let (sa, sb) = (a.initial()?, b.initial()?);
+        let v = |s| View { sim: Some(s), event: None, time: f64::NAN, known: false, ended: false };
+        let f = compare(v(&sa), v(&sb)).unwrap_or_else(|| Found {
+            field: Field::StateHash,
+            disk: None,
+            component: None,
+            expected: Seen::UNKNOWN,
+            actual: Seen::UNKNOWN,
+            difference: f64::NAN,
+            ulps: 0,
+        });
+        let mut d = divergence(0, 0, f);
+        d.exact = true;
+        report.divergence = Some(d);
+        return Ok(report);
+    }
+    let detail = if level(ha.detail) <= level(hb.detail) { ha.detail } else { hb.detail };
+    let mut ia = items(a, detail).peekable();
+    let mut ib = items(b, detail).peekable();
+    let mut anchors = (
+        Anchor { at: 0, bytes: a.initial_checkpoint(), offset: 0, chain: Chain::START },
+        Anchor { at: 0, bytes: b.initial_checkpoint(), offset: 0, chain: Chain::START },
+    );
+    let mut agree = 0u64;
+    loop {
+        let na = ia.peek().cloned().transpose()?;
+        let nb = ib.peek().cloned().transpose()?;
+        let key = |x: &Option<(u64, Item<'_>)>| x.as_ref().map(|(at, i)| (*at, i.rank()));
+        let (ka, kb) = (key(&na), key(&nb));
+        let (p, ia_item, ib_item) = match (na, nb) {
+            (None, None) => break,
+            (Some((at, x)), Some((_, y))) if ka == kb => {
+                ia.next();
+                ib.next();
+                if items_agree(&x, &y, states) {
+                    agree = at;
+                    report.events = at;
+                    match (&x, &y) {
+                        (Item::Event { .. }, _) => report.event_records += 1,
+                        (Item::Hash(_), _) => report.hashes += 1,
+                        (Item::State { bytes, offset, chain, .. }, Item::State { bytes: yb, offset: yo, .. }) => {
+                            report.state_hashes += states as u64;
+                            if states {
+                                anchors = (
+                                    Anchor { at, bytes, offset: *offset, chain: *chain },
+                                    Anchor { at, bytes: yb, offset: *yo, chain: *chain },
+                                );
+                            }
+                        }
+                        _ => report.state_hashes += states as u64,
+                    }
+                    continue;
+                }
+                (at, Some(x), Some(y))
+            }
+            (x, y) => {
+                // The item first in order has no counterpart in the other trace.
+                let a_first = match (ka, kb) {
+                    (Some(p), Some(q)) => p < q,
+                    (Some(_), None) => true,
+                    _ => false,
+                };
+                let (at, lone) = if a_first { x.unwrap() } else { y.unwrap() };
+                if a_first {
+                    ia.next();
+                } else {
+                    ib.next();
+                }
+                match lone {
+                    // Hashes and checkpoints at different intervals are not compared.
+                    Item::Hash(_) | Item::State { .. } => continue,
+                    _ => {}
+                }
+                if a_first {
+                    (at, Some(lone), None)
+                } else {
+                    (at, None, Some(lone))
+                }
+            }
+        };
+        let found = match (&ia_item, &ib_item) {
+            (Some(x), Some(y)) => item_found(x, y),
+            (Some(x), None) => item_found(x, &Item::Hash(0)),
+            (None, Some(y)) => item_found(&Item::Hash(0), y),
+            (None, None) => unreachable_found(),
+        };
+        let mut d = divergence(p, agree, found);
+        if matches!(d.field, Field::Ended) || matches!((&ia_item, &ib_item), (Some(Item::End { .. }), None) | (None, Some(Item::End { .. }))) {
+            // One run ended: its last event is the last agreeing one.
+            d.field = Field::Ended;
+        }
+        report.events = agree;
+        let check_a = |s: &Side<'_>| ia_item.as_ref().is_none_or(|i| reproduces(s, i, true));
+        let check_b = |s: &Side<'_>| ib_item.as_ref().is_none_or(|i| reproduces(s, i, true));
+        let exact = if states {
+            let (xa, xb) = anchors;
+            let sa = Side::start(xa.bytes, xa.offset, xa.at, xa.chain, &ca)?;
+            let sb = Side::start(xb.bytes, xb.offset, xb.at, xb.chain, &cb)?;
+            bisect(sa, sb, p, None, &check_a, &check_b)?
+        } else {
+            lockstep(
+                Side::start(a.initial_checkpoint(), 0, 0, Chain::START, &ca)?,
+                Side::start(b.initial_checkpoint(), 0, 0, Chain::START, &cb)?,
+                p,
+            )?
+        };
+        match exact {
+            Some(x) => d = x,
+            None if !d.exact => report.notes.push(format!(
+                "the divergence lies after event {agree} and by event {p}; this build cannot \
+                 regenerate both runs there to find the event"
+            )),
+            None => {}
+        }
+        report.divergence = Some(d);
+        return Ok(report);
+    }
+    Ok(report)
+}
+
+fn unreachable_found() -> Found {
+    Found {
+        field: Field::StateHash,
+        disk: None,
+        component: None,
+        expected: Seen::UNKNOWN,
+        actual: Seen::UNKNOWN,
+        difference: f64::NAN,
+        ulps: 0,
+    }
+}
