@@ -39,8 +39,10 @@ pub(crate) const K_LAW: u64 = 5;
 pub(crate) const K_NUDGE: u64 = 6;
 pub(crate) const K_END: u64 = 7;
 
-/// A checksum of bytes (the words of `StateHasher`, length first).
-pub(crate) fn checksum(bytes: &[u8]) -> u64 {
+/// The checksum the header and every block carry: the length, then the bytes as
+/// little-endian 64-bit words (the last one zero-padded), through the state hash's
+/// word mix. Public for tools that rewrite traces.
+pub fn checksum(bytes: &[u8]) -> u64 {
     let mut h = StateHasher::new();
     h.u64(bytes.len() as u64);
     let mut chunks = bytes.chunks_exact(8);
