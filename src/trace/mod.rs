@@ -33,6 +33,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod foreign;
 pub mod format;
 mod recorder;
 mod replay;
