@@ -5,7 +5,7 @@
 //! bisection when only every 1000th trace hash was recorded.
 
 use granular::trace::{self, Detail, Field, Options, Recorder, Trace};
-use granular::{Precision, Restitution, Scene, Simulation};
+use granular::{Event, Precision, Restitution, Scene, Simulation};
 
 const EVENTS: u64 = 30_000;
 
@@ -136,17 +136,41 @@ fn a_different_restitution_after_event_k_is_found_at_k_plus_one() {
     }
 }
 
+/// The brute comparison across precisions: the collisions of both runs (pairs
+/// unordered, time bits) side by side, whose cell crossings need not match. Returns
+/// the first differing collision's number and its event number in the first run.
+fn brute_collisions(a: &Scene, b: &Scene) -> Option<(u64, u64)> {
+    let (mut x, mut y) = (Simulation::new(a).unwrap(), Simulation::new(b).unwrap());
+    let next = |s: &mut Simulation, events: &mut u64| loop {
+        let e = s.step().event.unwrap();
+        *events += 1;
+        if let Event::Collision { a, b } = e {
+            return ((a.min(b), a.max(b)), s.time().to_bits());
+        }
+    };
+    let (mut ex, mut ey) = (0, 0);
+    for c in 1.. {
+        if next(&mut x, &mut ex) != next(&mut y, &mut ey) {
+            return Some((c, ex));
+        }
+        if ex >= EVENTS {
+            return None;
+        }
+    }
+    None
+}
+
 #[test]
-fn a_different_precision_is_found_at_the_first_differing_event() {
+fn a_different_precision_is_found_at_the_first_differing_collision() {
     let (f64s, dd) = (scene(Precision::F64), scene(Precision::DoubleDouble));
-    let expected = brute(&f64s, &dd, true, |_, _| {}).expect("f64 and double-double part");
+    let (collision, event) = brute_collisions(&f64s, &dd).expect("f64 and double-double part");
     for detail in [Detail::Hashes, Detail::Collisions] {
         let (a, b) = (record(&f64s, options(detail), |_, _| {}), record(&dd, options(detail), |_, _| {}));
         let (ta, tb) = (Trace::parse(&a).unwrap(), Trace::parse(&b).unwrap());
         let r = trace::diff(&ta, &tb).unwrap();
         let d = r.divergence.expect("precisions part");
-        assert_eq!((d.event, d.exact, d.last_agreeing), (expected, true, expected - 1), "{detail:?}: {d}");
-        assert!(matches!(d.field, Field::Time | Field::Disks | Field::Kind), "{d}");
+        assert_eq!((d.event, d.collision, d.exact), (event, Some(collision), true), "{detail:?}: {d}");
+        assert!(matches!(d.field, Field::Time | Field::Disks), "{d}");
         assert!(r.notes.iter().any(|n| n.contains("precision")), "{:?}", r.notes);
     }
 }

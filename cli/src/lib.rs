@@ -17,3 +17,4 @@ pub mod sampling;
 pub mod scene_file;
 pub mod study;
 pub mod table;
+pub mod trace_cmd;

@@ -4,7 +4,7 @@
 //! output folder.
 
 use granular_cli::{
-    folder, memory, output, plan, plot, progress::Progress, scene_file, study, table,
+    folder, memory, output, plan, plot, progress::Progress, scene_file, study, table, trace_cmd,
 };
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -12,6 +12,7 @@ use std::time::Instant;
 
 const USAGE: &str = "\
 usage: granular [SCENE.toml | SCENE.json] [--quiet] [--output DIR] [--force]
+       granular trace record|verify|diff|compare-log|export-initial …  (granular trace --help)
 
 Runs the scene file, or with no file the paper's study (scenes/paper.toml, built in:
 N = 90000, rho* = 0.25, r_M = 0.9 for 4 million collisions, and Fig. 1's curves).
@@ -136,6 +137,18 @@ fn say(text: &str) {
 }
 
 fn main() -> ExitCode {
+    // `granular trace …`: golden trajectories (0 agree, 1 divergence, 2 bad input).
+    let args: Vec<std::ffi::OsString> = std::env::args_os().skip(1).collect();
+    if args.first().and_then(|a| a.to_str()) == Some("trace") {
+        return match trace_cmd::run(&args[1..], &mut std::io::stdout().lock()) {
+            Ok(trace_cmd::Ended::Agree) => ExitCode::SUCCESS,
+            Ok(trace_cmd::Ended::Diverged) => ExitCode::from(1),
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(2)
+            }
+        };
+    }
     match run() {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -39,6 +39,8 @@ mod recorder;
 mod replay;
 
 pub use format::{Header, Record, FORMAT_VERSION};
+#[cfg(feature = "std")]
+pub use recorder::IoSink;
 pub use recorder::{Recorder, Sink};
 pub use replay::{diff, verify, verify_with, Driver};
 
@@ -246,6 +248,11 @@ impl<'a> Trace<'a> {
         self.collisions
     }
 
+    /// The bytes after the header (the records, in their blocks).
+    pub fn record_bytes(&self) -> usize {
+        self.bytes.len() - self.blocks
+    }
+
     /// The file's size in bytes.
     pub fn len(&self) -> usize {
         self.bytes.len()
@@ -432,8 +439,12 @@ pub struct Divergence {
     /// after `last_agreeing` and at or before this event).
     pub event: u64,
     /// Whether `event` is known to be the first: everything compared agreed after
-    /// event `event − 1`, and differs after `event`.
+    /// event `event − 1` and differs after `event` (between runs of different
+    /// precisions: `event` holds the first differing collision, all before agreed).
     pub exact: bool,
+    /// The number (from 1) of the first run's collision at `event`, where runs of
+    /// different precisions are compared collision by collision.
+    pub collision: Option<u64>,
     /// The last event after which everything compared agreed (0: the initial states).
     pub last_agreeing: u64,
     /// What differs.
@@ -455,7 +466,11 @@ pub struct Divergence {
 impl fmt::Display for Divergence {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let at = if self.exact { "at" } else { "by" };
-        write!(f, "first divergence {at} event {}: {}", self.event, self.field.name())?;
+        write!(f, "first divergence {at} event {}", self.event)?;
+        if let Some(c) = self.collision {
+            write!(f, " (collision {c})")?;
+        }
+        write!(f, ": {}", self.field.name())?;
         if let Some(d) = self.disk {
             write!(f, " of disk {d}")?;
             if let Some(c) = self.component {

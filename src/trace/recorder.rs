@@ -13,14 +13,17 @@ pub trait Sink {
     fn write_bytes(&mut self, bytes: &[u8]) -> Result<(), String>;
 }
 
+/// A `std::io::Write` as a sink (a file, a `BufWriter`).
 #[cfg(feature = "std")]
-impl<W: std::io::Write> Sink for W {
+pub struct IoSink<W: std::io::Write>(pub W);
+
+#[cfg(feature = "std")]
+impl<W: std::io::Write> Sink for IoSink<W> {
     fn write_bytes(&mut self, bytes: &[u8]) -> Result<(), String> {
-        self.write_all(bytes).map_err(|e| e.to_string())
+        self.0.write_all(bytes).map_err(|e| e.to_string())
     }
 }
 
-#[cfg(not(feature = "std"))]
 impl Sink for Vec<u8> {
     fn write_bytes(&mut self, bytes: &[u8]) -> Result<(), String> {
         self.extend_from_slice(bytes);

@@ -1,0 +1,317 @@
+//! `granular trace …`: record a golden trajectory, verify it with this build, diff
+//! two traces, compare another code's collision log, export the initial state.
+//! Exit status 0 when the runs agree, 1 on a divergence (the report on stdout, JSON
+//! with `--json`), 2 on bad input.
+
+use crate::output::atomic::AtomicFile;
+use crate::{plan, scene_file};
+use granular::trace::foreign::{self, Disagreement, LogReport, Verdict};
+use granular::trace::{self, Detail, Divergence, Options, Recorder, Report, Seen, Sink, Trace};
+use granular::{Outcome, Precision, Simulation};
+use serde_json::{json, Value};
+use std::ffi::OsString;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+pub const USAGE: &str = "\
+usage: granular trace record SCENE -o FILE [--collisions N] [--every-collision | --every-event]
+                                    [--hash-every K] [--checkpoint-every M] [--precision P]
+       granular trace verify FILE [--json]
+       granular trace diff A B [--json]
+       granular trace compare-log FILE LOG [--json]
+       granular trace export-initial SCENE|FILE -o OUT
+
+record          runs the scene file (its [run] collisions, or N) and writes a trace: the
+                initial state, the trace hash every K events (default 1000), a checkpoint
+                every M events (default 1000000), every collision or every event if asked,
+                and the final state hash. P is f32, f64 (default) or double-double.
+verify          replays FILE with this build and compares everything recorded
+diff            compares two traces and finds their first divergence
+compare-log     compares LOG, another code's collisions (lines `t i j`, 0-based) from the
+                initial state of FILE (a trace or a scene file), with this build's run
+export-initial  writes the initial state as text: `N Lx Ly`, then `x y vx vy sigma m` lines
+
+Exit status: 0 the runs agree (or part by chaos only, for compare-log), 1 a divergence
+(reported on stdout), 2 bad input.";
+
+/// What a command ended with: agreement, divergence, or an error message.
+pub enum Ended {
+    Agree,
+    Diverged,
+}
+
+struct FileSink(AtomicFile);
+
+impl Sink for FileSink {
+    fn write_bytes(&mut self, bytes: &[u8]) -> Result<(), String> {
+        self.0.write_all(bytes).map_err(|e| e.to_string())
+    }
+}
+
+/// Runs `granular trace ARGS…`; writes its report to `out`.
+pub fn run(args: &[OsString], out: &mut dyn Write) -> Result<Ended, String> {
+    let args: Vec<String> = args
+        .iter()
+        .map(|a| a.to_str().map(str::to_string).ok_or_else(|| format!("argument {a:?} is not UTF-8")))
+        .collect::<Result<_, _>>()?;
+    let (cmd, rest) = args.split_first().ok_or_else(|| format!("give a trace command\n\n{USAGE}"))?;
+    let mut json = false;
+    let mut free = Vec::new();
+    let mut opts: Vec<(String, String)> = Vec::new();
+    let mut flags = Vec::new();
+    let mut it = rest.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--json" => json = true,
+            "--every-collision" | "--every-event" => flags.push(a.clone()),
+            "-o" | "--output" | "--collisions" | "--hash-every" | "--checkpoint-every" | "--precision" => {
+                let v = it.next().ok_or_else(|| format!("{a} needs a value\n\n{USAGE}"))?;
+                opts.push((a.clone(), v.clone()));
+            }
+            "--help" | "-h" => {
+                say(out, USAGE)?;
+                return Ok(Ended::Agree);
+            }
+            s if s.starts_with('-') => return Err(format!("unknown option {s}\n\n{USAGE}")),
+            _ => free.push(PathBuf::from(a)),
+        }
+    }
+    let opt = |name: &str| opts.iter().rev().find(|(k, _)| k == name || (name == "-o" && k == "--output")).map(|(_, v)| v.as_str());
+    let count = |name: &str| -> Result<Option<u64>, String> {
+        opt(name)
+            .map(|v| v.parse::<u64>().map_err(|_| format!("{name} {v:?}: must be a whole number >= 0")))
+            .transpose()
+    };
+    let files = |k: usize| -> Result<&[PathBuf], String> {
+        if free.len() == k {
+            Ok(&free)
+        } else {
+            Err(format!("`trace {cmd}` takes {k} file(s), {} given\n\n{USAGE}", free.len()))
+        }
+    };
+    match cmd.as_str() {
+        "record" => {
+            let scene = files(1)?;
+            let dest = opt("-o").ok_or_else(|| format!("trace record needs -o FILE\n\n{USAGE}"))?;
+            if flags.len() > 1 {
+                return Err("give one of --every-collision and --every-event".into());
+            }
+            let detail = match flags.first().map(String::as_str) {
+                Some("--every-collision") => Detail::Collisions,
+                Some(_) => Detail::Events,
+                None => Detail::Hashes,
+            };
+            let precision = match opt("--precision") {
+                None | Some("f64") => Precision::F64,
+                Some("f32") => Precision::F32,
+                Some("double-double") | Some("dd") => Precision::DoubleDouble,
+                Some(p) => return Err(format!("--precision {p:?}: must be f32, f64 or double-double")),
+            };
+            let options = Options {
+                detail,
+                hash_every: count("--hash-every")?.unwrap_or(1000),
+                checkpoint_every: count("--checkpoint-every")?.unwrap_or(1_000_000),
+            };
+            record(&scene[0], Path::new(dest), count("--collisions")?, options, precision, out)
+        }
+        "verify" => {
+            let f = files(1)?;
+            let bytes = read(&f[0])?;
+            let t = parse(&f[0], &bytes)?;
+            let r = trace::verify(&t).map_err(|e| format!("{}: {e}", f[0].display()))?;
+            report(&f[0].display().to_string(), &r, json, out)
+        }
+        "diff" => {
+            let f = files(2)?;
+            let (ba, bb) = (read(&f[0])?, read(&f[1])?);
+            let (ta, tb) = (parse(&f[0], &ba)?, parse(&f[1], &bb)?);
+            let r = trace::diff(&ta, &tb).map_err(|e| format!("{} and {}: {e}", f[0].display(), f[1].display()))?;
+            report(&format!("{} and {}", f[0].display(), f[1].display()), &r, json, out)
+        }
+        "compare-log" => {
+            let f = files(2)?;
+            let sim = initial(&f[0], None)?;
+            let text = std::fs::read_to_string(&f[1]).map_err(|e| format!("{}: cannot read: {e}", f[1].display()))?;
+            let log = foreign::parse_log(&text, sim.n()).map_err(|e| format!("{}: {e}", f[1].display()))?;
+            let r = foreign::compare_log(&sim, &log);
+            if json {
+                say(out, &format!("{}\n", serde_json::to_string_pretty(&log_json(&r)).unwrap_or_default()))?;
+            } else {
+                say(out, &format!("{r}\n"))?;
+            }
+            Ok(match r.verdict {
+                Verdict::Disagreement { .. } => Ended::Diverged,
+                _ => Ended::Agree,
+            })
+        }
+        "export-initial" => {
+            let f = files(1)?;
+            let dest = opt("-o").ok_or_else(|| format!("trace export-initial needs -o OUT\n\n{USAGE}"))?;
+            let sim = initial(&f[0], None)?;
+            crate::output::atomic::write(Path::new(dest), foreign::export_initial(&sim).as_bytes())?;
+            say(out, &format!("wrote {dest}: the initial state of {} disks\n", sim.n()))?;
+            Ok(Ended::Agree)
+        }
+        other => Err(format!("unknown trace command {other:?}\n\n{USAGE}")),
+    }
+}
+
+fn say(out: &mut dyn Write, s: &str) -> Result<(), String> {
+    // A reader that has gone ends the output quietly, as for the main program.
+    let _ = out.write_all(s.as_bytes()).and_then(|()| out.flush());
+    Ok(())
+}
+
+fn read(path: &Path) -> Result<Vec<u8>, String> {
+    std::fs::read(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))
+}
+
+fn parse<'a>(path: &Path, bytes: &'a [u8]) -> Result<Trace<'a>, String> {
+    Trace::parse(bytes).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// The simulation a scene file builds, at `precision`.
+fn build(path: &Path, precision: Option<Precision>) -> Result<(Simulation, String, u64), String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+    let f = scene_file::parse(&text, &path.display().to_string())?;
+    let plan = plan::validate(f, Some(PathBuf::from("unused")))?;
+    let mut scene = plan.scene.clone();
+    if let Some(p) = precision {
+        scene = scene.precision(p);
+    }
+    let sim = Simulation::new(&scene).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok((sim, text, plan.collisions))
+}
+
+/// The initial state of a trace, or of a scene file.
+fn initial(path: &Path, precision: Option<Precision>) -> Result<Simulation, String> {
+    let bytes = read(path)?;
+    if bytes.starts_with(b"GRTRACE\0") {
+        let t = parse(path, &bytes)?;
+        t.initial().map_err(|e| format!("{}: {e}", path.display()))
+    } else {
+        Ok(build(path, precision)?.0)
+    }
+}
+
+fn record(
+    scene: &Path,
+    dest: &Path,
+    collisions: Option<u64>,
+    options: Options,
+    precision: Precision,
+    out: &mut dyn Write,
+) -> Result<Ended, String> {
+    let (sim, text, planned) = build(scene, Some(precision))?;
+    let n = collisions.unwrap_or(planned);
+    let file = AtomicFile::create(dest)?;
+    let name = dest.display().to_string();
+    let mut rec = Recorder::new(sim, options, &text, FileSink(file)).map_err(|e| format!("{name}: {e}"))?;
+    let outcome = rec.advance_collisions(n).map_err(|e| format!("{name}: {e}"))?;
+    let events = rec.events();
+    let (sim, FileSink(file)) = rec.finish().map_err(|e| format!("{name}: {e}"))?;
+    file.commit()?;
+    let bytes = read(dest)?;
+    let t = parse(dest, &bytes)?;
+    let collisions = sim.collisions() - t.initial().map_err(|e| format!("{name}: {e}"))?.collisions();
+    let mut msg = format!(
+        "wrote {name}: {events} events, {collisions} collisions to t = {:e}, {} bytes ({} of header \
+         and initial state)",
+        sim.time(),
+        bytes.len(),
+        bytes.len() - t.record_bytes()
+    );
+    if collisions > 0 {
+        msg += &format!("; records {:.2} bytes per collision", t.record_bytes() as f64 / collisions as f64);
+    }
+    if outcome != Outcome::Reached {
+        msg += &format!("; the run stopped early: {outcome:?}");
+    }
+    say(out, &(msg + "\n"))?;
+    Ok(Ended::Agree)
+}
+
+fn report(what: &str, r: &Report, json: bool, out: &mut dyn Write) -> Result<Ended, String> {
+    if json {
+        say(out, &format!("{}\n", serde_json::to_string_pretty(&report_json(r)).unwrap_or_default()))?;
+    } else {
+        let mut s = format!(
+            "{what}: {} events compared ({} event records, {} trace hashes, {} state hashes)\n",
+            r.events, r.event_records, r.hashes, r.state_hashes
+        );
+        for n in &r.notes {
+            s += &format!("note: {n}\n");
+        }
+        match &r.divergence {
+            None => s += "the runs agree\n",
+            Some(d) => s += &format!("{d}\n"),
+        }
+        say(out, &s)?;
+    }
+    Ok(if r.divergence.is_some() { Ended::Diverged } else { Ended::Agree })
+}
+
+fn seen_json(s: &Seen) -> Value {
+    json!({
+        "kind": s.kind.name(),
+        "disks": s.disks.iter().flatten().collect::<Vec<_>>(),
+        "time": s.time,
+        "value": s.value,
+    })
+}
+
+fn divergence_json(d: &Divergence) -> Value {
+    json!({
+        "event": d.event,
+        "exact": d.exact,
+        "last_agreeing": d.last_agreeing,
+        "field": d.field.name(),
+        "disk": d.disk,
+        "component": d.component,
+        "expected": seen_json(&d.expected),
+        "actual": seen_json(&d.actual),
+        "difference": d.difference,
+        "ulps": d.ulps,
+    })
+}
+
+fn report_json(r: &Report) -> Value {
+    json!({
+        "agree": r.divergence.is_none(),
+        "events": r.events,
+        "event_records": r.event_records,
+        "trace_hashes": r.hashes,
+        "state_hashes": r.state_hashes,
+        "notes": r.notes,
+        "divergence": r.divergence.as_ref().map(divergence_json),
+    })
+}
+
+fn log_json(r: &LogReport) -> Value {
+    let verdict = match &r.verdict {
+        Verdict::Agree => json!({"verdict": "agree"}),
+        Verdict::Chaos => json!({"verdict": "chaos"}),
+        Verdict::Disagreement { event, why } => match why {
+            Disagreement::TimeJump { relative, before } => json!({
+                "verdict": "disagreement", "event": event, "reason": "time jump",
+                "relative": relative, "before": before,
+            }),
+            Disagreement::NotInContact { pair, expected, time_to_contact, allowed } => json!({
+                "verdict": "disagreement", "event": event, "reason": "not in contact",
+                "pair": [pair.0, pair.1],
+                "expected": if expected.0 == usize::MAX { Value::Null } else { json!([expected.0, expected.1]) },
+                "time_to_contact": time_to_contact, "allowed": allowed,
+            }),
+        },
+    };
+    json!({
+        "n": r.n,
+        "logged": r.logged,
+        "agreeing": r.agreeing,
+        "per_particle": r.per_particle,
+        "growth": r.growth.iter().map(|(k, m)| json!([k, m])).collect::<Vec<_>>(),
+        "rate": r.rate,
+        "largest_step": r.largest_step,
+        "result": verdict,
+    })
+}
