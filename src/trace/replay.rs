@@ -4,6 +4,7 @@
 use super::format::Record;
 use super::{ulps, Chain, Detail, Divergence, EventKind, Field, Report, Seen, Trace, TraceError};
 use crate::{Event, Restitution, Simulation};
+use alloc::boxed::Box;
 use alloc::format;
 use alloc::vec::Vec;
 
@@ -778,7 +779,7 @@ pub fn diff(a: &Trace<'_>, b: &Trace<'_>) -> Result<Report, TraceError> {
     if !states {
         report.notes.push(format!(
             "the traces differ in precision ({} and {} significand bits): their states are never \
-             equal bit for bit, so the runs are compared through their events and trace hashes",
+             equal bit for bit, so the runs are compared collision by collision (pairs and time bits)",
             ha.precision.significand_bits(),
             hb.precision.significand_bits()
         ));
