@@ -187,9 +187,9 @@ fn reference(sim: &Simulation, k: usize) -> Vec<(usize, usize, f64)> {
 
 fn relative(t: f64, r: f64) -> f64 {
     if r == 0.0 {
-        (t - r).abs()
+        libm::fabs(t - r)
     } else {
-        ((t - r) / r).abs()
+        libm::fabs((t - r) / r)
     }
 }
 
@@ -198,7 +198,7 @@ fn relative(t: f64, r: f64) -> f64 {
 fn time_to_contact(sim: &Simulation, i: usize, j: usize, t: f64) -> f64 {
     let (p, v, d) = (sim.positions(), sim.velocities(), sim.diameters());
     let [lx, ly] = sim.box_size();
-    let mi = |x: f64, l: f64| x - l * (x / l).round();
+    let mi = |x: f64, l: f64| x - l * libm::round(x / l);
     let (rx, ry) = (mi(p[i][0] - p[j][0], lx), mi(p[i][1] - p[j][1], ly));
     let (gx, gy) = (v[i][0] - v[j][0], v[i][1] - v[j][1]);
     let c = 0.5 * (d[i] + d[j]);
@@ -210,10 +210,10 @@ fn time_to_contact(sim: &Simulation, i: usize, j: usize, t: f64) -> f64 {
         return f64::NAN;
     }
     let now = sim.time();
-    let root = disc.sqrt();
+    let root = libm::sqrt(disc);
     let near = |tau: f64| now + tau - t;
     let (x, y) = (near((-b - root) / a), near((-b + root) / a));
-    if x.abs() <= y.abs() {
+    if libm::fabs(x) <= libm::fabs(y) {
         x
     } else {
         y
@@ -270,8 +270,8 @@ pub fn compare_log(initial: &Simulation, log: &[LogCollision]) -> LogReport {
                 let _ = s.advance_collisions(k as u64);
             }
             let tau = time_to_contact(&s, pair.0, pair.1, l.time);
-            let allowed = JUMP * m.max(FLOOR) * l.time.abs().max(tr.abs());
-            verdict = if tau.abs() <= allowed {
+            let allowed = JUMP * m.max(FLOOR) * libm::fabs(l.time).max(libm::fabs(tr));
+            verdict = if libm::fabs(tau) <= allowed {
                 Verdict::Chaos
             } else {
                 Verdict::Disagreement {
@@ -287,7 +287,7 @@ pub fn compare_log(initial: &Simulation, log: &[LogCollision]) -> LogReport {
     }
     let per = |k: usize| 2.0 * k as f64 / n as f64;
     let rate = match first_above {
-        Some((k0, m0)) if agreeing > k0 + 1 && m > m0 => (m / m0).ln() / (per(agreeing - 1) - per(k0)),
+        Some((k0, m0)) if agreeing > k0 + 1 && m > m0 => libm::log(m / m0) / (per(agreeing - 1) - per(k0)),
         _ => f64::NAN,
     };
     LogReport {
