@@ -264,6 +264,7 @@ fn divergence_json(d: &Divergence) -> Value {
     json!({
         "event": d.event,
         "exact": d.exact,
+        "collision": d.collision,
         "last_agreeing": d.last_agreeing,
         "field": d.field.name(),
         "disk": d.disk,
