@@ -104,6 +104,12 @@
 #define GR_STALLED 4
 
 /**
+ * Outcome: the runs compared by `gr_trace_verify_file` or `gr_trace_diff_files`
+ * diverge; the first divergence is in the call's `GrDivergence`.
+ */
+#define GR_DIVERGED 5
+
+/**
  * Every error status is at least `GR_ERROR_BASE`; nonzero statuses below it are
  * outcomes of a call that ran. After an error the call has changed nothing.
  */
@@ -160,6 +166,27 @@
  * handle whose call reported it is poisoned and should be destroyed.
  */
 #define GR_ERR_INTERNAL 108
+
+/**
+ * Error: a trace file is corrupt (bad magic bytes, checksum mismatch, an
+ * impossible record); the message names the file and the byte offset.
+ */
+#define GR_ERR_TRACE_CORRUPT 109
+
+/**
+ * Error: a trace file ends before its end record.
+ */
+#define GR_ERR_TRACE_TRUNCATED 110
+
+/**
+ * Error: a trace file was written in a format version this library cannot read.
+ */
+#define GR_ERR_TRACE_VERSION 111
+
+/**
+ * Error: a file cannot be created, read or written.
+ */
+#define GR_ERR_IO 112
 
 /**
  * Restitution model: elastic collisions (r = 1); the value argument is ignored.
@@ -220,6 +247,81 @@
  * Event kind: a disk's predicted collision was stale and was predicted afresh.
  */
 #define GR_EVENT_INVALIDATED 3
+
+/**
+ * Trace detail: the trace hash every K events, checkpoints and the end only.
+ */
+#define GR_TRACE_HASHES 0
+
+/**
+ * Trace detail: every collision (number, time bits, pair) too.
+ */
+#define GR_TRACE_COLLISIONS 1
+
+/**
+ * Trace detail: every event too.
+ */
+#define GR_TRACE_EVENTS 2
+
+/**
+ * Divergence field: none (the runs agree).
+ */
+#define GR_FIELD_NONE 0
+
+/**
+ * Divergence field: the kind of event.
+ */
+#define GR_FIELD_KIND 1
+
+/**
+ * Divergence field: the disks of the event.
+ */
+#define GR_FIELD_DISKS 2
+
+/**
+ * Divergence field: the time after the event.
+ */
+#define GR_FIELD_TIME 3
+
+/**
+ * Divergence field: a velocity component of one disk.
+ */
+#define GR_FIELD_VELOCITY 4
+
+/**
+ * Divergence field: a position component of one disk.
+ */
+#define GR_FIELD_POSITION 5
+
+/**
+ * Divergence field: the collision law.
+ */
+#define GR_FIELD_LAW 6
+
+/**
+ * Divergence field: the precision of the state.
+ */
+#define GR_FIELD_PRECISION 7
+
+/**
+ * Divergence field: the trace hash (the events in between were not recorded).
+ */
+#define GR_FIELD_TRACE_HASH 8
+
+/**
+ * Divergence field: the state hash, over fields not reported separately.
+ */
+#define GR_FIELD_STATE_HASH 9
+
+/**
+ * Divergence field: the collision count.
+ */
+#define GR_FIELD_COLLISIONS 10
+
+/**
+ * Divergence field: one run ended there.
+ */
+#define GR_FIELD_ENDED 11
 
 
 
@@ -305,6 +407,14 @@ typedef struct GrScene GrScene;
  * `gr_simulation_clone` or `gr_restore`; release it with `gr_simulation_destroy`.
  */
 typedef struct GrSimulation GrSimulation;
+
+/**
+ * A run being recorded into a trace file (opaque). Create it with
+ * `gr_trace_record_start`, move it with `gr_trace_record_step` and
+ * `gr_trace_record_advance_collisions`, end it with `gr_trace_record_finish`, and
+ * release it with `gr_trace_recorder_destroy`.
+ */
+typedef struct GrTraceRecorder GrTraceRecorder;
 
 /**
  * A summary of a cluster analysis.
@@ -399,6 +509,85 @@ typedef struct {
    */
   double ly;
 } GrSample;
+
+/**
+ * The first divergence of two runs, as `gr_trace_verify_file` and
+ * `gr_trace_diff_files` report it. Unknown numbers are NaN, unknown disks
+ * `GR_NO_DISK`, an unknown component -1, an unknown event kind `GR_EVENT_NONE`.
+ */
+typedef struct {
+  /**
+   * The number (from 1) of the first event after which the runs differ (0: the
+   * initial states differ).
+   */
+  uint64_t event;
+  /**
+   * 1 when `event` is known to be the first; 0 when only hashes show that the
+   * runs parted after `last_agreeing` and by `event`.
+   */
+  int32_t exact;
+  /**
+   * The last event after which everything compared agreed.
+   */
+  uint64_t last_agreeing;
+  /**
+   * Between runs of different precisions: the number (from 1) of the first
+   * differing collision; 0 otherwise.
+   */
+  uint64_t collision;
+  /**
+   * What differs: a `GR_FIELD_*` constant.
+   */
+  int32_t field;
+  /**
+   * The disk of a differing position or velocity, or `GR_NO_DISK`.
+   */
+  size_t disk;
+  /**
+   * Its component (0 = x, 1 = y), or -1.
+   */
+  int32_t component;
+  /**
+   * The recorded (or first) run's event there: a `GR_EVENT_*` kind.
+   */
+  int32_t expected_kind;
+  /**
+   * Its disks (`GR_NO_DISK` where none).
+   */
+  size_t expected_disks[2];
+  /**
+   * The time after it.
+   */
+  double expected_time;
+  /**
+   * The differing field's value there.
+   */
+  double expected_value;
+  /**
+   * The replayed (or second) run's event there: a `GR_EVENT_*` kind.
+   */
+  int32_t actual_kind;
+  /**
+   * Its disks.
+   */
+  size_t actual_disks[2];
+  /**
+   * The time after it.
+   */
+  double actual_time;
+  /**
+   * The differing field's value there.
+   */
+  double actual_value;
+  /**
+   * `actual_value - expected_value`.
+   */
+  double difference;
+  /**
+   * The difference in f64 units in the last place.
+   */
+  uint64_t ulps;
+} GrDivergence;
 
 #ifdef __cplusplus
 extern "C" {
@@ -1362,6 +1551,102 @@ int32_t gr_observe_virial_pressure(const GrSample *a, const GrSample *b, double 
  * writable doubles.
  */
 int32_t gr_observe_collision_rate(const GrSample *a, const GrSample *b, double *rate, double *per_particle);
+
+/**
+ * Starts recording a copy of `sim` (from its present state) into the file `path`
+ * (created or truncated): `detail` is `GR_TRACE_HASHES`, `GR_TRACE_COLLISIONS` or
+ * `GR_TRACE_EVENTS`; the trace hash is written every `hash_every` events and a
+ * checkpoint every `checkpoint_every` events (0: never); `scene` (may be NULL) is
+ * any text describing the run, kept in the header. `sim` is not changed: the
+ * recorder runs its own copy, which `gr_trace_record_finish` hands back.
+ *
+ * Returns `GR_ERR_IO` (the file cannot be created), `GR_ERR_INVALID_ARGUMENT`
+ * (an unknown detail, a string that is not UTF-8) or `GR_ERR_NULL_POINTER`; `*out`
+ * is then NULL.
+ *
+ * # Safety
+ * `sim` must be NULL or a live simulation handle; `path` a NUL-terminated string;
+ * `scene` NULL or a NUL-terminated string; `out` a writable `GrTraceRecorder *`.
+ */
+int32_t gr_trace_record_start(const GrSimulation *sim, const char *path, int32_t detail, uint64_t hash_every, uint64_t checkpoint_every, const char *scene, GrTraceRecorder **out);
+
+/**
+ * Processes one event and records it, as `gr_step` (the same outcome statuses);
+ * `*kind` (may be NULL) receives its `GR_EVENT_*` kind.
+ *
+ * # Safety
+ * `rec` must be NULL or a live recorder handle; `kind` NULL or writable.
+ */
+int32_t gr_trace_record_step(GrTraceRecorder *rec, int32_t *kind);
+
+/**
+ * Processes events until `n` more collisions have happened, recording each, as
+ * `gr_advance_collisions` (the same trajectory and outcome statuses).
+ *
+ * # Safety
+ * `rec` must be NULL or a live recorder handle.
+ */
+int32_t gr_trace_record_advance_collisions(GrTraceRecorder *rec, uint64_t n);
+
+/**
+ * Changes the collision law (a `GR_LAW_*` model, its value, and the TC duration)
+ * from now on and records the change, so that a replay makes it at the same event.
+ *
+ * # Safety
+ * `rec` must be NULL or a live recorder handle.
+ */
+int32_t gr_trace_record_set_restitution(GrTraceRecorder *rec, int32_t model, double value, double tc);
+
+/**
+ * Writes the end record (the final state hash), flushes and closes the file.
+ * `*sim` (if `sim` is not NULL) receives a new handle to the recorded run's final
+ * state. The recorder records nothing more; release it with
+ * `gr_trace_recorder_destroy`. A recorder destroyed unfinished leaves a trace
+ * without its end, which readers report as truncated.
+ *
+ * # Safety
+ * `rec` must be NULL or a live recorder handle; `sim` NULL or a writable
+ * `GrSimulation *`.
+ */
+int32_t gr_trace_record_finish(GrTraceRecorder *rec, GrSimulation **sim);
+
+/**
+ * Events recorded so far.
+ *
+ * # Safety
+ * `rec` must be NULL or a live recorder handle; `out` writable.
+ */
+int32_t gr_trace_record_events(const GrTraceRecorder *rec, uint64_t *out);
+
+/**
+ * Releases a recorder (NULL is a no-op). Cannot fail.
+ *
+ * # Safety
+ * `rec` must be NULL or a live recorder handle, not used afterwards.
+ */
+int32_t gr_trace_recorder_destroy(GrTraceRecorder *rec);
+
+/**
+ * Replays the trace file `path` with this library and compares everything it
+ * recorded. Returns `GR_OK` when the runs agree (`*out` then has `field ==
+ * GR_FIELD_NONE`), the outcome `GR_DIVERGED` with the first divergence in `*out`
+ * (and a description in `gr_last_error_message`), or an error: `GR_ERR_IO`,
+ * `GR_ERR_TRACE_CORRUPT`, `GR_ERR_TRACE_TRUNCATED`, `GR_ERR_TRACE_VERSION`, each
+ * with a message naming the file and the byte offset.
+ *
+ * # Safety
+ * `path` must be a NUL-terminated string; `out` a writable `GrDivergence`.
+ */
+int32_t gr_trace_verify_file(const char *path, GrDivergence *out);
+
+/**
+ * Compares the trace files `a` and `b` and finds their first divergence; statuses
+ * as `gr_trace_verify_file` (`expected` is `a`'s run, `actual` is `b`'s).
+ *
+ * # Safety
+ * `a` and `b` must be NUL-terminated strings; `out` a writable `GrDivergence`.
+ */
+int32_t gr_trace_diff_files(const char *a, const char *b, GrDivergence *out);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -41,8 +41,9 @@
 //! `status` (status codes and the other constants), `version`, `error` (last-error
 //! message, error-to-status mapping), `guard` (panic catching and pointer checks),
 //! `scene` (the builder), `simulation` (create, step, advance, the collision law),
-//! `state` (getters and state arrays), `checkpoint` (checkpoint and restore), and
-//! `observe` (the observables and cluster metrics of `granular_core::observe`).
+//! `state` (getters and state arrays), `checkpoint` (checkpoint and restore),
+//! `observe` (the observables and cluster metrics of `granular_core::observe`), and
+//! `trace` (golden trajectories: record, verify and diff trace files).
 
 #![warn(missing_docs)]
 
@@ -62,6 +63,8 @@ mod state;
 mod checkpoint;
 // The observables and cluster metrics.
 mod observe;
+// Golden trajectories: record, verify, diff.
+mod trace;
 // Panic catching and pointer checks (no entry points).
 mod guard;
 
@@ -75,4 +78,5 @@ pub use scene::*;
 pub use simulation::*;
 pub use state::*;
 pub use status::*;
+pub use trace::*;
 pub use version::*;

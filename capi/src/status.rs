@@ -22,6 +22,9 @@ pub const GR_NO_COLLISIONS: i32 = 3;
 /// Outcome: time stopped progressing without collisions in a way a clock rebase could
 /// not cure (a disk so fast that its cell crossings fall below the time resolution).
 pub const GR_STALLED: i32 = 4;
+/// Outcome: the runs compared by `gr_trace_verify_file` or `gr_trace_diff_files`
+/// diverge; the first divergence is in the call's `GrDivergence`.
+pub const GR_DIVERGED: i32 = 5;
 
 /// Every error status is at least `GR_ERROR_BASE`; nonzero statuses below it are
 /// outcomes of a call that ran. After an error the call has changed nothing.
@@ -51,6 +54,15 @@ pub const GR_ERR_ABI_MISMATCH: i32 = 107;
 /// Error: an internal error (a Rust panic, caught at the boundary). A simulation
 /// handle whose call reported it is poisoned and should be destroyed.
 pub const GR_ERR_INTERNAL: i32 = 108;
+/// Error: a trace file is corrupt (bad magic bytes, checksum mismatch, an
+/// impossible record); the message names the file and the byte offset.
+pub const GR_ERR_TRACE_CORRUPT: i32 = 109;
+/// Error: a trace file ends before its end record.
+pub const GR_ERR_TRACE_TRUNCATED: i32 = 110;
+/// Error: a trace file was written in a format version this library cannot read.
+pub const GR_ERR_TRACE_VERSION: i32 = 111;
+/// Error: a file cannot be created, read or written.
+pub const GR_ERR_IO: i32 = 112;
 
 /// Restitution model: elastic collisions (r = 1); the value argument is ignored.
 pub const GR_LAW_ELASTIC: i32 = 0;
@@ -80,6 +92,38 @@ pub const GR_EVENT_CELL_CROSSING: i32 = 2;
 /// Event kind: a disk's predicted collision was stale and was predicted afresh.
 pub const GR_EVENT_INVALIDATED: i32 = 3;
 
+/// Trace detail: the trace hash every K events, checkpoints and the end only.
+pub const GR_TRACE_HASHES: i32 = 0;
+/// Trace detail: every collision (number, time bits, pair) too.
+pub const GR_TRACE_COLLISIONS: i32 = 1;
+/// Trace detail: every event too.
+pub const GR_TRACE_EVENTS: i32 = 2;
+
+/// Divergence field: none (the runs agree).
+pub const GR_FIELD_NONE: i32 = 0;
+/// Divergence field: the kind of event.
+pub const GR_FIELD_KIND: i32 = 1;
+/// Divergence field: the disks of the event.
+pub const GR_FIELD_DISKS: i32 = 2;
+/// Divergence field: the time after the event.
+pub const GR_FIELD_TIME: i32 = 3;
+/// Divergence field: a velocity component of one disk.
+pub const GR_FIELD_VELOCITY: i32 = 4;
+/// Divergence field: a position component of one disk.
+pub const GR_FIELD_POSITION: i32 = 5;
+/// Divergence field: the collision law.
+pub const GR_FIELD_LAW: i32 = 6;
+/// Divergence field: the precision of the state.
+pub const GR_FIELD_PRECISION: i32 = 7;
+/// Divergence field: the trace hash (the events in between were not recorded).
+pub const GR_FIELD_TRACE_HASH: i32 = 8;
+/// Divergence field: the state hash, over fields not reported separately.
+pub const GR_FIELD_STATE_HASH: i32 = 9;
+/// Divergence field: the collision count.
+pub const GR_FIELD_COLLISIONS: i32 = 10;
+/// Divergence field: one run ended there.
+pub const GR_FIELD_ENDED: i32 = 11;
+
 /// Disk index meaning "no disk" (`SIZE_MAX`), e.g. the partner of a cell crossing.
 /// (cbindgen cannot spell `usize::MAX`: the header's `#define GR_NO_DISK SIZE_MAX`
 /// comes from `after_includes` in cbindgen.toml.)
@@ -102,6 +146,7 @@ pub(crate) fn status_str(status: i32) -> &'static std::ffi::CStr {
         }
         GR_NO_COLLISIONS => c"GR_NO_COLLISIONS: no further collision can happen (state consistent)",
         GR_STALLED => c"GR_STALLED: time stopped progressing (state consistent)",
+        GR_DIVERGED => c"GR_DIVERGED: the runs compared diverge (see the GrDivergence)",
         GR_ERR_NULL_POINTER => c"GR_ERR_NULL_POINTER: a required pointer argument was NULL",
         GR_ERR_INVALID_ARGUMENT => c"GR_ERR_INVALID_ARGUMENT: an argument is invalid",
         GR_ERR_OVERLAP => c"GR_ERR_OVERLAP: disks overlap",
@@ -113,6 +158,10 @@ pub(crate) fn status_str(status: i32) -> &'static std::ffi::CStr {
         }
         GR_ERR_ABI_MISMATCH => c"GR_ERR_ABI_MISMATCH: the host expects another ABI version",
         GR_ERR_INTERNAL => c"GR_ERR_INTERNAL: internal error (a panic was caught)",
+        GR_ERR_TRACE_CORRUPT => c"GR_ERR_TRACE_CORRUPT: the trace file is corrupt",
+        GR_ERR_TRACE_TRUNCATED => c"GR_ERR_TRACE_TRUNCATED: the trace file is truncated",
+        GR_ERR_TRACE_VERSION => c"GR_ERR_TRACE_VERSION: unsupported trace format version",
+        GR_ERR_IO => c"GR_ERR_IO: a file cannot be created, read or written",
         _ => c"unknown libgranular status",
     }
 }

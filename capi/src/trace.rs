@@ -1,0 +1,446 @@
+//! Golden trajectories over the ABI: record a run into a trace file, verify a trace
+//! with this library, diff two traces; the first divergence as a plain struct.
+
+use super::error::{outcome, scene_error, Report};
+use super::guard::{guard, poisoned, put, release, require, sim_ref};
+use super::scene::{clear_out, law};
+use super::simulation::{into_handle, GrSimulation};
+use super::status::*;
+use granular_core::trace::{self, Detail, Divergence, EventKind, Field, Options, Recorder, Sink, Trace, TraceError};
+use granular_core::Event;
+use std::ffi::{c_char, CStr};
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
+
+/// The trace's bytes go to a buffered file.
+pub(crate) struct FileSink(BufWriter<File>);
+
+impl Sink for FileSink {
+    fn write_bytes(&mut self, bytes: &[u8]) -> Result<(), String> {
+        self.0.write_all(bytes).map_err(|e| e.to_string())
+    }
+}
+
+/// A run being recorded into a trace file (opaque). Create it with
+/// `gr_trace_record_start`, move it with `gr_trace_record_step` and
+/// `gr_trace_record_advance_collisions`, end it with `gr_trace_record_finish`, and
+/// release it with `gr_trace_recorder_destroy`.
+pub struct GrTraceRecorder {
+    rec: Option<Recorder<FileSink>>,
+    path: String,
+    poisoned: bool,
+}
+
+/// The first divergence of two runs, as `gr_trace_verify_file` and
+/// `gr_trace_diff_files` report it. Unknown numbers are NaN, unknown disks
+/// `GR_NO_DISK`, an unknown component -1, an unknown event kind `GR_EVENT_NONE`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct GrDivergence {
+    /// The number (from 1) of the first event after which the runs differ (0: the
+    /// initial states differ).
+    pub event: u64,
+    /// 1 when `event` is known to be the first; 0 when only hashes show that the
+    /// runs parted after `last_agreeing` and by `event`.
+    pub exact: i32,
+    /// The last event after which everything compared agreed.
+    pub last_agreeing: u64,
+    /// Between runs of different precisions: the number (from 1) of the first
+    /// differing collision; 0 otherwise.
+    pub collision: u64,
+    /// What differs: a `GR_FIELD_*` constant.
+    pub field: i32,
+    /// The disk of a differing position or velocity, or `GR_NO_DISK`.
+    pub disk: usize,
+    /// Its component (0 = x, 1 = y), or -1.
+    pub component: i32,
+    /// The recorded (or first) run's event there: a `GR_EVENT_*` kind.
+    pub expected_kind: i32,
+    /// Its disks (`GR_NO_DISK` where none).
+    pub expected_disks: [usize; 2],
+    /// The time after it.
+    pub expected_time: f64,
+    /// The differing field's value there.
+    pub expected_value: f64,
+    /// The replayed (or second) run's event there: a `GR_EVENT_*` kind.
+    pub actual_kind: i32,
+    /// Its disks.
+    pub actual_disks: [usize; 2],
+    /// The time after it.
+    pub actual_time: f64,
+    /// The differing field's value there.
+    pub actual_value: f64,
+    /// `actual_value - expected_value`.
+    pub difference: f64,
+    /// The difference in f64 units in the last place.
+    pub ulps: u64,
+}
+
+fn kind(k: EventKind) -> i32 {
+    match k {
+        EventKind::Collision => GR_EVENT_COLLISION,
+        EventKind::CellCrossing => GR_EVENT_CELL_CROSSING,
+        EventKind::Invalidated => GR_EVENT_INVALIDATED,
+        EventKind::Unknown => GR_EVENT_NONE,
+    }
+}
+
+fn field(f: Field) -> i32 {
+    match f {
+        Field::Kind => GR_FIELD_KIND,
+        Field::Disks => GR_FIELD_DISKS,
+        Field::Time => GR_FIELD_TIME,
+        Field::Velocity => GR_FIELD_VELOCITY,
+        Field::Position => GR_FIELD_POSITION,
+        Field::Law => GR_FIELD_LAW,
+        Field::Precision => GR_FIELD_PRECISION,
+        Field::TraceHash => GR_FIELD_TRACE_HASH,
+        Field::StateHash => GR_FIELD_STATE_HASH,
+        Field::Collisions => GR_FIELD_COLLISIONS,
+        Field::Ended => GR_FIELD_ENDED,
+    }
+}
+
+impl GrDivergence {
+    fn none() -> GrDivergence {
+        GrDivergence {
+            event: 0,
+            exact: 0,
+            last_agreeing: 0,
+            collision: 0,
+            field: GR_FIELD_NONE,
+            disk: GR_NO_DISK,
+            component: -1,
+            expected_kind: GR_EVENT_NONE,
+            expected_disks: [GR_NO_DISK; 2],
+            expected_time: f64::NAN,
+            expected_value: f64::NAN,
+            actual_kind: GR_EVENT_NONE,
+            actual_disks: [GR_NO_DISK; 2],
+            actual_time: f64::NAN,
+            actual_value: f64::NAN,
+            difference: f64::NAN,
+            ulps: 0,
+        }
+    }
+    fn of(d: &Divergence) -> GrDivergence {
+        let disks = |s: [Option<usize>; 2]| s.map(|x| x.unwrap_or(GR_NO_DISK));
+        GrDivergence {
+            event: d.event,
+            exact: d.exact as i32,
+            last_agreeing: d.last_agreeing,
+            collision: d.collision.unwrap_or(0),
+            field: field(d.field),
+            disk: d.disk.unwrap_or(GR_NO_DISK),
+            component: d.component.map_or(-1, i32::from),
+            expected_kind: kind(d.expected.kind),
+            expected_disks: disks(d.expected.disks),
+            expected_time: d.expected.time,
+            expected_value: d.expected.value,
+            actual_kind: kind(d.actual.kind),
+            actual_disks: disks(d.actual.disks),
+            actual_time: d.actual.time,
+            actual_value: d.actual.value,
+            difference: d.difference,
+            ulps: d.ulps,
+        }
+    }
+}
+
+/// A required NUL-terminated UTF-8 string argument.
+///
+/// # Safety
+/// `p` must be NULL or point to a NUL-terminated string.
+unsafe fn text<'a>(p: *const c_char, name: &str) -> Result<&'a str, Report> {
+    if p.is_null() {
+        return Err(Report::null(name));
+    }
+    // SAFETY: non-NULL and NUL-terminated per the contract.
+    unsafe { CStr::from_ptr(p) }
+        .to_str()
+        .map_err(|_| Report::invalid(format!("argument `{name}` is not UTF-8")))
+}
+
+fn trace_error(file: &str, e: &TraceError) -> Report {
+    let status = match e {
+        TraceError::Truncated { .. } => GR_ERR_TRACE_TRUNCATED,
+        TraceError::Version { .. } => GR_ERR_TRACE_VERSION,
+        TraceError::Write(_) => GR_ERR_IO,
+        TraceError::Law { error, .. } => return scene_error(error),
+        TraceError::Unsupported(_) => GR_ERR_INVALID_ARGUMENT,
+        _ => GR_ERR_TRACE_CORRUPT,
+    };
+    Report::new(status, format!("{file}: {e}"))
+}
+
+fn read(path: &str) -> Result<Vec<u8>, Report> {
+    std::fs::read(path).map_err(|e| Report::new(GR_ERR_IO, format!("{path}: cannot read: {e}")))
+}
+
+/// Starts recording a copy of `sim` (from its present state) into the file `path`
+/// (created or truncated): `detail` is `GR_TRACE_HASHES`, `GR_TRACE_COLLISIONS` or
+/// `GR_TRACE_EVENTS`; the trace hash is written every `hash_every` events and a
+/// checkpoint every `checkpoint_every` events (0: never); `scene` (may be NULL) is
+/// any text describing the run, kept in the header. `sim` is not changed: the
+/// recorder runs its own copy, which `gr_trace_record_finish` hands back.
+///
+/// Returns `GR_ERR_IO` (the file cannot be created), `GR_ERR_INVALID_ARGUMENT`
+/// (an unknown detail, a string that is not UTF-8) or `GR_ERR_NULL_POINTER`; `*out`
+/// is then NULL.
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; `path` a NUL-terminated string;
+/// `scene` NULL or a NUL-terminated string; `out` a writable `GrTraceRecorder *`.
+#[no_mangle]
+pub unsafe extern "C" fn gr_trace_record_start(
+    sim: *const GrSimulation,
+    path: *const c_char,
+    detail: i32,
+    hash_every: u64,
+    checkpoint_every: u64,
+    scene: *const c_char,
+    out: *mut *mut GrTraceRecorder,
+) -> i32 {
+    guard(|| {
+        // SAFETY: per the contract.
+        unsafe { clear_out(out) }?;
+        // SAFETY: per the contract.
+        let s = unsafe { sim_ref(sim) }?;
+        // SAFETY: per the contract.
+        let path = unsafe { text(path, "path") }?.to_string();
+        let scene = if scene.is_null() {
+            ""
+        } else {
+            // SAFETY: per the contract.
+            unsafe { text(scene, "scene") }?
+        };
+        let detail = match detail {
+            GR_TRACE_HASHES => Detail::Hashes,
+            GR_TRACE_COLLISIONS => Detail::Collisions,
+            GR_TRACE_EVENTS => Detail::Events,
+            d => {
+                return Err(Report::invalid(format!(
+                    "trace detail {d} is unknown: use GR_TRACE_HASHES, GR_TRACE_COLLISIONS or GR_TRACE_EVENTS"
+                )))
+            }
+        };
+        let file = File::create(&path).map_err(|e| Report::new(GR_ERR_IO, format!("{path}: cannot create: {e}")))?;
+        let options = Options { detail, hash_every, checkpoint_every };
+        let rec = Recorder::new(s.sim.clone(), options, scene, FileSink(BufWriter::with_capacity(1 << 16, file)))
+            .map_err(|e| trace_error(&path, &e))?;
+        let h = GrTraceRecorder { rec: Some(rec), path, poisoned: false };
+        // SAFETY: `out` is non-NULL.
+        unsafe { *out = Box::into_raw(Box::new(h)) };
+        Ok(())
+    })
+}
+
+/// Runs `f` on a live, unfinished, unpoisoned recorder; a panic poisons it.
+///
+/// # Safety
+/// `p` must be NULL or a live recorder handle, used by no other thread at once.
+unsafe fn with_rec<F>(p: *mut GrTraceRecorder, f: F) -> i32
+where
+    F: FnOnce(&mut Recorder<FileSink>, &str) -> Result<(), Report>,
+{
+    guard(|| {
+        // SAFETY: per the contract.
+        let h = unsafe { p.as_mut() }.ok_or_else(|| Report::null("rec"))?;
+        if h.poisoned {
+            return Err(poisoned());
+        }
+        let path = h.path.clone();
+        let rec = h.rec.as_mut().ok_or_else(|| {
+            Report::invalid(format!("the trace {path} is finished: nothing more can be recorded"))
+        })?;
+        match catch_unwind(AssertUnwindSafe(|| f(rec, &path))) {
+            Ok(r) => r,
+            Err(payload) => {
+                // SAFETY: `p` is live; the borrow given to `f` has ended.
+                unsafe { (*p).poisoned = true };
+                resume_unwind(payload)
+            }
+        }
+    })
+}
+
+/// Processes one event and records it, as `gr_step` (the same outcome statuses);
+/// `*kind` (may be NULL) receives its `GR_EVENT_*` kind.
+///
+/// # Safety
+/// `rec` must be NULL or a live recorder handle; `kind` NULL or writable.
+#[no_mangle]
+pub unsafe extern "C" fn gr_trace_record_step(rec: *mut GrTraceRecorder, kind: *mut i32) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_rec(rec, |r, path| {
+            let s = r.step().map_err(|e| trace_error(path, &e))?;
+            let k = match s.event {
+                None => GR_EVENT_NONE,
+                Some(Event::Collision { .. }) => GR_EVENT_COLLISION,
+                Some(Event::CellCrossing { .. }) => GR_EVENT_CELL_CROSSING,
+                Some(_) => GR_EVENT_INVALIDATED,
+            };
+            if !kind.is_null() {
+                // SAFETY: writable per the contract.
+                *kind = k;
+            }
+            outcome(s.outcome)
+        })
+    }
+}
+
+/// Processes events until `n` more collisions have happened, recording each, as
+/// `gr_advance_collisions` (the same trajectory and outcome statuses).
+///
+/// # Safety
+/// `rec` must be NULL or a live recorder handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_trace_record_advance_collisions(rec: *mut GrTraceRecorder, n: u64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_rec(rec, |r, path| {
+            let o = r.advance_collisions(n).map_err(|e| trace_error(path, &e))?;
+            outcome(o)
+        })
+    }
+}
+
+/// Changes the collision law (a `GR_LAW_*` model, its value, and the TC duration)
+/// from now on and records the change, so that a replay makes it at the same event.
+///
+/// # Safety
+/// `rec` must be NULL or a live recorder handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_trace_record_set_restitution(
+    rec: *mut GrTraceRecorder,
+    model: i32,
+    value: f64,
+    tc: f64,
+) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_rec(rec, |r, path| {
+            let l = law(model, value, tc)?;
+            r.set_restitution(l, tc).map_err(|e| trace_error(path, &e))
+        })
+    }
+}
+
+/// Writes the end record (the final state hash), flushes and closes the file.
+/// `*sim` (if `sim` is not NULL) receives a new handle to the recorded run's final
+/// state. The recorder records nothing more; release it with
+/// `gr_trace_recorder_destroy`. A recorder destroyed unfinished leaves a trace
+/// without its end, which readers report as truncated.
+///
+/// # Safety
+/// `rec` must be NULL or a live recorder handle; `sim` NULL or a writable
+/// `GrSimulation *`.
+#[no_mangle]
+pub unsafe extern "C" fn gr_trace_record_finish(rec: *mut GrTraceRecorder, sim: *mut *mut GrSimulation) -> i32 {
+    guard(|| {
+        if !sim.is_null() {
+            // SAFETY: per the contract.
+            unsafe { clear_out(sim) }?;
+        }
+        // SAFETY: per the contract.
+        let h = unsafe { rec.as_mut() }.ok_or_else(|| Report::null("rec"))?;
+        if h.poisoned {
+            return Err(poisoned());
+        }
+        let r = h
+            .rec
+            .take()
+            .ok_or_else(|| Report::invalid(format!("the trace {} is already finished", h.path)))?;
+        let (final_sim, FileSink(w)) = r.finish().map_err(|e| trace_error(&h.path, &e))?;
+        let file = w.into_inner().map_err(|e| Report::new(GR_ERR_IO, format!("{}: {}", h.path, e.error())))?;
+        file.sync_all().map_err(|e| Report::new(GR_ERR_IO, format!("{}: {e}", h.path)))?;
+        if !sim.is_null() {
+            // SAFETY: non-NULL and writable per the contract.
+            unsafe { *sim = into_handle(GrSimulation::new(final_sim)) };
+        }
+        Ok(())
+    })
+}
+
+/// Events recorded so far.
+///
+/// # Safety
+/// `rec` must be NULL or a live recorder handle; `out` writable.
+#[no_mangle]
+pub unsafe extern "C" fn gr_trace_record_events(rec: *const GrTraceRecorder, out: *mut u64) -> i32 {
+    guard(|| {
+        require(out, "out")?;
+        // SAFETY: per the contract.
+        let h = unsafe { rec.as_ref() }.ok_or_else(|| Report::null("rec"))?;
+        let n = h.rec.as_ref().map_or(0, |r| r.events());
+        // SAFETY: non-NULL and writable.
+        unsafe { put(out, "out", n) }
+    })
+}
+
+/// Releases a recorder (NULL is a no-op). Cannot fail.
+///
+/// # Safety
+/// `rec` must be NULL or a live recorder handle, not used afterwards.
+#[no_mangle]
+pub unsafe extern "C" fn gr_trace_recorder_destroy(rec: *mut GrTraceRecorder) -> i32 {
+    // SAFETY: per the contract.
+    unsafe { release(rec) }
+}
+
+fn report(r: Result<trace::Report, Report>, out: *mut GrDivergence) -> Result<(), Report> {
+    let r = r?;
+    let (d, status) = match &r.divergence {
+        None => (GrDivergence::none(), None),
+        Some(d) => (GrDivergence::of(d), Some(d.to_string())),
+    };
+    // SAFETY: checked non-NULL by the caller; writable per its contract.
+    unsafe { out.write(d) };
+    match status {
+        None => Ok(()),
+        Some(message) => Err(Report::new(GR_DIVERGED, message)),
+    }
+}
+
+/// Replays the trace file `path` with this library and compares everything it
+/// recorded. Returns `GR_OK` when the runs agree (`*out` then has `field ==
+/// GR_FIELD_NONE`), the outcome `GR_DIVERGED` with the first divergence in `*out`
+/// (and a description in `gr_last_error_message`), or an error: `GR_ERR_IO`,
+/// `GR_ERR_TRACE_CORRUPT`, `GR_ERR_TRACE_TRUNCATED`, `GR_ERR_TRACE_VERSION`, each
+/// with a message naming the file and the byte offset.
+///
+/// # Safety
+/// `path` must be a NUL-terminated string; `out` a writable `GrDivergence`.
+#[no_mangle]
+pub unsafe extern "C" fn gr_trace_verify_file(path: *const c_char, out: *mut GrDivergence) -> i32 {
+    guard(|| {
+        require(out, "out")?;
+        // SAFETY: per the contract.
+        let path = unsafe { text(path, "path") }?;
+        let bytes = read(path)?;
+        let r = Trace::parse(&bytes)
+            .and_then(|t| trace::verify(&t))
+            .map_err(|e| trace_error(path, &e));
+        report(r, out)
+    })
+}
+
+/// Compares the trace files `a` and `b` and finds their first divergence; statuses
+/// as `gr_trace_verify_file` (`expected` is `a`'s run, `actual` is `b`'s).
+///
+/// # Safety
+/// `a` and `b` must be NUL-terminated strings; `out` a writable `GrDivergence`.
+#[no_mangle]
+pub unsafe extern "C" fn gr_trace_diff_files(a: *const c_char, b: *const c_char, out: *mut GrDivergence) -> i32 {
+    guard(|| {
+        require(out, "out")?;
+        // SAFETY: per the contract.
+        let (a, b) = unsafe { (text(a, "a")?, text(b, "b")?) };
+        let (ba, bb) = (read(a)?, read(b)?);
+        let ta = Trace::parse(&ba).map_err(|e| trace_error(a, &e))?;
+        let tb = Trace::parse(&bb).map_err(|e| trace_error(b, &e))?;
+        report(trace::diff(&ta, &tb).map_err(|e| trace_error(&format!("{a} and {b}"), &e)), out)
+    })
+}
