@@ -385,6 +385,7 @@ public:
     GrSimulation *get() noexcept { return p_; }
 
 private:
+    friend class TraceRecorder;
     explicit Simulation(GrSimulation *p) noexcept : p_(p) {}
     template <class T, class F>
     T scalar(F f, const char *what) const {
@@ -751,6 +752,106 @@ inline CollisionRate collision_rate(const GrSample &a, const GrSample &b) {
 }
 
 }  // namespace observe
+
+/// What a trace records per event (GR_TRACE_*).
+enum class TraceDetail : std::int32_t {
+    Hashes = GR_TRACE_HASHES,
+    Collisions = GR_TRACE_COLLISIONS,
+    Events = GR_TRACE_EVENTS,
+};
+
+/// Records a copy of a simulation's run into a trace file (owns a GrTraceRecorder).
+class TraceRecorder {
+public:
+    /// Starts the trace file `path` from `sim`'s present state (gr_trace_record_start).
+    TraceRecorder(const Simulation &sim, const std::string &path,
+                  TraceDetail detail = TraceDetail::Hashes, std::uint64_t hash_every = 1000,
+                  std::uint64_t checkpoint_every = 1000000, const std::string &scene = "")
+        : p_(nullptr) {
+        detail::check(gr_trace_record_start(sim.get(), path.c_str(),
+                                            static_cast<std::int32_t>(detail), hash_every,
+                                            checkpoint_every, scene.c_str(), &p_),
+                      "gr_trace_record_start");
+    }
+    TraceRecorder(const TraceRecorder &) = delete;
+    TraceRecorder &operator=(const TraceRecorder &) = delete;
+    ~TraceRecorder() { gr_trace_recorder_destroy(p_); }
+
+    /// Processes and records one event.
+    Outcome step(EventKind *kind = nullptr) {
+        std::int32_t k = GR_EVENT_NONE;
+        std::int32_t st = detail::check(gr_trace_record_step(p_, &k), "gr_trace_record_step");
+        if (kind != nullptr) {
+            *kind = static_cast<EventKind>(k);
+        }
+        return static_cast<Outcome>(st);
+    }
+    /// Processes and records events until n more collisions have happened.
+    Outcome advance_collisions(std::uint64_t n) {
+        return static_cast<Outcome>(detail::check(gr_trace_record_advance_collisions(p_, n),
+                                                  "gr_trace_record_advance_collisions"));
+    }
+    /// Changes the collision law from now on, and records the change.
+    void set_restitution(Law model, double value, double tc) {
+        detail::check(gr_trace_record_set_restitution(p_, static_cast<std::int32_t>(model),
+                                                      value, tc),
+                      "gr_trace_record_set_restitution");
+    }
+    /// Events recorded so far.
+    std::uint64_t events() const {
+        std::uint64_t n = 0;
+        detail::check(gr_trace_record_events(p_, &n), "gr_trace_record_events");
+        return n;
+    }
+    /// Writes the end record and closes the file; returns the run's final state.
+    Simulation finish() {
+        GrSimulation *p = nullptr;
+        detail::check(gr_trace_record_finish(p_, &p), "gr_trace_record_finish");
+        return Simulation(p);
+    }
+
+private:
+    GrTraceRecorder *p_;
+};
+
+/// The result of comparing two runs: agreement, or the first divergence.
+struct TraceComparison {
+    /// Whether the runs agree.
+    bool agree = true;
+    /// The first divergence (field GR_FIELD_NONE when they agree).
+    GrDivergence divergence{};
+    /// The library's description of the divergence (empty when they agree).
+    std::string message;
+};
+
+namespace detail {
+inline TraceComparison compared(std::int32_t st, const GrDivergence &d, const char *what) {
+    TraceComparison c;
+    c.divergence = d;
+    if (st == GR_DIVERGED) {
+        c.agree = false;
+        c.message = last_message();
+    } else {
+        check(st, what);
+    }
+    return c;
+}
+}  // namespace detail
+
+/// Replays the trace file with this library and compares everything it recorded
+/// (gr_trace_verify_file). Throws Error for a file that cannot be read or is damaged.
+inline TraceComparison verify_trace(const std::string &path) {
+    GrDivergence d{};
+    std::int32_t st = gr_trace_verify_file(path.c_str(), &d);
+    return detail::compared(st, d, "gr_trace_verify_file");
+}
+
+/// Compares two trace files (gr_trace_diff_files).
+inline TraceComparison diff_traces(const std::string &a, const std::string &b) {
+    GrDivergence d{};
+    std::int32_t st = gr_trace_diff_files(a.c_str(), b.c_str(), &d);
+    return detail::compared(st, d, "gr_trace_diff_files");
+}
 
 inline Scene Scene::from(const Simulation &sim) {
     GrScene *p = nullptr;

@@ -23,6 +23,7 @@ module granular
   integer(c_int32_t), parameter, public :: GR_BUDGET_EXHAUSTED = 2
   integer(c_int32_t), parameter, public :: GR_NO_COLLISIONS = 3
   integer(c_int32_t), parameter, public :: GR_STALLED = 4
+  integer(c_int32_t), parameter, public :: GR_DIVERGED = 5
   integer(c_int32_t), parameter, public :: GR_ERROR_BASE = 100
   integer(c_int32_t), parameter, public :: GR_ERR_NULL_POINTER = 100
   integer(c_int32_t), parameter, public :: GR_ERR_INVALID_ARGUMENT = 101
@@ -33,6 +34,10 @@ module granular
   integer(c_int32_t), parameter, public :: GR_ERR_CHECKPOINT_VERSION = 106
   integer(c_int32_t), parameter, public :: GR_ERR_ABI_MISMATCH = 107
   integer(c_int32_t), parameter, public :: GR_ERR_INTERNAL = 108
+  integer(c_int32_t), parameter, public :: GR_ERR_TRACE_CORRUPT = 109
+  integer(c_int32_t), parameter, public :: GR_ERR_TRACE_TRUNCATED = 110
+  integer(c_int32_t), parameter, public :: GR_ERR_TRACE_VERSION = 111
+  integer(c_int32_t), parameter, public :: GR_ERR_IO = 112
   integer(c_int32_t), parameter, public :: GR_LAW_ELASTIC = 0
   integer(c_int32_t), parameter, public :: GR_LAW_CONTACT_VELOCITY = 1
   integer(c_int32_t), parameter, public :: GR_LAW_MOMENTUM_EXCHANGE = 2
@@ -45,6 +50,21 @@ module granular
   integer(c_int32_t), parameter, public :: GR_EVENT_COLLISION = 1
   integer(c_int32_t), parameter, public :: GR_EVENT_CELL_CROSSING = 2
   integer(c_int32_t), parameter, public :: GR_EVENT_INVALIDATED = 3
+  integer(c_int32_t), parameter, public :: GR_TRACE_HASHES = 0
+  integer(c_int32_t), parameter, public :: GR_TRACE_COLLISIONS = 1
+  integer(c_int32_t), parameter, public :: GR_TRACE_EVENTS = 2
+  integer(c_int32_t), parameter, public :: GR_FIELD_NONE = 0
+  integer(c_int32_t), parameter, public :: GR_FIELD_KIND = 1
+  integer(c_int32_t), parameter, public :: GR_FIELD_DISKS = 2
+  integer(c_int32_t), parameter, public :: GR_FIELD_TIME = 3
+  integer(c_int32_t), parameter, public :: GR_FIELD_VELOCITY = 4
+  integer(c_int32_t), parameter, public :: GR_FIELD_POSITION = 5
+  integer(c_int32_t), parameter, public :: GR_FIELD_LAW = 6
+  integer(c_int32_t), parameter, public :: GR_FIELD_PRECISION = 7
+  integer(c_int32_t), parameter, public :: GR_FIELD_TRACE_HASH = 8
+  integer(c_int32_t), parameter, public :: GR_FIELD_STATE_HASH = 9
+  integer(c_int32_t), parameter, public :: GR_FIELD_COLLISIONS = 10
+  integer(c_int32_t), parameter, public :: GR_FIELD_ENDED = 11
   integer(c_int32_t), parameter, public :: GR_VERSION_MAJOR = 0
   integer(c_int32_t), parameter, public :: GR_VERSION_MINOR = 2
   integer(c_int32_t), parameter, public :: GR_VERSION_PATCH = 0
@@ -75,6 +95,56 @@ module granular
   public :: gr_collision_virial, gr_state_hash, gr_counters, gr_momentum, gr_box_size
   public :: gr_positions, gr_velocities, gr_diameters, gr_masses
   public :: gr_checkpoint, gr_restore
+
+  ! ---- golden trajectories
+  !> A run being recorded into a trace file.
+  type, public :: gr_trace_recorder_t
+     type(c_ptr) :: ptr = c_null_ptr
+  end type gr_trace_recorder_t
+
+  !> The C ABI's GrDivergence (disks 0-based, GR_NO_DISK for none; unknown
+  !> numbers NaN): the layout of include/granular.h.
+  type, bind(c) :: c_gr_divergence
+     integer(c_int64_t) :: event
+     integer(c_int32_t) :: exact
+     integer(c_int64_t) :: last_agreeing
+     integer(c_int64_t) :: collision
+     integer(c_int32_t) :: field
+     integer(c_size_t) :: disk
+     integer(c_int32_t) :: component
+     integer(c_int32_t) :: expected_kind
+     integer(c_size_t) :: expected_disks(2)
+     real(c_double) :: expected_time
+     real(c_double) :: expected_value
+     integer(c_int32_t) :: actual_kind
+     integer(c_size_t) :: actual_disks(2)
+     real(c_double) :: actual_time
+     real(c_double) :: actual_value
+     real(c_double) :: difference
+     integer(c_int64_t) :: ulps
+  end type c_gr_divergence
+
+  !> The first divergence of two runs, as gr_trace_verify_file and
+  !> gr_trace_diff_files report it: disks 1-based (0 = none), the component 1 (x)
+  !> or 2 (y) (0 = none), exact .true. when `event` is known to be the first.
+  type, public :: gr_divergence_t
+     integer(c_int64_t) :: event = 0
+     logical :: exact = .false.
+     integer(c_int64_t) :: last_agreeing = 0
+     integer(c_int64_t) :: collision = 0
+     integer(c_int32_t) :: field = 0
+     integer(c_int64_t) :: disk = 0
+     integer(c_int32_t) :: component = 0
+     integer(c_int32_t) :: expected_kind = 0, actual_kind = 0
+     integer(c_int64_t) :: expected_disks(2) = 0, actual_disks(2) = 0
+     real(c_double) :: expected_time = 0, actual_time = 0
+     real(c_double) :: expected_value = 0, actual_value = 0, difference = 0
+     integer(c_int64_t) :: ulps = 0
+  end type gr_divergence_t
+
+  public :: gr_trace_record_start, gr_trace_record_advance_collisions
+  public :: gr_trace_record_set_restitution, gr_trace_record_finish, gr_trace_recorder_destroy
+  public :: gr_trace_verify_file, gr_trace_diff_files
 
   ! ---- observables: constants and types
   integer(c_int32_t), parameter, public :: GR_CENTRAL_DISK_COUNTED = 1
@@ -635,6 +705,55 @@ module granular
        real(c_double), intent(out) :: pressure, kt, z
        integer(c_int32_t) :: st
      end function c_observe_virial_pressure
+     ! ---- golden trajectories
+     function c_trace_record_start(sim, path, detail, hash_every, checkpoint_every, scene, out) &
+          bind(c, name='gr_trace_record_start') result(st)
+       import :: c_ptr, c_char, c_int32_t, c_int64_t
+       type(c_ptr), value :: sim
+       character(kind=c_char), intent(in) :: path(*), scene(*)
+       integer(c_int32_t), value :: detail
+       integer(c_int64_t), value :: hash_every, checkpoint_every
+       type(c_ptr), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_trace_record_start
+     function c_trace_record_advance_collisions(rec, n) &
+          bind(c, name='gr_trace_record_advance_collisions') result(st)
+       import :: c_ptr, c_int32_t, c_int64_t
+       type(c_ptr), value :: rec
+       integer(c_int64_t), value :: n
+       integer(c_int32_t) :: st
+     end function c_trace_record_advance_collisions
+     function c_trace_record_set_restitution(rec, model, value, tc) &
+          bind(c, name='gr_trace_record_set_restitution') result(st)
+       import :: c_ptr, c_int32_t, c_double
+       type(c_ptr), value :: rec
+       integer(c_int32_t), value :: model
+       real(c_double), value :: value, tc
+       integer(c_int32_t) :: st
+     end function c_trace_record_set_restitution
+     function c_trace_record_finish(rec, sim) bind(c, name='gr_trace_record_finish') result(st)
+       import :: c_ptr, c_int32_t
+       type(c_ptr), value :: rec
+       type(c_ptr), intent(out) :: sim
+       integer(c_int32_t) :: st
+     end function c_trace_record_finish
+     function c_trace_recorder_destroy(rec) bind(c, name='gr_trace_recorder_destroy') result(st)
+       import :: c_ptr, c_int32_t
+       type(c_ptr), value :: rec
+       integer(c_int32_t) :: st
+     end function c_trace_recorder_destroy
+     function c_trace_verify_file(path, out) bind(c, name='gr_trace_verify_file') result(st)
+       import :: c_char, c_int32_t, c_gr_divergence
+       character(kind=c_char), intent(in) :: path(*)
+       type(c_gr_divergence), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_trace_verify_file
+     function c_trace_diff_files(a, b, out) bind(c, name='gr_trace_diff_files') result(st)
+       import :: c_char, c_int32_t, c_gr_divergence
+       character(kind=c_char), intent(in) :: a(*), b(*)
+       type(c_gr_divergence), intent(out) :: out
+       integer(c_int32_t) :: st
+     end function c_trace_diff_files
   end interface
 
 contains
@@ -1566,5 +1685,112 @@ contains
     st = c_observe_virial_pressure(a, b, pressure, kt, z)
     if (present(message)) message = last_message()
   end function gr_observe_virial_pressure
+
+  ! ---- golden trajectories ---------------------------------------------------------
+
+  !> Starts recording a copy of `sim` (from its present state) into the trace file
+  !> `path`: detail GR_TRACE_HASHES, GR_TRACE_COLLISIONS or GR_TRACE_EVENTS, the
+  !> trace hash every `hash_every` events and a checkpoint every
+  !> `checkpoint_every` (0: never); `scene` describes the run in the header.
+  function gr_trace_record_start(sim, path, detail, hash_every, checkpoint_every, scene, rec, &
+       message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    character(len=*), intent(in) :: path, scene
+    integer(c_int32_t), intent(in) :: detail
+    integer(c_int64_t), intent(in) :: hash_every, checkpoint_every
+    type(gr_trace_recorder_t), intent(out) :: rec
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_trace_record_start(sim%ptr, trim(path) // c_null_char, detail, hash_every, &
+         checkpoint_every, scene // c_null_char, rec%ptr)
+    if (present(message)) message = last_message()
+  end function gr_trace_record_start
+
+  !> Processes and records events until n more collisions have happened.
+  function gr_trace_record_advance_collisions(rec, n, message) result(st)
+    type(gr_trace_recorder_t), intent(in) :: rec
+    integer(c_int64_t), intent(in) :: n
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_trace_record_advance_collisions(rec%ptr, n)
+    if (present(message)) message = last_message()
+  end function gr_trace_record_advance_collisions
+
+  !> Changes the collision law (GR_LAW_*, its value, t_c) and records the change.
+  function gr_trace_record_set_restitution(rec, model, value, tc, message) result(st)
+    type(gr_trace_recorder_t), intent(in) :: rec
+    integer(c_int32_t), intent(in) :: model
+    real(c_double), intent(in) :: value, tc
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_trace_record_set_restitution(rec%ptr, model, value, tc)
+    if (present(message)) message = last_message()
+  end function gr_trace_record_set_restitution
+
+  !> Writes the end record and closes the file; `sim` receives the final state.
+  function gr_trace_record_finish(rec, sim, message) result(st)
+    type(gr_trace_recorder_t), intent(in) :: rec
+    type(gr_simulation_t), intent(out) :: sim
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_trace_record_finish(rec%ptr, sim%ptr)
+    if (present(message)) message = last_message()
+  end function gr_trace_record_finish
+
+  !> Releases a recorder (an unfinished trace is left without its end).
+  subroutine gr_trace_recorder_destroy(rec)
+    type(gr_trace_recorder_t), intent(inout) :: rec
+    integer(c_int32_t) :: st
+    st = c_trace_recorder_destroy(rec%ptr)
+    rec%ptr = c_null_ptr
+  end subroutine gr_trace_recorder_destroy
+
+  function divergence_of(c) result(d)
+    type(c_gr_divergence), intent(in) :: c
+    type(gr_divergence_t) :: d
+    d%event = c%event
+    d%exact = c%exact /= 0
+    d%last_agreeing = c%last_agreeing
+    d%collision = c%collision
+    d%field = c%field
+    d%disk = disk_index(c%disk)
+    d%component = c%component + 1
+    d%expected_kind = c%expected_kind
+    d%actual_kind = c%actual_kind
+    d%expected_disks = disk_index(c%expected_disks)
+    d%actual_disks = disk_index(c%actual_disks)
+    d%expected_time = c%expected_time
+    d%actual_time = c%actual_time
+    d%expected_value = c%expected_value
+    d%actual_value = c%actual_value
+    d%difference = c%difference
+    d%ulps = c%ulps
+  end function divergence_of
+
+  !> Replays the trace file with this library: GR_OK when the runs agree,
+  !> GR_DIVERGED with the first divergence in `d` (and its description in
+  !> `message`), or an error (GR_ERR_IO, GR_ERR_TRACE_*).
+  function gr_trace_verify_file(path, d, message) result(st)
+    character(len=*), intent(in) :: path
+    type(gr_divergence_t), intent(out) :: d
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    type(c_gr_divergence) :: c
+    st = c_trace_verify_file(trim(path) // c_null_char, c)
+    if (st == GR_OK .or. st == GR_DIVERGED) d = divergence_of(c)
+    if (present(message)) message = last_message()
+  end function gr_trace_verify_file
+
+  !> Compares two trace files; statuses as gr_trace_verify_file.
+  function gr_trace_diff_files(a, b, d, message) result(st)
+    character(len=*), intent(in) :: a, b
+    type(gr_divergence_t), intent(out) :: d
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    type(c_gr_divergence) :: c
+    st = c_trace_diff_files(trim(a) // c_null_char, trim(b) // c_null_char, c)
+    if (st == GR_OK .or. st == GR_DIVERGED) d = divergence_of(c)
+    if (present(message)) message = last_message()
+  end function gr_trace_diff_files
 
 end module granular
