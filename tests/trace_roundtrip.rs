@@ -124,3 +124,37 @@ fn the_header_describes_the_run() {
     assert_eq!(t.initial().unwrap().state_hash(), hash);
     assert_eq!(t.events(), 0);
 }
+
+/// A trace of hashes only runs the engine's own loop between hashes; its events
+/// are counted and hashed as a trace of every event counts and hashes them, and
+/// stepping event by event gives the same bytes.
+#[test]
+fn the_fast_loop_counts_and_hashes_as_stepping_does() {
+    let scene = &scenes()[6].1;
+    let hashes = |detail| {
+        let o = Options { detail, hash_every: 250, checkpoint_every: 3000 };
+        let (bytes, sim) = record(scene, o, 5000);
+        let t = Trace::parse(&bytes).unwrap();
+        let h: Vec<(u64, u64)> = t
+            .records()
+            .filter_map(|r| match r.unwrap().1 {
+                trace::Record::Hash { at, value } => Some((at, value)),
+                _ => None,
+            })
+            .collect();
+        (h, t.events(), sim.state_hash())
+    };
+    let (fast, events, state) = hashes(Detail::Hashes);
+    let (each, events2, state2) = hashes(Detail::Events);
+    assert_eq!((events, state), (events2, state2));
+    assert!(fast.len() as u64 == events / 250 && fast == each);
+    // Hashes only, stepped one event at a time up to the same collision count.
+    let o = Options { detail: Detail::Hashes, hash_every: 250, checkpoint_every: 3000 };
+    let sim = Simulation::new(scene).unwrap();
+    let target = sim.collisions() + 5000;
+    let mut rec = Recorder::new(sim, o, &format!("{scene:?}"), Vec::new()).unwrap();
+    while rec.simulation().collisions() < target {
+        rec.step().unwrap();
+    }
+    assert_eq!(rec.finish().unwrap().1, record(scene, o, 5000).0);
+}

@@ -43,17 +43,48 @@ pub(crate) const K_END: u64 = 7;
 /// little-endian 64-bit words (the last one zero-padded), through the state hash's
 /// word mix. Public for tools that rewrite traces.
 pub fn checksum(bytes: &[u8]) -> u64 {
+    checksum_parts(bytes, &[])
+}
+
+/// The checksum of `a` followed by `b`, without joining them.
+pub(crate) fn checksum_parts(a: &[u8], b: &[u8]) -> u64 {
     let mut h = StateHasher::new();
-    h.u64(bytes.len() as u64);
-    let mut chunks = bytes.chunks_exact(8);
+    h.u64((a.len() + b.len()) as u64);
+    let mut word = [0u8; 8];
+    let mut fill = 0;
+    for &x in a.iter() {
+        word[fill] = x;
+        fill += 1;
+        if fill == 8 {
+            h.u64(u64::from_le_bytes(word));
+            fill = 0;
+        }
+    }
+    // The rest of `b` in whole words once `a`'s tail is topped up.
+    let mut rest = b;
+    if fill > 0 {
+        let k = (8 - fill).min(rest.len());
+        word[fill..fill + k].copy_from_slice(&rest[..k]);
+        fill += k;
+        rest = &rest[k..];
+        if fill == 8 {
+            h.u64(u64::from_le_bytes(word));
+            fill = 0;
+        }
+    }
+    let mut chunks = rest.chunks_exact(8);
     for c in &mut chunks {
         let mut w = [0u8; 8];
         w.copy_from_slice(c);
         h.u64(u64::from_le_bytes(w));
     }
-    let mut tail = [0u8; 8];
-    tail[..chunks.remainder().len()].copy_from_slice(chunks.remainder());
-    h.u64(u64::from_le_bytes(tail));
+    let tail = chunks.remainder();
+    word[fill..fill + tail.len()].copy_from_slice(tail);
+    fill += tail.len();
+    for x in &mut word[fill..] {
+        *x = 0;
+    }
+    h.u64(u64::from_le_bytes(word));
     h.finish()
 }
 
@@ -155,16 +186,6 @@ pub(crate) fn header_bytes(h: &Header, initial: &[u8]) -> Vec<u8> {
     let c = checksum(&out);
     put_u64(&mut out, c);
     out
-}
-
-/// A block's framing around its records.
-pub(crate) fn block_bytes(tag: u8, payload: &[u8], out: &mut Vec<u8>) {
-    let start = out.len();
-    out.push(tag);
-    out.extend_from_slice(&(payload.len() as u32).to_le_bytes());
-    out.extend_from_slice(payload);
-    let c = checksum(&out[start..]);
-    put_u64(out, c);
 }
 
 /// One record, as read. `at` is the number of events processed before it applies:

@@ -5,10 +5,10 @@
 //! bytes): the library version, the precision, the scene as text, the initial state
 //! as a checkpoint, then the events at a chosen [`Detail`], the *trace hash* every K
 //! events, a full checkpoint every M events, every change of the collision law, and
-//! an end record with the final state hash. The trace hash chains every event's
-//! kind, disks and time bits since the start: it costs O(1) an event, where a state
-//! hash costs O(N), so it can be taken often; the state hash is taken with each
-//! checkpoint and at the end.
+//! an end record with the final state hash. The trace hash chains, every K events,
+//! the time, the event counts and the collision virial, with every law change: it
+//! costs O(1) where a state hash costs O(N), so it can be taken often; the exact
+//! state hash is taken with each checkpoint and at the end.
 //!
 //! [`verify`] replays a trace with this build and compares everything recorded;
 //! [`diff`] compares two traces. Both return the first [`Divergence`]. When the
@@ -269,8 +269,8 @@ impl<'a> Trace<'a> {
     }
 }
 
-/// The trace hash's running state: every event's kind, disks and time bits, and
-/// every law change, chained from the start.
+/// The trace hash's running state: a summary every K events, and every law
+/// change, chained from the start.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct Chain(pub u64);
 
@@ -286,9 +286,19 @@ impl Chain {
         }
         Chain(s)
     }
-    pub fn event(self, ev: &Event, time: f64) -> Chain {
-        let (k, a, b) = event_parts(ev);
-        self.mix(&[k | (a << 2), b, time.to_bits()])
+    /// What the trace hash takes every K events: the time and the event counts
+    /// (bits that part as soon as an event time or an event differs there), and
+    /// the collision virial, a sum over every collision's impulse. O(1), so the
+    /// recorder can run the engine's own loop between hashes.
+    pub fn summary(self, sim: &Simulation) -> Chain {
+        let c = sim.counters();
+        self.mix(&[
+            sim.time().to_bits(),
+            c.collisions,
+            c.crossings,
+            c.invalidated,
+            sim.collision_virial().to_bits(),
+        ])
     }
     pub fn law(self, code: u8, value: f64, tc: f64) -> Chain {
         self.mix(&[4 | ((code as u64) << 3), value.to_bits(), tc.to_bits()])

@@ -31,6 +31,13 @@ impl Sink for Vec<u8> {
     }
 }
 
+/// Events processed since time zero: each event counts once, as a collision, a
+/// cell crossing or a renewed prediction.
+pub(crate) fn events_of(sim: &Simulation) -> u64 {
+    let c = sim.counters();
+    c.collisions + c.crossings + c.invalidated
+}
+
 /// Records a simulation's run. It only steps the simulation ([`Simulation::step`])
 /// and reads it, so the run is the one it would be without recording.
 pub struct Recorder<S: Sink> {
@@ -44,6 +51,10 @@ pub struct Recorder<S: Sink> {
     pos: u64,
     chain: Chain,
     time_bits: u64,
+    /// Events until the next trace hash and the next checkpoint (countdowns: a
+    /// division per event would cost a tenth of the recording).
+    to_hash: u64,
+    to_checkpoint: u64,
     failed: Option<TraceError>,
 }
 
@@ -72,6 +83,8 @@ impl<S: Sink> Recorder<S> {
             pos: 0,
             chain: Chain::START,
             time_bits: 0,
+            to_hash: options.hash_every,
+            to_checkpoint: options.checkpoint_every,
             failed: None,
         })
     }
@@ -94,15 +107,28 @@ impl<S: Sink> Recorder<S> {
     }
 
     fn head(&mut self, kind: u64) {
-        put_varint(&mut self.block, ((self.events - self.pos) << 3) | kind);
-        self.pos = self.events;
+        self.head_at(kind, self.events);
+    }
+
+    /// A record's head at position `at` (after the previous record's).
+    fn head_at(&mut self, kind: u64, at: u64) {
+        put_varint(&mut self.block, ((at - self.pos) << 3) | kind);
+        self.pos = at;
     }
 
     fn flush(&mut self, tag: u8) -> Result<(), TraceError> {
-        let mut out = Vec::with_capacity(self.block.len() + 13);
-        format::block_bytes(tag, &self.block, &mut out);
+        // The framing around the block, written in three pieces (a checkpoint's
+        // megabytes are not copied again).
+        let mut head = [tag, 0, 0, 0, 0];
+        head[1..].copy_from_slice(&(self.block.len() as u32).to_le_bytes());
+        let sum = format::checksum_parts(&head, &self.block);
+        let r = self
+            .sink
+            .write_bytes(&head)
+            .and_then(|()| self.sink.write_bytes(&self.block))
+            .and_then(|()| self.sink.write_bytes(&sum.to_le_bytes()));
         self.block.clear();
-        if let Err(m) = self.sink.write_bytes(&out) {
+        if let Err(m) = r {
             let e = TraceError::Write(m);
             self.failed = Some(e.clone());
             return Err(e);
@@ -117,14 +143,50 @@ impl<S: Sink> Recorder<S> {
         Ok(())
     }
 
+    /// Counts `done` more events (at most up to the next hash or checkpoint) and
+    /// writes the hash and the checkpoint that fall due.
+    fn counted(&mut self, done: u64) -> Result<(), TraceError> {
+        self.events += done;
+        // A countdown at 0 means "never".
+        if self.to_hash > 0 {
+            if done >= self.to_hash {
+                self.to_hash = self.options.hash_every;
+                self.chain = self.chain.summary(&self.sim);
+                self.head(format::K_HASH);
+                put_u64(&mut self.block, self.chain.value());
+            } else {
+                self.to_hash -= done;
+            }
+        }
+        if self.to_checkpoint > 0 {
+            if done >= self.to_checkpoint {
+                self.to_checkpoint = self.options.checkpoint_every;
+                self.head(format::K_CHECKPOINT);
+                put_u64(&mut self.block, self.sim.state_hash());
+                put_u64(&mut self.block, self.chain.0);
+                put_bytes(&mut self.block, &self.sim.checkpoint());
+                self.flush(b'B')?;
+            } else {
+                self.to_checkpoint -= done;
+            }
+        }
+        self.flush_if_full()
+    }
+
+    /// Events until the next hash or checkpoint falls due (`u64::MAX`: none will).
+    fn budget(&self) -> u64 {
+        [self.to_hash, self.to_checkpoint]
+            .into_iter()
+            .filter(|&k| k > 0)
+            .min()
+            .unwrap_or(u64::MAX)
+    }
+
     /// Processes one event, as [`Simulation::step`], and records it.
     pub fn step(&mut self) -> Result<Step, TraceError> {
         self.check()?;
         let step = self.sim.step();
         if let Some(ev) = step.event {
-            self.events += 1;
-            let time = self.sim.time();
-            self.chain = self.chain.event(&ev, time);
             let keep = match self.options.detail {
                 Detail::Hashes => false,
                 Detail::Collisions => matches!(ev, Event::Collision { .. }),
@@ -132,8 +194,8 @@ impl<S: Sink> Recorder<S> {
             };
             if keep {
                 let (kind, a, b) = event_parts(&ev);
-                self.head(kind);
-                let bits = time.to_bits();
+                self.head_at(kind, self.events + 1);
+                let bits = self.sim.time().to_bits();
                 put_varint(&mut self.block, zigzag(bits.wrapping_sub(self.time_bits) as i64));
                 self.time_bits = bits;
                 put_varint(&mut self.block, a);
@@ -141,39 +203,47 @@ impl<S: Sink> Recorder<S> {
                     put_varint(&mut self.block, b);
                 }
             }
-            let k = self.options.hash_every;
-            if k > 0 && self.events % k == 0 {
-                self.head(format::K_HASH);
-                put_u64(&mut self.block, self.chain.value());
-            }
-            let m = self.options.checkpoint_every;
-            if m > 0 && self.events % m == 0 {
-                self.head(format::K_CHECKPOINT);
-                put_u64(&mut self.block, self.sim.state_hash());
-                put_u64(&mut self.block, self.chain.0);
-                put_bytes(&mut self.block, &self.sim.checkpoint());
-                self.flush(b'B')?;
-            }
-            self.flush_if_full()?;
+            self.counted(1)?;
         }
         Ok(step)
     }
 
     /// Processes events until `n` more collisions have happened, as
     /// [`Simulation::advance_collisions`] (the same trajectory and outcomes),
-    /// recording each.
+    /// recording each. A trace of hashes only runs the engine's own loop between
+    /// the hashes and checkpoints.
     pub fn advance_collisions(&mut self, n: u64) -> Result<Outcome, TraceError> {
-        let target = self.sim.collisions().saturating_add(n);
+        self.check()?;
         // As the engine's own loop: this many events without a collision end a
         // call that waits for collisions.
         let quiet_limit = 1_000_000u64.max(1000 * self.sim.n() as u64);
         let mut quiet = 0u64;
-        while self.sim.collisions() < target {
+        let mut left = n;
+        while left > 0 {
+            if self.options.detail == Detail::Hashes {
+                let (c0, e0) = (self.sim.collisions(), events_of(&self.sim));
+                let o = self.sim.advance_collisions_bounded(left, self.budget());
+                let (dc, de) = (self.sim.collisions() - c0, events_of(&self.sim) - e0);
+                left -= dc;
+                quiet = if dc > 0 { 0 } else { quiet + de };
+                self.counted(de)?;
+                match o {
+                    Outcome::Reached | Outcome::BudgetExhausted if quiet <= quiet_limit => {}
+                    Outcome::Reached | Outcome::BudgetExhausted => {
+                        return Ok(Outcome::NoCollisions { events: quiet })
+                    }
+                    other => return Ok(other),
+                }
+                continue;
+            }
             let s = self.step()?;
             match (s.event, s.outcome) {
                 (_, Outcome::Collapse(c)) => return Ok(Outcome::Collapse(c)),
                 (None, o) => return Ok(o),
-                (Some(Event::Collision { .. }), _) => quiet = 0,
+                (Some(Event::Collision { .. }), _) => {
+                    quiet = 0;
+                    left -= 1;
+                }
                 (Some(_), _) => {
                     quiet += 1;
                     if quiet > quiet_limit {

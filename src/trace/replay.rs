@@ -54,6 +54,8 @@ struct Side<'c> {
     last: Option<Event>,
     time: f64,
     ended: bool,
+    /// The trace hash's interval K (0: none).
+    hash_every: u64,
 }
 
 type Drv<'d> = Option<&'d mut dyn Driver>;
@@ -72,6 +74,7 @@ impl<'c> Side<'c> {
         at: u64,
         chain: Chain,
         controls: &'c [(u64, Control)],
+        hash_every: u64,
     ) -> Result<Side<'c>, TraceError> {
         let sim = Simulation::restore(bytes).map_err(|error| TraceError::Checkpoint {
             offset: offset as u64,
@@ -87,7 +90,15 @@ impl<'c> Side<'c> {
             last: None,
             time,
             ended: false,
+            hash_every,
         })
+    }
+
+    /// The trace hash's summary, when event number `events` is a multiple of K.
+    fn at_boundary(&mut self) {
+        if self.hash_every > 0 && self.events % self.hash_every == 0 {
+            self.chain = self.chain.summary(&self.sim);
+        }
     }
 
     /// Makes the law changes recorded after the present event.
@@ -144,8 +155,8 @@ impl<'c> Side<'c> {
         };
         self.events += 1;
         self.time = self.sim.time();
-        self.chain = self.chain.event(&ev, self.time);
         self.last = Some(ev);
+        self.at_boundary();
         if let Some(d) = driver {
             d.after_event(&mut self.sim, self.events);
         }
@@ -153,12 +164,40 @@ impl<'c> Side<'c> {
     }
 
     fn advance_to(&mut self, at: u64, mut driver: Drv<'_>) -> Result<bool, TraceError> {
-        while self.events < at {
-            if !self.step(reborrow(&mut driver))? {
+        if driver.is_some() {
+            while self.events < at {
+                if !self.step(reborrow(&mut driver))? {
+                    return Ok(false);
+                }
+            }
+            return Ok(true);
+        }
+        // Without a driver, the engine's own loop, in stretches that end at the
+        // next trace hash and before the next law change.
+        while self.events < at && !self.ended {
+            self.apply_pending()?;
+            let mut stop = at;
+            if let Some(&(c, _)) = self.controls.get(self.next) {
+                stop = stop.min(c.max(self.events + 1));
+            }
+            if self.hash_every > 0 {
+                stop = stop.min((self.events / self.hash_every + 1) * self.hash_every);
+            }
+            let before = super::recorder::events_of(&self.sim);
+            let _ = self.sim.advance_collisions_bounded(u64::MAX, stop - self.events);
+            let done = super::recorder::events_of(&self.sim) - before;
+            if done == 0 {
+                // Nothing is scheduled (a collapse stops a call after its event).
+                self.ended = true;
+                self.last = None;
                 return Ok(false);
             }
+            self.events += done;
+            self.time = self.sim.time();
+            self.last = None;
+            self.at_boundary();
         }
-        Ok(true)
+        Ok(!self.ended)
     }
 
     fn view(&self) -> View<'_> {
@@ -392,9 +431,12 @@ fn bisect(
     if a.events != b.events || a.events >= p || a.sim.state_hash() != b.sim.state_hash() {
         return Ok(None);
     }
+    // Event p stepped on its own, so that its event is at hand to check.
     let (mut a_hi, mut b_hi) = (a.clone(), b.clone());
-    a_hi.advance_to(p, None)?;
-    b_hi.advance_to(p, reborrow(&mut drv_b))?;
+    a_hi.advance_to(p - 1, None)?;
+    a_hi.step(None)?;
+    b_hi.advance_to(p - 1, reborrow(&mut drv_b))?;
+    b_hi.step(reborrow(&mut drv_b))?;
     let same = |x: &Side<'_>, y: &Side<'_>| !x.ended && !y.ended && x.sim.state_hash() == y.sim.state_hash();
     if !check_a(&a_hi) || !check_b(&b_hi) || same(&a_hi, &b_hi) {
         return Ok(None);
@@ -471,13 +513,13 @@ fn diff_by_collisions(a: &Trace<'_>, b: &Trace<'_>, mut report: Report) -> Resul
         Collisions::Recorded(Box::new(items(a, Detail::Collisions)))
     } else {
         replay_checked(a, "first")?;
-        Collisions::Replayed(Side::start(a.initial_checkpoint(), 0, 0, Chain::START, &ca)?)
+        Collisions::Replayed(Side::start(a.initial_checkpoint(), 0, 0, Chain::START, &ca, a.header().hash_every)?)
     };
     let mut sb = if recorded(b) {
         Collisions::Recorded(Box::new(items(b, Detail::Collisions)))
     } else {
         replay_checked(b, "second")?;
-        Collisions::Replayed(Side::start(b.initial_checkpoint(), 0, 0, Chain::START, &cb)?)
+        Collisions::Replayed(Side::start(b.initial_checkpoint(), 0, 0, Chain::START, &cb, b.header().hash_every)?)
     };
     let (na, nb) = (end_collisions(a)?, end_collisions(b)?);
     let mut last = 0u64;
@@ -574,7 +616,8 @@ fn new_report() -> Report {
 fn run_verify(trace: &Trace<'_>, mut driver: Drv<'_>) -> Result<Report, TraceError> {
     let ctl = controls(trace)?;
     let initial = trace.initial_checkpoint();
-    let mut side = Side::start(initial, 0, 0, Chain::START, &ctl)?;
+    let k = trace.header().hash_every;
+    let mut side = Side::start(initial, 0, 0, Chain::START, &ctl, k)?;
     let mut report = new_report();
     let mut anchor = Anchor { at: 0, bytes: initial, offset: 0, chain: Chain::START };
     let mut agree = 0u64;
@@ -582,6 +625,11 @@ fn run_verify(trace: &Trace<'_>, mut driver: Drv<'_>) -> Result<Report, TraceErr
     for r in items(trace, detail) {
         let (at, item) = r?;
         let mut seen: Option<Divergence> = None;
+        if detail == Detail::Hashes && side.events < at && !side.advance_to(at, reborrow(&mut driver))? {
+            let mut d = divergence(side.events + 1, agree, compare_found(&side, &item));
+            d.field = Field::Ended;
+            seen = Some(d);
+        }
         while side.events < at && seen.is_none() {
             if !side.step(reborrow(&mut driver))? {
                 let mut d = divergence(side.events + 1, agree, compare_found(&side, &item));
@@ -632,7 +680,7 @@ fn run_verify(trace: &Trace<'_>, mut driver: Drv<'_>) -> Result<Report, TraceErr
         // replay without the driver must reproduce the record at the divergence.
         if driver.is_some() {
             let p = d.event;
-            let start = || Side::start(anchor.bytes, anchor.offset, anchor.at, anchor.chain, &ctl);
+            let start = || Side::start(anchor.bytes, anchor.offset, anchor.at, anchor.chain, &ctl, k);
             let rec = item.clone();
             let check_ref = move |s: &Side<'_>| s.events < at || reproduces(s, &rec, true);
             if let Some(exact) = bisect(start()?, start()?, p, reborrow(&mut driver), &check_ref, &|_| true)? {
@@ -888,8 +936,8 @@ pub fn diff(a: &Trace<'_>, b: &Trace<'_>) -> Result<Report, TraceError> {
         let check_a = |s: &Side<'_>| ia_item.as_ref().is_none_or(|i| reproduces(s, i, true));
         let check_b = |s: &Side<'_>| ib_item.as_ref().is_none_or(|i| reproduces(s, i, true));
         let (xa, xb) = anchors;
-        let sa = Side::start(xa.bytes, xa.offset, xa.at, xa.chain, &ca)?;
-        let sb = Side::start(xb.bytes, xb.offset, xb.at, xb.chain, &cb)?;
+        let sa = Side::start(xa.bytes, xa.offset, xa.at, xa.chain, &ca, ha.hash_every)?;
+        let sb = Side::start(xb.bytes, xb.offset, xb.at, xb.chain, &cb, hb.hash_every)?;
         let exact = bisect(sa, sb, p, None, &check_a, &check_b)?;
         match exact {
             Some(x) => d = x,
