@@ -42,6 +42,7 @@ fn main() {
         let mut s = start.clone();
         let t0 = Instant::now();
         assert_eq!(s.advance_collisions(collisions), Outcome::Reached);
+        // (Every run starts from its own copy, made before its clock starts.)
         let base = t0.elapsed().as_secs_f64();
         plain.push(base);
         // Stepping alone, event by event through the public API (what the recorder
@@ -56,8 +57,9 @@ fn main() {
         assert_eq!(q.state_hash(), s.state_hash());
         for (k, &(_, detail)) in modes.iter().enumerate() {
             let options = Options { detail, hash_every: 1000, checkpoint_every: 1_000_000 };
+            let copy = start.clone();
             let t0 = Instant::now();
-            let mut rec = Recorder::new(start.clone(), options, "bench", Vec::new()).unwrap();
+            let mut rec = Recorder::new(copy, options, "bench", Vec::new()).unwrap();
             assert_eq!(rec.advance_collisions(collisions).unwrap(), Outcome::Reached);
             let (sim, out) = rec.finish().unwrap();
             let t = t0.elapsed().as_secs_f64();

@@ -25,10 +25,10 @@ fn main() {
                 .restitution(Restitution::MomentumExchange(0.9));
             let mut f64_run = Simulation::new(&scene).unwrap();
             let dd = Simulation::new(&scene.clone().precision(Precision::DoubleDouble)).unwrap();
-            // Ten collisions per particle, more than they agree for.
+            // 30 collisions per particle, more than they agree for.
             let mut log = String::new();
             let mut k = 0;
-            while k < 5 * n {
+            while k < 15 * n {
                 if let Some(Event::Collision { a, b }) = f64_run.step().event {
                     log.push_str(&format!("{:e} {a} {b}\n", f64_run.time()));
                     k += 1;

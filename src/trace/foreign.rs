@@ -152,7 +152,8 @@ pub struct LogReport {
     /// `agreeing` in collisions per particle (2 per collision).
     pub per_particle: f64,
     /// The largest relative time difference over the first k agreeing collisions,
-    /// at k = 1, 2, 4, … and at `agreeing`.
+    /// at k = 1, 2, 4, … and at `agreeing` (relative to the later of the time and
+    /// the time of the first N/2 collisions).
     pub growth: Vec<(usize, f64)>,
     /// The exponential growth rate of that difference per collision per particle,
     /// from the first difference above [`FLOOR`] to the last agreeing collision
@@ -185,12 +186,11 @@ fn reference(sim: &Simulation, k: usize) -> Vec<(usize, usize, f64)> {
     out
 }
 
-fn relative(t: f64, r: f64) -> f64 {
-    if r == 0.0 {
-        libm::fabs(t - r)
-    } else {
-        libm::fabs((t - r) / r)
-    }
+/// The time difference relative to the later of the time and `unit` (the time of
+/// the first N/2 collisions, one per particle): early times carry the absolute
+/// rounding of the clock, not a relative one.
+fn relative(t: f64, r: f64, unit: f64) -> f64 {
+    libm::fabs(t - r) / libm::fabs(r).max(unit)
 }
 
 /// The nearest contact of disks i and j in free flight from `sim`'s present state,
@@ -225,6 +225,11 @@ fn time_to_contact(sim: &Simulation, i: usize, j: usize, t: f64) -> f64 {
 pub fn compare_log(initial: &Simulation, log: &[LogCollision]) -> LogReport {
     let n = initial.n();
     let reference = reference(initial, log.len());
+    let unit = reference
+        .get(n / 2)
+        .or(reference.last())
+        .map_or(1.0, |r| r.2)
+        .max(f64::MIN_POSITIVE);
     let mut m = 0.0f64;
     let mut growth = Vec::new();
     let mut largest_step = 0.0f64;
@@ -247,7 +252,7 @@ pub fn compare_log(initial: &Simulation, log: &[LogCollision]) -> LogReport {
             break;
         };
         if pair == (a, b) {
-            let rel = relative(l.time, tr);
+            let rel = relative(l.time, tr, unit);
             let step = rel / m.max(FLOOR);
             if step > JUMP {
                 verdict = Verdict::Disagreement { event: k, why: Disagreement::TimeJump { relative: rel, before: m } };
@@ -270,7 +275,7 @@ pub fn compare_log(initial: &Simulation, log: &[LogCollision]) -> LogReport {
                 let _ = s.advance_collisions(k as u64);
             }
             let tau = time_to_contact(&s, pair.0, pair.1, l.time);
-            let allowed = JUMP * m.max(FLOOR) * libm::fabs(l.time).max(libm::fabs(tr));
+            let allowed = JUMP * m.max(FLOOR) * libm::fabs(tr).max(unit);
             verdict = if libm::fabs(tau) <= allowed {
                 Verdict::Chaos
             } else {
