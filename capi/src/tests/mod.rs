@@ -16,3 +16,5 @@ mod hardening;
 mod observe;
 // Statuses, messages, buffers, and the Rust API's bits for every way to build a scene.
 mod rust_api;
+// Trace files: record, verify, diff, misuse, damaged files.
+mod trace;
