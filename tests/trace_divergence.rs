@@ -75,6 +75,7 @@ fn a_one_ulp_nudge_by_a_driver_is_found_at_its_event() {
         };
         let r = trace::verify_with(&t, &mut driver).unwrap();
         let d = r.divergence.expect("the nudge is seen");
+        println!("{detail:?}:\n{d}");
         assert_eq!((d.event, d.exact, d.last_agreeing), (K, true, K - 1), "{detail:?}: {d}");
         assert_eq!((d.field, d.disk, d.component, d.ulps), (Field::Velocity, Some(DISK), Some(0), 1), "{detail:?}: {d}");
         assert_eq!(d.actual.value.to_bits(), d.expected.value.to_bits() + 1);
