@@ -56,14 +56,25 @@ fn main() {
         stepping.push(t0.elapsed().as_secs_f64() / base);
         assert_eq!(q.state_hash(), s.state_hash());
         for (k, &(_, detail)) in modes.iter().enumerate() {
-            let options = Options { detail, hash_every: 1000, checkpoint_every: 1_000_000 };
+            let options = Options {
+                detail,
+                hash_every: 1000,
+                checkpoint_every: 1_000_000,
+            };
             let copy = start.clone();
             let t0 = Instant::now();
             let mut rec = Recorder::new(copy, options, "bench", Vec::new()).unwrap();
-            assert_eq!(rec.advance_collisions(collisions).unwrap(), Outcome::Reached);
+            assert_eq!(
+                rec.advance_collisions(collisions).unwrap(),
+                Outcome::Reached
+            );
             let (sim, out) = rec.finish().unwrap();
             let t = t0.elapsed().as_secs_f64();
-            assert_eq!(sim.state_hash(), s.state_hash(), "recording changed the run");
+            assert_eq!(
+                sim.state_hash(),
+                s.state_hash(),
+                "recording changed the run"
+            );
             ratios[k].push(t / base);
             let trace = Trace::parse(&out).unwrap();
             bytes[k] = trace.record_bytes() as f64;
@@ -86,13 +97,20 @@ fn main() {
             Some((all, extra)) => (format!("{all:.2}"), format!("{extra:.2}")),
             None => ("-".into(), "-".into()),
         };
-        println!("{name:<26} {:>12.3}x {lo:>7.3}x {hi:>7.3}x {all:>16} {extra:>16}", median(r.to_vec()));
+        println!(
+            "{name:<26} {:>12.3}x {lo:>7.3}x {hi:>7.3}x {all:>16} {extra:>16}",
+            median(r.to_vec())
+        );
     };
     row("step() alone, no recorder", &stepping, None);
     let per = |b: f64| b / collisions as f64;
     for (k, (name, _)) in modes.iter().enumerate() {
         // The event records' own bytes: the same hashes and checkpoints are in
         // every mode, so the difference from the hashes-only trace is theirs.
-        row(name, &ratios[k], Some((per(bytes[k]), per(bytes[k] - bytes[0]))));
+        row(
+            name,
+            &ratios[k],
+            Some((per(bytes[k]), per(bytes[k] - bytes[0]))),
+        );
     }
 }

@@ -16,7 +16,10 @@ use granular::{Event, Precision, Restitution, Scene, Simulation};
 fn main() {
     let quick = std::env::args().any(|a| a == "quick");
     let sizes: &[usize] = if quick { &[2500] } else { &[2500, 90_000] };
-    println!("{:>7} {:>5} {:>10} {:>14} {:>12} {:>10}  verdict", "N", "seed", "agreeing", "per particle", "rate", "max diff");
+    println!(
+        "{:>7} {:>5} {:>10} {:>14} {:>12} {:>10}  verdict",
+        "N", "seed", "agreeing", "per particle", "rate", "max diff"
+    );
     for &n in sizes {
         for seed in 1..=3u64 {
             let scene = Scene::lattice(n, 0.25)

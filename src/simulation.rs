@@ -342,11 +342,20 @@ impl Simulation {
     #[cfg(feature = "test-hooks")]
     #[doc(hidden)]
     pub fn nudge_velocity(&mut self, disk: usize, component: usize, ulps: i64) -> bool {
-        fn nudge<S: Species, R: Real>(e: &mut Engine<S, R>, disk: usize, c: usize, ulps: i64) -> bool {
+        fn nudge<S: Species, R: Real>(
+            e: &mut Engine<S, R>,
+            disk: usize,
+            c: usize,
+            ulps: i64,
+        ) -> bool {
             let Some(k) = e.ids.iter().position(|&id| id as usize == disk) else {
                 return false;
             };
-            let v = if c == 0 { &mut e.disks[k].vx } else { &mut e.disks[k].vy };
+            let v = if c == 0 {
+                &mut e.disks[k].vx
+            } else {
+                &mut e.disks[k].vy
+            };
             let bits = (v.to_f64().to_bits() as i64).wrapping_add(ulps) as u64;
             *v = R::from_f64(f64::from_bits(bits));
             true

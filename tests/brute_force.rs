@@ -487,12 +487,23 @@ fn tc_model_collision_sequence_matches_naive_reference() {
 
 /// Reads the text `granular::trace::foreign::export_initial` writes, as another
 /// code would: `N Lx Ly`, then `x y vx vy σ m` per disk.
-fn read_exported(text: &str) -> ([f64; 2], Vec<[f64; 2]>, Vec<[f64; 2]>, Vec<f64>, Vec<f64>) {
+/// The box, positions, velocities, diameters and masses.
+type Exported = ([f64; 2], Vec<[f64; 2]>, Vec<[f64; 2]>, Vec<f64>, Vec<f64>);
+
+fn read_exported(text: &str) -> Exported {
     let mut lines = text.lines();
-    let head: Vec<f64> = lines.next().unwrap().split_whitespace().map(|x| x.parse().unwrap()).collect();
+    let head: Vec<f64> = lines
+        .next()
+        .unwrap()
+        .split_whitespace()
+        .map(|x| x.parse().unwrap())
+        .collect();
     let (mut p, mut v, mut d, mut m) = (vec![], vec![], vec![], vec![]);
     for line in lines {
-        let x: Vec<f64> = line.split_whitespace().map(|x| x.parse().unwrap()).collect();
+        let x: Vec<f64> = line
+            .split_whitespace()
+            .map(|x| x.parse().unwrap())
+            .collect();
         p.push([x[0], x[1]]);
         v.push([x[2], x[3]]);
         d.push(x[4]);
@@ -505,7 +516,8 @@ fn read_exported(text: &str) -> ([f64; 2], Vec<[f64; 2]>, Vec<[f64; 2]>, Vec<f64
 /// The naive reference's log (`t i j` lines) of `k` collisions from the exported
 /// initial state of `sim`.
 fn naive_log(sim: &Simulation, r: f64, k: usize) -> String {
-    let ([l, ly], pos, vel, diam, mass) = read_exported(&granular::trace::foreign::export_initial(sim));
+    let ([l, ly], pos, vel, diam, mass) =
+        read_exported(&granular::trace::foreign::export_initial(sim));
     let n = pos.len();
     let mut naive = Naive {
         l,
@@ -540,8 +552,19 @@ fn compare_log_finds_chaos_against_the_naive_reference_and_planted_disagreements
         let n = 100;
         let l = (n as f64 / 0.25).sqrt();
         let (pos, vel) = random_state(n, [l, l], seed);
-        let state = State { positions: pos, velocities: vel, diameters: None, masses: None, diameter: 1.0, mass: 1.0 };
-        let law = if r == 1.0 { Restitution::Elastic } else { Restitution::ContactVelocity(r) };
+        let state = State {
+            positions: pos,
+            velocities: vel,
+            diameters: None,
+            masses: None,
+            diameter: 1.0,
+            mass: 1.0,
+        };
+        let law = if r == 1.0 {
+            Restitution::Elastic
+        } else {
+            Restitution::ContactVelocity(r)
+        };
         let sim = Simulation::new(&Scene::given([l, l], state).restitution(law)).unwrap();
         let text = naive_log(&sim, r, 30 * n);
         let log = parse_log(&text, n).unwrap();
@@ -552,20 +575,40 @@ fn compare_log_finds_chaos_against_the_naive_reference_and_planted_disagreements
         // docs/golden-trajectories.md ("How long two codes agree"): 13.6–17.1
         // collisions per particle and 1.45–1.88 e-folds per collision per particle
         // for these runs; the bounds leave a factor of about 2 either way.
-        assert!((7.0..=35.0).contains(&report.per_particle), "seed {seed}: {report}");
+        assert!(
+            (7.0..=35.0).contains(&report.per_particle),
+            "seed {seed}: {report}"
+        );
         assert!((0.7..=4.0).contains(&report.rate), "seed {seed}: {report}");
         let mut swapped = log.clone();
-        (swapped[100].i, swapped[100].j, swapped[101].i, swapped[101].j) = (log[101].i, log[101].j, log[100].i, log[100].j);
+        (
+            swapped[100].i,
+            swapped[100].j,
+            swapped[101].i,
+            swapped[101].j,
+        ) = (log[101].i, log[101].j, log[100].i, log[100].j);
         let rs = compare_log(&sim, &swapped);
         assert!(
-            matches!(rs.verdict, Verdict::Disagreement { event: 100, why: Disagreement::NotInContact { .. } }),
+            matches!(
+                rs.verdict,
+                Verdict::Disagreement {
+                    event: 100,
+                    why: Disagreement::NotInContact { .. }
+                }
+            ),
             "seed {seed}: {rs}"
         );
         let mut shifted = log.clone();
         shifted[100].time += 1e-6;
         let rt = compare_log(&sim, &shifted);
         assert!(
-            matches!(rt.verdict, Verdict::Disagreement { event: 100, why: Disagreement::TimeJump { .. } }),
+            matches!(
+                rt.verdict,
+                Verdict::Disagreement {
+                    event: 100,
+                    why: Disagreement::TimeJump { .. }
+                }
+            ),
             "seed {seed}: {rt}"
         );
     }

@@ -7,19 +7,29 @@ use granular::trace::{self, format, Detail, Field, Options, Recorder, Trace, Tra
 use granular::{Restitution, Scene, Simulation};
 
 fn golden(detail: Detail) -> Vec<u8> {
-    let scene = Scene::lattice(100, 0.25).seed(4).thermalise(1.0).restitution(Restitution::MomentumExchange(0.9));
+    let scene = Scene::lattice(100, 0.25)
+        .seed(4)
+        .thermalise(1.0)
+        .restitution(Restitution::MomentumExchange(0.9));
     let sim = Simulation::new(&scene).unwrap();
-    let o = Options { detail, hash_every: 100, checkpoint_every: 1000 };
+    let o = Options {
+        detail,
+        hash_every: 100,
+        checkpoint_every: 1000,
+    };
     let mut rec = Recorder::new(sim, o, "fuzzed", Vec::new()).unwrap();
     let _ = rec.advance_collisions(1500).unwrap();
-    rec.set_restitution(Restitution::ContactVelocity(0.7), 0.0).unwrap();
+    rec.set_restitution(Restitution::ContactVelocity(0.7), 0.0)
+        .unwrap();
     let _ = rec.advance_collisions(500).unwrap();
     rec.finish().unwrap().1
 }
 
 fn offset(e: &TraceError) -> u64 {
     match e {
-        TraceError::Truncated { offset, .. } | TraceError::Corrupt { offset, .. } | TraceError::Version { offset, .. } => *offset,
+        TraceError::Truncated { offset, .. }
+        | TraceError::Corrupt { offset, .. }
+        | TraceError::Version { offset, .. } => *offset,
         TraceError::Checkpoint { offset, .. } => *offset,
         other => panic!("unexpected error {other:?}"),
     }
@@ -33,7 +43,10 @@ fn every_proper_prefix_is_truncated() {
         match Trace::parse(&b[..len]) {
             Err(e @ TraceError::Truncated { .. }) => {
                 assert!(offset(&e) <= len as u64, "prefix {len}: {e}");
-                assert!(e.to_string().contains(&format!("byte {}", offset(&e))), "{e}");
+                assert!(
+                    e.to_string().contains(&format!("byte {}", offset(&e))),
+                    "{e}"
+                );
             }
             // A prefix ending inside the initial checkpoint fails its restore.
             Err(TraceError::Checkpoint { .. }) => {}
@@ -49,7 +62,11 @@ fn a_changed_version_or_magic_is_named() {
     v[8] = 9;
     assert_eq!(
         Trace::parse(&v).unwrap_err(),
-        TraceError::Version { offset: 8, found: 9, supported: trace::FORMAT_VERSION }
+        TraceError::Version {
+            offset: 8,
+            found: 9,
+            supported: trace::FORMAT_VERSION
+        }
     );
     let mut m = b.clone();
     m[0] = b'X';
@@ -59,7 +76,10 @@ fn a_changed_version_or_magic_is_named() {
     let mut t = b.clone();
     t.push(0);
     let e = Trace::parse(&t).unwrap_err();
-    assert!(matches!(e, TraceError::Corrupt { offset, .. } if offset == b.len() as u64), "{e}");
+    assert!(
+        matches!(e, TraceError::Corrupt { offset, .. } if offset == b.len() as u64),
+        "{e}"
+    );
 }
 
 #[test]
@@ -109,8 +129,15 @@ fn a_tampered_hash_with_good_checksums_is_a_divergence_at_that_hash() {
     assert!(Trace::parse(&c).is_err(), "the checksum catches the edit");
     reseal(&mut c, blk);
     let tampered = Trace::parse(&c).unwrap();
-    let d = trace::verify(&tampered).unwrap().divergence.expect("the tampered hash differs");
-    assert_eq!((d.event, d.last_agreeing, d.exact, d.field), (at, at - 100, false, Field::TraceHash), "{d}");
+    let d = trace::verify(&tampered)
+        .unwrap()
+        .divergence
+        .expect("the tampered hash differs");
+    assert_eq!(
+        (d.event, d.last_agreeing, d.exact, d.field),
+        (at, at - 100, false, Field::TraceHash),
+        "{d}"
+    );
     assert!(d.to_string().contains("last agreeing: after event"), "{d}");
 }
 
@@ -132,7 +159,11 @@ impl Rng {
 /// strings: the reader never panics and accepts nothing but an intact trace.
 #[test]
 fn the_reader_is_fuzzed() {
-    let traces = [golden(Detail::Hashes), golden(Detail::Collisions), golden(Detail::Events)];
+    let traces = [
+        golden(Detail::Hashes),
+        golden(Detail::Collisions),
+        golden(Detail::Events),
+    ];
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
     for round in 0..3000 {
         let a = &traces[rng.below(3)];
@@ -157,7 +188,10 @@ fn the_reader_is_fuzzed() {
         match Trace::parse(&c) {
             Ok(t) => {
                 // Only an unchanged trace (or a splice that rebuilt one) is accepted.
-                assert!(traces.contains(&c), "round {round}: accepted a changed trace");
+                assert!(
+                    traces.contains(&c),
+                    "round {round}: accepted a changed trace"
+                );
                 assert_eq!(trace::verify(&t).unwrap().divergence, None);
             }
             Err(e) => assert!(offset(&e) <= c.len() as u64, "round {round}: {e}"),

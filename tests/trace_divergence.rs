@@ -18,7 +18,11 @@ fn scene(precision: Precision) -> Scene {
 }
 
 fn options(detail: Detail) -> Options {
-    Options { detail, hash_every: 1000, checkpoint_every: 10_000 }
+    Options {
+        detail,
+        hash_every: 1000,
+        checkpoint_every: 10_000,
+    }
 }
 
 /// Records `EVENTS` events; `at(rec, k)` runs after event k.
@@ -35,7 +39,12 @@ fn record(scene: &Scene, o: Options, mut at: impl FnMut(&mut Recorder<Vec<u8>>, 
 /// The brute comparison: both runs stepped side by side; `perturb_b` acts on the
 /// second after each event. Returns the first event after which the states differ
 /// (`by_events`: after which the events, i.e. kind, disks or time bits, differ).
-fn brute(a: &Scene, b: &Scene, by_events: bool, mut perturb_b: impl FnMut(&mut Simulation, u64)) -> Option<u64> {
+fn brute(
+    a: &Scene,
+    b: &Scene,
+    by_events: bool,
+    mut perturb_b: impl FnMut(&mut Simulation, u64),
+) -> Option<u64> {
     let (mut x, mut y) = (Simulation::new(a).unwrap(), Simulation::new(b).unwrap());
     for k in 1..=EVENTS {
         let (ex, ey) = (x.step().event, y.step().event);
@@ -76,8 +85,16 @@ fn a_one_ulp_nudge_by_a_driver_is_found_at_its_event() {
         let r = trace::verify_with(&t, &mut driver).unwrap();
         let d = r.divergence.expect("the nudge is seen");
         println!("{detail:?}:\n{d}");
-        assert_eq!((d.event, d.exact, d.last_agreeing), (K, true, K - 1), "{detail:?}: {d}");
-        assert_eq!((d.field, d.disk, d.component, d.ulps), (Field::Velocity, Some(DISK), Some(0), 1), "{detail:?}: {d}");
+        assert_eq!(
+            (d.event, d.exact, d.last_agreeing),
+            (K, true, K - 1),
+            "{detail:?}: {d}"
+        );
+        assert_eq!(
+            (d.field, d.disk, d.component, d.ulps),
+            (Field::Velocity, Some(DISK), Some(0), 1),
+            "{detail:?}: {d}"
+        );
         assert_eq!(d.actual.value.to_bits(), d.expected.value.to_bits() + 1);
     }
 }
@@ -102,11 +119,22 @@ fn a_recorded_nudge_is_found_by_diff_at_the_next_event() {
         let (ta, tb) = (Trace::parse(&a).unwrap(), Trace::parse(&b).unwrap());
         // Each replays as recorded.
         assert_eq!(trace::verify(&tb).unwrap().divergence, None);
-        let d = trace::diff(&ta, &tb).unwrap().divergence.expect("the nudge is seen");
+        let d = trace::diff(&ta, &tb)
+            .unwrap()
+            .divergence
+            .expect("the nudge is seen");
         // The brute run nudged after its event K step: state after K differs; the
         // recorded nudge is made before event K + 1 and shows after it.
-        assert_eq!((d.event, d.exact, d.last_agreeing), (K + 1, true, K), "{detail:?}: {d}");
-        assert_eq!((d.disk, d.component), (Some(DISK), Some(1)), "{detail:?}: {d}");
+        assert_eq!(
+            (d.event, d.exact, d.last_agreeing),
+            (K + 1, true, K),
+            "{detail:?}: {d}"
+        );
+        assert_eq!(
+            (d.disk, d.component),
+            (Some(DISK), Some(1)),
+            "{detail:?}: {d}"
+        );
         assert!(matches!(d.field, Field::Velocity), "{detail:?}: {d}");
     }
 }
@@ -116,7 +144,8 @@ fn a_different_restitution_after_event_k_is_found_at_k_plus_one() {
     let s = scene(Precision::F64);
     let expected = brute(&s, &s, false, |sim, k| {
         if k == K {
-            sim.set_restitution(Restitution::MomentumExchange(0.8), 0.0).unwrap();
+            sim.set_restitution(Restitution::MomentumExchange(0.8), 0.0)
+                .unwrap();
         }
     });
     assert_eq!(expected, Some(K));
@@ -124,12 +153,20 @@ fn a_different_restitution_after_event_k_is_found_at_k_plus_one() {
         let a = record(&s, options(detail), |_, _| {});
         let b = record(&s, options(detail), |rec, k| {
             if k == K {
-                rec.set_restitution(Restitution::MomentumExchange(0.8), 0.0).unwrap();
+                rec.set_restitution(Restitution::MomentumExchange(0.8), 0.0)
+                    .unwrap();
             }
         });
         let (ta, tb) = (Trace::parse(&a).unwrap(), Trace::parse(&b).unwrap());
-        let d = trace::diff(&ta, &tb).unwrap().divergence.expect("the law change is seen");
-        assert_eq!((d.event, d.exact, d.field), (K + 1, true, Field::Law), "{detail:?}: {d}");
+        let d = trace::diff(&ta, &tb)
+            .unwrap()
+            .divergence
+            .expect("the law change is seen");
+        assert_eq!(
+            (d.event, d.exact, d.field),
+            (K + 1, true, Field::Law),
+            "{detail:?}: {d}"
+        );
         assert_eq!((d.expected.value, d.actual.value), (0.9, 0.8));
         // Order does not matter to the event.
         let d2 = trace::diff(&tb, &ta).unwrap().divergence.unwrap();
@@ -166,13 +203,24 @@ fn a_different_precision_is_found_at_the_first_differing_collision() {
     let (f64s, dd) = (scene(Precision::F64), scene(Precision::DoubleDouble));
     let (collision, event) = brute_collisions(&f64s, &dd).expect("f64 and double-double part");
     for detail in [Detail::Hashes, Detail::Collisions] {
-        let (a, b) = (record(&f64s, options(detail), |_, _| {}), record(&dd, options(detail), |_, _| {}));
+        let (a, b) = (
+            record(&f64s, options(detail), |_, _| {}),
+            record(&dd, options(detail), |_, _| {}),
+        );
         let (ta, tb) = (Trace::parse(&a).unwrap(), Trace::parse(&b).unwrap());
         let r = trace::diff(&ta, &tb).unwrap();
         let d = r.divergence.expect("precisions part");
-        assert_eq!((d.event, d.collision, d.exact), (event, Some(collision), true), "{detail:?}: {d}");
+        assert_eq!(
+            (d.event, d.collision, d.exact),
+            (event, Some(collision), true),
+            "{detail:?}: {d}"
+        );
         assert!(matches!(d.field, Field::Time | Field::Disks), "{d}");
-        assert!(r.notes.iter().any(|n| n.contains("precision")), "{:?}", r.notes);
+        assert!(
+            r.notes.iter().any(|n| n.contains("precision")),
+            "{:?}",
+            r.notes
+        );
     }
 }
 
@@ -187,7 +235,13 @@ fn with_hashes_every_1000_the_first_bad_hash_is_later_than_the_event() {
         }
     })
     .expect("the nudge shows in the events");
-    assert!(visible > K, "a 1-ulp change shows in an event time only later");
+    assert!(
+        visible > K,
+        "a 1-ulp change shows in an event time only later"
+    );
     let next_hash = visible.div_ceil(1000) * 1000;
-    assert!(next_hash > K + 1, "the hash at {next_hash} is after the event");
+    assert!(
+        next_hash > K + 1,
+        "the hash at {next_hash} is after the event"
+    );
 }

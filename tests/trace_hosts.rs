@@ -7,7 +7,7 @@
 
 #[path = "common/hosts.rs"]
 mod hosts;
-use granular::trace::{format, Detail, Options, Recorder, Record, Trace};
+use granular::trace::{format, Detail, Options, Record, Recorder, Trace};
 use granular::{Precision, Restitution, Scene, Simulation, Sizes};
 use hosts::{compile, missing, out_dir, run, tool, Link};
 use std::path::Path;
@@ -23,15 +23,25 @@ fn rust_trace(precision: Precision, poly: bool, tc: f64) -> Vec<u8> {
         .tc(tc)
         .precision(precision);
     if poly {
-        let d: Vec<f64> = (0..n).map(|i| if i % 2 == 0 { 0.02 } else { 0.0275 }).collect();
+        let d: Vec<f64> = (0..n)
+            .map(|i| if i % 2 == 0 { 0.02 } else { 0.0275 })
+            .collect();
         let m = d.iter().map(|x| x * x).collect();
-        scene = scene.sizes(Sizes::PerDisk { diameters: d, masses: m });
+        scene = scene.sizes(Sizes::PerDisk {
+            diameters: d,
+            masses: m,
+        });
     }
     let sim = Simulation::new(&scene).unwrap();
-    let o = Options { detail: Detail::Collisions, hash_every: 500, checkpoint_every: 2000 };
+    let o = Options {
+        detail: Detail::Collisions,
+        hash_every: 500,
+        checkpoint_every: 2000,
+    };
     let mut rec = Recorder::new(sim, o, "trace example: N = 400", Vec::new()).unwrap();
     let _ = rec.advance_collisions(1500).unwrap();
-    rec.set_restitution(Restitution::MomentumExchange(0.8), tc).unwrap();
+    rec.set_restitution(Restitution::MomentumExchange(0.8), tc)
+        .unwrap();
     let _ = rec.advance_collisions(1500).unwrap();
     rec.finish().unwrap().1
 }
@@ -63,27 +73,49 @@ fn with_a_changed_hash(bytes: &[u8]) -> Vec<u8> {
 }
 
 fn exit(exe: &Path, args: &[&str]) -> (Option<i32>, String) {
-    let o = Command::new(exe).args(args).env_remove("LD_LIBRARY_PATH").output().unwrap();
-    let text = format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    let o = Command::new(exe)
+        .args(args)
+        .env_remove("LD_LIBRARY_PATH")
+        .output()
+        .unwrap();
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
     (o.status.code(), text)
 }
 
 fn check_host(exe: &Path, name: &str) {
     let dir = out_dir(&format!("{name}-files"));
-    for (bits, precision) in [(32, Precision::F32), (64, Precision::F64), (128, Precision::DoubleDouble)] {
+    for (bits, precision) in [
+        (32, Precision::F32),
+        (64, Precision::F64),
+        (128, Precision::DoubleDouble),
+    ] {
         for poly in [false, true] {
             for tc in [0.0, 1e-5] {
                 let case = format!("{name} {bits}-bit poly={poly} tc={tc}");
                 let file = dir.join(format!("golden-{bits}-{poly}-{tc}.trace"));
                 let b = bits.to_string();
                 let t = tc.to_string();
-                let mut args = vec!["record", file.to_str().unwrap(), "--precision", &b, "--tc", &t];
+                let mut args = vec![
+                    "record",
+                    file.to_str().unwrap(),
+                    "--precision",
+                    &b,
+                    "--tc",
+                    &t,
+                ];
                 if poly {
                     args.push("--poly");
                 }
                 run(Command::new(exe).args(&args).env_remove("LD_LIBRARY_PATH"));
                 let host = std::fs::read(&file).unwrap();
-                assert!(host == rust_trace(precision, poly, tc), "{case}: the host's trace differs from Rust's");
+                assert!(
+                    host == rust_trace(precision, poly, tc),
+                    "{case}: the host's trace differs from Rust's"
+                );
                 let (code, text) = exit(exe, &["verify", file.to_str().unwrap()]);
                 assert_eq!(code, Some(0), "{case}:\n{text}");
                 assert!(text.contains("agree"), "{case}:\n{text}");
@@ -96,7 +128,10 @@ fn check_host(exe: &Path, name: &str) {
     std::fs::write(&changed, with_a_changed_hash(&golden)).unwrap();
     let (code, text) = exit(exe, &["verify", changed.to_str().unwrap()]);
     assert_eq!(code, Some(1), "{name}:\n{text}");
-    assert!(text.contains("GOLDEN TRAJECTORY MISMATCH"), "{name}:\n{text}");
+    assert!(
+        text.contains("GOLDEN TRAJECTORY MISMATCH"),
+        "{name}:\n{text}"
+    );
     let damaged = dir.join("damaged.trace");
     let mut d = golden.clone();
     let k = d.len() / 2;
@@ -104,11 +139,28 @@ fn check_host(exe: &Path, name: &str) {
     std::fs::write(&damaged, &d).unwrap();
     let (code, text) = exit(exe, &["verify", damaged.to_str().unwrap()]);
     assert_eq!(code, Some(2), "{name}:\n{text}");
-    assert!(text.contains("damaged.trace") && text.contains("corrupt at byte"), "{name}:\n{text}");
+    assert!(
+        text.contains("damaged.trace") && text.contains("corrupt at byte"),
+        "{name}:\n{text}"
+    );
 }
 
-const C_FLAGS: &[&str] = &["-std=c11", "-O2", "-Wall", "-Wextra", "-pedantic", "-Werror"];
-const CXX_FLAGS: &[&str] = &["-std=c++17", "-O2", "-Wall", "-Wextra", "-pedantic", "-Werror"];
+const C_FLAGS: &[&str] = &[
+    "-std=c11",
+    "-O2",
+    "-Wall",
+    "-Wextra",
+    "-pedantic",
+    "-Werror",
+];
+const CXX_FLAGS: &[&str] = &[
+    "-std=c++17",
+    "-O2",
+    "-Wall",
+    "-Wextra",
+    "-pedantic",
+    "-Werror",
+];
 const F_FLAGS: &[&str] = &["-std=f2008", "-O2", "-Wall", "-Wextra", "-Werror"];
 
 #[test]
@@ -116,7 +168,13 @@ fn c_host_records_the_rust_bytes_and_fails_loudly_on_tampering() {
     let Some(cc) = tool("CC", "cc") else {
         return missing("cc", "trace c_host");
     };
-    let exe = compile(&cc, C_FLAGS, &["examples/c/trace_golden.c"], Link::Static, "c_trace_golden");
+    let exe = compile(
+        &cc,
+        C_FLAGS,
+        &["examples/c/trace_golden.c"],
+        Link::Static,
+        "c_trace_golden",
+    );
     check_host(&exe, "c");
 }
 
@@ -128,7 +186,13 @@ fn cpp_host_records_the_rust_bytes_and_fails_loudly_on_tampering() {
     let inc = format!("-I{}", hosts::root().join("bindings/cpp").display());
     let mut flags = CXX_FLAGS.to_vec();
     flags.push(&inc);
-    let exe = compile(&cxx, &flags, &["examples/cpp/trace_golden.cpp"], Link::Shared, "cpp_trace_golden");
+    let exe = compile(
+        &cxx,
+        &flags,
+        &["examples/cpp/trace_golden.cpp"],
+        Link::Shared,
+        "cpp_trace_golden",
+    );
     check_host(&exe, "cpp");
 }
 
@@ -140,7 +204,10 @@ fn fortran_host_records_the_rust_bytes_and_fails_loudly_on_tampering() {
     let exe = compile(
         &fc,
         F_FLAGS,
-        &["bindings/fortran/granular.f90", "examples/fortran/trace_golden.f90"],
+        &[
+            "bindings/fortran/granular.f90",
+            "examples/fortran/trace_golden.f90",
+        ],
         Link::Static,
         "fortran_trace_golden",
     );

@@ -8,7 +8,9 @@ use granular::{Outcome, Precision, Restitution, Scene, Simulation, Sizes};
 fn scenes() -> Vec<(String, Scene)> {
     let n = 300;
     let sigma = (0.25f64 / n as f64).sqrt();
-    let d: Vec<f64> = (0..n).map(|i| if i % 3 == 0 { 1.2 * sigma } else { 0.9 * sigma }).collect();
+    let d: Vec<f64> = (0..n)
+        .map(|i| if i % 3 == 0 { 1.2 * sigma } else { 0.9 * sigma })
+        .collect();
     let m: Vec<f64> = d.iter().map(|x| x * x).collect();
     let mut out = Vec::new();
     for precision in [Precision::F32, Precision::F64, Precision::DoubleDouble] {
@@ -21,7 +23,10 @@ fn scenes() -> Vec<(String, Scene)> {
                     .tc(tc)
                     .precision(precision);
                 if poly {
-                    s = s.sizes(Sizes::PerDisk { diameters: d.clone(), masses: m.clone() });
+                    s = s.sizes(Sizes::PerDisk {
+                        diameters: d.clone(),
+                        masses: m.clone(),
+                    });
                 }
                 out.push((format!("{precision:?} poly={poly} tc={tc}"), s));
             }
@@ -33,7 +38,10 @@ fn scenes() -> Vec<(String, Scene)> {
 fn record(scene: &Scene, options: Options, collisions: u64) -> (Vec<u8>, Simulation) {
     let sim = Simulation::new(scene).unwrap();
     let mut rec = Recorder::new(sim, options, &format!("{scene:?}"), Vec::new()).unwrap();
-    assert_eq!(rec.advance_collisions(collisions).unwrap(), Outcome::Reached);
+    assert_eq!(
+        rec.advance_collisions(collisions).unwrap(),
+        Outcome::Reached
+    );
     let (sim, bytes) = rec.finish().unwrap();
     (bytes, sim)
 }
@@ -42,7 +50,11 @@ fn record(scene: &Scene, options: Options, collisions: u64) -> (Vec<u8>, Simulat
 fn every_precision_species_and_tc_round_trips_at_every_detail() {
     for (name, scene) in scenes() {
         for detail in [Detail::Hashes, Detail::Collisions, Detail::Events] {
-            let options = Options { detail, hash_every: 500, checkpoint_every: 2000 };
+            let options = Options {
+                detail,
+                hash_every: 500,
+                checkpoint_every: 2000,
+            };
             let (bytes, _) = record(&scene, options, 3000);
             let t = Trace::parse(&bytes).unwrap();
             assert_eq!(t.header().precision, scene.options.precision, "{name}");
@@ -68,9 +80,25 @@ fn recording_does_not_change_the_trajectory() {
         let mut plain = Simulation::new(&scene).unwrap();
         assert_eq!(plain.advance_collisions(4000), Outcome::Reached);
         for detail in [Detail::Hashes, Detail::Collisions, Detail::Events] {
-            let (_, recorded) = record(&scene, Options { detail, hash_every: 100, checkpoint_every: 1000 }, 4000);
-            assert_eq!(recorded.state_hash(), plain.state_hash(), "{name} {detail:?}");
-            assert_eq!(recorded.checkpoint(), plain.checkpoint(), "{name} {detail:?}");
+            let (_, recorded) = record(
+                &scene,
+                Options {
+                    detail,
+                    hash_every: 100,
+                    checkpoint_every: 1000,
+                },
+                4000,
+            );
+            assert_eq!(
+                recorded.state_hash(),
+                plain.state_hash(),
+                "{name} {detail:?}"
+            );
+            assert_eq!(
+                recorded.checkpoint(),
+                plain.checkpoint(),
+                "{name} {detail:?}"
+            );
         }
     }
 }
@@ -79,7 +107,11 @@ fn recording_does_not_change_the_trajectory() {
 #[test]
 fn the_same_run_gives_the_same_bytes() {
     let scene = &scenes()[2].1;
-    let o = Options { detail: Detail::Collisions, hash_every: 1000, checkpoint_every: 5000 };
+    let o = Options {
+        detail: Detail::Collisions,
+        hash_every: 1000,
+        checkpoint_every: 5000,
+    };
     assert_eq!(record(scene, o, 6000).0, record(scene, o, 6000).0);
 }
 
@@ -88,10 +120,15 @@ fn the_same_run_gives_the_same_bytes() {
 fn law_changes_replay() {
     let scene = Scene::lattice(400, 0.25).seed(2).thermalise(1.0);
     let sim = Simulation::new(&scene).unwrap();
-    let o = Options { detail: Detail::Hashes, hash_every: 1000, checkpoint_every: 3000 };
+    let o = Options {
+        detail: Detail::Hashes,
+        hash_every: 1000,
+        checkpoint_every: 3000,
+    };
     let mut rec = Recorder::new(sim, o, "elastic, then r_M = 0.9 and TC", Vec::new()).unwrap();
     assert_eq!(rec.advance_collisions(2000).unwrap(), Outcome::Reached);
-    rec.set_restitution(Restitution::MomentumExchange(0.9), 1e-5).unwrap();
+    rec.set_restitution(Restitution::MomentumExchange(0.9), 1e-5)
+        .unwrap();
     assert_eq!(rec.advance_collisions(3000).unwrap(), Outcome::Reached);
     let (sim, bytes) = rec.finish().unwrap();
     assert_eq!(sim.restitution(), Restitution::MomentumExchange(0.9));
@@ -101,7 +138,9 @@ fn law_changes_replay() {
     // The same run without the recorder.
     let mut plain = Simulation::new(&scene).unwrap();
     assert_eq!(plain.advance_collisions(2000), Outcome::Reached);
-    plain.set_restitution(Restitution::MomentumExchange(0.9), 1e-5).unwrap();
+    plain
+        .set_restitution(Restitution::MomentumExchange(0.9), 1e-5)
+        .unwrap();
     assert_eq!(plain.advance_collisions(3000), Outcome::Reached);
     assert_eq!(plain.state_hash(), sim.state_hash());
 }
@@ -110,16 +149,25 @@ fn law_changes_replay() {
 /// the scene text and the initial state.
 #[test]
 fn the_header_describes_the_run() {
-    let scene = Scene::lattice(200, 0.25).seed(9).precision(Precision::DoubleDouble);
+    let scene = Scene::lattice(200, 0.25)
+        .seed(9)
+        .precision(Precision::DoubleDouble);
     let sim = Simulation::new(&scene).unwrap();
     let hash = sim.state_hash();
-    let o = Options { detail: Detail::Events, hash_every: 7, checkpoint_every: 0 };
+    let o = Options {
+        detail: Detail::Events,
+        hash_every: 7,
+        checkpoint_every: 0,
+    };
     let rec = Recorder::new(sim, o, "two hundred disks", Vec::new()).unwrap();
     let (_, bytes) = rec.finish().unwrap();
     let t = Trace::parse(&bytes).unwrap();
     let h = t.header();
     assert_eq!(h.library, env!("CARGO_PKG_VERSION"));
-    assert_eq!((h.precision, h.detail, h.hash_every, h.checkpoint_every), (Precision::DoubleDouble, Detail::Events, 7, 0));
+    assert_eq!(
+        (h.precision, h.detail, h.hash_every, h.checkpoint_every),
+        (Precision::DoubleDouble, Detail::Events, 7, 0)
+    );
     assert_eq!(h.scene, "two hundred disks");
     assert_eq!(t.initial().unwrap().state_hash(), hash);
     assert_eq!(t.events(), 0);
@@ -132,7 +180,11 @@ fn the_header_describes_the_run() {
 fn the_fast_loop_counts_and_hashes_as_stepping_does() {
     let scene = &scenes()[6].1;
     let hashes = |detail| {
-        let o = Options { detail, hash_every: 250, checkpoint_every: 3000 };
+        let o = Options {
+            detail,
+            hash_every: 250,
+            checkpoint_every: 3000,
+        };
         let (bytes, sim) = record(scene, o, 5000);
         let t = Trace::parse(&bytes).unwrap();
         let h: Vec<(u64, u64)> = t
@@ -149,7 +201,11 @@ fn the_fast_loop_counts_and_hashes_as_stepping_does() {
     assert_eq!((events, state), (events2, state2));
     assert!(fast.len() as u64 == events / 250 && fast == each);
     // Hashes only, stepped one event at a time up to the same collision count.
-    let o = Options { detail: Detail::Hashes, hash_every: 250, checkpoint_every: 3000 };
+    let o = Options {
+        detail: Detail::Hashes,
+        hash_every: 250,
+        checkpoint_every: 3000,
+    };
     let sim = Simulation::new(scene).unwrap();
     let target = sim.collisions() + 5000;
     let mut rec = Recorder::new(sim, o, &format!("{scene:?}"), Vec::new()).unwrap();

@@ -6,7 +6,9 @@ use super::guard::{guard, poisoned, put, release, require, sim_ref};
 use super::scene::{clear_out, law};
 use super::simulation::{into_handle, GrSimulation};
 use super::status::*;
-use granular_core::trace::{self, Detail, Divergence, EventKind, Field, Options, Recorder, Sink, Trace, TraceError};
+use granular_core::trace::{
+    self, Detail, Divergence, EventKind, Field, Options, Recorder, Sink, Trace, TraceError,
+};
 use granular_core::Event;
 use std::ffi::{c_char, CStr};
 use std::fs::File;
@@ -225,11 +227,25 @@ pub unsafe extern "C" fn gr_trace_record_start(
                 )))
             }
         };
-        let file = File::create(&path).map_err(|e| Report::new(GR_ERR_IO, format!("{path}: cannot create: {e}")))?;
-        let options = Options { detail, hash_every, checkpoint_every };
-        let rec = Recorder::new(s.sim.clone(), options, scene, FileSink(BufWriter::with_capacity(1 << 16, file)))
-            .map_err(|e| trace_error(&path, &e))?;
-        let h = GrTraceRecorder { rec: Some(rec), path, poisoned: false };
+        let file = File::create(&path)
+            .map_err(|e| Report::new(GR_ERR_IO, format!("{path}: cannot create: {e}")))?;
+        let options = Options {
+            detail,
+            hash_every,
+            checkpoint_every,
+        };
+        let rec = Recorder::new(
+            s.sim.clone(),
+            options,
+            scene,
+            FileSink(BufWriter::with_capacity(1 << 16, file)),
+        )
+        .map_err(|e| trace_error(&path, &e))?;
+        let h = GrTraceRecorder {
+            rec: Some(rec),
+            path,
+            poisoned: false,
+        };
         // SAFETY: `out` is non-NULL.
         unsafe { *out = Box::into_raw(Box::new(h)) };
         Ok(())
@@ -252,7 +268,9 @@ where
         }
         let path = h.path.clone();
         let rec = h.rec.as_mut().ok_or_else(|| {
-            Report::invalid(format!("the trace {path} is finished: nothing more can be recorded"))
+            Report::invalid(format!(
+                "the trace {path} is finished: nothing more can be recorded"
+            ))
         })?;
         match catch_unwind(AssertUnwindSafe(|| f(rec, &path))) {
             Ok(r) => r,
@@ -297,7 +315,10 @@ pub unsafe extern "C" fn gr_trace_record_step(rec: *mut GrTraceRecorder, kind: *
 /// # Safety
 /// `rec` must be NULL or a live recorder handle.
 #[no_mangle]
-pub unsafe extern "C" fn gr_trace_record_advance_collisions(rec: *mut GrTraceRecorder, n: u64) -> i32 {
+pub unsafe extern "C" fn gr_trace_record_advance_collisions(
+    rec: *mut GrTraceRecorder,
+    n: u64,
+) -> i32 {
     // SAFETY: per the contract.
     unsafe {
         with_rec(rec, |r, path| {
@@ -338,7 +359,10 @@ pub unsafe extern "C" fn gr_trace_record_set_restitution(
 /// `rec` must be NULL or a live recorder handle; `sim` NULL or a writable
 /// `GrSimulation *`.
 #[no_mangle]
-pub unsafe extern "C" fn gr_trace_record_finish(rec: *mut GrTraceRecorder, sim: *mut *mut GrSimulation) -> i32 {
+pub unsafe extern "C" fn gr_trace_record_finish(
+    rec: *mut GrTraceRecorder,
+    sim: *mut *mut GrSimulation,
+) -> i32 {
     guard(|| {
         if !sim.is_null() {
             // SAFETY: per the contract.
@@ -354,8 +378,11 @@ pub unsafe extern "C" fn gr_trace_record_finish(rec: *mut GrTraceRecorder, sim: 
             .take()
             .ok_or_else(|| Report::invalid(format!("the trace {} is already finished", h.path)))?;
         let (final_sim, FileSink(w)) = r.finish().map_err(|e| trace_error(&h.path, &e))?;
-        let file = w.into_inner().map_err(|e| Report::new(GR_ERR_IO, format!("{}: {}", h.path, e.error())))?;
-        file.sync_all().map_err(|e| Report::new(GR_ERR_IO, format!("{}: {e}", h.path)))?;
+        let file = w
+            .into_inner()
+            .map_err(|e| Report::new(GR_ERR_IO, format!("{}: {}", h.path, e.error())))?;
+        file.sync_all()
+            .map_err(|e| Report::new(GR_ERR_IO, format!("{}: {e}", h.path)))?;
         if !sim.is_null() {
             // SAFETY: non-NULL and writable per the contract.
             unsafe { *sim = into_handle(GrSimulation::new(final_sim)) };
@@ -433,7 +460,11 @@ pub unsafe extern "C" fn gr_trace_verify_file(path: *const c_char, out: *mut GrD
 /// # Safety
 /// `a` and `b` must be NUL-terminated strings; `out` a writable `GrDivergence`.
 #[no_mangle]
-pub unsafe extern "C" fn gr_trace_diff_files(a: *const c_char, b: *const c_char, out: *mut GrDivergence) -> i32 {
+pub unsafe extern "C" fn gr_trace_diff_files(
+    a: *const c_char,
+    b: *const c_char,
+    out: *mut GrDivergence,
+) -> i32 {
     guard(|| {
         require(out, "out")?;
         // SAFETY: per the contract.
@@ -441,6 +472,9 @@ pub unsafe extern "C" fn gr_trace_diff_files(a: *const c_char, b: *const c_char,
         let (ba, bb) = (read(a)?, read(b)?);
         let ta = Trace::parse(&ba).map_err(|e| trace_error(a, &e))?;
         let tb = Trace::parse(&bb).map_err(|e| trace_error(b, &e))?;
-        report(trace::diff(&ta, &tb).map_err(|e| trace_error(&format!("{a} and {b}"), &e)), out)
+        report(
+            trace::diff(&ta, &tb).map_err(|e| trace_error(&format!("{a} and {b}"), &e)),
+            out,
+        )
     })
 }

@@ -52,9 +52,15 @@ impl Sink for FileSink {
 pub fn run(args: &[OsString], out: &mut dyn Write) -> Result<Ended, String> {
     let args: Vec<String> = args
         .iter()
-        .map(|a| a.to_str().map(str::to_string).ok_or_else(|| format!("argument {a:?} is not UTF-8")))
+        .map(|a| {
+            a.to_str()
+                .map(str::to_string)
+                .ok_or_else(|| format!("argument {a:?} is not UTF-8"))
+        })
         .collect::<Result<_, _>>()?;
-    let (cmd, rest) = args.split_first().ok_or_else(|| format!("give a trace command\n\n{USAGE}"))?;
+    let (cmd, rest) = args
+        .split_first()
+        .ok_or_else(|| format!("give a trace command\n\n{USAGE}"))?;
     let mut json = false;
     let mut free = Vec::new();
     let mut opts: Vec<(String, String)> = Vec::new();
@@ -64,8 +70,11 @@ pub fn run(args: &[OsString], out: &mut dyn Write) -> Result<Ended, String> {
         match a.as_str() {
             "--json" => json = true,
             "--every-collision" | "--every-event" => flags.push(a.clone()),
-            "-o" | "--output" | "--collisions" | "--hash-every" | "--checkpoint-every" | "--precision" => {
-                let v = it.next().ok_or_else(|| format!("{a} needs a value\n\n{USAGE}"))?;
+            "-o" | "--output" | "--collisions" | "--hash-every" | "--checkpoint-every"
+            | "--precision" => {
+                let v = it
+                    .next()
+                    .ok_or_else(|| format!("{a} needs a value\n\n{USAGE}"))?;
                 opts.push((a.clone(), v.clone()));
             }
             "--help" | "-h" => {
@@ -76,17 +85,28 @@ pub fn run(args: &[OsString], out: &mut dyn Write) -> Result<Ended, String> {
             _ => free.push(PathBuf::from(a)),
         }
     }
-    let opt = |name: &str| opts.iter().rev().find(|(k, _)| k == name || (name == "-o" && k == "--output")).map(|(_, v)| v.as_str());
+    let opt = |name: &str| {
+        opts.iter()
+            .rev()
+            .find(|(k, _)| k == name || (name == "-o" && k == "--output"))
+            .map(|(_, v)| v.as_str())
+    };
     let count = |name: &str| -> Result<Option<u64>, String> {
         opt(name)
-            .map(|v| v.parse::<u64>().map_err(|_| format!("{name} {v:?}: must be a whole number >= 0")))
+            .map(|v| {
+                v.parse::<u64>()
+                    .map_err(|_| format!("{name} {v:?}: must be a whole number >= 0"))
+            })
             .transpose()
     };
     let files = |k: usize| -> Result<&[PathBuf], String> {
         if free.len() == k {
             Ok(&free)
         } else {
-            Err(format!("`trace {cmd}` takes {k} file(s), {} given\n\n{USAGE}", free.len()))
+            Err(format!(
+                "`trace {cmd}` takes {k} file(s), {} given\n\n{USAGE}",
+                free.len()
+            ))
         }
     };
     match cmd.as_str() {
@@ -105,14 +125,25 @@ pub fn run(args: &[OsString], out: &mut dyn Write) -> Result<Ended, String> {
                 None | Some("f64") => Precision::F64,
                 Some("f32") => Precision::F32,
                 Some("double-double") | Some("dd") => Precision::DoubleDouble,
-                Some(p) => return Err(format!("--precision {p:?}: must be f32, f64 or double-double")),
+                Some(p) => {
+                    return Err(format!(
+                        "--precision {p:?}: must be f32, f64 or double-double"
+                    ))
+                }
             };
             let options = Options {
                 detail,
                 hash_every: count("--hash-every")?.unwrap_or(1000),
                 checkpoint_every: count("--checkpoint-every")?.unwrap_or(1_000_000),
             };
-            record(&scene[0], Path::new(dest), count("--collisions")?, options, precision, out)
+            record(
+                &scene[0],
+                Path::new(dest),
+                count("--collisions")?,
+                options,
+                precision,
+                out,
+            )
         }
         "verify" => {
             let f = files(1)?;
@@ -125,17 +156,31 @@ pub fn run(args: &[OsString], out: &mut dyn Write) -> Result<Ended, String> {
             let f = files(2)?;
             let (ba, bb) = (read(&f[0])?, read(&f[1])?);
             let (ta, tb) = (parse(&f[0], &ba)?, parse(&f[1], &bb)?);
-            let r = trace::diff(&ta, &tb).map_err(|e| format!("{} and {}: {e}", f[0].display(), f[1].display()))?;
-            report(&format!("{} and {}", f[0].display(), f[1].display()), &r, json, out)
+            let r = trace::diff(&ta, &tb)
+                .map_err(|e| format!("{} and {}: {e}", f[0].display(), f[1].display()))?;
+            report(
+                &format!("{} and {}", f[0].display(), f[1].display()),
+                &r,
+                json,
+                out,
+            )
         }
         "compare-log" => {
             let f = files(2)?;
             let sim = initial(&f[0], None)?;
-            let text = std::fs::read_to_string(&f[1]).map_err(|e| format!("{}: cannot read: {e}", f[1].display()))?;
-            let log = foreign::parse_log(&text, sim.n()).map_err(|e| format!("{}: {e}", f[1].display()))?;
+            let text = std::fs::read_to_string(&f[1])
+                .map_err(|e| format!("{}: cannot read: {e}", f[1].display()))?;
+            let log = foreign::parse_log(&text, sim.n())
+                .map_err(|e| format!("{}: {e}", f[1].display()))?;
             let r = foreign::compare_log(&sim, &log);
             if json {
-                say(out, &format!("{}\n", serde_json::to_string_pretty(&log_json(&r)).unwrap_or_default()))?;
+                say(
+                    out,
+                    &format!(
+                        "{}\n",
+                        serde_json::to_string_pretty(&log_json(&r)).unwrap_or_default()
+                    ),
+                )?;
             } else {
                 say(out, &format!("{r}\n"))?;
             }
@@ -146,10 +191,17 @@ pub fn run(args: &[OsString], out: &mut dyn Write) -> Result<Ended, String> {
         }
         "export-initial" => {
             let f = files(1)?;
-            let dest = opt("-o").ok_or_else(|| format!("trace export-initial needs -o OUT\n\n{USAGE}"))?;
+            let dest =
+                opt("-o").ok_or_else(|| format!("trace export-initial needs -o OUT\n\n{USAGE}"))?;
             let sim = initial(&f[0], None)?;
-            crate::output::atomic::write(Path::new(dest), foreign::export_initial(&sim).as_bytes())?;
-            say(out, &format!("wrote {dest}: the initial state of {} disks\n", sim.n()))?;
+            crate::output::atomic::write(
+                Path::new(dest),
+                foreign::export_initial(&sim).as_bytes(),
+            )?;
+            say(
+                out,
+                &format!("wrote {dest}: the initial state of {} disks\n", sim.n()),
+            )?;
             Ok(Ended::Agree)
         }
         other => Err(format!("unknown trace command {other:?}\n\n{USAGE}")),
@@ -172,7 +224,8 @@ fn parse<'a>(path: &Path, bytes: &'a [u8]) -> Result<Trace<'a>, String> {
 
 /// The simulation a scene file builds, at `precision`.
 fn build(path: &Path, precision: Option<Precision>) -> Result<(Simulation, String, u64), String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
     let f = scene_file::parse(&text, &path.display().to_string())?;
     let plan = plan::validate(f, Some(PathBuf::from("unused")))?;
     let mut scene = plan.scene.clone();
@@ -206,14 +259,20 @@ fn record(
     let n = collisions.unwrap_or(planned);
     let file = AtomicFile::create(dest)?;
     let name = dest.display().to_string();
-    let mut rec = Recorder::new(sim, options, &text, FileSink(file)).map_err(|e| format!("{name}: {e}"))?;
-    let outcome = rec.advance_collisions(n).map_err(|e| format!("{name}: {e}"))?;
+    let mut rec =
+        Recorder::new(sim, options, &text, FileSink(file)).map_err(|e| format!("{name}: {e}"))?;
+    let outcome = rec
+        .advance_collisions(n)
+        .map_err(|e| format!("{name}: {e}"))?;
     let events = rec.events();
     let (sim, FileSink(file)) = rec.finish().map_err(|e| format!("{name}: {e}"))?;
     file.commit()?;
     let bytes = read(dest)?;
     let t = parse(dest, &bytes)?;
-    let collisions = sim.collisions() - t.initial().map_err(|e| format!("{name}: {e}"))?.collisions();
+    let collisions = sim.collisions()
+        - t.initial()
+            .map_err(|e| format!("{name}: {e}"))?
+            .collisions();
     let mut msg = format!(
         "wrote {name}: {events} events, {collisions} collisions to t = {:e}, {} bytes ({} of header \
          and initial state)",
@@ -222,7 +281,10 @@ fn record(
         bytes.len() - t.record_bytes()
     );
     if collisions > 0 {
-        msg += &format!("; records {:.2} bytes per collision", t.record_bytes() as f64 / collisions as f64);
+        msg += &format!(
+            "; records {:.2} bytes per collision",
+            t.record_bytes() as f64 / collisions as f64
+        );
     }
     if outcome != Outcome::Reached {
         msg += &format!("; the run stopped early: {outcome:?}");
@@ -233,7 +295,13 @@ fn record(
 
 fn report(what: &str, r: &Report, json: bool, out: &mut dyn Write) -> Result<Ended, String> {
     if json {
-        say(out, &format!("{}\n", serde_json::to_string_pretty(&report_json(r)).unwrap_or_default()))?;
+        say(
+            out,
+            &format!(
+                "{}\n",
+                serde_json::to_string_pretty(&report_json(r)).unwrap_or_default()
+            ),
+        )?;
     } else {
         let mut s = format!(
             "{what}: {} events compared ({} event records, {} trace hashes, {} state hashes)\n",
@@ -248,7 +316,11 @@ fn report(what: &str, r: &Report, json: bool, out: &mut dyn Write) -> Result<End
         }
         say(out, &s)?;
     }
-    Ok(if r.divergence.is_some() { Ended::Diverged } else { Ended::Agree })
+    Ok(if r.divergence.is_some() {
+        Ended::Diverged
+    } else {
+        Ended::Agree
+    })
 }
 
 fn seen_json(s: &Seen) -> Value {
@@ -297,7 +369,12 @@ fn log_json(r: &LogReport) -> Value {
                 "verdict": "disagreement", "event": event, "reason": "time jump",
                 "relative": relative, "before": before,
             }),
-            Disagreement::NotInContact { pair, expected, time_to_contact, allowed } => json!({
+            Disagreement::NotInContact {
+                pair,
+                expected,
+                time_to_contact,
+                allowed,
+            } => json!({
                 "verdict": "disagreement", "event": event, "reason": "not in contact",
                 "pair": [pair.0, pair.1],
                 "expected": if expected.0 == usize::MAX { Value::Null } else { json!([expected.0, expected.1]) },

@@ -31,7 +31,11 @@ fn dir(name: &str) -> PathBuf {
 }
 
 fn granular(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_granular")).arg("trace").args(args).output().unwrap()
+    Command::new(env!("CARGO_BIN_EXE_granular"))
+        .arg("trace")
+        .args(args)
+        .output()
+        .unwrap()
 }
 
 fn text(b: &[u8]) -> String {
@@ -50,23 +54,57 @@ fn record(d: &Path, name: &str, extra: &[&str]) -> PathBuf {
     args.extend_from_slice(extra);
     let o = granular(&args);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
-    assert!(text(&o.stdout).contains("6000 collisions"), "{}", text(&o.stdout));
+    assert!(
+        text(&o.stdout).contains("6000 collisions"),
+        "{}",
+        text(&o.stdout)
+    );
     out
 }
 
 #[test]
 fn record_then_verify_agrees_and_json_says_so() {
     let d = dir("verify");
-    let t = record(&d, "a.trace", &["--every-collision", "--hash-every", "500", "--checkpoint-every", "4000"]);
+    let t = record(
+        &d,
+        "a.trace",
+        &[
+            "--every-collision",
+            "--hash-every",
+            "500",
+            "--checkpoint-every",
+            "4000",
+        ],
+    );
     let o = granular(&["verify", s(&t)]);
-    assert_eq!(o.status.code(), Some(0), "{}{}", text(&o.stdout), text(&o.stderr));
-    assert!(text(&o.stdout).contains("the runs agree"), "{}", text(&o.stdout));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}{}",
+        text(&o.stdout),
+        text(&o.stderr)
+    );
+    assert!(
+        text(&o.stdout).contains("the runs agree"),
+        "{}",
+        text(&o.stdout)
+    );
     let o = granular(&["verify", s(&t), "--json"]);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["agree"], true);
     assert_eq!(v["event_records"], 6000);
     // The same run recorded again is the same bytes.
-    let t2 = record(&d, "b.trace", &["--every-collision", "--hash-every", "500", "--checkpoint-every", "4000"]);
+    let t2 = record(
+        &d,
+        "b.trace",
+        &[
+            "--every-collision",
+            "--hash-every",
+            "500",
+            "--checkpoint-every",
+            "4000",
+        ],
+    );
     assert_eq!(std::fs::read(&t).unwrap(), std::fs::read(&t2).unwrap());
 }
 
@@ -74,11 +112,18 @@ fn record_then_verify_agrees_and_json_says_so() {
 fn diff_of_two_precisions_exits_1_with_the_divergence() {
     let d = dir("diff");
     let a = record(&d, "a.trace", &["--every-collision"]);
-    let b = record(&d, "b.trace", &["--every-collision", "--precision", "double-double"]);
+    let b = record(
+        &d,
+        "b.trace",
+        &["--every-collision", "--precision", "double-double"],
+    );
     let o = granular(&["diff", s(&a), s(&b)]);
     assert_eq!(o.status.code(), Some(1), "{}", text(&o.stderr));
     let out = text(&o.stdout);
-    assert!(out.contains("first divergence at event") && out.contains("last agreeing"), "{out}");
+    assert!(
+        out.contains("first divergence at event") && out.contains("last agreeing"),
+        "{out}"
+    );
     let o = granular(&["diff", s(&a), s(&b), "--json"]);
     assert_eq!(o.status.code(), Some(1));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
@@ -103,7 +148,11 @@ fn damaged_files_exit_2_naming_the_file_and_offset() {
     let mut v = bytes.clone();
     v[8] = 2;
     std::fs::write(&version, &v).unwrap();
-    for (file, says) in [(&flipped, "corrupt at byte"), (&cut, "truncated at byte"), (&version, "unsupported trace format version 2")] {
+    for (file, says) in [
+        (&flipped, "corrupt at byte"),
+        (&cut, "truncated at byte"),
+        (&version, "unsupported trace format version 2"),
+    ] {
         let o = granular(&["verify", s(file)]);
         assert_eq!(o.status.code(), Some(2), "{}", text(&o.stdout));
         let e = text(&o.stderr);
@@ -129,7 +178,10 @@ fn compare_log_and_export_initial() {
     assert_eq!(exported.lines().next(), Some("400 1e0 1e0"));
     // The engine's run from the trace's initial state, as a log.
     let bytes = std::fs::read(&t).unwrap();
-    let mut sim: Simulation = granular::trace::Trace::parse(&bytes).unwrap().initial().unwrap();
+    let mut sim: Simulation = granular::trace::Trace::parse(&bytes)
+        .unwrap()
+        .initial()
+        .unwrap();
     let mut log = Vec::new();
     while log.len() < 2000 {
         if let Some(Event::Collision { a, b }) = sim.step().event {
@@ -149,7 +201,11 @@ fn compare_log_and_export_initial() {
     let same = write("same.log", 0.0);
     let o = granular(&["compare-log", s(&t), s(&same)]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
-    assert!(text(&o.stdout).contains("2000 of 2000 logged collisions agree"), "{}", text(&o.stdout));
+    assert!(
+        text(&o.stdout).contains("2000 of 2000 logged collisions agree"),
+        "{}",
+        text(&o.stdout)
+    );
     let shifted = write("shifted.log", 1e-6);
     let o = granular(&["compare-log", s(&t), s(&shifted), "--json"]);
     assert_eq!(o.status.code(), Some(1));

@@ -50,23 +50,35 @@ impl std::error::Error for LogError {}
 pub fn parse_log(text: &str, n: usize) -> Result<Vec<LogCollision>, LogError> {
     let mut out = Vec::new();
     for (k, line) in text.lines().enumerate() {
-        let err = |message: String| LogError { line: k + 1, message };
+        let err = |message: String| LogError {
+            line: k + 1,
+            message,
+        };
         let s = line.trim();
         if s.is_empty() || s.starts_with('#') {
             continue;
         }
         let f: Vec<&str> = s.split_whitespace().collect();
         if f.len() != 3 {
-            return Err(err(format!("expected `t i j`, found {} fields in {s:?}", f.len())));
+            return Err(err(format!(
+                "expected `t i j`, found {} fields in {s:?}",
+                f.len()
+            )));
         }
-        let time: f64 = f[0].parse().map_err(|_| err(format!("the time {:?} is not a number", f[0])))?;
+        let time: f64 = f[0]
+            .parse()
+            .map_err(|_| err(format!("the time {:?} is not a number", f[0])))?;
         if !time.is_finite() {
             return Err(err(format!("the time {time} is not finite")));
         }
         let disk = |x: &str| -> Result<usize, LogError> {
-            let d: usize = x.parse().map_err(|_| err(format!("the disk {x:?} is not a 0-based disk number")))?;
+            let d: usize = x
+                .parse()
+                .map_err(|_| err(format!("the disk {x:?} is not a 0-based disk number")))?;
             if d >= n {
-                return Err(err(format!("disk {d} does not exist (N = {n}, numbers are 0-based)")));
+                return Err(err(format!(
+                    "disk {d} does not exist (N = {n}, numbers are 0-based)"
+                )));
             }
             Ok(d)
         };
@@ -83,11 +95,20 @@ pub fn parse_log(text: &str, n: usize) -> Result<Vec<LogCollision>, LogError> {
 /// every number in the shortest form that reads back to the same bits.
 pub fn export_initial(sim: &Simulation) -> String {
     let [lx, ly] = sim.box_size();
-    let (p, v, d, m) = (sim.positions(), sim.velocities(), sim.diameters(), sim.masses());
+    let (p, v, d, m) = (
+        sim.positions(),
+        sim.velocities(),
+        sim.diameters(),
+        sim.masses(),
+    );
     let mut s = String::with_capacity(100 * p.len() + 40);
     let _ = writeln!(s, "{} {lx:e} {ly:e}", p.len());
     for k in 0..p.len() {
-        let _ = writeln!(s, "{:e} {:e} {:e} {:e} {:e} {:e}", p[k][0], p[k][1], v[k][0], v[k][1], d[k], m[k]);
+        let _ = writeln!(
+            s,
+            "{:e} {:e} {:e} {:e} {:e} {:e}",
+            p[k][0], p[k][1], v[k][0], v[k][1], d[k], m[k]
+        );
     }
     s
 }
@@ -255,7 +276,13 @@ pub fn compare_log(initial: &Simulation, log: &[LogCollision]) -> LogReport {
             let rel = relative(l.time, tr, unit);
             let step = rel / m.max(FLOOR);
             if step > JUMP {
-                verdict = Verdict::Disagreement { event: k, why: Disagreement::TimeJump { relative: rel, before: m } };
+                verdict = Verdict::Disagreement {
+                    event: k,
+                    why: Disagreement::TimeJump {
+                        relative: rel,
+                        before: m,
+                    },
+                };
                 break;
             }
             largest_step = largest_step.max(step);
@@ -281,7 +308,12 @@ pub fn compare_log(initial: &Simulation, log: &[LogCollision]) -> LogReport {
             } else {
                 Verdict::Disagreement {
                     event: k,
-                    why: Disagreement::NotInContact { pair, expected: (a, b), time_to_contact: tau, allowed },
+                    why: Disagreement::NotInContact {
+                        pair,
+                        expected: (a, b),
+                        time_to_contact: tau,
+                        allowed,
+                    },
                 }
             };
             break;
@@ -292,7 +324,9 @@ pub fn compare_log(initial: &Simulation, log: &[LogCollision]) -> LogReport {
     }
     let per = |k: usize| 2.0 * k as f64 / n as f64;
     let rate = match first_above {
-        Some((k0, m0)) if agreeing > k0 + 1 && m > m0 => libm::log(m / m0) / (per(agreeing - 1) - per(k0)),
+        Some((k0, m0)) if agreeing > k0 + 1 && m > m0 => {
+            libm::log(m / m0) / (per(agreeing - 1) - per(k0))
+        }
         _ => f64::NAN,
     };
     LogReport {
@@ -314,14 +348,25 @@ impl core::fmt::Display for LogReport {
             "{} of {} logged collisions agree pair for pair ({:.2} collisions per particle, N = {})",
             self.agreeing, self.logged, self.per_particle, self.n
         )?;
-        writeln!(f, "largest relative time difference over the first k collisions:")?;
+        writeln!(
+            f,
+            "largest relative time difference over the first k collisions:"
+        )?;
         for (k, m) in &self.growth {
             writeln!(f, "  k = {k:>9}  {m:.3e}")?;
         }
         if self.rate.is_finite() {
-            writeln!(f, "growth rate: {:.2} per collision per particle (e-folds)", self.rate)?;
+            writeln!(
+                f,
+                "growth rate: {:.2} per collision per particle (e-folds)",
+                self.rate
+            )?;
         }
-        writeln!(f, "largest one-collision growth: {:.3e} (a jump is over {JUMP:e})", self.largest_step)?;
+        writeln!(
+            f,
+            "largest one-collision growth: {:.3e} (a jump is over {JUMP:e})",
+            self.largest_step
+        )?;
         match &self.verdict {
             Verdict::Agree => write!(f, "verdict: every logged collision agrees"),
             Verdict::Chaos => write!(

@@ -26,9 +26,9 @@ pub(crate) const MAGIC: &[u8; 8] = b"GRTRACE\0";
 pub const FORMAT_VERSION: u32 = 1;
 /// Records are flushed in blocks of about this many bytes (bounded writer memory).
 pub(crate) const BLOCK_BYTES: usize = 1 << 16;
-/// The largest block payload a reader accepts (a checkpoint record of the largest
-/// state fits: 2²⁴ disks of double-double values).
-const MAX_BLOCK: u64 = 1 << 34;
+/// The largest header or block payload: lengths are 32-bit, so a trace holds
+/// checkpoints of up to 4 GiB (3·10⁷ disks in double-double, 5·10⁷ in f64).
+pub(crate) const MAX_BLOCK: usize = u32::MAX as usize;
 
 pub(crate) const K_COLLISION: u64 = 0;
 pub(crate) const K_CROSSING: u64 = 1;
@@ -167,8 +167,8 @@ pub(crate) fn law_code(r: Restitution) -> (u8, f64) {
     }
 }
 
-/// The header block's bytes.
-pub(crate) fn header_bytes(h: &Header, initial: &[u8]) -> Vec<u8> {
+/// The header block's bytes (`None`: the initial state is too large for a header).
+pub(crate) fn header_bytes(h: &Header, initial: &[u8]) -> Option<Vec<u8>> {
     let mut p = Vec::new();
     put_bytes(&mut p, h.library.as_bytes());
     p.extend_from_slice(&precision_code(h.precision).to_le_bytes());
@@ -178,6 +178,9 @@ pub(crate) fn header_bytes(h: &Header, initial: &[u8]) -> Vec<u8> {
     put_bytes(&mut p, h.scene.as_bytes());
     put_bytes(&mut p, initial);
     put_u64(&mut p, h.initial_hash);
+    if p.len() > MAX_BLOCK {
+        return None;
+    }
     let mut out = Vec::with_capacity(p.len() + 24);
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
@@ -185,7 +188,7 @@ pub(crate) fn header_bytes(h: &Header, initial: &[u8]) -> Vec<u8> {
     out.extend_from_slice(&p);
     let c = checksum(&out);
     put_u64(&mut out, c);
-    out
+    Some(out)
 }
 
 /// One record, as read. `at` is the number of events processed before it applies:
@@ -318,12 +321,17 @@ impl<'a> Cur<'a> {
                 return Ok(x);
             }
         }
-        Err(TraceError::corrupt(start, alloc::format!("{what}: varint longer than 64 bits")))
+        Err(TraceError::corrupt(
+            start,
+            alloc::format!("{what}: varint longer than 64 bits"),
+        ))
     }
     fn bytes(&mut self, what: &str) -> Result<&'a [u8], TraceError> {
         let at = self.at;
         let n = self.varint(what)?;
-        let n = usize::try_from(n).map_err(|_| TraceError::corrupt(at, alloc::format!("{what}: impossible length {n}")))?;
+        let n = usize::try_from(n).map_err(|_| {
+            TraceError::corrupt(at, alloc::format!("{what}: impossible length {n}"))
+        })?;
         self.take(n, what)
     }
     fn text(&mut self, what: &str) -> Result<String, TraceError> {
@@ -338,10 +346,17 @@ impl<'a> Cur<'a> {
 /// Reads and checks the header: returns it, the initial checkpoint and where the
 /// blocks start.
 pub(crate) fn read_header(b: &[u8]) -> Result<(Header, &[u8], usize), TraceError> {
-    let mut c = Cur { b, at: 0, end: b.len() };
+    let mut c = Cur {
+        b,
+        at: 0,
+        end: b.len(),
+    };
     let magic = c.take(8, "the magic bytes")?;
     if magic != MAGIC {
-        return Err(TraceError::corrupt(0, "not a libgranular trace (bad magic bytes)".to_string()));
+        return Err(TraceError::corrupt(
+            0,
+            "not a libgranular trace (bad magic bytes)".to_string(),
+        ));
     }
     let version = c.u32("the format version")?;
     if version != FORMAT_VERSION {
@@ -356,25 +371,37 @@ pub(crate) fn read_header(b: &[u8]) -> Result<(Header, &[u8], usize), TraceError
     c.take(len, "the header")?;
     let sum = c.u64("the header checksum")?;
     if checksum(&b[..payload_start + len]) != sum {
-        return Err(TraceError::corrupt(payload_start + len, "header checksum mismatch".to_string()));
+        return Err(TraceError::corrupt(
+            payload_start + len,
+            "header checksum mismatch".to_string(),
+        ));
     }
     let blocks = c.at;
-    let mut p = Cur { b, at: payload_start, end: payload_start + len };
+    let mut p = Cur {
+        b,
+        at: payload_start,
+        end: payload_start + len,
+    };
     let library = p.text("the library version")?;
     let at = p.at;
     let bits = p.u32("the precision")?;
-    let precision = precision_of(bits)
-        .ok_or_else(|| TraceError::corrupt(at, alloc::format!("unknown precision of {bits} bits")))?;
+    let precision = precision_of(bits).ok_or_else(|| {
+        TraceError::corrupt(at, alloc::format!("unknown precision of {bits} bits"))
+    })?;
     let at = p.at;
     let d = p.u8("the detail")?;
-    let detail = detail_of(d).ok_or_else(|| TraceError::corrupt(at, alloc::format!("unknown detail {d}")))?;
+    let detail = detail_of(d)
+        .ok_or_else(|| TraceError::corrupt(at, alloc::format!("unknown detail {d}")))?;
     let hash_every = p.varint("the hash interval")?;
     let checkpoint_every = p.varint("the checkpoint interval")?;
     let scene = p.text("the scene")?;
     let initial = p.bytes("the initial checkpoint")?;
     let initial_hash = p.u64("the initial state hash")?;
     if p.at != p.end {
-        return Err(TraceError::corrupt(p.at, "unexpected bytes at the end of the header".to_string()));
+        return Err(TraceError::corrupt(
+            p.at,
+            "unexpected bytes at the end of the header".to_string(),
+        ));
     }
     let h = Header {
         library,
@@ -422,25 +449,32 @@ impl<'a> Records<'a> {
     }
 
     fn open_block(&mut self) -> Result<(), TraceError> {
-        let mut c = Cur { b: self.b, at: self.next_block, end: self.b.len() };
+        let mut c = Cur {
+            b: self.b,
+            at: self.next_block,
+            end: self.b.len(),
+        };
         if c.at == c.end {
             return Err(c.truncated("the end block (the trace stops before its end)"));
         }
         let start = c.at;
         let tag = c.u8("a block tag")?;
         if tag != b'B' && tag != b'E' {
-            return Err(TraceError::corrupt(start, alloc::format!("bad block tag {tag:#04x}")));
+            return Err(TraceError::corrupt(
+                start,
+                alloc::format!("bad block tag {tag:#04x}"),
+            ));
         }
         let len = c.u32("a block length")? as u64;
-        if len > MAX_BLOCK {
-            return Err(TraceError::corrupt(start + 1, alloc::format!("impossible block length {len}")));
-        }
         let body = c.at;
         c.take(len as usize, "a block")?;
         let sum_at = c.at;
         let sum = c.u64("a block checksum")?;
         if checksum(&self.b[start..sum_at]) != sum {
-            return Err(TraceError::corrupt(start, "block checksum mismatch".to_string()));
+            return Err(TraceError::corrupt(
+                start,
+                "block checksum mismatch".to_string(),
+            ));
         }
         self.cur = body;
         self.cur_end = sum_at;
@@ -450,7 +484,11 @@ impl<'a> Records<'a> {
     }
 
     fn record(&mut self) -> Result<(usize, Record<'a>), TraceError> {
-        let mut c = Cur { b: self.b, at: self.cur, end: self.cur_end };
+        let mut c = Cur {
+            b: self.b,
+            at: self.cur,
+            end: self.cur_end,
+        };
         let start = c.at;
         let head = c.varint("a record")?;
         let kind = head & 7;
@@ -466,7 +504,9 @@ impl<'a> Records<'a> {
         }
         // Every event recorded: events follow one another, the rest sits between.
         if self.detail == Detail::Events && advance != is_event as u64 {
-            return Err(bad(alloc::format!("a gap of {advance} events in a trace of every event")));
+            return Err(bad(alloc::format!(
+                "a gap of {advance} events in a trace of every event"
+            )));
         }
         if (kind == K_END) != self.in_end_block {
             return Err(bad(if kind == K_END {
@@ -478,9 +518,13 @@ impl<'a> Records<'a> {
         let rec = match kind {
             K_COLLISION | K_CROSSING | K_INVALIDATED => {
                 match self.detail {
-                    Detail::Hashes => return Err(bad("an event record in a trace of hashes only".to_string())),
+                    Detail::Hashes => {
+                        return Err(bad("an event record in a trace of hashes only".to_string()))
+                    }
                     Detail::Collisions if kind != K_COLLISION => {
-                        return Err(bad("a non-collision event in a trace of collisions".to_string()))
+                        return Err(bad(
+                            "a non-collision event in a trace of collisions".to_string()
+                        ))
                     }
                     _ => {}
                 }
@@ -493,11 +537,18 @@ impl<'a> Records<'a> {
                 let first = c.varint("a disk")?;
                 let event = if kind == K_COLLISION {
                     let second = c.varint("a disk")?;
-                    Event::Collision { a: disk(first, start)?, b: disk(second, start)? }
+                    Event::Collision {
+                        a: disk(first, start)?,
+                        b: disk(second, start)?,
+                    }
                 } else if kind == K_CROSSING {
-                    Event::CellCrossing { disk: disk(first, start)? }
+                    Event::CellCrossing {
+                        disk: disk(first, start)?,
+                    }
                 } else {
-                    Event::Invalidated { disk: disk(first, start)? }
+                    Event::Invalidated {
+                        disk: disk(first, start)?,
+                    }
                 };
                 self.time_bits = bits;
                 Record::Event { at, event, time }
@@ -505,15 +556,25 @@ impl<'a> Records<'a> {
             K_HASH => {
                 let k = self.hash_every;
                 if k == 0 || at % k != 0 {
-                    return Err(bad(alloc::format!("a hash record after event {at}, not a multiple of {k}")));
+                    return Err(bad(alloc::format!(
+                        "a hash record after event {at}, not a multiple of {k}"
+                    )));
                 }
-                Record::Hash { at, value: c.u64("a hash")? }
+                Record::Hash {
+                    at,
+                    value: c.u64("a hash")?,
+                }
             }
             K_CHECKPOINT => {
                 let state_hash = c.u64("a state hash")?;
                 let chain = c.u64("a trace hash state")?;
                 let bytes = c.bytes("a checkpoint")?;
-                Record::Checkpoint { at, state_hash, chain, bytes }
+                Record::Checkpoint {
+                    at,
+                    state_hash,
+                    chain,
+                    bytes,
+                }
             }
             K_LAW => {
                 let kind_at = c.at;
@@ -524,9 +585,18 @@ impl<'a> Records<'a> {
                     0 => Restitution::Elastic,
                     1 => Restitution::ContactVelocity(value),
                     2 => Restitution::MomentumExchange(value),
-                    _ => return Err(TraceError::corrupt(kind_at, alloc::format!("unknown law {code}"))),
+                    _ => {
+                        return Err(TraceError::corrupt(
+                            kind_at,
+                            alloc::format!("unknown law {code}"),
+                        ))
+                    }
                 };
-                Record::Law { at, restitution, tc }
+                Record::Law {
+                    at,
+                    restitution,
+                    tc,
+                }
             }
             K_NUDGE => {
                 let disk = c.varint("a disk")?;
@@ -535,13 +605,23 @@ impl<'a> Records<'a> {
                     return Err(bad(alloc::format!("velocity component {component}")));
                 }
                 let ulps = unzigzag(c.varint("ulps")?);
-                Record::Nudge { at, disk, component, ulps }
+                Record::Nudge {
+                    at,
+                    disk,
+                    component,
+                    ulps,
+                }
             }
             _ => {
                 let collisions = c.varint("the collision count")?;
                 let time = f64::from_bits(c.u64("the final time")?);
                 let state_hash = c.u64("the final state hash")?;
-                Record::End { at, collisions, time, state_hash }
+                Record::End {
+                    at,
+                    collisions,
+                    time,
+                    state_hash,
+                }
             }
         };
         self.pos = at;
@@ -552,7 +632,10 @@ impl<'a> Records<'a> {
 
 fn disk(x: u64, offset: usize) -> Result<usize, TraceError> {
     if x >= crate::MAX_DISKS as u64 {
-        return Err(TraceError::corrupt(offset, alloc::format!("disk {x} beyond the largest N")));
+        return Err(TraceError::corrupt(
+            offset,
+            alloc::format!("disk {x} beyond the largest N"),
+        ));
     }
     Ok(x as usize)
 }
@@ -579,11 +662,17 @@ impl<'a> Iterator for Records<'a> {
                     // The end block holds exactly this record, and nothing follows it.
                     if self.cur != self.cur_end {
                         self.done = true;
-                        return Some(Err(TraceError::corrupt(self.cur, "bytes after the end record".to_string())));
+                        return Some(Err(TraceError::corrupt(
+                            self.cur,
+                            "bytes after the end record".to_string(),
+                        )));
                     }
                     if self.next_block != self.b.len() {
                         self.done = true;
-                        return Some(Err(TraceError::corrupt(self.next_block, "bytes after the end block".to_string())));
+                        return Some(Err(TraceError::corrupt(
+                            self.next_block,
+                            "bytes after the end block".to_string(),
+                        )));
                     }
                 }
                 Some(Ok(x))

@@ -184,12 +184,19 @@ impl<'a> Trace<'a> {
     /// The records are decoded again, lazily, by [`records`](Self::records).
     pub fn parse(bytes: &'a [u8]) -> Result<Trace<'a>, TraceError> {
         let (header, initial, blocks) = format::read_header(bytes)?;
-        let sim = Simulation::restore(initial).map_err(|error| TraceError::Checkpoint { offset: 0, error })?;
+        let sim = Simulation::restore(initial)
+            .map_err(|error| TraceError::Checkpoint { offset: 0, error })?;
         if sim.precision() != header.precision {
-            return Err(TraceError::corrupt(12, "the initial checkpoint's precision is not the header's".into()));
+            return Err(TraceError::corrupt(
+                12,
+                "the initial checkpoint's precision is not the header's".into(),
+            ));
         }
         if sim.state_hash() != header.initial_hash {
-            return Err(TraceError::corrupt(12, "the initial checkpoint's state hash is not the header's".into()));
+            return Err(TraceError::corrupt(
+                12,
+                "the initial checkpoint's state hash is not the header's".into(),
+            ));
         }
         let mut t = Trace {
             bytes,
@@ -205,7 +212,11 @@ impl<'a> Trace<'a> {
         for r in format::Records::new(bytes, blocks, &t.header) {
             let (_, rec) = r?;
             seen += 1;
-            if let Record::Event { event: Event::Collision { .. }, .. } = rec {
+            if let Record::Event {
+                event: Event::Collision { .. },
+                ..
+            } = rec
+            {
                 t.collisions += 1;
             }
             if let Record::End { at, .. } = rec {
@@ -235,7 +246,8 @@ impl<'a> Trace<'a> {
 
     /// The initial state.
     pub fn initial(&self) -> Result<Simulation, TraceError> {
-        Simulation::restore(self.initial).map_err(|error| TraceError::Checkpoint { offset: 0, error })
+        Simulation::restore(self.initial)
+            .map_err(|error| TraceError::Checkpoint { offset: 0, error })
     }
 
     /// Events recorded (the position of the end record).
@@ -423,7 +435,9 @@ impl Seen {
     pub(crate) fn of(ev: Option<&Event>, time: f64) -> Seen {
         let disks = match ev {
             Some(Event::Collision { a, b }) => [Some(*a), Some(*b)],
-            Some(Event::CellCrossing { disk }) | Some(Event::Invalidated { disk }) => [Some(*disk), None],
+            Some(Event::CellCrossing { disk }) | Some(Event::Invalidated { disk }) => {
+                [Some(*disk), None]
+            }
             None => [None, None],
         };
         Seen {
@@ -505,7 +519,11 @@ impl fmt::Display for Divergence {
         side(f, "expected", &self.expected)?;
         side(f, "actual  ", &self.actual)?;
         if !self.difference.is_nan() {
-            write!(f, "\n  difference {:e} ({} ulp)", self.difference, self.ulps)?;
+            write!(
+                f,
+                "\n  difference {:e} ({} ulp)",
+                self.difference, self.ulps
+            )?;
         }
         write!(f, "\n  last agreeing: after event {}", self.last_agreeing)?;
         if !self.exact {

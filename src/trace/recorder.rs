@@ -61,7 +61,12 @@ pub struct Recorder<S: Sink> {
 impl<S: Sink> Recorder<S> {
     /// Starts a trace of `sim` from its present state: writes the header (with
     /// `scene`, any text describing the run, and the state as a checkpoint).
-    pub fn new(sim: Simulation, options: Options, scene: &str, mut sink: S) -> Result<Recorder<S>, TraceError> {
+    pub fn new(
+        sim: Simulation,
+        options: Options,
+        scene: &str,
+        mut sink: S,
+    ) -> Result<Recorder<S>, TraceError> {
         let initial = sim.checkpoint();
         let header = Header {
             library: crate::trace::library_version().to_string(),
@@ -72,8 +77,13 @@ impl<S: Sink> Recorder<S> {
             scene: scene.to_string(),
             initial_hash: sim.state_hash(),
         };
-        sink.write_bytes(&format::header_bytes(&header, &initial))
-            .map_err(TraceError::Write)?;
+        let bytes = format::header_bytes(&header, &initial).ok_or_else(|| {
+            TraceError::Write(alloc::format!(
+                "the initial state's checkpoint of {} bytes exceeds a trace's 4 GiB limit",
+                initial.len()
+            ))
+        })?;
+        sink.write_bytes(&bytes).map_err(TraceError::Write)?;
         Ok(Recorder {
             sim,
             sink,
@@ -117,6 +127,15 @@ impl<S: Sink> Recorder<S> {
     }
 
     fn flush(&mut self, tag: u8) -> Result<(), TraceError> {
+        if self.block.len() > format::MAX_BLOCK {
+            let e = TraceError::Write(alloc::format!(
+                "a checkpoint of {} bytes exceeds a trace's 4 GiB block limit (record this N \
+                 with checkpoint_every = 0)",
+                self.block.len()
+            ));
+            self.failed = Some(e.clone());
+            return Err(e);
+        }
         // The framing around the block, written in three pieces (a checkpoint's
         // megabytes are not copied again).
         let mut head = [tag, 0, 0, 0, 0];
@@ -196,7 +215,10 @@ impl<S: Sink> Recorder<S> {
                 let (kind, a, b) = event_parts(&ev);
                 self.head_at(kind, self.events + 1);
                 let bits = self.sim.time().to_bits();
-                put_varint(&mut self.block, zigzag(bits.wrapping_sub(self.time_bits) as i64));
+                put_varint(
+                    &mut self.block,
+                    zigzag(bits.wrapping_sub(self.time_bits) as i64),
+                );
                 self.time_bits = bits;
                 put_varint(&mut self.block, a);
                 if kind == 0 {
@@ -275,10 +297,17 @@ impl<S: Sink> Recorder<S> {
     /// the last place, and records the change (a planted divergence).
     #[cfg(feature = "test-hooks")]
     #[doc(hidden)]
-    pub fn nudge_velocity(&mut self, disk: usize, component: u8, ulps: i64) -> Result<(), TraceError> {
+    pub fn nudge_velocity(
+        &mut self,
+        disk: usize,
+        component: u8,
+        ulps: i64,
+    ) -> Result<(), TraceError> {
         self.check()?;
         if !self.sim.nudge_velocity(disk, component as usize, ulps) {
-            return Err(TraceError::Unsupported(alloc::format!("no disk {disk} to nudge")));
+            return Err(TraceError::Unsupported(alloc::format!(
+                "no disk {disk} to nudge"
+            )));
         }
         self.chain = self.chain.nudge(disk as u64, component, ulps);
         self.head(format::K_NUDGE);

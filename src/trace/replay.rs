@@ -24,8 +24,16 @@ impl<F: FnMut(&mut Simulation, u64)> Driver for F {
 
 #[derive(Clone, Copy, Debug)]
 enum Control {
-    Law { restitution: Restitution, tc: f64, offset: usize },
-    Nudge { disk: u64, component: u8, ulps: i64 },
+    Law {
+        restitution: Restitution,
+        tc: f64,
+        offset: usize,
+    },
+    Nudge {
+        disk: u64,
+        component: u8,
+        ulps: i64,
+    },
 }
 
 /// Every law change (and test-only nudge) of a trace, by position.
@@ -34,8 +42,31 @@ fn controls(t: &Trace) -> Result<Vec<(u64, Control)>, TraceError> {
     for r in t.records() {
         let (offset, rec) = r?;
         match rec {
-            Record::Law { at, restitution, tc } => out.push((at, Control::Law { restitution, tc, offset })),
-            Record::Nudge { at, disk, component, ulps } => out.push((at, Control::Nudge { disk, component, ulps })),
+            Record::Law {
+                at,
+                restitution,
+                tc,
+            } => out.push((
+                at,
+                Control::Law {
+                    restitution,
+                    tc,
+                    offset,
+                },
+            )),
+            Record::Nudge {
+                at,
+                disk,
+                component,
+                ulps,
+            } => out.push((
+                at,
+                Control::Nudge {
+                    disk,
+                    component,
+                    ulps,
+                },
+            )),
             _ => {}
         }
     }
@@ -109,15 +140,25 @@ impl<'c> Side<'c> {
             }
             self.next += 1;
             match c {
-                Control::Law { restitution, tc, offset } => {
-                    self.sim.set_restitution(restitution, tc).map_err(|error| TraceError::Law {
-                        offset: offset as u64,
-                        error,
-                    })?;
+                Control::Law {
+                    restitution,
+                    tc,
+                    offset,
+                } => {
+                    self.sim
+                        .set_restitution(restitution, tc)
+                        .map_err(|error| TraceError::Law {
+                            offset: offset as u64,
+                            error,
+                        })?;
                     let (code, value) = super::format::law_code(restitution);
                     self.chain = self.chain.law(code, value, tc);
                 }
-                Control::Nudge { disk, component, ulps } => self.nudge(disk, component, ulps)?,
+                Control::Nudge {
+                    disk,
+                    component,
+                    ulps,
+                } => self.nudge(disk, component, ulps)?,
             }
         }
         Ok(())
@@ -125,8 +166,13 @@ impl<'c> Side<'c> {
 
     #[cfg(feature = "test-hooks")]
     fn nudge(&mut self, disk: u64, component: u8, ulps: i64) -> Result<(), TraceError> {
-        if !self.sim.nudge_velocity(disk as usize, component as usize, ulps) {
-            return Err(TraceError::Unsupported(format!("the trace nudges disk {disk}, which does not exist")));
+        if !self
+            .sim
+            .nudge_velocity(disk as usize, component as usize, ulps)
+        {
+            return Err(TraceError::Unsupported(format!(
+                "the trace nudges disk {disk}, which does not exist"
+            )));
         }
         self.chain = self.chain.nudge(disk, component, ulps);
         Ok(())
@@ -180,11 +226,13 @@ impl<'c> Side<'c> {
             if let Some(&(c, _)) = self.controls.get(self.next) {
                 stop = stop.min(c.max(self.events + 1));
             }
-            if self.hash_every > 0 {
-                stop = stop.min((self.events / self.hash_every + 1) * self.hash_every);
+            if let Some(q) = self.events.checked_div(self.hash_every) {
+                stop = stop.min((q + 1) * self.hash_every);
             }
             let before = super::recorder::events_of(&self.sim);
-            let _ = self.sim.advance_collisions_bounded(u64::MAX, stop - self.events);
+            let _ = self
+                .sim
+                .advance_collisions_bounded(u64::MAX, stop - self.events);
             let done = super::recorder::events_of(&self.sim) - before;
             if done == 0 {
                 // Nothing is scheduled (a collapse stops a call after its event).
@@ -240,8 +288,16 @@ fn numbers(field: Field, e: &mut Seen, a: &mut Seen, x: f64, y: f64) -> (Field, 
 }
 
 fn compare(e: View<'_>, a: View<'_>) -> Option<Found> {
-    let mut se = if e.known { Seen::of(e.event.as_ref(), e.time) } else { Seen::UNKNOWN };
-    let mut sa = if a.known { Seen::of(a.event.as_ref(), a.time) } else { Seen::UNKNOWN };
+    let mut se = if e.known {
+        Seen::of(e.event.as_ref(), e.time)
+    } else {
+        Seen::UNKNOWN
+    };
+    let mut sa = if a.known {
+        Seen::of(a.event.as_ref(), a.time)
+    } else {
+        Seen::UNKNOWN
+    };
     let mut disk = None;
     let mut component = None;
     let (field, difference, u) = if e.ended != a.ended {
@@ -249,7 +305,11 @@ fn compare(e: View<'_>, a: View<'_>) -> Option<Found> {
     } else if e.known && a.known && se.kind != sa.kind {
         (Field::Kind, f64::NAN, 0)
     } else if e.known && a.known && se.disks != sa.disks {
-        let (x, y) = if se.disks[0] != sa.disks[0] { (se.disks[0], sa.disks[0]) } else { (se.disks[1], sa.disks[1]) };
+        let (x, y) = if se.disks[0] != sa.disks[0] {
+            (se.disks[0], sa.disks[0])
+        } else {
+            (se.disks[1], sa.disks[1])
+        };
         let f = |d: Option<usize>| d.map_or(f64::NAN, |d| d as f64);
         numbers(Field::Disks, &mut se, &mut sa, f(x), f(y))
     } else if e.known && a.known && se.time.to_bits() != sa.time.to_bits() {
@@ -270,7 +330,13 @@ fn compare(e: View<'_>, a: View<'_>) -> Option<Found> {
             (disk, component) = (Some(i), Some(c));
             numbers(Field::Position, &mut se, &mut sa, p, q)
         } else if x.collisions() != y.collisions() {
-            numbers(Field::Collisions, &mut se, &mut sa, x.collisions() as f64, y.collisions() as f64)
+            numbers(
+                Field::Collisions,
+                &mut se,
+                &mut sa,
+                x.collisions() as f64,
+                y.collisions() as f64,
+            )
         } else if x.state_hash() != y.state_hash() {
             (Field::StateHash, f64::NAN, 0)
         } else {
@@ -279,7 +345,15 @@ fn compare(e: View<'_>, a: View<'_>) -> Option<Found> {
     } else {
         return None;
     };
-    Some(Found { field, disk, component, expected: se, actual: sa, difference, ulps: u })
+    Some(Found {
+        field,
+        disk,
+        component,
+        expected: se,
+        actual: sa,
+        difference,
+        ulps: u,
+    })
 }
 
 fn first_difference(p: &[[f64; 2]], q: &[[f64; 2]]) -> Option<(usize, u8, f64, f64)> {
@@ -330,10 +404,22 @@ fn hash_divergence(event: u64, last_agreeing: u64, field: Field) -> Divergence {
 /// position as the recorder writes them.
 #[derive(Clone, Debug)]
 enum Item<'a> {
-    Event { event: Event, time: f64 },
+    Event {
+        event: Event,
+        time: f64,
+    },
     Hash(u64),
-    State { state_hash: u64, chain: Chain, bytes: &'a [u8], offset: usize },
-    End { collisions: u64, time: f64, state_hash: u64 },
+    State {
+        state_hash: u64,
+        chain: Chain,
+        bytes: &'a [u8],
+        offset: usize,
+    },
+    End {
+        collisions: u64,
+        time: f64,
+        state_hash: u64,
+    },
 }
 
 impl Item<'_> {
@@ -375,31 +461,58 @@ fn items<'t, 'a>(
                 keep.then_some((at, Item::Event { event, time }))
             }
             Record::Hash { at, value } => Some((at, Item::Hash(value))),
-            Record::Checkpoint { at, state_hash, chain, bytes } => Some((
+            Record::Checkpoint {
                 at,
-                Item::State { state_hash, chain: Chain(chain), bytes, offset },
+                state_hash,
+                chain,
+                bytes,
+            } => Some((
+                at,
+                Item::State {
+                    state_hash,
+                    chain: Chain(chain),
+                    bytes,
+                    offset,
+                },
             )),
-            Record::End { at, collisions, time, state_hash } => Some((at, Item::End { collisions, time, state_hash })),
+            Record::End {
+                at,
+                collisions,
+                time,
+                state_hash,
+            } => Some((
+                at,
+                Item::End {
+                    collisions,
+                    time,
+                    state_hash,
+                },
+            )),
             Record::Law { .. } | Record::Nudge { .. } => None,
         };
         item.map(Ok)
     })
 }
 
-/// Whether a regenerated run reproduces a recorded item (states compared only when
-/// `states`, i.e. between runs of one precision).
-fn reproduces(s: &Side<'_>, item: &Item<'_>, states: bool) -> bool {
+/// Whether a regenerated run reproduces a recorded item.
+fn reproduces(s: &Side<'_>, item: &Item<'_>) -> bool {
     if s.ended && !matches!(item, Item::End { .. }) {
         return false;
     }
     match *item {
         Item::Event { event, time } => s.last == Some(event) && s.time.to_bits() == time.to_bits(),
         Item::Hash(v) => s.chain.value() == v,
-        Item::State { state_hash, chain, .. } => s.chain == chain && (!states || s.sim.state_hash() == state_hash),
-        Item::End { collisions, time, state_hash } => {
+        Item::State {
+            state_hash, chain, ..
+        } => s.chain == chain && s.sim.state_hash() == state_hash,
+        Item::End {
+            collisions,
+            time,
+            state_hash,
+        } => {
             s.sim.collisions() == collisions
                 && s.sim.time().to_bits() == time.to_bits()
-                && (!states || s.sim.state_hash() == state_hash)
+                && s.sim.state_hash() == state_hash
         }
     }
 }
@@ -437,7 +550,9 @@ fn bisect(
     a_hi.step(None)?;
     b_hi.advance_to(p - 1, reborrow(&mut drv_b))?;
     b_hi.step(reborrow(&mut drv_b))?;
-    let same = |x: &Side<'_>, y: &Side<'_>| !x.ended && !y.ended && x.sim.state_hash() == y.sim.state_hash();
+    let same = |x: &Side<'_>, y: &Side<'_>| {
+        !x.ended && !y.ended && x.sim.state_hash() == y.sim.state_hash()
+    };
     if !check_a(&a_hi) || !check_b(&b_hi) || same(&a_hi, &b_hi) {
         return Ok(None);
     }
@@ -469,7 +584,7 @@ fn bisect(
 /// regenerated by this build.
 enum Collisions<'t, 'a, 'c> {
     Recorded(Box<dyn Iterator<Item = Result<(u64, Item<'a>), TraceError>> + 't>),
-    Replayed(Side<'c>),
+    Replayed(Box<Side<'c>>),
 }
 
 impl Collisions<'_, '_, '_> {
@@ -506,20 +621,38 @@ fn unordered(e: &Event) -> (usize, usize) {
 /// crossings and renewed predictions need not match, nor do their states): the
 /// recorded collisions if both traces have them, else both runs regenerated by
 /// this build, each first verified against its own trace.
-fn diff_by_collisions(a: &Trace<'_>, b: &Trace<'_>, mut report: Report) -> Result<Report, TraceError> {
+fn diff_by_collisions(
+    a: &Trace<'_>,
+    b: &Trace<'_>,
+    mut report: Report,
+) -> Result<Report, TraceError> {
     let (ca, cb) = (controls(a)?, controls(b)?);
     let recorded = |t: &Trace<'_>| t.header().detail != Detail::Hashes;
     let mut sa = if recorded(a) {
         Collisions::Recorded(Box::new(items(a, Detail::Collisions)))
     } else {
         replay_checked(a, "first")?;
-        Collisions::Replayed(Side::start(a.initial_checkpoint(), 0, 0, Chain::START, &ca, a.header().hash_every)?)
+        Collisions::Replayed(Box::new(Side::start(
+            a.initial_checkpoint(),
+            0,
+            0,
+            Chain::START,
+            &ca,
+            a.header().hash_every,
+        )?))
     };
     let mut sb = if recorded(b) {
         Collisions::Recorded(Box::new(items(b, Detail::Collisions)))
     } else {
         replay_checked(b, "second")?;
-        Collisions::Replayed(Side::start(b.initial_checkpoint(), 0, 0, Chain::START, &cb, b.header().hash_every)?)
+        Collisions::Replayed(Box::new(Side::start(
+            b.initial_checkpoint(),
+            0,
+            0,
+            Chain::START,
+            &cb,
+            b.header().hash_every,
+        )?))
     };
     let (na, nb) = (end_collisions(a)?, end_collisions(b)?);
     let mut last = 0u64;
@@ -528,14 +661,22 @@ fn diff_by_collisions(a: &Trace<'_>, b: &Trace<'_>, mut report: Report) -> Resul
         let (x, y) = (sa.next()?, sb.next()?);
         c += 1;
         let found = match (x, y) {
-            (Some((ea, e, t)), Some((_, f, u))) if unordered(&e) == unordered(&f) && t.to_bits() == u.to_bits() => {
+            (Some((ea, e, t)), Some((_, f, u)))
+                if unordered(&e) == unordered(&f) && t.to_bits() == u.to_bits() =>
+            {
                 last = ea;
                 report.event_records += 1;
                 report.events = ea;
                 continue;
             }
             (Some((ea, e, t)), Some((_, f, u))) => {
-                let v = |ev: Event, time: f64| View { sim: None, event: Some(ev), time, known: true, ended: false };
+                let v = |ev: Event, time: f64| View {
+                    sim: None,
+                    event: Some(ev),
+                    time,
+                    known: true,
+                    ended: false,
+                };
                 let sorted = |ev: Event| {
                     let (p, q) = unordered(&ev);
                     Event::Collision { a: p, b: q }
@@ -543,7 +684,9 @@ fn diff_by_collisions(a: &Trace<'_>, b: &Trace<'_>, mut report: Report) -> Resul
                 (ea, compare(v(sorted(e), t), v(sorted(f), u)))
             }
             (Some((ea, e, t)), None) => (ea, Some(ended(Seen::of(Some(&e), t), Seen::UNKNOWN))),
-            (None, Some((_, f, u))) => (last + 1, Some(ended(Seen::UNKNOWN, Seen::of(Some(&f), u)))),
+            (None, Some((_, f, u))) => {
+                (last + 1, Some(ended(Seen::UNKNOWN, Seen::of(Some(&f), u))))
+            }
             (None, None) => break,
         };
         if let (at, Some(f)) = found {
@@ -565,7 +708,15 @@ fn diff_by_collisions(a: &Trace<'_>, b: &Trace<'_>, mut report: Report) -> Resul
 }
 
 fn ended(expected: Seen, actual: Seen) -> Found {
-    Found { field: Field::Ended, disk: None, component: None, expected, actual, difference: f64::NAN, ulps: 0 }
+    Found {
+        field: Field::Ended,
+        disk: None,
+        component: None,
+        expected,
+        actual,
+        difference: f64::NAN,
+        ulps: 0,
+    }
 }
 
 fn end_collisions(t: &Trace<'_>) -> Result<u64, TraceError> {
@@ -619,13 +770,21 @@ fn run_verify(trace: &Trace<'_>, mut driver: Drv<'_>) -> Result<Report, TraceErr
     let k = trace.header().hash_every;
     let mut side = Side::start(initial, 0, 0, Chain::START, &ctl, k)?;
     let mut report = new_report();
-    let mut anchor = Anchor { at: 0, bytes: initial, offset: 0, chain: Chain::START };
+    let mut anchor = Anchor {
+        at: 0,
+        bytes: initial,
+        offset: 0,
+        chain: Chain::START,
+    };
     let mut agree = 0u64;
     let detail = trace.header().detail;
     for r in items(trace, detail) {
         let (at, item) = r?;
         let mut seen: Option<Divergence> = None;
-        if detail == Detail::Hashes && side.events < at && !side.advance_to(at, reborrow(&mut driver))? {
+        if detail == Detail::Hashes
+            && side.events < at
+            && !side.advance_to(at, reborrow(&mut driver))?
+        {
             let mut d = divergence(side.events + 1, agree, compare_found(&side, &item));
             d.field = Field::Ended;
             seen = Some(d);
@@ -658,15 +817,25 @@ fn run_verify(trace: &Trace<'_>, mut driver: Drv<'_>) -> Result<Report, TraceErr
             if let Item::End { .. } = item {
                 side.apply_pending()?;
             }
-            if reproduces(&side, &item, true) {
+            if reproduces(&side, &item) {
                 agree = at;
                 report.events = at;
                 match item {
                     Item::Event { .. } => report.event_records += 1,
                     Item::Hash(_) => report.hashes += 1,
-                    Item::State { bytes, offset, chain, .. } => {
+                    Item::State {
+                        bytes,
+                        offset,
+                        chain,
+                        ..
+                    } => {
                         report.state_hashes += 1;
-                        anchor = Anchor { at, bytes, offset, chain };
+                        anchor = Anchor {
+                            at,
+                            bytes,
+                            offset,
+                            chain,
+                        };
                     }
                     Item::End { .. } => report.state_hashes += 1,
                 }
@@ -680,10 +849,26 @@ fn run_verify(trace: &Trace<'_>, mut driver: Drv<'_>) -> Result<Report, TraceErr
         // replay without the driver must reproduce the record at the divergence.
         if driver.is_some() {
             let p = d.event;
-            let start = || Side::start(anchor.bytes, anchor.offset, anchor.at, anchor.chain, &ctl, k);
+            let start = || {
+                Side::start(
+                    anchor.bytes,
+                    anchor.offset,
+                    anchor.at,
+                    anchor.chain,
+                    &ctl,
+                    k,
+                )
+            };
             let rec = item.clone();
-            let check_ref = move |s: &Side<'_>| s.events < at || reproduces(s, &rec, true);
-            if let Some(exact) = bisect(start()?, start()?, p, reborrow(&mut driver), &check_ref, &|_| true)? {
+            let check_ref = move |s: &Side<'_>| s.events < at || reproduces(s, &rec);
+            if let Some(exact) = bisect(
+                start()?,
+                start()?,
+                p,
+                reborrow(&mut driver),
+                &check_ref,
+                &|_| true,
+            )? {
                 d = exact;
             } else {
                 report.notes.push(format!(
@@ -714,20 +899,42 @@ fn compare_found(side: &Side<'_>, item: &Item<'_>) -> Found {
     };
     match *item {
         Item::Event { event, time } => {
-            let rec = View { sim: None, event: Some(event), time, known: true, ended: false };
-            compare(rec, View { sim: None, ..replay }).unwrap_or_else(|| hash_only(Field::StateHash))
+            let rec = View {
+                sim: None,
+                event: Some(event),
+                time,
+                known: true,
+                ended: false,
+            };
+            compare(
+                rec,
+                View {
+                    sim: None,
+                    ..replay
+                },
+            )
+            .unwrap_or_else(|| hash_only(Field::StateHash))
         }
         Item::Hash(_) => hash_only(Field::TraceHash),
         Item::State { bytes, .. } => match Simulation::restore(bytes) {
             Ok(sim) => {
-                let rec = View { sim: Some(&sim), event: None, time: f64::NAN, known: false, ended: false };
-                let mut f = compare(rec, replay_no_event).unwrap_or_else(|| hash_only(Field::TraceHash));
+                let rec = View {
+                    sim: Some(&sim),
+                    event: None,
+                    time: f64::NAN,
+                    known: false,
+                    ended: false,
+                };
+                let mut f =
+                    compare(rec, replay_no_event).unwrap_or_else(|| hash_only(Field::TraceHash));
                 f.actual.kind = EventKind::of(replay.event.as_ref());
                 f
             }
             Err(_) => hash_only(Field::StateHash),
         },
-        Item::End { collisions, time, .. } => {
+        Item::End {
+            collisions, time, ..
+        } => {
             if side.ended {
                 hash_only(Field::Ended)
             } else if side.sim.collisions() != collisions {
@@ -761,7 +968,13 @@ fn item_found(a: &Item<'_>, b: &Item<'_>) -> Found {
         difference: f64::NAN,
         ulps: 0,
     };
-    let ev = |e: Option<Event>, t: f64| View { sim: None, event: e, time: t, known: true, ended: false };
+    let ev = |e: Option<Event>, t: f64| View {
+        sim: None,
+        event: e,
+        time: t,
+        known: true,
+        ended: false,
+    };
     match (a, b) {
         (Item::Event { event: e, time: t }, Item::Event { event: f, time: u }) => {
             compare(ev(Some(*e), *t), ev(Some(*f), *u)).unwrap_or_else(|| none(Field::StateHash))
@@ -769,13 +982,30 @@ fn item_found(a: &Item<'_>, b: &Item<'_>) -> Found {
         (Item::State { bytes: x, .. }, Item::State { bytes: y, .. }) => {
             match (Simulation::restore(x), Simulation::restore(y)) {
                 (Ok(x), Ok(y)) => {
-                    let v = |s| View { sim: Some(s), event: None, time: f64::NAN, known: false, ended: false };
+                    let v = |s| View {
+                        sim: Some(s),
+                        event: None,
+                        time: f64::NAN,
+                        known: false,
+                        ended: false,
+                    };
                     compare(v(&x), v(&y)).unwrap_or_else(|| none(Field::TraceHash))
                 }
                 _ => none(Field::StateHash),
             }
         }
-        (Item::End { collisions: c, time: t, .. }, Item::End { collisions: d, time: u, .. }) => {
+        (
+            Item::End {
+                collisions: c,
+                time: t,
+                ..
+            },
+            Item::End {
+                collisions: d,
+                time: u,
+                ..
+            },
+        ) => {
             let mut f = none(Field::StateHash);
             if c != d {
                 f.field = Field::Collisions;
@@ -802,17 +1032,37 @@ fn item_found(a: &Item<'_>, b: &Item<'_>) -> Found {
     }
 }
 
-fn items_agree(a: &Item<'_>, b: &Item<'_>, states: bool) -> bool {
+/// Whether two recorded items (of runs of one precision) agree.
+fn items_agree(a: &Item<'_>, b: &Item<'_>) -> bool {
     match (a, b) {
-        (Item::Event { event: e, time: t }, Item::Event { event: f, time: u }) => e == f && t.to_bits() == u.to_bits(),
-        (Item::Hash(x), Item::Hash(y)) => x == y,
-        (Item::State { state_hash: x, chain: c, .. }, Item::State { state_hash: y, chain: d, .. }) => {
-            c == d && (!states || x == y)
+        (Item::Event { event: e, time: t }, Item::Event { event: f, time: u }) => {
+            e == f && t.to_bits() == u.to_bits()
         }
+        (Item::Hash(x), Item::Hash(y)) => x == y,
         (
-            Item::End { collisions: c, time: t, state_hash: x },
-            Item::End { collisions: d, time: u, state_hash: y },
-        ) => c == d && t.to_bits() == u.to_bits() && (!states || x == y),
+            Item::State {
+                state_hash: x,
+                chain: c,
+                ..
+            },
+            Item::State {
+                state_hash: y,
+                chain: d,
+                ..
+            },
+        ) => c == d && x == y,
+        (
+            Item::End {
+                collisions: c,
+                time: t,
+                state_hash: x,
+            },
+            Item::End {
+                collisions: d,
+                time: u,
+                state_hash: y,
+            },
+        ) => c == d && t.to_bits() == u.to_bits() && x == y,
         _ => false,
     }
 }
@@ -823,8 +1073,8 @@ fn items_agree(a: &Item<'_>, b: &Item<'_>, states: bool) -> bool {
 pub fn diff(a: &Trace<'_>, b: &Trace<'_>) -> Result<Report, TraceError> {
     let mut report = new_report();
     let (ha, hb) = (a.header(), b.header());
-    let states = ha.precision == hb.precision;
-    if !states {
+    let same_precision = ha.precision == hb.precision;
+    if !same_precision {
         report.notes.push(format!(
             "the traces differ in precision ({} and {} significand bits): their states are never \
              equal bit for bit, so the runs are compared collision by collision (pairs and time bits)",
@@ -833,36 +1083,51 @@ pub fn diff(a: &Trace<'_>, b: &Trace<'_>) -> Result<Report, TraceError> {
         ));
     }
     if ha.library != hb.library {
-        report.notes.push(format!("recorded by libgranular {} and {}", ha.library, hb.library));
+        report.notes.push(format!(
+            "recorded by libgranular {} and {}",
+            ha.library, hb.library
+        ));
     }
-    if !states {
+    if !same_precision {
         return diff_by_collisions(a, b, report);
     }
     let (ca, cb) = (controls(a)?, controls(b)?);
     // The initial states.
-    if states && ha.initial_hash != hb.initial_hash {
+    if ha.initial_hash != hb.initial_hash {
         let (sa, sb) = (a.initial()?, b.initial()?);
-        let v = |s| View { sim: Some(s), event: None, time: f64::NAN, known: false, ended: false };
-        let f = compare(v(&sa), v(&sb)).unwrap_or_else(|| Found {
-            field: Field::StateHash,
-            disk: None,
-            component: None,
-            expected: Seen::UNKNOWN,
-            actual: Seen::UNKNOWN,
-            difference: f64::NAN,
-            ulps: 0,
-        });
+        let v = |s| View {
+            sim: Some(s),
+            event: None,
+            time: f64::NAN,
+            known: false,
+            ended: false,
+        };
+        let f = compare(v(&sa), v(&sb)).unwrap_or(state_hash_found());
         let mut d = divergence(0, 0, f);
         d.exact = true;
         report.divergence = Some(d);
         return Ok(report);
     }
-    let detail = if level(ha.detail) <= level(hb.detail) { ha.detail } else { hb.detail };
+    let detail = if level(ha.detail) <= level(hb.detail) {
+        ha.detail
+    } else {
+        hb.detail
+    };
     let mut ia = items(a, detail).peekable();
     let mut ib = items(b, detail).peekable();
     let mut anchors = (
-        Anchor { at: 0, bytes: a.initial_checkpoint(), offset: 0, chain: Chain::START },
-        Anchor { at: 0, bytes: b.initial_checkpoint(), offset: 0, chain: Chain::START },
+        Anchor {
+            at: 0,
+            bytes: a.initial_checkpoint(),
+            offset: 0,
+            chain: Chain::START,
+        },
+        Anchor {
+            at: 0,
+            bytes: b.initial_checkpoint(),
+            offset: 0,
+            chain: Chain::START,
+        },
     );
     let mut agree = 0u64;
     loop {
@@ -875,22 +1140,42 @@ pub fn diff(a: &Trace<'_>, b: &Trace<'_>) -> Result<Report, TraceError> {
             (Some((at, x)), Some((_, y))) if ka == kb => {
                 ia.next();
                 ib.next();
-                if items_agree(&x, &y, states) {
+                if items_agree(&x, &y) {
                     agree = at;
                     report.events = at;
                     match (&x, &y) {
                         (Item::Event { .. }, _) => report.event_records += 1,
                         (Item::Hash(_), _) => report.hashes += 1,
-                        (Item::State { bytes, offset, chain, .. }, Item::State { bytes: yb, offset: yo, .. }) => {
-                            report.state_hashes += states as u64;
-                            if states {
-                                anchors = (
-                                    Anchor { at, bytes, offset: *offset, chain: *chain },
-                                    Anchor { at, bytes: yb, offset: *yo, chain: *chain },
-                                );
-                            }
+                        (
+                            Item::State {
+                                bytes,
+                                offset,
+                                chain,
+                                ..
+                            },
+                            Item::State {
+                                bytes: yb,
+                                offset: yo,
+                                ..
+                            },
+                        ) => {
+                            report.state_hashes += 1;
+                            anchors = (
+                                Anchor {
+                                    at,
+                                    bytes,
+                                    offset: *offset,
+                                    chain: *chain,
+                                },
+                                Anchor {
+                                    at,
+                                    bytes: yb,
+                                    offset: *yo,
+                                    chain: *chain,
+                                },
+                            );
                         }
-                        _ => report.state_hashes += states as u64,
+                        _ => report.state_hashes += 1,
                     }
                     continue;
                 }
@@ -903,7 +1188,10 @@ pub fn diff(a: &Trace<'_>, b: &Trace<'_>) -> Result<Report, TraceError> {
                     (Some(_), None) => true,
                     _ => false,
                 };
-                let (at, lone) = if a_first { x.unwrap() } else { y.unwrap() };
+                // (The item taken is the one that exists: a_first only with x.)
+                let Some((at, lone)) = (if a_first { x } else { y }) else {
+                    break;
+                };
                 if a_first {
                     ia.next();
                 } else {
@@ -925,16 +1213,21 @@ pub fn diff(a: &Trace<'_>, b: &Trace<'_>) -> Result<Report, TraceError> {
             (Some(x), Some(y)) => item_found(x, y),
             (Some(x), None) => item_found(x, &Item::Hash(0)),
             (None, Some(y)) => item_found(&Item::Hash(0), y),
-            (None, None) => unreachable_found(),
+            (None, None) => state_hash_found(),
         };
         let mut d = divergence(p, agree, found);
-        if matches!(d.field, Field::Ended) || matches!((&ia_item, &ib_item), (Some(Item::End { .. }), None) | (None, Some(Item::End { .. }))) {
+        if matches!(d.field, Field::Ended)
+            || matches!(
+                (&ia_item, &ib_item),
+                (Some(Item::End { .. }), None) | (None, Some(Item::End { .. }))
+            )
+        {
             // One run ended: its last event is the last agreeing one.
             d.field = Field::Ended;
         }
         report.events = agree;
-        let check_a = |s: &Side<'_>| ia_item.as_ref().is_none_or(|i| reproduces(s, i, true));
-        let check_b = |s: &Side<'_>| ib_item.as_ref().is_none_or(|i| reproduces(s, i, true));
+        let check_a = |s: &Side<'_>| ia_item.as_ref().is_none_or(|i| reproduces(s, i));
+        let check_b = |s: &Side<'_>| ib_item.as_ref().is_none_or(|i| reproduces(s, i));
         let (xa, xb) = anchors;
         let sa = Side::start(xa.bytes, xa.offset, xa.at, xa.chain, &ca, ha.hash_every)?;
         let sb = Side::start(xb.bytes, xb.offset, xb.at, xb.chain, &cb, hb.hash_every)?;
@@ -953,7 +1246,8 @@ pub fn diff(a: &Trace<'_>, b: &Trace<'_>) -> Result<Report, TraceError> {
     Ok(report)
 }
 
-fn unreachable_found() -> Found {
+/// Only the state hashes differ (nothing else compared tells the runs apart).
+fn state_hash_found() -> Found {
     Found {
         field: Field::StateHash,
         disk: None,

@@ -30,7 +30,17 @@ fn record(path: &std::path::Path, detail: i32) {
     unsafe { gr_scene_destroy(scene) };
     let mut rec = null_mut();
     let p = c(path);
-    ok(unsafe { gr_trace_record_start(sim, p.as_ptr(), detail, 100, 1000, c"abi".as_ptr(), &mut rec) });
+    ok(unsafe {
+        gr_trace_record_start(
+            sim,
+            p.as_ptr(),
+            detail,
+            100,
+            1000,
+            c"abi".as_ptr(),
+            &mut rec,
+        )
+    });
     ok(unsafe { gr_trace_record_advance_collisions(rec, 800) });
     let mut kind = -1;
     ok(unsafe { gr_trace_record_step(rec, &mut kind) });
@@ -48,8 +58,14 @@ fn record(path: &std::path::Path, detail: i32) {
     ok(unsafe { gr_collisions(sim, &mut n0) });
     assert_eq!(n, n0 + 1200 + (kind == GR_EVENT_COLLISION) as u64);
     // Finished: nothing more is recorded.
-    assert_eq!(unsafe { gr_trace_record_advance_collisions(rec, 1) }, GR_ERR_INVALID_ARGUMENT);
-    assert_eq!(unsafe { gr_trace_record_finish(rec, null_mut()) }, GR_ERR_INVALID_ARGUMENT);
+    assert_eq!(
+        unsafe { gr_trace_record_advance_collisions(rec, 1) },
+        GR_ERR_INVALID_ARGUMENT
+    );
+    assert_eq!(
+        unsafe { gr_trace_record_finish(rec, null_mut()) },
+        GR_ERR_INVALID_ARGUMENT
+    );
     unsafe {
         gr_trace_recorder_destroy(rec);
         gr_simulation_destroy(sim);
@@ -65,7 +81,10 @@ fn verify(path: &std::path::Path) -> (i32, GrDivergence) {
     let d = if st == GR_OK || st == GR_DIVERGED {
         unsafe { d.assume_init() }
     } else {
-        GrDivergence { field: -1, ..unsafe { std::mem::zeroed() } }
+        GrDivergence {
+            field: -1,
+            ..unsafe { std::mem::zeroed() }
+        }
     };
     (st, d)
 }
@@ -90,14 +109,30 @@ fn misuse_gets_statuses() {
     let mut rec = null_mut();
     let p = c(&dir().join("never.trace"));
     assert_eq!(
-        unsafe { gr_trace_record_start(std::ptr::null(), p.as_ptr(), 0, 1, 1, std::ptr::null(), &mut rec) },
+        unsafe {
+            gr_trace_record_start(
+                std::ptr::null(),
+                p.as_ptr(),
+                0,
+                1,
+                1,
+                std::ptr::null(),
+                &mut rec,
+            )
+        },
         GR_ERR_NULL_POINTER
     );
     assert!(rec.is_null());
     let mut d = std::mem::MaybeUninit::<GrDivergence>::uninit();
-    assert_eq!(unsafe { gr_trace_verify_file(std::ptr::null(), d.as_mut_ptr()) }, GR_ERR_NULL_POINTER);
+    assert_eq!(
+        unsafe { gr_trace_verify_file(std::ptr::null(), d.as_mut_ptr()) },
+        GR_ERR_NULL_POINTER
+    );
     let missing = c(&dir().join("missing.trace"));
-    assert_eq!(unsafe { gr_trace_verify_file(missing.as_ptr(), d.as_mut_ptr()) }, GR_ERR_IO);
+    assert_eq!(
+        unsafe { gr_trace_verify_file(missing.as_ptr(), d.as_mut_ptr()) },
+        GR_ERR_IO
+    );
     assert!(message().contains("missing.trace"), "{}", message());
     let mut scene = null_mut();
     ok(unsafe { gr_scene_new_lattice(50, 0.2, &mut scene) });
@@ -156,11 +191,19 @@ fn damaged_files_are_fuzzed() {
         std::fs::write(&bad, &b).unwrap();
         let (st, _) = verify(&bad);
         assert!(
-            [GR_ERR_TRACE_CORRUPT, GR_ERR_TRACE_TRUNCATED, GR_ERR_TRACE_VERSION].contains(&st),
+            [
+                GR_ERR_TRACE_CORRUPT,
+                GR_ERR_TRACE_TRUNCATED,
+                GR_ERR_TRACE_VERSION
+            ]
+            .contains(&st),
             "round {round}: status {st}: {}",
             message()
         );
         let m = message();
-        assert!(m.contains("fuzzed.trace") && m.contains("byte"), "round {round}: {m}");
+        assert!(
+            m.contains("fuzzed.trace") && m.contains("byte"),
+            "round {round}: {m}"
+        );
     }
 }
