@@ -529,8 +529,9 @@ impl fmt::Display for Divergence {
         if !self.exact {
             write!(
                 f,
-                " (only hashes were recorded in between, and this build cannot regenerate the \
-                 recorded run there: record every collision to see the event)"
+                " (the runs parted in between: what was recorded there does not show where, \
+                 and this build cannot regenerate the recorded run to find it; record every \
+                 collision, or diff two traces this build can replay)"
             )?;
         }
         Ok(())

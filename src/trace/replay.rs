@@ -735,7 +735,8 @@ fn replay_checked(t: &Trace<'_>, which: &str) -> Result<(), TraceError> {
     match verify(t)?.divergence {
         None => Ok(()),
         Some(d) => Err(TraceError::Unsupported(format!(
-            "the {which} trace records only hashes and does not replay with this build ({d});              record both with --every-collision to compare them across precisions"
+            "the {which} trace records only hashes and does not replay with this build ({d}); \
+             record both with --every-collision to compare them across precisions"
         ))),
     }
 }
