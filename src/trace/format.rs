@@ -12,7 +12,8 @@
 //! A record starts with a varint `(advance << 3) | kind`, `advance` being the number
 //! of events processed since the previous record's position. Event records take the
 //! time as the zigzag varint of the difference of its bit pattern from the previous
-//! event's, then the disks as varints (13 bytes a collision at N = 9·10⁴).
+//! event's, then the disks as varints (12.1 bytes a collision measured at N = 9·10⁴,
+//! docs/golden-trajectories.md).
 
 use super::{Detail, TraceError};
 use crate::hash::StateHasher;
