@@ -189,6 +189,7 @@ mod species;
 mod world;
 
 pub mod observe;
+pub mod trace;
 
 pub use build::MAX_THERMALISE;
 pub use checkpoint::FORMAT_VERSION as CHECKPOINT_VERSION;

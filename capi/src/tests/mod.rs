@@ -18,3 +18,5 @@ mod observe;
 mod rust_api;
 // Walls, gravity and the thermostat.
 mod surroundings;
+// Trace files: record, verify, diff, misuse, damaged files.
+mod trace;
