@@ -1539,6 +1539,17 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
                 self.observe_present();
                 return (Outcome::Collapse(c), last);
             }
+            // The zero-progress guard first, so that stepping event by event rebases
+            // at the same events as a longer call does.
+            if self.same_time_events > stall_limit {
+                if self.now != R::ZERO {
+                    self.rebase();
+                    self.same_time_events = 0;
+                } else {
+                    self.observe_present();
+                    return (Outcome::Stalled, last);
+                }
+            }
             if let Until::OneEvent = until {
                 self.observe_present();
                 return (Outcome::Reached, last);
@@ -1555,15 +1566,6 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
                         },
                         last,
                     );
-                }
-            }
-            if self.same_time_events > stall_limit {
-                if self.now != R::ZERO {
-                    self.rebase();
-                    self.same_time_events = 0;
-                } else {
-                    self.observe_present();
-                    return (Outcome::Stalled, last);
                 }
             }
         }
