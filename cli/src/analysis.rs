@@ -2,6 +2,7 @@
 //! full analysis of a sample point (clusters, n(ρ*), P(σ_B)). Only what the plan
 //! asks for is computed.
 
+use crate::boundary::Boundary;
 use crate::plan::Plan;
 use granular::observe::sim::{self as measure, Snapshot};
 use granular::observe::{self, CentralDisk, McEstimate, MonteCarlo, TauConvention};
@@ -16,6 +17,35 @@ pub struct Scalars {
     pub energy: f64,
     /// τ of Eqs. (14)–(15) with the initial energy (a fixed rescaling of t).
     pub tau: f64,
+    /// For scenes other than free cooling in a periodic box: the peculiar kT, the
+    /// potential energy and the energy injected since time zero.
+    pub scene: Option<SceneScalars>,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct SceneScalars {
+    pub kt: f64,
+    pub potential: f64,
+    pub injected: f64,
+}
+
+impl SceneScalars {
+    fn of(sim: &Simulation) -> Result<Option<SceneScalars>, String> {
+        let plain = sim.walls() == granular::Walls::default()
+            && sim.gravity() == [0.0; 2]
+            && sim.thermostat().is_none()
+            && sim.shear_rate() == 0.0;
+        if plain {
+            return Ok(None);
+        }
+        Ok(Some(SceneScalars {
+            kt: measure::peculiar(sim)
+                .map_err(|e| format!("temperature: {e}"))?
+                .kt,
+            potential: sim.potential_energy(),
+            injected: sim.energy_injected(),
+        }))
+    }
 }
 
 impl Scalars {
@@ -26,6 +56,7 @@ impl Scalars {
             energy: sim.kinetic_energy() / sim.initial_energy(),
             tau: measure::tau(sim, TauConvention::InitialEnergy)
                 .map_err(|e| format!("tau: {e}"))?,
+            scene: SceneScalars::of(sim)?,
         })
     }
 }
@@ -148,17 +179,135 @@ pub fn analyse(
 }
 
 /// Per-disk local reduced density: the disks within 4σ of each disk (itself
-/// included) over the area of that circle, as in Section 4.
-pub fn local_density(snap: &Snapshot) -> Result<Vec<f64>, String> {
+/// included) over the area of that circle, as in Section 4. In a box with walls
+/// or a sliding boundary, neighbours are counted as the boundary shows them
+/// ([`bounded_local_density`]).
+pub fn local_density(snap: &Snapshot, boundary: &Boundary) -> Result<Vec<f64>, String> {
+    if !boundary.plain() {
+        return Ok(bounded_local_density(snap, boundary));
+    }
     let disks = snap.disks().map_err(|e| e.to_string())?;
     let nb = observe::neighbourhood(&disks, 4.0, CentralDisk::Counted)
         .map_err(|e| format!("local density: {e}"))?;
     Ok(nb.counts.iter().map(|&c| nb.density(c)).collect())
 }
 
-/// Per-disk speed over the current rms speed.
-pub fn relative_speed(snap: &Snapshot) -> Vec<f64> {
-    let v = &snap.velocities;
+/// Radius of the local density's circle, in mean diameters.
+const LOCAL_ALPHA: f64 = 4.0;
+
+/// The local density where an axis may be walled (no images across it: the
+/// circle's area is what lies inside the box) or sliding (images across y
+/// shifted by the Lees-Edwards offset). Cells of side ≥ R; across a sliding
+/// edge the whole row of cells is searched, since the offset moves the images.
+fn bounded_local_density(snap: &Snapshot, b: &Boundary) -> Vec<f64> {
+    let sigma = snap.mean_diameter();
+    let radius = LOCAL_ALPHA * sigma;
+    let [lx, ly] = b.box_size;
+    let m = [
+        ((lx / radius).floor() as usize).max(1),
+        ((ly / radius).floor() as usize).max(1),
+    ];
+    let cell_of = |p: &[f64; 2]| {
+        let cx = ((p[0] / lx * m[0] as f64) as usize).min(m[0] - 1);
+        let cy = ((p[1] / ly * m[1] as f64) as usize).min(m[1] - 1);
+        (cx, cy)
+    };
+    let mut cells: Vec<Vec<usize>> = vec![Vec::new(); m[0] * m[1]];
+    for (i, p) in snap.positions.iter().enumerate() {
+        let (cx, cy) = cell_of(p);
+        cells[cy * m[0] + cx].push(i);
+    }
+    let sliding = b.shear_rate != 0.0;
+    let mut near: Vec<usize> = Vec::new();
+    snap.positions
+        .iter()
+        .map(|p| {
+            let (cx, cy) = cell_of(p);
+            near.clear();
+            for dy in -1i64..=1 {
+                let mut row = cy as i64 + dy;
+                let wrapped = row < 0 || row >= m[1] as i64;
+                if wrapped {
+                    if !b.periodic(1) {
+                        continue;
+                    }
+                    row = row.rem_euclid(m[1] as i64);
+                }
+                if wrapped && sliding {
+                    near.extend((0..m[0]).map(|x| row as usize * m[0] + x));
+                    continue;
+                }
+                for dx in -1i64..=1 {
+                    let mut col = cx as i64 + dx;
+                    if col < 0 || col >= m[0] as i64 {
+                        if !b.periodic(0) {
+                            continue;
+                        }
+                        col = col.rem_euclid(m[0] as i64);
+                    }
+                    near.push(row as usize * m[0] + col as usize);
+                }
+            }
+            // Narrow grids wrap onto the same cell twice.
+            near.sort_unstable();
+            near.dedup();
+            let count = near
+                .iter()
+                .flat_map(|&c| cells[c].iter())
+                .filter(|&&j| {
+                    let d = b.separation(*p, snap.positions[j]);
+                    d[0] * d[0] + d[1] * d[1] <= radius * radius
+                })
+                .count();
+            count as f64 * sigma * sigma / circle_area_inside(*p, radius, b)
+        })
+        .collect()
+}
+
+/// Area of the circle of `radius` about `c` that lies inside the box along its
+/// walled axes (all of it along periodic ones), by the midpoint rule over x.
+fn circle_area_inside(c: [f64; 2], radius: f64, b: &Boundary) -> f64 {
+    let full = std::f64::consts::PI * radius * radius;
+    let [lx, ly] = b.box_size;
+    let clip_x = !b.periodic(0) && (c[0] < radius || c[0] > lx - radius);
+    let clip_y = !b.periodic(1) && (c[1] < radius || c[1] > ly - radius);
+    if !clip_x && !clip_y {
+        return full;
+    }
+    let (mut x0, mut x1) = (c[0] - radius, c[0] + radius);
+    if !b.periodic(0) {
+        x0 = x0.max(0.0);
+        x1 = x1.min(lx);
+    }
+    const SLICES: usize = 256;
+    let dx = (x1 - x0) / SLICES as f64;
+    (0..SLICES)
+        .map(|k| {
+            let x = x0 + (k as f64 + 0.5) * dx;
+            let half = (radius * radius - (x - c[0]).powi(2)).max(0.0).sqrt();
+            let (mut y0, mut y1) = (c[1] - half, c[1] + half);
+            if !b.periodic(1) {
+                y0 = y0.max(0.0);
+                y1 = y1.min(ly);
+            }
+            (y1 - y0).max(0.0) * dx
+        })
+        .sum()
+}
+
+/// Per-disk speed over the current rms speed; with shear, the peculiar speed
+/// |v − u(y)| relative to the imposed flow.
+pub fn relative_speed(snap: &Snapshot, boundary: &Boundary) -> Vec<f64> {
+    let c: Vec<[f64; 2]> = if boundary.shear_rate != 0.0 {
+        snap.velocities
+            .iter()
+            .zip(&snap.positions)
+            .map(|(v, p)| [v[0] - boundary.flow(p[1]), v[1]])
+            .collect()
+    } else {
+        snap.velocities.clone()
+    };
+    let v = &c;
     let ms = v.iter().map(|v| v[0] * v[0] + v[1] * v[1]).sum::<f64>() / v.len() as f64;
     let rms = ms.sqrt();
     v.iter()

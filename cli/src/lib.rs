@@ -3,6 +3,7 @@
 
 pub mod analysis;
 pub mod animation;
+pub mod boundary;
 pub mod colour;
 pub mod folder;
 pub mod memory;
@@ -11,6 +12,7 @@ pub mod paper;
 pub mod picture;
 pub mod plan;
 pub mod plot;
+pub mod profiles;
 pub mod progress;
 pub mod results;
 pub mod sampling;

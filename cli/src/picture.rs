@@ -7,7 +7,9 @@
 //! pixel at its rim), so disks smaller than a pixel still show the true local
 //! coverage — clusters read as bright, dense patches and voids as white.
 
+use crate::boundary::Boundary;
 use crate::colour::Scale;
+use granular::Wall;
 use crate::plot::{init_fonts, FONT};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -52,9 +54,18 @@ impl Bar {
 
     /// Speed over the rms speed, from 0 to 2.5.
     pub fn speed() -> Bar {
+        Bar::speed_labelled(&["|v| / v_rms"])
+    }
+
+    /// Peculiar speed |c| = |v − u(y)| (relative to the shear flow) over its rms.
+    pub fn peculiar_speed() -> Bar {
+        Bar::speed_labelled(&["|c| / c_rms", "c = v − γ̇y"])
+    }
+
+    fn speed_labelled(label: &'static [&'static str]) -> Bar {
         Bar {
             scale: Scale { lo: 0.0, hi: 2.5 },
-            label: &["|v| / v_rms"],
+            label,
             ticks: (0..=5)
                 .map(|k| (0.5 * k as f64, crate::plot::chart::tick(0.5 * k as f64)))
                 .collect(),
@@ -71,6 +82,16 @@ pub struct Scene<'a> {
     pub values: &'a [f64],
     pub bar: &'a Bar,
     pub title: &'a str,
+    /// Which edges are periodic, sliding or walls.
+    pub boundary: &'a Boundary,
+}
+
+/// Wall colours: hard walls dark grey, thermal walls red.
+fn wall_colour(w: Wall) -> [u8; 3] {
+    match w {
+        Wall::Hard { .. } => [70, 70, 70],
+        Wall::Thermal { .. } => [214, 39, 40],
+    }
 }
 
 /// Accumulates disk coverage and colour per pixel, then composites on white.
@@ -86,27 +107,34 @@ fn rasterise(s: &Scene, w: usize, h: usize) -> Vec<u8> {
         // Pixel coordinates with y up, as in the paper's pictures.
         let cx = p[0] * sx;
         let cy = h as f64 - p[1] * sy;
-        // Periodic images: draw the copies a disk near an edge shows on the far side.
+        // Periodic images: the copies a disk near a periodic edge shows on the far
+        // side (none across a wall); across a sliding edge the copy is shifted
+        // along x by the Lees-Edwards offset.
         let reach = r + 1.0;
-        let xs: &[f64] = if cx < reach {
-            &[0.0, 1.0]
-        } else if cx > w as f64 - reach {
-            &[0.0, -1.0]
-        } else {
-            &[0.0]
-        };
-        let ys: &[f64] = if cy < reach {
-            &[0.0, 1.0]
-        } else if cy > h as f64 - reach {
-            &[0.0, -1.0]
-        } else {
-            &[0.0]
-        };
+        let periodic = [s.boundary.periodic(0), s.boundary.periodic(1)];
+        let shift = s.boundary.shear_offset * sx;
+        let mut ys: Vec<(f64, f64)> = vec![(cy, cx)];
+        if periodic[1] {
+            // Pixel y grows downwards: the copy one box up is drawn h pixels higher.
+            if cy < reach {
+                ys.push((cy + h as f64, cx - shift));
+            } else if cy > h as f64 - reach {
+                ys.push((cy - h as f64, cx + shift));
+            }
+        }
         touched.clear();
         let mut total = 0f64;
-        for &ox in xs {
-            for &oy in ys {
-                let (x, y) = (cx + ox * w as f64, cy + oy * h as f64);
+        for &(y, x) in &ys {
+            let x = if periodic[0] { x.rem_euclid(w as f64) } else { x };
+            let mut xs: Vec<f64> = vec![x];
+            if periodic[0] {
+                if x < reach {
+                    xs.push(x + w as f64);
+                } else if x > w as f64 - reach {
+                    xs.push(x - w as f64);
+                }
+            }
+            for &x in &xs {
                 let (x0, x1) = ((x - reach).floor() as i64, (x + reach).ceil() as i64);
                 let (y0, y1) = ((y - reach).floor() as i64, (y + reach).ceil() as i64);
                 for py in y0.max(0)..y1.min(h as i64) {
@@ -171,6 +199,24 @@ pub fn render(s: &Scene, pixels: u32) -> Result<Image, String> {
     let mut rgb = vec![255u8; width * height * 3];
     let disks = rasterise(s, w, h);
     blit(&mut rgb, width, margin, header, &disks, w, h);
+    // Walls: bars in the margin along the walled edges.
+    let thick = (margin / 2).max(2);
+    let mut fill = |x0: usize, y0: usize, x1: usize, y1: usize, c: [u8; 3]| {
+        for y in y0..y1 {
+            for x in x0..x1 {
+                let k = 3 * (y * width + x);
+                rgb[k..k + 3].copy_from_slice(&c);
+            }
+        }
+    };
+    if let Some(p) = s.boundary.walls.x {
+        fill(margin - thick - 1, header, margin - 1, header + h, wall_colour(p.lower));
+        fill(margin + w + 1, header, margin + w + 1 + thick, header + h, wall_colour(p.upper));
+    }
+    if let Some(p) = s.boundary.walls.y {
+        fill(margin, header + h + 1, margin + w, header + h + 1 + thick, wall_colour(p.lower));
+        fill(margin, header - thick - 1, margin + w, header - 1, wall_colour(p.upper));
+    }
     // Colour bar: a vertical gradient beside the picture.
     let bar_x = margin + w + margin;
     let bar_wide = (font * 1.1).round() as usize;
@@ -276,6 +322,12 @@ mod tests {
                 values: &[1.0],
                 bar: &bar,
                 title: "t",
+                boundary: &Boundary {
+                    box_size: [1.0, 1.0],
+                    walls: granular::Walls::default(),
+                    shear_rate: 0.0,
+                    shear_offset: 0.0,
+                },
             },
             200,
         )

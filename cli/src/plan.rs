@@ -2,8 +2,8 @@
 //! and every default filled in. An invalid value is reported as
 //! `field = value: must be …`, naming the field as it is written in the file.
 
-use crate::scene_file::{self, Colour, Lattice, Model, SceneFile};
-use granular::{Arrangement, Restitution, Scene, Sizes};
+use crate::scene_file::{self, Colour, Lattice, Model, SceneFile, WallFile, WallKind};
+use granular::{Arrangement, Restitution, Scene, Sizes, Thermostat, Wall, WallPair, Walls};
 use std::fmt::Display;
 use std::path::PathBuf;
 
@@ -59,8 +59,17 @@ pub struct Outputs {
     pub anti_percolation: Option<AntiPercolation>,
     pub pictures: Option<Pictures>,
     pub animation: Option<Animation>,
+    pub profiles: Option<Profiles>,
     pub xyz: bool,
     pub figures: bool,
+}
+
+/// Profiles along y, averaged over the configurations at `from`, `from + every`, …
+#[derive(Clone, Copy, Debug)]
+pub struct Profiles {
+    pub bins: u32,
+    pub from: u64,
+    pub every: u64,
 }
 
 #[derive(Clone, Debug)]
@@ -114,6 +123,165 @@ impl Plan {
             || o.pictures.is_some()
             || o.xyz
     }
+
+    /// Whether the scene is the paper's kind: free cooling in a doubly periodic box
+    /// (no walls, field, driving or shear), where Haff's law is the reference.
+    pub fn free_cooling(&self) -> bool {
+        let s = &self.scene;
+        self.periodic() && s.gravity == [0.0; 2] && s.thermostat.is_none()
+    }
+
+    /// Whether the box has plain periodic images on both axes (no walls, no
+    /// sliding Lees-Edwards boundary): what the structural metrics need.
+    pub fn periodic(&self) -> bool {
+        self.scene.walls == Walls::default() && self.scene.shear_rate == 0.0
+    }
+}
+
+/// One wall of `[walls.AXIS]`, as `field` (e.g. `walls.y.lower`) names it.
+fn wall(field: &str, w: &WallFile) -> Result<Wall, String> {
+    match w.kind {
+        WallKind::Hard => {
+            if w.kt.is_some() {
+                return Err(format!(
+                    "{field}.kt: not used by kind = \"hard\" (give `restitution`, or kind = \"thermal\")"
+                ));
+            }
+            let r = w
+                .restitution
+                .ok_or(format!("{field}.restitution: required by kind = \"hard\""))?;
+            need(
+                &format!("{field}.restitution"),
+                r,
+                finite(r) && (0.0..=1.0).contains(&r),
+                "in [0, 1]",
+            )?;
+            Ok(Wall::Hard { restitution: r })
+        }
+        WallKind::Thermal => {
+            if w.restitution.is_some() {
+                return Err(format!(
+                    "{field}.restitution: not used by kind = \"thermal\" (a thermal wall re-emits at its `kt`)"
+                ));
+            }
+            let kt = w
+                .kt
+                .ok_or(format!("{field}.kt: required by kind = \"thermal\""))?;
+            need(
+                &format!("{field}.kt"),
+                kt,
+                finite(kt) && kt > 0.0,
+                "finite and > 0",
+            )?;
+            Ok(Wall::Thermal { kt })
+        }
+    }
+}
+
+/// What surrounds the disks: walls, gravity, shear and the thermostat, checked
+/// against each other.
+struct Surroundings {
+    walls: Walls,
+    gravity: [f64; 2],
+    shear_rate: f64,
+    thermostat: Option<Thermostat>,
+    drive_seed: u64,
+}
+
+fn surroundings(f: &SceneFile) -> Result<Surroundings, String> {
+    let mut walls = Walls::default();
+    if let Some(w) = &f.walls {
+        if w.x.is_none() && w.y.is_none() {
+            return Err("walls: give `x` and/or `y` (an axis without walls is periodic), or remove [walls]".into());
+        }
+        for (axis, pair, slot) in [("x", &w.x, &mut walls.x), ("y", &w.y, &mut walls.y)] {
+            if let Some(p) = pair {
+                *slot = Some(WallPair {
+                    lower: wall(&format!("walls.{axis}.lower"), &p.lower)?,
+                    upper: wall(&format!("walls.{axis}.upper"), &p.upper)?,
+                });
+            }
+        }
+    }
+    let gravity = f.system.gravity.unwrap_or([0.0; 2]);
+    for (k, (g, axis, walled)) in [
+        (gravity[0], "x", walls.x.is_some()),
+        (gravity[1], "y", walls.y.is_some()),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let field = format!("system.gravity[{k}]");
+        need(&field, g, finite(g), "finite")?;
+        need(
+            &field,
+            g,
+            g == 0.0 || walled,
+            &format!("0 unless [walls.{axis}] bounds {axis} (along a periodic axis the disks would fall forever)"),
+        )?;
+    }
+    let shear_rate = f.system.shear_rate.unwrap_or(0.0);
+    need("system.shear_rate", shear_rate, finite(shear_rate), "finite")?;
+    need(
+        "system.shear_rate",
+        shear_rate,
+        shear_rate == 0.0 || walls == Walls::default(),
+        "0 in a scene with [walls] (Lees-Edwards shear needs both axes periodic)",
+    )?;
+    let thermostat = match &f.thermostat {
+        Some(t) => {
+            need(
+                "thermostat.rate",
+                t.rate,
+                finite(t.rate) && t.rate > 0.0,
+                "finite and > 0 (kicks per disk per unit time)",
+            )?;
+            need(
+                "thermostat.strength",
+                t.strength,
+                finite(t.strength) && t.strength > 0.0,
+                "finite and > 0 (velocity spread of a kick, per component)",
+            )?;
+            Some(Thermostat {
+                rate: t.rate,
+                strength: t.strength,
+            })
+        }
+        None => None,
+    };
+    Ok(Surroundings {
+        walls,
+        gravity,
+        shear_rate,
+        thermostat,
+        drive_seed: f.system.drive_seed.unwrap_or(0),
+    })
+}
+
+/// Outputs that count disks through periodic images cannot describe a box with
+/// walls or a sliding boundary: refused, not computed wrongly.
+fn refuse_periodic_only(f: &SceneFile, sur: &Surroundings) -> Result<(), String> {
+    let boundary = if sur.walls != Walls::default() {
+        "walls"
+    } else if sur.shear_rate != 0.0 {
+        "Lees-Edwards shear (system.shear_rate)"
+    } else {
+        return Ok(());
+    };
+    let o = &f.outputs;
+    for (name, asked) in [
+        ("outputs.clusters", o.clusters.is_some()),
+        ("outputs.neighbourhood", o.neighbourhood.is_some()),
+        ("outputs.anti_percolation", o.anti_percolation.is_some()),
+    ] {
+        if asked {
+            return Err(format!(
+                "{name}: not available in a scene with {boundary}: it is defined for a doubly periodic box \
+                 (remove it; [outputs.profiles] gives density and temperature along y)"
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn need(field: &str, value: impl Display, ok: bool, allowed: &str) -> Result<(), String> {
@@ -331,6 +499,9 @@ pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
         ),
     )?;
 
+    let sur = surroundings(&f)?;
+    refuse_periodic_only(&f, &sur)?;
+
     let limit = reach_limit(s.box_size, sigma);
     let o = &f.outputs;
     let clusters = match &o.clusters {
@@ -480,6 +651,45 @@ pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
         }
         None => None,
     };
+    let profiles = match &o.profiles {
+        Some(p) => {
+            need(
+                "outputs.profiles.bins",
+                p.bins,
+                (2..=10_000).contains(&p.bins),
+                "in [2, 10000]",
+            )?;
+            let from = p.from.unwrap_or(run.collisions / 2);
+            need(
+                "outputs.profiles.from",
+                from,
+                from < run.collisions,
+                &format!("< run.collisions = {}", run.collisions),
+            )?;
+            let every = p.every.unwrap_or(((run.collisions - from) / 100).max(1));
+            need(
+                "outputs.profiles.every",
+                every,
+                every >= 1 && every <= run.collisions - from,
+                &format!("in [1, run.collisions - from = {}]", run.collisions - from),
+            )?;
+            need(
+                "outputs.profiles.every",
+                every,
+                (run.collisions - from) / every <= 100_000,
+                &format!(
+                    ">= (run.collisions - from) / 100000 = {} (at most 10^5 averaged configurations)",
+                    (run.collisions - from).div_ceil(100_000)
+                ),
+            )?;
+            Some(Profiles {
+                bins: p.bins,
+                from,
+                every,
+            })
+        }
+        None => None,
+    };
     // Density colouring counts neighbours within 4σ.
     for (field, colour) in [
         ("outputs.pictures.colour", pictures.map(|p| p.colour)),
@@ -560,7 +770,13 @@ pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
         .kt(s.kt)
         .thermalise(s.thermalise)
         .restitution(restitution)
-        .tc(r.tc);
+        .tc(r.tc)
+        .walls_x(sur.walls.x)
+        .walls_y(sur.walls.y)
+        .gravity(sur.gravity)
+        .thermostat(sur.thermostat)
+        .shear_rate(sur.shear_rate)
+        .drive_seed(sur.drive_seed);
     Ok(Plan {
         output,
         output_from,
@@ -584,6 +800,7 @@ pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
             anti_percolation,
             pictures,
             animation,
+            profiles,
             xyz: o.xyz,
             figures: o.figures,
         },

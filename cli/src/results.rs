@@ -2,6 +2,7 @@
 //! report are written.
 
 use crate::analysis::{SampleResult, Scalars};
+use crate::profiles::ProfileResult;
 use crate::sampling::End;
 use granular::CollapseInfo;
 
@@ -44,4 +45,6 @@ pub struct Results {
     pub end: End,
     /// Sample points the run ended before.
     pub missed: Vec<String>,
+    /// Profiles along y, when asked for and at least one configuration was reached.
+    pub profiles: Option<ProfileResult>,
 }

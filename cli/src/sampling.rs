@@ -18,11 +18,13 @@ pub struct Marks {
     pub sample: bool,
     /// Draw an animation frame.
     pub frame: bool,
+    /// Add the configuration to the averaged profiles.
+    pub profile: bool,
 }
 
 impl Marks {
     fn any(&self) -> bool {
-        self.series || self.sample || self.frame
+        self.series || self.sample || self.frame || self.profile
     }
 }
 
@@ -89,6 +91,31 @@ impl Schedule {
             time,
             max_events_per_collision,
         }
+    }
+
+    /// Adds profile points at `from`, `from + every`, … up to the end.
+    pub fn with_profiles(mut self, from: u64, every: u64) -> Schedule {
+        let end = self.at_collisions.last().map_or(0, |m| m.0);
+        let mut c = from;
+        while c <= end {
+            if c > 0 {
+                match self.at_collisions.binary_search_by_key(&c, |m| m.0) {
+                    Ok(i) => self.at_collisions[i].1.profile = true,
+                    Err(i) => self.at_collisions.insert(
+                        i,
+                        (
+                            c,
+                            Marks {
+                                profile: true,
+                                ..Marks::default()
+                            },
+                        ),
+                    ),
+                }
+            }
+            c += every;
+        }
+        self
     }
 }
 
@@ -217,7 +244,7 @@ where
             let marks = Marks {
                 sample,
                 series: at_limit,
-                frame: false,
+                ..Marks::default()
             };
             if marks.any() {
                 look(marks, sim)?;
@@ -247,9 +274,9 @@ mod tests {
         assert_eq!(
             m(500),
             Marks {
-                series: false,
                 sample: true,
-                frame: true
+                frame: true,
+                ..Marks::default()
             }
         );
         assert_eq!(
@@ -257,7 +284,8 @@ mod tests {
             Marks {
                 series: true,
                 sample: true,
-                frame: true
+                frame: true,
+                ..Marks::default()
             }
         );
         assert_eq!(

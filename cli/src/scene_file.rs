@@ -25,6 +25,10 @@ pub struct SceneFile {
     pub sampling: Sampling,
     #[serde(default)]
     pub outputs: Outputs,
+    /// Walls bounding x and/or y; an axis without them is periodic.
+    pub walls: Option<WallsFile>,
+    /// White-noise driving: random velocity kicks at Poisson times.
+    pub thermostat: Option<ThermostatFile>,
     /// Fig. 1: N_col(t) for several r_M from the same thermalised start.
     pub collision_curves: Option<CollisionCurves>,
 }
@@ -50,6 +54,54 @@ pub struct System {
     pub thermalise: f64,
     #[serde(default)]
     pub lattice: Lattice,
+    /// A constant acceleration [gx, gy] on every disk (only along walled axes).
+    pub gravity: Option<[f64; 2]>,
+    /// Lees-Edwards shear rate (the images above and below slide along x).
+    pub shear_rate: Option<f64>,
+    /// Seed of the stream thermal walls and the thermostat draw from.
+    pub drive_seed: Option<u64>,
+}
+
+/// `[walls]`: `x` and/or `y`, each with its `lower` and `upper` wall.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallsFile {
+    pub x: Option<WallPairFile>,
+    pub y: Option<WallPairFile>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallPairFile {
+    /// The wall at coordinate 0.
+    pub lower: WallFile,
+    /// The wall at the box side.
+    pub upper: WallFile,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq)]
+#[serde(rename_all = "snake_case")]
+pub enum WallKind {
+    Hard,
+    Thermal,
+}
+
+/// One wall: `kind = "hard"` with its `restitution`, or `kind = "thermal"` with
+/// its temperature `kt`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallFile {
+    pub kind: WallKind,
+    pub restitution: Option<f64>,
+    pub kt: Option<f64>,
+}
+
+/// `[thermostat]`: kicks per disk per unit time and each kick's velocity spread.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ThermostatFile {
+    pub rate: f64,
+    pub strength: f64,
 }
 
 #[derive(Debug, Default, Clone, Copy, Deserialize, PartialEq)]
@@ -118,6 +170,8 @@ pub struct Outputs {
     pub anti_percolation: Option<AntiPercolationOut>,
     pub pictures: Option<PicturesOut>,
     pub animation: Option<AnimationOut>,
+    /// Density, temperature and flow profiles along y, averaged over time.
+    pub profiles: Option<ProfilesOut>,
     /// Extended-XYZ configurations at the sample points.
     #[serde(default)]
     pub xyz: bool,
@@ -196,6 +250,18 @@ pub struct AnimationOut {
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
+pub struct ProfilesOut {
+    /// Slabs of equal height across the box.
+    #[serde(default = "default_bins")]
+    pub bins: u32,
+    /// First collision count averaged (default: half the run, past the transient).
+    pub from: Option<u64>,
+    /// Collisions between averaged configurations (default: (run - from) / 100).
+    pub every: Option<u64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct CollisionCurves {
     pub r_m: Vec<f64>,
     /// Each run stops after this many collisions…
@@ -243,6 +309,9 @@ fn default_frames() -> u32 {
 }
 fn default_delay() -> u16 {
     8
+}
+fn default_bins() -> u32 {
+    40
 }
 fn default_curve_tc() -> Vec<f64> {
     vec![0.0]

@@ -5,9 +5,11 @@
 
 use crate::analysis::{self, ClusterStats, Scalars};
 use crate::animation::Animation;
+use crate::boundary::Boundary;
 use crate::output::xyz;
 use crate::picture;
 use crate::plan::Plan;
+use crate::profiles::Accumulator;
 use crate::progress::Progress;
 use crate::results::{Curve, CurvePoint, Results, SeriesRow};
 use crate::sampling::{self, drive, End, Marks, Schedule};
@@ -20,11 +22,12 @@ use std::time::Instant;
 /// The configuration drawn to scale, coloured as asked (pictures and frames alike).
 fn draw(
     snap: &Snapshot,
+    boundary: &Boundary,
     colour: Colour,
     title: &str,
     pixels: u32,
 ) -> Result<picture::Image, String> {
-    let (values, bar) = colouring(snap, colour)?;
+    let (values, bar) = colouring(snap, boundary, colour)?;
     picture::render(
         &picture::Scene {
             positions: &snap.positions,
@@ -33,6 +36,7 @@ fn draw(
             values: &values,
             bar: &bar,
             title,
+            boundary,
         },
         pixels,
     )
@@ -41,10 +45,24 @@ fn draw(
 /// Per-disk colour values and their colour bar. The fixed scales keep pictures
 /// and frames comparable; the density's reaches close packing, 2/√3, so that
 /// cluster cores do not saturate.
-fn colouring(snap: &Snapshot, colour: Colour) -> Result<(Vec<f64>, picture::Bar), String> {
+fn colouring(
+    snap: &Snapshot,
+    boundary: &Boundary,
+    colour: Colour,
+) -> Result<(Vec<f64>, picture::Bar), String> {
     Ok(match colour {
-        Colour::Density => (analysis::local_density(snap)?, picture::Bar::density()),
-        Colour::Speed => (analysis::relative_speed(snap), picture::Bar::speed()),
+        Colour::Density => (
+            analysis::local_density(snap, boundary)?,
+            picture::Bar::density(),
+        ),
+        Colour::Speed => (
+            analysis::relative_speed(snap, boundary),
+            if boundary.shear_rate != 0.0 {
+                picture::Bar::peculiar_speed()
+            } else {
+                picture::Bar::speed()
+            },
+        ),
     })
 }
 
@@ -56,15 +74,41 @@ fn law(plan: &Plan) -> String {
     }
 }
 
-fn caption(plan: &Plan, at: &Scalars) -> String {
-    format!(
+fn caption(plan: &Plan, at: &Scalars, sim: &Simulation) -> Result<String, String> {
+    if !plan.free_cooling() {
+        return Ok(format!(
+            "N = {}, {}: N_col = {}, t = {:.3}, kT = {:.3}",
+            plan.n,
+            law(plan),
+            at.collisions,
+            at.time,
+            peculiar_kt(sim)?
+        ));
+    }
+    Ok(format!(
         "N = {}, {}: N_col = {}, E/E0 = {:.3} %, τ = {:.1}",
         plan.n,
         law(plan),
         at.collisions,
         100.0 * at.energy,
         at.tau
-    )
+    ))
+}
+
+/// The temperature of the peculiar motion (relative to the shear flow, if any).
+fn peculiar_kt(sim: &Simulation) -> Result<f64, String> {
+    granular::observe::sim::peculiar(sim)
+        .map(|p| p.kt)
+        .map_err(|e| format!("temperature: {e}"))
+}
+
+/// The GIF's name: the paper's scenes cool, the others need not.
+pub fn animation_name(plan: &Plan) -> &'static str {
+    if plan.free_cooling() {
+        "cooling.gif"
+    } else {
+        "animation.gif"
+    }
 }
 
 /// Everything that happens at a stopping point of the main run.
@@ -75,6 +119,9 @@ struct Looker<'a> {
     start: Option<analysis::SampleResult>,
     samples: Vec<analysis::SampleResult>,
     animation: Option<Animation>,
+    /// The averaged profiles and the collision counts of their first and last
+    /// configurations.
+    profiles: Option<(Accumulator, u64, u64)>,
     written: Vec<PathBuf>,
 }
 
@@ -85,6 +132,16 @@ impl Looker<'_> {
         let at = Scalars::of(sim)?;
         let needs_snapshot = (marks.series && o.clusters.is_some()) || marks.sample || marks.frame;
         let snap = needs_snapshot.then(|| Snapshot::of(sim));
+        let boundary = Boundary::of(sim);
+        if marks.profile {
+            if let Some((acc, first, last)) = self.profiles.as_mut() {
+                acc.add(sim)?;
+                if acc.samples == 1 {
+                    *first = at.collisions;
+                }
+                *last = at.collisions;
+            }
+        }
         if marks.series {
             let rate = self.series.last().and_then(|p| {
                 let dt = at.time - p.at.time;
@@ -103,7 +160,13 @@ impl Looker<'_> {
             let snap = snap.as_ref().expect("taken for samples");
             let result = analysis::analyse(sim, snap, plan, start)?;
             if let Some(p) = o.pictures {
-                let img = draw(snap, p.colour, &caption(plan, &at), p.pixels)?;
+                let img = draw(
+                    snap,
+                    &boundary,
+                    p.colour,
+                    &caption(plan, &at, sim)?,
+                    p.pixels,
+                )?;
                 let path = self
                     .dir
                     .join(format!("config_ncol{:010}.png", at.collisions));
@@ -114,7 +177,7 @@ impl Looker<'_> {
                 let path = self
                     .dir
                     .join(format!("config_ncol{:010}.xyz", at.collisions));
-                xyz::write(&path, snap, at.collisions, at.tau)?;
+                xyz::write(&path, snap, &boundary, at.collisions, at.tau)?;
                 self.written.push(path);
             }
             if start {
@@ -126,14 +189,24 @@ impl Looker<'_> {
         if marks.frame {
             if let (Some(anim), Some(a)) = (self.animation.as_mut(), o.animation) {
                 let snap = snap.as_ref().expect("taken for frames");
-                let title = format!(
-                    "{}  N_col = {}  E/E0 = {:.3} %  τ = {:.0}",
-                    law(plan),
-                    at.collisions,
-                    100.0 * at.energy,
-                    at.tau
-                );
-                let img = draw(snap, a.colour, &title, a.pixels)?;
+                let title = if plan.free_cooling() {
+                    format!(
+                        "{}  N_col = {}  E/E0 = {:.3} %  τ = {:.0}",
+                        law(plan),
+                        at.collisions,
+                        100.0 * at.energy,
+                        at.tau
+                    )
+                } else {
+                    format!(
+                        "{}  N_col = {}  t = {:.3}  kT = {:.3}",
+                        law(plan),
+                        at.collisions,
+                        at.time,
+                        peculiar_kt(sim)?
+                    )
+                };
+                let img = draw(snap, &boundary, a.colour, &title, a.pixels)?;
                 anim.push(&img)?;
             }
         }
@@ -350,7 +423,10 @@ pub fn run(plan: &Plan, progress: &Progress) -> Result<Outcome, String> {
         samples: Vec::new(),
         animation: o
             .animation
-            .map(|a| Animation::new(&dir.join("cooling.gif"), a.delay)),
+            .map(|a| Animation::new(&dir.join(animation_name(plan)), a.delay)),
+        profiles: o
+            .profiles
+            .map(|p| (Accumulator::new(p.bins, plan.box_size[1]), 0, 0)),
         written: Vec::new(),
     };
     looker.look(
@@ -358,6 +434,7 @@ pub fn run(plan: &Plan, progress: &Progress) -> Result<Outcome, String> {
             series,
             sample: plan.analyses_samples(),
             frame: o.animation.is_some(),
+            profile: o.profiles.is_some_and(|p| p.from == 0),
         },
         &sim,
         true,
@@ -379,7 +456,16 @@ pub fn run(plan: &Plan, progress: &Progress) -> Result<Outcome, String> {
         o.animation.map(|a| a.frames),
         plan.max_events_per_collision,
     );
-    let bar = progress.bar(plan.collisions, &format!("cooling, {}", law(plan)));
+    let schedule = match o.profiles {
+        Some(p) => schedule.with_profiles(p.from, p.every),
+        None => schedule,
+    };
+    let verb = if plan.free_cooling() {
+        "cooling"
+    } else {
+        "running"
+    };
+    let bar = progress.bar(plan.collisions, &format!("{verb}, {}", law(plan)));
     let t1 = Instant::now();
     let end = drive(&mut sim, &schedule, |marks, s| {
         bar.set_position(s.collisions());
@@ -427,9 +513,15 @@ pub fn run(plan: &Plan, progress: &Progress) -> Result<Outcome, String> {
     if let Some(anim) = looker.animation.take() {
         let frames = anim.finish()?;
         if frames > 0 {
-            looker.written.push(dir.join("cooling.gif"));
+            looker.written.push(dir.join(animation_name(plan)));
         }
     }
+    let sigma = sim.diameters().iter().sum::<f64>() / sim.n() as f64;
+    let profiles = looker
+        .profiles
+        .take()
+        .filter(|(acc, _, _)| acc.samples > 0)
+        .map(|(acc, first, last)| acc.finish(sigma, plan.box_size[0], first, last));
     // The main run's state is not needed any more: its memory goes before the
     // Fig. 1 runs take theirs.
     drop(sim);
@@ -445,6 +537,7 @@ pub fn run(plan: &Plan, progress: &Progress) -> Result<Outcome, String> {
             curves,
             end,
             missed,
+            profiles,
         },
         written: looker.written,
         rate,

@@ -45,17 +45,26 @@ pub fn report(plan: &Plan, res: &Results) -> String {
                 a.tau,
                 pct(Some(a.energy)),
                 pct(paper::energy(plan, a.collisions)),
-                pct(Some(haff(r, a.collisions, plan.n))),
+                pct(plan
+                    .free_cooling()
+                    .then(|| haff(r, a.collisions, plan.n))),
                 m[0],
                 m[1],
                 m[2],
                 largest
             );
         }
-        let _ = writeln!(
-            s,
-            "tau = t sqrt(2 E0/(N m))/sigma (Eqs. 14-15, initial energy); Haff: E/E0 = exp(-(1 - r^2) tau_c/2), tau_c = 2 N_col/N, r = {r}"
-        );
+        if plan.free_cooling() {
+            let _ = writeln!(
+                s,
+                "tau = t sqrt(2 E0/(N m))/sigma (Eqs. 14-15, initial energy); Haff: E/E0 = exp(-(1 - r^2) tau_c/2), tau_c = 2 N_col/N, r = {r}"
+            );
+        } else {
+            let _ = writeln!(
+                s,
+                "tau = t sqrt(2 E0/(N m))/sigma (Eqs. 14-15, initial energy); E is the kinetic energy; Haff's law (free cooling) does not apply to this scene"
+            );
+        }
         if plan.outputs.clusters.is_some() {
             let _ = writeln!(
                 s,
@@ -63,6 +72,16 @@ pub fn report(plan: &Plan, res: &Results) -> String {
                 plan.outputs.clusters.unwrap_or_default()
             );
         }
+    }
+    if let Some(p) = &res.profiles {
+        let _ = writeln!(
+            s,
+            "profiles along y: {} slabs averaged over {} configurations (N_col = {} to {})",
+            p.slabs.len(),
+            p.samples,
+            p.first,
+            p.last
+        );
     }
     let _ = writeln!(s, "main run: {}", res.end.describe());
     if !res.missed.is_empty() {

@@ -19,6 +19,9 @@ pub fn write_all(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>,
         if o.clusters.is_some() {
             h.extend(["m1", "m2", "m3", "largest_cluster"]);
         }
+        if !plan.free_cooling() {
+            h.extend(["kt", "potential_energy", "energy_injected"]);
+        }
         let mut csv = Csv::create(&path, &h)?;
         for row in &res.series {
             let mut cells: Vec<Cell> = vec![
@@ -36,7 +39,42 @@ pub fn write_all(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>,
                     Cell::Int(largest as u64),
                 ]);
             }
+            if let Some(x) = row.at.scene {
+                cells.extend([Cell::Float(x.kt), Cell::Float(x.potential), Cell::Float(x.injected)]);
+            }
             csv.row(&cells)?;
+        }
+        csv.finish()?;
+        written.push(path);
+    }
+    if let Some(p) = &res.profiles {
+        let path = dir.join("profiles.csv");
+        let mut csv = Csv::create(
+            &path,
+            &[
+                "y",
+                "y_over_sigma",
+                "rho",
+                "area_fraction",
+                "kt",
+                "ux",
+                "uy",
+                "disks",
+                "samples",
+            ],
+        )?;
+        for s in &p.slabs {
+            csv.row(&[
+                s.y.into(),
+                (s.y / p.sigma).into(),
+                s.rho.into(),
+                s.area_fraction.into(),
+                s.kt.into(),
+                s.flow.map(|f| f[0]).into(),
+                s.flow.map(|f| f[1]).into(),
+                s.disks.into(),
+                p.samples.into(),
+            ])?;
         }
         csv.finish()?;
         written.push(path);
@@ -66,7 +104,12 @@ pub fn write_all(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>,
                 s.at.time.into(),
                 s.at.tau.into(),
                 s.at.energy.into(),
-                haff(r, s.at.collisions, plan.n).into(),
+                // Haff's law describes free cooling only.
+                if plan.free_cooling() {
+                    haff(r, s.at.collisions, plan.n).into()
+                } else {
+                    Cell::Empty
+                },
             ];
             if paper_col {
                 cells.push(paper::energy(plan, s.at.collisions).into());

@@ -39,7 +39,7 @@ fn sample_colour(s: &SampleResult, k: usize) -> RGBColor {
 
 pub fn write_all(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>, String> {
     let mut out = Vec::new();
-    for f in [fig1, fig3, fig4, fig7_8, fig10, energy, clusters] {
+    for f in [fig1, fig3, fig4, fig7_8, fig10, energy, clusters, profiles] {
         out.extend(f(plan, res, dir)?);
     }
     Ok(out)
@@ -506,6 +506,16 @@ fn energy(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>, String
     let last = res.series.last().expect("checked").at.collisions;
     p.series
         .push(Series::new("this run", pts, Style::Line, 0).width(3));
+    if !plan.free_cooling() {
+        // Walls, gravity, shear or driving: the kinetic energy alone, no Haff's law.
+        p.title = format!(
+            "kinetic energy against collisions per particle, {}, N = {n}",
+            law_label(plan)
+        );
+        let path = dir.join("energy.png");
+        render(&path, &[p], 1, 1100, 700)?;
+        return Ok(vec![path]);
+    }
     let haff_pts = (0..=100).map(|k| {
         let c = last * k / 100;
         (cpp(c), haff(r, c, n))
@@ -529,6 +539,13 @@ fn energy(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>, String
     let path = dir.join("energy_haff.png");
     render(&path, &[p], 1, 1100, 700)?;
     Ok(vec![path])
+}
+
+fn profiles(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>, String> {
+    match &res.profiles {
+        Some(p) => Ok(vec![super::profiles::write(plan, p, dir)?]),
+        None => Ok(vec![]),
+    }
 }
 
 fn clusters(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>, String> {
@@ -593,6 +610,7 @@ mod tests {
             collisions,
             energy: 1.0,
             tau: time,
+            scene: None,
         }
     }
 
@@ -658,6 +676,7 @@ mod tests {
                 curve(0.51, 9.72e-5, true),
             ],
             end: End::Collisions,
+            profiles: None,
             missed: vec![],
         }
     }

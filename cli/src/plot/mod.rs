@@ -6,6 +6,7 @@
 
 pub mod chart;
 pub mod figures;
+pub mod profiles;
 
 use std::path::Path;
 use std::sync::Once;

@@ -1,0 +1,80 @@
+//! profiles.png: the time-averaged density and temperature along y, height on
+//! the vertical axis as in the pictures, and with shear the flow profile.
+
+use super::chart::{render, Legend, Panel, Series, Style};
+use crate::plan::Plan;
+use crate::profiles::ProfileResult;
+use std::path::{Path, PathBuf};
+
+pub fn write(plan: &Plan, p: &ProfileResult, dir: &Path) -> Result<PathBuf, String> {
+    let height = |y: f64| y / p.sigma;
+    let window = format!(
+        "{} configurations, N_col = {}–{}",
+        p.samples,
+        super::chart::tick(p.first as f64),
+        super::chart::tick(p.last as f64)
+    );
+    let mut panels = Vec::new();
+    let mut density = Panel::new(
+        format!("density along y ({window})"),
+        "reduced density ρ* = n σ²",
+        "height y / σ",
+    );
+    density.series.push(
+        Series::new(
+            "",
+            p.slabs.iter().map(|s| (s.rho, height(s.y))).collect(),
+            Style::LineMarkers,
+            0,
+        )
+        .width(2),
+    );
+    density.legend = Legend::Hidden;
+    panels.push(density);
+    let mut kt = Panel::new(
+        "temperature of the peculiar motion",
+        "kT in slabs (each about its mean flow)",
+        "height y / σ",
+    );
+    kt.series.push(Series::new(
+        "",
+        p.slabs
+            .iter()
+            .filter_map(|s| s.kt.map(|t| (t, height(s.y))))
+            .collect(),
+        Style::LineMarkers,
+        3,
+    ));
+    kt.legend = Legend::Hidden;
+    panels.push(kt);
+    let rate = plan.scene.shear_rate;
+    if rate != 0.0 {
+        let ly = plan.box_size[1];
+        let mut flow = Panel::new(
+            "flow profile",
+            "mean x velocity u_x",
+            "height y / σ",
+        );
+        flow.series.push(Series::new(
+            "measured",
+            p.slabs
+                .iter()
+                .filter_map(|s| s.flow.map(|f| (f[0] + rate * (s.y - 0.5 * ly), height(s.y))))
+                .collect(),
+            Style::LineMarkers,
+            0,
+        ));
+        flow.series.push(Series::new(
+            "imposed γ̇ (y − Ly/2)",
+            vec![(-0.5 * rate * ly, 0.0), (0.5 * rate * ly, height(ly))],
+            Style::Dashed,
+            7,
+        ));
+        flow.legend = Legend::UpperLeft;
+        panels.push(flow);
+    }
+    let path = dir.join("profiles.png");
+    let cols = panels.len();
+    render(&path, &panels, cols, 560 * cols as u32, 760)?;
+    Ok(path)
+}
