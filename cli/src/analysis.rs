@@ -116,23 +116,28 @@ pub fn analyse(
     plan: &Plan,
     start: bool,
 ) -> Result<SampleResult, String> {
-    let disks = snap.disks().map_err(|e| e.to_string())?;
     let o = &plan.outputs;
+    // Only the periodic metrics need the disks (validation keeps them to periodic boxes).
+    let disks = if o.neighbourhood.is_some() || o.anti_percolation.is_some() {
+        Some(snap.disks().map_err(|e| e.to_string())?)
+    } else {
+        None
+    };
     let clusters = match o.clusters {
         Some(gap) => Some(ClusterStats::of(snap, gap)?),
         None => None,
     };
     let mut neighbourhood = Vec::new();
-    if let Some(nb) = &o.neighbourhood {
+    if let (Some(nb), Some(disks)) = (&o.neighbourhood, &disks) {
         let alphas = if start { &nb.start_alpha } else { &nb.alpha };
         for &a in alphas {
-            let h = observe::neighbourhood(&disks, a, CentralDisk::Counted)
+            let h = observe::neighbourhood(disks, a, CentralDisk::Counted)
                 .map_err(|e| format!("neighbourhood (alpha = {a}): {e}"))?;
             neighbourhood.push((a, h.histogram()));
         }
     }
     let mut anti_percolation = Vec::new();
-    if let Some(ap) = &o.anti_percolation {
+    if let (Some(ap), Some(disks)) = (&o.anti_percolation, &disks) {
         let sigma = plan.sigma;
         let sizes: Vec<f64> = ap.sizes.iter().map(|s| s * sigma).collect();
         // An independent bullet set for each size (seed = the size's index): the
@@ -147,7 +152,7 @@ pub fn analyse(
                             bullets,
                             seed: k as u64,
                         };
-                        observe::anti_percolation_mc(&disks, &[size], mc).map(|m| m[0])
+                        observe::anti_percolation_mc(disks, &[size], mc).map(|m| m[0])
                     })
                     .collect::<Result<Vec<McEstimate>, _>>()
                     .map_err(|e| format!("anti-percolation (Monte Carlo): {e}"))?,
@@ -157,7 +162,7 @@ pub fn analyse(
         for (k, &size) in ap.sizes.iter().enumerate() {
             let exact = if ap.exact {
                 Some(
-                    observe::anti_percolation(&disks, sizes[k])
+                    observe::anti_percolation(disks, sizes[k])
                         .map_err(|e| format!("anti-percolation (sigma_B = {size} sigma): {e}"))?,
                 )
             } else {

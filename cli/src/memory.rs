@@ -74,7 +74,9 @@ pub fn estimate(plan: &Plan) -> Estimate {
     if o.figures {
         bytes += FIGURES;
     }
-    let pixels = |p: u32| (p as u64) * (p as u64) * PIXEL;
+    // A picture is `pixels` wide and as tall as the box's aspect makes it.
+    let aspect = (plan.box_size[1] / plan.box_size[0]).max(1.0);
+    let pixels = |p: u32| ((p as f64).powi(2) * aspect).ceil() as u64 * PIXEL;
     if let Some(p) = o.pictures {
         bytes += pixels(p.pixels);
     }

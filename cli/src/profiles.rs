@@ -25,6 +25,10 @@ pub struct Accumulator {
     pub samples: u64,
 }
 
+/// Disk visits (disks × configurations) a slab needs for its temperature and
+/// flow: fewer give noise, not a profile.
+pub const MIN_VISITS: f64 = 20.0;
+
 /// One slab of the result.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Slab {
@@ -34,8 +38,8 @@ pub struct Slab {
     pub rho: f64,
     /// Area fraction ν = π ρ* / 4.
     pub area_fraction: f64,
-    /// kT of the peculiar motion about the slab's mean flow; `None` in a slab that
-    /// no disk visited twice.
+    /// kT of the peculiar motion about the slab's mean flow; `None` in a slab
+    /// with fewer than [`MIN_VISITS`] disk visits over the whole average.
     pub kt: Option<f64>,
     /// The slab's mean velocity relative to the imposed flow (u_x, u_y).
     pub flow: Option<[f64; 2]>,
@@ -95,7 +99,7 @@ impl Accumulator {
                 let disks = self.count[k] / samples;
                 let rho = disks * sigma * sigma / (lx * h);
                 let (m, p) = (self.mass[k], self.momentum[k]);
-                let visited = self.count[k] >= 2.0;
+                let visited = self.count[k] >= MIN_VISITS;
                 // kT = (Σ m|c|² − |Σ m c|²/Σ m) / (2 n): the slab's mean flow removed.
                 let kt = visited.then(|| {
                     (self.energy[k] - (p[0] * p[0] + p[1] * p[1]) / m) / (2.0 * self.count[k])

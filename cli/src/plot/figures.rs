@@ -507,14 +507,7 @@ fn energy(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>, String
     p.series
         .push(Series::new("this run", pts, Style::Line, 0).width(3));
     if !plan.free_cooling() {
-        // Walls, gravity, shear or driving: the kinetic energy alone, no Haff's law.
-        p.title = format!(
-            "kinetic energy against collisions per particle, {}, N = {n}",
-            law_label(plan)
-        );
-        let path = dir.join("energy.png");
-        render(&path, &[p], 1, 1100, 700)?;
-        return Ok(vec![path]);
+        return temperature(plan, res, dir);
     }
     let haff_pts = (0..=100).map(|k| {
         let c = last * k / 100;
@@ -546,6 +539,41 @@ fn profiles(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>, Stri
         Some(p) => Ok(vec![super::profiles::write(plan, p, dir)?]),
         None => Ok(vec![]),
     }
+}
+
+/// Walls, gravity, shear or driving: the temperature of the peculiar motion
+/// against collisions per particle (Haff's law does not apply; the kinetic energy
+/// of a sheared gas is mostly its flow's).
+fn temperature(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let n = plan.n;
+    let mut p = Panel::new(
+        format!(
+            "temperature of the peculiar motion, {}, N = {n}",
+            law_label(plan)
+        ),
+        "collisions per particle τ_c = 2 N_col / N",
+        "kT",
+    );
+    let pts: Vec<(f64, f64)> = res
+        .series
+        .iter()
+        .filter_map(|s| {
+            s.at
+                .scene
+                .map(|x| (2.0 * s.at.collisions as f64 / n as f64, x.kt))
+        })
+        .collect();
+    // From zero, so that a steady state reads as flat and its level as it is.
+    let top = pts.iter().map(|q| q.1).fold(0.0, f64::max);
+    if top > 0.0 {
+        p.y_range = Some((0.0, 1.05 * top));
+    }
+    p.series
+        .push(Series::new("this run", pts, Style::Line, 0).width(3));
+    p.legend = Legend::UpperRight;
+    let path = dir.join("temperature.png");
+    render(&path, &[p], 1, 1100, 700)?;
+    Ok(vec![path])
 }
 
 fn clusters(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>, String> {

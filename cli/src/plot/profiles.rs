@@ -1,7 +1,7 @@
 //! profiles.png: the time-averaged density and temperature along y, height on
 //! the vertical axis as in the pictures, and with shear the flow profile.
 
-use super::chart::{render, Legend, Panel, Series, Style};
+use super::chart::{render, Axis, Legend, Panel, Series, Style};
 use crate::plan::Plan;
 use crate::profiles::ProfileResult;
 use std::path::{Path, PathBuf};
@@ -30,6 +30,11 @@ pub fn write(plan: &Plan, p: &ProfileResult, dir: &Path) -> Result<PathBuf, Stri
         .width(2),
     );
     density.legend = Legend::Hidden;
+    // From zero: a flat profile reads as flat, not as magnified noise.
+    let top = p.slabs.iter().map(|s| s.rho).fold(0.0, f64::max);
+    if top > 0.0 {
+        density.x_range = Some((0.0, 1.05 * top));
+    }
     panels.push(density);
     let mut kt = Panel::new(
         "temperature of the peculiar motion",
@@ -46,6 +51,19 @@ pub fn write(plan: &Plan, p: &ProfileResult, dir: &Path) -> Result<PathBuf, Stri
         3,
     ));
     kt.legend = Legend::Hidden;
+    // A hot floor under a cold layer spans decades: read them on a log axis.
+    let (lo, hi) = p
+        .slabs
+        .iter()
+        .filter_map(|s| s.kt)
+        .filter(|&t| t > 0.0)
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), t| (lo.min(t), hi.max(t)));
+    if hi > 20.0 * lo {
+        kt.x_axis = Axis::Log;
+        kt.x_label = "kT in slabs (each about its mean flow), log scale".into();
+    } else if hi > 0.0 {
+        kt.x_range = Some((0.0, 1.05 * hi));
+    }
     panels.push(kt);
     let rate = plan.scene.shear_rate;
     if rate != 0.0 {
@@ -72,6 +90,10 @@ pub fn write(plan: &Plan, p: &ProfileResult, dir: &Path) -> Result<PathBuf, Stri
         ));
         flow.legend = Legend::UpperLeft;
         panels.push(flow);
+    }
+    // Every panel spans the box's height, so their rows line up.
+    for panel in &mut panels {
+        panel.y_range = Some((0.0, height(plan.box_size[1])));
     }
     let path = dir.join("profiles.png");
     let cols = panels.len();
