@@ -330,3 +330,134 @@ fn a_closed_stdout_is_no_panic() {
     assert!(o.status.success(), "{:?}: {stderr}", o.status);
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
+
+/// Walls, gravity, shear and the thermostat: every value checked, naming the field
+/// and the range, and every combination the library cannot run refused.
+#[test]
+fn scene_surroundings_name_the_field_and_the_range() {
+    let floor = "[walls.y]\nlower = { kind = \"thermal\", kt = 2.0 }\nupper = { kind = \"hard\", restitution = 1.0 }";
+    let cases: &[(&str, String, &str)] = &[
+        (
+            "hard restitution",
+            scene(
+                SYSTEM,
+                "[walls.y]\nlower = { kind = \"hard\", restitution = 1.5 }\nupper = { kind = \"hard\", restitution = 1.0 }",
+            ),
+            "walls.y.lower.restitution = 1.5: must be in [0, 1]",
+        ),
+        (
+            "thermal kt",
+            scene(
+                SYSTEM,
+                "[walls.x]\nlower = { kind = \"hard\", restitution = 1.0 }\nupper = { kind = \"thermal\", kt = -1.0 }",
+            ),
+            "walls.x.upper.kt = -1: must be finite and > 0",
+        ),
+        (
+            "hard without restitution",
+            scene(
+                SYSTEM,
+                "[walls.y]\nlower = { kind = \"hard\" }\nupper = { kind = \"hard\", restitution = 1.0 }",
+            ),
+            "walls.y.lower.restitution: required by kind = \"hard\"",
+        ),
+        (
+            "thermal with restitution",
+            scene(
+                SYSTEM,
+                "[walls.y]\nlower = { kind = \"thermal\", kt = 1.0, restitution = 0.5 }\nupper = { kind = \"hard\", restitution = 1.0 }",
+            ),
+            "walls.y.lower.restitution: not used by kind = \"thermal\"",
+        ),
+        (
+            "empty walls",
+            scene(SYSTEM, "[walls]"),
+            "walls: give `x` and/or `y`",
+        ),
+        (
+            "gravity along a periodic axis",
+            scene(&format!("{SYSTEM}\ngravity = [-1.0, 0.0]"), floor),
+            "system.gravity[0] = -1: must be 0 unless [walls.x] bounds x",
+        ),
+        (
+            "gravity not finite",
+            scene(&format!("{SYSTEM}\ngravity = [0.0, nan]"), floor),
+            "system.gravity[1] = NaN: must be finite",
+        ),
+        (
+            "shear with walls",
+            scene(&format!("{SYSTEM}\nshear_rate = 0.5"), floor),
+            "system.shear_rate = 0.5: must be 0 in a scene with [walls]",
+        ),
+        (
+            "shear not finite",
+            scene(&format!("{SYSTEM}\nshear_rate = inf"), ""),
+            "system.shear_rate = inf: must be finite",
+        ),
+        (
+            "thermostat rate",
+            scene(SYSTEM, "[thermostat]\nrate = 0.0\nstrength = 1.0"),
+            "thermostat.rate = 0: must be finite and > 0",
+        ),
+        (
+            "thermostat strength",
+            scene(SYSTEM, "[thermostat]\nrate = 1.0\nstrength = -0.1"),
+            "thermostat.strength = -0.1: must be finite and > 0",
+        ),
+        (
+            "profile bins",
+            scene(SYSTEM, "[outputs.profiles]\nbins = 1"),
+            "outputs.profiles.bins = 1: must be in [2, 10000]",
+        ),
+        (
+            "profile from",
+            scene(SYSTEM, "[outputs.profiles]\nfrom = 1000"),
+            "outputs.profiles.from = 1000: must be < run.collisions = 1000",
+        ),
+        (
+            "profile every",
+            scene(SYSTEM, "[outputs.profiles]\nfrom = 500\nevery = 600"),
+            "outputs.profiles.every = 600: must be in [1, run.collisions - from = 500]",
+        ),
+    ];
+    for (what, text, expected) in cases {
+        let err = refused("scene.toml", text);
+        assert!(err.contains(expected), "{what}: expected {expected:?} in:\n{err}");
+    }
+    let err = refused(
+        "kind.toml",
+        &scene(
+            SYSTEM,
+            "[walls.y]\nlower = { kind = \"sticky\" }\nupper = { kind = \"hard\", restitution = 1.0 }",
+        ),
+    );
+    assert_says(&err, "unknown variant `sticky`");
+    let err = refused(
+        "typo.toml",
+        &scene(SYSTEM, "[thermostat]\nrate = 1.0\nstrength = 1.0\nseed = 3"),
+    );
+    assert_says(&err, "unknown field `seed`");
+}
+
+/// The metrics defined through periodic images are refused for walled and sheared
+/// boxes at validation, before anything runs.
+#[test]
+fn periodic_only_outputs_are_refused_with_walls_or_shear() {
+    let walls = "[walls.y]\nlower = { kind = \"hard\", restitution = 1.0 }\nupper = { kind = \"hard\", restitution = 1.0 }";
+    for (output, table) in [
+        ("outputs.clusters", "[outputs.clusters]"),
+        ("outputs.neighbourhood", "[outputs.neighbourhood]\nalpha = [4.0]"),
+        ("outputs.anti_percolation", "[outputs.anti_percolation]"),
+    ] {
+        let err = refused("walls.toml", &scene(SYSTEM, &format!("{walls}\n{table}")));
+        assert_says(&err, &format!("{output}: not available in a scene with walls"));
+        let err = refused(
+            "shear.toml",
+            &scene(&format!("{SYSTEM}\nshear_rate = 1.0"), table),
+        );
+        assert_says(
+            &err,
+            &format!("{output}: not available in a scene with Lees-Edwards shear"),
+        );
+    }
+}

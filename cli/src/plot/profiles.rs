@@ -97,6 +97,6 @@ pub fn write(plan: &Plan, p: &ProfileResult, dir: &Path) -> Result<PathBuf, Stri
     }
     let path = dir.join("profiles.png");
     let cols = panels.len();
-    render(&path, &panels, cols, 560 * cols as u32, 760)?;
+    render(&path, &panels, cols, 800, 760)?;
     Ok(path)
 }

@@ -1,0 +1,191 @@
+//! Scenes beyond free cooling, end to end: tiny versions of the heated column,
+//! the sheared gas and the driven gas run through the program, and their files
+//! say what the physics says (mass low and a hot floor under gravity, the imposed
+//! flow under shear, a steady temperature under driving). The shipped scene files
+//! themselves are checked to be valid.
+
+use granular_cli::{plan, scene_file};
+use std::fs;
+use std::path::Path;
+use std::process::Command;
+
+/// Runs `text` as a scene in a fresh folder; returns the folder (kept alive) and
+/// the output folder.
+fn run(text: &str) -> (tempfile::TempDir, std::path::PathBuf) {
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("scene.toml");
+    fs::write(&path, format!("output = \"out\"\n{text}")).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_granular"))
+        .arg(&path)
+        .arg("--quiet")
+        .current_dir(tmp.path())
+        .output()
+        .expect("the binary runs");
+    assert!(
+        o.status.success(),
+        "granular failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let out = tmp.path().join("out");
+    (tmp, out)
+}
+
+/// A CSV's rows as maps from column name to value (empty cells: `None`).
+fn rows(path: &Path) -> Vec<std::collections::HashMap<String, Option<f64>>> {
+    let text = fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines();
+    let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    lines
+        .map(|l| {
+            header
+                .iter()
+                .cloned()
+                .zip(l.split(',').map(|c| c.parse::<f64>().ok()))
+                .collect()
+        })
+        .collect()
+}
+
+fn get(row: &std::collections::HashMap<String, Option<f64>>, name: &str) -> Option<f64> {
+    *row.get(name).unwrap_or_else(|| panic!("no column {name}"))
+}
+
+fn has_files(dir: &Path, names: &[&str]) {
+    for name in names {
+        let p = dir.join(name);
+        let len = fs::metadata(&p).map(|m| m.len()).unwrap_or(0);
+        assert!(len > 0, "{} is missing or empty", p.display());
+    }
+}
+
+const OUTPUTS: &str = "[outputs]\nseries = true\nfigures = true\nxyz = true\n\
+[outputs.profiles]\nbins = 10\n[outputs.pictures]\ncolour = \"density\"\npixels = 200\n\
+[outputs.animation]\ncolour = \"speed\"\nframes = 4\npixels = 100\n";
+
+#[test]
+fn the_shipped_scenes_are_valid() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes");
+    for name in ["heated_column.toml", "sheared_gas.toml", "driven_gas.toml"] {
+        let f = scene_file::read(&root.join(name)).unwrap();
+        let p = plan::validate(f, None).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(!p.free_cooling(), "{name}");
+        let o = &p.outputs;
+        assert!(
+            o.profiles.is_some() && o.pictures.is_some() && o.animation.is_some() && o.figures,
+            "{name} must write its profiles, pictures, GIF and figures"
+        );
+    }
+}
+
+#[test]
+fn a_heated_column_keeps_its_mass_low_over_a_hot_floor() {
+    let (_tmp, out) = run(&format!(
+        "[system]\nn = 300\nsigma = 1.0\nbox = [20.0, 60.0]\nkt = 5.0\nseed = 1\n\
+         gravity = [0.0, -1.0]\ndrive_seed = 2\n\
+         [walls.y]\nlower = {{ kind = \"thermal\", kt = 50.0 }}\n\
+         upper = {{ kind = \"hard\", restitution = 1.0 }}\n\
+         [restitution]\nmodel = \"contact_velocity\"\nr = 0.9\n\
+         [run]\ncollisions = 100_000\n[sampling]\nat_collisions = [100_000]\n{OUTPUTS}"
+    ));
+    has_files(
+        &out,
+        &[
+            "profiles.csv",
+            "profiles.png",
+            "animation.gif",
+            "temperature.png",
+            "config_ncol0000100000.png",
+            "config_ncol0000100000.xyz",
+            "series.csv",
+        ],
+    );
+    let slabs = rows(&out.join("profiles.csv"));
+    assert_eq!(slabs.len(), 10);
+    let disks: f64 = slabs.iter().map(|s| get(s, "disks").unwrap()).sum();
+    assert!((disks - 300.0).abs() < 1e-6, "the slabs hold {disks} disks");
+    let rho: Vec<f64> = slabs.iter().map(|s| get(s, "rho").unwrap()).collect();
+    // Gravity: the lower half holds most of the mass, and the density falls from
+    // its peak to the top.
+    let (low, high) = (rho[..5].iter().sum::<f64>(), rho[5..].iter().sum::<f64>());
+    assert!(low > 3.0 * high, "density low {low}, high {high}: {rho:?}");
+    let peak = (0..10).max_by(|&a, &b| rho[a].total_cmp(&rho[b])).unwrap();
+    assert!(rho[peak..].windows(2).all(|w| w[1] <= w[0] + 1e-3), "{rho:?}");
+    // The thermal floor heats the gas touching it above the dense part.
+    let kt: Vec<Option<f64>> = slabs.iter().map(|s| get(s, "kt")).collect();
+    let (floor, dense) = (kt[0].unwrap(), kt[peak].unwrap());
+    assert!(floor > 1.5 * dense, "kT at the floor {floor}, where densest {dense}");
+    // The series carries the temperature, the potential energy and the input.
+    let series = rows(&out.join("series.csv"));
+    let last = series.last().unwrap();
+    assert!(get(last, "potential_energy").unwrap() > 0.0);
+    assert!(get(last, "kt").unwrap() > 0.0);
+    // The XYZ files say which axes are periodic.
+    let xyz = fs::read_to_string(out.join("config_ncol0000100000.xyz")).unwrap();
+    assert!(xyz.contains("pbc=\"T F F\""), "{}", xyz.lines().nth(1).unwrap());
+}
+
+#[test]
+fn a_sheared_gas_follows_the_imposed_flow() {
+    let (gamma, ly) = (0.05, 40.0);
+    let (_tmp, out) = run(&format!(
+        "[system]\nn = 320\nsigma = 1.0\nbox = [40.0, {ly}]\nkt = 0.01\nseed = 3\n\
+         thermalise = 2.0\nshear_rate = {gamma}\n\
+         [restitution]\nmodel = \"contact_velocity\"\nr = 0.8\n\
+         [run]\ncollisions = 60_000\n[sampling]\nat_collisions = [60_000]\n{OUTPUTS}"
+    ));
+    has_files(
+        &out,
+        &["profiles.csv", "profiles.png", "animation.gif", "config_ncol0000060000.png"],
+    );
+    let slabs = rows(&out.join("profiles.csv"));
+    for s in &slabs {
+        // The flow relative to the imposed profile is a small part of γ̇ Ly.
+        let ux = get(s, "ux").unwrap();
+        assert!(ux.abs() < 0.1 * gamma * ly, "u_x - γ̇ (y - Ly/2) = {ux}");
+        // Viscous heating keeps every slab warm.
+        assert!(get(s, "kt").unwrap() > 0.0);
+        let rho = get(s, "rho").unwrap();
+        assert!(rho > 0.05 && rho < 0.5, "rho = {rho}");
+    }
+    let xyz = fs::read_to_string(out.join("config_ncol0000060000.xyz")).unwrap();
+    let header = xyz.lines().nth(1).unwrap();
+    assert!(header.contains("pbc=\"T T F\"") && header.contains("shear_rate=5e-2"), "{header}");
+    // The peculiar temperature settles instead of following the flow's energy.
+    let series = rows(&out.join("series.csv"));
+    let kt: Vec<f64> = series.iter().map(|r| get(r, "kt").unwrap()).collect();
+    assert!(kt.iter().all(|&t| t > 0.0 && t < 1.0), "{kt:?}");
+}
+
+#[test]
+fn a_driven_gas_reaches_a_steady_temperature() {
+    let (_tmp, out) = run(&format!(
+        "[system]\nn = 400\nsigma = 1.0\nbox = [40.0, 40.0]\nkt = 1.0\nseed = 4\n\
+         thermalise = 2.0\ndrive_seed = 5\n\
+         [thermostat]\nrate = 1.0\nstrength = 0.1\n\
+         [restitution]\nmodel = \"contact_velocity\"\nr = 0.8\n\
+         [run]\ncollisions = 200_000\n[sampling]\nat_collisions = [200_000]\n\
+         series_every = 5_000\n{OUTPUTS}"
+    ));
+    has_files(
+        &out,
+        &["profiles.csv", "profiles.png", "animation.gif", "temperature.png"],
+    );
+    let series = rows(&out.join("series.csv"));
+    let kt: Vec<f64> = series.iter().map(|r| get(r, "kt").unwrap()).collect();
+    let injected: Vec<f64> = series
+        .iter()
+        .map(|r| get(r, "energy_injected").unwrap())
+        .collect();
+    // It cools from kT = 1 to a level it then keeps while the kicks go on.
+    let late = &kt[kt.len() / 2..];
+    let mean = late.iter().sum::<f64>() / late.len() as f64;
+    assert!(mean < 0.5 * kt[0], "kT {} -> {mean}", kt[0]);
+    assert!(
+        late.iter().all(|&t| (t / mean - 1.0).abs() < 0.25),
+        "not steady: {late:?}"
+    );
+    assert!(injected.windows(2).all(|w| w[1] > w[0]), "the kicks put energy in");
+    // The XYZ of a periodic box stays periodic.
+    let xyz = fs::read_to_string(out.join("config_ncol0000200000.xyz")).unwrap();
+    assert!(xyz.contains("pbc=\"T T F\""));
+}
