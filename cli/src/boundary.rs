@@ -75,7 +75,11 @@ impl Boundary {
         let mut parts = Vec::new();
         for (axis, p) in [("x", self.walls.x), ("y", self.walls.y)] {
             if let Some(p) = p {
-                parts.push(format!("{axis} walls {} / {}", side(p.lower), side(p.upper)));
+                parts.push(format!(
+                    "{axis} walls {} / {}",
+                    side(p.lower),
+                    side(p.upper)
+                ));
             }
         }
         if self.shear_rate != 0.0 {

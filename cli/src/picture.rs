@@ -9,8 +9,8 @@
 
 use crate::boundary::Boundary;
 use crate::colour::Scale;
-use granular::Wall;
 use crate::plot::{init_fonts, FONT};
+use granular::Wall;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -59,7 +59,7 @@ impl Bar {
 
     /// Peculiar speed |c| = |v − u(y)| (relative to the shear flow) over its rms.
     pub fn peculiar_speed() -> Bar {
-        Bar::speed_labelled(&["|c| / c_rms", "c = v − γ̇y"])
+        Bar::speed_labelled(&["|c| / c_rms", "c = v − u(y)"])
     }
 
     fn speed_labelled(label: &'static [&'static str]) -> Bar {
@@ -125,7 +125,11 @@ fn rasterise(s: &Scene, w: usize, h: usize) -> Vec<u8> {
         touched.clear();
         let mut total = 0f64;
         for &(y, x) in &ys {
-            let x = if periodic[0] { x.rem_euclid(w as f64) } else { x };
+            let x = if periodic[0] {
+                x.rem_euclid(w as f64)
+            } else {
+                x
+            };
             let mut xs: Vec<f64> = vec![x];
             if periodic[0] {
                 if x < reach {
@@ -210,12 +214,36 @@ pub fn render(s: &Scene, pixels: u32) -> Result<Image, String> {
         }
     };
     if let Some(p) = s.boundary.walls.x {
-        fill(margin - thick - 1, header, margin - 1, header + h, wall_colour(p.lower));
-        fill(margin + w + 1, header, margin + w + 1 + thick, header + h, wall_colour(p.upper));
+        fill(
+            margin - thick - 1,
+            header,
+            margin - 1,
+            header + h,
+            wall_colour(p.lower),
+        );
+        fill(
+            margin + w + 1,
+            header,
+            margin + w + 1 + thick,
+            header + h,
+            wall_colour(p.upper),
+        );
     }
     if let Some(p) = s.boundary.walls.y {
-        fill(margin, header + h + 1, margin + w, header + h + 1 + thick, wall_colour(p.lower));
-        fill(margin, header - thick - 1, margin + w, header - 1, wall_colour(p.upper));
+        fill(
+            margin,
+            header + h + 1,
+            margin + w,
+            header + h + 1 + thick,
+            wall_colour(p.lower),
+        );
+        fill(
+            margin,
+            header - thick - 1,
+            margin + w,
+            header - 1,
+            wall_colour(p.upper),
+        );
     }
     // Colour bar: a vertical gradient beside the picture.
     let bar_x = margin + w + margin;

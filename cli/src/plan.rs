@@ -164,9 +164,8 @@ fn wall(field: &str, w: &WallFile) -> Result<Wall, String> {
                     "{field}.restitution: not used by kind = \"thermal\" (a thermal wall re-emits at its `kt`)"
                 ));
             }
-            let kt = w
-                .kt
-                .ok_or(format!("{field}.kt: required by kind = \"thermal\""))?;
+            let kt =
+                w.kt.ok_or(format!("{field}.kt: required by kind = \"thermal\""))?;
             need(
                 &format!("{field}.kt"),
                 kt,
@@ -192,7 +191,10 @@ fn surroundings(f: &SceneFile) -> Result<Surroundings, String> {
     let mut walls = Walls::default();
     if let Some(w) = &f.walls {
         if w.x.is_none() && w.y.is_none() {
-            return Err("walls: give `x` and/or `y` (an axis without walls is periodic), or remove [walls]".into());
+            return Err(
+                "walls: give `x` and/or `y` (an axis without walls is periodic), or remove [walls]"
+                    .into(),
+            );
         }
         for (axis, pair, slot) in [("x", &w.x, &mut walls.x), ("y", &w.y, &mut walls.y)] {
             if let Some(p) = pair {
@@ -221,7 +223,12 @@ fn surroundings(f: &SceneFile) -> Result<Surroundings, String> {
         )?;
     }
     let shear_rate = f.system.shear_rate.unwrap_or(0.0);
-    need("system.shear_rate", shear_rate, finite(shear_rate), "finite")?;
+    need(
+        "system.shear_rate",
+        shear_rate,
+        finite(shear_rate),
+        "finite",
+    )?;
     need(
         "system.shear_rate",
         shear_rate,

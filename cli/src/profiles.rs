@@ -75,7 +75,9 @@ impl Accumulator {
     /// Adds the simulation's configuration now.
     pub fn add(&mut self, sim: &Simulation) -> Result<(), String> {
         let boundary = Boundary::of(sim);
-        let flow = peculiar(sim).map_err(|e| format!("profiles: {e}"))?.mean_flow;
+        let flow = peculiar(sim)
+            .map_err(|e| format!("profiles: {e}"))?
+            .mean_flow;
         let (pos, vel, masses) = (sim.positions(), sim.velocities(), sim.masses());
         for ((p, v), &m) in pos.iter().zip(&vel).zip(&masses) {
             let k = ((p[1] / self.ly * self.bins as f64) as usize).min(self.bins - 1);

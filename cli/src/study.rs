@@ -77,7 +77,7 @@ fn law(plan: &Plan) -> String {
 fn caption(plan: &Plan, at: &Scalars, sim: &Simulation) -> Result<String, String> {
     if !plan.free_cooling() {
         return Ok(format!(
-            "N = {}, {}: N_col = {}, t = {:.3}, kT = {:.3}",
+            "N = {}, {}: N_col = {}, t = {:.1}, kT = {:.4}",
             plan.n,
             law(plan),
             at.collisions,
@@ -199,7 +199,7 @@ impl Looker<'_> {
                     )
                 } else {
                     format!(
-                        "{}  N_col = {}  t = {:.3}  kT = {:.3}",
+                        "{}  N_col = {}  t = {:.1}  kT = {:.4}",
                         law(plan),
                         at.collisions,
                         at.time,

@@ -45,9 +45,7 @@ pub fn report(plan: &Plan, res: &Results) -> String {
                 a.tau,
                 pct(Some(a.energy)),
                 pct(paper::energy(plan, a.collisions)),
-                pct(plan
-                    .free_cooling()
-                    .then(|| haff(r, a.collisions, plan.n))),
+                pct(plan.free_cooling().then(|| haff(r, a.collisions, plan.n))),
                 m[0],
                 m[1],
                 m[2],

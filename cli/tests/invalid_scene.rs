@@ -422,7 +422,10 @@ fn scene_surroundings_name_the_field_and_the_range() {
     ];
     for (what, text, expected) in cases {
         let err = refused("scene.toml", text);
-        assert!(err.contains(expected), "{what}: expected {expected:?} in:\n{err}");
+        assert!(
+            err.contains(expected),
+            "{what}: expected {expected:?} in:\n{err}"
+        );
     }
     let err = refused(
         "kind.toml",
@@ -446,11 +449,17 @@ fn periodic_only_outputs_are_refused_with_walls_or_shear() {
     let walls = "[walls.y]\nlower = { kind = \"hard\", restitution = 1.0 }\nupper = { kind = \"hard\", restitution = 1.0 }";
     for (output, table) in [
         ("outputs.clusters", "[outputs.clusters]"),
-        ("outputs.neighbourhood", "[outputs.neighbourhood]\nalpha = [4.0]"),
+        (
+            "outputs.neighbourhood",
+            "[outputs.neighbourhood]\nalpha = [4.0]",
+        ),
         ("outputs.anti_percolation", "[outputs.anti_percolation]"),
     ] {
         let err = refused("walls.toml", &scene(SYSTEM, &format!("{walls}\n{table}")));
-        assert_says(&err, &format!("{output}: not available in a scene with walls"));
+        assert_says(
+            &err,
+            &format!("{output}: not available in a scene with walls"),
+        );
         let err = refused(
             "shear.toml",
             &scene(&format!("{SYSTEM}\nshear_rate = 1.0"), table),

@@ -109,11 +109,17 @@ fn a_heated_column_keeps_its_mass_low_over_a_hot_floor() {
     let (low, high) = (rho[..5].iter().sum::<f64>(), rho[5..].iter().sum::<f64>());
     assert!(low > 3.0 * high, "density low {low}, high {high}: {rho:?}");
     let peak = (0..10).max_by(|&a, &b| rho[a].total_cmp(&rho[b])).unwrap();
-    assert!(rho[peak..].windows(2).all(|w| w[1] <= w[0] + 1e-3), "{rho:?}");
+    assert!(
+        rho[peak..].windows(2).all(|w| w[1] <= w[0] + 1e-3),
+        "{rho:?}"
+    );
     // The thermal floor heats the gas touching it above the dense part.
     let kt: Vec<Option<f64>> = slabs.iter().map(|s| get(s, "kt")).collect();
     let (floor, dense) = (kt[0].unwrap(), kt[peak].unwrap());
-    assert!(floor > 1.5 * dense, "kT at the floor {floor}, where densest {dense}");
+    assert!(
+        floor > 1.5 * dense,
+        "kT at the floor {floor}, where densest {dense}"
+    );
     // The series carries the temperature, the potential energy and the input.
     let series = rows(&out.join("series.csv"));
     let last = series.last().unwrap();
@@ -121,7 +127,11 @@ fn a_heated_column_keeps_its_mass_low_over_a_hot_floor() {
     assert!(get(last, "kt").unwrap() > 0.0);
     // The XYZ files say which axes are periodic.
     let xyz = fs::read_to_string(out.join("config_ncol0000100000.xyz")).unwrap();
-    assert!(xyz.contains("pbc=\"T F F\""), "{}", xyz.lines().nth(1).unwrap());
+    assert!(
+        xyz.contains("pbc=\"T F F\""),
+        "{}",
+        xyz.lines().nth(1).unwrap()
+    );
 }
 
 #[test]
@@ -135,7 +145,12 @@ fn a_sheared_gas_follows_the_imposed_flow() {
     ));
     has_files(
         &out,
-        &["profiles.csv", "profiles.png", "animation.gif", "config_ncol0000060000.png"],
+        &[
+            "profiles.csv",
+            "profiles.png",
+            "animation.gif",
+            "config_ncol0000060000.png",
+        ],
     );
     let slabs = rows(&out.join("profiles.csv"));
     for s in &slabs {
@@ -149,7 +164,10 @@ fn a_sheared_gas_follows_the_imposed_flow() {
     }
     let xyz = fs::read_to_string(out.join("config_ncol0000060000.xyz")).unwrap();
     let header = xyz.lines().nth(1).unwrap();
-    assert!(header.contains("pbc=\"T T F\"") && header.contains("shear_rate=5e-2"), "{header}");
+    assert!(
+        header.contains("pbc=\"T T F\"") && header.contains("shear_rate=5e-2"),
+        "{header}"
+    );
     // The peculiar temperature settles instead of following the flow's energy.
     let series = rows(&out.join("series.csv"));
     let kt: Vec<f64> = series.iter().map(|r| get(r, "kt").unwrap()).collect();
@@ -168,7 +186,12 @@ fn a_driven_gas_reaches_a_steady_temperature() {
     ));
     has_files(
         &out,
-        &["profiles.csv", "profiles.png", "animation.gif", "temperature.png"],
+        &[
+            "profiles.csv",
+            "profiles.png",
+            "animation.gif",
+            "temperature.png",
+        ],
     );
     let series = rows(&out.join("series.csv"));
     let kt: Vec<f64> = series.iter().map(|r| get(r, "kt").unwrap()).collect();
@@ -184,7 +207,10 @@ fn a_driven_gas_reaches_a_steady_temperature() {
         late.iter().all(|&t| (t / mean - 1.0).abs() < 0.25),
         "not steady: {late:?}"
     );
-    assert!(injected.windows(2).all(|w| w[1] > w[0]), "the kicks put energy in");
+    assert!(
+        injected.windows(2).all(|w| w[1] > w[0]),
+        "the kicks put energy in"
+    );
     // The XYZ of a periodic box stays periodic.
     let xyz = fs::read_to_string(out.join("config_ncol0000200000.xyz")).unwrap();
     assert!(xyz.contains("pbc=\"T T F\""));

@@ -40,7 +40,11 @@ pub fn write_all(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>,
                 ]);
             }
             if let Some(x) = row.at.scene {
-                cells.extend([Cell::Float(x.kt), Cell::Float(x.potential), Cell::Float(x.injected)]);
+                cells.extend([
+                    Cell::Float(x.kt),
+                    Cell::Float(x.potential),
+                    Cell::Float(x.injected),
+                ]);
             }
             csv.row(&cells)?;
         }

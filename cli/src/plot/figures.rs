@@ -558,8 +558,7 @@ fn temperature(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>, S
         .series
         .iter()
         .filter_map(|s| {
-            s.at
-                .scene
+            s.at.scene
                 .map(|x| (2.0 * s.at.collisions as f64 / n as f64, x.kt))
         })
         .collect();

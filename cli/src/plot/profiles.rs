@@ -57,7 +57,9 @@ pub fn write(plan: &Plan, p: &ProfileResult, dir: &Path) -> Result<PathBuf, Stri
         .iter()
         .filter_map(|s| s.kt)
         .filter(|&t| t > 0.0)
-        .fold((f64::INFINITY, 0.0f64), |(lo, hi), t| (lo.min(t), hi.max(t)));
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), t| {
+            (lo.min(t), hi.max(t))
+        });
     if hi > 20.0 * lo {
         kt.x_axis = Axis::Log;
         kt.x_label = "kT in slabs (each about its mean flow), log scale".into();
@@ -68,22 +70,21 @@ pub fn write(plan: &Plan, p: &ProfileResult, dir: &Path) -> Result<PathBuf, Stri
     let rate = plan.scene.shear_rate;
     if rate != 0.0 {
         let ly = plan.box_size[1];
-        let mut flow = Panel::new(
-            "flow profile",
-            "mean x velocity u_x",
-            "height y / σ",
-        );
+        let mut flow = Panel::new("flow profile", "mean x velocity u_x", "height y / σ");
         flow.series.push(Series::new(
             "measured",
             p.slabs
                 .iter()
-                .filter_map(|s| s.flow.map(|f| (f[0] + rate * (s.y - 0.5 * ly), height(s.y))))
+                .filter_map(|s| {
+                    s.flow
+                        .map(|f| (f[0] + rate * (s.y - 0.5 * ly), height(s.y)))
+                })
                 .collect(),
             Style::LineMarkers,
             0,
         ));
         flow.series.push(Series::new(
-            "imposed γ̇ (y − Ly/2)",
+            "imposed shear flow",
             vec![(-0.5 * rate * ly, 0.0), (0.5 * rate * ly, height(ly))],
             Style::Dashed,
             7,
