@@ -332,3 +332,77 @@ pub fn haff(r: f64, collisions: u64, n: usize) -> f64 {
     let tau_c = observe::collisions_per_particle(collisions, n);
     (-(1.0 - r * r) * tau_c / 2.0).exp()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use granular::{Scene, WallPair};
+
+    /// In a doubly periodic box the bounded count is the library's n(ρ*) count.
+    #[test]
+    fn the_bounded_local_density_matches_the_periodic_one_in_a_periodic_box() {
+        let scene = Scene::lattice(900, 0.3).seed(2).thermalise(3.0);
+        let sim = Simulation::new(&scene).unwrap();
+        let snap = Snapshot::of(&sim);
+        let b = Boundary::of(&sim);
+        let periodic = local_density(&snap, &b).unwrap();
+        let bounded = bounded_local_density(&snap, &b);
+        for (p, q) in periodic.iter().zip(&bounded) {
+            assert!((p - q).abs() < 1e-12, "{p} vs {q}");
+        }
+    }
+
+    /// Next to a wall the circle's area is the part inside the box: a gas of
+    /// uniform density reads about as dense at the wall as in the middle.
+    #[test]
+    fn a_wall_does_not_thin_the_local_density() {
+        let scene = Scene::lattice(1600, 0.3)
+            .seed(2)
+            .thermalise(3.0)
+            .walls_y(Some(WallPair::hard(1.0)));
+        let sim = Simulation::new(&scene).unwrap();
+        let snap = Snapshot::of(&sim);
+        let rho = local_density(&snap, &Boundary::of(&sim)).unwrap();
+        let sigma = snap.mean_diameter();
+        let mean = |f: &dyn Fn(f64) -> bool| {
+            let v: Vec<f64> = snap
+                .positions
+                .iter()
+                .zip(&rho)
+                .filter(|(p, _)| f(p[1]))
+                .map(|(_, r)| *r)
+                .collect();
+            v.iter().sum::<f64>() / v.len() as f64
+        };
+        let wall = mean(&|y| y < 2.0 * sigma);
+        let bulk = mean(&|y| (0.3..0.7).contains(&y));
+        assert!((wall / bulk - 1.0).abs() < 0.25, "wall {wall}, bulk {bulk}");
+        // The half circle at a wall is half the area.
+        let b = Boundary::of(&sim);
+        let half = circle_area_inside([0.5, 0.0], 0.1, &b);
+        assert!((half / (0.5 * std::f64::consts::PI * 0.01) - 1.0).abs() < 1e-4);
+    }
+
+    /// Across a sliding edge the nearest image is shifted by the offset.
+    #[test]
+    fn sliding_images_are_shifted_by_the_offset() {
+        let b = Boundary {
+            box_size: [1.0, 1.0],
+            walls: granular::Walls::default(),
+            shear_rate: 1.0,
+            shear_offset: 0.3,
+        };
+        // b near the bottom, a near the top: b's image one box up is at
+        // (0.5 + 0.3, 1.05), 0.1 above a and 0.3 to the right.
+        let d = b.separation([0.5, 0.95], [0.5, 0.05]);
+        assert!(
+            (d[0] - 0.3).abs() < 1e-12 && (d[1] - 0.1).abs() < 1e-12,
+            "{d:?}"
+        );
+        let d = b.separation([0.5, 0.05], [0.5, 0.95]);
+        assert!(
+            (d[0] + 0.3).abs() < 1e-12 && (d[1] + 0.1).abs() < 1e-12,
+            "{d:?}"
+        );
+    }
+}

@@ -144,7 +144,7 @@ mod tests {
         let mut acc = Accumulator::new(10, 1.0);
         let mut kt = 0.0;
         for _ in 0..5 {
-            sim.advance_collisions(500);
+            assert_eq!(sim.advance_collisions(500), granular::Outcome::Reached);
             acc.add(&sim).unwrap();
             kt += peculiar(&sim).unwrap().kt / 5.0;
         }

@@ -298,6 +298,25 @@ mod tests {
     }
 
     #[test]
+    fn profile_points_run_from_their_start_to_the_end() {
+        let s = Schedule::new(1000, None, Some(500), &[], &[], None, 100).with_profiles(600, 150);
+        let at: Vec<u64> = s
+            .at_collisions
+            .iter()
+            .filter(|m| m.1.profile)
+            .map(|m| m.0)
+            .collect();
+        assert_eq!(at, [600, 750, 900]);
+        let rows: Vec<u64> = s
+            .at_collisions
+            .iter()
+            .filter(|m| m.1.series)
+            .map(|m| m.0)
+            .collect();
+        assert_eq!(rows, [500, 1000]);
+    }
+
+    #[test]
     fn time_targets_are_hit_exactly_without_changing_the_run() {
         let scene = Scene::lattice(200, 0.25)
             .seed(3)
