@@ -62,7 +62,12 @@ pub fn estimate(plan: &Plan) -> Estimate {
     // (in the main run or at a Fig. 1 run's time limit).
     let engines = 1 + curves as u64 + (curves || lands_on_times) as u64;
     let mut per_disk = engines * ENGINE + BUILD;
-    let samples = plan.analyses_samples() || o.animation.is_some() || o.clusters.is_some();
+    // Profiles copy positions, velocities and masses (twice: their own and the
+    // peculiar motion's): within a sample point's cost.
+    let samples = plan.analyses_samples()
+        || o.animation.is_some()
+        || o.clusters.is_some()
+        || o.profiles.is_some();
     if samples {
         per_disk += SAMPLE;
     }
