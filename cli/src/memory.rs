@@ -62,7 +62,12 @@ pub fn estimate(plan: &Plan) -> Estimate {
     // (in the main run or at a Fig. 1 run's time limit).
     let engines = 1 + curves as u64 + (curves || lands_on_times) as u64;
     let mut per_disk = engines * ENGINE + BUILD;
-    let samples = plan.analyses_samples() || o.animation.is_some() || o.clusters.is_some();
+    // Profiles copy positions, velocities and masses (twice: their own and the
+    // peculiar motion's): within a sample point's cost.
+    let samples = plan.analyses_samples()
+        || o.animation.is_some()
+        || o.clusters.is_some()
+        || o.profiles.is_some();
     if samples {
         per_disk += SAMPLE;
     }
@@ -74,7 +79,9 @@ pub fn estimate(plan: &Plan) -> Estimate {
     if o.figures {
         bytes += FIGURES;
     }
-    let pixels = |p: u32| (p as u64) * (p as u64) * PIXEL;
+    // A picture is `pixels` wide and as tall as the box's aspect makes it.
+    let aspect = (plan.box_size[1] / plan.box_size[0]).max(1.0);
+    let pixels = |p: u32| ((p as f64).powi(2) * aspect).ceil() as u64 * PIXEL;
     if let Some(p) = o.pictures {
         bytes += pixels(p.pixels);
     }

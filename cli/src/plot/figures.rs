@@ -39,7 +39,7 @@ fn sample_colour(s: &SampleResult, k: usize) -> RGBColor {
 
 pub fn write_all(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>, String> {
     let mut out = Vec::new();
-    for f in [fig1, fig3, fig4, fig7_8, fig10, energy, clusters] {
+    for f in [fig1, fig3, fig4, fig7_8, fig10, energy, clusters, profiles] {
         out.extend(f(plan, res, dir)?);
     }
     Ok(out)
@@ -506,6 +506,9 @@ fn energy(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>, String
     let last = res.series.last().expect("checked").at.collisions;
     p.series
         .push(Series::new("this run", pts, Style::Line, 0).width(3));
+    if !plan.free_cooling() {
+        return temperature(plan, res, dir);
+    }
     let haff_pts = (0..=100).map(|k| {
         let c = last * k / 100;
         (cpp(c), haff(r, c, n))
@@ -527,6 +530,47 @@ fn energy(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>, String
     }
     p.legend = Legend::UpperRight;
     let path = dir.join("energy_haff.png");
+    render(&path, &[p], 1, 1100, 700)?;
+    Ok(vec![path])
+}
+
+fn profiles(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>, String> {
+    match &res.profiles {
+        Some(p) => Ok(vec![super::profiles::write(plan, p, dir)?]),
+        None => Ok(vec![]),
+    }
+}
+
+/// Walls, gravity, shear or driving: the temperature of the peculiar motion
+/// against collisions per particle (Haff's law does not apply; the kinetic energy
+/// of a sheared gas is mostly its flow's).
+fn temperature(plan: &Plan, res: &Results, dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let n = plan.n;
+    let mut p = Panel::new(
+        format!(
+            "temperature of the peculiar motion, {}, N = {n}",
+            law_label(plan)
+        ),
+        "collisions per particle τ_c = 2 N_col / N",
+        "kT",
+    );
+    let pts: Vec<(f64, f64)> = res
+        .series
+        .iter()
+        .filter_map(|s| {
+            s.at.scene
+                .map(|x| (2.0 * s.at.collisions as f64 / n as f64, x.kt))
+        })
+        .collect();
+    // From zero, so that a steady state reads as flat and its level as it is.
+    let top = pts.iter().map(|q| q.1).fold(0.0, f64::max);
+    if top > 0.0 {
+        p.y_range = Some((0.0, 1.05 * top));
+    }
+    p.series
+        .push(Series::new("this run", pts, Style::Line, 0).width(3));
+    p.legend = Legend::UpperRight;
+    let path = dir.join("temperature.png");
     render(&path, &[p], 1, 1100, 700)?;
     Ok(vec![path])
 }
@@ -593,6 +637,7 @@ mod tests {
             collisions,
             energy: 1.0,
             tau: time,
+            scene: None,
         }
     }
 
@@ -658,6 +703,7 @@ mod tests {
                 curve(0.51, 9.72e-5, true),
             ],
             end: End::Collisions,
+            profiles: None,
             missed: vec![],
         }
     }
