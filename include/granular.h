@@ -249,6 +249,46 @@
 #define GR_EVENT_INVALIDATED 3
 
 /**
+ * Event kind: a disk touched a wall.
+ */
+#define GR_EVENT_WALL 4
+
+/**
+ * Event kind: the thermostat kicked a disk.
+ */
+#define GR_EVENT_KICK 5
+
+/**
+ * Event kind: the Lees–Edwards offset moved a cell width (no disk).
+ */
+#define GR_EVENT_SHEAR_WINDOW 6
+
+/**
+ * Axis x, for `gr_scene_set_walls`.
+ */
+#define GR_AXIS_X 0
+
+/**
+ * Axis y.
+ */
+#define GR_AXIS_Y 1
+
+/**
+ * No wall: the axis is periodic (both ends must say so).
+ */
+#define GR_WALL_NONE 0
+
+/**
+ * A hard wall; its value is the normal restitution, in [0, 1].
+ */
+#define GR_WALL_HARD 1
+
+/**
+ * A thermal wall; its value is the wall temperature kT, > 0.
+ */
+#define GR_WALL_THERMAL 2
+
+/**
  * Trace detail: the trace hash every K events, checkpoints and the end only.
  */
 #define GR_TRACE_HASHES 0
@@ -724,6 +764,61 @@ int32_t gr_scene_set_restitution(GrScene *scene, int32_t model, double value);
 int32_t gr_scene_set_tc(GrScene *scene, double tc);
 
 /**
+ * Bounds `axis` (`GR_AXIS_X` or `GR_AXIS_Y`) by walls at 0 (`lower_*`) and at the
+ * box side (`upper_*`): each a `GR_WALL_HARD` with its normal restitution in
+ * [0, 1], or a `GR_WALL_THERMAL` with its temperature kT > 0. `GR_WALL_NONE` for
+ * both makes the axis periodic again (the default). Walls, gravity and the
+ * thermostat run f64 states only: `gr_simulation_new` refuses them with another
+ * precision. A disk touches a wall when its centre is σᵢ/2 from it.
+ *
+ * # Safety
+ * `scene` must be NULL or a live scene handle.
+ */
+int32_t gr_scene_set_walls(GrScene *scene, int32_t axis, int32_t lower_kind, double lower_value, int32_t upper_kind, double upper_value);
+
+/**
+ * Sets a constant acceleration (gravity) `(gx, gy)` acting on every disk; each
+ * nonzero component needs walls on its axis (checked by `gr_simulation_new`).
+ * Flights between events are then parabolas.
+ *
+ * # Safety
+ * `scene` must be NULL or a live scene handle.
+ */
+int32_t gr_scene_set_gravity(GrScene *scene, double gx, double gy);
+
+/**
+ * Drives the gas with white noise: at Poisson times of total rate N × `rate`, one
+ * disk drawn uniformly gets a velocity kick with independent Gaussian components
+ * of standard deviation `strength` (each disk gains energy at the mean rate
+ * m · strength² · rate). `rate` = 0 switches the thermostat off; otherwise both
+ * must be finite and > 0.
+ *
+ * # Safety
+ * `scene` must be NULL or a live scene handle.
+ */
+int32_t gr_scene_set_thermostat(GrScene *scene, double rate, double strength);
+
+/**
+ * Shears the gas at rate γ̇ (finite; 0 switches it off, the default) through
+ * Lees–Edwards boundaries: the images above and below slide at ±γ̇ Ly along x. Both
+ * axes must be periodic (checked by `gr_simulation_new`, with a box of at least
+ * 5 × 3 cells); the start gets the flow's profile v_x += γ̇ (y − Ly/2).
+ *
+ * # Safety
+ * `scene` must be NULL or a live scene handle.
+ */
+int32_t gr_scene_set_shear_rate(GrScene *scene, double rate);
+
+/**
+ * Sets the seed of the random stream that thermal walls and the thermostat draw
+ * from (0 by default; independent of the lattice's velocity seed).
+ *
+ * # Safety
+ * `scene` must be NULL or a live scene handle.
+ */
+int32_t gr_scene_set_drive_seed(GrScene *scene, uint64_t seed);
+
+/**
  * Sets the floating-point format of the dynamical state: `GR_PRECISION_F32`,
  * `GR_PRECISION_F64` (the default) or `GR_PRECISION_DOUBLE_DOUBLE`. The initial
  * state is built in f64 and rounded to it, so all three start alike.
@@ -1093,6 +1188,55 @@ int32_t gr_heap_bytes(const GrSimulation *sim, size_t *out);
  * `sim` must be NULL or a live simulation handle; the out-pointers writable.
  */
 int32_t gr_counters(const GrSimulation *sim, uint64_t *collisions, uint64_t *crossings, uint64_t *invalidated, uint64_t *rebases);
+
+/**
+ * Stores the normal momentum the disks have given each wall since time zero in
+ * `out[0..4]`: x lower, x upper, y lower, y upper (zero on periodic axes). Over a
+ * window Δt, a wall's pressure is the change of its entry / (wall length × Δt).
+ *
+ * # Safety
+ * `sim` must be NULL or a live simulation handle; `out` must point to 4 writable
+ * doubles.
+ */
+int32_t gr_wall_impulse(const GrSimulation *sim, double *out);
+
+/**
+ * Stores the potential energy in the field, Σ −m g·x with the origin at the box
+ * corner (0 without a field); the total energy is kinetic + potential.
+ *
+ * # Safety
+ * `sim` must be NULL or a live simulation handle; `out` writable.
+ */
+int32_t gr_potential_energy(const GrSimulation *sim, double *out);
+
+/**
+ * Stores the energy put in since time zero by thermal walls and the thermostat
+ * (negative when thermal walls took out more than they gave).
+ *
+ * # Safety
+ * `sim` must be NULL or a live simulation handle; `out` writable.
+ */
+int32_t gr_energy_injected(const GrSimulation *sim, double *out);
+
+/**
+ * Stores the collision stress Σ r_ij ⊗ Δp_i since time zero in `out[0..3]` as
+ * (xx, xy, yy) (zero for a doubly periodic box without walls, shear or driving,
+ * whose scalar virial is `gr_collision_virial`), and the Lees–Edwards offset δ at
+ * the observation time in `*offset` (0 without shear).
+ *
+ * # Safety
+ * `sim` must be NULL or a live simulation handle; `out` must point to 3 writable
+ * doubles, `offset` to one.
+ */
+int32_t gr_collision_stress(const GrSimulation *sim, double *out, double *offset);
+
+/**
+ * Stores the wall contacts and thermostat kicks processed since time zero.
+ *
+ * # Safety
+ * `sim` must be NULL or a live simulation handle; the out-pointers writable.
+ */
+int32_t gr_wall_and_kick_counts(const GrSimulation *sim, uint64_t *walls, uint64_t *kicks);
 
 /**
  * Stores the total momentum Σ m v in `*px`, `*py`.
