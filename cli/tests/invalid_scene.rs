@@ -442,8 +442,8 @@ fn scene_surroundings_name_the_field_and_the_range() {
     assert_says(&err, "unknown field `seed`");
 }
 
-/// The metrics defined through periodic images are refused for walled and sheared
-/// boxes at validation, before anything runs.
+/// The metrics defined through periodic images are refused at validation, before
+/// anything runs: all of them with a sliding boundary, the exact P(σ_B) with walls.
 #[test]
 fn periodic_only_outputs_are_refused_with_walls_or_shear() {
     let walls = "[walls.y]\nlower = { kind = \"hard\", restitution = 1.0 }\nupper = { kind = \"hard\", restitution = 1.0 }";
@@ -455,11 +455,6 @@ fn periodic_only_outputs_are_refused_with_walls_or_shear() {
         ),
         ("outputs.anti_percolation", "[outputs.anti_percolation]"),
     ] {
-        let err = refused("walls.toml", &scene(SYSTEM, &format!("{walls}\n{table}")));
-        assert_says(
-            &err,
-            &format!("{output}: not available in a scene with walls"),
-        );
         let err = refused(
             "shear.toml",
             &scene(&format!("{SYSTEM}\nshear_rate = 1.0"), table),
@@ -469,4 +464,12 @@ fn periodic_only_outputs_are_refused_with_walls_or_shear() {
             &format!("{output}: not available in a scene with Lees-Edwards shear"),
         );
     }
+    let err = refused(
+        "walls.toml",
+        &scene(SYSTEM, &format!("{walls}\n[outputs.anti_percolation]")),
+    );
+    assert_says(
+        &err,
+        "outputs.anti_percolation.exact: not available in a scene with walls",
+    );
 }
