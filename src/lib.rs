@@ -64,6 +64,38 @@
 //! # Ok::<(), SceneError>(())
 //! ```
 //!
+//! # Walls, gravity, shear and driving
+//!
+//! An axis may be bounded by walls (hard, or thermal at a temperature), a field may
+//! act along walled axes, the gas may be sheared through Lees–Edwards boundaries
+//! and driven by white-noise kicks. A scene that asks for none of them runs the
+//! periodic engine unchanged.
+//!
+//! ```
+//! use granular::{Outcome, Restitution, Scene, Simulation, Wall, WallPair};
+//!
+//! // A column on a thermal floor under an elastic lid, with gravity along −y.
+//! let column = Scene::lattice(400, 0.2)
+//!     .walls_y(Some(WallPair { lower: Wall::Thermal { kt: 2.0 }, upper: Wall::Hard { restitution: 1.0 } }))
+//!     .gravity([0.0, -1.0])
+//!     .restitution(Restitution::ContactVelocity(0.9))
+//!     .seed(1)
+//!     .drive_seed(2);
+//! let mut sim = Simulation::new(&column)?;
+//! assert_eq!(sim.advance_collisions(20_000), Outcome::Reached);
+//! let [[_, _], [floor, lid]] = sim.wall_impulse(); // momentum given to the y walls
+//! assert!(floor > lid); // the floor carries the weight
+//! assert!(sim.energy_injected() != 0.0); // the thermal floor exchanges heat
+//!
+//! // Uniform shear flow at rate 2: the stress tensor over a window.
+//! let mut shear = Simulation::new(&Scene::lattice(400, 0.2).shear_rate(2.0))?;
+//! let w0 = shear.collision_stress();
+//! assert_eq!(shear.advance_collisions(20_000), Outcome::Reached);
+//! let flow = granular::observe::sim::peculiar(&shear).unwrap();
+//! assert!(flow.kt > 0.0 && shear.collision_stress()[1] < w0[1]); // P_xy < 0 for γ̇ > 0
+//! # Ok::<(), granular::SceneError>(())
+//! ```
+//!
 //! # Driving a run and reading its outcome
 //!
 //! [`Simulation::step`] processes one event, [`Simulation::advance_to`] every event up to
