@@ -119,12 +119,20 @@ fn scenes_table(sizes: &[usize]) {
         "N", "scene", "Mcoll/s", "Mevents/s", "cross/col", "other/col", "events/col", "B/disk"
     );
     for &n in sizes {
-        for feature in ["periodic", "walls", "gravity", "thermal", "thermostat", "shear"] {
+        for feature in [
+            "periodic",
+            "walls",
+            "gravity",
+            "thermal",
+            "thermostat",
+            "shear",
+        ] {
             let start = Simulation::new(&feature_scene(n, feature)).expect("valid scene");
             let collisions = (n as u64 * 10).clamp(1_000_000, 2_000_000);
             let (rate, erate, c, bytes) = time_runs(&start, collisions);
             let per = |x: u64| x as f64 / collisions as f64;
-            let events = c.collisions + c.crossings + c.invalidated + c.walls + c.kicks + c.shear_windows;
+            let events =
+                c.collisions + c.crossings + c.invalidated + c.walls + c.kicks + c.shear_windows;
             println!(
                 "{:>9} {:>11} {:>9.3} {:>11.3} {:>10.3} {:>10.4} {:>10.3} {:>9.1}",
                 n,

@@ -152,7 +152,12 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
     };
 
     if general {
-        let mut world = Surroundings::new(scene.walls, scene.gravity, scene.thermostat, scene.drive_seed);
+        let mut world = Surroundings::new(
+            scene.walls,
+            scene.gravity,
+            scene.thermostat,
+            scene.drive_seed,
+        );
         if scene.shear_rate != 0.0 {
             world.shear = Some(crate::world::LeesEdwards::new(scene.shear_rate, ly));
         }
@@ -163,18 +168,54 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
         };
         check_walls_clear(&world, lx, ly, &pos, diameter)?;
         let body: Body = match (kind, field) {
-            (Kind::Mono(m), false) => {
-                assemble(m, General::<false>(world), law, &o, lx, ly, &pos, &vel, therm)?.into()
-            }
-            (Kind::Poly(p), false) => {
-                assemble(p, General::<false>(world), law, &o, lx, ly, &pos, &vel, therm)?.into()
-            }
-            (Kind::Mono(m), true) => {
-                assemble(m, General::<true>(world), law, &o, lx, ly, &pos, &vel, therm)?.into()
-            }
-            (Kind::Poly(p), true) => {
-                assemble(p, General::<true>(world), law, &o, lx, ly, &pos, &vel, therm)?.into()
-            }
+            (Kind::Mono(m), false) => assemble(
+                m,
+                General::<false>(world),
+                law,
+                &o,
+                lx,
+                ly,
+                &pos,
+                &vel,
+                therm,
+            )?
+            .into(),
+            (Kind::Poly(p), false) => assemble(
+                p,
+                General::<false>(world),
+                law,
+                &o,
+                lx,
+                ly,
+                &pos,
+                &vel,
+                therm,
+            )?
+            .into(),
+            (Kind::Mono(m), true) => assemble(
+                m,
+                General::<true>(world),
+                law,
+                &o,
+                lx,
+                ly,
+                &pos,
+                &vel,
+                therm,
+            )?
+            .into(),
+            (Kind::Poly(p), true) => assemble(
+                p,
+                General::<true>(world),
+                law,
+                &o,
+                lx,
+                ly,
+                &pos,
+                &vel,
+                therm,
+            )?
+            .into(),
         };
         return Ok(Simulation::from_body(body));
     }
@@ -476,7 +517,8 @@ fn assemble<S: Species, W: World>(
         return Err(SceneError::InvalidParameter {
             name: "shear_rate",
             value: world.get().and_then(|w| w.shear).map_or(0.0, |le| le.rate),
-            allowed: "a box of at least 5 x 3 cells (about 5 x 3 diameters) for Lees-Edwards boundaries",
+            allowed:
+                "a box of at least 5 x 3 cells (about 5 x 3 diameters) for Lees-Edwards boundaries",
         });
     }
     let periodic = match world.get() {

@@ -381,7 +381,11 @@ pub(crate) fn read(bytes: &[u8]) -> Result<Simulation, CheckpointError> {
         106 => Precision::DoubleDouble,
         _ => return Err(CheckpointError::Invalid("unknown precision")),
     };
-    let world = if version >= 4 { r.u32()? } else { Periodic::KIND };
+    let world = if version >= 4 {
+        r.u32()?
+    } else {
+        Periodic::KIND
+    };
     let (body, e0) = match (precision, world) {
         (Precision::F64, Periodic::KIND) => read_engine::<f64, Periodic>(&mut r, kind)?,
         (Precision::F32, Periodic::KIND) => read_engine::<f32, Periodic>(&mut r, kind)?,
@@ -413,7 +417,11 @@ where
             let sigma = r.finite("diameter")?;
             let mass = r.finite("mass")?;
             invalid(sigma > 0.0 && mass > 0.0, "diameter and mass must be > 0")?;
-            let world = if Wo::PLAIN { None } else { Some(read_world(r)?) };
+            let world = if Wo::PLAIN {
+                None
+            } else {
+                Some(read_world(r)?)
+            };
             read_disks::<_, R, Wo>(r, Mono::new(sigma, mass), c, world)?.into()
         }
         1 => {
@@ -430,7 +438,11 @@ where
                 d.iter().chain(&m).all(|&x| x > 0.0),
                 "diameters and masses must be > 0",
             )?;
-            let world = if Wo::PLAIN { None } else { Some(read_world(r)?) };
+            let world = if Wo::PLAIN {
+                None
+            } else {
+                Some(read_world(r)?)
+            };
             read_disks::<_, R, Wo>(r, Poly::new(d, m), c, world)?.into()
         }
         _ => return Err(CheckpointError::Invalid("unknown species kind")),
@@ -627,7 +639,10 @@ fn read_disks<S: Species, R: Real, Wo: World>(
     c: Common<R>,
     world: Option<(Surroundings, [u64; 3])>,
 ) -> Result<Engine<S, R, Wo>, CheckpointError> {
-    invalid(world.is_some() != Wo::PLAIN, "world data does not match the world kind")?;
+    invalid(
+        world.is_some() != Wo::PLAIN,
+        "world data does not match the world kind",
+    )?;
     if let Some((w, _)) = &world {
         invalid(
             Wo::FIELD == (w.gravity != [0.0; 2]),

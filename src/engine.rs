@@ -480,7 +480,9 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
     /// may touch a wall; elsewhere, without a field, they move as in the periodic box).
     #[inline(always)]
     fn by_a_wall(&self, cell: u32) -> bool {
-        let Some(w) = self.world.get() else { return false };
+        let Some(w) = self.world.get() else {
+            return false;
+        };
         let (cx, cy) = unpack_cell(cell);
         let g = &self.grid;
         (w.walls.x.is_some() && (cx == 0 || cx + 1 == g.mx))
@@ -501,9 +503,29 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         let mut best = (R::INFINITY, Motion::Cross { axis: 0, up: true });
         for axis in 0..2 {
             let (p, v, acc, c, m, skin, lo, hi, l) = if axis == 0 {
-                (d.x, d.vx, a.0, cx, g.mx, g.skin_x, g.lo_x::<R>(cx), g.hi_x::<R>(cx), g.lx)
+                (
+                    d.x,
+                    d.vx,
+                    a.0,
+                    cx,
+                    g.mx,
+                    g.skin_x,
+                    g.lo_x::<R>(cx),
+                    g.hi_x::<R>(cx),
+                    g.lx,
+                )
             } else {
-                (d.y, d.vy, a.1, cy, g.my, g.skin_y, g.lo_y::<R>(cy), g.hi_y::<R>(cy), g.ly)
+                (
+                    d.y,
+                    d.vy,
+                    a.1,
+                    cy,
+                    g.my,
+                    g.skin_y,
+                    g.lo_y::<R>(cy),
+                    g.hi_y::<R>(cy),
+                    g.ly,
+                )
             };
             let skin = R::from_f64(skin);
             let walled = w.walls_of(axis).is_some();
@@ -702,7 +724,15 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
                     if let Some(le) = w.shear {
                         // Across the sliding boundary: the four columns it faces.
                         for (nx, sx) in le.facing(cx, sy, g.mx) {
-                            self.scan_cell::<true>(&me, i, g.index(nx, ny), sx, sy, exclude, &mut best);
+                            self.scan_cell::<true>(
+                                &me,
+                                i,
+                                g.index(nx, ny),
+                                sx,
+                                sy,
+                                exclude,
+                                &mut best,
+                            );
                         }
                         continue;
                     }
@@ -853,12 +883,16 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         let w = self.world.get().expect("a general world");
         let (mx, my) = (self.grid.mx, self.grid.my);
         let wrapped = if axis == 0 {
-            let (nx, sx) = w.neighbour(0, cx as i32 + dir, mx).expect("a crossing never leads through a wall");
+            let (nx, sx) = w
+                .neighbour(0, cx as i32 + dir, mx)
+                .expect("a crossing never leads through a wall");
             self.cell[i] = pack_cell(nx, cy);
             self.disks[i].x -= R::from_f64(sx as f64 * self.grid.lx);
             sx != 0
         } else {
-            let (ny, sy) = w.neighbour(1, cy as i32 + dir, my).expect("a crossing never leads through a wall");
+            let (ny, sy) = w
+                .neighbour(1, cy as i32 + dir, my)
+                .expect("a crossing never leads through a wall");
             self.cell[i] = pack_cell(cx, ny);
             self.disks[i].y -= R::from_f64(sy as f64 * self.grid.ly);
             if sy != 0 {
@@ -923,9 +957,15 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         let w = self.world.get().expect("a general world");
         for o in -1..=1 {
             let (nx, ny) = if axis == 0 {
-                (w.neighbour(0, cx as i32 + dir, mx), w.neighbour(1, cy as i32 + o, my))
+                (
+                    w.neighbour(0, cx as i32 + dir, mx),
+                    w.neighbour(1, cy as i32 + o, my),
+                )
             } else {
-                (w.neighbour(0, cx as i32 + o, mx), w.neighbour(1, cy as i32 + dir, my))
+                (
+                    w.neighbour(0, cx as i32 + o, mx),
+                    w.neighbour(1, cy as i32 + dir, my),
+                )
             };
             if let (Some((nx, sx)), Some((ny, sy))) = (nx, ny) {
                 self.scan_cell::<true>(&me, i, self.grid.index(nx, ny), sx, sy, NONE, &mut best);
@@ -943,7 +983,13 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
     /// Hits of one disk faster than the stall threshold count towards a collapse,
     /// as collisions do: a disk bouncing to rest on an inelastic floor under
     /// gravity makes infinitely many contacts in a finite time.
-    fn hit_wall(&mut self, i: usize, t: R, axis: usize, upper: bool) -> (Event, Option<CollapseInfo>) {
+    fn hit_wall(
+        &mut self,
+        i: usize,
+        t: R,
+        axis: usize,
+        upper: bool,
+    ) -> (Event, Option<CollapseInfo>) {
         let dti = t - self.disks[i].t;
         self.move_to(i, t);
         let mass = self.species.mass(i);
@@ -956,9 +1002,17 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         let pair = *w.walls_of(axis).expect("a wall on this axis");
         let wall = if upper { pair.upper } else { pair.lower };
         let d = &mut self.disks[i];
-        let (vn, vt) = if axis == 0 { (&mut d.vx, &mut d.vy) } else { (&mut d.vy, &mut d.vx) };
+        let (vn, vt) = if axis == 0 {
+            (&mut d.vx, &mut d.vy)
+        } else {
+            (&mut d.vy, &mut d.vx)
+        };
         // Velocities towards the wall are positive in `toward`.
-        let sign = if upper { R::from_f64(1.0) } else { R::from_f64(-1.0) };
+        let sign = if upper {
+            R::from_f64(1.0)
+        } else {
+            R::from_f64(-1.0)
+        };
         let toward = *vn * sign;
         let before = (*vn * *vn + *vt * *vt).to_f64();
         let inelastic = match wall {
@@ -986,7 +1040,11 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         }
         self.counters.walls += 1;
         d.stamp = d.stamp.wrapping_add(1);
-        let collapse = if inelastic { self.detect_wall_collapse(i, dti, t) } else { None };
+        let collapse = if inelastic {
+            self.detect_wall_collapse(i, dti, t)
+        } else {
+            None
+        };
         self.predict::<true>(i, NONE);
         (Event::Wall { disk: i }, collapse)
     }
@@ -1108,7 +1166,9 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
     pub fn start_driving(&mut self) {
         let n = self.n();
         let now = self.now.to_f64();
-        let Some(w) = self.world.get_mut() else { return };
+        let Some(w) = self.world.get_mut() else {
+            return;
+        };
         let Some(th) = w.thermostat else { return };
         let wait = -libm::log(w.random.uniform()) / (th.rate * n as f64);
         w.next_kick = now + wait;
@@ -1240,8 +1300,16 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         self.now = t;
         self.events_since_rebase += 1;
         if !W::PLAIN && i == self.n() {
-            let (_, window) = self.world.get().expect("a general world").next_system(self.grid.wx);
-            let ev = if window { self.shear_window(t) } else { self.kick(t) };
+            let (_, window) = self
+                .world
+                .get()
+                .expect("a general world")
+                .next_system(self.grid.wx);
+            let ev = if window {
+                self.shear_window(t)
+            } else {
+                self.kick(t)
+            };
             return (ev, None);
         }
         let p = self.disks[i].pred;
@@ -1261,7 +1329,11 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
                 // Keyed as in the periodic box: the crossing's axis is in the cell word.
                 let through_x = self.cell[i] & THROUGH_X != 0;
                 let d = &self.disks[i];
-                let (axis, up) = if through_x { (0, d.vx > R::ZERO) } else { (1, d.vy > R::ZERO) };
+                let (axis, up) = if through_x {
+                    (0, d.vx > R::ZERO)
+                } else {
+                    (1, d.vy > R::ZERO)
+                };
                 if !progressed {
                     self.same_time_events += 1;
                 }
@@ -1687,7 +1759,9 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
     /// Potential energy Σ −m g·x at the observation time (0 without a field), with
     /// the origin at the box's corner (0, 0).
     pub fn potential_energy(&self) -> f64 {
-        let Some(w) = self.world.get() else { return 0.0 };
+        let Some(w) = self.world.get() else {
+            return 0.0;
+        };
         if !W::FIELD {
             return 0.0;
         }

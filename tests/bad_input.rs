@@ -810,15 +810,12 @@ fn restore_of_forged_checkpoints_never_panics() {
                 strength: 0.1,
             })),
     );
-    let sheared = general(
-        Scene::lattice(30, 0.2)
-            .seed(5)
-            .shear_rate(3.0)
-            .options(granular::EngineOptions {
-                max_cells_per_disk: 4.0,
-                ..Default::default()
-            }),
-    );
+    let sheared = general(Scene::lattice(30, 0.2).seed(5).shear_rate(3.0).options(
+        granular::EngineOptions {
+            max_cells_per_disk: 4.0,
+            ..Default::default()
+        },
+    ));
     for bytes in [small_checkpoint(), walled, sheared] {
         forge_each_field(&bytes);
     }

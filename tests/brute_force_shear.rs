@@ -65,8 +65,14 @@ impl Reference {
                     for kx in -1..=1 {
                         let sx = (near + kx as f64) * self.l[0] + ky as f64 * d;
                         let sy = ky as f64 * self.l[1];
-                        let dx = [self.x[i][0] - (self.x[j][0] + sx), self.x[i][1] - (self.x[j][1] + sy)];
-                        let dv = [self.v[i][0] - (self.v[j][0] + ky as f64 * u), self.v[i][1] - self.v[j][1]];
+                        let dx = [
+                            self.x[i][0] - (self.x[j][0] + sx),
+                            self.x[i][1] - (self.x[j][1] + sy),
+                        ];
+                        let dv = [
+                            self.v[i][0] - (self.v[j][0] + ky as f64 * u),
+                            self.v[i][1] - self.v[j][1],
+                        ];
                         let b = dx[0] * dv[0] + dx[1] * dv[1];
                         if b >= 0.0 {
                             continue;
@@ -124,13 +130,19 @@ impl Reference {
                     let d = self.delta(self.t);
                     let raw = self.x[i][0] - self.x[j][0] - ky * d;
                     let sx = (raw / self.l[0]).round() * self.l[0] + ky * d;
-                    let dx = [self.x[i][0] - (self.x[j][0] + sx), self.x[i][1] - (self.x[j][1] + ky * self.l[1])];
+                    let dx = [
+                        self.x[i][0] - (self.x[j][0] + sx),
+                        self.x[i][1] - (self.x[j][1] + ky * self.l[1]),
+                    ];
                     let d2 = dx[0] * dx[0] + dx[1] * dx[1];
-                    let dv = [self.v[i][0] - (self.v[j][0] + ky * u), self.v[i][1] - self.v[j][1]];
+                    let dv = [
+                        self.v[i][0] - (self.v[j][0] + ky * u),
+                        self.v[i][1] - self.v[j][1],
+                    ];
                     let f = 0.5 * (1.0 + self.r) * (dx[0] * dv[0] + dx[1] * dv[1]) / d2;
-                    for a in 0..2 {
-                        self.v[i][a] -= f * dx[a];
-                        self.v[j][a] += f * dx[a];
+                    for (a, &d) in dx.iter().enumerate() {
+                        self.v[i][a] -= f * d;
+                        self.v[j][a] += f * d;
                     }
                     self.last = Some((j, i));
                     return (self.t, (j, i));
@@ -156,7 +168,9 @@ fn run(seed: u64, n: usize, l: [f64; 2], rate: f64, r: f64, collisions: usize) {
             x.push(p);
         }
     }
-    let v: Vec<[f64; 2]> = (0..n).map(|_| [2.0 * rng.next() - 1.0, 2.0 * rng.next() - 1.0]).collect();
+    let v: Vec<[f64; 2]> = (0..n)
+        .map(|_| [2.0 * rng.next() - 1.0, 2.0 * rng.next() - 1.0])
+        .collect();
     let state = State {
         positions: x.clone(),
         velocities: v.clone(),
@@ -165,26 +179,49 @@ fn run(seed: u64, n: usize, l: [f64; 2], rate: f64, r: f64, collisions: usize) {
         diameter: 1.0,
         mass: 1.0,
     };
-    let law = if r == 1.0 { Restitution::Elastic } else { Restitution::ContactVelocity(r) };
-    let scene = Scene::given(l, state).shear_rate(rate).restitution(law).options(granular::EngineOptions {
-        max_cells_per_disk: 8.0,
-        ..Default::default()
-    });
+    let law = if r == 1.0 {
+        Restitution::Elastic
+    } else {
+        Restitution::ContactVelocity(r)
+    };
+    let scene = Scene::given(l, state)
+        .shear_rate(rate)
+        .restitution(law)
+        .options(granular::EngineOptions {
+            max_cells_per_disk: 8.0,
+            ..Default::default()
+        });
     let mut sim = Simulation::new(&scene).unwrap();
     // The engine's start carries the flow's profile; so does the reference's.
-    let v: Vec<[f64; 2]> = x.iter().zip(&v).map(|(p, v)| [v[0] + rate * (p[1] - 0.5 * l[1]), v[1]]).collect();
+    let v: Vec<[f64; 2]> = x
+        .iter()
+        .zip(&v)
+        .map(|(p, v)| [v[0] + rate * (p[1] - 0.5 * l[1]), v[1]])
+        .collect();
     assert_eq!(sim.velocities(), v);
-    let mut reference = Reference { x, v, l, rate, r, t: 0.0, last: None };
+    let mut reference = Reference {
+        x,
+        v,
+        l,
+        rate,
+        r,
+        t: 0.0,
+        last: None,
+    };
     let mut seen = 0;
     while seen < collisions {
         let step = sim.step();
         assert_eq!(step.outcome, Outcome::Reached);
-        let Some(Event::Collision { a, b }) = step.event else { continue };
+        let Some(Event::Collision { a, b }) = step.event else {
+            continue;
+        };
         let (t, pair) = reference.collide();
 
-
-
-        assert_eq!((a.min(b), a.max(b)), pair, "seed {seed}: collision {seen} at t = {t}");
+        assert_eq!(
+            (a.min(b), a.max(b)),
+            pair,
+            "seed {seed}: collision {seen} at t = {t}"
+        );
         assert!(
             (sim.time() - t).abs() <= 1e-9 * t.max(1.0),
             "seed {seed}: collision {seen}: engine t = {}, reference t = {t}",
@@ -192,7 +229,10 @@ fn run(seed: u64, n: usize, l: [f64; 2], rate: f64, r: f64, collisions: usize) {
         );
         seen += 1;
     }
-    assert!(sim.counters().shear_windows > 0, "no window event in the run");
+    assert!(
+        sim.counters().shear_windows > 0,
+        "no window event in the run"
+    );
 }
 
 /// 30 disks in a 12 × 10 box sheared at γ̇ = 0.3 (the images slide 3 per unit time,

@@ -128,18 +128,22 @@ impl Reference {
                 let d2 = dx[0] * dx[0] + dx[1] * dx[1];
                 let dv = [self.v[i][0] - self.v[j][0], self.v[i][1] - self.v[j][1]];
                 let f = 0.5 * (1.0 + self.r) * (dx[0] * dv[0] + dx[1] * dv[1]) / d2;
-                for a in 0..2 {
-                    self.v[i][a] -= f * dx[a];
-                    self.v[j][a] += f * dx[a];
+                for (a, &d) in dx.iter().enumerate() {
+                    self.v[i][a] -= f * d;
+                    self.v[j][a] += f * d;
                 }
             }
             Ev::Wall(i) => {
                 for a in 0..2 {
                     let p = self.x[i][a];
-                    let toward = if p < 0.5 * self.l[a] { -self.v[i][a] } else { self.v[i][a] };
+                    let toward = if p < 0.5 * self.l[a] {
+                        -self.v[i][a]
+                    } else {
+                        self.v[i][a]
+                    };
                     let near = p.min(self.l[a] - p) - 0.5;
                     if near.abs() < 1e-9 && toward > 0.0 {
-                        self.v[i][a] = -self.e_wall * self.v[i][a];
+                        self.v[i][a] *= -self.e_wall;
                     }
                 }
             }
@@ -153,12 +157,17 @@ fn run(seed: u64, n: usize, l: [f64; 2], g: [f64; 2], r: f64, e_wall: f64, event
     let mut rng = Lcg(seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ 0xabcd);
     let mut x: Vec<[f64; 2]> = Vec::new();
     while x.len() < n {
-        let p = [0.5 + rng.next() * (l[0] - 1.0), 0.5 + rng.next() * (l[1] - 1.0)];
+        let p = [
+            0.5 + rng.next() * (l[0] - 1.0),
+            0.5 + rng.next() * (l[1] - 1.0),
+        ];
         if x.iter().all(|q| (p[0] - q[0]).hypot(p[1] - q[1]) > 1.001) {
             x.push(p);
         }
     }
-    let v: Vec<[f64; 2]> = (0..n).map(|_| [2.0 * rng.next() - 1.0, 2.0 * rng.next() - 1.0]).collect();
+    let v: Vec<[f64; 2]> = (0..n)
+        .map(|_| [2.0 * rng.next() - 1.0, 2.0 * rng.next() - 1.0])
+        .collect();
     let state = State {
         positions: x.clone(),
         velocities: v.clone(),
@@ -173,7 +182,16 @@ fn run(seed: u64, n: usize, l: [f64; 2], g: [f64; 2], r: f64, e_wall: f64, event
         .gravity(g)
         .restitution(Restitution::ContactVelocity(r));
     let mut sim = Simulation::new(&scene).unwrap();
-    let mut reference = Reference { x, v, l, g, r, e_wall, t: 0.0, last: None };
+    let mut reference = Reference {
+        x,
+        v,
+        l,
+        g,
+        r,
+        e_wall,
+        t: 0.0,
+        last: None,
+    };
     let mut seen = 0;
     while seen < events {
         let step = sim.step();

@@ -336,4 +336,3 @@ fn advance_to_leaves_time_exactly_at_the_target_after_a_distant_rebase() {
     }
     assert!(wrong.is_empty(), "advance_to(t) then time() ≠ t: {wrong:?}");
 }
-

@@ -38,7 +38,7 @@ fn clusters_and_neighbourhoods_take_walls_without_images_across_them() {
     // Clusters: union–find over all pairs closer than 1.1 σ.
     let gap = 0.1;
     let mut parent: Vec<usize> = (0..n).collect();
-    fn find(p: &mut Vec<usize>, i: usize) -> usize {
+    fn find(p: &mut [usize], i: usize) -> usize {
         let mut r = i;
         while p[r] != r {
             r = p[r];
@@ -94,11 +94,21 @@ fn the_monte_carlo_anti_percolation_takes_walls() {
     for (k, &sb) in sizes.iter().enumerate() {
         let brute = bullets
             .iter()
-            .filter(|b| p.iter().all(|c| d2(**b, *c, l).sqrt() - 0.5 * sigma >= 0.5 * sb))
+            .filter(|b| {
+                p.iter()
+                    .all(|c| d2(**b, *c, l).sqrt() - 0.5 * sigma >= 0.5 * sb)
+            })
             .count() as u64;
         assert_eq!(passed[k], brute, "σ_B = {sb}");
     }
-    let mc = observe::anti_percolation_mc(&disks, &sizes, MonteCarlo { bullets: 2000, seed: 7 });
+    let mc = observe::anti_percolation_mc(
+        &disks,
+        &sizes,
+        MonteCarlo {
+            bullets: 2000,
+            seed: 7,
+        },
+    );
     assert!(mc.is_ok());
 }
 
@@ -107,7 +117,10 @@ fn torus_metrics_refuse_walls_and_nothing_takes_a_sliding_boundary() {
     let (_, snap) = walled();
     let disks = snap.disks().unwrap();
     let walls = |r: Result<_, ObserveError>| {
-        assert!(matches!(r, Err(ObserveError::NotPeriodic { boundary: "walls" })));
+        assert!(matches!(
+            r,
+            Err(ObserveError::NotPeriodic { boundary: "walls" })
+        ));
     };
     walls(observe::anti_percolation(&disks, 0.0).map(|_| ()));
     walls(observe::structure_factor(&disks, 10.0).map(|_| ()));

@@ -15,7 +15,9 @@ fn chi(nu: f64) -> f64 {
 /// Enskog's shear viscosity of hard disks over √(m kT): η = η₀ [1/χ + 2ν + (1 + 8/π) ν² χ],
 /// η₀ = (1/2σ) √(m kT/π).
 fn eta1(nu: f64, sigma: f64) -> f64 {
-    (1.0 / (2.0 * sigma)) * (1.0 / PI).sqrt() * (1.0 / chi(nu) + 2.0 * nu + (1.0 + 8.0 / PI) * nu * nu * chi(nu))
+    (1.0 / (2.0 * sigma))
+        * (1.0 / PI).sqrt()
+        * (1.0 / chi(nu) + 2.0 * nu + (1.0 + 8.0 / PI) * nu * nu * chi(nu))
 }
 
 /// Runs a sheared gas and returns (η/√kT measured, ⟨√kT⟩², γ̇ over the collision rate).
@@ -67,7 +69,10 @@ fn shear_viscosity_is_enskogs() {
             100.0 * (eta / theory - 1.0)
         );
         assert!(reduced < 0.04, "not a slow shear: γ̇/ω = {reduced}");
-        assert!((eta / theory - 1.0).abs() < 0.10, "ν {nu}: η/√kT {eta} against {theory}");
+        assert!(
+            (eta / theory - 1.0).abs() < 0.10,
+            "ν {nu}: η/√kT {eta} against {theory}"
+        );
     }
 }
 
@@ -89,6 +94,9 @@ fn inelastic_shear_flow_reaches_its_energy_balance() {
         eta1(nu, sigma),
         100.0 * (eta / eta1(nu, sigma) - 1.0)
     );
-    assert!((kt / kt_theory - 1.0).abs() < 0.10, "kT {kt} against {kt_theory}");
+    assert!(
+        (kt / kt_theory - 1.0).abs() < 0.10,
+        "kT {kt} against {kt_theory}"
+    );
     assert!((eta / eta1(nu, sigma) - 1.0).abs() < 0.10, "η/√kT {eta}");
 }

@@ -76,13 +76,20 @@ fn a_dropped_disk_bounces_back_to_its_height() {
     }
     for (k, t) in hits.iter().enumerate() {
         let expected = fall * (2 * k + 1) as f64;
-        assert!((t - expected).abs() < 1e-13 * expected, "hit {k} at {t}, expected {expected}");
+        assert!(
+            (t - expected).abs() < 1e-13 * expected,
+            "hit {k} at {t}, expected {expected}"
+        );
     }
     // At the top of each flight the disk is back at rest at 8.5.
     let t_top = hits[0] + fall;
     assert_eq!(sim.advance_to(hits[3] + fall).unwrap(), Outcome::Reached);
     let _ = t_top;
-    assert!((sim.positions()[0][1] - 8.5).abs() < 1e-12, "{:?}", sim.positions());
+    assert!(
+        (sim.positions()[0][1] - 8.5).abs() < 1e-12,
+        "{:?}",
+        sim.positions()
+    );
     assert!(sim.velocities()[0][1].abs() < 1e-12);
 }
 
@@ -129,34 +136,66 @@ fn impossible_surroundings_are_refused() {
     // A field along a periodic axis.
     assert!(matches!(
         err(base.clone().gravity([0.0, -1.0])),
-        SceneError::InvalidParameter { name: "gravity[1]", .. }
+        SceneError::InvalidParameter {
+            name: "gravity[1]",
+            ..
+        }
     ));
     // Wall values out of range.
     assert!(matches!(
         err(base.clone().walls_x(Some(WallPair::hard(1.5)))),
-        SceneError::InvalidParameter { name: "walls.x.lower", .. }
+        SceneError::InvalidParameter {
+            name: "walls.x.lower",
+            ..
+        }
     ));
     assert!(matches!(
         err(base.clone().walls_y(Some(WallPair {
             lower: Wall::Hard { restitution: 1.0 },
             upper: Wall::Thermal { kt: -1.0 }
         }))),
-        SceneError::InvalidParameter { name: "walls.y.upper", .. }
+        SceneError::InvalidParameter {
+            name: "walls.y.upper",
+            ..
+        }
     ));
     // A thermostat without a rate.
     assert!(matches!(
-        err(base.clone().thermostat(Some(Thermostat { rate: 0.0, strength: 1.0 }))),
-        SceneError::InvalidParameter { name: "thermostat.rate", .. }
+        err(base.clone().thermostat(Some(Thermostat {
+            rate: 0.0,
+            strength: 1.0
+        }))),
+        SceneError::InvalidParameter {
+            name: "thermostat.rate",
+            ..
+        }
     ));
     // Walls in another precision than f64.
     assert!(matches!(
-        err(base.clone().walls_x(Some(WallPair::hard(1.0))).precision(granular::Precision::F32)),
-        SceneError::InvalidParameter { name: "precision", .. }
+        err(base
+            .clone()
+            .walls_x(Some(WallPair::hard(1.0)))
+            .precision(granular::Precision::F32)),
+        SceneError::InvalidParameter {
+            name: "precision",
+            ..
+        }
     ));
     // A given disk closer to a wall than its radius.
-    let s = Scene::given([10.0, 10.0], one_disk([0.4, 5.0], [0.0, 0.0])).walls_x(Some(WallPair::hard(1.0)));
+    let s = Scene::given([10.0, 10.0], one_disk([0.4, 5.0], [0.0, 0.0]))
+        .walls_x(Some(WallPair::hard(1.0)));
     let e = err(s);
-    assert!(matches!(e, SceneError::BeyondWall { disk: 0, axis: "x", .. }), "{e:?}");
+    assert!(
+        matches!(
+            e,
+            SceneError::BeyondWall {
+                disk: 0,
+                axis: "x",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
     assert!(e.to_string().contains("closer than its radius"), "{e}");
 }
 
@@ -208,7 +247,11 @@ fn driven_walled_runs_are_bit_reproducible() {
     let rest = 20_000 - restored.collisions();
     assert_eq!(restored.advance_collisions(rest), Outcome::Reached);
     assert_eq!(restored.state_hash(), whole.state_hash());
-    assert!(whole.counters().kicks > 100 && whole.counters().walls > 1000, "{:?}", whole.counters());
+    assert!(
+        whole.counters().kicks > 100 && whole.counters().walls > 1000,
+        "{:?}",
+        whole.counters()
+    );
     let other = {
         let mut s = Simulation::new(&everything().drive_seed(23)).unwrap();
         let _ = s.advance_collisions(20_000);
@@ -223,10 +266,22 @@ fn driven_walled_runs_are_bit_reproducible() {
 #[test]
 fn format_3_checkpoints_restore_and_continue_identically() {
     for (file, now, later) in [
-        ("checkpoint_v3_mono.bin", 0x1e39036facdcb057u64, 0x69b707b49dce601eu64),
-        ("checkpoint_v3_tc.bin", 0xd2f52ded35f74cfe, 0x53f3cbea6f77ac36),
+        (
+            "checkpoint_v3_mono.bin",
+            0x1e39036facdcb057u64,
+            0x69b707b49dce601eu64,
+        ),
+        (
+            "checkpoint_v3_tc.bin",
+            0xd2f52ded35f74cfe,
+            0x53f3cbea6f77ac36,
+        ),
     ] {
-        let bytes = std::fs::read(format!("{}/tests/fixtures/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+        let bytes = std::fs::read(format!(
+            "{}/tests/fixtures/{file}",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap();
         assert_eq!(u32::from_le_bytes(bytes[8..12].try_into().unwrap()), 3);
         let mut sim = Simulation::restore(&bytes).unwrap();
         assert_eq!(sim.state_hash(), now, "{file}");
@@ -234,7 +289,10 @@ fn format_3_checkpoints_restore_and_continue_identically() {
         assert_eq!(sim.state_hash(), later, "{file}");
         // Written again, it is format 4.
         let again = sim.checkpoint();
-        assert_eq!(u32::from_le_bytes(again[8..12].try_into().unwrap()), granular::CHECKPOINT_VERSION);
+        assert_eq!(
+            u32::from_le_bytes(again[8..12].try_into().unwrap()),
+            granular::CHECKPOINT_VERSION
+        );
         assert_eq!(Simulation::restore(&again).unwrap().state_hash(), later);
     }
 }
@@ -257,7 +315,9 @@ fn lees_edwards_shifts_disks_through_the_sliding_boundary() {
         max_cells_per_disk: 100.0,
         ..Default::default()
     };
-    let scene = Scene::given([10.0, 10.0], state).shear_rate(rate).options(cells);
+    let scene = Scene::given([10.0, 10.0], state)
+        .shear_rate(rate)
+        .options(cells);
     let mut sim = Simulation::new(&scene).unwrap();
     // The start adds the profile: v_x = γ̇ (y − Ly/2) = 0.4.
     assert_eq!(sim.velocities()[0], [0.4, 1.0]);
@@ -267,7 +327,10 @@ fn lees_edwards_shifts_disks_through_the_sliding_boundary() {
     let v = sim.velocities()[0];
     assert!((v[0] - (0.4 - 1.0)).abs() < 1e-15, "{v:?}");
     // At t = 1.5: x = 2.4 − 1 + (−0.6)(0.5) = 1.1, y = 0.5.
-    assert!((p[0] - 1.1).abs() < 1e-12 && (p[1] - 0.5).abs() < 1e-12, "{p:?}");
+    assert!(
+        (p[0] - 1.1).abs() < 1e-12 && (p[1] - 0.5).abs() < 1e-12,
+        "{p:?}"
+    );
 }
 
 #[test]
@@ -279,7 +342,10 @@ fn sheared_gases_keep_disks_apart_and_their_bits() {
         .thermalise(2.0);
     let mut sim = Simulation::new(&scene).unwrap();
     // Past several shear windows (δ moves a cell width every wx/u ≈ 0.02 here).
-    assert_eq!(common::advance_checked(&mut sim, 4000, u64::MAX, 1), Outcome::Reached);
+    assert_eq!(
+        common::advance_checked(&mut sim, 4000, u64::MAX, 1),
+        Outcome::Reached
+    );
     assert!(sim.time() > 0.1, "{}", sim.time());
     let mut whole = Simulation::new(&scene).unwrap();
     assert_eq!(whole.advance_collisions(30_000), Outcome::Reached);
@@ -312,14 +378,21 @@ fn a_disk_bouncing_to_rest_is_a_collapse_and_tc_cures_it() {
     match sim.advance_to_bounded(100.0, 1_000_000) {
         Ok(Outcome::Collapse(c)) => {
             assert_eq!(c.disks, (0, 0));
-            assert!((c.time - t_rest).abs() < 1e-6 * t_rest, "{} against {t_rest}", c.time);
+            assert!(
+                (c.time - t_rest).abs() < 1e-6 * t_rest,
+                "{} against {t_rest}",
+                c.time
+            );
         }
         other => panic!("expected a collapse, got {other:?}"),
     }
     // With t_c, a bounce that follows the last one within t_c is elastic: the
     // disk keeps bouncing at a small height instead.
     let mut cured = Simulation::new(&drop(1e-3)).unwrap();
-    assert_eq!(cured.advance_to_bounded(100.0, 10_000_000), Ok(Outcome::Reached));
+    assert_eq!(
+        cured.advance_to_bounded(100.0, 10_000_000),
+        Ok(Outcome::Reached)
+    );
     let e = cured.kinetic_energy() + cured.potential_energy();
     let floor = 2.0 * 1.0 * 0.5; // m g σ/2: at rest on the floor
     assert!(e > floor && e < floor * (1.0 + 1e-2), "energy {e}");

@@ -28,7 +28,10 @@ fn kt_of(sim: &Simulation) -> f64 {
     let m = sim.masses();
     let n = v.len() as f64;
     let mt: f64 = m.iter().sum();
-    let (px, py) = v.iter().zip(&m).fold((0.0, 0.0), |a, (v, m)| (a.0 + m * v[0], a.1 + m * v[1]));
+    let (px, py) = v
+        .iter()
+        .zip(&m)
+        .fold((0.0, 0.0), |a, (v, m)| (a.0 + m * v[0], a.1 + m * v[1]));
     let (ux, uy) = (px / mt, py / mt);
     let e2: f64 = v
         .iter()
@@ -86,7 +89,8 @@ fn wall_pressure_matches_the_bulk_and_the_contact_theorem() {
     // (a) The bulk: the middle third of the channel.
     let bin_area = lx * ly / bins as f64;
     let middle = &coarse[bins / 3..2 * bins / 3];
-    let n_bulk = middle.iter().sum::<u64>() as f64 / (middle.len() as f64 * bin_area * samples as f64);
+    let n_bulk =
+        middle.iter().sum::<u64>() as f64 / (middle.len() as f64 * bin_area * samples as f64);
     let nu_b = nu_of(n_bulk, sigma);
     let p_eos = n_bulk * kt * z(nu_b);
     // (b) A periodic gas at the bulk density: its collision-virial pressure.
@@ -123,9 +127,18 @@ fn wall_pressure_matches_the_bulk_and_the_contact_theorem() {
         100.0 * (p_wall / p_contact - 1.0),
         sim.counters().walls
     );
-    assert!((p_wall / p_eos - 1.0).abs() < 0.005, "wall {p_wall} against the EOS {p_eos}");
-    assert!((p_wall / p_virial - 1.0).abs() < 0.005, "wall {p_wall} against the virial {p_virial}");
-    assert!((p_wall / p_contact - 1.0).abs() < 0.01, "wall {p_wall} against kT n_c {p_contact}");
+    assert!(
+        (p_wall / p_eos - 1.0).abs() < 0.005,
+        "wall {p_wall} against the EOS {p_eos}"
+    );
+    assert!(
+        (p_wall / p_virial - 1.0).abs() < 0.005,
+        "wall {p_wall} against the virial {p_virial}"
+    );
+    assert!(
+        (p_wall / p_contact - 1.0).abs() < 0.01,
+        "wall {p_wall} against kT n_c {p_contact}"
+    );
 }
 
 /// An elastic column on a floor under gravity: kinetic plus potential energy is
@@ -183,15 +196,24 @@ fn an_elastic_column_is_in_hydrostatic_balance() {
         kt_sum += kt_of(&sim);
     }
     let kt = kt_sum / samples as f64;
-    let density: Vec<f64> = count.iter().map(|&c| c as f64 / (lx * h * samples as f64)).collect();
+    let density: Vec<f64> = count
+        .iter()
+        .map(|&c| c as f64 / (lx * h * samples as f64))
+        .collect();
     // The pressures on the lid and the floor, measured as the walls' impulses: the
     // floor carries the lid's push and the whole weight, N m g / Lx.
     let dt = sim.time() - t0;
     let imp = sim.wall_impulse()[1];
     let (p_floor, p_lid) = ((imp[0] - i0[0]) / (lx * dt), (imp[1] - i0[1]) / (lx * dt));
     let p_weight = p_lid + n as f64 * g / lx;
-    eprintln!("column: floor {p_floor:.5}, lid + weight {p_weight:.5} ({:+.3} %)", 100.0 * (p_floor / p_weight - 1.0));
-    assert!((p_floor / p_weight - 1.0).abs() < 0.005, "floor {p_floor} against {p_weight}");
+    eprintln!(
+        "column: floor {p_floor:.5}, lid + weight {p_weight:.5} ({:+.3} %)",
+        100.0 * (p_floor / p_weight - 1.0)
+    );
+    assert!(
+        (p_floor / p_weight - 1.0).abs() < 0.005,
+        "floor {p_floor} against {p_weight}"
+    );
     // The lid's push plus the weight above the top of bin k, plus half of bin k's
     // own: the pressure at its middle. Invert p = n kT Z(ν(n)) for n by bisection.
     let mut checked = 0;
@@ -209,7 +231,13 @@ fn an_elastic_column_is_in_hydrostatic_balance() {
         }
         let predicted = 0.5 * (lo + hi);
         if std::env::var("SHOW").is_ok() {
-            eprintln!("bin {k} y {:.1} count {} n {:.5} predicted {predicted:.5} ratio {:.4}", (k as f64 + 0.5) * h, count[k], density[k], density[k] / predicted);
+            eprintln!(
+                "bin {k} y {:.1} count {} n {:.5} predicted {predicted:.5} ratio {:.4}",
+                (k as f64 + 0.5) * h,
+                count[k],
+                density[k],
+                density[k] / predicted
+            );
         }
         // Away from the walls' layering (5 σ, where the local equation of state does
         // not hold), and with enough disks for 1 % counting noise.
@@ -217,10 +245,18 @@ fn an_elastic_column_is_in_hydrostatic_balance() {
         if y > 5.0 * sigma && y < ly - 5.0 * sigma && (count[k] as f64) > 3e4 {
             checked += 1;
             let err = density[k] / predicted - 1.0;
-            assert!(err.abs() < 0.02, "bin {k} (y = {:.1}): n {} against {predicted} ({err:+.4})", (k as f64 + 0.5) * h, density[k]);
+            assert!(
+                err.abs() < 0.02,
+                "bin {k} (y = {:.1}): n {} against {predicted} ({err:+.4})",
+                (k as f64 + 0.5) * h,
+                density[k]
+            );
         }
     }
-    eprintln!("column: kT {kt:.4}, {checked} bins checked, floor density {:.4}", density[1]);
+    eprintln!(
+        "column: kT {kt:.4}, {checked} bins checked, floor density {:.4}",
+        density[1]
+    );
     assert!(checked >= 20, "only {checked} bins resolved");
 }
 
@@ -244,7 +280,10 @@ fn a_gas_between_thermal_walls_at_one_temperature_takes_it() {
     // here (docs/validation.md).
     let (mut sum, samples) = (0.0, 4000);
     for k in 1..=samples {
-        assert_eq!(sim.advance_to(200.0 + 0.05 * k as f64), Ok(Outcome::Reached));
+        assert_eq!(
+            sim.advance_to(200.0 + 0.05 * k as f64),
+            Ok(Outcome::Reached)
+        );
         sum += kt_of(&sim);
     }
     let kt = sum / samples as f64;
@@ -278,7 +317,8 @@ fn a_driven_gas_reaches_the_temperature_of_its_energy_balance() {
     let density = n as f64 / (sim.box_size()[0] * sim.box_size()[1]);
     let nu = nu_of(density, sigma);
     let omega1 = 2.0 * density * sigma * chi(nu) * PI.sqrt();
-    let kt_pred = (2.0 * th.strength * th.strength * th.rate / ((1.0 - r * r) * omega1)).powf(2.0 / 3.0);
+    let kt_pred =
+        (2.0 * th.strength * th.strength * th.rate / ((1.0 - r * r) * omega1)).powf(2.0 / 3.0);
     // Relax from kT = 1, then average.
     assert_eq!(sim.advance_collisions(40 * n as u64), Outcome::Reached);
     let (mut sum, samples) = (0.0, 4000);
@@ -301,14 +341,22 @@ fn a_driven_gas_reaches_the_temperature_of_its_energy_balance() {
         th.strength * th.strength * th.rate,
         sim.counters().kicks
     );
-    assert!((kt / kt_pred - 1.0).abs() < 0.02, "kT {kt} against {kt_pred}");
-    assert!((power / (th.strength * th.strength * th.rate) - 1.0).abs() < 0.03, "power {power}");
+    assert!(
+        (kt / kt_pred - 1.0).abs() < 0.02,
+        "kT {kt} against {kt_pred}"
+    );
+    assert!(
+        (power / (th.strength * th.strength * th.rate) - 1.0).abs() < 0.03,
+        "power {power}"
+    );
 }
 
 /// Enskog's thermal conductivity of hard disks over √kT (k_B = 1):
 /// κ = κ₀ [1/χ + 3ν + (9/4 + 4/π) ν² χ], κ₀ = (2/σ) √(kT/(π m)).
 fn kappa1(nu: f64, sigma: f64) -> f64 {
-    (2.0 / sigma) * (1.0 / PI).sqrt() * (1.0 / chi(nu) + 3.0 * nu + (9.0 / 4.0 + 4.0 / PI) * nu * nu * chi(nu))
+    (2.0 / sigma)
+        * (1.0 / PI).sqrt()
+        * (1.0 / chi(nu) + 3.0 * nu + (9.0 / 4.0 + 4.0 / PI) * nu * nu * chi(nu))
 }
 
 /// An elastic gas between a cold (kT = 1) and a hot (kT = 2) thermal wall, periodic
@@ -350,7 +398,10 @@ fn heat_flows_between_thermal_walls_at_enskogs_conductivity() {
     let heat = sim.wall_heat()[1];
     let (q_hot, q_cold) = ((heat[1] - h0[1]) / (lx * dt), (heat[0] - h0[0]) / (lx * dt));
     // Steady: what the hot wall gives, the cold one takes.
-    assert!((q_hot + q_cold).abs() < 0.05 * q_hot, "hot {q_hot}, cold {q_cold}");
+    assert!(
+        (q_hot + q_cold).abs() < 0.05 * q_hot,
+        "hot {q_hot}, cold {q_cold}"
+    );
     let q = 0.5 * (q_hot - q_cold);
     // kT per bin (two degrees of freedom), and a straight line through the middle
     // half of the channel.
@@ -358,8 +409,15 @@ fn heat_flows_between_thermal_walls_at_enskogs_conductivity() {
     let mid: Vec<usize> = (bins / 4..3 * bins / 4).collect();
     let ys: Vec<f64> = mid.iter().map(|&b| (b as f64 + 0.5) * h).collect();
     let ts: Vec<f64> = mid.iter().map(|&b| kt[b]).collect();
-    let (my, mt) = (ys.iter().sum::<f64>() / ys.len() as f64, ts.iter().sum::<f64>() / ts.len() as f64);
-    let slope = ys.iter().zip(&ts).map(|(y, t)| (y - my) * (t - mt)).sum::<f64>()
+    let (my, mt) = (
+        ys.iter().sum::<f64>() / ys.len() as f64,
+        ts.iter().sum::<f64>() / ts.len() as f64,
+    );
+    let slope = ys
+        .iter()
+        .zip(&ts)
+        .map(|(y, t)| (y - my) * (t - mt))
+        .sum::<f64>()
         / ys.iter().map(|y| (y - my).powi(2)).sum::<f64>();
     // Local density and temperature at the centre.
     let centre = bins / 2;
@@ -375,5 +433,8 @@ fn heat_flows_between_thermal_walls_at_enskogs_conductivity() {
         kt[0],
         kt[bins - 1]
     );
-    assert!((kappa / theory - 1.0).abs() < 0.10, "κ {kappa} against {theory}");
+    assert!(
+        (kappa / theory - 1.0).abs() < 0.10,
+        "κ {kappa} against {theory}"
+    );
 }

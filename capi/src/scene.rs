@@ -493,15 +493,14 @@ pub unsafe extern "C" fn gr_scene_set_walls(
             };
             let lower = wall("lower_value", lower_kind, lower_value)?;
             let upper = wall("upper_value", upper_kind, upper_value)?;
-            let pair = match (lower, upper) {
-                (None, None) => None,
-                (Some(lower), Some(upper)) => Some(WallPair { lower, upper }),
-                _ => {
-                    return Err(Report::invalid(
+            let pair =
+                match (lower, upper) {
+                    (None, None) => None,
+                    (Some(lower), Some(upper)) => Some(WallPair { lower, upper }),
+                    _ => return Err(Report::invalid(
                         "an axis has walls at both ends or none (GR_WALL_NONE for both: periodic)",
-                    ))
-                }
-            };
+                    )),
+                };
             match axis {
                 GR_AXIS_X => s.walls.x = pair,
                 GR_AXIS_Y => s.walls.y = pair,
@@ -542,7 +541,11 @@ pub unsafe extern "C" fn gr_scene_set_gravity(scene: *mut GrScene, gx: f64, gy: 
 /// # Safety
 /// `scene` must be NULL or a live scene handle.
 #[no_mangle]
-pub unsafe extern "C" fn gr_scene_set_thermostat(scene: *mut GrScene, rate: f64, strength: f64) -> i32 {
+pub unsafe extern "C" fn gr_scene_set_thermostat(
+    scene: *mut GrScene,
+    rate: f64,
+    strength: f64,
+) -> i32 {
     // SAFETY: per the contract.
     unsafe {
         with_scene(scene, |s| {

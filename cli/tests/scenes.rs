@@ -220,16 +220,14 @@ fn a_driven_gas_reaches_a_steady_temperature() {
 /// image across the walls): the run writes them, and the cluster sizes add up to N.
 #[test]
 fn clusters_and_neighbourhoods_run_between_walls() {
-    let (_tmp, out) = run(
-        "[system]\nn = 400\nrho = 0.3\nseed = 4\nthermalise = 2.0\n\
+    let (_tmp, out) = run("[system]\nn = 400\nrho = 0.3\nseed = 4\nthermalise = 2.0\n\
          [walls.x]\nlower = { kind = \"hard\", restitution = 1.0 }\n\
          upper = { kind = \"hard\", restitution = 1.0 }\n\
          [restitution]\nmodel = \"momentum_exchange\"\nr_m = 0.9\n\
          [run]\ncollisions = 20_000\n[sampling]\nat_collisions = [20_000]\n\
          [outputs]\nseries = true\n[outputs.clusters]\n\
          [outputs.neighbourhood]\nalpha = [4.0]\n\
-         [outputs.anti_percolation]\nexact = false\nmonte_carlo = true\nbullets = 2000\n",
-    );
+         [outputs.anti_percolation]\nexact = false\nmonte_carlo = true\nbullets = 2000\n");
     let names: Vec<String> = fs::read_dir(&out)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())

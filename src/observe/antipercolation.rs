@@ -145,7 +145,13 @@ pub fn count_passing(
     disks.check_range("bullet reach (sigma + sigma_b)/2", reach)?;
     let spacing = crate::math::sqrt(disks.area() / disks.n() as f64);
     let k = libm::round(reach / spacing).clamp(1.0, 4.0) as usize;
-    let cells = CellList::with_axes(disks.positions(), disks.box_size(), disks.periodic(), reach, k);
+    let cells = CellList::with_axes(
+        disks.positions(),
+        disks.box_size(),
+        disks.periodic(),
+        reach,
+        k,
+    );
     // Candidates beyond reach·(1 + 10⁻⁶) cannot decide any size (their gap exceeds
     // σ_B,max/2 by far more than rounding), so skipping them changes no count.
     let reach2 = (reach * (1.0 + 1e-6)) * (reach * (1.0 + 1e-6));

@@ -89,7 +89,10 @@ mod tests {
     #[test]
     fn a_pure_shear_profile_has_no_peculiar_motion() {
         let pos = [[0.1, 0.2], [0.5, 0.7], [0.9, 0.4]];
-        let vel: Vec<[f64; 2]> = pos.iter().map(|p| [2.0 * (p[1] - 0.5) + 0.3, -0.1]).collect();
+        let vel: Vec<[f64; 2]> = pos
+            .iter()
+            .map(|p| [2.0 * (p[1] - 0.5) + 0.3, -0.1])
+            .collect();
         let p = peculiar(&pos, &vel, &[1.0; 3], 2.0, 1.0).unwrap();
         assert!(p.kt.abs() < 1e-30 && p.kinetic_stress.iter().all(|x| x.abs() < 1e-30));
         assert!((p.mean_flow[0] - 0.3).abs() < 1e-15 && (p.mean_flow[1] + 0.1).abs() < 1e-15);

@@ -97,7 +97,13 @@ pub fn neighbourhood(
     let n = disks.n();
     let spacing = crate::math::sqrt(disks.area() / n as f64);
     let k = libm::round(r_max / spacing).clamp(1.0, 4.0) as usize;
-    let cells = CellList::with_axes(disks.positions(), disks.box_size(), disks.periodic(), r_max, k);
+    let cells = CellList::with_axes(
+        disks.positions(),
+        disks.box_size(),
+        disks.periodic(),
+        r_max,
+        k,
+    );
     let mut slot_counts = vec![0u32; n];
     let d = disks.diameters();
     match d {

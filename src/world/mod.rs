@@ -31,9 +31,9 @@ mod spec;
 mod walls;
 
 pub(crate) use flight::{advance, at, exit};
-pub use spec::{Thermostat, Wall, WallPair, Walls};
-pub(crate) use spec::{check_gravity, check_shear, check_thermostat, check_wall, check_walls};
 pub(crate) use shear::LeesEdwards;
+pub(crate) use spec::{check_gravity, check_shear, check_thermostat, check_wall, check_walls};
+pub use spec::{Thermostat, Wall, WallPair, Walls};
 pub(crate) use walls::reemit;
 
 use crate::random::Random;

@@ -93,7 +93,11 @@ impl LeesEdwards {
     #[inline]
     pub fn facing(&self, cx: u32, sy: i32, mx: u32) -> [(u32, i32); 4] {
         // The slide in cells during the window: [k, k + 1] up, [−k − 1, −k] down.
-        let k = if sy > 0 { self.window } else { -self.window - 1 };
+        let k = if sy > 0 {
+            self.window
+        } else {
+            -self.window - 1
+        };
         let m = mx as i64;
         core::array::from_fn(|a| {
             let image_col = cx as i64 - 2 + a as i64;
@@ -124,7 +128,11 @@ mod tests {
         let t = base.0 + base.1;
         let exact = (le.u * t) % lx;
         let d = (le.offset0 - exact) / lx;
-        assert!((d - d.round()).abs() < 1e-14, "{} against {exact}", le.offset0);
+        assert!(
+            (d - d.round()).abs() < 1e-14,
+            "{} against {exact}",
+            le.offset0
+        );
     }
 
     #[test]

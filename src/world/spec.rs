@@ -111,8 +111,18 @@ pub(crate) fn check_gravity(g: [f64; 2], w: &Walls) -> Result<(), SceneError> {
 }
 
 pub(crate) fn check_thermostat(t: &Thermostat) -> Result<(), SceneError> {
-    check_param("thermostat.rate", t.rate, t.rate > 0.0, "finite, > 0 kicks per disk per unit time")?;
-    check_param("thermostat.strength", t.strength, t.strength > 0.0, "finite, > 0")
+    check_param(
+        "thermostat.rate",
+        t.rate,
+        t.rate > 0.0,
+        "finite, > 0 kicks per disk per unit time",
+    )?;
+    check_param(
+        "thermostat.strength",
+        t.strength,
+        t.strength > 0.0,
+        "finite, > 0",
+    )
 }
 
 /// Lees–Edwards shear needs both axes periodic (the images slide along x across
@@ -123,7 +133,8 @@ pub(crate) fn check_shear(rate: f64, w: &Walls) -> Result<(), SceneError> {
         return Err(SceneError::InvalidParameter {
             name: "shear_rate",
             value: rate,
-            allowed: "0 unless both axes are periodic (Lees-Edwards boundaries replace the y walls)",
+            allowed:
+                "0 unless both axes are periodic (Lees-Edwards boundaries replace the y walls)",
         });
     }
     Ok(())

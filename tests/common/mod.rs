@@ -44,7 +44,13 @@ pub fn wall_clearance(s: &Simulation) -> f64 {
 
 /// The displacement from j to i: minimum image along periodic axes, plain between
 /// walls, and across a Lees–Edwards boundary (offset δ) from the slid image.
-pub fn displacement(pi: [f64; 2], pj: [f64; 2], l: [f64; 2], per: [bool; 2], delta: f64) -> (f64, f64) {
+pub fn displacement(
+    pi: [f64; 2],
+    pj: [f64; 2],
+    l: [f64; 2],
+    per: [bool; 2],
+    delta: f64,
+) -> (f64, f64) {
     let mut dy = pi[1] - pj[1];
     let mut dx = pi[0] - pj[0];
     if per[1] {

@@ -29,7 +29,14 @@ fn a_walled_driven_scene_gives_the_rust_apis_bits() {
         ok(gr_scene_new_lattice(200, 0.3, &mut s));
         ok(gr_scene_set_seed(s, 5));
         ok(gr_scene_set_drive_seed(s, 6));
-        ok(gr_scene_set_walls(s, GR_AXIS_Y, GR_WALL_THERMAL, 2.0, GR_WALL_HARD, 0.9));
+        ok(gr_scene_set_walls(
+            s,
+            GR_AXIS_Y,
+            GR_WALL_THERMAL,
+            2.0,
+            GR_WALL_HARD,
+            0.9,
+        ));
         ok(gr_scene_set_gravity(s, 0.0, -2.0));
         ok(gr_scene_set_thermostat(s, 0.5, 0.1));
         ok(gr_scene_set_restitution(s, GR_LAW_MOMENTUM_EXCHANGE, 0.95));
@@ -75,11 +82,26 @@ fn invalid_surroundings_are_refused_with_a_message() {
             let m = message();
             assert!(m.contains(words), "{m}");
         };
-        bad(gr_scene_set_walls(s, 2, GR_WALL_HARD, 1.0, GR_WALL_HARD, 1.0), "axis 2");
-        bad(gr_scene_set_walls(s, GR_AXIS_X, 7, 1.0, GR_WALL_HARD, 1.0), "wall kind 7");
-        bad(gr_scene_set_walls(s, GR_AXIS_X, GR_WALL_HARD, 1.5, GR_WALL_HARD, 1.0), "restitution");
-        bad(gr_scene_set_walls(s, GR_AXIS_X, GR_WALL_THERMAL, 0.0, GR_WALL_HARD, 1.0), "lower_value");
-        bad(gr_scene_set_walls(s, GR_AXIS_X, GR_WALL_NONE, 0.0, GR_WALL_HARD, 1.0), "both ends");
+        bad(
+            gr_scene_set_walls(s, 2, GR_WALL_HARD, 1.0, GR_WALL_HARD, 1.0),
+            "axis 2",
+        );
+        bad(
+            gr_scene_set_walls(s, GR_AXIS_X, 7, 1.0, GR_WALL_HARD, 1.0),
+            "wall kind 7",
+        );
+        bad(
+            gr_scene_set_walls(s, GR_AXIS_X, GR_WALL_HARD, 1.5, GR_WALL_HARD, 1.0),
+            "restitution",
+        );
+        bad(
+            gr_scene_set_walls(s, GR_AXIS_X, GR_WALL_THERMAL, 0.0, GR_WALL_HARD, 1.0),
+            "lower_value",
+        );
+        bad(
+            gr_scene_set_walls(s, GR_AXIS_X, GR_WALL_NONE, 0.0, GR_WALL_HARD, 1.0),
+            "both ends",
+        );
         bad(gr_scene_set_gravity(s, f64::NAN, 0.0), "gx");
         bad(gr_scene_set_thermostat(s, 1.0, -1.0), "strength");
         bad(gr_scene_set_shear_rate(s, f64::INFINITY), "rate");
@@ -89,7 +111,14 @@ fn invalid_surroundings_are_refused_with_a_message() {
         assert_eq!(gr_simulation_new(s, &mut sim), GR_ERR_INVALID_ARGUMENT);
         assert!(message().contains("gravity[1]"), "{}", message());
         assert!(sim.is_null());
-        ok(gr_scene_set_walls(s, GR_AXIS_Y, GR_WALL_HARD, 1.0, GR_WALL_HARD, 1.0));
+        ok(gr_scene_set_walls(
+            s,
+            GR_AXIS_Y,
+            GR_WALL_HARD,
+            1.0,
+            GR_WALL_HARD,
+            1.0,
+        ));
         ok(gr_scene_set_precision(s, GR_PRECISION_F32));
         assert_eq!(gr_simulation_new(s, &mut sim), GR_ERR_INVALID_ARGUMENT);
         assert!(message().contains("precision"), "{}", message());
@@ -102,7 +131,10 @@ fn invalid_surroundings_are_refused_with_a_message() {
 
 #[test]
 fn a_sheared_scene_gives_the_rust_apis_bits() {
-    let rust = Scene::lattice(300, 0.3).seed(7).shear_rate(1.5).thermalise(1.0);
+    let rust = Scene::lattice(300, 0.3)
+        .seed(7)
+        .shear_rate(1.5)
+        .thermalise(1.0);
     let mut r = Simulation::new(&rust).unwrap();
     assert_eq!(r.advance_collisions(3000), granular_core::Outcome::Reached);
     unsafe {
