@@ -167,55 +167,9 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
             Kind::Poly(p) => p.diameter(i),
         };
         check_walls_clear(&world, lx, ly, &pos, diameter)?;
-        let body: Body = match (kind, field) {
-            (Kind::Mono(m), false) => assemble(
-                m,
-                General::<false>(world),
-                law,
-                &o,
-                lx,
-                ly,
-                &pos,
-                &vel,
-                therm,
-            )?
-            .into(),
-            (Kind::Poly(p), false) => assemble(
-                p,
-                General::<false>(world),
-                law,
-                &o,
-                lx,
-                ly,
-                &pos,
-                &vel,
-                therm,
-            )?
-            .into(),
-            (Kind::Mono(m), true) => assemble(
-                m,
-                General::<true>(world),
-                law,
-                &o,
-                lx,
-                ly,
-                &pos,
-                &vel,
-                therm,
-            )?
-            .into(),
-            (Kind::Poly(p), true) => assemble(
-                p,
-                General::<true>(world),
-                law,
-                &o,
-                lx,
-                ly,
-                &pos,
-                &vel,
-                therm,
-            )?
-            .into(),
+        let body = match kind {
+            Kind::Mono(m) => general_body(m, world, field, law, &o, [lx, ly], &pos, &vel, therm)?,
+            Kind::Poly(p) => general_body(p, world, field, law, &o, [lx, ly], &pos, &vel, therm)?,
         };
         return Ok(Simulation::from_body(body));
     }
@@ -230,6 +184,52 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
         ),
     };
     Ok(Simulation::from_body(body))
+}
+
+/// The general engine of a scene with surroundings: with a field (parabolic flights)
+/// or without.
+#[allow(clippy::too_many_arguments)]
+fn general_body<S: Species>(
+    species: S,
+    world: Surroundings,
+    field: bool,
+    law: Law,
+    o: &EngineOptions,
+    [lx, ly]: [f64; 2],
+    pos: &[[f64; 2]],
+    vel: &[[f64; 2]],
+    thermalise: f64,
+) -> Result<Body, SceneError>
+where
+    Body: From<Engine<S, f64, General<false>>> + From<Engine<S, f64, General<true>>>,
+{
+    Ok(if field {
+        assemble(
+            species,
+            General::<true>(world),
+            law,
+            o,
+            lx,
+            ly,
+            pos,
+            vel,
+            thermalise,
+        )?
+        .into()
+    } else {
+        assemble(
+            species,
+            General::<false>(world),
+            law,
+            o,
+            lx,
+            ly,
+            pos,
+            vel,
+            thermalise,
+        )?
+        .into()
+    })
 }
 
 /// Rejects centres closer to a wall than their radius (the lattice's included).

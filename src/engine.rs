@@ -927,21 +927,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         if self.grid.is_interior(nx, ny) {
             // No image, wall or sliding boundary near: the three new cells as in the
             // periodic box.
-            let me = self.disks[i];
-            let mut best = me.pred;
-            let g = &self.grid;
-            let mx = g.mx as isize;
-            let centre = g.index(nx, ny) as isize;
-            let (first, step) = if axis == 0 {
-                (centre + dir as isize, mx)
-            } else {
-                (centre + dir as isize * mx, 1)
-            };
-            let block = [first - step, first, first + step].map(|c| c as usize);
-            self.scan_block(&me, i, block, NONE, &mut best);
-            self.disks[i].pred = best;
-            let k = self.event_key(i);
-            self.calendar.reschedule_first(i, k);
+            self.scan_new_strip(i, nx, ny, axis == 0, dir);
             return;
         }
         let sheared = self.world.get().is_some_and(|w| w.shear.is_some());
@@ -1176,6 +1162,30 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         self.calendar.schedule(n, t);
     }
 
+    /// After disk i (the calendar's first) crossed into interior cell (cx, cy), along
+    /// x if `through_x`, in direction `dir`: scans only the three cells that just
+    /// became adjacent, keeps the stored collision if still earlier (even if stale:
+    /// checking would cost a cache miss on the partner, and a stale prediction still
+    /// fires no later than the disk's true next event), and reschedules.
+    #[inline(always)]
+    fn scan_new_strip(&mut self, i: usize, cx: u32, cy: u32, through_x: bool, dir: i32) {
+        let me = self.disks[i];
+        let mut best = me.pred;
+        let g = &self.grid;
+        let mx = g.mx as isize;
+        let centre = g.index(cx, cy) as isize;
+        let (first, step) = if through_x {
+            (centre + dir as isize, mx)
+        } else {
+            (centre + dir as isize * mx, 1)
+        };
+        let block = [first - step, first, first + step].map(|c| c as usize);
+        self.scan_block(&me, i, block, NONE, &mut best);
+        self.disks[i].pred = best;
+        let k = self.event_key(i);
+        self.calendar.reschedule_first(i, k);
+    }
+
     fn cross(&mut self, i: usize, t: R) {
         let through_x = self.cell[i] & THROUGH_X != 0;
         self.move_to(i, t);
@@ -1216,18 +1226,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         let g = &self.grid;
         if g.is_interior(cx, cy) {
             // Interior cell: the new cells have no periodic images.
-            let mx = g.mx as isize;
-            let centre = g.index(cx, cy) as isize;
-            let (first, step) = if through_x {
-                (centre + dir as isize, mx)
-            } else {
-                (centre + dir as isize * mx, 1)
-            };
-            let block = [first - step, first, first + step].map(|c| c as usize);
-            self.scan_block(&me, i, block, NONE, &mut best);
-            self.disks[i].pred = best;
-            let k = self.event_key(i);
-            self.calendar.reschedule_first(i, k);
+            self.scan_new_strip(i, cx, cy, through_x, dir);
             return;
         }
         for o in -1..=1 {
