@@ -711,9 +711,11 @@ int32_t gr_scene_new_given(size_t n, const double *positions, const double *velo
 /**
  * Makes a scene of host-given disks from a simulation's current state: positions,
  * velocities, sizes and masses (per disk for a mixture), box, collision law and TC
- * duration. Engine options are the defaults. The new scene starts at time zero, so
- * a host can edit the state (e.g. with `gr_scene_new_given` on modified arrays) and
- * continue from it.
+ * duration, walls, gravity and thermostat. Engine options and the drive seed are the
+ * defaults. The new scene starts at time zero, so a host can edit the state (e.g.
+ * with `gr_scene_new_given` on modified arrays) and continue from it. A sheared
+ * simulation is refused (`GR_ERR_INVALID_ARGUMENT`): its state holds only with its
+ * images offset as they are; continue it through a checkpoint.
  *
  * # Safety
  * `sim` must be NULL or a live simulation handle; `out` must point to a writable

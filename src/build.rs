@@ -244,7 +244,10 @@ fn check_walls_clear(
         let half = 0.5 * diameter(i);
         for (axis, name, l) in [(0, "x", lx), (1, "y", ly)] {
             let c = p[axis];
-            if w.walls_of(axis).is_some() && !(c >= half && c <= l - half) {
+            // As for pairs, a rounding's worth closer is touching, not beyond (a state
+            // read back from a run can sit there after a wall contact).
+            let slack = OVERLAP_TOLERANCE * half;
+            if w.walls_of(axis).is_some() && !(c >= half - slack && c <= l - half + slack) {
                 return Err(SceneError::BeyondWall {
                     disk: i,
                     axis: name,

@@ -335,9 +335,11 @@ pub unsafe extern "C" fn gr_scene_new_given(
 
 /// Makes a scene of host-given disks from a simulation's current state: positions,
 /// velocities, sizes and masses (per disk for a mixture), box, collision law and TC
-/// duration. Engine options are the defaults. The new scene starts at time zero, so
-/// a host can edit the state (e.g. with `gr_scene_new_given` on modified arrays) and
-/// continue from it.
+/// duration, walls, gravity and thermostat. Engine options and the drive seed are the
+/// defaults. The new scene starts at time zero, so a host can edit the state (e.g.
+/// with `gr_scene_new_given` on modified arrays) and continue from it. A sheared
+/// simulation is refused (`GR_ERR_INVALID_ARGUMENT`): its state holds only with its
+/// images offset as they are; continue it through a checkpoint.
 ///
 /// # Safety
 /// `sim` must be NULL or a live simulation handle; `out` must point to a writable
@@ -352,6 +354,14 @@ pub unsafe extern "C" fn gr_scene_from_simulation(
         unsafe { clear_out(out) }?;
         // SAFETY: `sim` per the contract.
         let s = &unsafe { sim_ref(sim) }?.sim;
+        if s.shear_rate() != 0.0 {
+            // Its configuration holds only with its images offset as they are now; a
+            // new scene starts with none.
+            return Err(Report::invalid(
+                "a sheared simulation's state holds with its Lees-Edwards offset, which a new \
+                 scene starts at zero: continue it through gr_checkpoint and gr_restore",
+            ));
+        }
         let poly = s.is_polydisperse();
         let d = s.diameters();
         let m = s.masses();

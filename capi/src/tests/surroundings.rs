@@ -157,3 +157,58 @@ fn a_sheared_scene_gives_the_rust_apis_bits() {
         gr_scene_destroy(s);
     }
 }
+
+/// A scene is made from a walled simulation with its walls and velocities; a sheared
+/// simulation is refused (its state holds only with its images' present offset).
+#[test]
+fn scenes_from_walled_and_sheared_simulations() {
+    unsafe {
+        let mut s = null_mut();
+        ok(gr_scene_new_lattice(300, 0.3, &mut s));
+        ok(gr_scene_set_seed(s, 3));
+        ok(gr_scene_set_walls(
+            s,
+            GR_AXIS_Y,
+            GR_WALL_HARD,
+            0.8,
+            GR_WALL_HARD,
+            1.0,
+        ));
+        ok(gr_scene_set_gravity(s, 0.0, -1.0));
+        let mut sim = null_mut();
+        ok(gr_simulation_new(s, &mut sim));
+        ok(gr_advance_collisions(sim, 2000));
+        let mut copy = null_mut();
+        ok(gr_scene_from_simulation(sim, &mut copy));
+        let mut again = null_mut();
+        ok(gr_simulation_new(copy, &mut again));
+        let n = 300;
+        let (mut v1, mut v2) = (vec![0.0; 2 * n], vec![0.0; 2 * n]);
+        let mut w = 0usize;
+        ok(gr_velocities(sim, v1.as_mut_ptr(), 2 * n, &mut w));
+        ok(gr_velocities(again, v2.as_mut_ptr(), 2 * n, &mut w));
+        assert_eq!(v1, v2);
+        let (mut pe1, mut pe2) = (0.0, 0.0);
+        ok(gr_potential_energy(sim, &mut pe1));
+        ok(gr_potential_energy(again, &mut pe2));
+        assert_eq!(pe1, pe2); // the same positions, and gravity carried over
+        for h in [again, sim] {
+            gr_simulation_destroy(h);
+        }
+        gr_scene_destroy(copy);
+        gr_scene_destroy(s);
+        // Sheared: refused with a message.
+        ok(gr_scene_new_lattice(300, 0.3, &mut s));
+        ok(gr_scene_set_shear_rate(s, 2.0));
+        ok(gr_simulation_new(s, &mut sim));
+        ok(gr_advance_collisions(sim, 2000));
+        assert_eq!(
+            gr_scene_from_simulation(sim, &mut copy),
+            GR_ERR_INVALID_ARGUMENT
+        );
+        assert!(copy.is_null());
+        assert!(message().contains("Lees-Edwards offset"), "{}", message());
+        gr_simulation_destroy(sim);
+        gr_scene_destroy(s);
+    }
+}
