@@ -459,7 +459,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
     /// the crossing's direction in the cell word, for when the crossing fires.
     #[inline(always)]
     fn event_key(&mut self, i: usize) -> R {
-        if !W::PLAIN && (W::FIELD || self.by_a_wall(self.cell[i])) {
+        if !W::PLAIN && !self.moves_as_periodic(self.cell[i]) {
             let (dt, _) = self.motion(i);
             let cross = self.disks[i].t + dt;
             let coll = self.disks[i].pred.time;
@@ -476,8 +476,15 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         }
     }
 
-    /// Whether a cell lies at a walled end of an axis (where a general world's disks
-    /// may touch a wall; elsewhere, without a field, they move as in the periodic box).
+    /// Whether a disk filed in `cell` moves as in the periodic box: straight, and not
+    /// in a cell at a walled end of an axis (where it may touch a wall). Its crossing
+    /// is then keyed and fired by the periodic box's code (`crossing`, `THROUGH_X`).
+    #[inline(always)]
+    fn moves_as_periodic(&self, cell: u32) -> bool {
+        !W::FIELD && !self.by_a_wall(cell)
+    }
+
+    /// Whether a cell lies at a walled end of an axis.
     #[inline(always)]
     fn by_a_wall(&self, cell: u32) -> bool {
         let Some(w) = self.world.get() else {
@@ -1067,7 +1074,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         let th = w.thermostat.expect("kicks come from a thermostat");
         let k = w.random.below(n);
         let (gx, gy) = w.random.gaussian_pair();
-        let wait = -libm::log(w.random.uniform()) / (th.rate * n as f64);
+        let wait = w.kick_interval(th, n);
         w.next_kick = t.to_f64() + wait;
         self.counters.kicks += 1;
         let next = R::from_f64(w.next_system(self.grid.wx).0);
@@ -1156,7 +1163,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
             return;
         };
         let Some(th) = w.thermostat else { return };
-        let wait = -libm::log(w.random.uniform()) / (th.rate * n as f64);
+        let wait = w.kick_interval(th, n);
         w.next_kick = now + wait;
         let t = R::from_f64(w.next_system(self.grid.wx).0);
         self.calendar.schedule(n, t);
@@ -1324,7 +1331,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
             return (Event::Collision { a: i, b: j }, c);
         }
         if !W::PLAIN {
-            if !W::FIELD && !self.by_a_wall(self.cell[i]) {
+            if self.moves_as_periodic(self.cell[i]) {
                 // Keyed as in the periodic box: the crossing's axis is in the cell word.
                 let through_x = self.cell[i] & THROUGH_X != 0;
                 let d = &self.disks[i];

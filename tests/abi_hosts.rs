@@ -14,7 +14,7 @@
 #[path = "common/hosts.rs"]
 mod hosts;
 use granular::{Restitution, Scene, Simulation};
-use hosts::{compile, lib, missing, out_dir, root, run, tool, Link};
+use hosts::{compile, lib, missing, out_dir, root, run, tool, Link, CXX_FLAGS, C_FLAGS, F_FLAGS};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
@@ -130,24 +130,6 @@ fn check_host(compiler: &str, flags: &[&str], sources: &[&str], name: &str) {
         }
     }
 }
-
-const C_FLAGS: &[&str] = &[
-    "-std=c11",
-    "-O2",
-    "-Wall",
-    "-Wextra",
-    "-pedantic",
-    "-Werror",
-];
-const CXX_FLAGS: &[&str] = &[
-    "-std=c++17",
-    "-O2",
-    "-Wall",
-    "-Wextra",
-    "-pedantic",
-    "-Werror",
-];
-const F_FLAGS: &[&str] = &["-std=f2008", "-O2", "-Wall", "-Wextra", "-Werror"];
 
 #[test]
 fn rust_reference_is_independent_of_chunking_and_checkpoints() {

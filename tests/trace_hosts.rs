@@ -9,7 +9,7 @@
 mod hosts;
 use granular::trace::{format, Detail, Options, Record, Recorder, Trace};
 use granular::{Precision, Restitution, Scene, Simulation, Sizes};
-use hosts::{compile, missing, out_dir, run, tool, Link};
+use hosts::{compile, missing, out_dir, run, tool, Link, CXX_FLAGS, C_FLAGS, F_FLAGS};
 use std::path::Path;
 use std::process::Command;
 
@@ -144,24 +144,6 @@ fn check_host(exe: &Path, name: &str) {
         "{name}:\n{text}"
     );
 }
-
-const C_FLAGS: &[&str] = &[
-    "-std=c11",
-    "-O2",
-    "-Wall",
-    "-Wextra",
-    "-pedantic",
-    "-Werror",
-];
-const CXX_FLAGS: &[&str] = &[
-    "-std=c++17",
-    "-O2",
-    "-Wall",
-    "-Wextra",
-    "-pedantic",
-    "-Werror",
-];
-const F_FLAGS: &[&str] = &["-std=f2008", "-O2", "-Wall", "-Wextra", "-Werror"];
 
 #[test]
 fn c_host_records_the_rust_bytes_and_fails_loudly_on_tampering() {

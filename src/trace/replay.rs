@@ -281,6 +281,21 @@ struct Found {
     ulps: u64,
 }
 
+impl Found {
+    /// A difference in `field` alone: no disk, component or number to show.
+    fn only(field: Field, expected: Seen, actual: Seen) -> Found {
+        Found {
+            field,
+            disk: None,
+            component: None,
+            expected,
+            actual,
+            difference: f64::NAN,
+            ulps: 0,
+        }
+    }
+}
+
 fn numbers(field: Field, e: &mut Seen, a: &mut Seen, x: f64, y: f64) -> (Field, f64, u64) {
     e.value = x;
     a.value = y;
@@ -388,15 +403,7 @@ fn hash_divergence(event: u64, last_agreeing: u64, field: Field) -> Divergence {
     divergence(
         event,
         last_agreeing,
-        Found {
-            field,
-            disk: None,
-            component: None,
-            expected: Seen::UNKNOWN,
-            actual: Seen::UNKNOWN,
-            difference: f64::NAN,
-            ulps: 0,
-        },
+        Found::only(field, Seen::UNKNOWN, Seen::UNKNOWN),
     )
 }
 
@@ -705,15 +712,7 @@ fn diff_by_collisions(
 }
 
 fn ended(expected: Seen, actual: Seen) -> Found {
-    Found {
-        field: Field::Ended,
-        disk: None,
-        component: None,
-        expected,
-        actual,
-        difference: f64::NAN,
-        ulps: 0,
-    }
+    Found::only(Field::Ended, expected, actual)
 }
 
 fn end_collisions(t: &Trace<'_>) -> Result<u64, TraceError> {
@@ -797,15 +796,11 @@ fn run_verify(trace: &Trace<'_>, mut driver: Drv<'_>) -> Result<Report, TraceErr
                 && !(side.events == at && matches!(item, Item::Event { .. }))
             {
                 // A collision where the trace recorded none.
-                let found = Found {
-                    field: Field::Kind,
-                    disk: None,
-                    component: None,
-                    expected: Seen::UNKNOWN,
-                    actual: Seen::of(side.last.as_ref(), side.time),
-                    difference: f64::NAN,
-                    ulps: 0,
-                };
+                let found = Found::only(
+                    Field::Kind,
+                    Seen::UNKNOWN,
+                    Seen::of(side.last.as_ref(), side.time),
+                );
                 seen = Some(divergence(side.events, agree, found));
             } else if detail == Detail::Collisions && side.events < at {
                 agree = side.events;
@@ -886,14 +881,12 @@ fn compare_found(side: &Side<'_>, item: &Item<'_>) -> Found {
     let replay = side.view();
     let mut replay_no_event = replay;
     replay_no_event.known = false;
-    let hash_only = |field| Found {
-        field,
-        disk: None,
-        component: None,
-        expected: Seen::UNKNOWN,
-        actual: Seen::of(replay.event.as_ref(), replay.time),
-        difference: f64::NAN,
-        ulps: 0,
+    let hash_only = |field| {
+        Found::only(
+            field,
+            Seen::UNKNOWN,
+            Seen::of(replay.event.as_ref(), replay.time),
+        )
     };
     match *item {
         Item::Event { event, time } => {
@@ -957,15 +950,7 @@ fn compare_found(side: &Side<'_>, item: &Item<'_>) -> Found {
 
 /// The difference between two recorded items at one position.
 fn item_found(a: &Item<'_>, b: &Item<'_>) -> Found {
-    let none = |field| Found {
-        field,
-        disk: None,
-        component: None,
-        expected: Seen::UNKNOWN,
-        actual: Seen::UNKNOWN,
-        difference: f64::NAN,
-        ulps: 0,
-    };
+    let none = |field| Found::only(field, Seen::UNKNOWN, Seen::UNKNOWN);
     let ev = |e: Option<Event>, t: f64| View {
         sim: None,
         event: e,

@@ -151,6 +151,12 @@ impl Surroundings {
         }
     }
 
+    /// The wait until the next kick of a thermostat driving `n` disks: exponential,
+    /// of mean 1/(n λ), from the stream.
+    pub fn kick_interval(&mut self, th: Thermostat, n: usize) -> f64 {
+        -libm::log(self.random.uniform()) / (th.rate * n as f64)
+    }
+
     /// Local time of the next system event: a kick or a Lees–Edwards window, and
     /// whether it is the window (ties go to the window).
     pub fn next_system(&self, wx: f64) -> (f64, bool) {
