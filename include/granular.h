@@ -815,7 +815,8 @@ int32_t gr_scene_set_tc(GrScene *scene, double tc);
  * Bounds `axis` (`GR_AXIS_X` or `GR_AXIS_Y`) by walls at 0 (`lower_*`) and at the
  * box side (`upper_*`): each a `GR_WALL_HARD` with its normal restitution in
  * [0, 1], or a `GR_WALL_THERMAL` with its temperature kT > 0. `GR_WALL_NONE` for
- * both makes the axis periodic again (the default). Walls, gravity and the
+ * both makes the axis periodic again (the default). The walls are stationary;
+ * `gr_scene_set_wall_speeds` then makes thermal ones slide. Walls, gravity and the
  * thermostat run f64 states only: `gr_simulation_new` refuses them with another
  * precision. A disk touches a wall when its centre is σᵢ/2 from it.
  *
@@ -823,6 +824,20 @@ int32_t gr_scene_set_tc(GrScene *scene, double tc);
  * `scene` must be NULL or a live scene handle.
  */
 int32_t gr_scene_set_walls(GrScene *scene, int32_t axis, int32_t lower_kind, double lower_value, int32_t upper_kind, double upper_value);
+
+/**
+ * Makes the thermal walls of `axis` slide along themselves, the lower at
+ * `lower_speed` and the upper at `upper_speed` (plane Couette flow): each re-emits
+ * disks from the Maxwell flux distribution in its own frame, so their tangential
+ * velocity has its speed as mean. Call it after `gr_scene_set_walls`, which makes
+ * walls stationary again. A hard wall is smooth and takes speed 0 only. A speed of
+ * 0 on a thermal wall keeps it still but tracks its traction (`gr_wall_traction`),
+ * as every scene with a sliding wall does.
+ *
+ * # Safety
+ * `scene` must be NULL or a live scene handle.
+ */
+int32_t gr_scene_set_wall_speeds(GrScene *scene, int32_t axis, double lower_speed, double upper_speed);
 
 /**
  * Sets a constant acceleration (gravity) `(gx, gy)` acting on every disk; each
@@ -1328,6 +1343,19 @@ int32_t gr_wall_impulse(const GrSimulation *sim, double *out);
  * doubles.
  */
 int32_t gr_wall_heat(const GrSimulation *sim, double *out);
+
+/**
+ * Stores the tangential momentum the disks have given each wall since time zero
+ * (the drag of the gas along it) in `out[0..4]`: x lower, x upper, y lower,
+ * y upper. Tracked only in scenes with a sliding wall (`gr_scene_set_wall_speeds`);
+ * zeros in others. Over a window Δt of steady Couette flow the shear stress is the
+ * change of an entry / (wall length × Δt).
+ *
+ * # Safety
+ * `sim` must be NULL or a live simulation handle; `out` must point to 4 writable
+ * doubles.
+ */
+int32_t gr_wall_traction(const GrSimulation *sim, double *out);
 
 /**
  * Stores the potential energy in the field, Σ −m g·x with the origin at the box

@@ -35,8 +35,12 @@ const MAGIC: &[u8; 8] = b"GRANULAR";
 /// boxes only) is read as a periodic world; version 4 adds the world; version 5
 /// adds rough disks (their roughness and angular velocities) and the velocity-dependent
 /// laws (kinds 3 and 4, with a second parameter); versions 3 and 4 are read as before
-/// (their laws are the constant ones).
-pub const FORMAT_VERSION: u32 = 5;
+/// (their laws are the constant ones); version 6 adds sliding thermal walls (kind 2,
+/// with their speed) and the walls' traction. A checkpoint is written in the oldest
+/// version that holds its state, so scenes without a sliding wall keep writing
+/// version 5, byte for byte as before, and older readers refuse a version-6 file by
+/// its version rather than by an unknown wall kind.
+pub const FORMAT_VERSION: u32 = 6;
 /// The oldest version read.
 const OLDEST_READ: u32 = 3;
 const HEADER_BYTES: usize = 8 + 4 + 8 + 8;
@@ -191,11 +195,22 @@ pub(crate) fn size(sim: &Simulation) -> usize {
     w.len + 8
 }
 
-/// The header's total length and its own checksum, for a checkpoint of `total` bytes.
-fn header_words(total: usize) -> (u64, u64) {
+/// The oldest format version that holds the state: 6 with a sliding wall, else 5.
+fn version_of(sim: &Simulation) -> u32 {
+    let slides = with_body!(&sim.body, e => e.world.get().is_some_and(|w| w.traction.is_some()));
+    if slides {
+        6
+    } else {
+        5
+    }
+}
+
+/// The header's total length and its own checksum, for a checkpoint of `total`
+/// bytes in format `version`.
+fn header_words(total: usize, version: u32) -> (u64, u64) {
     let mut head = [0u8; 20];
     head[..8].copy_from_slice(MAGIC);
-    head[8..12].copy_from_slice(&FORMAT_VERSION.to_le_bytes());
+    head[8..12].copy_from_slice(&version.to_le_bytes());
     head[12..20].copy_from_slice(&(total as u64).to_le_bytes());
     (total as u64, checksum(&head))
 }
@@ -246,13 +261,14 @@ pub(crate) fn write_to(sim: &Simulation, out: &mut dyn FnMut(&[u8]) -> bool) -> 
 /// Everything but the final checksum; the header's length and checksum for a
 /// checkpoint of `total` bytes (zeros when only counting).
 fn write_body(w: &mut W, sim: &Simulation, total: usize) {
+    let version = version_of(sim);
     let (len, sum) = if total == 0 {
         (0, 0)
     } else {
-        header_words(total)
+        header_words(total, version)
     };
     w.put(MAGIC);
-    w.u32(FORMAT_VERSION);
+    w.u32(version);
     w.u64(len);
     w.u64(sum);
     with_body!(&sim.body, e => write_engine(w, e, sim.e0));
@@ -280,6 +296,9 @@ fn write_world(w: &mut W, s: &Surroundings, c: &Counters) {
                     let (kind, value) = wall.code();
                     w.u32(kind);
                     w.f64(value);
+                    if let Some(speed) = wall.speed() {
+                        w.f64(speed);
+                    }
                 }
             }
         }
@@ -320,6 +339,9 @@ fn write_world(w: &mut W, s: &Surroundings, c: &Counters) {
     }
     for x in s.stress {
         w.f64(x);
+    }
+    for x in s.traction.iter().flatten().flatten() {
+        w.f64(*x);
     }
 }
 
@@ -837,6 +859,10 @@ fn read_world(r: &mut Rd) -> Result<(Surroundings, [u64; 3]), CheckpointError> {
                     let w = match kind {
                         0 => Wall::Hard { restitution: value },
                         1 => Wall::Thermal { kt: value },
+                        2 if r.version >= 6 => Wall::SlidingThermal {
+                            kt: value,
+                            speed: r.finite("wall speed")?,
+                        },
                         _ => return Err(CheckpointError::Invalid("unknown wall kind")),
                     };
                     crate::world::check_wall("wall", &w).map_err(CheckpointError::Scene)?;
@@ -903,6 +929,11 @@ fn read_world(r: &mut Rd) -> Result<(Surroundings, [u64; 3]), CheckpointError> {
     }
     let mut s = Surroundings::new(walls, gravity, thermostat, 0);
     s.stress = stress;
+    if let Some(t) = s.traction.as_mut() {
+        for x in t.iter_mut().flatten() {
+            *x = r.finite("wall traction")?;
+        }
+    }
     s.heat = heat;
     if let Some((rate, offset0, window)) = shear {
         // The box side is checked against the offset by the caller, which knows it.

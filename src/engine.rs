@@ -1083,6 +1083,16 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
                 *vt = R::from_f64(tangential);
                 false
             }
+            world::Wall::SlidingThermal { kt, speed: u } => {
+                let (speed, tangential) = world::reemit(&mut w.random, kt, mass);
+                let vt_before = vt.to_f64();
+                *vn = -(R::from_f64(speed) * sign);
+                *vt = R::from_f64(tangential + u);
+                if let Some(traction) = w.traction.as_mut() {
+                    traction[axis][upper as usize] += mass * (vt_before - vt.to_f64());
+                }
+                false
+            }
         };
         let after_toward = *vn * sign;
         w.impulse[axis][upper as usize] += mass * (toward - after_toward).to_f64();
@@ -1541,8 +1551,11 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
             v2 += 2.0 * (libm::fabs(w.gravity[0]) * g.lx + libm::fabs(w.gravity[1]) * g.ly);
             for p in [w.walls.x, w.walls.y].into_iter().flatten() {
                 for wall in [p.lower, p.upper] {
-                    if let world::Wall::Thermal { kt } = wall {
-                        v2 += gain(kt);
+                    match (wall.thermal_kt(), wall.speed()) {
+                        (Some(kt), None) => v2 += gain(kt),
+                        // (a + b)² ≤ 2a² + 2b²: the wall's speed on top of its spread.
+                        (Some(kt), Some(u)) => v2 += 2.0 * gain(kt) + 2.0 * u * u,
+                        _ => {}
                     }
                 }
             }
@@ -2004,6 +2017,9 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
             w.injected = 0.0;
             w.heat = [[0.0; 2]; 2];
             w.stress = [0.0; 3];
+            if let Some(t) = w.traction.as_mut() {
+                *t = [[0.0; 2]; 2];
+            }
         }
     }
 }

@@ -400,6 +400,15 @@ impl Simulation {
         with!(self, e => e.world.get().map(|w| w.heat).unwrap_or([[0.0; 2]; 2]))
     }
 
+    /// Tangential momentum the disks gave each wall since time zero (the drag of
+    /// the gas along it), `[axis][0 lower, 1 upper]`, in scenes with a sliding wall
+    /// ([`crate::Wall::SlidingThermal`]); `None` in other scenes, which do not track
+    /// it. Over a window Δt in steady Couette flow, the shear stress is
+    /// Δ(traction) / (wall length × Δt), and the two walls' tractions are opposite.
+    pub fn wall_traction(&self) -> Option<[[f64; 2]; 2]> {
+        with!(self, e => e.world.get().and_then(|w| w.traction))
+    }
+
     /// Energy put in since time zero by thermal walls and the thermostat (negative
     /// when thermal walls took out more than they gave).
     pub fn energy_injected(&self) -> f64 {

@@ -223,6 +223,24 @@ fn c_host_runs_walled_driven_sheared_and_rough_scenes_with_the_rust_bits() {
                 .restitution(Restitution::ContactVelocity(0.8)),
         ),
         (
+            "couette",
+            Scene::lattice(1000, 0.25)
+                .seed(1)
+                .drive_seed(2)
+                .walls_y(Some(WallPair {
+                    lower: Wall::SlidingThermal {
+                        kt: 1.0,
+                        speed: -1.5,
+                    },
+                    upper: Wall::SlidingThermal {
+                        kt: 0.5,
+                        speed: 2.0,
+                    },
+                }))
+                .thermalise(2.0)
+                .restitution(Restitution::ContactVelocity(0.8)),
+        ),
+        (
             "lees_edwards",
             Scene::lattice(1000, 0.25)
                 .seed(1)
@@ -873,4 +891,133 @@ fn cpp_and_fortran_wrappers_set_and_read_the_velocity_dependent_laws() {
         assert_eq!(lines[4], "refused 101", "{name}: GR_ERR_INVALID_ARGUMENT");
     };
     wrapper_hosts("laws", LAWS_CPP, LAWS_F90, check);
+}
+
+/// Sliding thermal walls through the C++ and Fortran wrappers: the walls set, then
+/// made to slide; the state hash and the four tractions after 20 000 collisions
+/// bit for bit the Rust API's; and the refusal of a speed on a hard wall.
+const COUETTE_CPP: &str = r#"
+#include <granular.hpp>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+int main() {
+    granular::check_abi();
+    auto scene = granular::Scene::lattice(1000, 0.25);
+    scene.seed(1).drive_seed(2).thermalise(2.0);
+    scene.walls(GR_AXIS_Y, GR_WALL_THERMAL, 1.0, GR_WALL_THERMAL, 0.5);
+    scene.wall_speeds(GR_AXIS_Y, -1.5, 2.0);
+    scene.restitution(granular::Law::ContactVelocity, 0.8);
+    granular::Simulation sim(scene);
+    sim.advance_collisions(20000);
+    std::printf("couette %016llx\n", (unsigned long long)sim.state_hash());
+    std::printf("traction");
+    for (double f : sim.wall_traction()) {
+        std::uint64_t bits = 0;
+        std::memcpy(&bits, &f, sizeof bits);
+        std::printf(" %016llx", (unsigned long long)bits);
+    }
+    std::printf("\n");
+    try {
+        scene.walls(GR_AXIS_Y, GR_WALL_HARD, 1.0, GR_WALL_THERMAL, 0.5);
+        scene.wall_speeds(GR_AXIS_Y, 1.0, 0.0);
+        std::printf("refused none\n");
+    } catch (const granular::Error &err) {
+        std::printf("refused %d\n", int(err.status()));
+    }
+    return 0;
+}
+"#;
+
+const COUETTE_F90: &str = r#"
+program couette_host
+  use, intrinsic :: iso_c_binding, only: c_double, c_int32_t, c_int64_t
+  use granular
+  implicit none
+  type(gr_scene_t) :: scene
+  type(gr_simulation_t) :: sim
+  integer(c_int64_t) :: h
+  real(c_double) :: f(4)
+  integer :: k
+  call ok(gr_scene_new_lattice(scene, 1000, 0.25_c_double))
+  call ok(gr_scene_set_seed(scene, 1_c_int64_t))
+  call ok(gr_scene_set_drive_seed(scene, 2_c_int64_t))
+  call ok(gr_scene_set_thermalise(scene, 2.0_c_double))
+  call ok(gr_scene_set_walls(scene, GR_AXIS_Y, GR_WALL_THERMAL, 1.0_c_double, &
+       GR_WALL_THERMAL, 0.5_c_double))
+  call ok(gr_scene_set_wall_speeds(scene, GR_AXIS_Y, -1.5_c_double, 2.0_c_double))
+  call ok(gr_scene_set_restitution(scene, GR_LAW_CONTACT_VELOCITY, 0.8_c_double))
+  call ok(gr_simulation_new(sim, scene))
+  call ok(gr_advance_collisions(sim, 20000_c_int64_t))
+  call ok(gr_state_hash(sim, h))
+  write (*, '(a, z16.16)') 'couette ', h
+  call ok(gr_wall_traction(sim, f))
+  write (*, '(a)', advance='no') 'traction'
+  do k = 1, 4
+     write (*, '(1x, z16.16)', advance='no') transfer(f(k), h)
+  end do
+  write (*, '(a)') ''
+  call ok(gr_scene_set_walls(scene, GR_AXIS_Y, GR_WALL_HARD, 1.0_c_double, &
+       GR_WALL_THERMAL, 0.5_c_double))
+  write (*, '(a, i0)') 'refused ', gr_scene_set_wall_speeds(scene, GR_AXIS_Y, 1.0_c_double, &
+       0.0_c_double)
+  call gr_simulation_destroy(sim)
+  call gr_scene_destroy(scene)
+contains
+  subroutine ok(st)
+    integer(c_int32_t), intent(in) :: st
+    if (st /= GR_OK) then
+       write (*, '(a, i0)') 'failed: ', st
+       stop 1
+    end if
+  end subroutine ok
+end program couette_host
+"#;
+
+#[test]
+fn cpp_and_fortran_wrappers_run_couette_flow_with_the_rust_bits() {
+    use granular::{Wall, WallPair};
+    let mut sim = Simulation::new(
+        &Scene::lattice(1000, 0.25)
+            .seed(1)
+            .drive_seed(2)
+            .thermalise(2.0)
+            .walls_y(Some(WallPair {
+                lower: Wall::SlidingThermal {
+                    kt: 1.0,
+                    speed: -1.5,
+                },
+                upper: Wall::SlidingThermal {
+                    kt: 0.5,
+                    speed: 2.0,
+                },
+            }))
+            .restitution(Restitution::ContactVelocity(0.8)),
+    )
+    .unwrap();
+    assert_eq!(sim.advance_collisions(20_000), granular::Outcome::Reached);
+    let hash = sim.state_hash();
+    let traction: String = sim
+        .wall_traction()
+        .unwrap()
+        .iter()
+        .flatten()
+        .map(|f| format!(" {:016x}", f.to_bits()))
+        .collect();
+    let check = |name: &str, text: &str| {
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), 3, "{name}:\n{text}");
+        assert_eq!(
+            lines[0].to_lowercase(),
+            format!("couette {hash:016x}"),
+            "{name}"
+        );
+        assert_eq!(
+            lines[1].to_lowercase().trim_end(),
+            format!("traction{traction}"),
+            "{name}"
+        );
+        assert_eq!(lines[2], "refused 101", "{name}: GR_ERR_INVALID_ARGUMENT");
+    };
+    wrapper_hosts("couette", COUETTE_CPP, COUETTE_F90, check);
 }

@@ -287,12 +287,10 @@ fn format_3_checkpoints_restore_and_continue_identically() {
         assert_eq!(sim.state_hash(), now, "{file}");
         assert_eq!(sim.advance_collisions(1000), Outcome::Reached);
         assert_eq!(sim.state_hash(), later, "{file}");
-        // Written again, it is format 4.
+        // Written again, it is format 5: the oldest that holds every state but a
+        // sliding wall's (which needs 6).
         let again = sim.checkpoint();
-        assert_eq!(
-            u32::from_le_bytes(again[8..12].try_into().unwrap()),
-            granular::CHECKPOINT_VERSION
-        );
+        assert_eq!(u32::from_le_bytes(again[8..12].try_into().unwrap()), 5);
         assert_eq!(Simulation::restore(&again).unwrap().state_hash(), later);
     }
 }
@@ -300,7 +298,7 @@ fn format_3_checkpoints_restore_and_continue_identically() {
 /// A checkpoint of libgranular 0.2.0 before the velocity-dependent laws (format 4:
 /// walls, the TC model; written at 27ae2e3 with its state hash and the hash 1000
 /// collisions on) restores and continues with that version's bits, and is written
-/// again in the current format.
+/// again in format 5 (the oldest of the newer formats that holds it).
 #[test]
 fn format_4_checkpoints_restore_and_continue_identically() {
     let bytes = std::fs::read(format!(
@@ -316,10 +314,7 @@ fn format_4_checkpoints_restore_and_continue_identically() {
     assert_eq!(sim.advance_collisions(1000), Outcome::Reached);
     assert_eq!(sim.state_hash(), 0x95e30c6c7cc97f41);
     let again = sim.checkpoint();
-    assert_eq!(
-        u32::from_le_bytes(again[8..12].try_into().unwrap()),
-        granular::CHECKPOINT_VERSION
-    );
+    assert_eq!(u32::from_le_bytes(again[8..12].try_into().unwrap()), 5);
     // A constant law is laid out as in format 4; format 5 adds one word, the flag
     // for rough disks (none here).
     assert_eq!(again.len(), bytes.len() + 4);

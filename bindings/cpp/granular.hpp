@@ -230,6 +230,13 @@ public:
                       "gr_scene_set_walls");
         return *this;
     }
+    /// Makes the thermal walls of `axis` slide along themselves at these speeds
+    /// (plane Couette flow); after walls(), which makes them stationary again.
+    Scene &wall_speeds(std::int32_t axis, double lower_speed, double upper_speed) {
+        detail::check(gr_scene_set_wall_speeds(p_, axis, lower_speed, upper_speed),
+                      "gr_scene_set_wall_speeds");
+        return *this;
+    }
     Scene &gravity(double gx, double gy) {
         detail::check(gr_scene_set_gravity(p_, gx, gy), "gr_scene_set_gravity");
         return *this;
@@ -449,6 +456,13 @@ public:
     std::array<double, 4> wall_heat() const {
         std::array<double, 4> out{};
         detail::check(gr_wall_heat(p_, out.data()), "gr_wall_heat");
+        return out;
+    }
+    /// Tangential momentum the disks gave each wall since time zero (zeros unless
+    /// a wall slides): x lower, x upper, y lower, y upper.
+    std::array<double, 4> wall_traction() const {
+        std::array<double, 4> out{};
+        detail::check(gr_wall_traction(p_, out.data()), "gr_wall_traction");
         return out;
     }
     /// Lees–Edwards window events processed since time zero.

@@ -107,6 +107,7 @@ module granular
   public :: gr_scene_set_drive_seed, gr_wall_impulse, gr_potential_energy
   public :: gr_energy_injected, gr_wall_and_kick_counts, gr_scene_set_shear_rate
   public :: gr_collision_stress, gr_wall_heat, gr_shear_window_count
+  public :: gr_scene_set_wall_speeds, gr_wall_traction
   public :: gr_scene_set_roughness, gr_scene_set_spins, gr_spins, gr_rotational_energy
   public :: gr_angular_momentum, gr_checkpoint_to_file, gr_restore_from_file
   public :: gr_n, gr_time, gr_collisions, gr_kinetic_energy, gr_initial_energy
@@ -777,6 +778,14 @@ module granular
        real(c_double), value :: lv, uv
        integer(c_int32_t) :: st
      end function c_scene_set_walls
+     function c_scene_set_wall_speeds(scene, axis, lower, upper) &
+          bind(c, name='gr_scene_set_wall_speeds') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: scene
+       integer(c_int32_t), value :: axis
+       real(c_double), value :: lower, upper
+       integer(c_int32_t) :: st
+     end function c_scene_set_wall_speeds
      function c_scene_set_gravity(scene, gx, gy) bind(c, name='gr_scene_set_gravity') result(st)
        import :: c_ptr, c_double, c_int32_t
        type(c_ptr), value :: scene
@@ -872,6 +881,12 @@ module granular
        real(c_double), intent(out) :: out(4)
        integer(c_int32_t) :: st
      end function c_wall_heat
+     function c_wall_traction(sim, out) bind(c, name='gr_wall_traction') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: sim
+       real(c_double), intent(out) :: out(4)
+       integer(c_int32_t) :: st
+     end function c_wall_traction
      function c_shear_window_count(sim, out) bind(c, name='gr_shear_window_count') result(st)
        import :: c_ptr, c_int64_t, c_int32_t
        type(c_ptr), value :: sim
@@ -1952,6 +1967,18 @@ contains
     if (present(message)) message = last_message()
   end function gr_scene_set_walls
 
+  !> Makes the thermal walls of an axis slide along themselves at these speeds
+  !> (plane Couette flow); after gr_scene_set_walls, which makes them stationary.
+  function gr_scene_set_wall_speeds(scene, axis, lower_speed, upper_speed, message) result(st)
+    type(gr_scene_t), intent(in) :: scene
+    integer(c_int32_t), intent(in) :: axis
+    real(c_double), intent(in) :: lower_speed, upper_speed
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_scene_set_wall_speeds(scene%ptr, axis, lower_speed, upper_speed)
+    if (present(message)) message = last_message()
+  end function gr_scene_set_wall_speeds
+
   function gr_scene_set_gravity(scene, gx, gy, message) result(st)
     type(gr_scene_t), intent(in) :: scene
     real(c_double), intent(in) :: gx, gy
@@ -2096,6 +2123,17 @@ contains
     st = c_wall_heat(sim%ptr, heat)
     if (present(message)) message = last_message()
   end function gr_wall_heat
+
+  !> Tangential momentum the disks gave each wall since time zero (zeros unless a
+  !> wall slides): x lower, x upper, y lower, y upper.
+  function gr_wall_traction(sim, traction, message) result(st)
+    type(gr_simulation_t), intent(in) :: sim
+    real(c_double), intent(out) :: traction(4)
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_wall_traction(sim%ptr, traction)
+    if (present(message)) message = last_message()
+  end function gr_wall_traction
 
   !> Lees–Edwards window events processed since time zero.
   function gr_shear_window_count(sim, windows, message) result(st)

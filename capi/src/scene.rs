@@ -561,7 +561,8 @@ pub unsafe extern "C" fn gr_scene_set_tc(scene: *mut GrScene, tc: f64) -> i32 {
 /// Bounds `axis` (`GR_AXIS_X` or `GR_AXIS_Y`) by walls at 0 (`lower_*`) and at the
 /// box side (`upper_*`): each a `GR_WALL_HARD` with its normal restitution in
 /// [0, 1], or a `GR_WALL_THERMAL` with its temperature kT > 0. `GR_WALL_NONE` for
-/// both makes the axis periodic again (the default). Walls, gravity and the
+/// both makes the axis periodic again (the default). The walls are stationary;
+/// `gr_scene_set_wall_speeds` then makes thermal ones slide. Walls, gravity and the
 /// thermostat run f64 states only: `gr_simulation_new` refuses them with another
 /// precision. A disk touches a wall when its centre is σᵢ/2 from it.
 ///
@@ -619,6 +620,61 @@ pub unsafe extern "C" fn gr_scene_set_walls(
                     )))
                 }
             }
+            Ok(())
+        })
+    }
+}
+
+/// Makes the thermal walls of `axis` slide along themselves, the lower at
+/// `lower_speed` and the upper at `upper_speed` (plane Couette flow): each re-emits
+/// disks from the Maxwell flux distribution in its own frame, so their tangential
+/// velocity has its speed as mean. Call it after `gr_scene_set_walls`, which makes
+/// walls stationary again. A hard wall is smooth and takes speed 0 only. A speed of
+/// 0 on a thermal wall keeps it still but tracks its traction (`gr_wall_traction`),
+/// as every scene with a sliding wall does.
+///
+/// # Safety
+/// `scene` must be NULL or a live scene handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_set_wall_speeds(
+    scene: *mut GrScene,
+    axis: i32,
+    lower_speed: f64,
+    upper_speed: f64,
+) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_scene(scene, |s| {
+            let pair = match axis {
+                GR_AXIS_X => &mut s.walls.x,
+                GR_AXIS_Y => &mut s.walls.y,
+                _ => {
+                    return Err(Report::invalid(format!(
+                        "axis {axis} is unknown: use GR_AXIS_X or GR_AXIS_Y"
+                    )))
+                }
+            };
+            let Some(p) = pair.as_mut() else {
+                return Err(Report::invalid(
+                    "the axis is periodic: give it walls with gr_scene_set_walls first",
+                ));
+            };
+            let slide = |end: &str, wall: Wall, speed: f64| -> Result<Wall, Report> {
+                let speed = finite(end, speed)?;
+                match wall {
+                    Wall::Hard { .. } if speed == 0.0 => Ok(wall),
+                    Wall::Hard { .. } => Err(Report::invalid(format!(
+                        "{end} = {} is invalid: a hard wall is smooth and cannot drag the gas (speed 0 only)",
+                        Short(speed)
+                    ))),
+                    Wall::Thermal { kt } | Wall::SlidingThermal { kt, .. } => {
+                        Ok(Wall::SlidingThermal { kt, speed })
+                    }
+                }
+            };
+            let lower = slide("lower_speed", p.lower, lower_speed)?;
+            let upper = slide("upper_speed", p.upper, upper_speed)?;
+            *p = WallPair { lower, upper };
             Ok(())
         })
     }

@@ -220,6 +220,25 @@ pub unsafe extern "C" fn gr_wall_heat(sim: *const GrSimulation, out: *mut f64) -
     unsafe { with_sim(sim, |g| put_walls(out, g.sim.wall_heat())) }
 }
 
+/// Stores the tangential momentum the disks have given each wall since time zero
+/// (the drag of the gas along it) in `out[0..4]`: x lower, x upper, y lower,
+/// y upper. Tracked only in scenes with a sliding wall (`gr_scene_set_wall_speeds`);
+/// zeros in others. Over a window Δt of steady Couette flow the shear stress is the
+/// change of an entry / (wall length × Δt).
+///
+/// # Safety
+/// `sim` must be NULL or a live simulation handle; `out` must point to 4 writable
+/// doubles.
+#[no_mangle]
+pub unsafe extern "C" fn gr_wall_traction(sim: *const GrSimulation, out: *mut f64) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_sim(sim, |g| {
+            put_walls(out, g.sim.wall_traction().unwrap_or([[0.0; 2]; 2]))
+        })
+    }
+}
+
 /// Stores the potential energy in the field, Σ −m g·x with the origin at the box
 /// corner (0 without a field); the total energy is kinetic + potential.
 ///

@@ -71,6 +71,7 @@ impl Boundary {
         let side = |w: Wall| match w {
             Wall::Hard { restitution } => format!("hard r = {restitution}"),
             Wall::Thermal { kt } => format!("thermal kT = {kt}"),
+            Wall::SlidingThermal { kt, speed } => format!("thermal kT = {kt} sliding at {speed}"),
         };
         let mut parts = Vec::new();
         for (axis, p) in [("x", self.walls.x), ("y", self.walls.y)] {

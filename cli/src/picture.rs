@@ -153,7 +153,7 @@ pub struct Scene<'a> {
 fn wall_colour(w: Wall) -> [u8; 3] {
     match w {
         Wall::Hard { .. } => [70, 70, 70],
-        Wall::Thermal { .. } => [214, 39, 40],
+        Wall::Thermal { .. } | Wall::SlidingThermal { .. } => [214, 39, 40],
     }
 }
 

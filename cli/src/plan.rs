@@ -160,6 +160,11 @@ impl Plan {
 fn wall(field: &str, w: &WallFile) -> Result<Wall, String> {
     match w.kind {
         WallKind::Hard => {
+            if w.speed.is_some() {
+                return Err(format!(
+                    "{field}.speed: not used by kind = \"hard\" (a hard wall is smooth: only a thermal wall drags the gas along)"
+                ));
+            }
             if w.kt.is_some() {
                 return Err(format!(
                     "{field}.kt: not used by kind = \"hard\" (give `restitution`, or kind = \"thermal\")"
@@ -190,7 +195,13 @@ fn wall(field: &str, w: &WallFile) -> Result<Wall, String> {
                 finite(kt) && kt > 0.0,
                 "finite and > 0",
             )?;
-            Ok(Wall::Thermal { kt })
+            match w.speed {
+                None => Ok(Wall::Thermal { kt }),
+                Some(speed) => {
+                    need(&format!("{field}.speed"), speed, finite(speed), "finite")?;
+                    Ok(Wall::SlidingThermal { kt, speed })
+                }
+            }
         }
     }
 }

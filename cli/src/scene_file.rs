@@ -89,13 +89,14 @@ pub enum WallKind {
 }
 
 /// One wall: `kind = "hard"` with its `restitution`, or `kind = "thermal"` with
-/// its temperature `kt`.
+/// its temperature `kt` and, for a wall sliding along itself, its `speed`.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WallFile {
     pub kind: WallKind,
     pub restitution: Option<f64>,
     pub kt: Option<f64>,
+    pub speed: Option<f64>,
 }
 
 /// `[thermostat]`: kicks per disk per unit time and each kick's velocity spread.

@@ -119,6 +119,10 @@ pub(crate) struct Surroundings {
     pub heat: [[f64; 2]; 2],
     /// The collision stress Σ r_ij ⊗ Δp_i since time zero: (xx, xy, yy).
     pub stress: [f64; 3],
+    /// Tangential momentum given to each wall since time zero, `[axis][0 lower,
+    /// 1 upper]` (the drag of the gas on it, along the wall), kept only when a wall
+    /// slides: other scenes carry, hash and checkpoint nothing for it.
+    pub traction: Option<[[f64; 2]; 2]>,
 }
 
 /// What a disk does next, other than colliding with another disk.
@@ -137,6 +141,10 @@ impl Surroundings {
         thermostat: Option<Thermostat>,
         seed: u64,
     ) -> Surroundings {
+        let slides = [walls.x, walls.y]
+            .into_iter()
+            .flatten()
+            .any(|p| p.lower.speed().is_some() || p.upper.speed().is_some());
         Surroundings {
             walls,
             gravity,
@@ -148,6 +156,7 @@ impl Surroundings {
             injected: 0.0,
             heat: [[0.0; 2]; 2],
             stress: [0.0; 3],
+            traction: slides.then_some([[0.0; 2]; 2]),
         }
     }
 
@@ -211,6 +220,9 @@ impl Surroundings {
                         let (kind, value) = wall.code();
                         h.u64(kind as u64);
                         h.f64(value);
+                        if let Some(speed) = wall.speed() {
+                            h.f64(speed);
+                        }
                     }
                 }
             }
@@ -246,6 +258,9 @@ impl Surroundings {
         }
         for x in self.stress {
             h.f64(x);
+        }
+        for x in self.traction.iter().flatten().flatten() {
+            h.f64(*x);
         }
     }
 

@@ -22,6 +22,17 @@ pub enum Wall {
         /// The wall's temperature kT_w (> 0).
         kt: f64,
     },
+    /// A thermal wall at temperature `kt` sliding along itself at `speed` (along
+    /// the other axis; plane Couette flow between two of them): it re-emits every
+    /// disk from the Maxwell flux distribution in its own frame, so the tangential
+    /// velocity is Gaussian of mean `speed` and variance kT/m. Scenes with a
+    /// sliding wall track each wall's traction ([`crate::Simulation::wall_traction`]).
+    SlidingThermal {
+        /// The wall's temperature kT_w (> 0) in its own frame.
+        kt: f64,
+        /// The wall's velocity along itself (finite).
+        speed: f64,
+    },
 }
 
 /// The two walls bounding one axis: `lower` at 0, `upper` at L.
@@ -73,6 +84,10 @@ pub(crate) fn check_wall(name: &'static str, w: &Wall) -> Result<(), SceneError>
             "wall restitution 0 <= r <= 1",
         ),
         Wall::Thermal { kt } => check_param(name, kt, kt > 0.0, "wall temperature kt > 0"),
+        Wall::SlidingThermal { kt, speed } => {
+            check_param(name, kt, kt > 0.0, "wall temperature kt > 0")?;
+            check_param(name, speed, true, "a finite wall speed")
+        }
     }
 }
 

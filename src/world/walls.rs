@@ -15,17 +15,35 @@ pub(crate) fn reemit(random: &mut Random, kt: f64, mass: f64) -> (f64, f64) {
 }
 
 impl Wall {
-    /// The wall as a kind code (0 hard, 1 thermal) and its value, for checkpoints
-    /// and hashes.
+    /// The wall as a kind code (0 hard, 1 thermal, 2 sliding thermal) and its
+    /// value, for checkpoints and hashes; a sliding wall's speed follows as a
+    /// second value ([`Wall::speed`]), so the older kinds keep their bytes.
     pub(crate) fn code(&self) -> (u32, f64) {
         match *self {
             Wall::Hard { restitution } => (0, restitution),
             Wall::Thermal { kt } => (1, kt),
+            Wall::SlidingThermal { kt, .. } => (2, kt),
+        }
+    }
+
+    /// The wall's temperature if it is thermal (sliding or not).
+    pub(crate) fn thermal_kt(&self) -> Option<f64> {
+        match *self {
+            Wall::Hard { .. } => None,
+            Wall::Thermal { kt } | Wall::SlidingThermal { kt, .. } => Some(kt),
         }
     }
 
     /// Whether the wall is thermal.
     pub(crate) fn is_thermal(&self) -> bool {
-        matches!(self, Wall::Thermal { .. })
+        self.thermal_kt().is_some()
+    }
+
+    /// The wall's velocity along itself, if it slides.
+    pub(crate) fn speed(&self) -> Option<f64> {
+        match *self {
+            Wall::SlidingThermal { speed, .. } => Some(speed),
+            _ => None,
+        }
     }
 }

@@ -1,5 +1,5 @@
 /* The scenes beyond the periodic box from C: walls with gravity, thermal walls with
- * the thermostat, Lees-Edwards shear, rough disks (periodic, and between walls
+ * the thermostat, sliding thermal walls (Couette flow), Lees-Edwards shear, rough disks (periodic, and between walls
  * under gravity), and the velocity-dependent laws (the threshold law through
  * gr_scene_set_restitution_law, the viscoelastic law). Each is run in chunks with a checkpoint
  * and restore in the middle; the program prints one line per scene,
@@ -73,6 +73,15 @@ int main(void) {
     CHECK(gr_scene_set_thermalise(s, 2.0));
     CHECK(gr_scene_set_restitution(s, GR_LAW_CONTACT_VELOCITY, 0.8));
     run("thermal_thermostat", s);
+
+    CHECK(gr_scene_new_lattice(1000, 0.25, &s));
+    CHECK(gr_scene_set_seed(s, 1));
+    CHECK(gr_scene_set_drive_seed(s, 2));
+    CHECK(gr_scene_set_walls(s, GR_AXIS_Y, GR_WALL_THERMAL, 1.0, GR_WALL_THERMAL, 0.5));
+    CHECK(gr_scene_set_wall_speeds(s, GR_AXIS_Y, -1.5, 2.0));
+    CHECK(gr_scene_set_thermalise(s, 2.0));
+    CHECK(gr_scene_set_restitution(s, GR_LAW_CONTACT_VELOCITY, 0.8));
+    run("couette", s);
 
     CHECK(gr_scene_new_lattice(1000, 0.25, &s));
     CHECK(gr_scene_set_seed(s, 1));
