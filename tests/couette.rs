@@ -278,6 +278,8 @@ fn inelastic_couette_flow_forms_a_shear_band() {
         .box_size(l, l)
         .walls_y(sliding(1.0, -5.0, 5.0))
         .restitution(Restitution::ContactVelocity(0.7))
+        // The plug collapses without the TC model (scenes/shear_band.toml).
+        .tc(1e-3)
         .seed(1)
         .drive_seed(2)
         .thermalise(2.0);

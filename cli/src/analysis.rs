@@ -39,12 +39,23 @@ impl RoughScalars {
             return Ok(None);
         }
         Ok(Some(RoughScalars {
-            kt: measure::peculiar(sim)
-                .map_err(|e| format!("temperature: {e}"))?
-                .kt,
+            kt: peculiar_kt(sim)?,
             kt_rot: 2.0 * sim.rotational_energy() / sim.n() as f64,
         }))
     }
+}
+
+/// The temperature of the peculiar motion: about the mean flow, relative to the
+/// Lees–Edwards profile if any; between sliding walls, about the flow of slabs 4σ
+/// high ([`crate::profiles::slab_temperature`]: a Couette flow's profile is not
+/// known beforehand).
+pub fn peculiar_kt(sim: &Simulation) -> Result<f64, String> {
+    if crate::boundary::Boundary::of(sim).sliding().is_some() {
+        return Ok(crate::profiles::slab_temperature(sim));
+    }
+    measure::peculiar(sim)
+        .map(|p| p.kt)
+        .map_err(|e| format!("temperature: {e}"))
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -64,9 +75,7 @@ impl SceneScalars {
             return Ok(None);
         }
         Ok(Some(SceneScalars {
-            kt: measure::peculiar(sim)
-                .map_err(|e| format!("temperature: {e}"))?
-                .kt,
+            kt: peculiar_kt(sim)?,
             potential: sim.potential_energy(),
             injected: sim.energy_injected(),
         }))

@@ -41,6 +41,12 @@ impl Boundary {
         self.walls_of(axis).is_none()
     }
 
+    /// The speeds of the y walls (lower, upper) if either slides: plane Couette
+    /// flow, whose frame the walls fix.
+    pub fn sliding(&self) -> Option<(f64, f64)> {
+        sliding(&self.walls)
+    }
+
     /// The imposed flow's x velocity at height y: γ̇ (y − Ly/2).
     pub fn flow(&self, y: f64) -> f64 {
         self.shear_rate * (y - 0.5 * self.box_size[1])
@@ -87,5 +93,18 @@ impl Boundary {
             parts.push(format!("Lees-Edwards γ̇ = {}", self.shear_rate));
         }
         parts.join(", ")
+    }
+}
+
+/// The speeds of the y walls (lower, upper) if either slides ([`Boundary::sliding`]).
+pub fn sliding(walls: &Walls) -> Option<(f64, f64)> {
+    let p = walls.y?;
+    let speed = |w: Wall| match w {
+        Wall::SlidingThermal { speed, .. } => Some(speed),
+        _ => None,
+    };
+    match (speed(p.lower), speed(p.upper)) {
+        (None, None) => None,
+        (l, u) => Some((l.unwrap_or(0.0), u.unwrap_or(0.0))),
     }
 }

@@ -75,9 +75,14 @@ impl Accumulator {
     /// Adds the simulation's configuration now.
     pub fn add(&mut self, sim: &Simulation) -> Result<(), String> {
         let boundary = Boundary::of(sim);
-        let flow = peculiar(sim)
-            .map_err(|e| format!("profiles: {e}"))?
-            .mean_flow;
+        // Between sliding walls the flow is measured in the walls' frame.
+        let flow = if boundary.sliding().is_some() {
+            [0.0; 2]
+        } else {
+            peculiar(sim)
+                .map_err(|e| format!("profiles: {e}"))?
+                .mean_flow
+        };
         let (pos, vel, masses) = (sim.positions(), sim.velocities(), sim.masses());
         for ((p, v), &m) in pos.iter().zip(&vel).zip(&masses) {
             let k = ((p[1] / self.ly * self.bins as f64) as usize).min(self.bins - 1);
@@ -126,6 +131,41 @@ impl Accumulator {
     }
 }
 
+/// Slabs of this many mean diameters for [`slab_temperature`].
+pub const SLAB_DIAMETERS: f64 = 4.0;
+
+/// kT of the motion about the mean flow of slabs [`SLAB_DIAMETERS`] high (at
+/// least one): Σ m |v − u_slab|² / (2 (N − slabs holding disks)). Between sliding
+/// walls the flow is not known beforehand (a shear band is no straight line), so
+/// each slab's own flow is taken out, as the profiles do.
+pub fn slab_temperature(sim: &Simulation) -> f64 {
+    let (pos, vel, masses) = (sim.positions(), sim.velocities(), sim.masses());
+    let d = sim.diameters();
+    let sigma = d.iter().sum::<f64>() / d.len() as f64;
+    let ly = sim.box_size()[1];
+    let bins = ((ly / (SLAB_DIAMETERS * sigma)) as usize).max(1);
+    let (mut mass, mut momentum, mut energy, mut count) = (
+        vec![0.0; bins],
+        vec![[0.0; 2]; bins],
+        0.0,
+        vec![0usize; bins],
+    );
+    for ((p, v), &m) in pos.iter().zip(&vel).zip(&masses) {
+        let k = ((p[1] / ly * bins as f64) as usize).min(bins - 1);
+        mass[k] += m;
+        momentum[k][0] += m * v[0];
+        momentum[k][1] += m * v[1];
+        energy += m * (v[0] * v[0] + v[1] * v[1]);
+        count[k] += 1;
+    }
+    let flow: f64 = (0..bins)
+        .filter(|&k| count[k] > 0)
+        .map(|k| (momentum[k][0].powi(2) + momentum[k][1].powi(2)) / mass[k])
+        .sum();
+    let held = count.iter().filter(|&&c| c > 0).count();
+    (energy - flow) / (2.0 * (pos.len() - held).max(1) as f64)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -161,5 +201,47 @@ mod tests {
         assert!((mean / kt - 1.0).abs() < 0.05, "{mean} vs {kt}");
         // With gravity, the bottom slab is denser than the top one.
         assert!(r.slabs[0].rho > r.slabs[9].rho);
+    }
+
+    /// A gas at rest shows the same slab temperature as its peculiar one (within
+    /// the slabs' lost degrees of freedom and noise); a flow profile added to it,
+    /// constant within each slab, changes nothing.
+    #[test]
+    fn slab_temperature_ignores_a_flow_profile() {
+        use granular::{Wall, WallPair};
+        let walls = |u: f64| {
+            Some(WallPair {
+                lower: Wall::SlidingThermal { kt: 1.0, speed: -u },
+                upper: Wall::SlidingThermal { kt: 1.0, speed: u },
+            })
+        };
+        let sim = Simulation::new(&Scene::lattice(2000, 0.3).seed(3).walls_y(walls(0.0))).unwrap();
+        let (kt, plain) = (slab_temperature(&sim), peculiar(&sim).unwrap().kt);
+        assert!((kt / plain - 1.0).abs() < 0.02, "{kt} vs {plain}");
+        // The same disks with a step profile of ±5 in the lower and upper halves
+        // (slab edges at multiples of 4σ fall on the half-height).
+        let ly = sim.box_size()[1];
+        let bins = ((ly / (SLAB_DIAMETERS * sim.diameters()[0])) as usize).max(1);
+        let h = ly / bins as f64;
+        let positions = sim.positions();
+        let velocities = positions
+            .iter()
+            .zip(sim.velocities())
+            .map(|(p, v)| {
+                let k = ((p[1] / h) as usize).min(bins - 1);
+                [v[0] + if k < bins / 2 { -5.0 } else { 5.0 }, v[1]]
+            })
+            .collect();
+        let state = granular::State {
+            positions,
+            velocities,
+            diameters: None,
+            masses: None,
+            diameter: sim.diameters()[0],
+            mass: 1.0,
+        };
+        let moved = Simulation::new(&Scene::given(sim.box_size(), state).walls_y(walls(5.0)));
+        let kt_moved = slab_temperature(&moved.unwrap());
+        assert!((kt_moved - kt).abs() < 1e-9 * kt, "{kt_moved} vs {kt}");
     }
 }

@@ -101,7 +101,7 @@ fn caption(plan: &Plan, at: &Scalars, sim: &Simulation) -> Result<String, String
             law(plan),
             at.collisions,
             at.time,
-            peculiar_kt(sim)?
+            analysis::peculiar_kt(sim)?
         ));
     }
     Ok(format!(
@@ -112,13 +112,6 @@ fn caption(plan: &Plan, at: &Scalars, sim: &Simulation) -> Result<String, String
         100.0 * at.energy,
         at.tau
     ))
-}
-
-/// The temperature of the peculiar motion (relative to the shear flow, if any).
-fn peculiar_kt(sim: &Simulation) -> Result<f64, String> {
-    granular::observe::sim::peculiar(sim)
-        .map(|p| p.kt)
-        .map_err(|e| format!("temperature: {e}"))
 }
 
 /// The GIF's name: the paper's scenes cool, the others need not.
@@ -223,7 +216,7 @@ impl Looker<'_> {
                         law(plan),
                         at.collisions,
                         at.time,
-                        peculiar_kt(sim)?
+                        analysis::peculiar_kt(sim)?
                     )
                 };
                 let img = draw(sim, snap, &boundary, a.colour, &title, a.pixels)?;

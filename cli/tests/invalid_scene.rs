@@ -418,6 +418,22 @@ fn scene_surroundings_name_the_field_and_the_range() {
             "walls.y.lower.restitution: not used by kind = \"thermal\"",
         ),
         (
+            "hard wall with a speed",
+            scene(
+                SYSTEM,
+                "[walls.y]\nlower = { kind = \"hard\", restitution = 1.0, speed = 2.0 }\nupper = { kind = \"hard\", restitution = 1.0 }",
+            ),
+            "walls.y.lower.speed: not used by kind = \"hard\"",
+        ),
+        (
+            "sliding wall with an infinite speed",
+            scene(
+                SYSTEM,
+                "[walls.y]\nlower = { kind = \"thermal\", kt = 1.0 }\nupper = { kind = \"thermal\", kt = 1.0, speed = inf }",
+            ),
+            "walls.y.upper.speed = inf: must be finite",
+        ),
+        (
             "empty walls",
             scene(SYSTEM, "[walls]"),
             "walls: give `x` and/or `y`",

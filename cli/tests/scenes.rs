@@ -65,7 +65,12 @@ const OUTPUTS: &str = "[outputs]\nseries = true\nfigures = true\nxyz = true\n\
 #[test]
 fn the_shipped_scenes_are_valid() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes");
-    for name in ["heated_column.toml", "sheared_gas.toml", "driven_gas.toml"] {
+    for name in [
+        "heated_column.toml",
+        "sheared_gas.toml",
+        "driven_gas.toml",
+        "shear_band.toml",
+    ] {
         let f = scene_file::read(&root.join(name)).unwrap();
         let p = plan::validate(f, None).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!(!p.free_cooling(), "{name}");
@@ -305,6 +310,46 @@ fn a_heated_column_keeps_its_mass_low_over_a_hot_floor() {
         "{}",
         xyz.lines().nth(1).unwrap()
     );
+}
+
+/// Elastic disks between thermal walls sliding at ±3: profiles.csv gives the flow
+/// in the walls' frame, rising from near −3 at the lower wall to near +3 at the
+/// upper one, and profiles.png gets its flow panel; series.csv's kT is about the
+/// slabs' flow, so the walls' motion is not counted as heat.
+#[test]
+fn couette_flow_is_profiled_in_the_walls_frame() {
+    let u = 3.0;
+    let (_tmp, out) = run(&format!(
+        "[system]\nn = 300\nsigma = 1.0\nbox = [30.0, 40.0]\nkt = 1.0\nseed = 3\ndrive_seed = 4\n\
+         [walls.y]\nlower = {{ kind = \"thermal\", kt = 1.0, speed = {} }}\n\
+         upper = {{ kind = \"thermal\", kt = 1.0, speed = {u} }}\n\
+         [run]\ncollisions = 100_000\n[sampling]\nat_collisions = [100_000]\n{OUTPUTS}",
+        -u
+    ));
+    has_files(&out, &["profiles.csv", "profiles.png", "series.csv"]);
+    let slabs = rows(&out.join("profiles.csv"));
+    let ux: Vec<f64> = slabs.iter().map(|s| get(s, "ux").unwrap()).collect();
+    assert!(ux[0] < -1.0 && ux[9] > 1.0, "{ux:?}");
+    assert!(ux.iter().all(|v| v.abs() < u), "{ux:?}");
+    assert!(ux.windows(3).all(|w| w[2] > w[0]), "not rising: {ux:?}");
+    // The profiles' kT about each slab's flow, weighted by the slabs' disks, is
+    // what the series says over the same window (within the slabs' noise), and
+    // not that plus the flow's ⟨u_x²⟩/2.
+    let disks: f64 = slabs.iter().map(|s| get(s, "disks").unwrap()).sum();
+    let profiled = slabs
+        .iter()
+        .map(|s| get(s, "kt").unwrap() * get(s, "disks").unwrap())
+        .sum::<f64>()
+        / disks;
+    let flow = ux.iter().map(|v| 0.5 * v * v).sum::<f64>() / ux.len() as f64;
+    let series = rows(&out.join("series.csv"));
+    let late = &series[series.len() / 2..];
+    let kt = late.iter().map(|r| get(r, "kt").unwrap()).sum::<f64>() / late.len() as f64;
+    assert!(
+        (kt / profiled - 1.0).abs() < 0.1,
+        "series kT {kt} against the profiles' {profiled} (the flow carries {flow})"
+    );
+    assert!(flow > 0.5, "{flow}");
 }
 
 #[test]

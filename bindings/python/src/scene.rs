@@ -128,7 +128,9 @@ impl Restitution {
 /// and scales it by the restitution in [0, 1] (the tangential one is kept);
 /// ``Wall.thermal(kt)`` re-emits every disk that touches it with a velocity drawn
 /// from the wall's Maxwell flux distribution at temperature kt > 0 (from the
-/// scene's ``drive_seed`` stream). Checked by ``Simulation(scene)``.
+/// scene's ``drive_seed`` stream); ``Wall.thermal(kt, speed=u)`` is a thermal
+/// wall sliding along itself at u (plane Couette flow between two of them: the
+/// re-emitted tangential velocity has mean u). Checked by ``Simulation(scene)``.
 #[pyclass(module = "granular", frozen, eq)]
 #[derive(Clone, Copy, PartialEq)]
 pub struct Wall(pub granular::Wall);
@@ -141,17 +143,22 @@ impl Wall {
     fn hard(restitution: f64) -> Self {
         Wall(granular::Wall::Hard { restitution })
     }
-    /// A thermal wall at temperature kt > 0.
+    /// A thermal wall at temperature kt > 0, sliding along itself at ``speed``
+    /// if given (a finite speed; 0 keeps it still but tracks its traction).
     #[staticmethod]
-    fn thermal(kt: f64) -> Self {
-        Wall(granular::Wall::Thermal { kt })
+    #[pyo3(signature = (kt, speed=None))]
+    fn thermal(kt: f64, speed: Option<f64>) -> Self {
+        Wall(match speed {
+            None => granular::Wall::Thermal { kt },
+            Some(speed) => granular::Wall::SlidingThermal { kt, speed },
+        })
     }
     /// "hard" or "thermal".
     #[getter]
     fn kind(&self) -> &'static str {
         match self.0 {
             granular::Wall::Hard { .. } => "hard",
-            granular::Wall::Thermal { .. } => "thermal",
+            granular::Wall::Thermal { .. } | granular::Wall::SlidingThermal { .. } => "thermal",
         }
     }
     /// A hard wall's normal restitution; None for a thermal wall.
@@ -159,7 +166,7 @@ impl Wall {
     fn restitution(&self) -> Option<f64> {
         match self.0 {
             granular::Wall::Hard { restitution } => Some(restitution),
-            granular::Wall::Thermal { .. } => None,
+            _ => None,
         }
     }
     /// A thermal wall's temperature kT; None for a hard wall.
@@ -167,13 +174,24 @@ impl Wall {
     fn kt(&self) -> Option<f64> {
         match self.0 {
             granular::Wall::Hard { .. } => None,
-            granular::Wall::Thermal { kt } => Some(kt),
+            granular::Wall::Thermal { kt } | granular::Wall::SlidingThermal { kt, .. } => Some(kt),
+        }
+    }
+    /// A sliding wall's speed; None for a wall that does not slide.
+    #[getter]
+    fn speed(&self) -> Option<f64> {
+        match self.0 {
+            granular::Wall::SlidingThermal { speed, .. } => Some(speed),
+            _ => None,
         }
     }
     pub fn __repr__(&self) -> String {
         match self.0 {
             granular::Wall::Hard { restitution } => format!("Wall.hard({restitution:?})"),
             granular::Wall::Thermal { kt } => format!("Wall.thermal({kt:?})"),
+            granular::Wall::SlidingThermal { kt, speed } => {
+                format!("Wall.thermal({kt:?}, speed={speed:?})")
+            }
         }
     }
 }

@@ -391,6 +391,15 @@ impl Simulation {
         let w = self.inner.wall_heat();
         ((w[0][0], w[0][1]), (w[1][0], w[1][1]))
     }
+    /// Tangential momentum the disks gave each wall since time zero (the drag of
+    /// the gas along it), as ((x lower, x upper), (y lower, y upper)), in scenes
+    /// with a sliding wall (``Wall.thermal(kt, speed=u)``); None in others.
+    #[getter]
+    fn wall_traction(&self) -> Option<((f64, f64), (f64, f64))> {
+        self.inner
+            .wall_traction()
+            .map(|w| ((w[0][0], w[0][1]), (w[1][0], w[1][1])))
+    }
     /// The collision stress, the sum of r_ij (x) dp_i over every collision since
     /// time zero, as (xx, xy, yy). Accumulated only by scenes with walls,
     /// gravity, a thermostat or shear: (0, 0, 0) for the plain periodic box,

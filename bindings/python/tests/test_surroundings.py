@@ -345,3 +345,33 @@ def test_peculiar_of_arrays():
     sim = granular.Simulation(granular.Scene.lattice(50, 0.25, seed=1))
     with pytest.raises(TypeError, match="come from the simulation"):
         observe.peculiar(sim, ly=1.0)
+
+
+def test_sliding_walls_drag_the_gas_and_keep_the_momentum_ledger():
+    """Thermal walls sliding at -2 and +2 (plane Couette flow): the option
+    round-trips, the gas drags each wall against its motion (traction, the
+    momentum the wall takes, > 0 on the lower wall moving at -2, < 0 on the
+    upper), the gas's x momentum changes by exactly minus what the walls took, and a
+    checkpoint carries the traction. A still thermal wall tracks none."""
+    lower, upper = Wall.thermal(1.0, speed=-2.0), Wall.thermal(1.0, speed=2.0)
+    assert (lower.kind, lower.kt, lower.speed) == ("thermal", 1.0, -2.0)
+    assert repr(upper) == "Wall.thermal(1.0, speed=2.0)"
+    assert Wall.thermal(1.0).speed is None
+    sim = granular.Simulation(granular.Scene.lattice(
+        400, 0.25, seed=1, thermalise=1.0, walls_y=(lower, upper), drive_seed=3))
+    p0 = sim.velocities[:, 0].sum()
+    assert sim.wall_traction == ((0.0, 0.0), (0.0, 0.0))
+    assert sim.advance_to(5.0).reached
+    traction = sim.wall_traction
+    assert traction[0] == (0.0, 0.0)
+    assert traction[1][0] > 0 > traction[1][1]
+    gained = sim.velocities[:, 0].sum() - p0
+    assert gained == pytest.approx(-(traction[1][0] + traction[1][1]), abs=1e-9 * 400)
+    back = granular.Simulation.restore(sim.checkpoint())
+    assert back.wall_traction == traction and back.state_hash == sim.state_hash
+    still = granular.Simulation(granular.Scene.lattice(
+        100, 0.25, walls_y=(Wall.thermal(1.0), Wall.hard())))
+    assert still.wall_traction is None
+    with pytest.raises(granular.SceneError, match="walls.y.upper"):
+        granular.Simulation(granular.Scene.lattice(
+            100, 0.25, walls_y=(Wall.hard(), Wall.thermal(1.0, speed=math.inf))))

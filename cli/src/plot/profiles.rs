@@ -1,5 +1,6 @@
 //! profiles.png: the time-averaged density and temperature along y, height on
-//! the vertical axis as in the pictures, and with shear the flow profile.
+//! the vertical axis as in the pictures, and with shear (Lees–Edwards or sliding
+//! walls) the flow profile.
 
 use super::chart::{render, Axis, Legend, Panel, Series, Style};
 use crate::plan::Plan;
@@ -86,6 +87,27 @@ pub fn write(plan: &Plan, p: &ProfileResult, dir: &Path) -> Result<PathBuf, Stri
         flow.series.push(Series::new(
             "imposed shear flow",
             vec![(-0.5 * rate * ly, 0.0), (0.5 * rate * ly, height(ly))],
+            Style::Dashed,
+            7,
+        ));
+        flow.legend = Legend::UpperLeft;
+        panels.push(flow);
+    }
+    if let Some((lower, upper)) = crate::boundary::sliding(&plan.scene.walls) {
+        let ly = plan.box_size[1];
+        let mut flow = Panel::new("flow profile", "mean x velocity u_x", "height y / σ");
+        flow.series.push(Series::new(
+            "measured",
+            p.slabs
+                .iter()
+                .filter_map(|s| s.flow.map(|f| (f[0], height(s.y))))
+                .collect(),
+            Style::LineMarkers,
+            0,
+        ));
+        flow.series.push(Series::new(
+            "walls' speeds, joined",
+            vec![(lower, 0.0), (upper, height(ly))],
             Style::Dashed,
             7,
         ));
