@@ -108,6 +108,35 @@ fn invalid_surroundings_are_refused_with_a_message() {
             gr_scene_set_walls(s, GR_AXIS_X, GR_WALL_NONE, 0.0, GR_WALL_HARD, 1.0),
             "both ends",
         );
+        // Speeds need walls, a known axis, finite values, and thermal walls.
+        bad(gr_scene_set_wall_speeds(s, GR_AXIS_Y, 1.0, 1.0), "periodic");
+        bad(gr_scene_set_wall_speeds(s, 5, 1.0, 1.0), "axis 5");
+        ok(gr_scene_set_walls(
+            s,
+            GR_AXIS_Y,
+            GR_WALL_HARD,
+            1.0,
+            GR_WALL_THERMAL,
+            1.0,
+        ));
+        bad(gr_scene_set_wall_speeds(s, GR_AXIS_Y, 1.0, 0.0), "smooth");
+        bad(
+            gr_scene_set_wall_speeds(s, GR_AXIS_Y, 0.0, f64::NAN),
+            "upper_speed",
+        );
+        ok(gr_scene_set_wall_speeds(s, GR_AXIS_Y, 0.0, 2.0));
+        ok(gr_scene_set_walls(
+            s,
+            GR_AXIS_Y,
+            GR_WALL_NONE,
+            0.0,
+            GR_WALL_NONE,
+            0.0,
+        ));
+        assert_eq!(
+            gr_scene_set_wall_speeds(null_mut(), GR_AXIS_Y, 0.0, 0.0),
+            GR_ERR_NULL_POINTER
+        );
         bad(gr_scene_set_gravity(s, f64::NAN, 0.0), "gx");
         bad(gr_scene_set_thermostat(s, 1.0, -1.0), "strength");
         bad(gr_scene_set_shear_rate(s, f64::INFINITY), "rate");
