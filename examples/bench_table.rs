@@ -10,8 +10,9 @@
 //! ```
 //! "scenes" rows: the periodic box against the same gas (elastic, ρ* = 0.25) with
 //! hard walls on both axes, a floor and lid with gravity (scale height kT/mg = Ly),
-//! thermal walls, the white-noise thermostat (one kick per disk per 10 collisions)
-//! and Lees–Edwards shear (γ̇ at 1 % of the collision rate); each is compiled as the
+//! thermal walls, the white-noise thermostat (one kick per disk per 10 collisions),
+//! Lees–Edwards shear (γ̇ at 1 % of the collision rate) and Couette flow (thermal walls
+//! at kT = 1 sliding at ±1 along x); each is compiled as the
 //! general engine, the periodic box as its own. A last row has perfectly rough,
 //! elastic disks (β = 1) in the periodic box.
 //! Each row: a scene at ρ* = 0.25 (or `rho=F`) in the unit box, thermalised for 2 collisions per
@@ -80,6 +81,16 @@ fn feature_scene(n: usize, feature: &str) -> Scene {
         "shear" => base.shear_rate(0.01 * omega),
         // Perfectly rough and elastic: the same stationary gas, each collision
         // exchanging spin (the periodic engine with its angular state).
+        "couette" => base.walls_y(Some(WallPair {
+            lower: Wall::SlidingThermal {
+                kt: 1.0,
+                speed: -1.0,
+            },
+            upper: Wall::SlidingThermal {
+                kt: 1.0,
+                speed: 1.0,
+            },
+        })),
         "rough" => base.roughness(Some(Roughness::disks(1.0))),
         _ => unreachable!("unknown feature {feature}"),
     }
@@ -132,6 +143,7 @@ fn scenes_table(sizes: &[usize]) {
             "thermal",
             "thermostat",
             "shear",
+            "couette",
             "rough",
         ] {
             let start = Simulation::new(&feature_scene(n, feature)).expect("valid scene");
