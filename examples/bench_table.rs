@@ -7,6 +7,9 @@
 //! cargo run --release --example bench_table -- quick mono max_cells=4  # cells down to 1 σ
 //! cargo run --release --example bench_table -- quick mono rho=0.5  # another density
 //! cargo run --release --example bench_table -- scenes  # what walls, gravity, shear, driving cost
+//! cargo run --release --example bench_table -- scale   # N = 1e4 … 1e7: rates, build time, peak RSS
+//! cargo run --release --example bench_table -- scale max=1e8  # and 1e8 (about 10 GB)
+//! cargo run --release --example bench_table -- scale min=1e7  # 1e7 only
 //! ```
 //! "scenes" rows: the periodic box against the same gas (elastic, ρ* = 0.25) with
 //! hard walls on both axes, a floor and lid with gravity (scale height kT/mg = Ly),
@@ -167,6 +170,81 @@ fn scenes_table(sizes: &[usize]) {
     }
 }
 
+/// Peak resident memory of this process in bytes (VmHWM), if the system says.
+fn peak_rss() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// Resets the peak resident memory to the current one (Linux: clear_refs 5), so
+/// each row's peak is its own.
+fn reset_peak_rss() {
+    let _ = std::fs::write("/proc/self/clear_refs", "5");
+}
+
+/// "scale" rows: one simulation per N and law, built (lattice, velocities, two
+/// collisions per particle of thermalisation), then timed over three consecutive
+/// windows of 2·10⁶ collisions on the same simulation (no clone, so the peak
+/// resident memory is the build's and the run's, as a user's). The first window
+/// starts after 10⁴ warm-up collisions (the first advance puts the big arrays on
+/// huge pages).
+fn scale_table(sizes: &[usize]) {
+    println!(
+        "{:>10} {:>7} {:>9} {:>9} {:>11} {:>10} {:>8} {:>10} {:>10}",
+        "N",
+        "law",
+        "build s",
+        "Mcoll/s",
+        "Mevents/s",
+        "events/col",
+        "B/disk",
+        "peak MB",
+        "peak B/disk"
+    );
+    for &n in sizes {
+        for (law_name, law) in [
+            ("elastic", Restitution::Elastic),
+            ("rM=0.9", Restitution::MomentumExchange(0.9)),
+        ] {
+            reset_peak_rss();
+            let t0 = Instant::now();
+            let mut s = Simulation::new(&scene(n, 0.25, law, "mono", EngineOptions::default()))
+                .expect("valid scene");
+            let build = t0.elapsed().as_secs_f64();
+            assert_eq!(s.advance_collisions(10_000), granular::Outcome::Reached);
+            let collisions = 2_000_000;
+            let (mut rates, mut erates, mut per) = (Vec::new(), Vec::new(), 0.0);
+            for _ in 0..3 {
+                let c0 = s.counters();
+                let t = Instant::now();
+                assert_eq!(s.advance_collisions(collisions), granular::Outcome::Reached);
+                let dt = t.elapsed().as_secs_f64();
+                let c = s.counters();
+                let events = (c.collisions + c.crossings + c.invalidated)
+                    - (c0.collisions + c0.crossings + c0.invalidated);
+                rates.push(collisions as f64 / dt / 1e6);
+                erates.push(events as f64 / dt / 1e6);
+                per = events as f64 / collisions as f64;
+            }
+            let peak = peak_rss().unwrap_or(0) as f64;
+            println!(
+                "{:>10} {:>7} {:>9.1} {:>9.3} {:>11.3} {:>10.3} {:>8.1} {:>10.0} {:>10.1}",
+                n,
+                law_name,
+                build,
+                median(rates),
+                median(erates),
+                per,
+                s.heap_bytes() as f64 / n as f64,
+                peak / 1e6,
+                peak / n as f64
+            );
+        }
+    }
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.partial_cmp(b).unwrap());
     v[v.len() / 2]
@@ -210,6 +288,30 @@ fn main() {
     } else {
         &[10_000, 90_000, 1_000_000]
     };
+    if args.iter().any(|a| a == "scale") {
+        // `max=N`: the largest N (10⁷ by default; 10⁸ needs about 10 GB).
+        let max = args
+            .iter()
+            .find_map(|a| {
+                a.strip_prefix("max=")
+                    .map(|v| v.parse::<f64>().expect("max=N with N a number") as usize)
+            })
+            .unwrap_or(10_000_000);
+        // `min=N`: the smallest.
+        let min = args
+            .iter()
+            .find_map(|a| {
+                a.strip_prefix("min=")
+                    .map(|v| v.parse::<f64>().expect("min=N with N a number") as usize)
+            })
+            .unwrap_or(0);
+        let sizes: Vec<usize> = [10_000, 90_000, 1_000_000, 10_000_000, 100_000_000]
+            .into_iter()
+            .filter(|&n| (min..=max).contains(&n))
+            .collect();
+        scale_table(&sizes);
+        return;
+    }
     if args.iter().any(|a| a == "scenes") {
         scenes_table(&sizes[..2]);
         return;

@@ -205,10 +205,10 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
         let spin = (rough, spins);
         let body = match kind {
             Kind::Mono(m) => {
-                general_body(m, world, field, law, spin, &o, [lx, ly], &pos, &vel, therm)?
+                general_body(m, world, field, law, spin, &o, [lx, ly], pos, vel, therm)?
             }
             Kind::Poly(p) => {
-                general_body(p, world, field, law, spin, &o, [lx, ly], &pos, &vel, therm)?
+                general_body(p, world, field, law, spin, &o, [lx, ly], pos, vel, therm)?
             }
         };
         return Ok(Simulation::from_body(body));
@@ -216,11 +216,11 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
     let spin = (rough, spins);
     let body = match kind {
         Kind::Mono(m) => in_precision(
-            assemble(m, Periodic, law, spin, &o, lx, ly, &pos, &vel, therm)?,
+            assemble(m, Periodic, law, spin, &o, lx, ly, pos, vel, therm)?,
             o.precision,
         ),
         Kind::Poly(p) => in_precision(
-            assemble(p, Periodic, law, spin, &o, lx, ly, &pos, &vel, therm)?,
+            assemble(p, Periodic, law, spin, &o, lx, ly, pos, vel, therm)?,
             o.precision,
         ),
     };
@@ -238,8 +238,8 @@ fn general_body<S: Species>(
     spin: (Option<Rough>, Vec<f64>),
     o: &EngineOptions,
     [lx, ly]: [f64; 2],
-    pos: &[[f64; 2]],
-    vel: &[[f64; 2]],
+    pos: Vec<[f64; 2]>,
+    vel: Vec<[f64; 2]>,
     thermalise: f64,
 ) -> Result<Body, SceneError>
 where
@@ -578,8 +578,8 @@ fn assemble<S: Species, W: World>(
     o: &EngineOptions,
     lx: f64,
     ly: f64,
-    pos: &[[f64; 2]],
-    vel: &[[f64; 2]],
+    pos: Vec<[f64; 2]>,
+    vel: Vec<[f64; 2]>,
     thermalise: f64,
 ) -> Result<Engine<S, f64, W>, SceneError> {
     let n = pos.len();
@@ -598,7 +598,7 @@ fn assemble<S: Species, W: World>(
         Some(w) => [w.walls.x.is_none(), w.walls.y.is_none()],
         None => [true, true],
     };
-    check_overlaps(&species, &grid, pos, periodic)?;
+    check_overlaps(&species, &grid, &pos, periodic)?;
     // The thermalisation is elastic: hard elastic walls, no thermostat (and so no
     // draws from the driving stream before time zero).
     let driven = world.get().cloned();
@@ -608,9 +608,12 @@ fn assemble<S: Species, W: World>(
     }
     let disks = pos
         .iter()
-        .zip(vel)
+        .zip(&vel)
         .map(|(p, v)| Disk::at_rest(p[0], p[1], v[0], v[1]))
         .collect::<Vec<_>>();
+    // The records hold it all now: freed before the engine's other arrays are
+    // made, so that building peaks no higher than running (32 bytes a disk less).
+    drop((pos, vel));
     let t_scale = initial_time_scale(&species, &disks);
     let mut e = Engine::assemble(Parts {
         species,

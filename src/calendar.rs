@@ -125,6 +125,11 @@ impl<K: Real> Calendar<K> {
         }
     }
 
+    /// Puts the per-disk entries on huge pages (`pages.rs`).
+    pub fn advise_pages(&self) {
+        crate::pages::advise_huge(&self.e);
+    }
+
     #[inline(always)]
     pub fn key(&self, i: usize) -> K {
         self.e[i].key

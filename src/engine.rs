@@ -279,6 +279,9 @@ pub(crate) struct Engine<S: Species, R: Real, W: World = Periodic> {
     pub window_start: u64,
     /// Cell crossings at one identical time (zero-progress guard).
     pub same_time_events: u64,
+    /// Where the disk records were when their arrays were last put on huge pages
+    /// (`pages.rs`): a clone or a restored engine has moved, and advises again.
+    pub advised: usize,
 }
 
 /// The engine's state minus everything derivable (cell lists, calendar).
@@ -353,6 +356,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
             t_scale: p.t_scale,
             window_start: p.window_start,
             same_time_events: p.same_time_events,
+            advised: 0,
         };
         // Cell lists in index order; list order never affects results (ties are
         // broken by index), so a restored engine continues bit-identically.
@@ -1626,9 +1630,26 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         }
     }
 
+    /// Puts the big arrays the event loop reads at random on huge pages (advice
+    /// only: contents and bits unchanged).
+    #[cold]
+    fn advise_pages(&mut self) {
+        crate::pages::advise_huge(&self.disks);
+        self.calendar.advise_pages();
+        crate::pages::advise_huge(&self.head);
+        crate::pages::advise_huge(&self.cell);
+        crate::pages::advise_huge(&self.burst);
+        crate::pages::advise_huge(&self.last_collision);
+        crate::pages::advise_huge(&self.spin);
+        self.advised = self.disks.as_ptr() as usize;
+    }
+
     /// Runs events until the goal, a collapse, or the budget. Returns the outcome and
     /// the last event processed.
     pub fn advance(&mut self, until: Until, budget: u64) -> (Outcome, Option<Event>) {
+        if self.advised != self.disks.as_ptr() as usize {
+            self.advise_pages();
+        }
         // Two compiled copies of the event loop: a constant law without the TC model
         // runs one whose `collide` has neither the TC rule nor the impact speed in
         // it; the TC model and the velocity-dependent laws run the other

@@ -212,6 +212,7 @@ mod grid;
 mod hash;
 mod law;
 mod math;
+mod pages;
 mod predict;
 mod random;
 mod real;

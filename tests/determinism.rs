@@ -336,3 +336,26 @@ fn advance_to_leaves_time_exactly_at_the_target_after_a_distant_rebase() {
     }
     assert!(wrong.is_empty(), "advance_to(t) then time() ≠ t: {wrong:?}");
 }
+
+/// A scene large enough that its arrays go on huge pages (more than 8 MB of disk
+/// records: src/pages.rs): the advice changes no bit. Run whole, run in chunks,
+/// and continued from a clone (whose arrays are new and advised again on its first
+/// advance), it gives one hash, and it matches the same run restored from a
+/// checkpoint.
+#[test]
+fn huge_page_advice_changes_no_bit() {
+    let scene = Scene::lattice(150_000, 0.25)
+        .seed(14)
+        .restitution(Restitution::MomentumExchange(0.9));
+    let mut whole = Simulation::new(&scene).unwrap();
+    assert!(whole.heap_bytes() > 8 << 20, "{}", whole.heap_bytes());
+    assert_eq!(whole.advance_collisions(200_000), Outcome::Reached);
+    let mut chunked = Simulation::new(&scene).unwrap();
+    assert_eq!(chunked.advance_collisions(100_000), Outcome::Reached);
+    let mut copy = chunked.clone();
+    let mut restored = Simulation::restore(&chunked.checkpoint()).unwrap();
+    for s in [&mut chunked, &mut copy, &mut restored] {
+        assert_eq!(s.advance_collisions(100_000), Outcome::Reached);
+        assert_eq!(s.state_hash(), whole.state_hash());
+    }
+}
