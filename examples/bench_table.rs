@@ -10,6 +10,7 @@
 //! cargo run --release --example bench_table -- scale   # N = 1e4 … 1e7: rates, build time, peak RSS
 //! cargo run --release --example bench_table -- scale max=1e8  # and 1e8 (about 10 GB)
 //! cargo run --release --example bench_table -- scale min=1e7  # 1e7 only
+//! cargo run --release --example bench_table -- scale thermalise=0  # build = the lattice start alone
 //! ```
 //! "scenes" rows: the periodic box against the same gas (elastic, ρ* = 0.25) with
 //! hard walls on both axes, a floor and lid with gravity (scale height kT/mg = Ly),
@@ -190,7 +191,7 @@ fn reset_peak_rss() {
 /// resident memory is the build's and the run's, as a user's). The first window
 /// starts after 10⁴ warm-up collisions (the first advance puts the big arrays on
 /// huge pages).
-fn scale_table(sizes: &[usize]) {
+fn scale_table(sizes: &[usize], thermalise: f64) {
     println!(
         "{:>10} {:>7} {:>9} {:>9} {:>11} {:>10} {:>8} {:>10} {:>10}",
         "N",
@@ -210,8 +211,9 @@ fn scale_table(sizes: &[usize]) {
         ] {
             reset_peak_rss();
             let t0 = Instant::now();
-            let mut s = Simulation::new(&scene(n, 0.25, law, "mono", EngineOptions::default()))
-                .expect("valid scene");
+            let built =
+                scene(n, 0.25, law, "mono", EngineOptions::default()).thermalise(thermalise);
+            let mut s = Simulation::new(&built).expect("valid scene");
             let build = t0.elapsed().as_secs_f64();
             assert_eq!(s.advance_collisions(10_000), granular::Outcome::Reached);
             let collisions = 2_000_000;
@@ -309,7 +311,16 @@ fn main() {
             .into_iter()
             .filter(|&n| (min..=max).contains(&n))
             .collect();
-        scale_table(&sizes);
+        // `thermalise=F`: collisions per particle of the elastic start (2 by
+        // default; 0 times the lattice start alone).
+        let thermalise = args
+            .iter()
+            .find_map(|a| {
+                a.strip_prefix("thermalise=")
+                    .map(|v| v.parse::<f64>().expect("thermalise=F with F a number"))
+            })
+            .unwrap_or(2.0);
+        scale_table(&sizes, thermalise);
         return;
     }
     if args.iter().any(|a| a == "scenes") {

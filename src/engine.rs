@@ -1590,24 +1590,24 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         let n = self.n();
         let cells = self.grid.cells();
         let mut start = vec![0u32; cells + 1];
-        let lin: Vec<u32> = self
-            .cell
-            .iter()
-            .map(|&c| {
-                let (cx, cy) = unpack_cell(c);
-                self.grid.index(cx, cy) as u32
-            })
-            .collect();
-        for &c in &lin {
-            start[c as usize + 1] += 1;
+        // The linear cell index, recomputed in each pass rather than stored: a
+        // rebase's transient memory is `slot_of` alone (4 bytes a disk).
+        let grid = &self.grid;
+        let lin = |c: u32| {
+            let (cx, cy) = unpack_cell(c);
+            grid.index(cx, cy)
+        };
+        for &c in &self.cell {
+            start[lin(c) + 1] += 1;
         }
         for c in 0..cells {
             start[c + 1] += start[c];
         }
         let mut slot_of = vec![0u32; n];
-        for (k, &c) in lin.iter().enumerate() {
-            slot_of[k] = start[c as usize];
-            start[c as usize] += 1;
+        for (k, &c) in self.cell.iter().enumerate() {
+            let l = lin(c);
+            slot_of[k] = start[l];
+            start[l] += 1;
         }
         for d in self.disks.iter_mut() {
             if d.pred.partner != NONE {

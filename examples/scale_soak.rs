@@ -1,0 +1,183 @@
+//! A soak at large N (a benchmark, not a test): build, run, check, observe, and
+//! report time and peak resident memory for each phase.
+//!
+//! ```text
+//! cargo run --release --example scale_soak -- N COLLISIONS [LAW] [thermalise=F] [observe]
+//! cargo run --release --example scale_soak -- 1e7 1e7            # elastic, 10⁷ collisions
+//! cargo run --release --example scale_soak -- 1e8 1e8 rM=0.9 thermalise=0
+//! ```
+//! The scene is the benchmark's: N disks at ρ* = 0.25 in the unit box, lattice start,
+//! seed 2007, thermalised elastically for `thermalise` collisions per particle (2 by
+//! default). After the run: the closest pair over all pairs in contact range, by
+//! an O(N) cell scan (independent of the engine's grid), which must be at least a
+//! diameter; the energy drift for an elastic run; and with `observe`, the time of
+//! clusters (gap 0.1σ), the neighbourhood counts (α = 4), the exact P(σ_B) at
+//! σ_B = σ and g(r) (100 bins to 5σ). Peak RSS is VmHWM, reset per phase.
+
+use granular::observe::sim as measure;
+use granular::observe::CentralDisk;
+use granular::{Outcome, Restitution, Scene, Simulation};
+use std::time::Instant;
+
+fn peak_mb() -> f64 {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    status
+        .lines()
+        .find(|l| l.starts_with("VmHWM:"))
+        .and_then(|l| l.split_whitespace().nth(1))
+        .and_then(|kb| kb.parse::<f64>().ok())
+        .map_or(0.0, |kb| kb / 1024.0)
+}
+
+fn reset_peak() {
+    let _ = std::fs::write("/proc/self/clear_refs", "5");
+}
+
+/// The smallest centre distance over contact diameter among pairs in neighbouring
+/// cells of side ≥ σ (periodic unit box, one diameter), in O(N).
+fn closest_pair_ratio(pos: &[[f64; 2]], sigma: f64, l: f64) -> f64 {
+    let m = ((l / sigma) as usize).max(3);
+    let w = l / m as f64;
+    let cell = |p: &[f64; 2]| {
+        let cx = ((p[0] / w) as usize).min(m - 1);
+        let cy = ((p[1] / w) as usize).min(m - 1);
+        cy * m + cx
+    };
+    let mut start = vec![0u32; m * m + 1];
+    for p in pos {
+        start[cell(p) + 1] += 1;
+    }
+    for c in 0..m * m {
+        start[c + 1] += start[c];
+    }
+    let mut fill = start.clone();
+    let mut order = vec![0u32; pos.len()];
+    for (i, p) in pos.iter().enumerate() {
+        let c = cell(p);
+        order[fill[c] as usize] = i as u32;
+        fill[c] += 1;
+    }
+    drop(fill);
+    let mut best = f64::INFINITY;
+    for cy in 0..m {
+        for cx in 0..m {
+            let c = cy * m + cx;
+            for &i in &order[start[c] as usize..start[c + 1] as usize] {
+                let a = pos[i as usize];
+                for (dx, dy) in [(0i64, 0i64), (1, 0), (-1, 1), (0, 1), (1, 1)] {
+                    let nx = (cx as i64 + dx).rem_euclid(m as i64) as usize;
+                    let ny = (cy as i64 + dy).rem_euclid(m as i64) as usize;
+                    let d = ny * m + nx;
+                    for &j in &order[start[d] as usize..start[d + 1] as usize] {
+                        if d == c && j <= i {
+                            continue;
+                        }
+                        let b = pos[j as usize];
+                        let mut rx = b[0] - a[0];
+                        let mut ry = b[1] - a[1];
+                        rx -= l * (rx / l).round();
+                        ry -= l * (ry / l).round();
+                        best = best.min((rx * rx + ry * ry).sqrt() / sigma);
+                    }
+                }
+            }
+        }
+    }
+    best
+}
+
+fn number(s: &str) -> u64 {
+    s.parse::<f64>()
+        .map(|x| x as u64)
+        .expect("a number, e.g. 1e7")
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let n = args.first().map_or(1_000_000, |a| number(a)) as usize;
+    let collisions = args.get(1).map_or(10 * n as u64, |a| number(a));
+    let law = if args.iter().any(|a| a == "rM=0.9") {
+        Restitution::MomentumExchange(0.9)
+    } else {
+        Restitution::Elastic
+    };
+    let thermalise = args
+        .iter()
+        .find_map(|a| a.strip_prefix("thermalise="))
+        .map_or(2.0, |v| v.parse().expect("thermalise=F"));
+    let observe = args.iter().any(|a| a == "observe");
+    println!("N = {n}, {collisions} collisions, {law:?}, thermalised {thermalise} per particle");
+    println!(
+        "{:<28} {:>10} {:>10} {:>12}",
+        "phase", "seconds", "peak MB", "peak B/disk"
+    );
+    let row = |what: &str, t: f64| {
+        let peak = peak_mb();
+        println!(
+            "{what:<28} {t:>10.1} {peak:>10.0} {:>12.1}",
+            peak * 1024.0 * 1024.0 / n as f64
+        );
+    };
+    reset_peak();
+    let t = Instant::now();
+    let scene = Scene::lattice(n, 0.25)
+        .seed(2007)
+        .thermalise(thermalise)
+        .restitution(law);
+    let mut sim = Simulation::new(&scene).expect("valid scene");
+    row("build", t.elapsed().as_secs_f64());
+    let e0 = sim.kinetic_energy();
+    reset_peak();
+    let t = Instant::now();
+    let outcome = sim.advance_collisions(collisions);
+    let dt = t.elapsed().as_secs_f64();
+    row("run", dt);
+    let c = sim.counters();
+    println!(
+        "  {outcome:?}: {:.3} M collisions/s, {:.3} M events/s, {} B/disk in the engine",
+        c.collisions as f64 / dt / 1e6,
+        (c.collisions + c.crossings + c.invalidated) as f64 / dt / 1e6,
+        sim.heap_bytes() / n
+    );
+    assert!(matches!(outcome, Outcome::Reached), "{outcome:?}");
+    reset_peak();
+    let t = Instant::now();
+    let sigma = sim.diameters()[0];
+    let ratio = closest_pair_ratio(&sim.positions(), sigma, sim.box_size()[0]);
+    row("overlap check", t.elapsed().as_secs_f64());
+    println!("  closest pair at {ratio:.12} diameters");
+    assert!(ratio >= 1.0 - 1e-9, "overlap: {ratio}");
+    if law == Restitution::Elastic {
+        println!(
+            "  energy drift {:.3e} (relative)",
+            sim.kinetic_energy() / e0 - 1.0
+        );
+    }
+    if observe {
+        reset_peak();
+        let t = Instant::now();
+        let cl = measure::clusters(&sim, 0.1).expect("clusters");
+        row("clusters", t.elapsed().as_secs_f64());
+        println!(
+            "  {} clusters, largest {}",
+            cl.sizes.len(),
+            cl.sizes.iter().max().unwrap_or(&0)
+        );
+        drop(cl);
+        reset_peak();
+        let t = Instant::now();
+        let nb = measure::neighbourhood(&sim, 4.0, CentralDisk::Counted).expect("neighbourhood");
+        row("neighbourhood (alpha 4)", t.elapsed().as_secs_f64());
+        drop(nb);
+        reset_peak();
+        let t = Instant::now();
+        let p = measure::anti_percolation(&sim, sigma).expect("P(sigma_B)");
+        row("exact P(sigma_B = sigma)", t.elapsed().as_secs_f64());
+        println!("  P = {p:.6}");
+        reset_peak();
+        let t = Instant::now();
+        let g = measure::radial_distribution(&sim, 0.0, 5.0 * sigma, 100).expect("g(r)");
+        row("g(r), 100 bins to 5 sigma", t.elapsed().as_secs_f64());
+        drop(g);
+    }
+}
