@@ -179,6 +179,14 @@ fn peak_rss() -> Option<u64> {
     Some(kb * 1024)
 }
 
+/// Seconds this thread has run on a CPU (Linux schedstat), if the system says: a
+/// rate over it leaves out the time spent waiting for a core on a shared machine.
+fn cpu_seconds() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
 /// Resets the peak resident memory to the current one (Linux: clear_refs 5), so
 /// each row's peak is its own.
 fn reset_peak_rss() {
@@ -193,11 +201,12 @@ fn reset_peak_rss() {
 /// huge pages).
 fn scale_table(sizes: &[usize], thermalise: f64) {
     println!(
-        "{:>10} {:>7} {:>9} {:>9} {:>11} {:>10} {:>8} {:>10} {:>10}",
+        "{:>10} {:>7} {:>9} {:>9} {:>11} {:>11} {:>10} {:>8} {:>10} {:>10}",
         "N",
         "law",
         "build s",
         "Mcoll/s",
+        "Mcoll/cpu-s",
         "Mevents/s",
         "events/col",
         "B/disk",
@@ -217,12 +226,16 @@ fn scale_table(sizes: &[usize], thermalise: f64) {
             let build = t0.elapsed().as_secs_f64();
             assert_eq!(s.advance_collisions(10_000), granular::Outcome::Reached);
             let collisions = 2_000_000;
-            let (mut rates, mut erates, mut per) = (Vec::new(), Vec::new(), 0.0);
+            let (mut rates, mut erates, mut cpu_rates, mut per) =
+                (Vec::new(), Vec::new(), Vec::new(), 0.0);
             for _ in 0..3 {
                 let c0 = s.counters();
-                let t = Instant::now();
+                let (t, cpu) = (Instant::now(), cpu_seconds());
                 assert_eq!(s.advance_collisions(collisions), granular::Outcome::Reached);
                 let dt = t.elapsed().as_secs_f64();
+                if let (Some(a), Some(b)) = (cpu, cpu_seconds()) {
+                    cpu_rates.push(collisions as f64 / (b - a) / 1e6);
+                }
                 let c = s.counters();
                 let events = (c.collisions + c.crossings + c.invalidated)
                     - (c0.collisions + c0.crossings + c0.invalidated);
@@ -232,11 +245,16 @@ fn scale_table(sizes: &[usize], thermalise: f64) {
             }
             let peak = peak_rss().unwrap_or(0) as f64;
             println!(
-                "{:>10} {:>7} {:>9.1} {:>9.3} {:>11.3} {:>10.3} {:>8.1} {:>10.0} {:>10.1}",
+                "{:>10} {:>7} {:>9.1} {:>9.3} {:>11.3} {:>11.3} {:>10.3} {:>8.1} {:>10.0} {:>10.1}",
                 n,
                 law_name,
                 build,
                 median(rates),
+                if cpu_rates.is_empty() {
+                    f64::NAN
+                } else {
+                    median(cpu_rates)
+                },
                 median(erates),
                 per,
                 s.heap_bytes() as f64 / n as f64,

@@ -1358,9 +1358,19 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
             return;
         }
         self.calendar.walk_ahead();
+        // The 3×3 blocks the coming events scan, in two stages: the head words of
+        // the block of the disk two ahead (its cell word arrived with its record),
+        // then, one event later, the first disk of each cell of the block of the
+        // disk one ahead (its head words have arrived by then).
+        let k2 = self.calendar.upcoming(2) as usize;
+        if let Some(&c) = self.cell.get(k2) {
+            self.prefetch_block(c, false);
+        }
+        if let Some(&c) = self.cell.get(self.calendar.upcoming(1) as usize) {
+            self.prefetch_block(c, true);
+        }
         // The partner of the event two ahead, if a collision: its record arrived
         // with the hint one event ago.
-        let k2 = self.calendar.upcoming(2) as usize;
         if let Some(d) = self.disks.get(k2) {
             if d.pred.partner != NONE && d.pred.time <= self.calendar.key(k2) {
                 let j = (d.pred.partner >> 4) as usize;
@@ -1371,6 +1381,40 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
                     prefetch(c);
                 }
                 self.calendar.prefetch_entry(j);
+            }
+        }
+    }
+
+    /// Hints the 3×3 block around the packed cell `c`: its rows' head words, or with
+    /// `disks` the record of each cell's first disk (read from the head words, which
+    /// an earlier call brought in). Neighbours wrap as in a periodic box; next to a
+    /// wall the wrapped cells are merely useless hints.
+    #[inline(always)]
+    fn prefetch_block(&self, c: u32, disks: bool) {
+        let (cx, cy) = unpack_cell(c & !THROUGH_X);
+        let (mx, my) = (self.grid.mx, self.grid.my);
+        if cx >= mx || cy >= my {
+            return;
+        }
+        let left = if cx == 0 { mx - 1 } else { cx - 1 };
+        let right = if cx + 1 == mx { 0 } else { cx + 1 };
+        let below = if cy == 0 { my - 1 } else { cy - 1 };
+        let above = if cy + 1 == my { 0 } else { cy + 1 };
+        for y in [below, cy, above] {
+            if disks {
+                for x in [left, cx, right] {
+                    let h = self.head[self.grid.index(x, y)];
+                    if let Some(d) = self.disks.get(h as usize) {
+                        prefetch(d);
+                    }
+                }
+            } else {
+                // A row's three words share a line but at its ends (the wrap).
+                prefetch(&self.head[self.grid.index(cx, y)]);
+                if left > cx || right < cx {
+                    prefetch(&self.head[self.grid.index(left, y)]);
+                    prefetch(&self.head[self.grid.index(right, y)]);
+                }
             }
         }
     }
