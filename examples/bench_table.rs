@@ -270,75 +270,46 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
+/// The number given as `key=F` on the command line, if any.
+fn option(args: &[String], key: &str) -> Option<f64> {
+    args.iter().find_map(|a| {
+        a.strip_prefix(key)?.strip_prefix('=').map(|v| {
+            v.parse::<f64>()
+                .unwrap_or_else(|_| panic!("{key}=F with F a number, not {v}"))
+        })
+    })
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let quick = args.iter().any(|a| a == "quick");
     let mono_only = args.iter().any(|a| a == "mono");
-    // `cell=F`: cell side in diameters (the engine's default otherwise).
-    let cell = args
-        .iter()
-        .find_map(|a| {
-            a.strip_prefix("cell=")
-                .map(|v| v.parse::<f64>().expect("cell=F with F a number"))
-        })
-        .unwrap_or(EngineOptions::default().cell_factor);
-    // `max_cells=F`: the cap on cells per disk (memory against crossings).
-    let max_cells = args
-        .iter()
-        .find_map(|a| {
-            a.strip_prefix("max_cells=")
-                .map(|v| v.parse::<f64>().expect("max_cells=F with F a number"))
-        })
-        .unwrap_or(EngineOptions::default().max_cells_per_disk);
-    // `rho=F`: the density ρ* = Nσ²/A.
-    let rho = args
-        .iter()
-        .find_map(|a| {
-            a.strip_prefix("rho=")
-                .map(|v| v.parse::<f64>().expect("rho=F with F a number"))
-        })
-        .unwrap_or(0.25);
+    let defaults = EngineOptions::default();
     let options = EngineOptions {
-        cell_factor: cell,
-        max_cells_per_disk: max_cells,
-        ..EngineOptions::default()
+        // `cell=F`: cell side in diameters (the engine's default otherwise).
+        cell_factor: option(&args, "cell").unwrap_or(defaults.cell_factor),
+        // `max_cells=F`: the cap on cells per disk (memory against crossings).
+        max_cells_per_disk: option(&args, "max_cells").unwrap_or(defaults.max_cells_per_disk),
+        ..defaults
     };
+    // `rho=F`: the density ρ* = Nσ²/A.
+    let rho = option(&args, "rho").unwrap_or(0.25);
     let sizes: &[usize] = if quick {
         &[10_000, 90_000]
     } else {
         &[10_000, 90_000, 1_000_000]
     };
     if args.iter().any(|a| a == "scale") {
-        // `max=N`: the largest N (10⁷ by default; 10⁸ needs about 10 GB).
-        let max = args
-            .iter()
-            .find_map(|a| {
-                a.strip_prefix("max=")
-                    .map(|v| v.parse::<f64>().expect("max=N with N a number") as usize)
-            })
-            .unwrap_or(10_000_000);
-        // `min=N`: the smallest.
-        let min = args
-            .iter()
-            .find_map(|a| {
-                a.strip_prefix("min=")
-                    .map(|v| v.parse::<f64>().expect("min=N with N a number") as usize)
-            })
-            .unwrap_or(0);
+        // `min=N`, `max=N`: the range of N (10⁴ to 10⁷ by default; 10⁸ needs about
+        // 10 GB); `thermalise=F`: collisions per particle of the elastic start (2 by
+        // default; 0 times the lattice start alone).
+        let min = option(&args, "min").unwrap_or(0.0) as usize;
+        let max = option(&args, "max").unwrap_or(1e7) as usize;
         let sizes: Vec<usize> = [10_000, 90_000, 1_000_000, 10_000_000, 100_000_000]
             .into_iter()
             .filter(|&n| (min..=max).contains(&n))
             .collect();
-        // `thermalise=F`: collisions per particle of the elastic start (2 by
-        // default; 0 times the lattice start alone).
-        let thermalise = args
-            .iter()
-            .find_map(|a| {
-                a.strip_prefix("thermalise=")
-                    .map(|v| v.parse::<f64>().expect("thermalise=F with F a number"))
-            })
-            .unwrap_or(2.0);
-        scale_table(&sizes, thermalise);
+        scale_table(&sizes, option(&args, "thermalise").unwrap_or(2.0));
         return;
     }
     if args.iter().any(|a| a == "scenes") {

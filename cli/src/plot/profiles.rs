@@ -68,11 +68,23 @@ pub fn write(plan: &Plan, p: &ProfileResult, dir: &Path) -> Result<PathBuf, Stri
         kt.x_range = Some((0.0, 1.05 * hi));
     }
     panels.push(kt);
+    // The flow: Lees–Edwards profiles are stored relative to the imposed line,
+    // sliding walls' in the walls' frame; the reference line joins the edges' speeds.
+    let ly = plan.box_size[1];
     let rate = plan.scene.shear_rate;
-    if rate != 0.0 {
-        let ly = plan.box_size[1];
-        let mut flow = Panel::new("flow profile", "mean x velocity u_x", "height y / σ");
-        flow.series.push(Series::new(
+    let flow = if rate != 0.0 {
+        Some((
+            rate,
+            (-0.5 * rate * ly, 0.5 * rate * ly),
+            "imposed shear flow",
+        ))
+    } else {
+        crate::boundary::sliding(&plan.scene.walls)
+            .map(|speeds| (0.0, speeds, "walls' speeds, joined"))
+    };
+    if let Some((rate, (lower, upper), label)) = flow {
+        let mut panel = Panel::new("flow profile", "mean x velocity u_x", "height y / σ");
+        panel.series.push(Series::new(
             "measured",
             p.slabs
                 .iter()
@@ -84,35 +96,14 @@ pub fn write(plan: &Plan, p: &ProfileResult, dir: &Path) -> Result<PathBuf, Stri
             Style::LineMarkers,
             0,
         ));
-        flow.series.push(Series::new(
-            "imposed shear flow",
-            vec![(-0.5 * rate * ly, 0.0), (0.5 * rate * ly, height(ly))],
-            Style::Dashed,
-            7,
-        ));
-        flow.legend = Legend::UpperLeft;
-        panels.push(flow);
-    }
-    if let Some((lower, upper)) = crate::boundary::sliding(&plan.scene.walls) {
-        let ly = plan.box_size[1];
-        let mut flow = Panel::new("flow profile", "mean x velocity u_x", "height y / σ");
-        flow.series.push(Series::new(
-            "measured",
-            p.slabs
-                .iter()
-                .filter_map(|s| s.flow.map(|f| (f[0], height(s.y))))
-                .collect(),
-            Style::LineMarkers,
-            0,
-        ));
-        flow.series.push(Series::new(
-            "walls' speeds, joined",
+        panel.series.push(Series::new(
+            label,
             vec![(lower, 0.0), (upper, height(ly))],
             Style::Dashed,
             7,
         ));
-        flow.legend = Legend::UpperLeft;
-        panels.push(flow);
+        panel.legend = Legend::UpperLeft;
+        panels.push(panel);
     }
     // Every panel spans the box's height, so their rows line up.
     for panel in &mut panels {
