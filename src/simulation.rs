@@ -244,6 +244,12 @@ impl Simulation {
         with!(self, e => e.in_host_order(|k| e.species.diameter(k)))
     }
 
+    /// The first disk's diameter (every disk's, in a monodisperse scene), without
+    /// a per-disk copy.
+    pub(crate) fn first_diameter(&self) -> f64 {
+        with!(self, e => e.species.diameter(0))
+    }
+
     /// Masses.
     pub fn masses(&self) -> Vec<f64> {
         with!(self, e => e.in_host_order(|k| e.species.mass(k)))

@@ -1,6 +1,6 @@
 //! Thin wrappers: every metric on a running [`Simulation`], at its observation
-//! time. Each copies the state it needs ([`Snapshot::of`]) and never touches the
-//! trajectory. To compute several metrics of one instant, take one
+//! time. Each copies only the state it needs (the geometric metrics the centres,
+//! and a mixture's diameters) and never touches the trajectory. To compute several metrics of one instant, take one
 //! [`Snapshot`] and call the plain-data functions on [`Snapshot::disks`].
 
 use super::antipercolation::{McEstimate, MonteCarlo};
@@ -90,6 +90,30 @@ impl Snapshot {
     }
 }
 
+/// Runs a geometric metric on the current configuration with the least copy it
+/// needs: the centres and, for a mixture only, the diameters (16 bytes a disk for
+/// one size, against a [`Snapshot`]'s 48). The same input as [`Snapshot::disks`],
+/// so the same result.
+fn with_disks<T>(
+    sim: &Simulation,
+    metric: impl FnOnce(&Disks<'_>) -> Result<T, ObserveError>,
+) -> Result<T, ObserveError> {
+    let positions = sim.positions();
+    let diameters = sim.is_polydisperse().then(|| sim.diameters());
+    let per = match &diameters {
+        Some(d) => PerDisk::Each(d),
+        None => PerDisk::All(sim.first_diameter()),
+    };
+    let walls = sim.walls();
+    let disks = Disks::new(&positions, sim.box_size(), per)?
+        .with_walls([walls.x.is_none(), walls.y.is_none()]);
+    if sim.shear_rate() != 0.0 {
+        metric(&disks.with_shear_offset(sim.shear_offset())?)
+    } else {
+        metric(&disks)
+    }
+}
+
 /// [`super::peculiar`] of the current configuration, relative to the scene's
 /// shear flow (none without Lees–Edwards shear).
 pub fn peculiar(sim: &Simulation) -> Result<super::Peculiar, ObserveError> {
@@ -104,7 +128,7 @@ pub fn peculiar(sim: &Simulation) -> Result<super::Peculiar, ObserveError> {
 
 /// [`super::clusters`] of the current configuration.
 pub fn clusters(sim: &Simulation, gap: f64) -> Result<Clusters, ObserveError> {
-    super::clusters(&Snapshot::of(sim).disks()?, gap)
+    with_disks(sim, |d| super::clusters(d, gap))
 }
 
 /// [`super::neighbourhood`] of the current configuration.
@@ -113,12 +137,12 @@ pub fn neighbourhood(
     alpha: f64,
     central: CentralDisk,
 ) -> Result<Neighbourhood, ObserveError> {
-    super::neighbourhood(&Snapshot::of(sim).disks()?, alpha, central)
+    with_disks(sim, |d| super::neighbourhood(d, alpha, central))
 }
 
 /// Exact [`super::anti_percolation`] of the current configuration.
 pub fn anti_percolation(sim: &Simulation, sigma_b: f64) -> Result<f64, ObserveError> {
-    super::anti_percolation(&Snapshot::of(sim).disks()?, sigma_b)
+    with_disks(sim, |d| super::anti_percolation(d, sigma_b))
 }
 
 /// Monte Carlo [`super::anti_percolation_mc`] of the current configuration.
@@ -127,7 +151,7 @@ pub fn anti_percolation_mc(
     sigma_b: &[f64],
     mc: MonteCarlo,
 ) -> Result<Vec<McEstimate>, ObserveError> {
-    super::anti_percolation_mc(&Snapshot::of(sim).disks()?, sigma_b, mc)
+    with_disks(sim, |d| super::anti_percolation_mc(d, sigma_b, mc))
 }
 
 /// [`super::radial_distribution`] of the current configuration.
@@ -137,12 +161,12 @@ pub fn radial_distribution(
     r_max: f64,
     bins: usize,
 ) -> Result<RadialDistribution, ObserveError> {
-    super::radial_distribution(&Snapshot::of(sim).disks()?, r_min, r_max, bins)
+    with_disks(sim, |d| super::radial_distribution(d, r_min, r_max, bins))
 }
 
 /// [`super::structure_factor`] of the current configuration.
 pub fn structure_factor(sim: &Simulation, k_max: f64) -> Result<Vec<SkPoint>, ObserveError> {
-    super::structure_factor(&Snapshot::of(sim).disks()?, k_max)
+    with_disks(sim, |d| super::structure_factor(d, k_max))
 }
 
 /// [`VelocityStats`] (for a₂) of the current velocities.
