@@ -234,5 +234,5 @@ pub use math::Short;
 pub use real::Precision;
 pub use rough::Roughness;
 pub use scene::{Arrangement, EngineOptions, Initial, Scene, Sizes, State};
-pub use simulation::{Simulation, Step};
+pub use simulation::{DiskState, Simulation, Step};
 pub use world::{Thermostat, Wall, WallPair, Walls};

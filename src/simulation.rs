@@ -93,6 +93,21 @@ pub struct Simulation {
     pub(crate) e0: f64,
 }
 
+/// One disk as [`Simulation::for_each_disk`] shows it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DiskState {
+    /// The disk's number: its place in [`Simulation::positions`] and the scene.
+    pub index: usize,
+    /// The centre, wrapped into the box.
+    pub position: [f64; 2],
+    /// The velocity, as [`Simulation::velocities`] gives it.
+    pub velocity: [f64; 2],
+    /// The diameter.
+    pub diameter: f64,
+    /// The angular velocity ω (0 for smooth disks).
+    pub spin: f64,
+}
+
 /// What [`Simulation::step`] did.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Step {
@@ -247,6 +262,32 @@ impl Simulation {
     /// Masses.
     pub fn masses(&self) -> Vec<f64> {
         with!(self, e => e.in_host_order(|k| e.species.mass(k)))
+    }
+
+    /// Calls `f` once per disk with its state at the observation time (as
+    /// [`positions`](Self::positions), [`velocities`](Self::velocities),
+    /// [`diameters`](Self::diameters) and [`spins`](Self::spins) give it), in the
+    /// engine's storage order, copying nothing: a pass over every disk that needs no
+    /// memory per disk (pictures of 10⁸ disks binned into pixels).
+    pub fn for_each_disk(&self, mut f: impl FnMut(DiskState)) {
+        fn each<S: Species, R: Real, W: World>(e: &Engine<S, R, W>, f: &mut impl FnMut(DiskState)) {
+            for k in 0..e.n() {
+                let (x, y) = e.position(k);
+                let (vx, vy) = e.velocity(k);
+                f(DiskState {
+                    index: e.ids[k] as usize,
+                    position: [x, y],
+                    velocity: [vx.to_f64(), vy.to_f64()],
+                    diameter: e.species.diameter(k),
+                    spin: if e.rough.is_some() {
+                        e.spin[k].to_f64()
+                    } else {
+                        0.0
+                    },
+                });
+            }
+        }
+        with!(self, e => each(e, &mut f))
     }
 
     /// Total kinetic energy Σ ½ m v².
@@ -631,6 +672,44 @@ mod tests {
     fn simulation_is_send_and_sync() {
         fn send_sync<T: Send + Sync>() {}
         send_sync::<Simulation>();
+    }
+
+    /// `for_each_disk` shows every disk once, numbered, with the state the
+    /// per-disk accessors copy (positions wrapped as theirs, sliding images and
+    /// spins included), for smooth and rough disks, mixtures and a sheared box.
+    #[test]
+    fn for_each_disk_visits_the_state_the_accessors_copy() {
+        use crate::{Restitution, Roughness, Scene, Sizes};
+        let n = 300;
+        let d: alloc::vec::Vec<f64> = (0..n).map(|i| 0.02 + 0.002 * (i % 3) as f64).collect();
+        let m = d.iter().map(|x| x * x).collect();
+        let smooth = Scene::lattice(n, 0.25).seed(3).thermalise(1.0);
+        let rough = smooth
+            .clone()
+            .sizes(Sizes::PerDisk {
+                diameters: d,
+                masses: m,
+            })
+            .shear_rate(0.5)
+            .restitution(Restitution::ContactVelocity(0.9))
+            .roughness(Some(Roughness { beta: 0.5, q: 0.5 }));
+        for scene in [smooth, rough] {
+            let mut s = Simulation::new(&scene).unwrap();
+            s.advance_collisions(3000);
+            let (x, v, dia) = (s.positions(), s.velocities(), s.diameters());
+            let w = s.spins();
+            let mut seen = alloc::vec![false; n];
+            s.for_each_disk(|disk| {
+                let i = disk.index;
+                assert!(!seen[i], "disk {i} twice");
+                seen[i] = true;
+                assert_eq!(disk.position, x[i]);
+                assert_eq!(disk.velocity, v[i]);
+                assert_eq!(disk.diameter, dia[i]);
+                assert_eq!(disk.spin, w.get(i).copied().unwrap_or(0.0));
+            });
+            assert!(seen.iter().all(|&b| b));
+        }
     }
 
     /// Cell membership with a skin: however wide the cells (so however wide the
