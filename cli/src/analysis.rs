@@ -135,23 +135,26 @@ pub struct SampleResult {
 }
 
 /// Analyses the current configuration; `start` selects the α list of the
-/// thermalised start (Fig. 3) instead of the sample points' (Fig. 4).
+/// thermalised start (Fig. 3) instead of the sample points' (Fig. 4). `snap` is
+/// the disks copied out of `sim`, where the plan copies them
+/// ([`Plan::samples_copy_disks`]).
 pub fn analyse(
     sim: &Simulation,
-    snap: &Snapshot,
+    snap: Option<&Snapshot>,
     plan: &Plan,
     start: bool,
 ) -> Result<SampleResult, String> {
     let o = &plan.outputs;
+    let snap = || snap.ok_or("internal: the analyses' disks were not copied");
     // The disks with the box's walls or sliding boundary (validation keeps the exact
     // P(σ_B) to the plain periodic box).
     let disks = if o.neighbourhood.is_some() || o.anti_percolation.is_some() {
-        Some(snap.disks().map_err(|e| e.to_string())?)
+        Some(snap()?.disks().map_err(|e| e.to_string())?)
     } else {
         None
     };
     let clusters = match o.clusters {
-        Some(gap) => Some(ClusterStats::of(snap, gap)?),
+        Some(gap) => Some(ClusterStats::of(snap()?, gap)?),
         None => None,
     };
     let mut neighbourhood = Vec::new();
@@ -225,7 +228,7 @@ pub fn local_density(snap: &Snapshot, boundary: &Boundary) -> Result<Vec<f64>, S
 }
 
 /// Radius of the local density's circle, in mean diameters.
-const LOCAL_ALPHA: f64 = 4.0;
+pub const LOCAL_ALPHA: f64 = 4.0;
 
 /// The local density where an axis may be walled (no images across it: the
 /// circle's area is what lies inside the box) or sliding (images across y

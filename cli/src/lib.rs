@@ -3,6 +3,7 @@
 
 pub mod analysis;
 pub mod animation;
+pub mod binned;
 pub mod boundary;
 pub mod colour;
 pub mod folder;

@@ -12,10 +12,11 @@
 //!   copy a run keeps to land exactly on a time (a sample time, a time limit);
 //! - what building and thermalising allocate besides ([`BUILD`]);
 //! - at sample points, the snapshot of the state and the largest analysis
-//!   ([`SAMPLE`]), and 8 bytes per disk per kept cluster size distribution;
-//! - per picture or animation pixel, the coverage and colour buffers and the
-//!   encoded image ([`PIXEL`]), the figures' buffers ([`FIGURES`]) and the
-//!   program itself ([`FIXED`]);
+//!   ([`SAMPLE`]), and 8 bytes per disk per kept cluster size distribution
+//!   (nothing for binned pictures, which read the engine in place);
+//! - per picture or animation pixel, the coverage and colour buffers (or the
+//!   binned sums and window averages) and the encoded image ([`PIXEL`]), the
+//!   figures' buffers ([`FIGURES`]) and the program itself ([`FIXED`]);
 //! - the time series and Fig. 1 rows kept for the tables and figures.
 //!
 //! `cli/tests/outputs.rs` runs scenes of several sizes and checks that the peak the
@@ -34,7 +35,8 @@ pub const BUILD: u64 = 64;
 /// 30–80 together).
 pub const SAMPLE: u64 = 160;
 /// Bytes per pixel of a configuration picture or animation frame: coverage (4),
-/// colour (12) and RGB (3) buffers, the encoded image and the encoder's window.
+/// colour (12) and RGB (3) buffers, the encoded image and the encoder's window
+/// (binned: area and value sums, their window averages (16) and RGB).
 pub const PIXEL: u64 = 28;
 /// The program itself (measured: 4 MB for 100 disks and a time series).
 pub const FIXED: u64 = 8 << 20;
@@ -64,10 +66,7 @@ pub fn estimate(plan: &Plan) -> Estimate {
     let mut per_disk = engines * ENGINE + BUILD;
     // Profiles copy positions, velocities and masses (twice: their own and the
     // peculiar motion's): within a sample point's cost.
-    let samples = plan.analyses_samples()
-        || o.animation.is_some()
-        || o.clusters.is_some()
-        || o.profiles.is_some();
+    let samples = plan.samples_copy_disks() || plan.frames_copy_disks() || o.profiles.is_some();
     if samples {
         per_disk += SAMPLE;
     }
@@ -208,6 +207,29 @@ mod tests {
             meminfo_field("VmHWM:\t  65248 kB\n", "VmHWM:"),
             Some(65_248 * 1024)
         );
+    }
+
+    /// Binned pictures and frames read the engine in place: 10⁸ disks drawn only
+    /// so are estimated at the engine, its build and the pixels (under 24 GB);
+    /// drawn disk by disk they add the copy of the disks a sample point takes.
+    #[test]
+    fn binned_pictures_cost_no_memory_per_disk() {
+        let plan = |render: &str| {
+            let text = format!(
+                "output = \"o\"\n[system]\nn = 100000000\nrho = 0.25\n[run]\ncollisions = 10\n\
+                 [sampling]\nat_collisions = [10]\n\
+                 [outputs.pictures]\npixels = 8192\nrender = \"{render}\"\n\
+                 [outputs.animation]\npixels = 2048\nrender = \"{render}\"\n"
+            );
+            crate::plan::validate(crate::scene_file::parse(&text, "x.toml").unwrap(), None).unwrap()
+        };
+        let n = 100_000_000u64;
+        let pixels = (8192u64 * 8192 + 2048 * 2048) * PIXEL;
+        let binned = estimate(&plan("auto"));
+        assert_eq!(binned.bytes, FIXED + n * (ENGINE + BUILD) + pixels);
+        assert!(binned.bytes < 20 << 30, "{}", human(binned.bytes));
+        let disks = estimate(&plan("disks"));
+        assert_eq!(disks.bytes, binned.bytes + n * SAMPLE);
     }
 
     #[test]

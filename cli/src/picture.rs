@@ -1,6 +1,7 @@
 //! Configuration pictures (the paper's Figs. 5–6): every disk drawn to scale,
 //! coloured by a per-disk value, with a title and a colour bar. The same
-//! renderer makes the animation frames.
+//! renderer makes the animation frames; binned pictures ([`crate::binned`]) get
+//! the same frame around their raster.
 //!
 //! Disks are splatted with area-conserving antialiasing: each disk spreads
 //! exactly its area π r² over the pixels it touches (weights falling off over one
@@ -37,6 +38,11 @@ pub struct Bar {
 impl Bar {
     /// Local reduced density from 0 to hexagonal close packing.
     pub fn density() -> Bar {
+        Bar::density_labelled(&["local ρ*", "within 4σ"])
+    }
+
+    /// The density bar under another label (binned pictures say their window).
+    pub fn density_labelled(label: &'static [&'static str]) -> Bar {
         let mut ticks: Vec<(f64, String)> = [0.0, 0.25, 0.5, 0.75, 1.0]
             .iter()
             .map(|&v| (v, crate::plot::chart::tick(v)))
@@ -48,7 +54,7 @@ impl Bar {
                 hi: CLOSE_PACKING,
                 map: Map::Viridis,
             },
-            label: &["local ρ*", "within 4σ"],
+            label,
             ticks,
         }
     }
@@ -63,7 +69,8 @@ impl Bar {
         Bar::speed_labelled(&["|c| / c_rms", "c = v − u(y)"])
     }
 
-    fn speed_labelled(label: &'static [&'static str]) -> Bar {
+    /// The speed bar under another label (binned pictures show mean speeds).
+    pub fn speed_labelled(label: &'static [&'static str]) -> Bar {
         Bar {
             scale: Scale {
                 lo: 0.0,
@@ -87,14 +94,21 @@ impl Bar {
     /// w the 99th percentile of |ω| rounded up to two significant digits (1 when
     /// every disk is at rest).
     pub fn spin(spins: &[f64]) -> Bar {
-        let w = nice_up(quantile_abs(spins, SPIN_QUANTILE));
+        Bar::spin_scaled(
+            nice_up(quantile_abs(spins, SPIN_QUANTILE)),
+            &["ω", "ccw > 0"],
+        )
+    }
+
+    /// The spin bar from −w to +w under `label`.
+    pub fn spin_scaled(w: f64, label: &'static [&'static str]) -> Bar {
         Bar {
             scale: Scale {
                 lo: -w,
                 hi: w,
                 map: Map::Diverging,
             },
-            label: &["ω", "ccw > 0"],
+            label,
             ticks: [-1.0, -0.5, 0.0, 0.5, 1.0]
                 .iter()
                 .map(|&f| (f * w, crate::plot::chart::tick(f * w)))
@@ -120,7 +134,7 @@ fn quantile_abs(x: &[f64], q: f64) -> f64 {
 }
 
 /// x > 0 rounded up to two significant digits; 1 for x = 0 (or not finite).
-fn nice_up(x: f64) -> f64 {
+pub fn nice_up(x: f64) -> f64 {
     if !(x.is_finite() && x > 0.0) {
         return 1.0;
     }
@@ -157,8 +171,17 @@ fn wall_colour(w: Wall) -> [u8; 3] {
     }
 }
 
-/// Accumulates disk coverage and colour per pixel, then composites on white.
-fn rasterise(s: &Scene, w: usize, h: usize) -> Vec<u8> {
+/// The configuration's raster for a picture `pixels` wide: as tall as the box's
+/// aspect makes it, and at least 16 pixels.
+pub fn raster_size(pixels: u32, box_size: [f64; 2]) -> (usize, usize) {
+    let w = pixels as usize;
+    let h = ((pixels as f64 * box_size[1] / box_size[0]).round() as usize).max(16);
+    (w, h)
+}
+
+/// The disks drawn into a `w` × `h` RGB raster: coverage and colour accumulated
+/// per pixel, then composited on white.
+pub fn rasterise(s: &Scene, w: usize, h: usize) -> Vec<u8> {
     let mut cover = vec![0f32; w * h];
     let mut colour = vec![[0f32; 3]; w * h];
     let sx = w as f64 / s.box_size[0];
@@ -253,10 +276,23 @@ fn blit(dst: &mut [u8], dst_w: usize, x0: usize, y0: usize, src: &[u8], w: usize
 /// Draws the configuration `pixels` wide, with a title above and a colour bar
 /// to the right.
 pub fn render(s: &Scene, pixels: u32) -> Result<Image, String> {
+    let (w, h) = raster_size(pixels, s.box_size);
+    let disks = rasterise(s, w, h);
+    frame(&disks, w, h, s.bar, s.title, s.boundary)
+}
+
+/// The picture around a configuration's `w` × `h` RGB raster: the title above,
+/// bars along the walled edges and the colour bar to the right.
+pub fn frame(
+    raster: &[u8],
+    w: usize,
+    h: usize,
+    bar: &Bar,
+    title: &str,
+    boundary: &Boundary,
+) -> Result<Image, String> {
     init_fonts();
-    let w = pixels as usize;
-    let h = ((pixels as f64 * s.box_size[1] / s.box_size[0]).round() as usize).max(16);
-    let font = (pixels as f64 / 40.0).clamp(12.0, 30.0);
+    let font = (w as f64 / 40.0).clamp(12.0, 30.0);
     // Room for the title and for a two-line colour-bar label above the bar.
     let header = (2.7 * font).round() as usize;
     let margin = (0.8 * font).round() as usize;
@@ -264,8 +300,7 @@ pub fn render(s: &Scene, pixels: u32) -> Result<Image, String> {
     let width = margin + w + margin + bar_w + margin;
     let height = header + h + margin;
     let mut rgb = vec![255u8; width * height * 3];
-    let disks = rasterise(s, w, h);
-    blit(&mut rgb, width, margin, header, &disks, w, h);
+    blit(&mut rgb, width, margin, header, raster, w, h);
     // Walls: bars in the margin along the walled edges.
     let thick = (margin / 2).max(2);
     let mut fill = |x0: usize, y0: usize, x1: usize, y1: usize, c: [u8; 3]| {
@@ -276,7 +311,7 @@ pub fn render(s: &Scene, pixels: u32) -> Result<Image, String> {
             }
         }
     };
-    if let Some(p) = s.boundary.walls.x {
+    if let Some(p) = boundary.walls.x {
         fill(
             margin - thick - 1,
             header,
@@ -292,7 +327,7 @@ pub fn render(s: &Scene, pixels: u32) -> Result<Image, String> {
             wall_colour(p.upper),
         );
     }
-    if let Some(p) = s.boundary.walls.y {
+    if let Some(p) = boundary.walls.y {
         fill(
             margin,
             header + h + 1,
@@ -312,7 +347,7 @@ pub fn render(s: &Scene, pixels: u32) -> Result<Image, String> {
     let bar_x = margin + w + margin;
     let bar_wide = (font * 1.1).round() as usize;
     let (bar_top, bar_h) = (header, h);
-    let scale = s.bar.scale;
+    let scale = bar.scale;
     for y in 0..bar_h {
         let v = scale.hi - (scale.hi - scale.lo) * y as f64 / (bar_h - 1).max(1) as f64;
         let c = scale.colour(v);
@@ -327,7 +362,7 @@ pub fn render(s: &Scene, pixels: u32) -> Result<Image, String> {
             BitMapBackend::with_buffer(&mut rgb, (width as u32, height as u32)).into_drawing_area();
         let text = |size: f64| (FONT, size).into_font().color(&BLACK);
         root.draw(&Text::new(
-            s.title.to_string(),
+            title.to_string(),
             (margin as i32, (header / 2) as i32),
             text(font).pos(Pos::new(HPos::Left, VPos::Center)),
         ))
@@ -349,7 +384,7 @@ pub fn render(s: &Scene, pixels: u32) -> Result<Image, String> {
         ))
         .map_err(err)?;
         let small = 0.8 * font;
-        for (v, label) in &s.bar.ticks {
+        for (v, label) in &bar.ticks {
             let f = (v - scale.lo) / (scale.hi - scale.lo);
             let y = bar_top as f64 + bar_h as f64 * (1.0 - f);
             let yi = y.round() as i32;
@@ -369,8 +404,8 @@ pub fn render(s: &Scene, pixels: u32) -> Result<Image, String> {
             .map_err(err)?;
         }
         // The label above the bar, its last line just above the bar's top.
-        let lines = s.bar.label.len();
-        for (k, line) in s.bar.label.iter().enumerate() {
+        let lines = bar.label.len();
+        for (k, line) in bar.label.iter().enumerate() {
             let from_bottom = (lines - 1 - k) as f64;
             let y = header as f64 - 0.6 * font - from_bottom * 1.1 * small;
             root.draw(&Text::new(

@@ -2,7 +2,7 @@
 //! and every default filled in. An invalid value is reported as
 //! `field = value: must be …`, naming the field as it is written in the file.
 
-use crate::scene_file::{self, Colour, Lattice, Model, SceneFile, WallFile, WallKind};
+use crate::scene_file::{self, Colour, Lattice, Model, Render, SceneFile, WallFile, WallKind};
 use granular::{
     Arrangement, Restitution, Roughness, Scene, Sizes, Thermostat, Wall, WallPair, Walls,
 };
@@ -98,6 +98,8 @@ pub struct AntiPercolation {
 pub struct Pictures {
     pub colour: Colour,
     pub pixels: u32,
+    /// Binned into pixels (`render`, with `auto` decided), not drawn disk by disk.
+    pub binned: bool,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -106,6 +108,7 @@ pub struct Animation {
     pub frames: u32,
     pub pixels: u32,
     pub delay: u16,
+    pub binned: bool,
 }
 
 #[derive(Clone, Debug)]
@@ -127,6 +130,24 @@ impl Plan {
             || o.anti_percolation.is_some()
             || o.pictures.is_some()
             || o.xyz
+    }
+
+    /// Whether the disks are copied out of the engine at the sample points (for the
+    /// analyses, XYZ files and pictures drawn disk by disk; binned pictures read
+    /// the engine's state in place).
+    pub fn samples_copy_disks(&self) -> bool {
+        let o = &self.outputs;
+        o.clusters.is_some()
+            || o.neighbourhood.is_some()
+            || o.anti_percolation.is_some()
+            || o.pictures.is_some_and(|p| !p.binned)
+            || o.xyz
+    }
+
+    /// Whether the animation's frames copy the disks out of the engine (drawn disk
+    /// by disk).
+    pub fn frames_copy_disks(&self) -> bool {
+        self.outputs.animation.is_some_and(|a| !a.binned)
     }
 
     /// Whether the scene is the paper's kind: free cooling in a doubly periodic box
@@ -420,11 +441,48 @@ fn reach_limit(box_size: [f64; 2], sigma: f64) -> f64 {
     0.5 * box_size[0].min(box_size[1]) / sigma
 }
 
-/// Checks every value of the scene file and fills in the defaults. `output`, the
-/// command line's `--output`, replaces the file's `output`, which is then optional.
+/// The widest disk, in pixels, that `render = "binned"` takes: binning averages
+/// over 4σ, and for wider disks that window (beyond 32 pixels) costs more than the
+/// disks drawn one by one would show.
+pub const BINNED_MAX_DISK_PIXELS: f64 = 8.0;
+
+/// Whether the configuration is binned into a picture `pixels` wide: as `render`
+/// asks, and with `auto` when the disks outnumber the picture's pixels (where no
+/// disk can have a pixel of its own).
+fn binned(
+    field: &str,
+    render: Render,
+    n: usize,
+    sigma: f64,
+    box_size: [f64; 2],
+    pixels: u32,
+) -> Result<bool, String> {
+    let (w, h) = crate::picture::raster_size(pixels, box_size);
+    match render {
+        Render::Disks => Ok(false),
+        Render::Auto => Ok(n > w * h),
+        Render::Binned => {
+            let wide = sigma * w as f64 / box_size[0];
+            need(
+                field,
+                "\"binned\"",
+                wide <= BINNED_MAX_DISK_PIXELS,
+                &format!(
+                    "\"disks\" or \"auto\" here: the disks are {wide:.1} pixels wide (sigma \
+                     times pixels over the box width), and binning, which averages over 4 sigma, \
+                     takes disks at most {BINNED_MAX_DISK_PIXELS} pixels wide"
+                ),
+            )?;
+            Ok(true)
+        }
+    }
+}
+
 /// Above this many disks XYZ files are written only when asked for (`xyz_large`).
 pub const XYZ_LARGE: usize = 10_000_000;
 
+/// Checks every value of the scene file and fills in the defaults. `output`, the
+/// command line's `--output`, replaces the file's `output`, which is then optional.
 pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
     let s = &f.system;
     let (output, output_from) =
@@ -718,6 +776,14 @@ pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
             Some(Pictures {
                 colour: p.colour,
                 pixels: p.pixels,
+                binned: binned(
+                    "outputs.pictures.render",
+                    p.render,
+                    n,
+                    sigma,
+                    s.box_size,
+                    p.pixels,
+                )?,
             })
         }
         None => None,
@@ -747,6 +813,14 @@ pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
                 frames: a.frames,
                 pixels: a.pixels,
                 delay: a.delay,
+                binned: binned(
+                    "outputs.animation.render",
+                    a.render,
+                    n,
+                    sigma,
+                    s.box_size,
+                    a.pixels,
+                )?,
             })
         }
         None => None,

@@ -259,11 +259,25 @@ impl Colour {
     }
 }
 
+/// How a configuration is drawn: every disk to scale, or binned into pixels
+/// (what the picture can show of disks smaller than a pixel, in memory per pixel).
+#[derive(Debug, Clone, Copy, Default, Deserialize, PartialEq)]
+#[serde(rename_all = "snake_case")]
+pub enum Render {
+    Disks,
+    Binned,
+    /// Binned when there are more disks than pixels, else disks.
+    #[default]
+    Auto,
+}
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PicturesOut {
     #[serde(default)]
     pub colour: Colour,
+    #[serde(default)]
+    pub render: Render,
     /// Width and height of the square configuration in pixels.
     #[serde(default = "default_picture_pixels")]
     pub pixels: u32,
@@ -274,6 +288,8 @@ pub struct PicturesOut {
 pub struct AnimationOut {
     #[serde(default)]
     pub colour: Colour,
+    #[serde(default)]
+    pub render: Render,
     #[serde(default = "default_frames")]
     pub frames: u32,
     #[serde(default = "default_animation_pixels")]

@@ -5,6 +5,7 @@
 
 use crate::analysis::{self, ClusterStats, Scalars};
 use crate::animation::Animation;
+use crate::binned;
 use crate::boundary::Boundary;
 use crate::output::xyz;
 use crate::picture;
@@ -19,16 +20,21 @@ use granular::{Restitution, SceneError, Simulation};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// The configuration drawn to scale, coloured as asked (pictures and frames alike);
-/// `snap` is `sim` now.
+/// The configuration drawn to scale or binned, coloured as asked (pictures and
+/// frames alike); `snap` is `sim` now, copied for drawing disk by disk.
 fn draw(
     sim: &Simulation,
-    snap: &Snapshot,
+    snap: Option<&Snapshot>,
     boundary: &Boundary,
     colour: Colour,
+    binned: bool,
     title: &str,
     pixels: u32,
 ) -> Result<picture::Image, String> {
+    if binned {
+        return binned::render(sim, boundary, colour, title, pixels);
+    }
+    let snap = snap.ok_or("internal: the picture's disks were not copied")?;
     let (values, bar) = colouring(sim, snap, boundary, colour)?;
     picture::render(
         &picture::Scene {
@@ -149,7 +155,11 @@ impl Looker<'_> {
         let plan = self.plan;
         let o = &plan.outputs;
         let at = Scalars::of(sim)?;
-        let needs_snapshot = (marks.series && o.clusters.is_some()) || marks.sample || marks.frame;
+        // Binned pictures read the engine in place: the disks are copied only for
+        // what needs them.
+        let needs_snapshot = (marks.series && o.clusters.is_some())
+            || (marks.sample && plan.samples_copy_disks())
+            || (marks.frame && plan.frames_copy_disks());
         let snap = needs_snapshot.then(|| Snapshot::of(sim));
         let boundary = Boundary::of(sim);
         if marks.profile {
@@ -176,14 +186,14 @@ impl Looker<'_> {
             self.series.push(SeriesRow { at, rate, clusters });
         }
         if marks.sample {
-            let snap = snap.as_ref().expect("taken for samples");
-            let result = analysis::analyse(sim, snap, plan, start)?;
+            let result = analysis::analyse(sim, snap.as_ref(), plan, start)?;
             if let Some(p) = o.pictures {
                 let img = draw(
                     sim,
-                    snap,
+                    snap.as_ref(),
                     &boundary,
                     p.colour,
+                    p.binned,
                     &caption(plan, &at, sim)?,
                     p.pixels,
                 )?;
@@ -197,6 +207,7 @@ impl Looker<'_> {
                 let path = self
                     .dir
                     .join(format!("config_ncol{:010}.xyz", at.collisions));
+                let snap = snap.as_ref().expect("taken for XYZ files");
                 xyz::write(&path, snap, &boundary, at.collisions, at.tau)?;
                 self.written.push(path);
             }
@@ -208,7 +219,6 @@ impl Looker<'_> {
         }
         if marks.frame {
             if let (Some(anim), Some(a)) = (self.animation.as_mut(), o.animation) {
-                let snap = snap.as_ref().expect("taken for frames");
                 let title = if plan.free_cooling() {
                     format!(
                         "{}  N_col = {}  E/E0 = {:.3} %  τ = {:.0}",
@@ -226,7 +236,15 @@ impl Looker<'_> {
                         peculiar_kt(sim)?
                     )
                 };
-                let img = draw(sim, snap, &boundary, a.colour, &title, a.pixels)?;
+                let img = draw(
+                    sim,
+                    snap.as_ref(),
+                    &boundary,
+                    a.colour,
+                    a.binned,
+                    &title,
+                    a.pixels,
+                )?;
                 anim.push(&img)?;
             }
         }

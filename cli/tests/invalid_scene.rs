@@ -604,3 +604,48 @@ fn huge_xyz_files_are_refused_unless_asked_for() {
         "{err}"
     );
 }
+
+/// `render`: one of "disks", "binned", "auto", in the pictures and the animation;
+/// "binned" refused for disks wider than 8 pixels, naming the field and the width.
+#[test]
+fn render_names_the_field_and_its_range() {
+    let err = refused(
+        "render.toml",
+        &scene(SYSTEM, "[outputs.pictures]\nrender = \"pixels\""),
+    );
+    assert_says(&err, "render = \"pixels\"");
+    assert_says(
+        &err,
+        "unknown variant `pixels`, expected one of `disks`, `binned`, `auto`",
+    );
+    // 100 disks at rho* = 0.25 in 1000 pixels are 50 pixels wide.
+    let err = refused(
+        "wide.toml",
+        &scene(
+            SYSTEM,
+            "[outputs.pictures]\npixels = 1000\nrender = \"binned\"",
+        ),
+    );
+    assert_says(
+        &err,
+        "outputs.pictures.render = \"binned\": must be \"disks\" or \"auto\" here: the disks are 50.0 pixels wide",
+    );
+    assert_says(&err, "takes disks at most 8 pixels wide");
+    let err = refused(
+        "wide.toml",
+        &scene(
+            "n = 10000\nrho = 0.25",
+            "[outputs.animation]\npixels = 2048\nrender = \"binned\"",
+        ),
+    );
+    assert_says(
+        &err,
+        "outputs.animation.render = \"binned\": must be \"disks\" or \"auto\" here: the disks are 10.2 pixels wide",
+    );
+    let err = refused(
+        "render.json",
+        r#"{"output": "out", "system": {"n": 100, "rho": 0.25}, "run": {"collisions": 1000},
+            "outputs": {"animation": {"render": "binned"}}}"#,
+    );
+    assert_says(&err, "outputs.animation.render = \"binned\": must be");
+}

@@ -268,7 +268,7 @@ fn time_limits_are_met_exactly() {
 }
 
 /// The peak memory the program reports stays within its estimate, which is not
-/// more than 3 times the peak, at three sizes with different outputs.
+/// more than 3 times the peak, at four sizes with different outputs.
 #[test]
 fn the_memory_estimate_bounds_the_peak() {
     if !Path::new("/proc/self/status").exists() {
@@ -285,6 +285,11 @@ fn the_memory_estimate_bounds_the_peak() {
         (
             150_000,
             "[outputs]\nseries = true\n[collision_curves]\nr_m = [0.9]\ncollisions = 20000\ntime = 1.0\npoints = 4\n",
+        ),
+        // Binned pictures and frames (more disks than pixels): no copy of the disks.
+        (
+            300_000,
+            "[outputs.pictures]\npixels = 400\n[outputs.animation]\npixels = 200\nframes = 3\n",
         ),
     ];
     for (n, outputs) in scenes {

@@ -32,15 +32,25 @@ pub fn init_fonts() {
     });
 }
 
+/// Images of more pixels than this (a square box's picture from 1893 pixels wide)
+/// are PNG-compressed fast instead of best: best costs about 1 µs a pixel (a
+/// minute for a picture 8192 pixels wide), fast 50 times less, for files 20–30 %
+/// larger.
+pub const BEST_PNG_PIXELS: u64 = 1 << 22;
+
 /// Writes an RGB buffer as an 8-bit RGB PNG (complete or not at all).
 pub fn save_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(), String> {
     let name = path.display().to_string();
-    // Encoded in memory (a few MB at most), then written atomically.
+    // Encoded in memory, then written atomically.
     let mut bytes = Vec::new();
     let mut enc = png::Encoder::new(&mut bytes, width, height);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
-    enc.set_compression(png::Compression::Best);
+    enc.set_compression(if width as u64 * height as u64 > BEST_PNG_PIXELS {
+        png::Compression::Fast
+    } else {
+        png::Compression::Best
+    });
     let mut w = enc.write_header().map_err(|e| format!("{name}: {e}"))?;
     w.write_image_data(rgb)
         .map_err(|e| format!("{name}: {e}"))?;
