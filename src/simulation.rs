@@ -710,7 +710,7 @@ mod tests {
             .roughness(Some(Roughness { beta: 0.5, q: 0.5 }));
         for scene in [smooth, rough] {
             let mut s = Simulation::new(&scene).unwrap();
-            s.advance_collisions(3000);
+            assert_eq!(s.advance_collisions(3000), crate::Outcome::Reached);
             let (x, v, dia) = (s.positions(), s.velocities(), s.diameters());
             let w = s.spins();
             let mut seen = alloc::vec![false; n];
