@@ -4,7 +4,8 @@
 //! cargo run --release --example soak [-- COLLISIONS [N]]   # default 10^9 at N = 10^4
 //! ```
 //! Prints, every tenth of the run, the relative energy drift, the total momentum in
-//! units of √(N m kT), the closest pair found by a cell-list sweep, and the rate.
+//! units of √(N m kT), and the rate (`scale_soak` checks overlaps and memory at
+//! large N).
 
 use granular::{Outcome, Scene, Simulation};
 use std::time::Instant;
