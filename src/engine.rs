@@ -1343,7 +1343,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
     /// +25 % at N = 10⁶ (6 of 6 paired runs), nothing measurable at N = 10⁴, where
     /// they are off.
     #[inline(always)]
-    fn prefetch_upcoming(&self, far: bool) {
+    fn prefetch_upcoming(&self, far: bool, blocks: bool) {
         // Each upcoming disk once, three events ahead: enough time for its line to
         // arrive, and one hint per event.
         let k = self.calendar.upcoming(3) as usize;
@@ -1363,11 +1363,13 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         // then, one event later, the first disk of each cell of the block of the
         // disk one ahead (its head words have arrived by then).
         let k2 = self.calendar.upcoming(2) as usize;
-        if let Some(&c) = self.cell.get(k2) {
-            self.prefetch_block(c, false);
-        }
-        if let Some(&c) = self.cell.get(self.calendar.upcoming(1) as usize) {
-            self.prefetch_block(c, true);
+        if blocks {
+            if let Some(&c) = self.cell.get(k2) {
+                self.prefetch_block(c, false);
+            }
+            if let Some(&c) = self.cell.get(self.calendar.upcoming(1) as usize) {
+                self.prefetch_block(c, true);
+            }
         }
         // The partner of the event two ahead, if a collision: its record arrived
         // with the hint one event ago.
@@ -1717,6 +1719,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         let stall_limit = 16 * n + 1024;
         // Whether the records outgrow a 2 MB cache, so that the further hints pay.
         let far = self.n() * core::mem::size_of::<Disk<R>>() > FAR_BYTES;
+        let blocks = self.n() * core::mem::size_of::<Disk<R>>() > BLOCK_BYTES;
         let mut events = 0u64;
         let mut since_collision = 0u64;
         let mut last = None;
@@ -1759,7 +1762,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
                     }
                 }
             }
-            self.prefetch_upcoming(far);
+            self.prefetch_upcoming(far, blocks);
             let (ev, collapse) = self.process::<SPECIAL>(i, t);
             events += 1;
             last = Some(ev);
@@ -1947,6 +1950,11 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
 /// walk through the calendar's next bucket and the partner hints are worth their
 /// instructions; below it everything is cached anyway.
 const FAR_BYTES: usize = 2 << 20;
+
+/// Above this many bytes of disk records (N ≈ 2.6·10⁵ in f64), the 3×3 blocks of the
+/// coming events are hinted too: +7 to +38 % at N = 10⁶–10⁷ in paired runs, while at
+/// 9·10⁴ their 16 % more instructions did not pay (docs/performance.md, "Large N").
+const BLOCK_BYTES: usize = 16 << 20;
 
 /// α = ½(1 + ε(v_n)) of a velocity-dependent law for an approaching pair at
 /// contact (`rg` = r·g < 0, r = (dx, dy)): the impact speed v_n = |k·g| = −r·g/|r|,
