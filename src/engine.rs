@@ -1952,7 +1952,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
 const FAR_BYTES: usize = 2 << 20;
 
 /// Above this many bytes of disk records (N ≈ 2.6·10⁵ in f64), the 3×3 blocks of the
-/// coming events are hinted too: +7 to +38 % at N = 10⁶–10⁷ in paired runs, while at
+/// coming events are hinted too: +7 to +25 % at N = 10⁶–10⁷ in paired runs, while at
 /// 9·10⁴ their 16 % more instructions did not pay (docs/performance.md, "Large N").
 const BLOCK_BYTES: usize = 16 << 20;
 
