@@ -53,10 +53,7 @@ impl Snapshot {
             box_size: sim.box_size(),
             sample: Sample::of(sim),
             monodisperse: !sim.is_polydisperse(),
-            periodic: {
-                let w = sim.walls();
-                [w.x.is_none(), w.y.is_none()]
-            },
+            periodic: periodic_axes(sim),
             sheared: sim.shear_rate() != 0.0,
             shear_offset: sim.shear_offset(),
         }
@@ -71,12 +68,12 @@ impl Snapshot {
         } else {
             PerDisk::Each(&self.diameters)
         };
-        let disks = Disks::new(&self.positions, self.box_size, d)?.with_walls(self.periodic);
-        if self.sheared {
-            disks.with_shear_offset(self.shear_offset)
-        } else {
-            Ok(disks)
-        }
+        let shear = self.sheared.then_some(self.shear_offset);
+        with_edges(
+            Disks::new(&self.positions, self.box_size, d)?,
+            self.periodic,
+            shear,
+        )
     }
 
     /// Mean diameter.
@@ -104,13 +101,31 @@ fn with_disks<T>(
         Some(d) => PerDisk::Each(d),
         None => PerDisk::All(sim.first_diameter()),
     };
-    let walls = sim.walls();
-    let disks = Disks::new(&positions, sim.box_size(), per)?
-        .with_walls([walls.x.is_none(), walls.y.is_none()]);
-    if sim.shear_rate() != 0.0 {
-        metric(&disks.with_shear_offset(sim.shear_offset())?)
-    } else {
-        metric(&disks)
+    let shear = (sim.shear_rate() != 0.0).then(|| sim.shear_offset());
+    metric(&with_edges(
+        Disks::new(&positions, sim.box_size(), per)?,
+        periodic_axes(sim),
+        shear,
+    )?)
+}
+
+/// Which axes of the simulation's box are periodic (an axis between walls is not).
+fn periodic_axes(sim: &Simulation) -> [bool; 2] {
+    let w = sim.walls();
+    [w.x.is_none(), w.y.is_none()]
+}
+
+/// A configuration with the box's edges: walls on the axes that are not `periodic`,
+/// and with `shear_offset` a sliding Lees–Edwards boundary at that offset.
+fn with_edges<'a>(
+    disks: Disks<'a>,
+    periodic: [bool; 2],
+    shear_offset: Option<f64>,
+) -> Result<Disks<'a>, ObserveError> {
+    let disks = disks.with_walls(periodic);
+    match shear_offset {
+        Some(offset) => disks.with_shear_offset(offset),
+        None => Ok(disks),
     }
 }
 
