@@ -1,10 +1,12 @@
 //! From a [`Scene`] to a ready engine: validation, the initial state, thermalisation.
 
-use crate::engine::{Counters, Disk, Engine, Parts, Until, MAX_DISKS};
+use crate::engine::{Counters, Disk, Engine, Parts, Until, MAX_DISKS, NONE};
 use crate::error::SceneError;
+use crate::grid::unpack_cell;
 use crate::grid::Grid;
 use crate::law::{Law, Restitution};
 use crate::math::sqrt;
+use crate::pages::{huge_collect, huge_filled, huge_vec, huge_zeroed};
 use crate::random::Random;
 use crate::real::Precision;
 use crate::rough::Rough;
@@ -598,7 +600,6 @@ fn assemble<S: Species, W: World>(
         Some(w) => [w.walls.x.is_none(), w.walls.y.is_none()],
         None => [true, true],
     };
-    check_overlaps(&species, &grid, &pos, periodic)?;
     // The thermalisation is elastic: hard elastic walls, no thermostat (and so no
     // draws from the driving stream before time zero).
     let driven = world.get().cloned();
@@ -606,44 +607,48 @@ fn assemble<S: Species, W: World>(
     if let Some(w) = world.get_mut() {
         *w = w.elastic();
     }
-    let disks = pos
-        .iter()
-        .zip(&vel)
-        .map(|(p, v)| Disk::at_rest(p[0], p[1], v[0], v[1]))
-        .collect::<Vec<_>>();
+    let disks = huge_collect(
+        n,
+        pos.iter()
+            .zip(&vel)
+            .map(|(p, v)| Disk::at_rest(p[0], p[1], v[0], v[1])),
+    );
     // The records hold it all now: freed before the engine's other arrays are
     // made, so that building peaks no higher than running (32 bytes a disk less).
     drop((pos, vel));
     let t_scale = initial_time_scale(&species, &disks);
-    let mut e = Engine::assemble(Parts {
-        species,
-        world,
-        law,
-        grid,
-        disks,
-        fresh: true,
-        burst: vec![0; n],
-        last_collision: Vec::new(),
-        rough: None,
-        spin: Vec::new(),
-        cell: None,
-        ids: (0..n as u32).collect(),
-        now: 0.0,
-        obs: 0.0,
-        obs_abs: 0.0,
-        base: (0.0, 0.0),
-        events_since_rebase: 0,
-        rebase_before: None,
-        counters: Counters::default(),
-        virial: 0.0,
-        collapse: crate::engine::CollapseRule {
-            rel: o.collapse_rel,
-            limit: o.collapse_limit,
+    let mut e = Engine::assemble_checked(
+        Parts {
+            species,
+            world,
+            law,
+            grid,
+            disks,
+            fresh: true,
+            burst: huge_zeroed(n),
+            last_collision: Vec::new(),
+            rough: None,
+            spin: Vec::new(),
+            cell: None,
+            ids: huge_vec(n, |i| i as u32),
+            now: 0.0,
+            obs: 0.0,
+            obs_abs: 0.0,
+            base: (0.0, 0.0),
+            events_since_rebase: 0,
+            rebase_before: None,
+            counters: Counters::default(),
+            virial: 0.0,
+            collapse: crate::engine::CollapseRule {
+                rel: o.collapse_rel,
+                limit: o.collapse_limit,
+            },
+            t_scale,
+            window_start: 0,
+            same_time_events: 0,
         },
-        t_scale,
-        window_start: 0,
-        same_time_events: 0,
-    });
+        |e| check_overlaps(e, periodic),
+    )?;
     if thermalise > 0.0 {
         let collisions = libm::round(thermalise * n as f64 / 2.0) as u64;
         e.law = Law::new(Restitution::Elastic, 0.0).expect("elastic law is valid");
@@ -667,7 +672,7 @@ fn assemble<S: Species, W: World>(
         e.start_driving();
     }
     if law.tc > 0.0 {
-        e.last_collision = vec![f64::NEG_INFINITY; n];
+        e.last_collision = huge_filled(n, f64::NEG_INFINITY);
     }
     if rough.is_some() {
         // The thermalisation was smooth; the spins join at time zero, each in its
@@ -689,55 +694,47 @@ fn initial_time_scale<S: Species>(s: &S, disks: &[Disk<f64>]) -> f64 {
     }
 }
 
-/// Rejects overlapping disks, in O(N) with the engine's own grid.
-fn check_overlaps<S: Species>(
-    s: &S,
-    grid: &Grid,
-    pos: &[[f64; 2]],
+/// Rejects overlapping disks, in O(N) on the engine's own cell lists (no copies):
+/// each pair once, from the disk whose cell comes first in a half stencil (the same
+/// cell, then right, upper left, up and upper right, with their periodic images). Of
+/// several overlaps, the first found is named.
+fn check_overlaps<S: Species, W: World>(
+    e: &Engine<S, f64, W>,
     periodic: [bool; 2],
 ) -> Result<(), SceneError> {
-    const NIL: u32 = u32::MAX;
-    let mut head = vec![NIL; grid.cells()];
-    let mut next = vec![NIL; pos.len()];
-    let cells: Vec<(u32, u32)> = pos
-        .iter()
-        .map(|p| (grid.column(p[0]), grid.row(p[1])))
-        .collect();
-    for (i, &(cx, cy)) in cells.iter().enumerate() {
-        let c = grid.index(cx, cy);
-        next[i] = head[c];
-        head[c] = i as u32;
-    }
-    for (i, &(cx, cy)) in cells.iter().enumerate() {
-        for oy in -1..=1 {
-            let (ny, sy) = grid.wrap_y(cy as i32 + oy);
-            if sy != 0 && !periodic[1] {
+    const HALF: [(i32, i32); 5] = [(0, 0), (1, 0), (-1, 1), (0, 1), (1, 1)];
+    let g = &e.grid;
+    for (i, &packed) in e.cell.iter().enumerate() {
+        let (cx, cy) = unpack_cell(packed);
+        let me = &e.disks[i];
+        for (k, (ox, oy)) in HALF.into_iter().enumerate() {
+            let (ny, sy) = g.wrap_y(cy as i32 + oy);
+            let (nx, sx) = g.wrap_x(cx as i32 + ox);
+            if (sy != 0 && !periodic[1]) || (sx != 0 && !periodic[0]) {
                 continue;
             }
-            for ox in -1..=1 {
-                let (nx, sx) = grid.wrap_x(cx as i32 + ox);
-                if sx != 0 && !periodic[0] {
-                    continue;
-                }
-                let mut j = head[grid.index(nx, ny)];
-                while j != NIL {
-                    let ju = j as usize;
-                    if ju != i {
-                        let dx = pos[i][0] - (pos[ju][0] + sx as f64 * grid.lx);
-                        let dy = pos[i][1] - (pos[ju][1] + sy as f64 * grid.ly);
-                        let d2 = dx * dx + dy * dy;
-                        let c2: f64 = s.contact2(i, ju);
-                        if d2 < c2 * (1.0 - OVERLAP_TOLERANCE) {
-                            return Err(SceneError::Overlap {
-                                first: i.min(ju),
-                                second: i.max(ju),
-                                distance: sqrt(d2),
-                                contact: sqrt(c2),
-                            });
-                        }
+            let (ix, iy) = (sx as f64 * g.lx, sy as f64 * g.ly);
+            let mut j = e.head[g.index(nx, ny)];
+            while j != NONE {
+                let ju = j as usize;
+                let other = &e.disks[ju];
+                // In its own cell a pair is met twice: kept from the lower index.
+                if ju > i || (k != 0 && ju != i) {
+                    let dx = me.x - (other.x + ix);
+                    let dy = me.y - (other.y + iy);
+                    let d2 = dx * dx + dy * dy;
+                    let c2: f64 = e.species.contact2(i, ju);
+                    if d2 < c2 * (1.0 - OVERLAP_TOLERANCE) {
+                        let (a, b) = (e.ids[i] as usize, e.ids[ju] as usize);
+                        return Err(SceneError::Overlap {
+                            first: a.min(b),
+                            second: a.max(b),
+                            distance: sqrt(d2),
+                            contact: sqrt(c2),
+                        });
                     }
-                    j = next[ju];
                 }
+                j = other.next;
             }
         }
     }

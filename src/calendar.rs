@@ -104,14 +104,14 @@ impl<K: Real> Calendar<K> {
     pub fn new(n: usize) -> Calendar<K> {
         let nb = (n / 8).max(2).next_power_of_two();
         Calendar {
-            e: vec![
+            e: crate::pages::huge_filled(
+                n,
                 Entry {
                     key: K::INFINITY,
                     next: NIL,
-                    prev: UNSCHEDULED
-                };
-                n
-            ],
+                    prev: UNSCHEDULED,
+                },
+            ),
             heads: vec![NIL; nb + 1],
             current: Vec::new(),
             front: 0,
@@ -173,8 +173,42 @@ impl<K: Real> Calendar<K> {
         }
         self.listed = 0;
         self.overflowed = 0;
+        // Filing touches a random bucket head and the random entry it points to (the
+        // back link): at 10⁸ disks both miss the cache, so each is hinted some disks
+        // ahead (hints only: the filing order, and so every list, is the same).
+        const AHEAD: usize = 16;
         for i in 0..n {
+            if i + AHEAD < n {
+                if let Some(s) = self.slot_of(self.e[i + AHEAD].key) {
+                    crate::engine::prefetch(&self.heads[s]);
+                }
+            }
+            if i + AHEAD / 2 < n {
+                if let Some(s) = self.slot_of(self.e[i + AHEAD / 2].key) {
+                    let h = self.heads[s];
+                    if h != NIL {
+                        crate::engine::prefetch(&self.e[h as usize]);
+                    }
+                }
+            }
             self.file(i);
+        }
+    }
+
+    /// The list slot a key is filed in by `file` during a rebuild (`None`: the current
+    /// bucket, or never).
+    #[inline(always)]
+    fn slot_of(&self, t: K) -> Option<usize> {
+        if t == K::INFINITY {
+            return None;
+        }
+        let b = self.bucket(t);
+        if b <= self.cursor {
+            None
+        } else if b - self.cursor < self.nb as i64 {
+            Some((b as usize) & (self.nb - 1))
+        } else {
+            Some(self.nb)
         }
     }
 

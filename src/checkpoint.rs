@@ -525,6 +525,7 @@ fn per_disk_vec<T>(n: usize) -> Result<Vec<T>, CheckpointError> {
     let mut v = Vec::new();
     v.try_reserve_exact(n)
         .map_err(|_| CheckpointError::Invalid("not enough memory for the disk count"))?;
+    crate::pages::advise_room(&v);
     Ok(v)
 }
 

@@ -318,22 +318,37 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
     /// Assembles an engine. Without stored predictions and cells (a fresh scene), all
     /// disks must be at time `now`; they are placed in cells and predicted.
     pub fn assemble(p: Parts<S, R, W>) -> Engine<S, R, W> {
+        match Self::assemble_checked(p, |_| Ok::<(), core::convert::Infallible>(())) {
+            Ok(e) => e,
+            Err(never) => match never {},
+        }
+    }
+
+    /// [`assemble`](Self::assemble), with `check` run on the linked cell lists before
+    /// any prediction: a state it refuses costs no scan (an overlapping heap of disks
+    /// in one cell would cost O(N²)).
+    pub fn assemble_checked<E>(
+        p: Parts<S, R, W>,
+        check: impl FnOnce(&Self) -> Result<(), E>,
+    ) -> Result<Engine<S, R, W>, E> {
         let n = p.disks.len();
         let fresh = p.fresh;
         let grid = p.grid;
         // A general world's system events (the thermostat's kicks) take slot N.
         let slots = n + !W::PLAIN as usize;
         let cell = p.cell.unwrap_or_else(|| {
-            p.disks
-                .iter()
-                .map(|d| pack_cell(grid.column(d.x), grid.row(d.y)))
-                .collect()
+            crate::pages::huge_collect(
+                n,
+                p.disks
+                    .iter()
+                    .map(|d| pack_cell(grid.column(d.x), grid.row(d.y))),
+            )
         });
         let mut e = Engine {
             species: p.species,
             world: p.world,
             law: p.law,
-            head: vec![NONE; grid.cells()],
+            head: crate::pages::huge_filled(grid.cells(), NONE),
             grid,
             disks: p.disks,
             burst: p.burst,
@@ -363,6 +378,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         for i in (0..n).rev() {
             e.link(i);
         }
+        check(&e)?;
         if fresh {
             for i in 0..n {
                 e.disks[i].pred = e.scan_all(i, NONE);
@@ -378,7 +394,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         e.key_system_slot();
         let origin = e.now.to_f64();
         e.calendar.rebuild(origin);
-        e
+        Ok(e)
     }
 
     pub fn n(&self) -> usize {

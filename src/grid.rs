@@ -34,6 +34,10 @@ pub(crate) struct Grid {
     pub skin_x: f64,
     /// The same along y.
     pub skin_y: f64,
+    /// 1/wx and 1/wy: a first guess of a coordinate's cell without a division (the
+    /// cell is then settled against the exact bounds, so the guess never matters).
+    inv_wx: f64,
+    inv_wy: f64,
 }
 
 /// The room left, beyond the largest diameter, between disks filed two cells
@@ -97,6 +101,8 @@ impl Grid {
             wy,
             skin_x: skin(wx),
             skin_y: skin(wy),
+            inv_wx: 1.0 / wx,
+            inv_wy: 1.0 / wy,
         }
     }
 
@@ -144,7 +150,7 @@ impl Grid {
 
     /// The cell column holding coordinate x ∈ [0, lx), consistent with `lo_x`/`hi_x`.
     pub fn column<R: Real>(&self, x: R) -> u32 {
-        let mut c = crate::math::floor(x.to_f64() / self.wx);
+        let mut c = crate::math::floor(x.to_f64() * self.inv_wx);
         if !(c >= 0.0) {
             c = 0.0;
         }
@@ -160,7 +166,7 @@ impl Grid {
 
     /// The cell row holding coordinate y ∈ [0, ly).
     pub fn row<R: Real>(&self, y: R) -> u32 {
-        let mut c = crate::math::floor(y.to_f64() / self.wy);
+        let mut c = crate::math::floor(y.to_f64() * self.inv_wy);
         if !(c >= 0.0) {
             c = 0.0;
         }
@@ -234,6 +240,29 @@ mod tests {
             assert_eq!(g.column(g.lo_x::<f32>(c)), c);
         }
         assert_eq!(g.hi_x::<f64>(g.mx - 1), 1.0);
+    }
+
+    /// A coordinate's cell is the one whose exact bounds hold it, whatever the first
+    /// guess: at every bound and one ulp either side, in boxes of awkward widths.
+    #[test]
+    fn every_coordinate_is_filed_by_the_exact_bounds() {
+        for (l, m) in [(1.0, 10), (0.3, 7), (17725.4, 32_767), (1e-3, 3), (2.5, 1)] {
+            let g = Grid::with_counts(l, l, m, m, 0.0);
+            let exact = |x: f64| (0..g.mx).find(|&c| g.lo_x::<f64>(c) <= x && x < g.hi_x::<f64>(c));
+            for c in (0..g.mx).step_by((g.mx as usize / 500).max(1)) {
+                let lo = g.lo_x::<f64>(c);
+                let (up, down) = (
+                    |x: f64| f64::from_bits(x.to_bits() + 1),
+                    |x: f64| f64::from_bits(x.to_bits().saturating_sub(1)),
+                );
+                for x in [down(lo), lo, up(lo), down(g.hi_x::<f64>(c))] {
+                    if (0.0..l).contains(&x) {
+                        assert_eq!(Some(g.column(x)), exact(x), "l {l} m {m} x {x:e}");
+                        assert_eq!(Some(g.row(x)), exact(x), "l {l} m {m} y {x:e}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]

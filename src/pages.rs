@@ -7,7 +7,11 @@
 //! asked), and `MADV_COLLAPSE` (Linux 6.1) converts the pages already touched at
 //! once, instead of waiting for the kernel's background scan. This is advice only:
 //! no content changes, so the trajectory's bits never depend on it, and where the
-//! kernel refuses or the system is not Linux nothing happens.
+//! kernel refuses or the system is not Linux nothing happens. An engine's arrays are
+//! advised as they are made (`huge_vec`), before their pages are first touched;
+//! `advise_huge` catches arrays made elsewhere (a clone) at the first advance.
+
+use alloc::vec::Vec;
 
 /// Arrays smaller than this stay as they are: a few 2 MB pages change nothing, and
 /// collapsing costs a copy.
@@ -15,34 +19,84 @@ const MIN_BYTES: usize = 8 << 20;
 #[cfg(target_os = "linux")]
 const HUGE_PAGE: usize = 2 << 20;
 
-/// Advises that the whole 2 MB pages inside `items` be huge pages.
+/// Advises that the whole 2 MB pages inside `items` be huge pages, converting those
+/// already touched (a copy of each: 2.4 s for the 0.9 GB of a 10⁷-disk engine).
 pub(crate) fn advise_huge<T>(items: &[T]) {
-    let bytes = core::mem::size_of_val(items);
+    advise(items.as_ptr(), core::mem::size_of_val(items), true);
+}
+
+/// Room for `n` items whose pages are advised huge before anything touches them, so
+/// that the first write of each 2 MB faults in one huge page (no copy later, and
+/// 512 times fewer page faults while an engine is built).
+pub(crate) fn huge_room<T>(n: usize) -> Vec<T> {
+    let v = Vec::with_capacity(n);
+    advise_room(&v);
+    v
+}
+
+/// Advises the reserved room of an empty vector (see [`huge_room`]).
+pub(crate) fn advise_room<T>(v: &Vec<T>) {
+    advise(v.as_ptr(), v.capacity() * core::mem::size_of::<T>(), false);
+}
+
+/// `n` items `f(0), f(1), …` in a [`huge_room`].
+pub(crate) fn huge_vec<T>(n: usize, f: impl FnMut(usize) -> T) -> Vec<T> {
+    let mut v = huge_room(n);
+    v.extend((0..n).map(f));
+    v
+}
+
+/// `n` copies of `x` in a [`huge_room`].
+pub(crate) fn huge_filled<T: Copy>(n: usize, x: T) -> Vec<T> {
+    huge_vec(n, |_| x)
+}
+
+/// `n` zeros, left untouched until written (a fresh zeroed mapping), advised
+/// huge: an array that an elastic run never writes (the collapse counters) then
+/// costs no resident memory.
+pub(crate) fn huge_zeroed(n: usize) -> Vec<u16> {
+    let v = alloc::vec![0; n];
+    advise(v.as_ptr(), n * 2, false);
+    v
+}
+
+/// Items collected from an iterator of known length `n` into a [`huge_room`].
+pub(crate) fn huge_collect<T>(n: usize, items: impl Iterator<Item = T>) -> Vec<T> {
+    let mut v = huge_room(n);
+    v.extend(items);
+    v
+}
+
+fn advise<T>(begin: *const T, bytes: usize, collapse: bool) {
     if bytes < MIN_BYTES {
         return;
     }
     #[cfg(target_os = "linux")]
     {
-        let begin = items.as_ptr() as usize;
+        let begin = begin as usize;
         let start = (begin + HUGE_PAGE - 1) & !(HUGE_PAGE - 1);
         let end = (begin + bytes) & !(HUGE_PAGE - 1);
         if end > start {
             let (addr, len) = (start as *mut libc::c_void, end - start);
-            // SAFETY: [start, end) lies inside the live allocation behind `items`,
-            // page-aligned; both calls only change how the kernel backs those pages
-            // (their contents are kept), and a refusal is an error code, ignored.
+            // SAFETY: [start, end) lies inside the live allocation at `begin` (its
+            // items or its reserved room), page-aligned; both calls only change how
+            // the kernel backs those pages (their contents are kept), and a refusal
+            // is an error code, ignored.
             unsafe {
                 libc::madvise(addr, len, libc::MADV_HUGEPAGE);
-                libc::madvise(addr, len, libc::MADV_COLLAPSE);
+                if collapse {
+                    libc::madvise(addr, len, libc::MADV_COLLAPSE);
+                }
             }
         }
     }
+    #[cfg(not(target_os = "linux"))]
+    let _ = (begin, collapse);
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use alloc::vec::Vec;
 
     /// Advice keeps every byte: a patterned array of 24 MB (past the threshold, with
     /// whole 2 MB pages inside and ragged ends) reads back the same after it.
@@ -59,5 +113,21 @@ mod tests {
         // Small arrays are left alone, empty ones too.
         advise_huge::<u8>(&[]);
         advise_huge(&v[..10]);
+    }
+
+    /// Rooms advised before their first touch hold what was put in them.
+    #[test]
+    fn huge_vectors_hold_their_items() {
+        let n = 3 << 20;
+        let v = huge_vec(n, |i| i as u32 ^ 0x5a5a);
+        assert_eq!(v.len(), n);
+        assert!(v.iter().enumerate().all(|(i, &x)| x == i as u32 ^ 0x5a5a));
+        let f = huge_filled(n, u32::MAX);
+        assert!(f.len() == n && f.iter().all(|&x| x == u32::MAX));
+        let c = huge_collect(5, [1u8, 2, 3, 4, 5].into_iter());
+        assert_eq!(c, [1, 2, 3, 4, 5]);
+        assert!(huge_room::<u64>(0).is_empty());
+        let z = huge_zeroed(n);
+        assert!(z.len() == n && z.iter().all(|&x| x == 0));
     }
 }

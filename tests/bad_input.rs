@@ -1037,3 +1037,84 @@ fn restore_with_trailing_bytes_is_refused() {
     bytes.push(0);
     assert!(Simulation::restore(&bytes).is_err());
 }
+
+/// The overlap check scans each pair once (a half stencil of cells and their periodic
+/// images): against every pair at every image, by brute force, it refuses exactly the
+/// states that overlap, in boxes of one to nine cells a side, periodic or walled, and
+/// names a pair that overlaps.
+#[test]
+fn the_overlap_check_agrees_with_brute_force() {
+    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+    let mut uniform = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (mut refused, mut accepted) = (0, 0);
+    for trial in 0..3000 {
+        let l = [1.2 + 8.0 * uniform(), 1.2 + 8.0 * uniform()];
+        let walled = [trial % 4 == 1, trial % 4 == 2];
+        let n = 2 + (uniform() * 10.0) as usize;
+        let positions: Vec<[f64; 2]> = (0..n)
+            .map(|_| {
+                let c = |a: usize, u: f64| {
+                    if walled[a] {
+                        0.5 + u * (l[a] - 1.0)
+                    } else {
+                        u * l[a]
+                    }
+                };
+                [c(0, uniform()), c(1, uniform())]
+            })
+            .collect();
+        let overlaps = |i: usize, j: usize| {
+            let mut d2min = f64::INFINITY;
+            for sx in -1i32..=1 {
+                for sy in -1i32..=1 {
+                    if (sx != 0 && walled[0]) || (sy != 0 && walled[1]) {
+                        continue;
+                    }
+                    let dx = positions[i][0] - (positions[j][0] + sx as f64 * l[0]);
+                    let dy = positions[i][1] - (positions[j][1] + sy as f64 * l[1]);
+                    d2min = d2min.min(dx * dx + dy * dy);
+                }
+            }
+            d2min < 1.0 - 1e-12
+        };
+        let expected = (0..n).any(|i| (i + 1..n).any(|j| overlaps(i, j)));
+        let state = State {
+            velocities: vec![[0.0, 0.0]; n],
+            positions: positions.clone(),
+            diameters: None,
+            masses: None,
+            diameter: 1.0,
+            mass: 1.0,
+        };
+        let mut scene = Scene::given(l, state);
+        if walled[0] {
+            scene = scene.walls_x(Some(granular::WallPair::hard(1.0)));
+        }
+        if walled[1] {
+            scene = scene.walls_y(Some(granular::WallPair::hard(1.0)));
+        }
+        match Simulation::new(&scene) {
+            Ok(_) => {
+                assert!(!expected, "trial {trial}: an overlap was accepted");
+                accepted += 1;
+            }
+            Err(SceneError::Overlap { first, second, .. }) => {
+                assert!(expected, "trial {trial}: refused without an overlap");
+                assert!(first < second && overlaps(first, second), "trial {trial}");
+                refused += 1;
+            }
+            Err(SceneError::BoxTooSmall { .. }) => {}
+            Err(e) => panic!("trial {trial}: {e:?}"),
+        }
+    }
+    // Both outcomes are well represented.
+    assert!(
+        refused > 500 && accepted > 500,
+        "{refused} refused, {accepted} accepted"
+    );
+}
