@@ -57,7 +57,9 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
         });
     }
 
-    let (kind, pos, vel, spins, therm) = match &scene.initial {
+    // The records are made here, straight from the lattice or the given state, so
+    // that no copy of the positions and velocities (32 bytes a disk) is ever made.
+    let (kind, disks, spins, therm) = match &scene.initial {
         Initial::Lattice {
             n,
             sizes,
@@ -81,12 +83,11 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
                 Kind::Poly(p) => p.max_diameter(),
             };
             check_box(lx, ly, dmax)?;
-            let pos = lattice_positions(n, lx, ly, dmax, *arrangement)?;
-            let masses: Vec<f64> = match &kind {
-                Kind::Mono(m) => vec![m.mass; n],
-                Kind::Poly(p) => p.mass.clone(),
-            };
-            let vel = thermal_velocities(&masses, *kt, *seed);
+            let mut disks = lattice_disks(n, lx, ly, dmax, *arrangement)?;
+            match &kind {
+                Kind::Mono(m) => thermal_velocities(&mut disks, |_| m.mass, *kt, *seed),
+                Kind::Poly(p) => thermal_velocities(&mut disks, |i| p.mass[i], *kt, *seed),
+            }
             let spins = match &rough {
                 Some(r) => {
                     let inertia: Vec<f64> = (0..n)
@@ -99,7 +100,7 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
                 }
                 None => Vec::new(),
             };
-            (kind, pos, vel, spins, *thermalise)
+            (kind, disks, spins, *thermalise)
         }
         Initial::Given(s) => {
             let n = s.positions.len();
@@ -184,7 +185,14 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
                     w.clone()
                 }
             };
-            (kind, s.positions.clone(), s.velocities.clone(), spins, 0.0)
+            let disks = huge_collect(
+                n,
+                s.positions
+                    .iter()
+                    .zip(&s.velocities)
+                    .map(|(p, v)| Disk::at_rest(p[0], p[1], v[0], v[1])),
+            );
+            (kind, disks, spins, 0.0)
         }
     };
 
@@ -203,14 +211,14 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
             Kind::Mono(m) => m.diameter(i),
             Kind::Poly(p) => p.diameter(i),
         };
-        check_walls_clear(&world, lx, ly, &pos, diameter)?;
+        check_walls_clear(&world, lx, ly, &disks, diameter)?;
         let spin = (rough, spins);
         let body = match kind {
             Kind::Mono(m) => {
-                general_body(m, world, field, law, spin, &o, [lx, ly], pos, vel, therm)?
+                general_body(m, world, field, law, spin, &o, [lx, ly], disks, therm)?
             }
             Kind::Poly(p) => {
-                general_body(p, world, field, law, spin, &o, [lx, ly], pos, vel, therm)?
+                general_body(p, world, field, law, spin, &o, [lx, ly], disks, therm)?
             }
         };
         return Ok(Simulation::from_body(body));
@@ -218,11 +226,11 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
     let spin = (rough, spins);
     let body = match kind {
         Kind::Mono(m) => in_precision(
-            assemble(m, Periodic, law, spin, &o, lx, ly, pos, vel, therm)?,
+            assemble(m, Periodic, law, spin, &o, lx, ly, disks, therm)?,
             o.precision,
         ),
         Kind::Poly(p) => in_precision(
-            assemble(p, Periodic, law, spin, &o, lx, ly, pos, vel, therm)?,
+            assemble(p, Periodic, law, spin, &o, lx, ly, disks, therm)?,
             o.precision,
         ),
     };
@@ -240,8 +248,7 @@ fn general_body<S: Species>(
     spin: (Option<Rough>, Vec<f64>),
     o: &EngineOptions,
     [lx, ly]: [f64; 2],
-    pos: Vec<[f64; 2]>,
-    vel: Vec<[f64; 2]>,
+    disks: Vec<Disk<f64>>,
     thermalise: f64,
 ) -> Result<Body, SceneError>
 where
@@ -256,8 +263,7 @@ where
             o,
             lx,
             ly,
-            pos,
-            vel,
+            disks,
             thermalise,
         )?
         .into()
@@ -270,8 +276,7 @@ where
             o,
             lx,
             ly,
-            pos,
-            vel,
+            disks,
             thermalise,
         )?
         .into()
@@ -283,13 +288,13 @@ fn check_walls_clear(
     w: &Surroundings,
     lx: f64,
     ly: f64,
-    pos: &[[f64; 2]],
+    disks: &[Disk<f64>],
     diameter: impl Fn(usize) -> f64,
 ) -> Result<(), SceneError> {
-    for (i, p) in pos.iter().enumerate() {
+    for (i, d) in disks.iter().enumerate() {
         let half = 0.5 * diameter(i);
         for (axis, name, l) in [(0, "x", lx), (1, "y", ly)] {
-            let c = p[axis];
+            let c = [d.x, d.y][axis];
             // As for pairs, a rounding's worth closer is touching, not beyond (a state
             // read back from a run can sit there after a wall contact).
             let slack = OVERLAP_TOLERANCE * half;
@@ -426,14 +431,14 @@ fn lattice_species(n: usize, sizes: &Sizes, area: f64) -> Result<Kind, SceneErro
     }
 }
 
-/// Disk centres on a regular array filling the box, row by row.
-pub(crate) fn lattice_positions(
+/// Disks at rest on a regular array filling the box, row by row.
+fn lattice_disks(
     n: usize,
     lx: f64,
     ly: f64,
     dmax: f64,
     arrangement: Arrangement,
-) -> Result<Vec<[f64; 2]>, SceneError> {
+) -> Result<Vec<Disk<f64>>, SceneError> {
     let row_height = match arrangement {
         Arrangement::Square => 1.0,
         Arrangement::Triangular => sqrt(3.0) / 2.0,
@@ -464,16 +469,15 @@ pub(crate) fn lattice_positions(
             diameter: dmax,
         });
     }
-    Ok((0..n)
-        .map(|k| {
-            let (i, j) = (k % nx, k / nx);
-            let shift = match arrangement {
-                Arrangement::Triangular if j % 2 == 1 => 0.5,
-                _ => 0.0,
-            };
-            [(i as f64 + 0.5 + shift) * ax % lx, (j as f64 + 0.5) * ay]
-        })
-        .collect())
+    Ok(huge_vec(n, |k| {
+        let (i, j) = (k % nx, k / nx);
+        let shift = match arrangement {
+            Arrangement::Triangular if j % 2 == 1 => 0.5,
+            _ => 0.0,
+        };
+        let (x, y) = ((i as f64 + 0.5 + shift) * ax % lx, (j as f64 + 0.5) * ay);
+        Disk::at_rest(x, y, 0.0, 0.0)
+    }))
 }
 
 /// The closest distance between two sites of an array of `nx` columns and `ny`
@@ -524,51 +528,53 @@ pub(crate) fn thermal_spins(inertia: &[f64], kt: f64, seed: u64) -> Vec<f64> {
     w
 }
 
-/// Maxwellian velocities at temperature kT, total momentum removed, rescaled so
-/// that Σ m v² / (2 (N − 1)) = kT exactly to rounding.
-pub(crate) fn thermal_velocities(masses: &[f64], kt: f64, seed: u64) -> Vec<[f64; 2]> {
-    let n = masses.len();
+/// Maxwellian velocities at temperature kT, written into the records, total momentum
+/// removed, rescaled so that Σ m v² / (2 (N − 1)) = kT exactly to rounding.
+pub(crate) fn thermal_velocities(
+    disks: &mut [Disk<f64>],
+    mass: impl Fn(usize) -> f64,
+    kt: f64,
+    seed: u64,
+) {
+    let n = disks.len();
     let mut rng = Random::new(seed);
-    let mut v: Vec<[f64; 2]> = masses
-        .iter()
-        .map(|&m| {
-            let (a, b) = rng.gaussian_pair();
-            let s = sqrt(kt / m);
-            [a * s, b * s]
-        })
-        .collect();
-    let total_mass: f64 = masses.iter().sum();
+    for (i, d) in disks.iter_mut().enumerate() {
+        let (a, b) = rng.gaussian_pair();
+        let s = sqrt(kt / mass(i));
+        (d.vx, d.vy) = (a * s, b * s);
+    }
+    let total_mass: f64 = (0..n).map(&mass).sum();
     // Two passes: the second removes what rounding left of the first.
     for _ in 0..2 {
         let (mut px, mut py) = (0.0, 0.0);
-        for (vi, &m) in v.iter().zip(masses) {
-            px += m * vi[0];
-            py += m * vi[1];
+        for (i, d) in disks.iter().enumerate() {
+            let m = mass(i);
+            px += m * d.vx;
+            py += m * d.vy;
         }
         let (ux, uy) = (px / total_mass, py / total_mass);
-        for vi in v.iter_mut() {
-            vi[0] -= ux;
-            vi[1] -= uy;
+        for d in disks.iter_mut() {
+            d.vx -= ux;
+            d.vy -= uy;
         }
     }
     if n >= 2 {
-        let twice_e: f64 = v
+        let twice_e: f64 = disks
             .iter()
-            .zip(masses)
-            .map(|(vi, &m)| m * (vi[0] * vi[0] + vi[1] * vi[1]))
+            .enumerate()
+            .map(|(i, d)| mass(i) * (d.vx * d.vx + d.vy * d.vy))
             .sum();
         let kt_now = twice_e / (2.0 * (n - 1) as f64);
         if kt_now > 0.0 {
             let s = sqrt(kt / kt_now);
-            for vi in v.iter_mut() {
-                vi[0] *= s;
-                vi[1] *= s;
+            for d in disks.iter_mut() {
+                d.vx *= s;
+                d.vy *= s;
             }
         }
     } else {
-        v[0] = [0.0, 0.0];
+        (disks[0].vx, disks[0].vy) = (0.0, 0.0);
     }
-    v
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -580,11 +586,10 @@ fn assemble<S: Species, W: World>(
     o: &EngineOptions,
     lx: f64,
     ly: f64,
-    pos: Vec<[f64; 2]>,
-    vel: Vec<[f64; 2]>,
+    disks: Vec<Disk<f64>>,
     thermalise: f64,
 ) -> Result<Engine<S, f64, W>, SceneError> {
-    let n = pos.len();
+    let n = disks.len();
     let dmax = species.max_diameter();
     let max_cells = ((n as f64 * o.max_cells_per_disk) as u64).max(9);
     let grid = Grid::new(lx, ly, dmax, o.cell_factor, max_cells);
@@ -607,15 +612,6 @@ fn assemble<S: Species, W: World>(
     if let Some(w) = world.get_mut() {
         *w = w.elastic();
     }
-    let disks = huge_collect(
-        n,
-        pos.iter()
-            .zip(&vel)
-            .map(|(p, v)| Disk::at_rest(p[0], p[1], v[0], v[1])),
-    );
-    // The records hold it all now: freed before the engine's other arrays are
-    // made, so that building peaks no higher than running (32 bytes a disk less).
-    drop((pos, vel));
     let t_scale = initial_time_scale(&species, &disks);
     let mut e = Engine::assemble_checked(
         Parts {
