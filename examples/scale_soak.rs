@@ -2,7 +2,7 @@
 //! report time and peak resident memory for each phase.
 //!
 //! ```text
-//! cargo run --release --example scale_soak -- N COLLISIONS [LAW] [thermalise=F] [observe]
+//! cargo run --release --example scale_soak -- N COLLISIONS [LAW] [thermalise=F] [checkpoint=PATH] [observe]
 //! cargo run --release --example scale_soak -- 1e7 1e7            # elastic, 10⁷ collisions
 //! cargo run --release --example scale_soak -- 1e8 1e8 rM=0.9 thermalise=0
 //! ```
@@ -12,7 +12,10 @@
 //! an O(N) cell scan (independent of the engine's grid), which must be at least a
 //! diameter; the energy drift for an elastic run; and with `observe`, the time of
 //! clusters (gap 0.1σ), the neighbourhood counts (α = 4), the exact P(σ_B) at
-//! σ_B = σ and g(r) (100 bins to 5σ). Peak RSS is VmHWM, reset per phase.
+//! σ_B = σ and g(r) (100 bins to 5σ). With `checkpoint=PATH`, the state streams to a
+//! file, the simulation is dropped and restored from the file, and its hash must be
+//! the one before (the observables then run on the restored state). Peak RSS is
+//! VmHWM, reset per phase.
 
 use granular::observe::sim as measure;
 use granular::observe::CentralDisk;
@@ -27,6 +30,16 @@ fn peak_mb() -> f64 {
         .and_then(|l| l.split_whitespace().nth(1))
         .and_then(|kb| kb.parse::<f64>().ok())
         .map_or(0.0, |kb| kb / 1024.0)
+}
+
+/// Seconds this thread has run on a CPU (Linux schedstat; 0 elsewhere): waits for a
+/// core on a shared machine left out, the kernel's work for the thread (page
+/// faults) included.
+fn cpu_seconds() -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .map_or(0.0, |ns| ns * 1e-9)
 }
 
 fn reset_peak() {
@@ -106,19 +119,24 @@ fn main() {
         .find_map(|a| a.strip_prefix("thermalise="))
         .map_or(2.0, |v| v.parse().expect("thermalise=F"));
     let observe = args.iter().any(|a| a == "observe");
+    let checkpoint = args.iter().find_map(|a| a.strip_prefix("checkpoint="));
     println!("N = {n}, {collisions} collisions, {law:?}, thermalised {thermalise} per particle");
     println!(
-        "{:<28} {:>10} {:>10} {:>12}",
-        "phase", "seconds", "peak MB", "peak B/disk"
+        "{:<28} {:>10} {:>8} {:>10} {:>12}",
+        "phase", "seconds", "cpu s", "peak MB", "peak B/disk"
     );
+    let cpu_start = std::cell::Cell::new(cpu_seconds());
     let row = |what: &str, t: f64| {
         let peak = peak_mb();
+        let cpu = cpu_seconds();
         println!(
-            "{what:<28} {t:>10.1} {peak:>10.0} {:>12.1}",
+            "{what:<28} {t:>10.1} {:>8.1} {peak:>10.0} {:>12.1}",
+            cpu - cpu_start.replace(cpu),
             peak * 1024.0 * 1024.0 / n as f64
         );
     };
     reset_peak();
+    cpu_start.set(cpu_seconds());
     let t = Instant::now();
     let scene = Scene::lattice(n, 0.25)
         .seed(2007)
@@ -128,6 +146,7 @@ fn main() {
     row("build", t.elapsed().as_secs_f64());
     let e0 = sim.kinetic_energy();
     reset_peak();
+    cpu_start.set(cpu_seconds());
     let t = Instant::now();
     let outcome = sim.advance_collisions(collisions);
     let dt = t.elapsed().as_secs_f64();
@@ -141,6 +160,7 @@ fn main() {
     );
     assert!(matches!(outcome, Outcome::Reached), "{outcome:?}");
     reset_peak();
+    cpu_start.set(cpu_seconds());
     let t = Instant::now();
     let sigma = sim.diameters()[0];
     let ratio = closest_pair_ratio(&sim.positions(), sigma, sim.box_size()[0]);
@@ -153,8 +173,34 @@ fn main() {
             sim.kinetic_energy() / e0 - 1.0
         );
     }
+    if let Some(path) = checkpoint {
+        let hash = sim.state_hash();
+        reset_peak();
+    cpu_start.set(cpu_seconds());
+        cpu_start.set(cpu_seconds());
+        let t = Instant::now();
+        let mut file = std::io::BufWriter::new(std::fs::File::create(path).expect("create"));
+        sim.checkpoint_to(&mut file).expect("checkpoint written");
+        drop(file);
+        row("checkpoint to a file", t.elapsed().as_secs_f64());
+        let bytes = std::fs::metadata(path).map_or(0, |m| m.len());
+        println!("  {:.1} MB, {:.1} B/disk", bytes as f64 / 1e6, bytes as f64 / n as f64);
+        drop(sim);
+        reset_peak();
+    cpu_start.set(cpu_seconds());
+        cpu_start.set(cpu_seconds());
+        let t = Instant::now();
+        let mut file = std::io::BufReader::new(std::fs::File::open(path).expect("open"));
+        sim = Simulation::restore_from(&mut file).expect("restored");
+        row("restore from the file", t.elapsed().as_secs_f64());
+        assert_eq!(sim.state_hash(), hash, "the restored state differs");
+        println!("  the same state hash {hash:016x}");
+        let _ = std::fs::remove_file(path);
+    }
     if observe {
         reset_peak();
+    cpu_start.set(cpu_seconds());
+        cpu_start.set(cpu_seconds());
         let t = Instant::now();
         let cl = measure::clusters(&sim, 0.1).expect("clusters");
         row("clusters", t.elapsed().as_secs_f64());
@@ -165,16 +211,22 @@ fn main() {
         );
         drop(cl);
         reset_peak();
+    cpu_start.set(cpu_seconds());
+        cpu_start.set(cpu_seconds());
         let t = Instant::now();
         let nb = measure::neighbourhood(&sim, 4.0, CentralDisk::Counted).expect("neighbourhood");
         row("neighbourhood (alpha 4)", t.elapsed().as_secs_f64());
         drop(nb);
         reset_peak();
+    cpu_start.set(cpu_seconds());
+        cpu_start.set(cpu_seconds());
         let t = Instant::now();
         let p = measure::anti_percolation(&sim, sigma).expect("P(sigma_B)");
         row("exact P(sigma_B = sigma)", t.elapsed().as_secs_f64());
         println!("  P = {p:.6}");
         reset_peak();
+    cpu_start.set(cpu_seconds());
+        cpu_start.set(cpu_seconds());
         let t = Instant::now();
         let g = measure::radial_distribution(&sim, 0.0, 5.0 * sigma, 100).expect("g(r)");
         row("g(r), 100 bins to 5 sigma", t.elapsed().as_secs_f64());
