@@ -538,32 +538,38 @@ pub(crate) fn thermal_velocities(
 ) {
     let n = disks.len();
     let mut rng = Random::new(seed);
+    // Seven sweeps (draw, then twice "sum the momentum, subtract the mean", the energy,
+    // the rescaling) in four passes over the records: each sum is taken in the pass
+    // that writes the values it adds, in the same order, so the bits are those of
+    // the seven.
+    let (mut px, mut py) = (0.0, 0.0);
     for (i, d) in disks.iter_mut().enumerate() {
         let (a, b) = rng.gaussian_pair();
-        let s = sqrt(kt / mass(i));
+        let m = mass(i);
+        let s = sqrt(kt / m);
         (d.vx, d.vy) = (a * s, b * s);
+        px += m * d.vx;
+        py += m * d.vy;
     }
     let total_mass: f64 = (0..n).map(&mass).sum();
-    // Two passes: the second removes what rounding left of the first.
-    for _ in 0..2 {
-        let (mut px, mut py) = (0.0, 0.0);
-        for (i, d) in disks.iter().enumerate() {
-            let m = mass(i);
-            px += m * d.vx;
-            py += m * d.vy;
-        }
-        let (ux, uy) = (px / total_mass, py / total_mass);
-        for d in disks.iter_mut() {
-            d.vx -= ux;
-            d.vy -= uy;
-        }
+    // Twice: the second removes what rounding left of the first.
+    let (ux, uy) = (px / total_mass, py / total_mass);
+    let (mut px, mut py) = (0.0, 0.0);
+    for (i, d) in disks.iter_mut().enumerate() {
+        d.vx -= ux;
+        d.vy -= uy;
+        let m = mass(i);
+        px += m * d.vx;
+        py += m * d.vy;
+    }
+    let (ux, uy) = (px / total_mass, py / total_mass);
+    let mut twice_e = 0.0;
+    for (i, d) in disks.iter_mut().enumerate() {
+        d.vx -= ux;
+        d.vy -= uy;
+        twice_e += mass(i) * (d.vx * d.vx + d.vy * d.vy);
     }
     if n >= 2 {
-        let twice_e: f64 = disks
-            .iter()
-            .enumerate()
-            .map(|(i, d)| mass(i) * (d.vx * d.vx + d.vy * d.vy))
-            .sum();
         let kt_now = twice_e / (2.0 * (n - 1) as f64);
         if kt_now > 0.0 {
             let s = sqrt(kt / kt_now);
