@@ -176,7 +176,6 @@ fn main() {
     if let Some(path) = checkpoint {
         let hash = sim.state_hash();
         reset_peak();
-    cpu_start.set(cpu_seconds());
         cpu_start.set(cpu_seconds());
         let t = Instant::now();
         let mut file = std::io::BufWriter::new(std::fs::File::create(path).expect("create"));
@@ -184,10 +183,13 @@ fn main() {
         drop(file);
         row("checkpoint to a file", t.elapsed().as_secs_f64());
         let bytes = std::fs::metadata(path).map_or(0, |m| m.len());
-        println!("  {:.1} MB, {:.1} B/disk", bytes as f64 / 1e6, bytes as f64 / n as f64);
+        println!(
+            "  {:.1} MB, {:.1} B/disk",
+            bytes as f64 / 1e6,
+            bytes as f64 / n as f64
+        );
         drop(sim);
         reset_peak();
-    cpu_start.set(cpu_seconds());
         cpu_start.set(cpu_seconds());
         let t = Instant::now();
         let mut file = std::io::BufReader::new(std::fs::File::open(path).expect("open"));
@@ -199,7 +201,6 @@ fn main() {
     }
     if observe {
         reset_peak();
-    cpu_start.set(cpu_seconds());
         cpu_start.set(cpu_seconds());
         let t = Instant::now();
         let cl = measure::clusters(&sim, 0.1).expect("clusters");
@@ -211,21 +212,18 @@ fn main() {
         );
         drop(cl);
         reset_peak();
-    cpu_start.set(cpu_seconds());
         cpu_start.set(cpu_seconds());
         let t = Instant::now();
         let nb = measure::neighbourhood(&sim, 4.0, CentralDisk::Counted).expect("neighbourhood");
         row("neighbourhood (alpha 4)", t.elapsed().as_secs_f64());
         drop(nb);
         reset_peak();
-    cpu_start.set(cpu_seconds());
         cpu_start.set(cpu_seconds());
         let t = Instant::now();
         let p = measure::anti_percolation(&sim, sigma).expect("P(sigma_B)");
         row("exact P(sigma_B = sigma)", t.elapsed().as_secs_f64());
         println!("  P = {p:.6}");
         reset_peak();
-    cpu_start.set(cpu_seconds());
         cpu_start.set(cpu_seconds());
         let t = Instant::now();
         let g = measure::radial_distribution(&sim, 0.0, 5.0 * sigma, 100).expect("g(r)");

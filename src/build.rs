@@ -214,12 +214,8 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
         check_walls_clear(&world, lx, ly, &disks, diameter)?;
         let spin = (rough, spins);
         let body = match kind {
-            Kind::Mono(m) => {
-                general_body(m, world, field, law, spin, &o, [lx, ly], disks, therm)?
-            }
-            Kind::Poly(p) => {
-                general_body(p, world, field, law, spin, &o, [lx, ly], disks, therm)?
-            }
+            Kind::Mono(m) => general_body(m, world, field, law, spin, &o, [lx, ly], disks, therm)?,
+            Kind::Poly(p) => general_body(p, world, field, law, spin, &o, [lx, ly], disks, therm)?,
         };
         return Ok(Simulation::from_body(body));
     }
