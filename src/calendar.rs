@@ -196,7 +196,10 @@ impl<K: Real> Calendar<K> {
     }
 
     /// The list slot a key is filed in by `file` during a rebuild (`None`: the current
-    /// bucket, or never).
+    /// bucket, or never), for the rebuild's hints. `file` keeps its own branches: on
+    /// the event loop's path, filing through this costs 0.2 % more instructions
+    /// (`ir_probe` at 9·10⁴), and a hint from a slot that disagreed would only be
+    /// wasted.
     #[inline(always)]
     fn slot_of(&self, t: K) -> Option<usize> {
         if t == K::INFINITY {
