@@ -33,6 +33,10 @@ fn order<K: Real>(a: (K, u32), b: (K, u32)) -> Ordering {
 }
 
 const NIL: u32 = u32::MAX;
+/// Above this many bytes of entries (N ≈ 5·10⁵) a rebuild hints its filing; below,
+/// everything is cached and the hints were 33 M instructions more over 2·10⁶
+/// collisions at N = 10⁴ (`ir_probe`).
+const HINTED_BYTES: usize = 8 << 20;
 /// Tags in `prev`: a disk's location when it has no predecessor in a list.
 const TAG: u32 = 0b11 << 30;
 const IN_CURRENT: u32 = 0b01 << 30;
@@ -173,6 +177,12 @@ impl<K: Real> Calendar<K> {
         }
         self.listed = 0;
         self.overflowed = 0;
+        if n * core::mem::size_of::<Entry<K>>() < HINTED_BYTES {
+            for i in 0..n {
+                self.file(i);
+            }
+            return;
+        }
         // Filing touches a random bucket head and the random entry it points to (the
         // back link): at 10⁸ disks both miss the cache, so each is hinted some disks
         // ahead (hints only: the filing order, and so every list, is the same).
