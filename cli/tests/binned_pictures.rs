@@ -4,6 +4,9 @@
 //! boundary shows them, `auto` bins exactly when the disks outnumber the pixels,
 //! and the program draws binned pictures and frames.
 
+mod common;
+use common::run;
+
 use granular::observe::sim::Snapshot;
 use granular::{Restitution, Roughness, Scene, Simulation, WallPair, Walls};
 use granular_cli::analysis;
@@ -14,7 +17,6 @@ use granular_cli::scene_file::Colour;
 use granular_cli::{plan, scene_file};
 use std::fs;
 use std::path::Path;
-use std::process::Command;
 
 /// The disk-by-disk density raster of `sim`, as the pictures draw it.
 fn disk_raster(sim: &Simulation, w: usize, h: usize) -> Vec<u8> {
@@ -415,22 +417,6 @@ fn speeds_and_spins_are_binned_as_window_means() {
     let px = |x: usize| &rgb[3 * (50 * 100 + x)..3 * (50 * 100 + x) + 3];
     assert!(px(20)[2] > px(20)[0] + 20, "left: {:?}", px(20));
     assert!(px(70)[0] > px(70)[2] + 20, "right: {:?}", px(70));
-}
-
-fn run(scene: &Path, out: &Path) -> String {
-    let o = Command::new(env!("CARGO_BIN_EXE_granular"))
-        .arg(scene)
-        .arg("--quiet")
-        .arg("--output")
-        .arg(out)
-        .output()
-        .expect("the binary runs");
-    assert!(
-        o.status.success(),
-        "granular failed: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8_lossy(&o.stdout).into()
 }
 
 /// The estimate in "peak memory 60 MB (estimated beforehand: at most 75 MB)".

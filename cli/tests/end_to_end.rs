@@ -2,9 +2,11 @@
 //! folder and checks every file it writes: present, well formed, the right columns
 //! and row counts, byte-identical CSVs across runs and across TOML and JSON.
 
+mod common;
+use common::run;
+
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 const SCENE_TOML: &str = r#"
 output = "unused"   # replaced by --output
@@ -100,27 +102,6 @@ const FIGURES: [&str; 8] = [
     "energy_haff.png",
     "clusters.png",
 ];
-
-fn run(scene: &Path, out: &Path) -> String {
-    let o = Command::new(env!("CARGO_BIN_EXE_granular"))
-        .arg(scene)
-        .arg("--quiet")
-        .arg("--output")
-        .arg(out)
-        .output()
-        .expect("the binary runs");
-    assert!(
-        o.status.success(),
-        "granular failed: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    assert!(
-        o.stderr.is_empty(),
-        "--quiet printed: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8(o.stdout).expect("utf-8 report")
-}
 
 fn read(dir: &Path, name: &str) -> String {
     fs::read_to_string(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
