@@ -2,7 +2,7 @@
 //! report time and peak resident memory for each phase.
 //!
 //! ```text
-//! cargo run --release --example scale_soak -- N COLLISIONS [LAW] [thermalise=F] [checkpoint=PATH] [observe]
+//! cargo run --release --example scale_soak -- N COLLISIONS [LAW] [thermalise=F] [checkpoint=PATH] [observe] [pages=1g]
 //! cargo run --release --example scale_soak -- 1e7 1e7            # elastic, 10⁷ collisions
 //! cargo run --release --example scale_soak -- 1e8 1e8 rM=0.9 thermalise=0
 //! ```
@@ -16,11 +16,126 @@
 //! file, the simulation is dropped and restored from the file, and its hash must be
 //! the one before (the observables then run on the restored state). Peak RSS is
 //! VmHWM, reset per phase.
+//!
+//! `pages=1g` (Linux, an experiment on the TLB's share of the cost) puts every
+//! allocation of 256 MB or more on 1 GB pages from the hugetlbfs pool, which the
+//! administrator reserves first (`echo 16 > /sys/kernel/mm/hugepages/hugepages-1048576kB/nr_hugepages`);
+//! an allocation the pool cannot hold falls back to the usual one. The library itself
+//! asks only for 2 MB pages. Such pages are not counted in VmHWM, so the memory
+//! columns leave them out.
 
 use granular::observe::sim as measure;
 use granular::observe::CentralDisk;
 use granular::{Outcome, Restitution, Scene, Simulation};
 use std::time::Instant;
+
+/// The allocator behind `pages=1g`: big allocations from 1 GB pages when switched on.
+#[cfg(target_os = "linux")]
+mod gigantic {
+    use std::alloc::{GlobalAlloc, Layout, System};
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+    pub static ON: AtomicBool = AtomicBool::new(false);
+    const MIN: usize = 256 << 20;
+    const PAGE: usize = 1 << 30;
+    /// The live mappings (start, length): few and large, so a small table.
+    static MAPS: [(AtomicUsize, AtomicUsize); 64] =
+        [const { (AtomicUsize::new(0), AtomicUsize::new(0)) }; 64];
+
+    pub struct Gigantic;
+
+    fn wanted(layout: Layout) -> bool {
+        ON.load(Ordering::Relaxed) && layout.size() >= MIN && layout.align() <= PAGE
+    }
+
+    fn ours(ptr: *mut u8) -> bool {
+        MAPS.iter()
+            .any(|(start, _)| start.load(Ordering::Acquire) == ptr as usize)
+    }
+
+    unsafe impl GlobalAlloc for Gigantic {
+        unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+            if wanted(layout) {
+                // SAFETY: as `alloc`; fresh pages are zero.
+                unsafe { self.alloc(layout) }
+            } else {
+                // SAFETY: the caller's layout, passed on (no touching of the pages).
+                unsafe { System.alloc_zeroed(layout) }
+            }
+        }
+
+        unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, size: usize) -> *mut u8 {
+            // SAFETY: the caller's contract, passed on.
+            let grown = unsafe { Layout::from_size_align_unchecked(size, layout.align()) };
+            if !ours(ptr) && !wanted(grown) {
+                // SAFETY: the system allocator's block, resized by it.
+                return unsafe { System.realloc(ptr, layout, size) };
+            }
+            // SAFETY: a new block, the old one's bytes copied, then the old one freed.
+            unsafe {
+                let new = self.alloc(grown);
+                if !new.is_null() {
+                    core::ptr::copy_nonoverlapping(ptr, new, layout.size().min(size));
+                    self.dealloc(ptr, layout);
+                }
+                new
+            }
+        }
+
+        unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+            if wanted(layout) {
+                let len = layout.size().div_ceil(PAGE) * PAGE;
+                // SAFETY: an anonymous private mapping; no existing memory is touched.
+                let p = unsafe {
+                    libc::mmap(
+                        core::ptr::null_mut(),
+                        len,
+                        libc::PROT_READ | libc::PROT_WRITE,
+                        libc::MAP_PRIVATE
+                            | libc::MAP_ANONYMOUS
+                            | libc::MAP_HUGETLB
+                            | (30 << libc::MAP_HUGE_SHIFT),
+                        -1,
+                        0,
+                    )
+                };
+                if p != libc::MAP_FAILED {
+                    for (start, length) in &MAPS {
+                        if start
+                            .compare_exchange(0, p as usize, Ordering::AcqRel, Ordering::Relaxed)
+                            .is_ok()
+                        {
+                            length.store(len, Ordering::Release);
+                            return p.cast();
+                        }
+                    }
+                    // SAFETY: the mapping just made, unused.
+                    unsafe { libc::munmap(p, len) };
+                }
+            }
+            // SAFETY: the caller's layout, passed on.
+            unsafe { System.alloc(layout) }
+        }
+
+        unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+            for (start, length) in &MAPS {
+                if start.load(Ordering::Acquire) == ptr as usize {
+                    let len = length.load(Ordering::Acquire);
+                    start.store(0, Ordering::Release);
+                    // SAFETY: a mapping made by `alloc` above, now freed by its owner.
+                    unsafe { libc::munmap(ptr.cast(), len) };
+                    return;
+                }
+            }
+            // SAFETY: not one of ours, so the system allocator's.
+            unsafe { System.dealloc(ptr, layout) }
+        }
+    }
+}
+
+#[cfg(target_os = "linux")]
+#[global_allocator]
+static ALLOCATOR: gigantic::Gigantic = gigantic::Gigantic;
 
 fn peak_mb() -> f64 {
     let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
@@ -120,6 +235,12 @@ fn main() {
         .map_or(2.0, |v| v.parse().expect("thermalise=F"));
     let observe = args.iter().any(|a| a == "observe");
     let checkpoint = args.iter().find_map(|a| a.strip_prefix("checkpoint="));
+    if args.iter().any(|a| a == "pages=1g") {
+        #[cfg(target_os = "linux")]
+        gigantic::ON.store(true, std::sync::atomic::Ordering::Relaxed);
+        #[cfg(not(target_os = "linux"))]
+        panic!("pages=1g needs Linux");
+    }
     println!("N = {n}, {collisions} collisions, {law:?}, thermalised {thermalise} per particle");
     println!(
         "{:<28} {:>10} {:>8} {:>10} {:>12}",

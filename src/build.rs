@@ -7,12 +7,12 @@ use crate::grid::Grid;
 use crate::law::{Law, Restitution};
 use crate::math::sqrt;
 use crate::pages::{huge_collect, huge_filled, huge_vec, huge_zeroed};
-use crate::random::Random;
 use crate::real::Precision;
 use crate::rough::Rough;
 use crate::scene::{check_param, Arrangement, EngineOptions, Initial, Scene, Sizes};
 use crate::simulation::{Body, Simulation};
 use crate::species::{Mono, Poly, Species};
+use crate::thermal::{thermal_spins, Maxwellian};
 use crate::world::{General, Periodic, Surroundings, Walls, World};
 use alloc::vec;
 use alloc::vec::Vec;
@@ -29,6 +29,13 @@ pub const MAX_THERMALISE: f64 = 1e4;
 enum Kind {
     Mono(Mono),
     Poly(Poly),
+}
+
+/// The records of the initial state, and Σ v² over them in index order (the first
+/// time scale), summed in the pass that wrote the velocities.
+struct Start {
+    disks: Vec<Disk<f64>>,
+    speeds2: f64,
 }
 
 pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
@@ -59,7 +66,7 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
 
     // The records are made here, straight from the lattice or the given state, so
     // that no copy of the positions and velocities (32 bytes a disk) is ever made.
-    let (kind, disks, spins, therm) = match &scene.initial {
+    let (kind, start, spins, therm) = match &scene.initial {
         Initial::Lattice {
             n,
             sizes,
@@ -83,11 +90,14 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
                 Kind::Poly(p) => p.max_diameter(),
             };
             check_box(lx, ly, dmax)?;
-            let mut disks = lattice_disks(n, lx, ly, dmax, *arrangement)?;
-            match &kind {
-                Kind::Mono(m) => thermal_velocities(&mut disks, |_| m.mass, *kt, *seed),
-                Kind::Poly(p) => thermal_velocities(&mut disks, |i| p.mass[i], *kt, *seed),
-            }
+            // The velocities are drawn as the records are written, then settled.
+            let mass = |i: usize| match &kind {
+                Kind::Mono(m) => m.mass,
+                Kind::Poly(p) => p.mass[i],
+            };
+            let mut draw = Maxwellian::new(*kt, *seed);
+            let mut disks = lattice_disks(n, lx, ly, dmax, *arrangement, |i| draw.draw(mass(i)))?;
+            let speeds2 = draw.settle(&mut disks, mass);
             let spins = match &rough {
                 Some(r) => {
                     let inertia: Vec<f64> = (0..n)
@@ -100,7 +110,7 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
                 }
                 None => Vec::new(),
             };
-            (kind, disks, spins, *thermalise)
+            (kind, Start { disks, speeds2 }, spins, *thermalise)
         }
         Initial::Given(s) => {
             let n = s.positions.len();
@@ -185,14 +195,15 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
                     w.clone()
                 }
             };
+            let mut speeds2 = 0.0;
             let disks = huge_collect(
                 n,
-                s.positions
-                    .iter()
-                    .zip(&s.velocities)
-                    .map(|(p, v)| Disk::at_rest(p[0], p[1], v[0], v[1])),
+                s.positions.iter().zip(&s.velocities).map(|(p, v)| {
+                    speeds2 += v[0] * v[0] + v[1] * v[1];
+                    Disk::at_rest(p[0], p[1], v[0], v[1])
+                }),
             );
-            (kind, disks, spins, 0.0)
+            (kind, Start { disks, speeds2 }, spins, 0.0)
         }
     };
 
@@ -211,22 +222,22 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
             Kind::Mono(m) => m.diameter(i),
             Kind::Poly(p) => p.diameter(i),
         };
-        check_walls_clear(&world, lx, ly, &disks, diameter)?;
+        check_walls_clear(&world, lx, ly, &start.disks, diameter)?;
         let spin = (rough, spins);
         let body = match kind {
-            Kind::Mono(m) => general_body(m, world, field, law, spin, &o, [lx, ly], disks, therm)?,
-            Kind::Poly(p) => general_body(p, world, field, law, spin, &o, [lx, ly], disks, therm)?,
+            Kind::Mono(m) => general_body(m, world, field, law, spin, &o, [lx, ly], start, therm)?,
+            Kind::Poly(p) => general_body(p, world, field, law, spin, &o, [lx, ly], start, therm)?,
         };
         return Ok(Simulation::from_body(body));
     }
     let spin = (rough, spins);
     let body = match kind {
         Kind::Mono(m) => in_precision(
-            assemble(m, Periodic, law, spin, &o, lx, ly, disks, therm)?,
+            assemble(m, Periodic, law, spin, &o, lx, ly, start, therm)?,
             o.precision,
         ),
         Kind::Poly(p) => in_precision(
-            assemble(p, Periodic, law, spin, &o, lx, ly, disks, therm)?,
+            assemble(p, Periodic, law, spin, &o, lx, ly, start, therm)?,
             o.precision,
         ),
     };
@@ -244,7 +255,7 @@ fn general_body<S: Species>(
     spin: (Option<Rough>, Vec<f64>),
     o: &EngineOptions,
     [lx, ly]: [f64; 2],
-    disks: Vec<Disk<f64>>,
+    start: Start,
     thermalise: f64,
 ) -> Result<Body, SceneError>
 where
@@ -259,7 +270,7 @@ where
             o,
             lx,
             ly,
-            disks,
+            start,
             thermalise,
         )?
         .into()
@@ -272,7 +283,7 @@ where
             o,
             lx,
             ly,
-            disks,
+            start,
             thermalise,
         )?
         .into()
@@ -427,13 +438,15 @@ fn lattice_species(n: usize, sizes: &Sizes, area: f64) -> Result<Kind, SceneErro
     }
 }
 
-/// Disks at rest on a regular array filling the box, row by row.
+/// Disks on a regular array filling the box, row by row, disk k with `velocity(k)`
+/// (called in index order).
 fn lattice_disks(
     n: usize,
     lx: f64,
     ly: f64,
     dmax: f64,
     arrangement: Arrangement,
+    mut velocity: impl FnMut(usize) -> (f64, f64),
 ) -> Result<Vec<Disk<f64>>, SceneError> {
     let row_height = match arrangement {
         Arrangement::Square => 1.0,
@@ -472,7 +485,8 @@ fn lattice_disks(
             _ => 0.0,
         };
         let (x, y) = ((i as f64 + 0.5 + shift) * ax % lx, (j as f64 + 0.5) * ay);
-        Disk::at_rest(x, y, 0.0, 0.0)
+        let (vx, vy) = velocity(k);
+        Disk::at_rest(x, y, vx, vy)
     }))
 }
 
@@ -499,86 +513,6 @@ fn array_spacing(nx: usize, ny: usize, lx: f64, ly: f64, arrangement: Arrangemen
     }
 }
 
-/// Angular velocities at temperature kT: ω_i Gaussian with ⟨I_i ω_i²⟩ = kT, rescaled so
-/// that Σ I ω² / N is kT exactly. Drawn from the velocity seed's own stream (a salted
-/// seed), so the translational start is the smooth scene's.
-pub(crate) fn thermal_spins(inertia: &[f64], kt: f64, seed: u64) -> Vec<f64> {
-    let mut rng = Random::new(seed ^ 0x7370_696e_7370_696e);
-    let n = inertia.len();
-    let mut w = Vec::with_capacity(n);
-    while w.len() < n {
-        let (a, b) = rng.gaussian_pair();
-        for g in [a, b] {
-            if w.len() < n {
-                w.push(g * sqrt(kt / inertia[w.len()]));
-            }
-        }
-    }
-    let twice_e: f64 = w.iter().zip(inertia).map(|(w, i)| i * w * w).sum();
-    if twice_e > 0.0 {
-        let s = sqrt(kt * n as f64 / twice_e);
-        for x in w.iter_mut() {
-            *x *= s;
-        }
-    }
-    w
-}
-
-/// Maxwellian velocities at temperature kT, written into the records, total momentum
-/// removed, rescaled so that Σ m v² / (2 (N − 1)) = kT exactly to rounding.
-pub(crate) fn thermal_velocities(
-    disks: &mut [Disk<f64>],
-    mass: impl Fn(usize) -> f64,
-    kt: f64,
-    seed: u64,
-) {
-    let n = disks.len();
-    let mut rng = Random::new(seed);
-    // Seven sweeps (draw, then twice "sum the momentum, subtract the mean", the energy,
-    // the rescaling) in four passes over the records: each sum is taken in the pass
-    // that writes the values it adds, in the same order, so the bits are those of
-    // the seven.
-    let (mut px, mut py) = (0.0, 0.0);
-    for (i, d) in disks.iter_mut().enumerate() {
-        let (a, b) = rng.gaussian_pair();
-        let m = mass(i);
-        let s = sqrt(kt / m);
-        (d.vx, d.vy) = (a * s, b * s);
-        px += m * d.vx;
-        py += m * d.vy;
-    }
-    let total_mass: f64 = (0..n).map(&mass).sum();
-    // Twice: the second removes what rounding left of the first.
-    let (ux, uy) = (px / total_mass, py / total_mass);
-    let (mut px, mut py) = (0.0, 0.0);
-    for (i, d) in disks.iter_mut().enumerate() {
-        d.vx -= ux;
-        d.vy -= uy;
-        let m = mass(i);
-        px += m * d.vx;
-        py += m * d.vy;
-    }
-    let (ux, uy) = (px / total_mass, py / total_mass);
-    let mut twice_e = 0.0;
-    for (i, d) in disks.iter_mut().enumerate() {
-        d.vx -= ux;
-        d.vy -= uy;
-        twice_e += mass(i) * (d.vx * d.vx + d.vy * d.vy);
-    }
-    if n >= 2 {
-        let kt_now = twice_e / (2.0 * (n - 1) as f64);
-        if kt_now > 0.0 {
-            let s = sqrt(kt / kt_now);
-            for d in disks.iter_mut() {
-                d.vx *= s;
-                d.vy *= s;
-            }
-        }
-    } else {
-        (disks[0].vx, disks[0].vy) = (0.0, 0.0);
-    }
-}
-
 #[allow(clippy::too_many_arguments)]
 fn assemble<S: Species, W: World>(
     species: S,
@@ -588,7 +522,7 @@ fn assemble<S: Species, W: World>(
     o: &EngineOptions,
     lx: f64,
     ly: f64,
-    disks: Vec<Disk<f64>>,
+    Start { disks, speeds2 }: Start,
     thermalise: f64,
 ) -> Result<Engine<S, f64, W>, SceneError> {
     let n = disks.len();
@@ -614,7 +548,7 @@ fn assemble<S: Species, W: World>(
     if let Some(w) = world.get_mut() {
         *w = w.elastic();
     }
-    let t_scale = initial_time_scale(&species, &disks);
+    let t_scale = initial_time_scale(&species, speeds2, n);
     let mut e = Engine::assemble_checked(
         Parts {
             species,
@@ -681,10 +615,10 @@ fn assemble<S: Species, W: World>(
     Ok(e)
 }
 
-/// σ / v_rms: the first estimate of the time between collisions, before one is measured.
-fn initial_time_scale<S: Species>(s: &S, disks: &[Disk<f64>]) -> f64 {
-    let n = disks.len() as f64;
-    let v2: f64 = disks.iter().map(|d| d.vx * d.vx + d.vy * d.vy).sum::<f64>() / n;
+/// σ / v_rms: the first estimate of the time between collisions, before one is
+/// measured, from Σ v² over the N disks.
+fn initial_time_scale<S: Species>(s: &S, speeds2: f64, n: usize) -> f64 {
+    let v2 = speeds2 / n as f64;
     if v2 > 0.0 {
         s.max_diameter() / sqrt(v2)
     } else {

@@ -379,17 +379,16 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
             e.link(i);
         }
         check(&e)?;
-        if fresh {
-            for i in 0..n {
+        // A disk's key needs only its own state and prediction: one pass makes both.
+        for i in 0..n {
+            if fresh {
                 e.disks[i].pred = e.scan_all(i, NONE);
             }
+            let k = e.event_key(i);
+            e.calendar.set_key_only(i, k);
         }
         if p.rebase_before.is_none() {
             e.rebase_before = e.clock_limit();
-        }
-        for i in 0..n {
-            let k = e.event_key(i);
-            e.calendar.set_key_only(i, k);
         }
         e.key_system_slot();
         let origin = e.now.to_f64();

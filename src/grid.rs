@@ -150,11 +150,9 @@ impl Grid {
 
     /// The cell column holding coordinate x ∈ [0, lx), consistent with `lo_x`/`hi_x`.
     pub fn column<R: Real>(&self, x: R) -> u32 {
-        let mut c = crate::math::floor(x.to_f64() * self.inv_wx);
-        if !(c >= 0.0) {
-            c = 0.0;
-        }
-        let mut c = (c as u32).min(self.mx - 1);
+        // A guess, settled below: the cast truncates toward zero and saturates
+        // (negative and NaN to 0), which is the floor wherever it matters.
+        let mut c = ((x.to_f64() * self.inv_wx) as u32).min(self.mx - 1);
         while c > 0 && x < self.lo_x::<R>(c) {
             c -= 1;
         }
@@ -166,11 +164,9 @@ impl Grid {
 
     /// The cell row holding coordinate y ∈ [0, ly).
     pub fn row<R: Real>(&self, y: R) -> u32 {
-        let mut c = crate::math::floor(y.to_f64() * self.inv_wy);
-        if !(c >= 0.0) {
-            c = 0.0;
-        }
-        let mut c = (c as u32).min(self.my - 1);
+        // A guess, settled below: the cast truncates toward zero and saturates
+        // (negative and NaN to 0), which is the floor wherever it matters.
+        let mut c = ((y.to_f64() * self.inv_wy) as u32).min(self.my - 1);
         while c > 0 && y < self.lo_y::<R>(c) {
             c -= 1;
         }

@@ -221,6 +221,7 @@ mod scene;
 mod simulation;
 mod slots;
 mod species;
+mod thermal;
 mod world;
 
 pub mod observe;

@@ -46,13 +46,46 @@ impl Random {
         let u2 = self.uniform();
         let r = crate::math::sqrt(-2.0 * libm::log(u1));
         let phi = 2.0 * core::f64::consts::PI * u2;
-        (r * libm::cos(phi), r * libm::sin(phi))
+        let (s, c) = sin_cos(phi);
+        (r * c, r * s)
+    }
+}
+
+/// `(sin φ, cos φ)` with the bits of `libm::sin` and `libm::cos`, for φ in (0, 2π]:
+/// above π/4 both reduce the argument as `libm::sincos` does, once (and `sincos` is
+/// those two functions' branches side by side); below 1 the two functions are called
+/// as they are, since their thresholds for tiny arguments differ from `sincos`'s.
+#[inline]
+fn sin_cos(phi: f64) -> (f64, f64) {
+    if phi > 1.0 {
+        libm::sincos(phi)
+    } else {
+        (libm::sin(phi), libm::cos(phi))
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sin_cos_has_the_bits_of_sin_and_cos() {
+        let mut rng = Random::new(99);
+        let tau = 2.0 * core::f64::consts::PI;
+        let edges = [
+            1.0,
+            1.0 + f64::EPSILON,
+            core::f64::consts::FRAC_PI_4,
+            tau,
+            tau * (1.0 - f64::EPSILON),
+        ];
+        let draws = (0..2_000_000).map(|_| tau * rng.uniform());
+        for phi in edges.into_iter().chain(draws) {
+            let (s, c) = sin_cos(phi);
+            assert_eq!(s.to_bits(), libm::sin(phi).to_bits(), "sin {phi}");
+            assert_eq!(c.to_bits(), libm::cos(phi).to_bits(), "cos {phi}");
+        }
+    }
 
     /// Pins the stream: an upgrade of rand_chacha that changes values must fail here.
     #[test]
