@@ -2,7 +2,7 @@
 //! report time and peak resident memory for each phase.
 //!
 //! ```text
-//! cargo run --release --example scale_soak -- N COLLISIONS [LAW] [thermalise=F] [checkpoint=PATH] [observe] [pages=1g]
+//! cargo run --release --example scale_soak -- N COLLISIONS [LAW] [thermalise=F] [checkpoint=PATH] [observe] [pages=1g] [f32]
 //! cargo run --release --example scale_soak -- 1e7 1e7            # elastic, 10⁷ collisions
 //! cargo run --release --example scale_soak -- 1e8 1e8 rM=0.9 thermalise=0
 //! ```
@@ -17,6 +17,9 @@
 //! the one before (the observables then run on the restored state). Peak RSS is
 //! VmHWM, reset per phase.
 //!
+//! `f32` runs the state in single precision: 40-byte records instead of 64, the
+//! measure of what smaller records buy at large N.
+//!
 //! `pages=1g` (Linux, an experiment on the TLB's share of the cost) puts every
 //! allocation of 256 MB or more on 1 GB pages from the hugetlbfs pool, which the
 //! administrator reserves first (`echo 16 > /sys/kernel/mm/hugepages/hugepages-1048576kB/nr_hugepages`);
@@ -26,7 +29,7 @@
 
 use granular::observe::sim as measure;
 use granular::observe::CentralDisk;
-use granular::{Outcome, Restitution, Scene, Simulation};
+use granular::{Outcome, Precision, Restitution, Scene, Simulation};
 use std::time::Instant;
 
 /// The allocator behind `pages=1g`: big allocations from 1 GB pages when switched on.
@@ -234,6 +237,7 @@ fn main() {
         .find_map(|a| a.strip_prefix("thermalise="))
         .map_or(2.0, |v| v.parse().expect("thermalise=F"));
     let observe = args.iter().any(|a| a == "observe");
+    let single = args.iter().any(|a| a == "f32");
     let checkpoint = args.iter().find_map(|a| a.strip_prefix("checkpoint="));
     if args.iter().any(|a| a == "pages=1g") {
         #[cfg(target_os = "linux")]
@@ -262,7 +266,12 @@ fn main() {
     let scene = Scene::lattice(n, 0.25)
         .seed(2007)
         .thermalise(thermalise)
-        .restitution(law);
+        .restitution(law)
+        .precision(if single {
+            Precision::F32
+        } else {
+            Precision::F64
+        });
     let mut sim = Simulation::new(&scene).expect("valid scene");
     row("build", t.elapsed().as_secs_f64());
     let e0 = sim.kinetic_energy();
@@ -287,7 +296,13 @@ fn main() {
     let ratio = closest_pair_ratio(&sim.positions(), sigma, sim.box_size()[0]);
     row("overlap check", t.elapsed().as_secs_f64());
     println!("  closest pair at {ratio:.12} diameters");
-    assert!(ratio >= 1.0 - 1e-9, "overlap: {ratio}");
+    // f32 positions are rounded to ulp(box) ≈ ε·L: relative to σ, a few ε·L/σ.
+    let slack = if single {
+        8.0 * f64::from(f32::EPSILON) * sim.box_size()[0] / sigma
+    } else {
+        1e-9
+    };
+    assert!(ratio >= 1.0 - slack, "overlap: {ratio}");
     if law == Restitution::Elastic {
         println!(
             "  energy drift {:.3e} (relative)",
