@@ -2037,22 +2037,24 @@ impl<S: Species, W: World> Engine<S, f64, W> {
     /// and velocities rounded to R, cells and predictions recomputed. Used once, when
     /// a scene is built (the clock has just been restarted, so every disk is at the
     /// present, time zero).
-    pub fn into_precision<R: Real>(self) -> Engine<S, R, W> {
+    pub fn into_precision<R: Real>(mut self) -> Engine<S, R, W> {
         debug_assert!(self.now == 0.0 && self.disks.iter().all(|d| d.t == 0.0));
         let (lx, ly) = (R::from_f64(self.grid.lx), R::from_f64(self.grid.ly));
-        let disks = self
-            .disks
-            .iter()
-            .map(|d| {
-                Disk::at_rest(
-                    wrap(R::from_f64(d.x), lx),
-                    wrap(R::from_f64(d.y), ly),
-                    R::from_f64(d.vx),
-                    R::from_f64(d.vy),
-                )
-            })
-            .collect();
         let n = self.n();
+        // Everything but the records and ids is made afresh: freed first, and the
+        // records handed back as they are converted, so that the two engines never
+        // coexist (at 10⁸ disks, f32 from f64 peaked at 163 bytes a disk).
+        (self.head, self.cell, self.burst, self.last_collision) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        self.calendar = Calendar::new(0);
+        let disks = crate::pages::map_releasing(core::mem::take(&mut self.disks), |d| {
+            Disk::at_rest(
+                wrap(R::from_f64(d.x), lx),
+                wrap(R::from_f64(d.y), ly),
+                R::from_f64(d.vx),
+                R::from_f64(d.vy),
+            )
+        });
         Engine::assemble(Parts {
             species: self.species,
             world: self.world,

@@ -67,6 +67,49 @@ pub(crate) fn huge_collect<T>(n: usize, items: impl Iterator<Item = T>) -> Vec<T
     v
 }
 
+/// `f` of each item of `v`, in order, into a [`huge_room`], handing the pages of `v`
+/// already read back to the system as it goes (`MADV_DONTNEED` on Linux, whole 2 MB
+/// pages only), so that a conversion of a big array holds little more than the larger
+/// of the two arrays at any time instead of both.
+pub(crate) fn map_releasing<T, U>(mut v: Vec<T>, mut f: impl FnMut(&T) -> U) -> Vec<U> {
+    const CHUNK: usize = 8 << 20;
+    let n = v.len();
+    let mut out = huge_room(n);
+    let per_chunk = (CHUNK / core::mem::size_of::<T>().max(1)).max(1);
+    let mut done = 0;
+    while done < n {
+        let end = (done + per_chunk).min(n);
+        out.extend(v[done..end].iter().map(&mut f));
+        done = end;
+        release_read(&mut v, done);
+    }
+    out
+}
+
+/// Gives back the whole 2 MB pages of `v[..read]` (whose items are never read again).
+fn release_read<T>(v: &mut [T], read: usize) {
+    #[cfg(target_os = "linux")]
+    {
+        let bytes = read * core::mem::size_of::<T>();
+        if core::mem::size_of_val(v) < MIN_BYTES {
+            return;
+        }
+        let begin = v.as_mut_ptr() as usize;
+        let start = (begin + HUGE_PAGE - 1) & !(HUGE_PAGE - 1);
+        let end = (begin + bytes) & !(HUGE_PAGE - 1);
+        if end > start {
+            // SAFETY: [start, end) lies inside `v`, page-aligned, and the caller never
+            // reads those items again; the pages then read as zeros (valid for the
+            // plain-number records converted here) until `v` is freed.
+            unsafe {
+                libc::madvise(start as *mut libc::c_void, end - start, libc::MADV_DONTNEED);
+            }
+        }
+    }
+    #[cfg(not(target_os = "linux"))]
+    let _ = (v, read);
+}
+
 fn advise<T>(begin: *const T, bytes: usize, collapse: bool) {
     if bytes < MIN_BYTES {
         return;
@@ -129,5 +172,16 @@ mod tests {
         assert!(huge_room::<u64>(0).is_empty());
         let z = huge_zeroed(n);
         assert!(z.len() == n && z.iter().all(|&x| x == 0));
+    }
+
+    /// A releasing map gives what a plain map gives, past the threshold (where
+    /// pages are handed back) and below it.
+    #[test]
+    fn a_releasing_map_is_a_map() {
+        for n in [0, 7, 5 << 20] {
+            let v: Vec<u64> = (0..n as u64).map(|i| i.wrapping_mul(0x9e37_79b9)).collect();
+            let want: Vec<u32> = v.iter().map(|&x| (x >> 7) as u32).collect();
+            assert_eq!(map_releasing(v, |&x| (x >> 7) as u32), want);
+        }
     }
 }
