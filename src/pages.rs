@@ -70,8 +70,9 @@ pub(crate) fn huge_collect<T>(n: usize, items: impl Iterator<Item = T>) -> Vec<T
 /// `f` of each item of `v`, in order, into a [`huge_room`], handing the pages of `v`
 /// already read back to the system as it goes (`MADV_DONTNEED` on Linux, whole 2 MB
 /// pages only), so that a conversion of a big array holds little more than the larger
-/// of the two arrays at any time instead of both.
-pub(crate) fn map_releasing<T, U>(mut v: Vec<T>, mut f: impl FnMut(&T) -> U) -> Vec<U> {
+/// of the two arrays at any time instead of both. `T: Copy`: no drop code ever reads
+/// the items handed back.
+pub(crate) fn map_releasing<T: Copy, U>(mut v: Vec<T>, mut f: impl FnMut(&T) -> U) -> Vec<U> {
     const CHUNK: usize = 8 << 20;
     let n = v.len();
     let mut out = huge_room(n);
@@ -87,7 +88,7 @@ pub(crate) fn map_releasing<T, U>(mut v: Vec<T>, mut f: impl FnMut(&T) -> U) -> 
 }
 
 /// Gives back the whole 2 MB pages of `v[..read]` (whose items are never read again).
-fn release_read<T>(v: &mut [T], read: usize) {
+fn release_read<T: Copy>(v: &mut [T], read: usize) {
     #[cfg(target_os = "linux")]
     {
         let bytes = read * core::mem::size_of::<T>();
@@ -98,9 +99,9 @@ fn release_read<T>(v: &mut [T], read: usize) {
         let start = (begin + HUGE_PAGE - 1) & !(HUGE_PAGE - 1);
         let end = (begin + bytes) & !(HUGE_PAGE - 1);
         if end > start {
-            // SAFETY: [start, end) lies inside `v`, page-aligned, and the caller never
-            // reads those items again; the pages then read as zeros (valid for the
-            // plain-number records converted here) until `v` is freed.
+            // SAFETY: [start, end) lies inside `v`, page-aligned. The kernel replaces
+            // those pages by zero pages; no one reads them again as T: the caller
+            // does not, and T (Copy) has no drop code, so freeing `v` does not.
             unsafe {
                 libc::madvise(start as *mut libc::c_void, end - start, libc::MADV_DONTNEED);
             }
