@@ -16,7 +16,6 @@ use alloc::vec::Vec;
 /// Arrays smaller than this stay as they are: a few 2 MB pages change nothing, and
 /// collapsing costs a copy.
 const MIN_BYTES: usize = 8 << 20;
-#[cfg(target_os = "linux")]
 const HUGE_PAGE: usize = 2 << 20;
 
 /// Advises that the whole 2 MB pages inside `items` be huge pages, converting those
@@ -77,38 +76,37 @@ pub(crate) fn map_releasing<T: Copy, U>(mut v: Vec<T>, mut f: impl FnMut(&T) -> 
     let n = v.len();
     let mut out = huge_room(n);
     let per_chunk = (CHUNK / core::mem::size_of::<T>().max(1)).max(1);
+    let release = core::mem::size_of_val(v.as_slice()) >= MIN_BYTES;
+    let (begin, size) = (v.as_mut_ptr() as usize, core::mem::size_of::<T>());
+    // The start of the pages not yet handed back (each range is handed back once).
+    let mut released = begin;
     let mut done = 0;
     while done < n {
         let end = (done + per_chunk).min(n);
         out.extend(v[done..end].iter().map(&mut f));
         done = end;
-        release_read(&mut v, done);
+        if release {
+            if let Some((start, len)) = whole_pages(released, begin + done * size - released) {
+                // SAFETY: the range lies inside `v`, page-aligned, and holds items
+                // already read. The kernel replaces those pages by zero pages; no one
+                // reads them again as T: this loop does not, and T (Copy) has no drop
+                // code, so freeing `v` does not.
+                #[cfg(target_os = "linux")]
+                unsafe {
+                    libc::madvise(start as *mut libc::c_void, len, libc::MADV_DONTNEED);
+                }
+                released = start + len;
+            }
+        }
     }
     out
 }
 
-/// Gives back the whole 2 MB pages of `v[..read]` (whose items are never read again).
-fn release_read<T: Copy>(v: &mut [T], read: usize) {
-    #[cfg(target_os = "linux")]
-    {
-        let bytes = read * core::mem::size_of::<T>();
-        if core::mem::size_of_val(v) < MIN_BYTES {
-            return;
-        }
-        let begin = v.as_mut_ptr() as usize;
-        let start = (begin + HUGE_PAGE - 1) & !(HUGE_PAGE - 1);
-        let end = (begin + bytes) & !(HUGE_PAGE - 1);
-        if end > start {
-            // SAFETY: [start, end) lies inside `v`, page-aligned. The kernel replaces
-            // those pages by zero pages; no one reads them again as T: the caller
-            // does not, and T (Copy) has no drop code, so freeing `v` does not.
-            unsafe {
-                libc::madvise(start as *mut libc::c_void, end - start, libc::MADV_DONTNEED);
-            }
-        }
-    }
-    #[cfg(not(target_os = "linux"))]
-    let _ = (v, read);
+/// The whole 2 MB pages inside `bytes` bytes from address `begin`: (start, length).
+fn whole_pages(begin: usize, bytes: usize) -> Option<(usize, usize)> {
+    let start = (begin + HUGE_PAGE - 1) & !(HUGE_PAGE - 1);
+    let end = (begin + bytes) & !(HUGE_PAGE - 1);
+    (end > start).then_some((start, end - start))
 }
 
 fn advise<T>(begin: *const T, bytes: usize, collapse: bool) {
@@ -117,12 +115,9 @@ fn advise<T>(begin: *const T, bytes: usize, collapse: bool) {
     }
     #[cfg(target_os = "linux")]
     {
-        let begin = begin as usize;
-        let start = (begin + HUGE_PAGE - 1) & !(HUGE_PAGE - 1);
-        let end = (begin + bytes) & !(HUGE_PAGE - 1);
-        if end > start {
-            let (addr, len) = (start as *mut libc::c_void, end - start);
-            // SAFETY: [start, end) lies inside the live allocation at `begin` (its
+        if let Some((start, len)) = whole_pages(begin as usize, bytes) {
+            let addr = start as *mut libc::c_void;
+            // SAFETY: the range lies inside the live allocation at `begin` (its
             // items or its reserved room), page-aligned; both calls only change how
             // the kernel backs those pages (their contents are kept), and a refusal
             // is an error code, ignored.
