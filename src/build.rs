@@ -1,25 +1,21 @@
 //! From a [`Scene`] to a ready engine: validation, the initial state, thermalisation.
 
-use crate::engine::{Counters, Disk, Engine, Parts, Until, MAX_DISKS, NONE};
+use crate::engine::{Counters, Disk, Engine, Parts, Until, MAX_DISKS};
 use crate::error::SceneError;
-use crate::grid::unpack_cell;
 use crate::grid::Grid;
 use crate::law::{Law, Restitution};
 use crate::math::sqrt;
 use crate::pages::{huge_collect, huge_filled, huge_vec, huge_zeroed};
 use crate::real::Precision;
 use crate::rough::Rough;
-use crate::scene::{check_param, Arrangement, EngineOptions, Initial, Scene, Sizes};
+use crate::rules;
+use crate::scene::{Arrangement, EngineOptions, Initial, Scene, Sizes};
 use crate::simulation::{Body, Simulation};
 use crate::species::{Mono, Poly, Species};
 use crate::thermal::{thermal_spins, Maxwellian};
 use crate::world::{General, Periodic, Surroundings, Walls, World};
 use alloc::vec;
 use alloc::vec::Vec;
-
-/// Relative slack under which two disks closer than contact count as touching
-/// (rounding), not as overlapping.
-pub(crate) const OVERLAP_TOLERANCE: f64 = 1e-12;
 
 /// The longest thermalisation a scene may ask for, in collisions per particle:
 /// building a scene is one call that cannot be interrupted, so its length is
@@ -40,8 +36,8 @@ struct Start {
 
 pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
     let [lx, ly] = scene.box_size;
-    check_param("box_size[0]", lx, lx > 0.0, "finite, > 0")?;
-    check_param("box_size[1]", ly, ly > 0.0, "finite, > 0")?;
+    rules::BOX_SIDE.check("box_size[0]", lx)?;
+    rules::BOX_SIDE.check("box_size[1]", ly)?;
     let law = Law::new(scene.restitution, scene.tc)?;
     let rough = Rough::of(scene.roughness)?;
     let o = scene.options;
@@ -57,10 +53,20 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
         || scene.thermostat.is_some()
         || scene.shear_rate != 0.0;
     if general && o.precision != Precision::F64 {
+        // Named by what the scene has, first found.
+        let allowed = if scene.walls != Walls::default() {
+            "f64 (53 bits) for scenes with walls"
+        } else if scene.gravity != [0.0; 2] {
+            "f64 (53 bits) for scenes with a field (gravity)"
+        } else if scene.thermostat.is_some() {
+            "f64 (53 bits) for scenes with a thermostat"
+        } else {
+            "f64 (53 bits) for sheared scenes (Lees-Edwards boundaries)"
+        };
         return Err(SceneError::InvalidParameter {
             name: "precision",
             value: o.precision.significand_bits() as f64,
-            allowed: "f64 (53 bits) for scenes with walls, gravity or a thermostat",
+            allowed,
         });
     }
 
@@ -77,13 +83,8 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
         } => {
             let n = *n;
             check_count(n)?;
-            check_param("kt", *kt, *kt >= 0.0, "finite, >= 0")?;
-            check_param(
-                "thermalise",
-                *thermalise,
-                (0.0..=MAX_THERMALISE).contains(thermalise),
-                "0 ..= 1e4 collisions per particle",
-            )?;
+            rules::TEMPERATURE.check("kt", *kt)?;
+            rules::THERMALISE.check("thermalise", *thermalise)?;
             let kind = lattice_species(n, sizes, lx * ly)?;
             let dmax = match &kind {
                 Kind::Mono(m) => m.max_diameter(),
@@ -124,22 +125,22 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
             }
             let kind = match (&s.diameters, &s.masses) {
                 (None, None) => {
-                    check_param("diameter", s.diameter, s.diameter > 0.0, "finite, > 0")?;
-                    check_param("mass", s.mass, s.mass > 0.0, "finite, > 0")?;
+                    rules::DIAMETER.check("diameter", s.diameter)?;
+                    rules::MASS.check("mass", s.mass)?;
                     Kind::Mono(Mono::new(s.diameter, s.mass))
                 }
                 (d, m) => {
                     let d = match d {
                         Some(d) => d.clone(),
                         None => {
-                            check_param("diameter", s.diameter, s.diameter > 0.0, "finite, > 0")?;
+                            rules::DIAMETER.check("diameter", s.diameter)?;
                             vec![s.diameter; n]
                         }
                     };
                     let m = match m {
                         Some(m) => m.clone(),
                         None => {
-                            check_param("mass", s.mass, s.mass > 0.0, "finite, > 0")?;
+                            rules::MASS.check("mass", s.mass)?;
                             vec![s.mass; n]
                         }
                     };
@@ -207,6 +208,8 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
         }
     };
 
+    crate::scales::check_scene(&extent(&kind, n_of(&start), [lx, ly]), scene)?;
+
     if general {
         let mut world = Surroundings::new(
             scene.walls,
@@ -218,11 +221,6 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
             world.shear = Some(crate::world::LeesEdwards::new(scene.shear_rate, ly));
         }
         let field = scene.gravity != [0.0; 2];
-        let diameter = |i: usize| match &kind {
-            Kind::Mono(m) => m.diameter(i),
-            Kind::Poly(p) => p.diameter(i),
-        };
-        check_walls_clear(&world, lx, ly, &start.disks, diameter)?;
         let spin = (rough, spins);
         let body = match kind {
             Kind::Mono(m) => general_body(m, world, field, law, spin, &o, [lx, ly], start, therm)?,
@@ -290,32 +288,27 @@ where
     })
 }
 
-/// Rejects centres closer to a wall than their radius (the lattice's included).
-fn check_walls_clear(
-    w: &Surroundings,
-    lx: f64,
-    ly: f64,
-    disks: &[Disk<f64>],
-    diameter: impl Fn(usize) -> f64,
-) -> Result<(), SceneError> {
-    for (i, d) in disks.iter().enumerate() {
-        let half = 0.5 * diameter(i);
-        for (axis, name, l) in [(0, "x", lx), (1, "y", ly)] {
-            let c = [d.x, d.y][axis];
-            // As for pairs, a rounding's worth closer is touching, not beyond (a state
-            // read back from a run can sit there after a wall contact).
-            let slack = OVERLAP_TOLERANCE * half;
-            if w.walls_of(axis).is_some() && !(c >= half - slack && c <= l - half + slack) {
-                return Err(SceneError::BeyondWall {
-                    disk: i,
-                    axis: name,
-                    coordinate: c,
-                    radius: half,
-                });
-            }
-        }
+fn n_of(start: &Start) -> usize {
+    start.disks.len()
+}
+
+/// What the scene's implied scales are measured against.
+fn extent(kind: &Kind, n: usize, [lx, ly]: [f64; 2]) -> crate::scales::Extent {
+    let (mut m_min, mut m_max, mut d_min) = (f64::INFINITY, 0.0f64, f64::INFINITY);
+    let mut add = |m: f64, d: f64| {
+        (m_min, m_max, d_min) = (m_min.min(m), m_max.max(m), d_min.min(d));
+    };
+    match kind {
+        Kind::Mono(m) => add(m.mass, m.sigma),
+        Kind::Poly(p) => (0..n).for_each(|i| add(p.mass[i], p.diameter(i))),
     }
-    Ok(())
+    crate::scales::Extent {
+        length: lx.max(ly),
+        n: n as f64,
+        m_min,
+        m_max,
+        d_min,
+    }
 }
 
 /// The built (f64) engine in the scene's precision.
@@ -331,24 +324,9 @@ where
 }
 
 fn check_options(o: &EngineOptions) -> Result<(), SceneError> {
-    check_param(
-        "cell_factor",
-        o.cell_factor,
-        o.cell_factor >= 1.0,
-        "finite, >= 1 (cells at least one diameter wide)",
-    )?;
-    check_param(
-        "max_cells_per_disk",
-        o.max_cells_per_disk,
-        o.max_cells_per_disk > 0.0,
-        "finite, > 0",
-    )?;
-    check_param(
-        "collapse_rel",
-        o.collapse_rel,
-        o.collapse_rel >= 0.0,
-        "finite, >= 0",
-    )?;
+    rules::CELL_FACTOR.check("cell_factor", o.cell_factor)?;
+    rules::MAX_CELLS_PER_DISK.check("max_cells_per_disk", o.max_cells_per_disk)?;
+    rules::COLLAPSE_REL.check("collapse_rel", o.collapse_rel)?;
     if o.collapse_limit == 0 {
         return Err(SceneError::InvalidParameter {
             name: "collapse_limit",
@@ -420,18 +398,13 @@ fn per_disk(d: Vec<f64>, m: Vec<f64>, n: usize) -> Result<Kind, SceneError> {
 fn lattice_species(n: usize, sizes: &Sizes, area: f64) -> Result<Kind, SceneError> {
     match sizes {
         Sizes::Diameter { sigma, mass } => {
-            check_param("sigma", *sigma, *sigma > 0.0, "finite, > 0")?;
-            check_param("mass", *mass, *mass > 0.0, "finite, > 0")?;
+            rules::DIAMETER.check("sigma", *sigma)?;
+            rules::MASS.check("mass", *mass)?;
             Ok(Kind::Mono(Mono::new(*sigma, *mass)))
         }
         Sizes::Density { rho, mass } => {
-            check_param(
-                "rho",
-                *rho,
-                *rho > 0.0,
-                "finite, > 0 (rho* = N sigma^2 / A)",
-            )?;
-            check_param("mass", *mass, *mass > 0.0, "finite, > 0")?;
+            rules::DENSITY.check("rho", *rho)?;
+            rules::MASS.check("mass", *mass)?;
             Ok(Kind::Mono(Mono::new(sqrt(rho * area / n as f64), *mass)))
         }
         Sizes::PerDisk { diameters, masses } => per_disk(diameters.clone(), masses.clone(), n),
@@ -537,10 +510,6 @@ fn assemble<S: Species, W: World>(
                 "a box of at least 5 x 3 cells (about 5 x 3 diameters) for Lees-Edwards boundaries",
         });
     }
-    let periodic = match world.get() {
-        Some(w) => [w.walls.x.is_none(), w.walls.y.is_none()],
-        None => [true, true],
-    };
     // The thermalisation is elastic: hard elastic walls, no thermostat (and so no
     // draws from the driving stream before time zero).
     let driven = world.get().cloned();
@@ -579,7 +548,9 @@ fn assemble<S: Species, W: World>(
             window_start: 0,
             same_time_events: 0,
         },
-        |e| check_overlaps(e, periodic),
+        // Every invariant of the start, on the cell lists and before any prediction
+        // (an overlapping heap of disks in one cell would cost O(N²) to predict).
+        |e| e.check_state(),
     )?;
     if thermalise > 0.0 {
         let collisions = libm::round(thermalise * n as f64 / 2.0) as u64;
@@ -612,6 +583,9 @@ fn assemble<S: Species, W: World>(
         e.rough = rough;
         e.spin = e.ids.iter().map(|&id| spins[id as usize]).collect();
     }
+    // The spins and the shear profile joined after the first check: the disks'
+    // values again (their places stand, moved only by the engine).
+    e.check_disks()?;
     Ok(e)
 }
 
@@ -624,51 +598,4 @@ fn initial_time_scale<S: Species>(s: &S, speeds2: f64, n: usize) -> f64 {
     } else {
         0.0
     }
-}
-
-/// Rejects overlapping disks, in O(N) on the engine's own cell lists (no copies):
-/// each pair once, from the disk whose cell comes first in a half stencil (the same
-/// cell, then right, upper left, up and upper right, with their periodic images). Of
-/// several overlaps, the first found is named.
-fn check_overlaps<S: Species, W: World>(
-    e: &Engine<S, f64, W>,
-    periodic: [bool; 2],
-) -> Result<(), SceneError> {
-    const HALF: [(i32, i32); 5] = [(0, 0), (1, 0), (-1, 1), (0, 1), (1, 1)];
-    let g = &e.grid;
-    for (i, &packed) in e.cell.iter().enumerate() {
-        let (cx, cy) = unpack_cell(packed);
-        let me = &e.disks[i];
-        for (k, (ox, oy)) in HALF.into_iter().enumerate() {
-            let (ny, sy) = g.wrap_y(cy as i32 + oy);
-            let (nx, sx) = g.wrap_x(cx as i32 + ox);
-            if (sy != 0 && !periodic[1]) || (sx != 0 && !periodic[0]) {
-                continue;
-            }
-            let (ix, iy) = (sx as f64 * g.lx, sy as f64 * g.ly);
-            let mut j = e.head[g.index(nx, ny)];
-            while j != NONE {
-                let ju = j as usize;
-                let other = &e.disks[ju];
-                // In its own cell a pair is met twice: kept from the lower index.
-                if ju > i || (k != 0 && ju != i) {
-                    let dx = me.x - (other.x + ix);
-                    let dy = me.y - (other.y + iy);
-                    let d2 = dx * dx + dy * dy;
-                    let c2: f64 = e.species.contact2(i, ju);
-                    if d2 < c2 * (1.0 - OVERLAP_TOLERANCE) {
-                        let (a, b) = (e.ids[i] as usize, e.ids[ju] as usize);
-                        return Err(SceneError::Overlap {
-                            first: a.min(b),
-                            second: a.max(b),
-                            distance: sqrt(d2),
-                            contact: sqrt(c2),
-                        });
-                    }
-                }
-                j = other.next;
-            }
-        }
-    }
-    Ok(())
 }

@@ -15,9 +15,9 @@
 //! are rebuilt on restore. Restore validates every field, so no byte string can
 //! make it panic or produce an engine that breaks its invariants.
 
-use crate::engine::{CollapseRule, Counters, Disk, Engine, Parts, Prediction, NONE};
+use crate::engine::{CollapseRule, Counters, Disk, Engine, Parts, Prediction};
 use crate::error::CheckpointError;
-use crate::grid::{rounding_margin, unpack_cell, Grid, MAX_CELLS_PER_SIDE};
+use crate::grid::{rounding_margin, Grid, MAX_CELLS_PER_SIDE};
 use crate::hash::StateHasher;
 use crate::law::{Law, Restitution};
 use crate::real::{Dd, Precision, Real};
@@ -1021,46 +1021,17 @@ fn read_disks<S: Species, R: Real, Wo: World>(
             r.finite_real("velocity")?,
         );
         d.t = r.finite_real("disk time")?;
+        // Predictions, clocks and cells are checked with the whole state below.
         let time: R = r.real("prediction time")?;
         let partner = r.u32()?;
         let pstamp = r.u32()?;
-        // A pending prediction never lies before the present (it would have fired).
-        invalid(!time.to_f64().is_nan() && time >= c.now, "prediction time")?;
-        invalid(
-            partner == NONE || ((partner >> 4) as usize) < n && (partner & 15) <= 8,
-            "prediction partner out of range",
-        )?;
-        invalid(d.t <= c.now, "disk time after the present")?;
         let s = r.u32()?;
         let b = r.u32()?;
         invalid(b <= u16::MAX as u32, "burst counter out of range")?;
         let k = r.u32()?;
-        let (cx, cy) = unpack_cell(k);
+        // The cell lists are linked from it before the state check runs.
+        let (cx, cy) = crate::grid::unpack_cell(k);
         invalid(cx < mx && cy < my, "cell out of range")?;
-        // The disk must lie in its cell's extent widened by the skin, or a rounding
-        // error beside it, both at its own time and at the present (so all along its
-        // path in between): farther out, a partner could hide outside the 3×3 block.
-        let slack = 0.5 * rounding_margin(lx, ly, dmax);
-        let dt = c.now - d.t;
-        // Under a field the path is a parabola; its extreme lies at one end or the
-        // apex, so the apexes along the way are checked too (`path_points`).
-        let points = path_points(&d, dt, pending_world.as_ref());
-        for &(x, y) in points.iter().flatten() {
-            invalid(
-                grid.within_widened(cx, cy, x, y, slack),
-                "disk outside its cell",
-            )?;
-            // Between walls a centre keeps σᵢ/2 from each wall, to rounding.
-            if let Some(w) = &pending_world {
-                let half = 0.5 * species.diameter(disks.len());
-                for (axis, p, l) in [(0, x, lx), (1, y, ly)] {
-                    if w.walls_of(axis).is_some() {
-                        let tol = 1e-9 * half + 4.0 * f64::EPSILON * l;
-                        invalid(p >= half - tol && p <= l - half + tol, "disk beyond a wall")?;
-                    }
-                }
-            }
-        }
         let id = r.u32()? as usize;
         invalid(id < n && !seen[id], "disk numbers are not a permutation")?;
         seen[id] = true;
@@ -1114,7 +1085,9 @@ fn read_disks<S: Species, R: Real, Wo: World>(
     let (now, obs) = (c.now, c.obs);
     let [b0, b1, t_scale, _, obs_abs, virial] = c.clock;
     let [since, collisions, crossings, invalidated, rebases, window_start, same] = c.counts;
-    let e = Engine::assemble(Parts {
+    // Every invariant of the state, in the one check that every state entering the
+    // engine passes (`invariants.rs`), before any key is computed from it.
+    let e = Engine::assemble_checked(Parts {
         species,
         world: Wo::from_surroundings(pending_world),
         law: c.law,
@@ -1147,7 +1120,7 @@ fn read_disks<S: Species, R: Real, Wo: World>(
         t_scale,
         window_start,
         same_time_events: same,
-    });
+    }, |e| e.check_state().map_err(CheckpointError::Scene))?;
     // The clock limit was set at the last rebase from the energy then; the energy
     // never grows, so the limit the present state gives is no smaller (1 % slack for
     // the rounding of the energy in long runs). A larger one is a forged limit.
@@ -1158,30 +1131,6 @@ fn read_disks<S: Species, R: Real, Wo: World>(
         "clock limit beyond what the state allows",
     )?;
     Ok(e)
-}
-
-/// Points of a disk's path from its own time to the present (`dt` later) whose
-/// hull bounds it: both ends, and under a field each axis's apex in between.
-fn path_points<R: Real>(d: &Disk<R>, dt: R, w: Option<&Surroundings>) -> [Option<(f64, f64)>; 4] {
-    let a = match w {
-        Some(w) => w.gravity,
-        None => [0.0; 2],
-    };
-    let at = |t: R| {
-        let (x, _) = crate::world::at(d.x, d.vx, R::from_f64(a[0]), t);
-        let (y, _) = crate::world::at(d.y, d.vy, R::from_f64(a[1]), t);
-        (x.to_f64(), y.to_f64())
-    };
-    let mut out = [Some((d.x.to_f64(), d.y.to_f64())), Some(at(dt)), None, None];
-    for (k, (v, acc)) in [(d.vx, a[0]), (d.vy, a[1])].into_iter().enumerate() {
-        if acc != 0.0 {
-            let apex = -v.to_f64() / acc;
-            if apex > 0.0 && apex < dt.to_f64() {
-                out[2 + k] = Some(at(R::from_f64(apex)));
-            }
-        }
-    }
-    out
 }
 
 #[cfg(test)]
@@ -1241,16 +1190,30 @@ mod tests {
             let mx = (l / dmax).ceil() as u32;
             e.grid = Grid::with_counts(l, e.grid.ly, mx, e.grid.my, dmax);
         }
+        fn overlapping<S: Species, R: Real, Wo: World>(e: &mut Engine<S, R, Wo>) {
+            // Disk 1 put where disk 0 is, in disk 0's cell.
+            let d = e.disks[0];
+            let (next, pred) = (e.disks[1].next, e.disks[1].pred);
+            e.disks[1] = d;
+            e.disks[1].x += R::from_f64(1e-3 * e.species.max_diameter());
+            (e.disks[1].next, e.disks[1].pred) = (next, pred);
+            e.cell[1] = e.cell[0];
+        }
+        fn too_fast<S: Species, R: Real, Wo: World>(e: &mut Engine<S, R, Wo>) {
+            e.disks[2].vx = R::from_f64(1e200);
+        }
         type Forge = fn(&mut Body);
-        let cases: [(&str, Forge); 4] = [
+        let cases: [(&str, Forge); 6] = [
             (
-                "disk outside its cell",
+                "lies outside its cell",
                 |b| with_body!(b, e => own_time_far_back(e)),
             ),
             (
-                "prediction time",
+                "predicted before the present",
                 |b| with_body!(b, e => prediction_in_the_past(e)),
             ),
+            ("overlap", |b| with_body!(b, e => overlapping(e))),
+            ("speed", |b| with_body!(b, e => too_fast(e))),
             (
                 "clock limit beyond what the state allows",
                 |b| with_body!(b, e => no_clock_limit(e)),
@@ -1264,7 +1227,7 @@ mod tests {
             let mut bad = sim.clone();
             forge(&mut bad.body);
             let err = read(&write(&bad)).map(|_| ()).unwrap_err();
-            assert_eq!(err, CheckpointError::Invalid(why));
+            assert!(err.to_string().contains(why), "{why}: {err}");
         }
     }
 

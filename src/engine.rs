@@ -459,7 +459,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
 
     /// Disk i's position and velocity at time `t` (no change to it).
     #[inline(always)]
-    fn state_at(&self, d: &Disk<R>, t: R) -> (R, R, R, R) {
+    pub(crate) fn state_at(&self, d: &Disk<R>, t: R) -> (R, R, R, R) {
         let dt = t - d.t;
         if W::FIELD {
             let a = self.acceleration();

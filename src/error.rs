@@ -82,6 +82,16 @@ pub enum SceneError {
         /// The disk's radius.
         radius: f64,
     },
+    /// A state breaks an invariant the event loop relies on (found when a state
+    /// enters the engine: a scene's build, a restore).
+    BrokenInvariant {
+        /// The disk's index (0 for an invariant of the whole state).
+        disk: usize,
+        /// What is broken, in words.
+        invariant: &'static str,
+        /// The offending value.
+        value: f64,
+    },
     /// More disks than the engine's index type addresses.
     TooManyDisks {
         /// N asked for.
@@ -151,10 +161,17 @@ impl fmt::Display for SceneError {
                 contact,
             } => write!(
                 f,
-                "disks {first} and {second} overlap: centre distance {} < contact distance {}",
+                "disks {first} and {second} overlap: centre distance {} < contact distance {} \
+                 (by {} of it)",
                 Short(*distance),
-                Short(*contact)
+                Short(*contact),
+                Short(1.0 - distance / contact)
             ),
+            SceneError::BrokenInvariant {
+                disk,
+                invariant,
+                value,
+            } => write!(f, "disk {disk}: {invariant} ({})", Short(*value)),
             SceneError::BoxTooSmall { side, diameter } => {
                 write!(
                     f,

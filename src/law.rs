@@ -9,6 +9,7 @@
 //! engine computes v_n (one square root) only when one of them is in force.
 
 use crate::error::SceneError;
+use crate::rules;
 
 /// The dissipation model of the paper (Section 2), as the user states it, and the
 /// two velocity-dependent laws beyond it.
@@ -137,48 +138,19 @@ impl Restitution {
     }
 
     pub(crate) fn validate(&self) -> Result<(), SceneError> {
-        let check = |ok: bool, name, value: f64, allowed| {
-            if value.is_finite() && ok {
-                Ok(())
-            } else {
-                Err(SceneError::InvalidParameter {
-                    name,
-                    value,
-                    allowed,
-                })
-            }
-        };
         match *self {
             Restitution::Elastic => Ok(()),
-            Restitution::ContactVelocity(r) => {
-                check((0.0..=1.0).contains(&r), "restitution r", r, "0 <= r <= 1")
-            }
-            Restitution::MomentumExchange(rm) => check(
-                (0.5..=1.0).contains(&rm),
-                "momentum exchange r_M",
-                rm,
-                "0.5 <= r_M <= 1 (r_M < 0.5 leaves the disks overlapping: nonphysical)",
-            ),
+            Restitution::ContactVelocity(r) => rules::RESTITUTION.check("restitution r", r).map(|_| ()),
+            Restitution::MomentumExchange(rm) => rules::MOMENTUM_EXCHANGE
+                .check("momentum exchange r_M", rm)
+                .map(|_| ()),
             Restitution::Threshold { r, v0 } => {
-                check(
-                    (0.0..=1.0).contains(&r),
-                    "threshold law r",
-                    r,
-                    "0 <= r <= 1 (the restitution of impacts at v_n >= v0)",
-                )?;
-                check(
-                    v0 >= 0.0,
-                    "threshold law v0",
-                    v0,
-                    "finite, >= 0 (impacts slower than v0 are elastic)",
-                )
+                rules::THRESHOLD_R.check("threshold law r", r)?;
+                rules::THRESHOLD_V0.check("threshold law v0", v0).map(|_| ())
             }
-            Restitution::Viscoelastic { delta } => check(
-                delta >= 0.0,
-                "viscoelastic delta",
-                delta,
-                "finite, >= 0 (delta = A kappa^(2/5), in velocity^(-1/5); 0 is elastic)",
-            ),
+            Restitution::Viscoelastic { delta } => rules::VISCOELASTIC_DELTA
+                .check("viscoelastic delta", delta)
+                .map(|_| ()),
         }
     }
 }
@@ -266,13 +238,7 @@ pub(crate) struct Law {
 impl Law {
     pub fn new(restitution: Restitution, tc: f64) -> Result<Self, SceneError> {
         restitution.validate()?;
-        if !(tc.is_finite() && tc >= 0.0) {
-            return Err(SceneError::InvalidParameter {
-                name: "tc",
-                value: tc,
-                allowed: "finite, >= 0 (0 switches the TC model off)",
-            });
-        }
+        rules::TC.check("tc", tc)?;
         let speed = if restitution.is_velocity_dependent() {
             Speed::Dependent
         } else {

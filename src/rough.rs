@@ -16,7 +16,7 @@
 //! engine's `spin` array is empty and its collisions take the smooth path.
 
 use crate::error::SceneError;
-use crate::scene::check_param;
+use crate::rules;
 use serde::{Deserialize, Serialize};
 
 /// The roughness of a scene's disks.
@@ -42,18 +42,9 @@ impl Roughness {
     }
 
     pub(crate) fn validate(&self) -> Result<(), SceneError> {
-        check_param(
-            "roughness.beta",
-            self.beta,
-            (-1.0..=1.0).contains(&self.beta),
-            "-1 <= beta <= 1 (-1 smooth, +1 perfectly rough)",
-        )?;
-        check_param(
-            "roughness.q",
-            self.q,
-            self.q > 0.0 && self.q <= 1.0,
-            "0 < q <= 1 (I = q m (sigma/2)^2; 1/2 for a uniform disk)",
-        )
+        rules::ROUGHNESS_BETA.check("roughness.beta", self.beta)?;
+        rules::ROUGHNESS_Q.check("roughness.q", self.q)?;
+        Ok(())
     }
 }
 

@@ -1,6 +1,5 @@
 //! What to simulate: the box, the disks, the collision law and the initial state.
 
-use crate::error::SceneError;
 use crate::law::Restitution;
 use crate::real::Precision;
 use crate::rough::Roughness;
@@ -332,22 +331,5 @@ impl Scene {
             *l.4 = a;
         }
         self
-    }
-}
-
-pub(crate) fn check_param(
-    name: &'static str,
-    value: f64,
-    ok: bool,
-    allowed: &'static str,
-) -> Result<(), SceneError> {
-    if value.is_finite() && ok {
-        Ok(())
-    } else {
-        Err(SceneError::InvalidParameter {
-            name,
-            value,
-            allowed,
-        })
     }
 }

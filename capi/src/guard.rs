@@ -246,13 +246,3 @@ pub(crate) unsafe fn output<T: Copy>(
     Ok(())
 }
 
-/// Checks a scalar argument is finite.
-pub(crate) fn finite(name: &str, x: f64) -> Result<f64, Report> {
-    if x.is_finite() {
-        Ok(x)
-    } else {
-        Err(Report::invalid(format!(
-            "argument `{name}` = {x} is invalid: it must be finite"
-        )))
-    }
-}

@@ -1,9 +1,10 @@
 //! The scene builder: what to simulate, assembled call by call.
 
 use super::error::{scene_error, Report};
-use super::guard::{finite, guard, input, put, release, sim_ref};
+use super::guard::{guard, input, put, release, sim_ref};
 use super::simulation::GrSimulation;
 use super::status::*;
+use granular_core::rules;
 use granular_core::{
     Arrangement, EngineOptions, Initial, Precision, Restitution, Roughness, Scene, Short, Sizes,
     State, Thermostat, Wall, WallPair, Walls,
@@ -200,26 +201,10 @@ pub(crate) fn law_parts(r: Restitution) -> (i32, f64, f64) {
     }
 }
 
-fn positive(name: &str, x: f64) -> Result<f64, Report> {
-    if x.is_finite() && x > 0.0 {
-        Ok(x)
-    } else {
-        Err(Report::invalid(format!(
-            "argument `{name}` = {} is invalid: it must be finite and > 0",
-            Short(x)
-        )))
-    }
-}
-
-fn non_negative(name: &str, x: f64) -> Result<f64, Report> {
-    if x.is_finite() && x >= 0.0 {
-        Ok(x)
-    } else {
-        Err(Report::invalid(format!(
-            "argument `{name}` = {} is invalid: it must be finite and >= 0",
-            Short(x)
-        )))
-    }
+/// `x` if the core's rule for the parameter allows it; otherwise its refusal,
+/// naming the parameter as the header does.
+fn rule(r: &rules::Rule, name: &'static str, x: f64) -> Result<f64, Report> {
+    r.check(name, x).map_err(|e| scene_error(&e))
 }
 
 fn check_n(n: usize) -> Result<usize, Report> {
@@ -279,7 +264,7 @@ pub unsafe extern "C" fn gr_scene_new_lattice(n: usize, rho: f64, out: *mut *mut
         // SAFETY: `out` per the contract.
         unsafe { clear_out(out) }?;
         let n = check_n(n)?;
-        let rho = positive("rho", rho)?;
+        let rho = rule(&rules::DENSITY, "rho", rho)?;
         let s = GrScene {
             box_size: [1.0, 1.0],
             restitution: Restitution::Elastic,
@@ -453,7 +438,10 @@ pub unsafe extern "C" fn gr_scene_set_box(scene: *mut GrScene, lx: f64, ly: f64)
     // SAFETY: per the contract.
     unsafe {
         with_scene(scene, |s| {
-            s.box_size = [positive("lx", lx)?, positive("ly", ly)?];
+            s.box_size = [
+                rule(&rules::BOX_SIDE, "lx", lx)?,
+                rule(&rules::BOX_SIDE, "ly", ly)?,
+            ];
             Ok(())
         })
     }
@@ -552,7 +540,7 @@ pub unsafe extern "C" fn gr_scene_set_tc(scene: *mut GrScene, tc: f64) -> i32 {
     // SAFETY: per the contract.
     unsafe {
         with_scene(scene, |s| {
-            s.tc = non_negative("tc", tc)?;
+            s.tc = rule(&rules::TC, "tc", tc)?;
             Ok(())
         })
     }
@@ -580,21 +568,14 @@ pub unsafe extern "C" fn gr_scene_set_walls(
     // SAFETY: per the contract.
     unsafe {
         with_scene(scene, |s| {
-            let wall = |end: &str, kind: i32, value: f64| -> Result<Option<Wall>, Report> {
+            let wall = |end: &'static str, kind: i32, value: f64| -> Result<Option<Wall>, Report> {
                 match kind {
                     GR_WALL_NONE => Ok(None),
-                    GR_WALL_HARD => {
-                        let r = finite(end, value)?;
-                        if !(0.0..=1.0).contains(&r) {
-                            return Err(Report::invalid(format!(
-                                "{end} = {} is invalid: a hard wall's restitution is in [0, 1]",
-                                Short(value)
-                            )));
-                        }
-                        Ok(Some(Wall::Hard { restitution: r }))
-                    }
+                    GR_WALL_HARD => Ok(Some(Wall::Hard {
+                        restitution: rule(&rules::WALL_RESTITUTION, end, value)?,
+                    })),
                     GR_WALL_THERMAL => Ok(Some(Wall::Thermal {
-                        kt: positive(end, value)?,
+                        kt: rule(&rules::WALL_TEMPERATURE, end, value)?,
                     })),
                     _ => Err(Report::invalid(format!(
                         "{end}: wall kind {kind} is unknown: use GR_WALL_NONE, GR_WALL_HARD or GR_WALL_THERMAL"
@@ -659,8 +640,8 @@ pub unsafe extern "C" fn gr_scene_set_wall_speeds(
                     "the axis is periodic: give it walls with gr_scene_set_walls first",
                 ));
             };
-            let slide = |end: &str, wall: Wall, speed: f64| -> Result<Wall, Report> {
-                let speed = finite(end, speed)?;
+            let slide = |end: &'static str, wall: Wall, speed: f64| -> Result<Wall, Report> {
+                let speed = rule(&rules::WALL_SPEED, end, speed)?;
                 match wall {
                     Wall::Hard { .. } if speed == 0.0 => Ok(wall),
                     Wall::Hard { .. } => Err(Report::invalid(format!(
@@ -691,7 +672,10 @@ pub unsafe extern "C" fn gr_scene_set_gravity(scene: *mut GrScene, gx: f64, gy: 
     // SAFETY: per the contract.
     unsafe {
         with_scene(scene, |s| {
-            s.gravity = [finite("gx", gx)?, finite("gy", gy)?];
+            s.gravity = [
+                rule(&rules::GRAVITY, "gx", gx)?,
+                rule(&rules::GRAVITY, "gy", gy)?,
+            ];
             Ok(())
         })
     }
@@ -718,8 +702,8 @@ pub unsafe extern "C" fn gr_scene_set_thermostat(
                 None
             } else {
                 Some(Thermostat {
-                    rate: positive("rate", rate)?,
-                    strength: positive("strength", strength)?,
+                    rate: rule(&rules::THERMOSTAT_RATE, "rate", rate)?,
+                    strength: rule(&rules::THERMOSTAT_STRENGTH, "strength", strength)?,
                 })
             };
             Ok(())
@@ -739,7 +723,7 @@ pub unsafe extern "C" fn gr_scene_set_shear_rate(scene: *mut GrScene, rate: f64)
     // SAFETY: per the contract.
     unsafe {
         with_scene(scene, |s| {
-            s.shear_rate = finite("rate", rate)?;
+            s.shear_rate = rule(&rules::SHEAR_RATE, "rate", rate)?;
             Ok(())
         })
     }
@@ -853,7 +837,7 @@ pub unsafe extern "C" fn gr_scene_set_diameter(scene: *mut GrScene, sigma: f64) 
     // SAFETY: per the contract.
     unsafe {
         with_scene(scene, |s| {
-            s.size = Some(Size::Sigma(positive("sigma", sigma)?));
+            s.size = Some(Size::Sigma(rule(&rules::DIAMETER, "sigma", sigma)?));
             s.diameters = None;
             Ok(())
         })
@@ -870,7 +854,7 @@ pub unsafe extern "C" fn gr_scene_set_density(scene: *mut GrScene, rho: f64) -> 
     // SAFETY: per the contract.
     unsafe {
         with_scene(scene, |s| {
-            s.size = Some(Size::Density(positive("rho", rho)?));
+            s.size = Some(Size::Density(rule(&rules::DENSITY, "rho", rho)?));
             s.diameters = None;
             Ok(())
         })
@@ -886,7 +870,7 @@ pub unsafe extern "C" fn gr_scene_set_mass(scene: *mut GrScene, mass: f64) -> i3
     // SAFETY: per the contract.
     unsafe {
         with_scene(scene, |s| {
-            s.mass = positive("mass", mass)?;
+            s.mass = rule(&rules::MASS, "mass", mass)?;
             s.masses = None;
             Ok(())
         })
@@ -997,7 +981,7 @@ pub unsafe extern "C" fn gr_scene_set_kt(scene: *mut GrScene, kt: f64) -> i32 {
     unsafe {
         with_scene(scene, |s| {
             lattice_only(s, "gr_scene_set_kt")?;
-            *lattice_field!(s, kt) = non_negative("kt", kt)?;
+            *lattice_field!(s, kt) = rule(&rules::TEMPERATURE, "kt", kt)?;
             Ok(())
         })
     }
@@ -1019,16 +1003,7 @@ pub unsafe extern "C" fn gr_scene_set_thermalise(scene: *mut GrScene, per_partic
     unsafe {
         with_scene(scene, |s| {
             lattice_only(s, "gr_scene_set_thermalise")?;
-            let t = non_negative("per_particle", per_particle)?;
-            if t > GR_MAX_THERMALISE {
-                return Err(Report::invalid(format!(
-                    "argument `per_particle` = {} is invalid: at most {} collisions per \
-                     particle (GR_MAX_THERMALISE)",
-                    Short(t),
-                    GR_MAX_THERMALISE
-                )));
-            }
-            *lattice_field!(s, thermalise) = t;
+            *lattice_field!(s, thermalise) = rule(&rules::THERMALISE, "per_particle", per_particle)?;
             Ok(())
         })
     }
@@ -1082,14 +1057,9 @@ pub unsafe extern "C" fn gr_scene_set_engine_options(
     // SAFETY: per the contract.
     unsafe {
         with_scene(scene, |s| {
-            if finite("cell_factor", cell_factor)? < 1.0 {
-                return Err(Report::invalid(format!(
-                    "argument `cell_factor` = {} is invalid: it must be >= 1",
-                    Short(cell_factor)
-                )));
-            }
-            positive("max_cells_per_disk", max_cells_per_disk)?;
-            non_negative("collapse_rel", collapse_rel)?;
+            rule(&rules::CELL_FACTOR, "cell_factor", cell_factor)?;
+            rule(&rules::MAX_CELLS_PER_DISK, "max_cells_per_disk", max_cells_per_disk)?;
+            rule(&rules::COLLAPSE_REL, "collapse_rel", collapse_rel)?;
             if collapse_limit == 0 || collapse_limit > u16::MAX as u32 {
                 return Err(Report::invalid(format!(
                     "argument `collapse_limit` = {collapse_limit} is invalid: allowed 1..=65535"

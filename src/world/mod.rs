@@ -32,7 +32,9 @@ mod walls;
 
 pub(crate) use flight::{advance, at, exit};
 pub(crate) use shear::LeesEdwards;
-pub(crate) use spec::{check_gravity, check_shear, check_thermostat, check_wall, check_walls};
+pub(crate) use spec::{
+    check_gravity, check_shear, check_thermostat, check_wall, check_walls, wall_name,
+};
 pub use spec::{Thermostat, Wall, WallPair, Walls};
 pub(crate) use walls::reemit;
 

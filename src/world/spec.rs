@@ -3,7 +3,7 @@
 //! it is [`super::Surroundings`].
 
 use crate::error::SceneError;
-use crate::scene::check_param;
+use crate::rules;
 use serde::{Deserialize, Serialize};
 
 /// One flat wall, normal to its axis, touched by a disk when its centre is σᵢ/2 away.
@@ -77,28 +77,31 @@ pub struct Thermostat {
 
 pub(crate) fn check_wall(name: &'static str, w: &Wall) -> Result<(), SceneError> {
     match *w {
-        Wall::Hard { restitution } => check_param(
-            name,
-            restitution,
-            (0.0..=1.0).contains(&restitution),
-            "wall restitution 0 <= r <= 1",
-        ),
-        Wall::Thermal { kt } => check_param(name, kt, kt > 0.0, "wall temperature kt > 0"),
+        Wall::Hard { restitution } => rules::WALL_RESTITUTION.check(name, restitution),
+        Wall::Thermal { kt } => rules::WALL_TEMPERATURE.check(name, kt),
         Wall::SlidingThermal { kt, speed } => {
-            check_param(name, kt, kt > 0.0, "wall temperature kt > 0")?;
-            check_param(name, speed, true, "a finite wall speed")
+            rules::WALL_TEMPERATURE.check(name, kt)?;
+            rules::WALL_SPEED.check(name, speed)
         }
     }
+    .map(|_| ())
+}
+
+/// A wall's name in messages: `walls.x.lower` for the wall at x = 0 (`end` 0) and
+/// so on, as [`Walls`] names its fields.
+pub(crate) fn wall_name(axis: usize, end: usize) -> &'static str {
+    [
+        ["walls.x.lower", "walls.x.upper"],
+        ["walls.y.lower", "walls.y.upper"],
+    ][axis & 1][end & 1]
 }
 
 pub(crate) fn check_walls(w: &Walls) -> Result<(), SceneError> {
-    if let Some(p) = &w.x {
-        check_wall("walls.x.lower", &p.lower)?;
-        check_wall("walls.x.upper", &p.upper)?;
-    }
-    if let Some(p) = &w.y {
-        check_wall("walls.y.lower", &p.lower)?;
-        check_wall("walls.y.upper", &p.upper)?;
+    for (axis, pair) in [(0, &w.x), (1, &w.y)] {
+        if let Some(p) = pair {
+            check_wall(wall_name(axis, 0), &p.lower)?;
+            check_wall(wall_name(axis, 1), &p.upper)?;
+        }
     }
     Ok(())
 }
@@ -106,8 +109,8 @@ pub(crate) fn check_walls(w: &Walls) -> Result<(), SceneError> {
 /// A field is allowed only along bounded axes: along a periodic one the disks would
 /// fall through the images forever, gaining speed without bound.
 pub(crate) fn check_gravity(g: [f64; 2], w: &Walls) -> Result<(), SceneError> {
-    check_param("gravity[0]", g[0], true, "finite")?;
-    check_param("gravity[1]", g[1], true, "finite")?;
+    rules::GRAVITY.check("gravity[0]", g[0])?;
+    rules::GRAVITY.check("gravity[1]", g[1])?;
     if g[0] != 0.0 && w.x.is_none() {
         return Err(SceneError::InvalidParameter {
             name: "gravity[0]",
@@ -126,24 +129,15 @@ pub(crate) fn check_gravity(g: [f64; 2], w: &Walls) -> Result<(), SceneError> {
 }
 
 pub(crate) fn check_thermostat(t: &Thermostat) -> Result<(), SceneError> {
-    check_param(
-        "thermostat.rate",
-        t.rate,
-        t.rate > 0.0,
-        "finite, > 0 kicks per disk per unit time",
-    )?;
-    check_param(
-        "thermostat.strength",
-        t.strength,
-        t.strength > 0.0,
-        "finite, > 0",
-    )
+    rules::THERMOSTAT_RATE.check("thermostat.rate", t.rate)?;
+    rules::THERMOSTAT_STRENGTH.check("thermostat.strength", t.strength)?;
+    Ok(())
 }
 
 /// Lees–Edwards shear needs both axes periodic (the images slide along x across
 /// the y boundary) and a finite rate.
 pub(crate) fn check_shear(rate: f64, w: &Walls) -> Result<(), SceneError> {
-    check_param("shear_rate", rate, true, "finite")?;
+    rules::SHEAR_RATE.check("shear_rate", rate)?;
     if rate != 0.0 && (w.x.is_some() || w.y.is_some()) {
         return Err(SceneError::InvalidParameter {
             name: "shear_rate",

@@ -10,6 +10,8 @@ mod support;
 mod boundary;
 // Checkpoint restore fed corrupt bytes.
 mod fuzz;
+// Scenes whose values are in range but whose implied scales overflow.
+mod implied;
 // Host-supplied sizes, silent panics, size queries, messages kept by destroys.
 mod hardening;
 // The observables against `granular::observe`.

@@ -1,0 +1,198 @@
+//! The scales a scene implies: every speed, energy, rate and moment of inertia the
+//! engine will compute from it. A parameter can be finite and in its range and still
+//! imply a scale whose square overflows (a thermal wall at kT = 1e300 emits disks at
+//! 1e150) or whose inverse does (a thermostat rate of 5e-324 waits forever), and the
+//! run then fills with inf and NaN. So each implied scale is bounded here, once, for
+//! scenes (`check_scene`, from `build`) and for states (`check_disk`, from the state
+//! check that every state entering the engine passes).
+//!
+//! The bound, in the scene's own units: a speed times the longer box side, an
+//! energy (N disks' worth), a rate or its inverse all lie below [`SCALE_LIMIT`], and
+//! a moment of inertia is a normal number with 64 bits to spare. The engine squares
+//! such scales and multiplies two of them (a prediction forms (Δr·Δv)²), which then
+//! stays below 1e200, far from f64's 1.8e308. Any sensible unit system lies many
+//! orders of magnitude inside.
+
+use crate::error::SceneError;
+use crate::math::sqrt;
+use crate::scene::{Initial, Scene};
+
+/// The bound on every scale a scene or a state implies (docs/validation.md, "the
+/// scales a scene implies").
+pub const SCALE_LIMIT: f64 = 1e100;
+
+/// The least moment of inertia: f64's least normal number with 64 bits to spare, so
+/// that an angular impulse divided by it stays finite and normal.
+const MIN_INERTIA: f64 = f64::MIN_POSITIVE * 18_446_744_073_709_551_616.0;
+
+/// What the scales of a scene are measured against.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Extent {
+    /// The longer box side.
+    pub length: f64,
+    /// N.
+    pub n: f64,
+    /// The least and the largest disk mass.
+    pub m_min: f64,
+    pub m_max: f64,
+    /// The least diameter.
+    pub d_min: f64,
+}
+
+impl Extent {
+    /// Whether a speed (≥ 0, possibly inf or NaN) is within bounds.
+    pub fn speed_ok(&self, v: f64) -> bool {
+        v * self.length <= SCALE_LIMIT
+    }
+
+    /// Whether an energy per disk (≥ 0) is within bounds for N disks.
+    pub fn energy_ok(&self, e: f64) -> bool {
+        e * self.n <= SCALE_LIMIT
+    }
+
+    /// The thermal speed √(kT/m) of the lightest disk at temperature `kt`.
+    fn thermal_speed(&self, kt: f64) -> f64 {
+        sqrt(kt / self.m_min)
+    }
+}
+
+fn refuse(name: &'static str, value: f64, allowed: &'static str) -> Result<(), SceneError> {
+    Err(SceneError::InvalidParameter {
+        name,
+        value,
+        allowed,
+    })
+}
+
+/// A temperature: its thermal speed (√(kT/m) of the lightest disk) times the box
+/// side, and N kT, within the bound.
+pub(crate) fn check_temperature(
+    name: &'static str,
+    kt: f64,
+    x: &Extent,
+) -> Result<(), SceneError> {
+    if x.speed_ok(x.thermal_speed(kt)) && x.energy_ok(kt) {
+        Ok(())
+    } else {
+        refuse(
+            name,
+            kt,
+            "a temperature whose thermal speed sqrt(kT/m) times the box side and N kT stay below 1e100",
+        )
+    }
+}
+
+/// A speed imposed by the scene (a sliding wall, the shear flow, a kick's spread):
+/// times the box side, and N m v² of the heaviest disk, within the bound.
+fn check_speed(
+    name: &'static str,
+    value: f64,
+    speed: f64,
+    x: &Extent,
+    allowed: &'static str,
+) -> Result<(), SceneError> {
+    let v = libm::fabs(speed);
+    if x.speed_ok(v) && x.energy_ok(x.m_max * v * v) {
+        Ok(())
+    } else {
+        refuse(name, value, allowed)
+    }
+}
+
+/// Everything a scene's parameters imply, beyond each one's own range (checked
+/// first, where the parameter is defined): its temperatures, wall speeds, field,
+/// thermostat, shear and roughness against the disks and the box it has.
+pub(crate) fn check_scene(x: &Extent, scene: &Scene) -> Result<(), SceneError> {
+    let kt = match &scene.initial {
+        Initial::Lattice { kt, .. } => Some(*kt),
+        Initial::Given(_) => None,
+    };
+    let (walls, gravity, box_size) = (&scene.walls, scene.gravity, scene.box_size);
+    let shear_rate = scene.shear_rate;
+    let q = scene.roughness.filter(|r| r.is_rough()).map(|r| r.q);
+    if let Some(kt) = kt {
+        check_temperature("kt", kt, x)?;
+    }
+    for (axis, pair) in [(0, walls.x), (1, walls.y)] {
+        let Some(pair) = pair else { continue };
+        for (end, wall) in [(0, pair.lower), (1, pair.upper)] {
+            let name = crate::world::wall_name(axis, end);
+            if let Some(kt) = wall.thermal_kt() {
+                check_temperature(name, kt, x)?;
+            }
+            if let Some(u) = wall.speed() {
+                check_speed(
+                    name,
+                    u,
+                    u,
+                    x,
+                    "a wall speed that times the box side and N m u^2 stays below 1e100",
+                )?;
+            }
+        }
+    }
+    for (k, (g, l)) in gravity.into_iter().zip(box_size).enumerate() {
+        // A fall across the box: speed √(2 g L), energy m g L per disk.
+        let fall = libm::fabs(g) * l;
+        if !(x.speed_ok(sqrt(2.0 * fall)) && x.energy_ok(x.m_max * fall)) {
+            return refuse(
+                ["gravity[0]", "gravity[1]"][k],
+                g,
+                "a field whose fall across the box (speed sqrt(2 g L) times the box side, N m g L) stays below 1e100",
+            );
+        }
+    }
+    if let Some(t) = &scene.thermostat {
+        // Kicks come at total rate N λ: it and the mean wait between them within bounds.
+        let rate = t.rate * x.n;
+        if !(rate <= SCALE_LIMIT && 1.0 / rate <= SCALE_LIMIT) {
+            return refuse(
+                "thermostat.rate",
+                t.rate,
+                "a rate whose total N rate and mean wait 1/(N rate) both stay below 1e100",
+            );
+        }
+        check_speed(
+            "thermostat.strength",
+            t.strength,
+            t.strength,
+            x,
+            "a kick spread that times the box side and N m strength^2 stays below 1e100",
+        )?;
+    }
+    // The flow's velocity difference across the box, u = γ̇ Ly.
+    check_speed(
+        "shear_rate",
+        shear_rate,
+        shear_rate * box_size[1],
+        x,
+        "a rate whose flow speed rate Ly times the box side and N m (rate Ly)^2 stay below 1e100",
+    )?;
+    if let Some(q) = q {
+        let inertia = q * x.m_min * 0.25 * x.d_min * x.d_min;
+        if !(inertia >= MIN_INERTIA) {
+            return refuse(
+                "roughness.q",
+                q,
+                "a factor whose moment of inertia q m (sigma/2)^2 is a normal number (above 1e-288)",
+            );
+        }
+        if let Some(kt) = kt {
+            // Spins drawn at kT: contact speed ω σ/2 = √(kT/(q m)) for the lightest.
+            if !x.speed_ok(sqrt(kt / (q * x.m_min))) {
+                return refuse(
+                    "roughness.q",
+                    q,
+                    "a factor whose thermal spin speed sqrt(kT/(q m)) times the box side stays below 1e100",
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+/// One disk's velocity and spin (ω σ/2 is its rim's speed) within the bounds; the
+/// invariant that `Engine::check_state` checks for every disk.
+pub(crate) fn disk_speeds_ok(x: &Extent, v2: f64, rim: f64) -> bool {
+    x.speed_ok(sqrt(v2)) && x.speed_ok(libm::fabs(rim))
+}
