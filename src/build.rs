@@ -550,7 +550,7 @@ fn assemble<S: Species, W: World>(
         },
         // Every invariant of the start, on the cell lists and before any prediction
         // (an overlapping heap of disks in one cell would cost O(N²) to predict).
-        |e| e.check_state(),
+        |e| e.check_state(false),
     )?;
     if thermalise > 0.0 {
         let collisions = libm::round(thermalise * n as f64 / 2.0) as u64;

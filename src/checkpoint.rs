@@ -1120,7 +1120,7 @@ fn read_disks<S: Species, R: Real, Wo: World>(
         t_scale,
         window_start,
         same_time_events: same,
-    }, |e| e.check_state().map_err(CheckpointError::Scene))?;
+    }, |e| e.check_state(true).map_err(CheckpointError::Scene))?;
     // The clock limit was set at the last rebase from the energy then; the energy
     // never grows, so the limit the present state gives is no smaller (1 % slack for
     // the rounding of the energy in long runs). A larger one is a forged limit.

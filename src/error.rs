@@ -82,6 +82,16 @@ pub enum SceneError {
         /// The disk's radius.
         radius: f64,
     },
+    /// Two disks of a state meet before either's next predicted event: the
+    /// predictions do not match the positions and velocities (a forged state).
+    MissedCollision {
+        /// The lower index of the pair.
+        first: usize,
+        /// The higher index of the pair.
+        second: usize,
+        /// When they would meet.
+        time: f64,
+    },
     /// A state breaks an invariant the event loop relies on (found when a state
     /// enters the engine: a scene's build, a restore).
     BrokenInvariant {
@@ -166,6 +176,16 @@ impl fmt::Display for SceneError {
                 Short(*distance),
                 Short(*contact),
                 Short(1.0 - distance / contact)
+            ),
+            SceneError::MissedCollision {
+                first,
+                second,
+                time,
+            } => write!(
+                f,
+                "disks {first} and {second} meet at t = {} before either's next predicted \
+                 event: the state's predictions do not match its positions and velocities",
+                Short(*time)
             ),
             SceneError::BrokenInvariant {
                 disk,

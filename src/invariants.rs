@@ -45,11 +45,13 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
     }
 
     /// Every invariant of the state (see the module's header), or the first one
-    /// broken. O(N): one pass over the disks and one over their cells.
-    pub(crate) fn check_state(&self) -> Result<(), SceneError> {
+    /// broken. O(N): one pass over the disks and one over their cells. `predicted`:
+    /// the disks carry predictions to check (a restored state; a fresh one is
+    /// predicted after the check).
+    pub(crate) fn check_state(&self, predicted: bool) -> Result<(), SceneError> {
         self.check_disks()?;
         let eps = R::EPSILON.max(f64::EPSILON);
-        self.check_overlaps(16.0 * eps * self.grid.lx.max(self.grid.ly))
+        self.check_pairs(16.0 * eps * self.grid.lx.max(self.grid.ly), predicted)
     }
 
     /// The invariants of each disk on its own (all but the overlaps), and the total
@@ -57,8 +59,33 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
     pub(crate) fn check_disks(&self) -> Result<(), SceneError> {
         let x = self.extent();
         let g = &self.grid;
+        let no_walls = crate::world::Walls::default();
+        let w = self.world.get();
+        crate::scales::check_drives(
+            &x,
+            &crate::scales::Drives {
+                kt: None,
+                walls: w.map_or(&no_walls, |w| &w.walls),
+                gravity: w.map_or([0.0; 2], |w| w.gravity),
+                box_size: [g.lx, g.ly],
+                thermostat: w.and_then(|w| w.thermostat.as_ref()),
+                shear_rate: w.and_then(|w| w.shear).map_or(0.0, |le| le.rate),
+                q: self.rough.map(|r| r.q),
+            },
+        )?;
         let (lx, ly) = (g.lx, g.ly);
         let now = self.now;
+        // A system event (the thermostat's next kick) is never due before the
+        // present either.
+        if let Some(w) = w {
+            if !(w.next_kick >= now.to_f64()) {
+                return Err(SceneError::BrokenInvariant {
+                    disk: 0,
+                    invariant: "the thermostat's next kick is due before the present",
+                    value: w.next_kick,
+                });
+            }
+        }
         let broken = |slot: usize, invariant: &'static str, value: f64| {
             Err(SceneError::BrokenInvariant {
                 disk: self.ids[slot] as usize,
@@ -97,6 +124,10 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
             let p = d.pred.partner;
             if p != NONE && ((p >> 4) as usize >= self.n() || (p & 15) > 8) {
                 return broken(i, "its predicted partner does not exist", p as f64);
+            }
+            // A prediction without a partner is "none" (it would fire as a crossing).
+            if (p == NONE) != (pred == f64::INFINITY) {
+                return broken(i, "its prediction has a time but no partner", pred);
             }
             let v2 = vx * vx + vy * vy;
             let rim = match self.spin.get(i) {
@@ -161,21 +192,25 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
     }
 
     /// No two disks overlap at the present by more than `slack` (the rounding of a
-    /// coordinate) and a relative [`OVERLAP_TOLERANCE`]: each pair once, from the
+    /// coordinate) and a relative [`OVERLAP_TOLERANCE`], nor (`predicted`) before
+    /// either's next predicted event: each pair once, from the
     /// disk whose cell comes first in a half stencil (the same cell, then right,
     /// upper left, up and upper right, with their periodic images; across a sliding
     /// boundary the four cells it faces). Of several overlaps, the first found is
     /// named.
-    fn check_overlaps(&self, slack: f64) -> Result<(), SceneError> {
+    fn check_pairs(&self, slack: f64, predicted: bool) -> Result<(), SceneError> {
         const HALF: [(i32, i32); 5] = [(0, 0), (1, 0), (-1, 1), (0, 1), (1, 1)];
         let g = &self.grid;
         let world = self.world.get();
         let shear = world.and_then(|w| w.shear);
         let now = self.now;
         let at = |j: usize| {
-            let (x, y, _, _) = self.state_at(&self.disks[j], now);
-            (x.to_f64(), y.to_f64())
+            let (x, y, vx, vy) = self.state_at(&self.disks[j], now);
+            (x.to_f64(), y.to_f64(), vx.to_f64(), vy.to_f64())
         };
+        // The widest a relative displacement can grow while both disks keep their
+        // present cells' neighbourhood.
+        let reach_time = 2.0 * g.wx.min(g.wy);
         let neighbour = |axis: usize, c: i32| -> Option<(u32, i32)> {
             match world {
                 Some(w) => w.neighbour(axis, c, [g.mx, g.my][axis]),
@@ -185,12 +220,14 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         };
         for i in 0..self.n() {
             let (cx, cy) = unpack_cell(self.cell[i]);
-            let (xi, yi) = at(i);
+            let (xi, yi, vxi, vyi) = at(i);
             let test = |nx: u32, ny: u32, sx: i32, sy: i32, own: bool| {
-                let mut ox = sx as f64 * g.lx;
+                let (mut ox, mut ou) = (sx as f64 * g.lx, 0.0);
                 if sy != 0 {
                     if let Some(le) = shear {
+                        // The image across the sliding boundary: offset and faster by ±u.
                         ox += sy as f64 * le.offset(now).to_f64();
+                        ou = sy as f64 * le.u;
                     }
                 }
                 let oy = sy as f64 * g.ly;
@@ -199,7 +236,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
                     let ju = j as usize;
                     // In its own cell a pair is met twice: kept from the lower slot.
                     if !own || ju > i {
-                        let (xj, yj) = at(ju);
+                        let (xj, yj, vxj, vyj) = at(ju);
                         let (dx, dy) = (xi - (xj + ox), yi - (yj + oy));
                         let d2 = dx * dx + dy * dy;
                         let c2: f64 = self.species.contact2(i, ju);
@@ -213,6 +250,30 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
                                 distance: libm::sqrt(d2),
                                 contact: c,
                             });
+                        }
+                        // Nor may they meet before either's next predicted event: a
+                        // prediction is the earliest over the disk's block when made,
+                        // and every change since was rescanned by the disk it changed.
+                        // Both move under the same field, so their relative motion is
+                        // straight; its closest approach is checked up to that event
+                        // (and while both stay in their blocks).
+                        let (ux, uy) = (vxi - (vxj + ou), vyi - vyj);
+                        let u2 = ux * ux + uy * uy;
+                        let next = (self.disks[i].pred.time.to_f64())
+                            .min(self.disks[ju].pred.time.to_f64());
+                        let until = (next - now.to_f64()).min(reach_time / libm::sqrt(u2));
+                        let t = -(dx * ux + dy * uy) / u2;
+                        if predicted && reach > 0.0 && u2 > 0.0 && t > 0.0 && until >= 0.0 {
+                            let t = t.min(until);
+                            let (ex, ey) = (dx + ux * t, dy + uy * t);
+                            if ex * ex + ey * ey < reach * reach {
+                                let (a, b) = (self.ids[i] as usize, self.ids[ju] as usize);
+                                return Err(SceneError::MissedCollision {
+                                    first: a.min(b),
+                                    second: a.max(b),
+                                    time: self.absolute(now + R::from_f64(t)),
+                                });
+                            }
                         }
                     }
                     j = self.disks[ju].next;

@@ -16,6 +16,7 @@
 use crate::error::SceneError;
 use crate::math::sqrt;
 use crate::scene::{Initial, Scene};
+use crate::world::{Thermostat, Walls};
 
 /// The bound on every scale a scene or a state implies (docs/validation.md, "the
 /// scales a scene implies").
@@ -48,6 +49,25 @@ impl Extent {
     /// Whether an energy per disk (≥ 0) is within bounds for N disks.
     pub fn energy_ok(&self, e: f64) -> bool {
         e * self.n <= SCALE_LIMIT
+    }
+
+    /// The disks' masses and sizes and the box themselves within the bounds: a mass,
+    /// a diameter or a box side between 1e-100 and 1e100 (a subnormal mass passes
+    /// every range check and then gives energies of 0/0).
+    pub fn check(&self) -> Result<(), SceneError> {
+        let within = |x: f64| (1.0 / SCALE_LIMIT..=SCALE_LIMIT).contains(&x);
+        let allowed = "a value between 1e-100 and 1e100 (the engine's range of scales)";
+        if !(within(self.m_min) && within(self.m_max)) {
+            let m = if within(self.m_min) { self.m_max } else { self.m_min };
+            return refuse("mass", m, allowed);
+        }
+        if !within(self.d_min) {
+            return refuse("diameter", self.d_min, allowed);
+        }
+        if !within(self.length) {
+            return refuse("box_size", self.length, allowed);
+        }
+        Ok(())
     }
 
     /// The thermal speed √(kT/m) of the lightest disk at temperature `kt`.
@@ -99,17 +119,46 @@ fn check_speed(
     }
 }
 
+/// The parameters whose implied scales are checked: a scene's, or those a
+/// restored state carries (with no lattice temperature).
+pub(crate) struct Drives<'a> {
+    /// The lattice start's temperature, if any.
+    pub kt: Option<f64>,
+    pub walls: &'a Walls,
+    pub gravity: [f64; 2],
+    pub box_size: [f64; 2],
+    pub thermostat: Option<&'a Thermostat>,
+    pub shear_rate: f64,
+    /// The moment-of-inertia factor of rough disks.
+    pub q: Option<f64>,
+}
+
 /// Everything a scene's parameters imply, beyond each one's own range (checked
-/// first, where the parameter is defined): its temperatures, wall speeds, field,
-/// thermostat, shear and roughness against the disks and the box it has.
+/// first, where the parameter is defined).
 pub(crate) fn check_scene(x: &Extent, scene: &Scene) -> Result<(), SceneError> {
-    let kt = match &scene.initial {
-        Initial::Lattice { kt, .. } => Some(*kt),
-        Initial::Given(_) => None,
-    };
-    let (walls, gravity, box_size) = (&scene.walls, scene.gravity, scene.box_size);
-    let shear_rate = scene.shear_rate;
-    let q = scene.roughness.filter(|r| r.is_rough()).map(|r| r.q);
+    check_drives(
+        x,
+        &Drives {
+            kt: match &scene.initial {
+                Initial::Lattice { kt, .. } => Some(*kt),
+                Initial::Given(_) => None,
+            },
+            walls: &scene.walls,
+            gravity: scene.gravity,
+            box_size: scene.box_size,
+            thermostat: scene.thermostat.as_ref(),
+            shear_rate: scene.shear_rate,
+            q: scene.roughness.filter(|r| r.is_rough()).map(|r| r.q),
+        },
+    )
+}
+
+/// The disks' extent, then the temperatures, wall speeds, field, thermostat, shear
+/// and roughness against the disks and the box.
+pub(crate) fn check_drives(x: &Extent, d: &Drives) -> Result<(), SceneError> {
+    x.check()?;
+    let (kt, walls, gravity, box_size) = (d.kt, d.walls, d.gravity, d.box_size);
+    let (shear_rate, q) = (d.shear_rate, d.q);
     if let Some(kt) = kt {
         check_temperature("kt", kt, x)?;
     }
@@ -142,7 +191,7 @@ pub(crate) fn check_scene(x: &Extent, scene: &Scene) -> Result<(), SceneError> {
             );
         }
     }
-    if let Some(t) = &scene.thermostat {
+    if let Some(t) = d.thermostat {
         // Kicks come at total rate N λ: it and the mean wait between them within bounds.
         let rate = t.rate * x.n;
         if !(rate <= SCALE_LIMIT && 1.0 / rate <= SCALE_LIMIT) {

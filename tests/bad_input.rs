@@ -823,14 +823,25 @@ fn restore_of_forged_checkpoints_never_panics() {
             ..Default::default()
         },
     ));
-    for bytes in [small_checkpoint(), walled, sheared] {
-        forge_each_field(&bytes);
+    let rough = general(
+        Scene::lattice(20, 0.2)
+            .seed(6)
+            .roughness(Some(granular::Roughness::disks(0.5))),
+    );
+    for (scene, bytes) in [
+        ("periodic", small_checkpoint()),
+        ("walled", walled),
+        ("sheared", sheared),
+        ("rough", rough),
+    ] {
+        forge_each_field(scene, &bytes);
     }
 }
 
 /// Forges every 4-byte position of a checkpoint's body with nasty values under a
-/// good checksum: restore refuses or gives a simulation that runs.
-fn forge_each_field(bytes: &[u8]) {
+/// good checksum: restore refuses, or gives a simulation that runs, stays finite
+/// and writes a checkpoint that restores (a state it accepts is one it could reach).
+fn forge_each_field(scene: &str, bytes: &[u8]) {
     let bytes = bytes.to_vec();
     let body_len = bytes.len() - 8;
     // Sanity: the forged checksum of the intact body is the real one.
@@ -839,13 +850,14 @@ fn forge_each_field(bytes: &[u8]) {
         bytes[body_len..],
         "checksum reimplementation is stale"
     );
-    let patterns: [u64; 8] = [
+    let patterns: [u64; 9] = [
         0,
         u64::MAX,
         f64::NAN.to_bits(),
         f64::INFINITY.to_bits(),
         (-1.0f64).to_bits(),
         1e300f64.to_bits(),
+        1e150f64.to_bits(),
         u32::MAX as u64,
         0x0000_0001_0000_0001,
     ];
@@ -866,6 +878,14 @@ fn forge_each_field(bytes: &[u8]) {
                     let _ = sim.advance_collisions_bounded(5, 2000);
                     let _ = sim.state_hash();
                     let _ = sim.positions();
+                    let what = format!("{scene}: {p:#x} at byte {at}");
+                    assert!(
+                        sim.kinetic_energy().is_finite() && sim.rotational_energy().is_finite(),
+                        "{what}: accepted, and its energies became non-finite"
+                    );
+                    if let Err(e) = Simulation::restore(&sim.checkpoint()) {
+                        panic!("{what}: accepted, but its own next checkpoint is refused: {e}");
+                    }
                 }
                 Err(CheckpointError::ChecksumMismatch) => {
                     panic!("forged checksum rejected at {at}")
