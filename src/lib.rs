@@ -208,6 +208,8 @@ mod calendar;
 mod checkpoint;
 mod engine;
 mod error;
+#[cfg(feature = "std")]
+mod files;
 mod grid;
 mod invariants;
 mod hash;
