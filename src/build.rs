@@ -72,6 +72,14 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
 
     // The records are made here, straight from the lattice or the given state, so
     // that no copy of the positions and velocities (32 bytes a disk) is ever made.
+    if let (Initial::Lattice { .. }, Some(w)) = (&scene.initial, &scene.spins) {
+        // A lattice start draws its spins; given ones would be silently dropped.
+        return Err(SceneError::InvalidParameter {
+            name: "spins",
+            value: w.len() as f64,
+            allowed: "none for a lattice start (its spins are drawn at kT); give a state's spins with it",
+        });
+    }
     let (kind, start, spins, therm) = match &scene.initial {
         Initial::Lattice {
             n,

@@ -1,10 +1,12 @@
 //! The only floating-point functions the trajectory may use.
 //!
-//! Determinism rule: the trajectory uses +, −, ×, ÷ and √ only, all correctly
-//! rounded in IEEE 754. `sqrt` is the hardware instruction, through std or
-//! through libm's `arch` feature without it; correctly rounded, so the bits agree.
-//! Transcendentals (used only when sampling initial velocities) always come
-//! from `libm`, never from the platform's math library.
+//! Determinism rule: the collisions, flights and predictions use +, −, ×, ÷ and √
+//! only, all correctly rounded in IEEE 754. `sqrt` is the hardware instruction,
+//! through std or through libm's `arch` feature without it; correctly rounded, so
+//! the bits agree. Transcendentals, where random variates are drawn (initial
+//! velocities and spins, a thermal wall's re-emission, the thermostat's waits and
+//! kicks: `log`, `sin`, `cos`), always come from `libm`'s portable code, never from
+//! the platform's math library.
 
 #[inline(always)]
 pub(crate) fn sqrt(x: f64) -> f64 {

@@ -732,8 +732,8 @@ fn restore_with_a_single_bit_flip_is_rejected() {
                 0..=7 => e == CheckpointError::BadMagic,
                 8..=11 => {
                     let v = u32::from_le_bytes(b[8..12].try_into().unwrap());
-                    if (3..CHECKPOINT_VERSION).contains(&v) {
-                        // Another version this library reads (3 or 4 for 5): the
+                    if (3..=CHECKPOINT_VERSION).contains(&v) {
+                        // Another version this library reads (4 for 6): the
                         // header's checksum covers the version word.
                         e == CheckpointError::ChecksumMismatch
                     } else {

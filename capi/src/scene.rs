@@ -780,7 +780,7 @@ pub unsafe extern "C" fn gr_scene_set_spins(
     unsafe {
         with_scene(scene, |s| {
             if spins.is_null() {
-                return Err(Report::invalid("spins is NULL"));
+                return Err(Report::null("spins"));
             }
             // `spins` points to n readable doubles (checked non-NULL), per the contract.
             s.spins = Some(core::slice::from_raw_parts(spins, n).to_vec());

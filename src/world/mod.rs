@@ -13,15 +13,18 @@
 //! # Adding a boundary, a field or an event kind
 //! - The boundary's neighbours: [`Surroundings::neighbour`] says which cell lies
 //!   beyond an edge and at which periodic image, or that none does (a wall).
-//! - The disk's own events that are not pair collisions: [`Surroundings::motion`]
-//!   returns the earliest (a cell crossing or a wall contact) from the stored state,
+//! - The disk's own events that are not pair collisions: `Engine::motion` (in
+//!   `engine.rs`) returns the earliest (a cell crossing or a wall contact) from the stored state,
 //!   so the engine can recompute it bit for bit when it fires; the engine's
 //!   `General` branch of `process` dispatches on the [`Motion`] it names.
 //! - Events of the whole system (the thermostat's kicks) use the calendar's extra
 //!   slot N; their time is [`Surroundings::next_kick`], rebased with the clock.
 //! - State the world owns (random stream, wall impulses, energy input) is written in
 //!   checkpoints by `checkpoint.rs` (`write_world`/`read_world`), hashed by
-//!   `Simulation::state_hash`, and reset at time zero by `restart_clock`.
+//!   `Surroundings::hash`, and reset at time zero by `restart_clock`.
+//! - A parameter's range goes in `rules.rs`, what it implies (speeds, energies,
+//!   rates) in `scales.rs`, and what a state must satisfy in `invariants.rs`: every
+//!   surface (C ABI, scene files, Python) and every restore then inherit them.
 //! - Observation: `Engine::position`/`Engine::velocity` give the state at the
 //!   observation time; `observe` refuses walled scenes where periodic images matter.
 

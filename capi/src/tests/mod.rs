@@ -18,6 +18,8 @@ mod hardening;
 mod observe;
 // Rough disks: bits, spins, bad roughness.
 mod rough;
+// One verdict per state: checkpoint files and bytes, states made into scenes.
+mod state_check;
 // Statuses, messages, buffers, and the Rust API's bits for every way to build a scene.
 mod rust_api;
 // Walls, gravity and the thermostat.

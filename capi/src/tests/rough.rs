@@ -79,8 +79,14 @@ fn smooth_disks_have_no_spins_and_bad_roughness_is_refused() {
         ok(gr_scene_set_roughness(s, 0.5, 0.5));
         assert_eq!(
             gr_scene_set_spins(s, std::ptr::null(), 3),
-            GR_ERR_INVALID_ARGUMENT
+            GR_ERR_NULL_POINTER
         );
+        // A lattice start draws its spins: given ones are refused, not dropped.
+        let w = vec![1.0; 100];
+        ok(gr_scene_set_spins(s, w.as_ptr(), w.len()));
+        let mut bad = null_mut();
+        assert_eq!(gr_simulation_new(s, &mut bad), GR_ERR_INVALID_ARGUMENT);
+        assert!(message().contains("spins"), "{}", message());
         gr_scene_destroy(s);
     }
 }
