@@ -293,10 +293,12 @@ struct Cur<'a> {
 }
 
 impl<'a> Cur<'a> {
+    /// The bytes end at `self.end` inside `what`, which starts at `self.at`: the
+    /// offset named is where the bytes end, not where the item started.
     fn truncated(&self, what: &str) -> TraceError {
         TraceError::Truncated {
-            offset: self.at as u64,
-            what: what.to_string(),
+            offset: self.end as u64,
+            what: alloc::format!("{what}, which starts at byte {}", self.at),
         }
     }
     fn take(&mut self, k: usize, what: &str) -> Result<&'a [u8], TraceError> {
@@ -306,7 +308,14 @@ impl<'a> Cur<'a> {
                 self.at = e;
                 Ok(s)
             }
-            _ => Err(self.truncated(what)),
+            Some(e) => Err(TraceError::Truncated {
+                offset: self.end as u64,
+                what: alloc::format!(
+                    "{what}, which starts at byte {} and needs {k} bytes (to byte {e})",
+                    self.at
+                ),
+            }),
+            None => Err(self.truncated(what)),
         }
     }
     fn u8(&mut self, what: &str) -> Result<u8, TraceError> {
@@ -392,10 +401,29 @@ pub(crate) fn read_header(b: &[u8]) -> Result<(Header, &[u8], usize), TraceError
         ));
     }
     let blocks = c.at;
+    let header_end = payload_start + len;
+    let inside = |e: TraceError| match e {
+        // The payload is whole (its checksum held): a field past its end was
+        // written so.
+        TraceError::Truncated { what, .. } => TraceError::corrupt(
+            payload_start,
+            alloc::format!("{what}: the field runs past the end of the header at byte {header_end}"),
+        ),
+        e => e,
+    };
+    read_payload(b, payload_start, header_end, blocks).map_err(inside)
+}
+
+fn read_payload(
+    b: &[u8],
+    payload_start: usize,
+    header_end: usize,
+    blocks: usize,
+) -> Result<(Header, &[u8], usize), TraceError> {
     let mut p = Cur {
         b,
         at: payload_start,
-        end: payload_start + len,
+        end: header_end,
     };
     let library = p.text("the library version")?;
     let at = p.at;
@@ -470,21 +498,29 @@ impl<'a> Records<'a> {
             end: self.b.len(),
         };
         if c.at == c.end {
-            return Err(c.truncated("the end block (the trace stops before its end)"));
+            return Err(TraceError::Truncated {
+                offset: c.end as u64,
+                what: alloc::format!(
+                    "the records, before their end block (the last complete block ends after \
+                     event {})",
+                    self.pos
+                ),
+            });
         }
         let start = c.at;
-        let tag = c.u8("a block tag")?;
+        let block = alloc::format!("the block at byte {start} (after event {})", self.pos);
+        let tag = c.u8(&block)?;
         if tag != b'B' && tag != b'E' {
             return Err(TraceError::corrupt(
                 start,
                 alloc::format!("bad block tag {tag:#04x}"),
             ));
         }
-        let len = c.u32("a block length")? as u64;
+        let len = c.u32(&alloc::format!("{block}'s length"))? as u64;
         let body = c.at;
-        c.take(len as usize, "a block")?;
+        c.take(len as usize, &alloc::format!("{block}'s records"))?;
         let sum_at = c.at;
-        let sum = c.u64("a block checksum")?;
+        let sum = c.u64(&alloc::format!("{block}'s checksum"))?;
         if checksum(&self.b[start..sum_at]) != sum {
             return Err(TraceError::corrupt(
                 start,
@@ -499,6 +535,20 @@ impl<'a> Records<'a> {
     }
 
     fn record(&mut self) -> Result<(usize, Record<'a>), TraceError> {
+        let start = self.cur;
+        let block_end = self.cur_end;
+        // The block is whole (its checksum held): a record that runs past its end
+        // was written so, not cut off.
+        self.record_in_block().map_err(|e| match e {
+            TraceError::Truncated { what, .. } => TraceError::corrupt(
+                start,
+                alloc::format!("{what}: the record runs past the end of its block at byte {block_end}"),
+            ),
+            e => e,
+        })
+    }
+
+    fn record_in_block(&mut self) -> Result<(usize, Record<'a>), TraceError> {
         let mut c = Cur {
             b: self.b,
             at: self.cur,
@@ -726,4 +776,157 @@ impl<'a> Iterator for Records<'a> {
             }
         }
     }
+}
+
+/// The bytes of one record after the previous one's position `pos` and event time
+/// bits `time_bits` (both updated), as the recorder writes it.
+fn encode_record(
+    out: &mut Vec<u8>,
+    rec: &Record<'_>,
+    pos: &mut u64,
+    time_bits: &mut u64,
+) -> Result<(), TraceError> {
+    let at = rec.at();
+    let advance = at.checked_sub(*pos).ok_or_else(|| {
+        TraceError::Write(alloc::format!(
+            "a record after event {at} follows one after event {pos}"
+        ))
+    })?;
+    let kind = match rec {
+        Record::Event { event, .. } => super::event_parts(event).0,
+        Record::Hash { .. } => K_HASH,
+        Record::Checkpoint { .. } => K_CHECKPOINT,
+        Record::Law { .. } => K_LAW,
+        Record::Nudge { .. } => K_NUDGE,
+        Record::End { .. } => K_END,
+    };
+    if advance >= 1 << 60 {
+        return Err(TraceError::Write(alloc::format!(
+            "a gap of {advance} events does not fit a record's head"
+        )));
+    }
+    put_varint(out, (advance << 4) | kind);
+    *pos = at;
+    match *rec {
+        Record::Event { event, time, .. } => {
+            let (_, a, b) = super::event_parts(&event);
+            let bits = time.to_bits();
+            put_varint(out, zigzag(bits.wrapping_sub(*time_bits) as i64));
+            *time_bits = bits;
+            if kind != K_SHEAR_WINDOW {
+                put_varint(out, a);
+            }
+            if kind == K_COLLISION {
+                put_varint(out, b);
+            }
+        }
+        Record::Hash { value, .. } => put_u64(out, value),
+        Record::Checkpoint {
+            state_hash,
+            chain,
+            bytes,
+            ..
+        } => {
+            put_u64(out, state_hash);
+            put_u64(out, chain);
+            put_bytes(out, bytes);
+        }
+        Record::Law {
+            restitution, tc, ..
+        } => {
+            let (code, value, second) = law_code(restitution);
+            out.push(code);
+            put_u64(out, value.to_bits());
+            if let Some(x) = second {
+                put_u64(out, x.to_bits());
+            }
+            put_u64(out, tc.to_bits());
+        }
+        Record::Nudge {
+            disk,
+            component,
+            ulps,
+            ..
+        } => {
+            put_varint(out, disk);
+            out.push(component);
+            put_varint(out, zigzag(ulps));
+        }
+        Record::End {
+            collisions,
+            time,
+            state_hash,
+            ..
+        } => {
+            put_varint(out, collisions);
+            put_u64(out, time.to_bits());
+            put_u64(out, state_hash);
+        }
+    }
+    Ok(())
+}
+
+fn put_block(out: &mut Vec<u8>, tag: u8, block: &mut Vec<u8>) -> Result<(), TraceError> {
+    if block.len() > MAX_BLOCK {
+        return Err(TraceError::Write(alloc::format!(
+            "a block of {} bytes exceeds a trace's 4 GiB block limit",
+            block.len()
+        )));
+    }
+    let start = out.len();
+    out.push(tag);
+    out.extend_from_slice(&(block.len() as u32).to_le_bytes());
+    out.extend_from_slice(block);
+    let sum = checksum(&out[start..]);
+    put_u64(out, sum);
+    block.clear();
+    Ok(())
+}
+
+/// Writes a trace from its parts, framed as the recorder frames them (a block
+/// closes after each checkpoint and when it reaches 64 KiB; the end record, which
+/// must come last, in the end block): a recorded trace's header, initial
+/// checkpoint and records give back its bytes. For tools that rewrite traces;
+/// whatever a rewritten trace claims, a reader checks again.
+pub fn write_trace(
+    header: &Header,
+    initial: &[u8],
+    records: &[Record<'_>],
+) -> Result<Vec<u8>, TraceError> {
+    let mut out = header_bytes(header, initial).ok_or_else(|| {
+        TraceError::Write("the initial checkpoint exceeds a trace's 4 GiB limit".to_string())
+    })?;
+    let (mut pos, mut time_bits) = (0u64, 0u64);
+    let mut block = Vec::new();
+    for (i, rec) in records.iter().enumerate() {
+        if let Record::End { .. } = rec {
+            if i + 1 != records.len() {
+                return Err(TraceError::Write(
+                    "records follow the end record".to_string(),
+                ));
+            }
+            if !block.is_empty() {
+                put_block(&mut out, b'B', &mut block)?;
+            }
+            encode_record(&mut block, rec, &mut pos, &mut time_bits)?;
+            put_block(&mut out, b'E', &mut block)?;
+            return Ok(out);
+        }
+        encode_record(&mut block, rec, &mut pos, &mut time_bits)?;
+        // The recorder checks the block's size once per event, after the event's
+        // record and the hash and checkpoint that fall due with it.
+        let same_step = matches!(
+            (rec, records.get(i + 1)),
+            (
+                Record::Event { .. } | Record::Hash { .. },
+                Some(Record::Hash { at, .. } | Record::Checkpoint { at, .. })
+            ) if *at == rec.at()
+        );
+        if matches!(rec, Record::Checkpoint { .. })
+            || (!same_step && block.len() >= BLOCK_BYTES)
+        {
+            put_block(&mut out, b'B', &mut block)?;
+        }
+    }
+    Err(TraceError::Write("the records have no end record".to_string()))
 }

@@ -42,7 +42,7 @@ pub use format::{Header, Record, FORMAT_VERSION};
 #[cfg(feature = "std")]
 pub use recorder::IoSink;
 pub use recorder::{Recorder, Sink};
-pub use replay::{diff, verify, verify_with, Driver};
+pub use replay::{diff, diff_with_options, validate, verify, verify_with, verify_with_options, Driver};
 
 use crate::{CheckpointError, Event, SceneError, Simulation};
 use alloc::string::String;
@@ -86,6 +86,17 @@ impl Default for Options {
     }
 }
 
+/// How [`verify_with_options`] and [`diff_with_options`] may replay.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct VerifyOptions {
+    /// The most events a replay may run. `None`: as many as the trace's records
+    /// account for ([`Trace::provable_events`]), so that a forged end record cannot
+    /// make a replay run unbounded. `Some(n)`: up to `n`, even where the records do
+    /// not account for the trace's length (a trace recorded without hashes and
+    /// checkpoints); a trace longer than `n` is refused.
+    pub max_events: Option<u64>,
+}
+
 /// Why a trace could not be written, read or replayed.
 #[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
@@ -127,6 +138,18 @@ pub enum TraceError {
         /// Why.
         error: SceneError,
     },
+    /// The end record claims more events than the records account for (without
+    /// an explicit limit), or than the limit given.
+    Unproven {
+        /// Byte offset of the end record.
+        offset: u64,
+        /// The events the end record claims.
+        claimed: u64,
+        /// The most a replay may run.
+        budget: u64,
+        /// Where the budget comes from.
+        why: String,
+    },
     /// The sink refused bytes.
     Write(String),
     /// The trace asks for something this build cannot replay.
@@ -157,6 +180,16 @@ impl fmt::Display for TraceError {
                 write!(f, "the checkpoint at byte {offset} is rejected: {error}")
             }
             TraceError::Law { offset, error } => write!(f, "the law change at byte {offset} is rejected: {error}"),
+            TraceError::Unproven {
+                offset,
+                claimed,
+                budget,
+                why,
+            } => write!(
+                f,
+                "the end record at byte {offset} claims {claimed} events, more than the {budget} \
+                 a replay may run ({why}): refused"
+            ),
             TraceError::Write(m) => write!(f, "cannot write the trace: {m}"),
             TraceError::Unsupported(m) => write!(f, "cannot replay: {m}"),
         }
@@ -176,6 +209,12 @@ pub struct Trace<'a> {
     events: u64,
     collisions: u64,
     records: u64,
+    /// Records of each kind the proof of length counts, and where the end is.
+    event_records: u64,
+    hash_records: u64,
+    checkpoint_records: u64,
+    last_before_end: u64,
+    end_offset: usize,
 }
 
 impl<'a> Trace<'a> {
@@ -206,22 +245,32 @@ impl<'a> Trace<'a> {
             events: 0,
             collisions: 0,
             records: 0,
+            event_records: 0,
+            hash_records: 0,
+            checkpoint_records: 0,
+            last_before_end: 0,
+            end_offset: 0,
         };
         let mut ended = false;
         let mut seen = 0;
         for r in format::Records::new(bytes, blocks, &t.header) {
-            let (_, rec) = r?;
+            let (offset, rec) = r?;
             seen += 1;
-            if let Record::Event {
-                event: Event::Collision { .. },
-                ..
-            } = rec
-            {
-                t.collisions += 1;
+            match rec {
+                Record::Event { event, .. } => {
+                    t.event_records += 1;
+                    t.collisions += matches!(event, Event::Collision { .. }) as u64;
+                }
+                Record::Hash { .. } => t.hash_records += 1,
+                Record::Checkpoint { .. } => t.checkpoint_records += 1,
+                _ => {}
             }
             if let Record::End { at, .. } = rec {
                 t.events = at;
+                t.end_offset = offset;
                 ended = true;
+            } else {
+                t.last_before_end = rec.at();
             }
         }
         if !ended {
@@ -253,6 +302,65 @@ impl<'a> Trace<'a> {
     /// Events recorded (the position of the end record).
     pub fn events(&self) -> u64 {
         self.events
+    }
+
+    /// The most events the records account for. A recorder writes a trace hash at
+    /// every multiple of K and a checkpoint at every multiple of M, and at the
+    /// chosen detail every event or every collision, so a trace of E events holds
+    /// ⌊E/K⌋ hashes and ⌊E/M⌋ checkpoints: h hashes prove E < (h + 1)·K, c
+    /// checkpoints E < (c + 1)·M, a trace of every event E = its event records.
+    /// Without hashes or checkpoints only the last record before the end counts.
+    pub fn provable_events(&self) -> u64 {
+        if self.header.detail == Detail::Events {
+            return self.event_records;
+        }
+        let by = |count: u64, every: u64| {
+            (every > 0).then(|| count.saturating_add(1).saturating_mul(every) - 1)
+        };
+        match (
+            by(self.hash_records, self.header.hash_every),
+            by(self.checkpoint_records, self.header.checkpoint_every),
+        ) {
+            (Some(h), Some(c)) => h.min(c),
+            (Some(x), None) | (None, Some(x)) => x,
+            (None, None) => self.last_before_end,
+        }
+    }
+
+    /// Why [`provable_events`](Self::provable_events) is what it is, for messages.
+    pub(crate) fn proof(&self) -> String {
+        let h = &self.header;
+        if h.detail == Detail::Events {
+            return alloc::format!("a trace of every event holds {} event records", self.event_records);
+        }
+        let mut parts = alloc::vec::Vec::new();
+        if h.hash_every > 0 {
+            parts.push(alloc::format!(
+                "{} trace hashes every {} events",
+                self.hash_records, h.hash_every
+            ));
+        }
+        if h.checkpoint_every > 0 {
+            parts.push(alloc::format!(
+                "{} checkpoints every {} events",
+                self.checkpoint_records, h.checkpoint_every
+            ));
+        }
+        if parts.is_empty() {
+            parts.push(alloc::format!(
+                "no hashes or checkpoints: the last record before the end is after event {}",
+                self.last_before_end
+            ));
+        }
+        alloc::format!(
+            "what the records account for: {}; an explicit limit of events lifts this",
+            parts.join(", ")
+        )
+    }
+
+    /// Byte offset of the end record.
+    pub(crate) fn end_offset(&self) -> usize {
+        self.end_offset
     }
 
     /// Collision records in the trace (0 for a trace of hashes only).

@@ -2,7 +2,10 @@
 //! bisection that narrows a divergence down to its exact event.
 
 use super::format::Record;
-use super::{ulps, Chain, Detail, Divergence, EventKind, Field, Report, Seen, Trace, TraceError};
+use super::{
+    ulps, Chain, Detail, Divergence, EventKind, Field, Report, Seen, Trace, TraceError,
+    VerifyOptions,
+};
 use crate::{Event, Restitution, Simulation};
 use alloc::boxed::Box;
 use alloc::format;
@@ -33,7 +36,45 @@ enum Control {
         disk: u64,
         component: u8,
         ulps: i64,
+        offset: usize,
     },
+}
+
+impl Control {
+    /// The same change, bit for bit.
+    fn same(&self, other: &Control) -> bool {
+        match (*self, *other) {
+            (
+                Control::Law {
+                    restitution: r, tc: t, ..
+                },
+                Control::Law {
+                    restitution: q, tc: u, ..
+                },
+            ) => {
+                let (a, b) = (super::format::law_code(r), super::format::law_code(q));
+                a.0 == b.0
+                    && a.1.to_bits() == b.1.to_bits()
+                    && a.2.map(f64::to_bits) == b.2.map(f64::to_bits)
+                    && t.to_bits() == u.to_bits()
+            }
+            (
+                Control::Nudge {
+                    disk: d,
+                    component: c,
+                    ulps: n,
+                    ..
+                },
+                Control::Nudge {
+                    disk: e,
+                    component: k,
+                    ulps: m,
+                    ..
+                },
+            ) => (d, c, n) == (e, k, m),
+            _ => false,
+        }
+    }
 }
 
 /// Every law change (and test-only nudge) of a trace, by position.
@@ -65,6 +106,7 @@ fn controls(t: &Trace) -> Result<Vec<(u64, Control)>, TraceError> {
                     disk,
                     component,
                     ulps,
+                    offset,
                 },
             )),
             _ => {}
@@ -158,28 +200,39 @@ impl<'c> Side<'c> {
                     disk,
                     component,
                     ulps,
-                } => self.nudge(disk, component, ulps)?,
+                    offset,
+                } => self.nudge(disk, component, ulps, offset)?,
             }
         }
         Ok(())
     }
 
     #[cfg(feature = "test-hooks")]
-    fn nudge(&mut self, disk: u64, component: u8, ulps: i64) -> Result<(), TraceError> {
-        if !self
-            .sim
-            .nudge_velocity(disk as usize, component as usize, ulps)
-        {
-            return Err(TraceError::Unsupported(format!(
-                "the trace nudges disk {disk}, which does not exist"
-            )));
+    fn nudge(
+        &mut self,
+        disk: u64,
+        component: u8,
+        ulps: i64,
+        offset: usize,
+    ) -> Result<(), TraceError> {
+        // (A disk number beyond usize names no disk; it must not wrap to one.)
+        let made = usize::try_from(disk)
+            .is_ok_and(|d| self.sim.nudge_velocity(d, component as usize, ulps));
+        if !made {
+            return Err(TraceError::corrupt(
+                offset,
+                format!(
+                    "the nudge names disk {disk}, which does not exist (N = {})",
+                    self.sim.n()
+                ),
+            ));
         }
         self.chain = self.chain.nudge(disk, component, ulps);
         Ok(())
     }
 
     #[cfg(not(feature = "test-hooks"))]
-    fn nudge(&mut self, _: u64, _: u8, _: i64) -> Result<(), TraceError> {
+    fn nudge(&mut self, _: u64, _: u8, _: i64, _: usize) -> Result<(), TraceError> {
         Err(TraceError::Unsupported(
             "the trace holds a test-only velocity nudge, which this build (without the \
              `test-hooks` feature) cannot make"
@@ -631,11 +684,12 @@ fn collisions_of<'t, 'a, 'c>(
     t: &'t Trace<'a>,
     controls: &'c [(u64, Control)],
     which: &str,
+    options: &VerifyOptions,
 ) -> Result<Collisions<'t, 'a, 'c>, TraceError> {
     if t.header().detail != Detail::Hashes {
         return Ok(Collisions::Recorded(Box::new(items(t, Detail::Collisions))));
     }
-    replay_checked(t, which)?;
+    replay_checked(t, which, options)?;
     Ok(Collisions::Replayed(Box::new(Side::start(
         t.initial_checkpoint(),
         0,
@@ -660,11 +714,13 @@ fn unordered(e: &Event) -> (usize, usize) {
 fn diff_by_collisions(
     a: &Trace<'_>,
     b: &Trace<'_>,
+    ca: &[(u64, Control)],
+    cb: &[(u64, Control)],
     mut report: Report,
+    options: &VerifyOptions,
 ) -> Result<Report, TraceError> {
-    let (ca, cb) = (controls(a)?, controls(b)?);
-    let mut sa = collisions_of(a, &ca, "first")?;
-    let mut sb = collisions_of(b, &cb, "second")?;
+    let mut sa = collisions_of(a, ca, "first", options)?;
+    let mut sb = collisions_of(b, cb, "second", options)?;
     let (na, nb) = (end_collisions(a)?, end_collisions(b)?);
     let mut last = 0u64;
     let mut c = 0u64;
@@ -734,8 +790,8 @@ fn end_collisions(t: &Trace<'_>) -> Result<u64, TraceError> {
 }
 
 /// A trace this build must replay before its run can stand for the recorded one.
-fn replay_checked(t: &Trace<'_>, which: &str) -> Result<(), TraceError> {
-    match verify(t)?.divergence {
+fn replay_checked(t: &Trace<'_>, which: &str, options: &VerifyOptions) -> Result<(), TraceError> {
+    match run_verify(t, None, options)?.divergence {
         None => Ok(()),
         Some(d) => Err(TraceError::Unsupported(format!(
             "the {which} trace records only hashes and does not replay with this build ({d}); \
@@ -744,9 +800,123 @@ fn replay_checked(t: &Trace<'_>, which: &str) -> Result<(), TraceError> {
     }
 }
 
-/// Replays `trace` with this build and compares everything it recorded.
+/// The checks [`verify`] and [`diff`] both make before they replay anything (one
+/// routine for both): the trace's length within the budget of `options` (by
+/// default what its records account for, [`Trace::provable_events`]); every law
+/// change and nudge accepted as a replay would make it, in order, on a copy of the
+/// initial state; every checkpoint restored ([`Simulation::restore`], which checks
+/// its checksum and the state) and found to be the state its record claims (its
+/// precision, state hash and event count); and, in a trace of collisions or
+/// events, as many collision records as the end record counts. A refusal names
+/// the record's byte offset.
+pub fn validate(trace: &Trace<'_>, options: &VerifyOptions) -> Result<(), TraceError> {
+    validated(trace, options).map(|_| ())
+}
+
+/// [`validate`], returning the trace's law changes and nudges.
+fn validated(t: &Trace<'_>, options: &VerifyOptions) -> Result<Vec<(u64, Control)>, TraceError> {
+    let (budget, why) = match options.max_events {
+        Some(n) => (n, format!("the limit given is {n} events")),
+        None => (t.provable_events(), t.proof()),
+    };
+    if t.events() > budget {
+        return Err(TraceError::Unproven {
+            offset: t.end_offset() as u64,
+            claimed: t.events(),
+            budget,
+            why,
+        });
+    }
+    let header = t.header();
+    let initial = t.initial()?;
+    let (events0, collisions0) = (super::recorder::events_of(&initial), initial.collisions());
+    let ctl = controls(t)?;
+    // Every change, made as a replay makes it (the same code refuses it).
+    let mut scratch = Side::start(t.initial_checkpoint(), 0, 0, Chain::START, &ctl, 0)?;
+    scratch.events = u64::MAX;
+    scratch.apply_pending()?;
+    drop(scratch);
+    for r in t.records() {
+        let (offset, rec) = r?;
+        match rec {
+            Record::Checkpoint {
+                at,
+                state_hash,
+                bytes,
+                ..
+            } => {
+                let bad = |m: alloc::string::String| {
+                    TraceError::corrupt(offset, format!("the checkpoint after event {at} {m}"))
+                };
+                let sim = Simulation::restore(bytes).map_err(|error| TraceError::Checkpoint {
+                    offset: offset as u64,
+                    error,
+                })?;
+                if sim.precision() != header.precision {
+                    return Err(bad(format!(
+                        "holds a state of {} significand bits in a trace of {}",
+                        sim.precision().significand_bits(),
+                        header.precision.significand_bits()
+                    )));
+                }
+                let h = sim.state_hash();
+                if h != state_hash {
+                    return Err(bad(format!(
+                        "holds a state of hash {h:#018x}, its record claims {state_hash:#018x}"
+                    )));
+                }
+                let e = super::recorder::events_of(&sim).checked_sub(events0);
+                if e != Some(at) {
+                    return Err(bad(match e {
+                        Some(e) => format!("holds the state after event {e}"),
+                        None => "holds a state from before the trace's start".into(),
+                    }));
+                }
+            }
+            Record::End { collisions, .. } => {
+                let since = collisions.checked_sub(collisions0).ok_or_else(|| {
+                    TraceError::corrupt(
+                        offset,
+                        format!(
+                            "the end record counts {collisions} collisions since time zero, fewer \
+                             than the initial state's {collisions0}"
+                        ),
+                    )
+                })?;
+                if header.detail != Detail::Hashes && since != t.collision_records() {
+                    return Err(TraceError::corrupt(
+                        offset,
+                        format!(
+                            "the end record counts {since} collisions since the start, but this \
+                             trace of every {} records {}",
+                            if header.detail == Detail::Events {
+                                "event"
+                            } else {
+                                "collision"
+                            },
+                            t.collision_records()
+                        ),
+                    ));
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(ctl)
+}
+
+/// Replays `trace` with this build and compares everything it recorded, after
+/// [`validate`] with the default options.
 pub fn verify(trace: &Trace<'_>) -> Result<Report, TraceError> {
-    run_verify(trace, None)
+    run_verify(trace, None, &VerifyOptions::default())
+}
+
+/// As [`verify`], within the limits of `options`.
+pub fn verify_with_options(
+    trace: &Trace<'_>,
+    options: &VerifyOptions,
+) -> Result<Report, TraceError> {
+    run_verify(trace, None, options)
 }
 
 /// As [`verify`], with `driver` acting on the replay after every event (the host's
@@ -754,7 +924,7 @@ pub fn verify(trace: &Trace<'_>) -> Result<Report, TraceError> {
 /// against a replay without the driver, so it is found at its exact event even
 /// when only hashes were recorded.
 pub fn verify_with(trace: &Trace<'_>, driver: &mut dyn Driver) -> Result<Report, TraceError> {
-    run_verify(trace, Some(driver))
+    run_verify(trace, Some(driver), &VerifyOptions::default())
 }
 
 fn new_report() -> Report {
@@ -768,8 +938,12 @@ fn new_report() -> Report {
     }
 }
 
-fn run_verify(trace: &Trace<'_>, mut driver: Drv<'_>) -> Result<Report, TraceError> {
-    let ctl = controls(trace)?;
+fn run_verify(
+    trace: &Trace<'_>,
+    mut driver: Drv<'_>,
+    options: &VerifyOptions,
+) -> Result<Report, TraceError> {
+    let ctl = validated(trace, options)?;
     let initial = trace.initial_checkpoint();
     let k = trace.header().hash_every;
     let mut side = Side::start(initial, 0, 0, Chain::START, &ctl, k)?;
@@ -1061,6 +1235,127 @@ fn items_agree(a: &Item<'_>, b: &Item<'_>) -> bool {
 /// difference, narrows it down by regenerating both runs (each with its own law
 /// changes) with this build.
 pub fn diff(a: &Trace<'_>, b: &Trace<'_>) -> Result<Report, TraceError> {
+    diff_with_options(a, b, &VerifyOptions::default())
+}
+
+/// As [`diff`], within the limits of `options`. Both traces are first checked as
+/// [`verify`] checks them ([`validate`], `a` first).
+pub fn diff_with_options(
+    a: &Trace<'_>,
+    b: &Trace<'_>,
+    options: &VerifyOptions,
+) -> Result<Report, TraceError> {
+    let (ca, cb) = (validated(a, options)?, validated(b, options)?);
+    let mut report = diff_traces(a, b, &ca, &cb, options)?;
+    law_difference(a, b, &ca, &cb, &mut report);
+    Ok(report)
+}
+
+/// The first law change (or nudge) one trace makes and the other does not, at
+/// `event` (the change made after event `event − 1`).
+fn first_control_difference(
+    ca: &[(u64, Control)],
+    cb: &[(u64, Control)],
+) -> Option<(u64, Option<Control>, Option<Control>)> {
+    let n = ca.len().max(cb.len());
+    (0..n).find_map(|i| match (ca.get(i), cb.get(i)) {
+        (Some(x), Some(y)) if x.0 == y.0 && x.1.same(&y.1) => None,
+        (Some(x), Some(y)) if x.0 == y.0 => Some((x.0 + 1, Some(x.1), Some(y.1))),
+        (Some(x), Some(y)) if x.0 < y.0 => Some((x.0 + 1, Some(x.1), None)),
+        (Some(_), Some(y)) => Some((y.0 + 1, None, Some(y.1))),
+        (Some(x), None) => Some((x.0 + 1, Some(x.1), None)),
+        (None, Some(y)) => Some((y.0 + 1, None, Some(y.1))),
+        (None, None) => None,
+    })
+}
+
+/// A run's collision law in force just before `event`.
+fn law_before(t: &Trace<'_>, ctl: &[(u64, Control)], event: u64) -> Option<(Restitution, f64)> {
+    let mut law = t.initial().ok().map(|s| (s.restitution(), s.tc()))?;
+    for &(at, c) in ctl {
+        if at >= event {
+            break;
+        }
+        if let Control::Law {
+            restitution, tc, ..
+        } = c
+        {
+            law = (restitution, tc);
+        }
+    }
+    Some(law)
+}
+
+/// The runs were asked to change their law (or velocities) differently: where
+/// that comes before every divergence found in what was recorded, it is the
+/// divergence (the records can agree past it only if they do not show it).
+fn law_difference(
+    a: &Trace<'_>,
+    b: &Trace<'_>,
+    ca: &[(u64, Control)],
+    cb: &[(u64, Control)],
+    report: &mut Report,
+) {
+    let Some((event, x, y)) = first_control_difference(ca, cb) else {
+        return;
+    };
+    if a.header().precision != b.header().precision {
+        return;
+    }
+    let last_agreeing = match &report.divergence {
+        Some(d) if d.event <= event => return,
+        Some(d) => d.last_agreeing.min(event - 1),
+        None => event - 1,
+    };
+    let nudge = |c: Option<Control>| match c {
+        Some(Control::Nudge {
+            disk, component, ..
+        }) => Some((disk, component)),
+        _ => None,
+    };
+    let mut f = Found::only(Field::Law, Seen::UNKNOWN, Seen::UNKNOWN);
+    if let Some((disk, component)) = nudge(x).or(nudge(y)) {
+        f.field = Field::Velocity;
+        f.disk = usize::try_from(disk).ok();
+        f.component = Some(component);
+    } else if let (Some(la), Some(lb)) = (law_before(a, ca, event), law_before(b, cb, event)) {
+        // The laws in force for the event, compared as the state views compare them.
+        let ((ka, pa, qa), (kb, pb, qb)) = (
+            super::format::law_code(la.0),
+            super::format::law_code(lb.0),
+        );
+        let (x, y) = if ka != kb {
+            (f64::NAN, f64::NAN)
+        } else if pa.to_bits() != pb.to_bits() {
+            (pa, pb)
+        } else if qa.map(f64::to_bits) != qb.map(f64::to_bits) {
+            (qa.unwrap_or(f64::NAN), qb.unwrap_or(f64::NAN))
+        } else {
+            (la.1, lb.1)
+        };
+        if !x.is_nan() && !y.is_nan() {
+            (f.expected.value, f.actual.value) = (x, y);
+            f.difference = y - x;
+            f.ulps = ulps(x, y);
+        }
+    }
+    let mut d = divergence(event, last_agreeing, f);
+    report.events = report.events.min(last_agreeing);
+    d.exact = last_agreeing + 1 == event;
+    report.notes.push(format!(
+        "the traces record different law changes (or nudges) after event {}",
+        event - 1
+    ));
+    report.divergence = Some(d);
+}
+
+fn diff_traces(
+    a: &Trace<'_>,
+    b: &Trace<'_>,
+    ca: &[(u64, Control)],
+    cb: &[(u64, Control)],
+    options: &VerifyOptions,
+) -> Result<Report, TraceError> {
     let mut report = new_report();
     let (ha, hb) = (a.header(), b.header());
     let same_precision = ha.precision == hb.precision;
@@ -1079,9 +1374,8 @@ pub fn diff(a: &Trace<'_>, b: &Trace<'_>) -> Result<Report, TraceError> {
         ));
     }
     if !same_precision {
-        return diff_by_collisions(a, b, report);
+        return diff_by_collisions(a, b, ca, cb, report, options);
     }
-    let (ca, cb) = (controls(a)?, controls(b)?);
     // The initial states.
     if ha.initial_hash != hb.initial_hash {
         let (sa, sb) = (a.initial()?, b.initial()?);
@@ -1219,8 +1513,8 @@ pub fn diff(a: &Trace<'_>, b: &Trace<'_>) -> Result<Report, TraceError> {
         let check_a = |s: &Side<'_>| ia_item.as_ref().is_none_or(|i| reproduces(s, i));
         let check_b = |s: &Side<'_>| ib_item.as_ref().is_none_or(|i| reproduces(s, i));
         let (xa, xb) = anchors;
-        let sa = Side::start(xa.bytes, xa.offset, xa.at, xa.chain, &ca, ha.hash_every)?;
-        let sb = Side::start(xb.bytes, xb.offset, xb.at, xb.chain, &cb, hb.hash_every)?;
+        let sa = Side::start(xa.bytes, xa.offset, xa.at, xa.chain, ca, ha.hash_every)?;
+        let sb = Side::start(xb.bytes, xb.offset, xb.at, xb.chain, cb, hb.hash_every)?;
         let exact = bisect(sa, sb, p, None, &check_a, &check_b)?;
         match exact {
             Some(x) => d = x,
