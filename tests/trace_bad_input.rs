@@ -198,3 +198,287 @@ fn the_reader_is_fuzzed() {
         }
     }
 }
+
+/// The trace's parts, to forge from: its header, initial checkpoint and records.
+fn parts(b: &[u8]) -> (trace::Header, Vec<u8>, Vec<trace::Record<'_>>) {
+    let t = Trace::parse(b).unwrap();
+    let recs = t.records().map(|r| r.unwrap().1).collect();
+    (t.header().clone(), t.initial_checkpoint().to_vec(), recs)
+}
+
+/// The trace rebuilt from edited parts (every checksum good).
+fn forge(
+    b: &[u8],
+    edit: impl FnOnce(&mut trace::Header, &mut Vec<trace::Record<'_>>),
+) -> Vec<u8> {
+    let (mut h, initial, mut recs) = parts(b);
+    edit(&mut h, &mut recs);
+    format::write_trace(&h, &initial, &recs).unwrap()
+}
+
+/// The offset of the first record matching `f`.
+fn offset_of(b: &[u8], f: impl Fn(&trace::Record<'_>) -> bool) -> u64 {
+    let t = Trace::parse(b).unwrap();
+    let found = t.records().map(|r| r.unwrap()).find(|(_, r)| f(r));
+    found.unwrap().0 as u64
+}
+
+#[test]
+fn the_writer_gives_back_a_recorded_trace() {
+    for d in [Detail::Hashes, Detail::Collisions, Detail::Events] {
+        let b = golden(d);
+        assert_eq!(forge(&b, |_, _| {}), b, "{d:?}");
+    }
+}
+
+#[test]
+fn a_forged_end_claim_is_refused_before_anything_is_replayed() {
+    let b = golden(Detail::Hashes);
+    let t = Trace::parse(&b).unwrap();
+    assert!(t.provable_events() >= t.events());
+    let c = forge(&b, |_, recs| {
+        if let Some(trace::Record::End { at, .. }) = recs.last_mut() {
+            *at = 1 << 40;
+        }
+    });
+    let forged = Trace::parse(&c).unwrap();
+    let end = offset_of(&c, |r| matches!(r, trace::Record::End { .. }));
+    let e = trace::verify(&forged).expect_err("a claim the records cannot account for");
+    assert!(
+        matches!(e, TraceError::Unproven { offset, claimed, .. } if offset == end && claimed == 1 << 40),
+        "{e}"
+    );
+    assert!(e.to_string().contains("trace hashes every 100 events"), "{e}");
+    assert!(trace::diff(&t, &forged).is_err());
+    // An explicit limit below the claim refuses too; one above the true length
+    // replays the true trace.
+    let limit = |n| trace::VerifyOptions {
+        max_events: Some(n),
+    };
+    let e = trace::verify_with_options(&forged, &limit(1_000_000)).unwrap_err();
+    assert!(e.to_string().contains("limit given is 1000000"), "{e}");
+    let short = limit(t.events() - 1);
+    assert!(trace::verify_with_options(&t, &short).is_err());
+    let r = trace::verify_with_options(&t, &limit(t.events())).unwrap();
+    assert_eq!(r.divergence, None);
+}
+
+#[test]
+fn a_trace_without_hashes_needs_an_explicit_limit_past_its_last_record() {
+    let scene = Scene::lattice(100, 0.25).seed(4).thermalise(1.0);
+    let sim = Simulation::new(&scene).unwrap();
+    let o = Options {
+        detail: Detail::Hashes,
+        hash_every: 0,
+        checkpoint_every: 0,
+    };
+    let mut rec = Recorder::new(sim, o, "bare", Vec::new()).unwrap();
+    let _ = rec.advance_collisions(300).unwrap();
+    let b = rec.finish().unwrap().1;
+    let t = Trace::parse(&b).unwrap();
+    assert_eq!(t.provable_events(), 0);
+    let e = trace::verify(&t).unwrap_err();
+    assert!(e.to_string().contains("no hashes or checkpoints"), "{e}");
+    let o = trace::VerifyOptions {
+        max_events: Some(t.events()),
+    };
+    assert_eq!(trace::verify_with_options(&t, &o).unwrap().divergence, None);
+}
+
+/// Each refused by verify and by diff (either way round), naming the record.
+fn refused_at(good: &[u8], bad: &[u8], offset: u64, what: &str) {
+    let (g, t) = (Trace::parse(good).unwrap(), Trace::parse(bad).unwrap());
+    let e = trace::verify(&t).expect_err(what);
+    assert!(
+        offset_matches(&e, offset),
+        "{what}: {e} (expected byte {offset})"
+    );
+    assert!(e.to_string().contains(&format!("byte {offset}")), "{what}: {e}");
+    for r in [trace::diff(&g, &t), trace::diff(&t, &g)] {
+        let e = r.expect_err(what);
+        assert!(offset_matches(&e, offset), "{what}: diff: {e}");
+    }
+}
+
+fn offset_matches(e: &TraceError, o: u64) -> bool {
+    matches!(e, TraceError::Corrupt { offset, .. } | TraceError::Checkpoint { offset, .. }
+        | TraceError::Law { offset, .. } if *offset == o)
+}
+
+#[test]
+fn every_checkpoint_inside_a_trace_is_restored_and_checked() {
+    let b = golden(Detail::Hashes);
+    let (_, initial, _) = parts(&b);
+    let is_cp = |r: &trace::Record<'_>| matches!(r, trace::Record::Checkpoint { .. });
+    let at = offset_of(&b, is_cp);
+    let (_, _, recs) = parts(&b);
+    let cp = recs
+        .iter()
+        .find_map(|r| match r {
+            trace::Record::Checkpoint { bytes, .. } => Some(bytes.to_vec()),
+            _ => None,
+        })
+        .unwrap();
+    let mut broken = cp.clone();
+    let mid = broken.len() / 2;
+    broken[mid] ^= 0x40;
+    let with = |bytes: &[u8], claim: Option<u64>| {
+        forge(&b, |_, recs| {
+            for r in recs.iter_mut() {
+                if let trace::Record::Checkpoint {
+                    bytes: x,
+                    state_hash,
+                    ..
+                } = r
+                {
+                    // Only the first checkpoint.
+                    *x = leak(bytes);
+                    if let Some(h) = claim {
+                        *state_hash = h;
+                    }
+                    break;
+                }
+            }
+        })
+    };
+    let other = Simulation::restore(&initial).unwrap().state_hash();
+    refused_at(&b, &with(&broken, None), at, "its own checksum broken");
+    refused_at(&b, &with(&[], None), at, "an empty checkpoint");
+    refused_at(&b, &with(&initial, None), at, "another state's checkpoint");
+    // Another state's checkpoint whose record claims that state's hash.
+    refused_at(&b, &with(&initial, Some(other)), at, "another state, its hash");
+    let e = trace::verify(&Trace::parse(&with(&initial, Some(other))).unwrap()).unwrap_err();
+    assert!(e.to_string().contains("holds the state after event 0"), "{e}");
+}
+
+/// The forged records borrow bytes that outlive the test.
+fn leak(b: &[u8]) -> &'static [u8] {
+    Box::leak(b.to_vec().into_boxed_slice())
+}
+
+/// A law record inserted after the `k`th record.
+fn with_law(b: &[u8], k: usize, restitution: Restitution, tc: f64) -> Vec<u8> {
+    forge(b, |_, recs| {
+        let at = recs[k].at();
+        recs.insert(
+            k + 1,
+            trace::Record::Law {
+                at,
+                restitution,
+                tc,
+            },
+        );
+    })
+}
+
+#[test]
+fn diff_refuses_the_law_changes_verify_refuses() {
+    let b = golden(Detail::Hashes);
+    let laws = [
+        (Restitution::MomentumExchange(f64::NAN), 0.0, "r = NaN"),
+        (Restitution::MomentumExchange(2.0), 0.0, "r = 2"),
+        (
+            Restitution::Threshold {
+                r: 0.5,
+                v0: f64::NEG_INFINITY,
+            },
+            0.0,
+            "v0 = -inf",
+        ),
+        (Restitution::MomentumExchange(0.8), f64::NAN, "tc = NaN"),
+    ];
+    for (law, tc, what) in laws {
+        let c = with_law(&b, 3, law, tc);
+        let at = offset_of(&c, |r| matches!(r, trace::Record::Law { .. }));
+        refused_at(&b, &c, at, what);
+    }
+}
+
+#[test]
+fn diff_finds_what_verify_finds() {
+    let b = golden(Detail::Hashes);
+    let g = Trace::parse(&b).unwrap();
+    // An extra valid law change after the 4th record: the recorded hashes do not
+    // show it, verify's replay makes it.
+    let c = with_law(&b, 3, Restitution::MomentumExchange(0.5), 0.0);
+    let t = Trace::parse(&c).unwrap();
+    let (_, _, recs) = parts(&c);
+    let law_at = recs
+        .iter()
+        .find(|r| matches!(r, trace::Record::Law { .. }))
+        .unwrap()
+        .at();
+    assert!(trace::verify(&t).unwrap().divergence.is_some());
+    let d = trace::diff(&g, &t)
+        .unwrap()
+        .divergence
+        .expect("an extra law change");
+    assert_eq!(
+        (d.event, d.last_agreeing, d.field),
+        (law_at + 1, law_at, Field::Law),
+        "{d}"
+    );
+    assert_eq!((d.expected.value, d.actual.value), (0.9, 0.5), "{d}");
+    // The header's detail made "every collision" in a trace that records none.
+    let c = forge(&b, |h, _| h.detail = Detail::Collisions);
+    let t = Trace::parse(&c).unwrap();
+    let end = offset_of(&c, |r| matches!(r, trace::Record::End { .. }));
+    refused_at(&b, &c, end, "a changed detail");
+    assert!(trace::verify(&t)
+        .unwrap_err()
+        .to_string()
+        .contains("records 0"));
+    // A nudge of a disk that does not exist.
+    let c = forge(&b, |_, recs| {
+        let at = recs[2].at();
+        recs.insert(
+            3,
+            trace::Record::Nudge {
+                at,
+                disk: 1 << 62,
+                component: 0,
+                ulps: 1,
+            },
+        );
+    });
+    let at = offset_of(&c, |r| matches!(r, trace::Record::Nudge { .. }));
+    refused_at(&b, &c, at, "a nudge for disk 2^62");
+}
+
+#[test]
+fn a_cut_names_where_the_file_ends() {
+    let scene = Scene::lattice(2000, 0.25).seed(4).thermalise(1.0);
+    let sim = Simulation::new(&scene).unwrap();
+    let o = Options {
+        detail: Detail::Collisions,
+        hash_every: 100,
+        checkpoint_every: 0,
+    };
+    let mut rec = Recorder::new(sim, o, "big", Vec::new()).unwrap();
+    let _ = rec.advance_collisions(20_000).unwrap();
+    let b = rec.finish().unwrap().1;
+    assert!(b.len() > 300_000, "{}", b.len());
+    let e = Trace::parse(&b[..100_000]).unwrap_err();
+    assert!(matches!(e, TraceError::Truncated { offset: 100_000, .. }), "{e}");
+    let m = e.to_string();
+    assert!(
+        m.starts_with("truncated at byte 100000: the file ends inside the header, which starts at byte 16"),
+        "{m}"
+    );
+    // Inside the records: the block, and the last event before it.
+    let cut = b.len() - 40_000;
+    let e = Trace::parse(&b[..cut]).unwrap_err();
+    let m = e.to_string();
+    assert!(m.starts_with(&format!("truncated at byte {cut}: the file ends inside the block at byte")), "{m}");
+    assert!(m.contains("(after event "), "{m}");
+}
+
+#[test]
+fn an_empty_log_is_an_error() {
+    use granular::trace::foreign;
+    for text in ["", "\n\n", "# t i j\n# nothing logged\n"] {
+        let e = foreign::parse_log(text, 10).expect_err("an empty log");
+        assert!(e.to_string().contains("no collisions"), "{text:?}: {e}");
+    }
+    assert_eq!(foreign::parse_log("0.5 1 2\n", 10).unwrap().len(), 1);
+}

@@ -30,7 +30,7 @@ pub struct LogCollision {
 /// A line of a log that is not `t i j`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LogError {
-    /// The line number, from 1.
+    /// The line number, from 1 (0: the log as a whole).
     pub line: usize,
     /// What is wrong.
     pub message: String,
@@ -38,7 +38,10 @@ pub struct LogError {
 
 impl core::fmt::Display for LogError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        write!(f, "line {}: {}", self.line, self.message)
+        match self.line {
+            0 => write!(f, "{}", self.message),
+            line => write!(f, "line {line}: {}", self.message),
+        }
     }
 }
 
@@ -46,7 +49,8 @@ impl core::fmt::Display for LogError {
 impl std::error::Error for LogError {}
 
 /// Reads a log of lines `t i j` (time, then two 0-based disk numbers below `n`);
-/// blank lines and lines starting with `#` are skipped.
+/// blank lines and lines starting with `#` are skipped. A log without a collision
+/// is refused.
 pub fn parse_log(text: &str, n: usize) -> Result<Vec<LogCollision>, LogError> {
     let mut out = Vec::new();
     for (k, line) in text.lines().enumerate() {
@@ -87,6 +91,14 @@ pub fn parse_log(text: &str, n: usize) -> Result<Vec<LogCollision>, LogError> {
             return Err(err(format!("a disk colliding with itself ({i})")));
         }
         out.push(LogCollision { time, i, j });
+    }
+    // An empty log would compare as "every logged collision agrees": nothing to
+    // compare is an error, not an agreement.
+    if out.is_empty() {
+        return Err(LogError {
+            line: 0,
+            message: "the log holds no collisions (only blank or comment lines)".into(),
+        });
     }
     Ok(out)
 }
