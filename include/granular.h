@@ -2000,14 +2000,31 @@ int32_t gr_trace_recorder_destroy(GrTraceRecorder *rec);
  * Replays the trace file `path` with this library and compares everything it
  * recorded. Returns `GR_OK` when the runs agree (`*out` then has `field ==
  * GR_FIELD_NONE`), the outcome `GR_DIVERGED` with the first divergence in `*out`
- * (and a description in `gr_last_error_message`), or an error: `GR_ERR_IO`,
+ * (and a description in `gr_last_error_message`), or an error: `GR_ERR_IO` (also
+ * for a path that is not a regular file: a FIFO, a device, a directory),
  * `GR_ERR_TRACE_CORRUPT`, `GR_ERR_TRACE_TRUNCATED`, `GR_ERR_TRACE_VERSION`, each
- * with a message naming the file and the byte offset.
+ * with a message naming the file and the byte offset. Before replaying, every
+ * checkpoint in the trace is restored and checked against its record, and the
+ * trace's length against what its records account for (its trace hashes every K
+ * events, its checkpoints every M): a longer claim is refused with
+ * `GR_ERR_TRACE_CORRUPT` (see `gr_trace_verify_file_limited`).
  *
  * # Safety
  * `path` must be a NUL-terminated string; `out` a writable `GrDivergence`.
  */
 int32_t gr_trace_verify_file(const char *path, GrDivergence *out);
+
+/**
+ * As `gr_trace_verify_file`, replaying at most `max_events` events: a trace
+ * longer than that is refused (`GR_ERR_TRACE_CORRUPT`), and one whose records do
+ * not account for its length (recorded without hashes and checkpoints) is
+ * replayed up to it. `max_events` 0: what the records account for, as
+ * `gr_trace_verify_file`.
+ *
+ * # Safety
+ * `path` must be a NUL-terminated string; `out` a writable `GrDivergence`.
+ */
+int32_t gr_trace_verify_file_limited(const char *path, uint64_t max_events, GrDivergence *out);
 
 /**
  * Compares the trace files `a` and `b` and finds their first divergence; statuses
@@ -2017,6 +2034,15 @@ int32_t gr_trace_verify_file(const char *path, GrDivergence *out);
  * `a` and `b` must be NUL-terminated strings; `out` a writable `GrDivergence`.
  */
 int32_t gr_trace_diff_files(const char *a, const char *b, GrDivergence *out);
+
+/**
+ * As `gr_trace_diff_files`, each trace checked and replayed within `max_events`
+ * as in `gr_trace_verify_file_limited` (0: what its records account for).
+ *
+ * # Safety
+ * `a` and `b` must be NUL-terminated strings; `out` a writable `GrDivergence`.
+ */
+int32_t gr_trace_diff_files_limited(const char *a, const char *b, uint64_t max_events, GrDivergence *out);
 
 #ifdef __cplusplus
 }  // extern "C"

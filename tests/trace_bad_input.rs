@@ -207,10 +207,7 @@ fn parts(b: &[u8]) -> (trace::Header, Vec<u8>, Vec<trace::Record<'_>>) {
 }
 
 /// The trace rebuilt from edited parts (every checksum good).
-fn forge(
-    b: &[u8],
-    edit: impl FnOnce(&mut trace::Header, &mut Vec<trace::Record<'_>>),
-) -> Vec<u8> {
+fn forge(b: &[u8], edit: impl FnOnce(&mut trace::Header, &mut Vec<trace::Record<'_>>)) -> Vec<u8> {
     let (mut h, initial, mut recs) = parts(b);
     edit(&mut h, &mut recs);
     format::write_trace(&h, &initial, &recs).unwrap()
@@ -248,7 +245,10 @@ fn a_forged_end_claim_is_refused_before_anything_is_replayed() {
         matches!(e, TraceError::Unproven { offset, claimed, .. } if offset == end && claimed == 1 << 40),
         "{e}"
     );
-    assert!(e.to_string().contains("trace hashes every 100 events"), "{e}");
+    assert!(
+        e.to_string().contains("trace hashes every 100 events"),
+        "{e}"
+    );
     assert!(trace::diff(&t, &forged).is_err());
     // An explicit limit below the claim refuses too; one above the true length
     // replays the true trace.
@@ -293,7 +293,10 @@ fn refused_at(good: &[u8], bad: &[u8], offset: u64, what: &str) {
         offset_matches(&e, offset),
         "{what}: {e} (expected byte {offset})"
     );
-    assert!(e.to_string().contains(&format!("byte {offset}")), "{what}: {e}");
+    assert!(
+        e.to_string().contains(&format!("byte {offset}")),
+        "{what}: {e}"
+    );
     for r in [trace::diff(&g, &t), trace::diff(&t, &g)] {
         let e = r.expect_err(what);
         assert!(offset_matches(&e, offset), "{what}: diff: {e}");
@@ -346,9 +349,17 @@ fn every_checkpoint_inside_a_trace_is_restored_and_checked() {
     refused_at(&b, &with(&[], None), at, "an empty checkpoint");
     refused_at(&b, &with(&initial, None), at, "another state's checkpoint");
     // Another state's checkpoint whose record claims that state's hash.
-    refused_at(&b, &with(&initial, Some(other)), at, "another state, its hash");
+    refused_at(
+        &b,
+        &with(&initial, Some(other)),
+        at,
+        "another state, its hash",
+    );
     let e = trace::verify(&Trace::parse(&with(&initial, Some(other))).unwrap()).unwrap_err();
-    assert!(e.to_string().contains("holds the state after event 0"), "{e}");
+    assert!(
+        e.to_string().contains("holds the state after event 0"),
+        "{e}"
+    );
 }
 
 /// The forged records borrow bytes that outlive the test.
@@ -459,17 +470,33 @@ fn a_cut_names_where_the_file_ends() {
     let b = rec.finish().unwrap().1;
     assert!(b.len() > 300_000, "{}", b.len());
     let e = Trace::parse(&b[..100_000]).unwrap_err();
-    assert!(matches!(e, TraceError::Truncated { offset: 100_000, .. }), "{e}");
+    assert!(
+        matches!(
+            e,
+            TraceError::Truncated {
+                offset: 100_000,
+                ..
+            }
+        ),
+        "{e}"
+    );
     let m = e.to_string();
     assert!(
-        m.starts_with("truncated at byte 100000: the file ends inside the header, which starts at byte 16"),
+        m.starts_with(
+            "truncated at byte 100000: the file ends inside the header, which starts at byte 16"
+        ),
         "{m}"
     );
     // Inside the records: the block, and the last event before it.
     let cut = b.len() - 40_000;
     let e = Trace::parse(&b[..cut]).unwrap_err();
     let m = e.to_string();
-    assert!(m.starts_with(&format!("truncated at byte {cut}: the file ends inside the block at byte")), "{m}");
+    assert!(
+        m.starts_with(&format!(
+            "truncated at byte {cut}: the file ends inside the block at byte"
+        )),
+        "{m}"
+    );
     assert!(m.contains("(after event "), "{m}");
 }
 

@@ -8,11 +8,12 @@ use super::simulation::{into_handle, GrSimulation};
 use super::status::*;
 use granular_core::trace::{
     self, Detail, Divergence, EventKind, Field, Options, Recorder, Sink, Trace, TraceError,
+    VerifyOptions,
 };
 use granular_core::Event;
 use std::ffi::{c_char, CStr};
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::{BufWriter, Read, Write};
 use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
 
 /// The trace's bytes go to a buffered file.
@@ -172,15 +173,160 @@ fn trace_error(file: &str, e: &TraceError) -> Report {
         TraceError::Truncated { .. } => GR_ERR_TRACE_TRUNCATED,
         TraceError::Version { .. } => GR_ERR_TRACE_VERSION,
         TraceError::Write(_) => GR_ERR_IO,
-        TraceError::Law { error, .. } => return scene_error(error),
+        // The scene error's status, with the file and the record's offset.
+        TraceError::Law { error, .. } => scene_error(error).status,
         TraceError::Unsupported(_) => GR_ERR_INVALID_ARGUMENT,
+        // A claim the records do not account for (or beyond the limit given).
+        TraceError::Unproven { .. } => GR_ERR_TRACE_CORRUPT,
         _ => GR_ERR_TRACE_CORRUPT,
     };
     Report::new(status, format!("{file}: {e}"))
 }
 
+/// `O_NONBLOCK`, so that opening a FIFO without a writer returns at once (its
+/// type is then refused); where its value is not known here, the path's type is
+/// checked before the open only.
+#[cfg(all(
+    target_os = "linux",
+    any(
+        target_arch = "x86_64",
+        target_arch = "x86",
+        target_arch = "aarch64",
+        target_arch = "arm",
+        target_arch = "riscv64",
+        target_arch = "powerpc64",
+        target_arch = "s390x",
+        target_arch = "loongarch64"
+    )
+))]
+const O_NONBLOCK: Option<i32> = Some(0o4000);
+#[cfg(any(
+    target_os = "macos",
+    target_os = "ios",
+    target_os = "freebsd",
+    target_os = "netbsd",
+    target_os = "openbsd",
+    target_os = "dragonfly"
+))]
+const O_NONBLOCK: Option<i32> = Some(4);
+#[cfg(not(any(
+    all(
+        target_os = "linux",
+        any(
+            target_arch = "x86_64",
+            target_arch = "x86",
+            target_arch = "aarch64",
+            target_arch = "arm",
+            target_arch = "riscv64",
+            target_arch = "powerpc64",
+            target_arch = "s390x",
+            target_arch = "loongarch64"
+        )
+    ),
+    target_os = "macos",
+    target_os = "ios",
+    target_os = "freebsd",
+    target_os = "netbsd",
+    target_os = "openbsd",
+    target_os = "dragonfly"
+)))]
+const O_NONBLOCK: Option<i32> = None;
+
+fn not_regular(path: &str, t: std::fs::FileType) -> Report {
+    let what = if t.is_dir() {
+        "a directory"
+    } else if t.is_symlink() {
+        "a symbolic link"
+    } else {
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::FileTypeExt;
+            if t.is_fifo() {
+                "a FIFO"
+            } else if t.is_char_device() {
+                "a character device"
+            } else if t.is_block_device() {
+                "a block device"
+            } else if t.is_socket() {
+                "a socket"
+            } else {
+                "not a regular file"
+            }
+        }
+        #[cfg(not(unix))]
+        "not a regular file"
+    };
+    Report::new(
+        GR_ERR_IO,
+        format!("{path}: cannot read: {what}, not a regular file (a file's bytes are read only from a regular file, whose size is known)"),
+    )
+}
+
+/// Opens `path` for reading if it is a regular file, and returns it with its size:
+/// a FIFO, a device or a directory is refused before anything is read from it (a
+/// FIFO without a writer would block, `/dev/zero` never ends). Its type is checked
+/// before the open, and again on the open file.
+pub(crate) fn open_regular(path: &str) -> Result<(File, u64), Report> {
+    let io = |e: std::io::Error| Report::new(GR_ERR_IO, format!("{path}: cannot read: {e}"));
+    let m = std::fs::metadata(path).map_err(io)?;
+    if !m.file_type().is_file() {
+        return Err(not_regular(path, m.file_type()));
+    }
+    let mut o = std::fs::OpenOptions::new();
+    o.read(true);
+    #[cfg(unix)]
+    if let Some(flag) = O_NONBLOCK {
+        use std::os::unix::fs::OpenOptionsExt;
+        // (No effect on a regular file's reads.)
+        o.custom_flags(flag);
+    }
+    let file = o.open(path).map_err(io)?;
+    let m = file.metadata().map_err(io)?;
+    if !m.file_type().is_file() {
+        return Err(not_regular(path, m.file_type()));
+    }
+    Ok((file, m.len()))
+}
+
+/// A regular file's bytes, read in blocks up to the size it had when opened
+/// (memory is reserved for that size only, and refused if not available).
+pub(crate) fn read_regular(path: &str) -> Result<Vec<u8>, Report> {
+    let io = |e: std::io::Error| Report::new(GR_ERR_IO, format!("{path}: cannot read: {e}"));
+    let (file, size) = open_regular(path)?;
+    let mut out = Vec::new();
+    usize::try_from(size)
+        .ok()
+        .and_then(|n| out.try_reserve_exact(n).ok())
+        .ok_or_else(|| {
+            Report::new(
+                GR_ERR_IO,
+                format!("{path}: cannot read: {size} bytes do not fit in memory"),
+            )
+        })?;
+    let mut r = file.take(size);
+    let mut block = vec![0u8; 1 << 16];
+    loop {
+        match r.read(&mut block) {
+            Ok(0) => break,
+            Ok(k) => out.extend_from_slice(&block[..k]),
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(io(e)),
+        }
+    }
+    if out.len() as u64 != size {
+        return Err(Report::new(
+            GR_ERR_IO,
+            format!(
+                "{path}: cannot read: the file shrank from {size} to {} bytes while read",
+                out.len()
+            ),
+        ));
+    }
+    Ok(out)
+}
+
 fn read(path: &str) -> Result<Vec<u8>, Report> {
-    std::fs::read(path).map_err(|e| Report::new(GR_ERR_IO, format!("{path}: cannot read: {e}")))
+    read_regular(path)
 }
 
 /// Starts recording a copy of `sim` (from its present state) into the file `path`
@@ -459,21 +605,50 @@ fn report(r: Result<trace::Report, Report>, out: *mut GrDivergence) -> Result<()
 /// Replays the trace file `path` with this library and compares everything it
 /// recorded. Returns `GR_OK` when the runs agree (`*out` then has `field ==
 /// GR_FIELD_NONE`), the outcome `GR_DIVERGED` with the first divergence in `*out`
-/// (and a description in `gr_last_error_message`), or an error: `GR_ERR_IO`,
+/// (and a description in `gr_last_error_message`), or an error: `GR_ERR_IO` (also
+/// for a path that is not a regular file: a FIFO, a device, a directory),
 /// `GR_ERR_TRACE_CORRUPT`, `GR_ERR_TRACE_TRUNCATED`, `GR_ERR_TRACE_VERSION`, each
-/// with a message naming the file and the byte offset.
+/// with a message naming the file and the byte offset. Before replaying, every
+/// checkpoint in the trace is restored and checked against its record, and the
+/// trace's length against what its records account for (its trace hashes every K
+/// events, its checkpoints every M): a longer claim is refused with
+/// `GR_ERR_TRACE_CORRUPT` (see `gr_trace_verify_file_limited`).
 ///
 /// # Safety
 /// `path` must be a NUL-terminated string; `out` a writable `GrDivergence`.
 #[no_mangle]
 pub unsafe extern "C" fn gr_trace_verify_file(path: *const c_char, out: *mut GrDivergence) -> i32 {
+    // SAFETY: per the contract.
+    unsafe { gr_trace_verify_file_limited(path, 0, out) }
+}
+
+fn limit(max_events: u64) -> VerifyOptions {
+    VerifyOptions {
+        max_events: (max_events > 0).then_some(max_events),
+    }
+}
+
+/// As `gr_trace_verify_file`, replaying at most `max_events` events: a trace
+/// longer than that is refused (`GR_ERR_TRACE_CORRUPT`), and one whose records do
+/// not account for its length (recorded without hashes and checkpoints) is
+/// replayed up to it. `max_events` 0: what the records account for, as
+/// `gr_trace_verify_file`.
+///
+/// # Safety
+/// `path` must be a NUL-terminated string; `out` a writable `GrDivergence`.
+#[no_mangle]
+pub unsafe extern "C" fn gr_trace_verify_file_limited(
+    path: *const c_char,
+    max_events: u64,
+    out: *mut GrDivergence,
+) -> i32 {
     guard(|| {
         require(out, "out")?;
         // SAFETY: per the contract.
         let path = unsafe { text(path, "path") }?;
         let bytes = read(path)?;
         let r = Trace::parse(&bytes)
-            .and_then(|t| trace::verify(&t))
+            .and_then(|t| trace::verify_with_options(&t, &limit(max_events)))
             .map_err(|e| trace_error(path, &e));
         report(r, out)
     })
@@ -490,6 +665,22 @@ pub unsafe extern "C" fn gr_trace_diff_files(
     b: *const c_char,
     out: *mut GrDivergence,
 ) -> i32 {
+    // SAFETY: per the contract.
+    unsafe { gr_trace_diff_files_limited(a, b, 0, out) }
+}
+
+/// As `gr_trace_diff_files`, each trace checked and replayed within `max_events`
+/// as in `gr_trace_verify_file_limited` (0: what its records account for).
+///
+/// # Safety
+/// `a` and `b` must be NUL-terminated strings; `out` a writable `GrDivergence`.
+#[no_mangle]
+pub unsafe extern "C" fn gr_trace_diff_files_limited(
+    a: *const c_char,
+    b: *const c_char,
+    max_events: u64,
+    out: *mut GrDivergence,
+) -> i32 {
     guard(|| {
         require(out, "out")?;
         // SAFETY: per the contract.
@@ -497,8 +688,14 @@ pub unsafe extern "C" fn gr_trace_diff_files(
         let (ba, bb) = (read(a)?, read(b)?);
         let ta = Trace::parse(&ba).map_err(|e| trace_error(a, &e))?;
         let tb = Trace::parse(&bb).map_err(|e| trace_error(b, &e))?;
+        let o = limit(max_events);
+        // Each checked first on its own, so that a refusal names its file (the
+        // diff checks both again, as verify does).
+        trace::validate(&ta, &o).map_err(|e| trace_error(a, &e))?;
+        trace::validate(&tb, &o).map_err(|e| trace_error(b, &e))?;
         report(
-            trace::diff(&ta, &tb).map_err(|e| trace_error(&format!("{a} and {b}"), &e)),
+            trace::diff_with_options(&ta, &tb, &o)
+                .map_err(|e| trace_error(&format!("{a} and {b}"), &e)),
             out,
         )
     })

@@ -407,7 +407,9 @@ pub(crate) fn read_header(b: &[u8]) -> Result<(Header, &[u8], usize), TraceError
         // written so.
         TraceError::Truncated { what, .. } => TraceError::corrupt(
             payload_start,
-            alloc::format!("{what}: the field runs past the end of the header at byte {header_end}"),
+            alloc::format!(
+                "{what}: the field runs past the end of the header at byte {header_end}"
+            ),
         ),
         e => e,
     };
@@ -542,7 +544,9 @@ impl<'a> Records<'a> {
         self.record_in_block().map_err(|e| match e {
             TraceError::Truncated { what, .. } => TraceError::corrupt(
                 start,
-                alloc::format!("{what}: the record runs past the end of its block at byte {block_end}"),
+                alloc::format!(
+                    "{what}: the record runs past the end of its block at byte {block_end}"
+                ),
             ),
             e => e,
         })
@@ -922,11 +926,11 @@ pub fn write_trace(
                 Some(Record::Hash { at, .. } | Record::Checkpoint { at, .. })
             ) if *at == rec.at()
         );
-        if matches!(rec, Record::Checkpoint { .. })
-            || (!same_step && block.len() >= BLOCK_BYTES)
-        {
+        if matches!(rec, Record::Checkpoint { .. }) || (!same_step && block.len() >= BLOCK_BYTES) {
             put_block(&mut out, b'B', &mut block)?;
         }
     }
-    Err(TraceError::Write("the records have no end record".to_string()))
+    Err(TraceError::Write(
+        "the records have no end record".to_string(),
+    ))
 }

@@ -42,7 +42,9 @@ pub use format::{Header, Record, FORMAT_VERSION};
 #[cfg(feature = "std")]
 pub use recorder::IoSink;
 pub use recorder::{Recorder, Sink};
-pub use replay::{diff, diff_with_options, validate, verify, verify_with, verify_with_options, Driver};
+pub use replay::{
+    diff, diff_with_options, validate, verify, verify_with, verify_with_options, Driver,
+};
 
 use crate::{CheckpointError, Event, SceneError, Simulation};
 use alloc::string::String;
@@ -331,19 +333,24 @@ impl<'a> Trace<'a> {
     pub(crate) fn proof(&self) -> String {
         let h = &self.header;
         if h.detail == Detail::Events {
-            return alloc::format!("a trace of every event holds {} event records", self.event_records);
+            return alloc::format!(
+                "a trace of every event holds {} event records",
+                self.event_records
+            );
         }
         let mut parts = alloc::vec::Vec::new();
         if h.hash_every > 0 {
             parts.push(alloc::format!(
                 "{} trace hashes every {} events",
-                self.hash_records, h.hash_every
+                self.hash_records,
+                h.hash_every
             ));
         }
         if h.checkpoint_every > 0 {
             parts.push(alloc::format!(
                 "{} checkpoints every {} events",
-                self.checkpoint_records, h.checkpoint_every
+                self.checkpoint_records,
+                h.checkpoint_every
             ));
         }
         if parts.is_empty() {

@@ -46,10 +46,14 @@ impl Control {
         match (*self, *other) {
             (
                 Control::Law {
-                    restitution: r, tc: t, ..
+                    restitution: r,
+                    tc: t,
+                    ..
                 },
                 Control::Law {
-                    restitution: q, tc: u, ..
+                    restitution: q,
+                    tc: u,
+                    ..
                 },
             ) => {
                 let (a, b) = (super::format::law_code(r), super::format::law_code(q));
@@ -1320,10 +1324,8 @@ fn law_difference(
         f.component = Some(component);
     } else if let (Some(la), Some(lb)) = (law_before(a, ca, event), law_before(b, cb, event)) {
         // The laws in force for the event, compared as the state views compare them.
-        let ((ka, pa, qa), (kb, pb, qb)) = (
-            super::format::law_code(la.0),
-            super::format::law_code(lb.0),
-        );
+        let ((ka, pa, qa), (kb, pb, qb)) =
+            (super::format::law_code(la.0), super::format::law_code(lb.0));
         let (x, y) = if ka != kb {
             (f64::NAN, f64::NAN)
         } else if pa.to_bits() != pb.to_bits() {

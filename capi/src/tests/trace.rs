@@ -207,3 +207,137 @@ fn damaged_files_are_fuzzed() {
         );
     }
 }
+
+/// `f` on another thread, with an answer required within `secs` seconds.
+fn within<T: Send + 'static>(secs: u64, f: impl FnOnce() -> T + Send + 'static) -> T {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(f());
+    });
+    rx.recv_timeout(std::time::Duration::from_secs(secs))
+        .expect("no answer in time")
+}
+
+/// Status and message of `gr_trace_verify_file` on `path`, within 20 s.
+fn verify_within(path: std::path::PathBuf) -> (i32, String) {
+    within(20, move || {
+        let (st, _) = verify(&path);
+        (st, message())
+    })
+}
+
+#[test]
+fn only_regular_files_are_read() {
+    let d = dir();
+    let fifo = d.join("no-writer.fifo");
+    let _ = std::fs::remove_file(&fifo);
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .expect("mkfifo runs");
+    assert!(made.success());
+    // A FIFO without a writer: refused at once (it would block an open for read).
+    let (st, m) = verify_within(fifo.clone());
+    assert_eq!(st, GR_ERR_IO, "{m}");
+    assert!(m.contains("a FIFO, not a regular file"), "{m}");
+    let p = c(&fifo);
+    let g = c(&d.join("ok-fifo-pair.trace"));
+    record(&d.join("ok-fifo-pair.trace"), GR_TRACE_HASHES);
+    let (pa, pb) = (p.clone(), g.clone());
+    let st = within(20, move || {
+        let mut out = std::mem::MaybeUninit::<GrDivergence>::uninit();
+        unsafe { gr_trace_diff_files(pb.as_ptr(), pa.as_ptr(), out.as_mut_ptr()) }
+    });
+    assert_eq!(st, GR_ERR_IO);
+    // Devices that never end, and a directory.
+    for (path, kind) in [
+        ("/dev/zero", "a character device"),
+        ("/dev/urandom", "a character device"),
+        ("/", "a directory"),
+    ] {
+        let (st, m) = verify_within(path.into());
+        assert_eq!(st, GR_ERR_IO, "{path}: {m}");
+        assert!(m.contains(path) && m.contains(kind), "{path}: {m}");
+    }
+    std::fs::remove_file(&fifo).unwrap();
+}
+
+/// A trace file rewritten from its parts with `edit` (every checksum good).
+fn forged(
+    good: &std::path::Path,
+    name: &str,
+    edit: impl FnOnce(&mut Vec<granular_core::trace::Record<'_>>),
+) -> std::path::PathBuf {
+    use granular_core::trace::{format, Trace};
+    let bytes = std::fs::read(good).unwrap();
+    let t = Trace::parse(&bytes).unwrap();
+    let mut recs: Vec<_> = t.records().map(|r| r.unwrap().1).collect();
+    edit(&mut recs);
+    let out = format::write_trace(t.header(), t.initial_checkpoint(), &recs).unwrap();
+    let p = dir().join(name);
+    std::fs::write(&p, out).unwrap();
+    p
+}
+
+#[test]
+fn a_forged_length_is_refused_and_a_limit_is_kept() {
+    use granular_core::trace::Record;
+    let good = dir().join("limit-good.trace");
+    record(&good, GR_TRACE_HASHES);
+    let bad = forged(&good, "limit-forged.trace", |recs| {
+        if let Some(Record::End { at, .. }) = recs.last_mut() {
+            *at = 1 << 40;
+        }
+    });
+    let (st, m) = verify_within(bad.clone());
+    assert_eq!(st, GR_ERR_TRACE_CORRUPT, "{m}");
+    assert!(
+        m.contains("limit-forged.trace") && m.contains("claims 1099511627776 events"),
+        "{m}"
+    );
+    let bytes = std::fs::read(&good).unwrap();
+    let events = granular_core::trace::Trace::parse(&bytes).unwrap().events();
+    let run = |p: &std::path::Path, n: u64| {
+        let p = c(p);
+        let mut d = std::mem::MaybeUninit::<GrDivergence>::uninit();
+        unsafe { gr_trace_verify_file_limited(p.as_ptr(), n, d.as_mut_ptr()) }
+    };
+    assert_eq!(run(&good, events), GR_OK, "{}", message());
+    assert_eq!(run(&good, events - 1), GR_ERR_TRACE_CORRUPT);
+    assert!(message().contains("the limit given is"), "{}", message());
+    assert_eq!(run(&bad, 1000), GR_ERR_TRACE_CORRUPT);
+}
+
+#[test]
+fn diff_refuses_what_verify_refuses_naming_the_file() {
+    use granular_core::trace::Record;
+    use granular_core::Restitution;
+    let good = dir().join("diff-good.trace");
+    record(&good, GR_TRACE_HASHES);
+    let bad = forged(&good, "diff-nan-law.trace", |recs| {
+        let at = recs[1].at();
+        recs.insert(
+            2,
+            Record::Law {
+                at,
+                restitution: Restitution::MomentumExchange(f64::NAN),
+                tc: 0.0,
+            },
+        );
+    });
+    let (pa, pb) = (c(&good), c(&bad));
+    let mut out = std::mem::MaybeUninit::<GrDivergence>::uninit();
+    let st = unsafe { gr_trace_diff_files(pa.as_ptr(), pb.as_ptr(), out.as_mut_ptr()) };
+    assert!(
+        st >= GR_ERROR_BASE && st != GR_ERR_INTERNAL,
+        "{st}: {}",
+        message()
+    );
+    let m = message();
+    assert!(
+        m.contains("diff-nan-law.trace") && m.contains("the law change at byte"),
+        "{m}"
+    );
+    let (vst, _) = verify(&bad);
+    assert_eq!(vst, st, "verify and diff refuse alike");
+}
