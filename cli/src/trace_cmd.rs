@@ -6,7 +6,9 @@
 use crate::output::atomic::AtomicFile;
 use crate::{plan, scene_file};
 use granular::trace::foreign::{self, Disagreement, LogReport, Verdict};
-use granular::trace::{self, Detail, Divergence, Options, Recorder, Report, Seen, Sink, Trace};
+use granular::trace::{
+    self, Detail, Divergence, Options, Recorder, Report, Seen, Sink, Trace, VerifyOptions,
+};
 use granular::{Outcome, Precision, Simulation};
 use serde_json::{json, Value};
 use std::ffi::OsString;
@@ -16,19 +18,31 @@ use std::path::{Path, PathBuf};
 pub const USAGE: &str = "\
 usage: granular trace record SCENE -o FILE [--collisions N] [--every-collision | --every-event]
                                     [--hash-every K] [--checkpoint-every M] [--precision P]
-       granular trace verify FILE [--json]
-       granular trace diff A B [--json]
+       granular trace verify FILE [--max-events N] [--json]
+       granular trace diff A B [--max-events N] [--json]
+       granular trace info FILE [--json]
        granular trace compare-log FILE LOG [--json]
+       granular trace export-log FILE -o OUT
        granular trace export-initial SCENE|FILE -o OUT
+       granular trace --help
 
 record          runs the scene file (its [run] collisions, or N) and writes a trace: the
                 initial state, the trace hash every K events (default 1000), a checkpoint
                 every M events (default 1000000), every collision or every event if asked,
                 and the final state hash. P is f32, f64 (default) or double-double.
-verify          replays FILE with this build and compares everything recorded
-diff            compares two traces and finds their first divergence
+verify          replays FILE with this build and compares everything recorded; first every
+                checkpoint in it is restored and checked, and its length against what its
+                records account for (its hashes every K events, its checkpoints every M):
+                a longer claim is refused unless --max-events N allows it (a trace longer
+                than N is refused)
+diff            checks both traces as verify does, compares two traces and finds their
+                first divergence
+info            the trace's header and length: library version, format, precision, N,
+                detail, K, M, the scene, events, collisions, size
 compare-log     compares LOG, another code's collisions (lines `t i j`, 0-based) from the
                 initial state of FILE (a trace or a scene file), with this build's run
+export-log      writes the collisions a trace recorded (--every-collision or --every-event)
+                as `t i j` lines, the format compare-log reads (times read back exactly)
 export-initial  writes the initial state as text: `N Lx Ly`, then `x y vx vy sigma m` lines (and omega for rough disks)
 
 Exit status: 0 the runs agree (or part by chaos only, for compare-log), 1 a divergence
@@ -61,6 +75,10 @@ pub fn run(args: &[OsString], out: &mut dyn Write) -> Result<Ended, String> {
     let (cmd, rest) = args
         .split_first()
         .ok_or_else(|| format!("give a trace command\n\n{USAGE}"))?;
+    if matches!(cmd.as_str(), "--help" | "-h" | "help") {
+        say(out, &format!("{USAGE}\n"))?;
+        return Ok(Ended::Agree);
+    }
     let mut json = false;
     let mut free = Vec::new();
     let mut opts: Vec<(String, String)> = Vec::new();
@@ -71,7 +89,7 @@ pub fn run(args: &[OsString], out: &mut dyn Write) -> Result<Ended, String> {
             "--json" => json = true,
             "--every-collision" | "--every-event" => flags.push(a.clone()),
             "-o" | "--output" | "--collisions" | "--hash-every" | "--checkpoint-every"
-            | "--precision" => {
+            | "--precision" | "--max-events" => {
                 let v = it
                     .next()
                     .ok_or_else(|| format!("{a} needs a value\n\n{USAGE}"))?;
@@ -149,14 +167,25 @@ pub fn run(args: &[OsString], out: &mut dyn Write) -> Result<Ended, String> {
             let f = files(1)?;
             let bytes = read(&f[0])?;
             let t = parse(&f[0], &bytes)?;
-            let r = trace::verify(&t).map_err(|e| format!("{}: {e}", f[0].display()))?;
+            let o = VerifyOptions {
+                max_events: count("--max-events")?,
+            };
+            let r = trace::verify_with_options(&t, &o)
+                .map_err(|e| format!("{}: {e}", f[0].display()))?;
             report(&f[0].display().to_string(), &r, json, out)
         }
         "diff" => {
             let f = files(2)?;
             let (ba, bb) = (read(&f[0])?, read(&f[1])?);
             let (ta, tb) = (parse(&f[0], &ba)?, parse(&f[1], &bb)?);
-            let r = trace::diff(&ta, &tb)
+            let o = VerifyOptions {
+                max_events: count("--max-events")?,
+            };
+            // Each checked on its own first, so that a refusal names its file.
+            for (p, t) in [(&f[0], &ta), (&f[1], &tb)] {
+                trace::validate(t, &o).map_err(|e| format!("{}: {e}", p.display()))?;
+            }
+            let r = trace::diff_with_options(&ta, &tb, &o)
                 .map_err(|e| format!("{} and {}: {e}", f[0].display(), f[1].display()))?;
             report(
                 &format!("{} and {}", f[0].display(), f[1].display()),
@@ -168,8 +197,7 @@ pub fn run(args: &[OsString], out: &mut dyn Write) -> Result<Ended, String> {
         "compare-log" => {
             let f = files(2)?;
             let sim = initial(&f[0], None)?;
-            let text = std::fs::read_to_string(&f[1])
-                .map_err(|e| format!("{}: cannot read: {e}", f[1].display()))?;
+            let text = read_text(&f[1])?;
             let log = foreign::parse_log(&text, sim.n())
                 .map_err(|e| format!("{}: {e}", f[1].display()))?;
             let r = foreign::compare_log(&sim, &log);
@@ -188,6 +216,45 @@ pub fn run(args: &[OsString], out: &mut dyn Write) -> Result<Ended, String> {
                 Verdict::Disagreement { .. } => Ended::Diverged,
                 _ => Ended::Agree,
             })
+        }
+        "info" => {
+            let f = files(1)?;
+            let bytes = read(&f[0])?;
+            let t = parse(&f[0], &bytes)?;
+            info(&f[0], &t, json, out)
+        }
+        "export-log" => {
+            let f = files(1)?;
+            let dest =
+                opt("-o").ok_or_else(|| format!("trace export-log needs -o OUT\n\n{USAGE}"))?;
+            let bytes = read(&f[0])?;
+            let t = parse(&f[0], &bytes)?;
+            let name = f[0].display().to_string();
+            if t.header().detail == Detail::Hashes {
+                return Err(format!(
+                    "{name}: the trace records hashes only, no collisions to export (record it \
+                     with --every-collision)"
+                ));
+            }
+            // Shortest digits that read back to the same bits.
+            let mut body = String::from("# t i j: the collisions of ");
+            body += &format!("{name}, 0-based disks\n");
+            let mut n = 0u64;
+            for r in t.records() {
+                let (_, rec) = r.map_err(|e| format!("{name}: {e}"))?;
+                if let trace::Record::Event {
+                    event: granular::Event::Collision { a, b },
+                    time,
+                    ..
+                } = rec
+                {
+                    body += &format!("{time:e} {a} {b}\n");
+                    n += 1;
+                }
+            }
+            crate::output::atomic::write(Path::new(dest), body.as_bytes())?;
+            say(out, &format!("wrote {dest}: {n} collisions\n"))?;
+            Ok(Ended::Agree)
         }
         "export-initial" => {
             let f = files(1)?;
@@ -214,8 +281,84 @@ fn say(out: &mut dyn Write, s: &str) -> Result<(), String> {
     Ok(())
 }
 
+/// `O_NONBLOCK`, so that opening a FIFO without a writer returns at once (its type
+/// is then refused); elsewhere the path's type is checked before the open only.
+#[cfg(all(
+    target_os = "linux",
+    any(
+        target_arch = "x86_64",
+        target_arch = "x86",
+        target_arch = "aarch64",
+        target_arch = "arm",
+        target_arch = "riscv64",
+        target_arch = "powerpc64",
+        target_arch = "s390x",
+        target_arch = "loongarch64"
+    )
+))]
+const O_NONBLOCK: Option<i32> = Some(0o4000);
+#[cfg(target_os = "macos")]
+const O_NONBLOCK: Option<i32> = Some(4);
+#[cfg(not(any(
+    all(
+        target_os = "linux",
+        any(
+            target_arch = "x86_64",
+            target_arch = "x86",
+            target_arch = "aarch64",
+            target_arch = "arm",
+            target_arch = "riscv64",
+            target_arch = "powerpc64",
+            target_arch = "s390x",
+            target_arch = "loongarch64"
+        )
+    ),
+    target_os = "macos"
+)))]
+const O_NONBLOCK: Option<i32> = None;
+
+/// A regular file's bytes, read in blocks up to the size it had when opened: a
+/// FIFO, a device or a directory is refused before anything is read from it.
 fn read(path: &Path) -> Result<Vec<u8>, String> {
-    std::fs::read(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))
+    use std::io::Read;
+    let name = path.display();
+    let io = |e: std::io::Error| format!("{name}: cannot read: {e}");
+    let regular = |m: &std::fs::Metadata| {
+        if m.file_type().is_file() {
+            Ok(())
+        } else {
+            Err(format!(
+                "{name}: cannot read: not a regular file ({})",
+                if m.is_dir() {
+                    "a directory"
+                } else {
+                    "a FIFO, a device or a socket"
+                }
+            ))
+        }
+    };
+    regular(&std::fs::metadata(path).map_err(io)?)?;
+    let mut o = std::fs::OpenOptions::new();
+    o.read(true);
+    #[cfg(unix)]
+    if let Some(flag) = O_NONBLOCK {
+        use std::os::unix::fs::OpenOptionsExt;
+        o.custom_flags(flag);
+    }
+    let file = o.open(path).map_err(io)?;
+    let m = file.metadata().map_err(io)?;
+    regular(&m)?;
+    let mut bytes = Vec::new();
+    let n = usize::try_from(m.len()).map_err(|_| format!("{name}: too large to read"))?;
+    bytes
+        .try_reserve_exact(n)
+        .map_err(|_| format!("{name}: cannot read: {n} bytes do not fit in memory"))?;
+    file.take(m.len()).read_to_end(&mut bytes).map_err(io)?;
+    Ok(bytes)
+}
+
+fn read_text(path: &Path) -> Result<String, String> {
+    String::from_utf8(read(path)?).map_err(|_| format!("{}: not UTF-8 text", path.display()))
 }
 
 fn parse<'a>(path: &Path, bytes: &'a [u8]) -> Result<Trace<'a>, String> {
@@ -224,8 +367,7 @@ fn parse<'a>(path: &Path, bytes: &'a [u8]) -> Result<Trace<'a>, String> {
 
 /// The simulation a scene file builds, at `precision`.
 fn build(path: &Path, precision: Option<Precision>) -> Result<(Simulation, String, u64), String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+    let text = read_text(path)?;
     let f = scene_file::parse(&text, &path.display().to_string())?;
     let plan = plan::validate(f, Some(PathBuf::from("unused")))?;
     let mut scene = plan.scene.clone();
@@ -321,6 +463,80 @@ fn report(what: &str, r: &Report, json: bool, out: &mut dyn Write) -> Result<End
     } else {
         Ended::Agree
     })
+}
+
+/// `trace info`: what the header says and how long the trace is.
+fn info(path: &Path, t: &Trace<'_>, json: bool, out: &mut dyn Write) -> Result<Ended, String> {
+    let h = t.header();
+    let sim = t
+        .initial()
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    let detail = match h.detail {
+        Detail::Hashes => "hashes only",
+        Detail::Collisions => "every collision",
+        Detail::Events => "every event",
+    };
+    let precision = match h.precision {
+        Precision::F32 => "f32",
+        Precision::F64 => "f64",
+        Precision::DoubleDouble => "double-double",
+    };
+    let collisions = t.collision_records();
+    if json {
+        let v = json!({
+            "file": path.display().to_string(),
+            "library": h.library,
+            "format": trace::FORMAT_VERSION,
+            "precision": precision,
+            "n": sim.n(),
+            "detail": detail,
+            "hash_every": h.hash_every,
+            "checkpoint_every": h.checkpoint_every,
+            "start_time": sim.time(),
+            "events": t.events(),
+            "collision_records": collisions,
+            "provable_events": t.provable_events(),
+            "bytes": t.len(),
+            "scene": h.scene,
+        });
+        say(
+            out,
+            &format!("{}\n", serde_json::to_string_pretty(&v).unwrap_or_default()),
+        )?;
+        return Ok(Ended::Agree);
+    }
+    let every = |k: u64| {
+        if k == 0 {
+            "never".to_string()
+        } else {
+            format!("every {k} events")
+        }
+    };
+    let mut s = format!(
+        "{}\n  recorded by libgranular {} (trace format {})\n  precision {precision}, N = {}, \
+         starting at t = {:e}\n  detail: {detail}; trace hash {}, checkpoint {}\n  {} events \
+         ({} collision records), {} bytes\n",
+        path.display(),
+        h.library,
+        trace::FORMAT_VERSION,
+        sim.n(),
+        sim.time(),
+        every(h.hash_every),
+        every(h.checkpoint_every),
+        t.events(),
+        collisions,
+        t.len()
+    );
+    if h.scene.trim().is_empty() {
+        s += "  scene: (none stored)\n";
+    } else {
+        s += "  scene:\n";
+        for l in h.scene.lines() {
+            s += &format!("    {l}\n");
+        }
+    }
+    say(out, &s)?;
+    Ok(Ended::Agree)
 }
 
 fn seen_json(s: &Seen) -> Value {

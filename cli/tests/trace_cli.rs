@@ -219,3 +219,204 @@ fn compare_log_and_export_initial() {
     let e = text(&o.stderr);
     assert!(e.contains(s(&bad)) && e.contains("line 3"), "{e}");
 }
+
+/// `granular trace ARGS…`, killed (and failing the test) after `secs` seconds.
+fn granular_within(secs: u64, args: &[&str]) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_granular"))
+        .arg("trace")
+        .args(args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(secs);
+    while child.try_wait().unwrap().is_none() {
+        if std::time::Instant::now() > deadline {
+            child.kill().unwrap();
+            let _ = child.wait();
+            panic!("granular trace {args:?} gave no answer in {secs} s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn help_and_info() {
+    let o = granular(&["--help"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert!(text(&o.stdout).contains("granular trace info FILE"));
+    let d = dir("info");
+    let t = record(&d, "a.trace", &["--every-collision"]);
+    let o = granular(&["info", s(&t)]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let out = text(&o.stdout);
+    for part in [
+        "recorded by libgranular 0.2.0 (trace format 1)",
+        "precision f64, N = 400",
+        "detail: every collision; trace hash every 1000 events, checkpoint every 1000000 events",
+        "(6000 collision records)",
+        "r_m = 0.9",
+    ] {
+        assert!(out.contains(part), "{part:?} in {out}");
+    }
+    let o = granular(&["info", s(&t), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(
+        (v["n"].as_u64(), v["collision_records"].as_u64()),
+        (Some(400), Some(6000)),
+        "{v}"
+    );
+    assert_eq!(
+        v["bytes"].as_u64(),
+        Some(std::fs::metadata(&t).unwrap().len())
+    );
+}
+
+#[test]
+fn verify_refuses_what_is_not_a_regular_file_at_once() {
+    let d = dir("fifo");
+    let fifo = d.join("no-writer");
+    assert!(Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    for (path, other) in [
+        (s(&fifo), "/dev/null"),
+        ("/dev/zero", "/dev/null"),
+        ("/dev/urandom", "/dev/null"),
+    ] {
+        for args in [
+            vec!["verify", path],
+            vec!["diff", path, other],
+            vec!["info", path],
+        ] {
+            let o = granular_within(20, &args);
+            assert_eq!(o.status.code(), Some(2), "{args:?}");
+            let e = text(&o.stderr);
+            assert!(
+                e.contains(path) && e.contains("not a regular file"),
+                "{args:?}: {e}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_claim_the_records_cannot_prove_needs_max_events() {
+    let d = dir("max-events");
+    let t = record(
+        &d,
+        "bare.trace",
+        &["--hash-every", "0", "--checkpoint-every", "0"],
+    );
+    let o = granular_within(120, &["verify", s(&t)]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stdout));
+    let e = text(&o.stderr);
+    assert!(
+        e.contains("bare.trace") && e.contains("claims") && e.contains("no hashes or checkpoints"),
+        "{e}"
+    );
+    let bytes = std::fs::read(&t).unwrap();
+    let events = granular::trace::Trace::parse(&bytes).unwrap().events();
+    let n = events.to_string();
+    let o = granular_within(120, &["verify", s(&t), "--max-events", &n]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let fewer = (events - 1).to_string();
+    let o = granular_within(120, &["verify", s(&t), "--max-events", &fewer]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).contains(&format!("the limit given is {fewer} events")));
+}
+
+#[test]
+fn diff_of_a_trace_with_an_extra_law_change_does_not_agree() {
+    use granular::trace::{format, Record, Trace};
+    use granular::Restitution;
+    let d = dir("extra-law");
+    let a = record(&d, "a.trace", &[]);
+    let bytes = std::fs::read(&a).unwrap();
+    let t = Trace::parse(&bytes).unwrap();
+    let mut recs: Vec<_> = t.records().map(|r| r.unwrap().1).collect();
+    let at = recs[4].at();
+    recs.insert(
+        5,
+        Record::Law {
+            at,
+            restitution: Restitution::MomentumExchange(0.8),
+            tc: 0.0,
+        },
+    );
+    let b = d.join("b.trace");
+    std::fs::write(
+        &b,
+        format::write_trace(t.header(), t.initial_checkpoint(), &recs).unwrap(),
+    )
+    .unwrap();
+    let o = granular(&["diff", s(&a), s(&b)]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}{}",
+        text(&o.stdout),
+        text(&o.stderr)
+    );
+    let out = text(&o.stdout);
+    assert!(
+        out.contains(&format!(
+            "first divergence at event {}: collision law",
+            at + 1
+        )),
+        "{out}"
+    );
+    // The same law with NaN: refused by diff as by verify, naming b.
+    recs[5] = Record::Law {
+        at,
+        restitution: Restitution::MomentumExchange(f64::NAN),
+        tc: 0.0,
+    };
+    std::fs::write(
+        &b,
+        format::write_trace(t.header(), t.initial_checkpoint(), &recs).unwrap(),
+    )
+    .unwrap();
+    for args in [vec!["diff", s(&a), s(&b)], vec!["verify", s(&b)]] {
+        let o = granular(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let e = text(&o.stderr);
+        assert!(
+            e.contains("b.trace") && e.contains("the law change at byte"),
+            "{e}"
+        );
+    }
+}
+
+#[test]
+fn export_log_is_read_back_by_compare_log_and_an_empty_log_is_an_error() {
+    let d = dir("export-log");
+    let t = record(&d, "a.trace", &["--every-collision"]);
+    let log = d.join("a.log");
+    let o = granular(&["export-log", s(&t), "-o", s(&log)]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert!(text(&o.stdout).contains("6000 collisions"));
+    let o = granular(&["compare-log", s(&t), s(&log)]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stdout).contains("6000 of 6000 logged collisions agree"),
+        "{}",
+        text(&o.stdout)
+    );
+    let empty = d.join("empty.log");
+    std::fs::write(&empty, "# t i j\n\n").unwrap();
+    let o = granular(&["compare-log", s(&t), s(&empty)]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stdout));
+    let e = text(&o.stderr);
+    assert!(
+        e.contains("empty.log") && e.contains("no collisions"),
+        "{e}"
+    );
+    let h = record(&d, "h.trace", &[]);
+    let o = granular(&["export-log", s(&h), "-o", s(&log)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).contains("hashes only"));
+}
