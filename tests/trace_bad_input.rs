@@ -509,3 +509,30 @@ fn an_empty_log_is_an_error() {
     }
     assert_eq!(foreign::parse_log("0.5 1 2\n", 10).unwrap().len(), 1);
 }
+
+#[test]
+fn diff_names_every_field_of_the_stored_scenes_that_differs() {
+    let b = golden(Detail::Hashes);
+    let scene = |r: &str| {
+        format!("[system]\nn = 100\n\n[restitution]\nmodel = \"momentum_exchange\"\nr = {r}\n")
+    };
+    let a = forge(&b, |h, _| h.scene = scene("0.8"));
+    let c = forge(&b, |h, _| {
+        h.scene = scene("0.80000001") + "[run]\ncollisions = 5\n"
+    });
+    let (ta, tc) = (Trace::parse(&a).unwrap(), Trace::parse(&c).unwrap());
+    let r = trace::diff(&ta, &tc).unwrap();
+    assert!(
+        r.notes
+            .contains(&"scene restitution.r: 0.8 -> 0.80000001".to_string()),
+        "{:?}",
+        r.notes
+    );
+    assert!(
+        r.notes
+            .contains(&"scene run.collisions: (absent) -> 5".to_string()),
+        "{:?}",
+        r.notes
+    );
+    assert_eq!(r.notes.len(), 2, "{:?}", r.notes);
+}

@@ -1375,6 +1375,29 @@ fn diff_traces(
             ha.library, hb.library
         ));
     }
+    // What the runs were asked to do, field by field, before their trajectories.
+    let asked = |name: &str, x: alloc::string::String, y: alloc::string::String| {
+        (x != y).then(|| format!("{name}: {x} -> {y}"))
+    };
+    let d = |d: Detail| format!("{d:?}").to_lowercase();
+    report.notes.extend(
+        [
+            asked("detail", d(ha.detail), d(hb.detail)),
+            asked(
+                "hash_every",
+                ha.hash_every.to_string(),
+                hb.hash_every.to_string(),
+            ),
+            asked(
+                "checkpoint_every",
+                ha.checkpoint_every.to_string(),
+                hb.checkpoint_every.to_string(),
+            ),
+        ]
+        .into_iter()
+        .flatten(),
+    );
+    report.notes.extend(scene_differences(&ha.scene, &hb.scene));
     if !same_precision {
         return diff_by_collisions(a, b, ca, cb, report, options);
     }
@@ -1543,4 +1566,54 @@ fn state_hash_found() -> Found {
         difference: f64::NAN,
         ulps: 0,
     }
+}
+
+/// The scene texts' `key = value` lines (under their `[section]`), by name.
+fn scene_fields(text: &str) -> Vec<(alloc::string::String, alloc::string::String)> {
+    let mut section = alloc::string::String::new();
+    let mut out = Vec::new();
+    for (k, line) in text.lines().enumerate() {
+        let l = line.split('#').next().unwrap_or("").trim();
+        if l.is_empty() {
+            continue;
+        }
+        if let Some(name) = l.strip_prefix('[').and_then(|x| x.strip_suffix(']')) {
+            section = name.trim().into();
+        } else if let Some((key, value)) = l.split_once('=') {
+            let key = key.trim();
+            let name = if section.is_empty() {
+                key.into()
+            } else {
+                format!("{section}.{key}")
+            };
+            out.push((name, value.trim().into()));
+        } else {
+            out.push((format!("line {}", k + 1), l.into()));
+        }
+    }
+    out
+}
+
+/// Every field in which two stored scenes differ, as `scene name: a -> b`.
+fn scene_differences(a: &str, b: &str) -> Vec<alloc::string::String> {
+    let (fa, fb) = (scene_fields(a), scene_fields(b));
+    let get = |f: &[(alloc::string::String, alloc::string::String)], k: &str| {
+        f.iter().find(|(n, _)| n == k).map(|(_, v)| v.clone())
+    };
+    let mut names: Vec<&alloc::string::String> = fa.iter().chain(&fb).map(|(n, _)| n).collect();
+    names.dedup();
+    let mut seen = Vec::new();
+    let mut out = Vec::new();
+    for n in names {
+        if seen.contains(&n) {
+            continue;
+        }
+        seen.push(n);
+        let (x, y) = (get(&fa, n), get(&fb, n));
+        if x != y {
+            let show = |v: Option<alloc::string::String>| v.unwrap_or_else(|| "(absent)".into());
+            out.push(format!("scene {n}: {} -> {}", show(x), show(y)));
+        }
+    }
+    out
 }
