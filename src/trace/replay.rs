@@ -2,7 +2,10 @@
 //! bisection that narrows a divergence down to its exact event.
 
 use super::format::Record;
-use super::{ulps, Chain, Detail, Divergence, EventKind, Field, Report, Seen, Trace, TraceError};
+use super::{
+    ulps, Chain, Detail, Divergence, EventKind, Field, Report, Seen, Trace, TraceError,
+    VerifyOptions,
+};
 use crate::{Event, Restitution, Simulation};
 use alloc::boxed::Box;
 use alloc::format;
@@ -33,7 +36,49 @@ enum Control {
         disk: u64,
         component: u8,
         ulps: i64,
+        offset: usize,
     },
+}
+
+impl Control {
+    /// The same change, bit for bit.
+    fn same(&self, other: &Control) -> bool {
+        match (*self, *other) {
+            (
+                Control::Law {
+                    restitution: r,
+                    tc: t,
+                    ..
+                },
+                Control::Law {
+                    restitution: q,
+                    tc: u,
+                    ..
+                },
+            ) => {
+                let (a, b) = (super::format::law_code(r), super::format::law_code(q));
+                a.0 == b.0
+                    && a.1.to_bits() == b.1.to_bits()
+                    && a.2.map(f64::to_bits) == b.2.map(f64::to_bits)
+                    && t.to_bits() == u.to_bits()
+            }
+            (
+                Control::Nudge {
+                    disk: d,
+                    component: c,
+                    ulps: n,
+                    ..
+                },
+                Control::Nudge {
+                    disk: e,
+                    component: k,
+                    ulps: m,
+                    ..
+                },
+            ) => (d, c, n) == (e, k, m),
+            _ => false,
+        }
+    }
 }
 
 /// Every law change (and test-only nudge) of a trace, by position.
@@ -65,6 +110,7 @@ fn controls(t: &Trace) -> Result<Vec<(u64, Control)>, TraceError> {
                     disk,
                     component,
                     ulps,
+                    offset,
                 },
             )),
             _ => {}
@@ -158,28 +204,39 @@ impl<'c> Side<'c> {
                     disk,
                     component,
                     ulps,
-                } => self.nudge(disk, component, ulps)?,
+                    offset,
+                } => self.nudge(disk, component, ulps, offset)?,
             }
         }
         Ok(())
     }
 
     #[cfg(feature = "test-hooks")]
-    fn nudge(&mut self, disk: u64, component: u8, ulps: i64) -> Result<(), TraceError> {
-        if !self
-            .sim
-            .nudge_velocity(disk as usize, component as usize, ulps)
-        {
-            return Err(TraceError::Unsupported(format!(
-                "the trace nudges disk {disk}, which does not exist"
-            )));
+    fn nudge(
+        &mut self,
+        disk: u64,
+        component: u8,
+        ulps: i64,
+        offset: usize,
+    ) -> Result<(), TraceError> {
+        // (A disk number beyond usize names no disk; it must not wrap to one.)
+        let made = usize::try_from(disk)
+            .is_ok_and(|d| self.sim.nudge_velocity(d, component as usize, ulps));
+        if !made {
+            return Err(TraceError::corrupt(
+                offset,
+                format!(
+                    "the nudge names disk {disk}, which does not exist (N = {})",
+                    self.sim.n()
+                ),
+            ));
         }
         self.chain = self.chain.nudge(disk, component, ulps);
         Ok(())
     }
 
     #[cfg(not(feature = "test-hooks"))]
-    fn nudge(&mut self, _: u64, _: u8, _: i64) -> Result<(), TraceError> {
+    fn nudge(&mut self, _: u64, _: u8, _: i64, _: usize) -> Result<(), TraceError> {
         Err(TraceError::Unsupported(
             "the trace holds a test-only velocity nudge, which this build (without the \
              `test-hooks` feature) cannot make"
@@ -631,11 +688,12 @@ fn collisions_of<'t, 'a, 'c>(
     t: &'t Trace<'a>,
     controls: &'c [(u64, Control)],
     which: &str,
+    options: &VerifyOptions,
 ) -> Result<Collisions<'t, 'a, 'c>, TraceError> {
     if t.header().detail != Detail::Hashes {
         return Ok(Collisions::Recorded(Box::new(items(t, Detail::Collisions))));
     }
-    replay_checked(t, which)?;
+    replay_checked(t, which, options)?;
     Ok(Collisions::Replayed(Box::new(Side::start(
         t.initial_checkpoint(),
         0,
@@ -660,11 +718,13 @@ fn unordered(e: &Event) -> (usize, usize) {
 fn diff_by_collisions(
     a: &Trace<'_>,
     b: &Trace<'_>,
+    ca: &[(u64, Control)],
+    cb: &[(u64, Control)],
     mut report: Report,
+    options: &VerifyOptions,
 ) -> Result<Report, TraceError> {
-    let (ca, cb) = (controls(a)?, controls(b)?);
-    let mut sa = collisions_of(a, &ca, "first")?;
-    let mut sb = collisions_of(b, &cb, "second")?;
+    let mut sa = collisions_of(a, ca, "first", options)?;
+    let mut sb = collisions_of(b, cb, "second", options)?;
     let (na, nb) = (end_collisions(a)?, end_collisions(b)?);
     let mut last = 0u64;
     let mut c = 0u64;
@@ -734,8 +794,8 @@ fn end_collisions(t: &Trace<'_>) -> Result<u64, TraceError> {
 }
 
 /// A trace this build must replay before its run can stand for the recorded one.
-fn replay_checked(t: &Trace<'_>, which: &str) -> Result<(), TraceError> {
-    match verify(t)?.divergence {
+fn replay_checked(t: &Trace<'_>, which: &str, options: &VerifyOptions) -> Result<(), TraceError> {
+    match run_verify(t, None, options)?.divergence {
         None => Ok(()),
         Some(d) => Err(TraceError::Unsupported(format!(
             "the {which} trace records only hashes and does not replay with this build ({d}); \
@@ -744,9 +804,123 @@ fn replay_checked(t: &Trace<'_>, which: &str) -> Result<(), TraceError> {
     }
 }
 
-/// Replays `trace` with this build and compares everything it recorded.
+/// The checks [`verify`] and [`diff`] both make before they replay anything (one
+/// routine for both): the trace's length within the budget of `options` (by
+/// default what its records account for, [`Trace::provable_events`]); every law
+/// change and nudge accepted as a replay would make it, in order, on a copy of the
+/// initial state; every checkpoint restored ([`Simulation::restore`], which checks
+/// its checksum and the state) and found to be the state its record claims (its
+/// precision, state hash and event count); and, in a trace of collisions or
+/// events, as many collision records as the end record counts. A refusal names
+/// the record's byte offset.
+pub fn validate(trace: &Trace<'_>, options: &VerifyOptions) -> Result<(), TraceError> {
+    validated(trace, options).map(|_| ())
+}
+
+/// [`validate`], returning the trace's law changes and nudges.
+fn validated(t: &Trace<'_>, options: &VerifyOptions) -> Result<Vec<(u64, Control)>, TraceError> {
+    let (budget, why) = match options.max_events {
+        Some(n) => (n, format!("the limit given is {n} events")),
+        None => (t.provable_events(), t.proof()),
+    };
+    if t.events() > budget {
+        return Err(TraceError::Unproven {
+            offset: t.end_offset() as u64,
+            claimed: t.events(),
+            budget,
+            why,
+        });
+    }
+    let header = t.header();
+    let initial = t.initial()?;
+    let (events0, collisions0) = (super::recorder::events_of(&initial), initial.collisions());
+    let ctl = controls(t)?;
+    // Every change, made as a replay makes it (the same code refuses it).
+    let mut scratch = Side::start(t.initial_checkpoint(), 0, 0, Chain::START, &ctl, 0)?;
+    scratch.events = u64::MAX;
+    scratch.apply_pending()?;
+    drop(scratch);
+    for r in t.records() {
+        let (offset, rec) = r?;
+        match rec {
+            Record::Checkpoint {
+                at,
+                state_hash,
+                bytes,
+                ..
+            } => {
+                let bad = |m: alloc::string::String| {
+                    TraceError::corrupt(offset, format!("the checkpoint after event {at} {m}"))
+                };
+                let sim = Simulation::restore(bytes).map_err(|error| TraceError::Checkpoint {
+                    offset: offset as u64,
+                    error,
+                })?;
+                if sim.precision() != header.precision {
+                    return Err(bad(format!(
+                        "holds a state of {} significand bits in a trace of {}",
+                        sim.precision().significand_bits(),
+                        header.precision.significand_bits()
+                    )));
+                }
+                let h = sim.state_hash();
+                if h != state_hash {
+                    return Err(bad(format!(
+                        "holds a state of hash {h:#018x}, its record claims {state_hash:#018x}"
+                    )));
+                }
+                let e = super::recorder::events_of(&sim).checked_sub(events0);
+                if e != Some(at) {
+                    return Err(bad(match e {
+                        Some(e) => format!("holds the state after event {e}"),
+                        None => "holds a state from before the trace's start".into(),
+                    }));
+                }
+            }
+            Record::End { collisions, .. } => {
+                let since = collisions.checked_sub(collisions0).ok_or_else(|| {
+                    TraceError::corrupt(
+                        offset,
+                        format!(
+                            "the end record counts {collisions} collisions since time zero, fewer \
+                             than the initial state's {collisions0}"
+                        ),
+                    )
+                })?;
+                if header.detail != Detail::Hashes && since != t.collision_records() {
+                    return Err(TraceError::corrupt(
+                        offset,
+                        format!(
+                            "the end record counts {since} collisions since the start, but this \
+                             trace of every {} records {}",
+                            if header.detail == Detail::Events {
+                                "event"
+                            } else {
+                                "collision"
+                            },
+                            t.collision_records()
+                        ),
+                    ));
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(ctl)
+}
+
+/// Replays `trace` with this build and compares everything it recorded, after
+/// [`validate`] with the default options.
 pub fn verify(trace: &Trace<'_>) -> Result<Report, TraceError> {
-    run_verify(trace, None)
+    run_verify(trace, None, &VerifyOptions::default())
+}
+
+/// As [`verify`], within the limits of `options`.
+pub fn verify_with_options(
+    trace: &Trace<'_>,
+    options: &VerifyOptions,
+) -> Result<Report, TraceError> {
+    run_verify(trace, None, options)
 }
 
 /// As [`verify`], with `driver` acting on the replay after every event (the host's
@@ -754,7 +928,7 @@ pub fn verify(trace: &Trace<'_>) -> Result<Report, TraceError> {
 /// against a replay without the driver, so it is found at its exact event even
 /// when only hashes were recorded.
 pub fn verify_with(trace: &Trace<'_>, driver: &mut dyn Driver) -> Result<Report, TraceError> {
-    run_verify(trace, Some(driver))
+    run_verify(trace, Some(driver), &VerifyOptions::default())
 }
 
 fn new_report() -> Report {
@@ -768,8 +942,12 @@ fn new_report() -> Report {
     }
 }
 
-fn run_verify(trace: &Trace<'_>, mut driver: Drv<'_>) -> Result<Report, TraceError> {
-    let ctl = controls(trace)?;
+fn run_verify(
+    trace: &Trace<'_>,
+    mut driver: Drv<'_>,
+    options: &VerifyOptions,
+) -> Result<Report, TraceError> {
+    let ctl = validated(trace, options)?;
     let initial = trace.initial_checkpoint();
     let k = trace.header().hash_every;
     let mut side = Side::start(initial, 0, 0, Chain::START, &ctl, k)?;
@@ -1061,6 +1239,125 @@ fn items_agree(a: &Item<'_>, b: &Item<'_>) -> bool {
 /// difference, narrows it down by regenerating both runs (each with its own law
 /// changes) with this build.
 pub fn diff(a: &Trace<'_>, b: &Trace<'_>) -> Result<Report, TraceError> {
+    diff_with_options(a, b, &VerifyOptions::default())
+}
+
+/// As [`diff`], within the limits of `options`. Both traces are first checked as
+/// [`verify`] checks them ([`validate`], `a` first).
+pub fn diff_with_options(
+    a: &Trace<'_>,
+    b: &Trace<'_>,
+    options: &VerifyOptions,
+) -> Result<Report, TraceError> {
+    let (ca, cb) = (validated(a, options)?, validated(b, options)?);
+    let mut report = diff_traces(a, b, &ca, &cb, options)?;
+    law_difference(a, b, &ca, &cb, &mut report);
+    Ok(report)
+}
+
+/// The first law change (or nudge) one trace makes and the other does not, at
+/// `event` (the change made after event `event − 1`).
+fn first_control_difference(
+    ca: &[(u64, Control)],
+    cb: &[(u64, Control)],
+) -> Option<(u64, Option<Control>, Option<Control>)> {
+    let n = ca.len().max(cb.len());
+    (0..n).find_map(|i| match (ca.get(i), cb.get(i)) {
+        (Some(x), Some(y)) if x.0 == y.0 && x.1.same(&y.1) => None,
+        (Some(x), Some(y)) if x.0 == y.0 => Some((x.0 + 1, Some(x.1), Some(y.1))),
+        (Some(x), Some(y)) if x.0 < y.0 => Some((x.0 + 1, Some(x.1), None)),
+        (Some(_), Some(y)) => Some((y.0 + 1, None, Some(y.1))),
+        (Some(x), None) => Some((x.0 + 1, Some(x.1), None)),
+        (None, Some(y)) => Some((y.0 + 1, None, Some(y.1))),
+        (None, None) => None,
+    })
+}
+
+/// A run's collision law in force just before `event`.
+fn law_before(t: &Trace<'_>, ctl: &[(u64, Control)], event: u64) -> Option<(Restitution, f64)> {
+    let mut law = t.initial().ok().map(|s| (s.restitution(), s.tc()))?;
+    for &(at, c) in ctl {
+        if at >= event {
+            break;
+        }
+        if let Control::Law {
+            restitution, tc, ..
+        } = c
+        {
+            law = (restitution, tc);
+        }
+    }
+    Some(law)
+}
+
+/// The runs were asked to change their law (or velocities) differently: where
+/// that comes before every divergence found in what was recorded, it is the
+/// divergence (the records can agree past it only if they do not show it).
+fn law_difference(
+    a: &Trace<'_>,
+    b: &Trace<'_>,
+    ca: &[(u64, Control)],
+    cb: &[(u64, Control)],
+    report: &mut Report,
+) {
+    let Some((event, x, y)) = first_control_difference(ca, cb) else {
+        return;
+    };
+    if a.header().precision != b.header().precision {
+        return;
+    }
+    let last_agreeing = match &report.divergence {
+        Some(d) if d.event <= event => return,
+        Some(d) => d.last_agreeing.min(event - 1),
+        None => event - 1,
+    };
+    let nudge = |c: Option<Control>| match c {
+        Some(Control::Nudge {
+            disk, component, ..
+        }) => Some((disk, component)),
+        _ => None,
+    };
+    let mut f = Found::only(Field::Law, Seen::UNKNOWN, Seen::UNKNOWN);
+    if let Some((disk, component)) = nudge(x).or(nudge(y)) {
+        f.field = Field::Velocity;
+        f.disk = usize::try_from(disk).ok();
+        f.component = Some(component);
+    } else if let (Some(la), Some(lb)) = (law_before(a, ca, event), law_before(b, cb, event)) {
+        // The laws in force for the event, compared as the state views compare them.
+        let ((ka, pa, qa), (kb, pb, qb)) =
+            (super::format::law_code(la.0), super::format::law_code(lb.0));
+        let (x, y) = if ka != kb {
+            (f64::NAN, f64::NAN)
+        } else if pa.to_bits() != pb.to_bits() {
+            (pa, pb)
+        } else if qa.map(f64::to_bits) != qb.map(f64::to_bits) {
+            (qa.unwrap_or(f64::NAN), qb.unwrap_or(f64::NAN))
+        } else {
+            (la.1, lb.1)
+        };
+        if !x.is_nan() && !y.is_nan() {
+            (f.expected.value, f.actual.value) = (x, y);
+            f.difference = y - x;
+            f.ulps = ulps(x, y);
+        }
+    }
+    let mut d = divergence(event, last_agreeing, f);
+    report.events = report.events.min(last_agreeing);
+    d.exact = last_agreeing + 1 == event;
+    report.notes.push(format!(
+        "the traces record different law changes (or nudges) after event {}",
+        event - 1
+    ));
+    report.divergence = Some(d);
+}
+
+fn diff_traces(
+    a: &Trace<'_>,
+    b: &Trace<'_>,
+    ca: &[(u64, Control)],
+    cb: &[(u64, Control)],
+    options: &VerifyOptions,
+) -> Result<Report, TraceError> {
     let mut report = new_report();
     let (ha, hb) = (a.header(), b.header());
     let same_precision = ha.precision == hb.precision;
@@ -1078,10 +1375,32 @@ pub fn diff(a: &Trace<'_>, b: &Trace<'_>) -> Result<Report, TraceError> {
             ha.library, hb.library
         ));
     }
+    // What the runs were asked to do, field by field, before their trajectories.
+    let asked = |name: &str, x: alloc::string::String, y: alloc::string::String| {
+        (x != y).then(|| format!("{name}: {x} -> {y}"))
+    };
+    let d = |d: Detail| format!("{d:?}").to_lowercase();
+    report.notes.extend(
+        [
+            asked("detail", d(ha.detail), d(hb.detail)),
+            asked(
+                "hash_every",
+                ha.hash_every.to_string(),
+                hb.hash_every.to_string(),
+            ),
+            asked(
+                "checkpoint_every",
+                ha.checkpoint_every.to_string(),
+                hb.checkpoint_every.to_string(),
+            ),
+        ]
+        .into_iter()
+        .flatten(),
+    );
+    report.notes.extend(scene_differences(&ha.scene, &hb.scene));
     if !same_precision {
-        return diff_by_collisions(a, b, report);
+        return diff_by_collisions(a, b, ca, cb, report, options);
     }
-    let (ca, cb) = (controls(a)?, controls(b)?);
     // The initial states.
     if ha.initial_hash != hb.initial_hash {
         let (sa, sb) = (a.initial()?, b.initial()?);
@@ -1219,8 +1538,8 @@ pub fn diff(a: &Trace<'_>, b: &Trace<'_>) -> Result<Report, TraceError> {
         let check_a = |s: &Side<'_>| ia_item.as_ref().is_none_or(|i| reproduces(s, i));
         let check_b = |s: &Side<'_>| ib_item.as_ref().is_none_or(|i| reproduces(s, i));
         let (xa, xb) = anchors;
-        let sa = Side::start(xa.bytes, xa.offset, xa.at, xa.chain, &ca, ha.hash_every)?;
-        let sb = Side::start(xb.bytes, xb.offset, xb.at, xb.chain, &cb, hb.hash_every)?;
+        let sa = Side::start(xa.bytes, xa.offset, xa.at, xa.chain, ca, ha.hash_every)?;
+        let sb = Side::start(xb.bytes, xb.offset, xb.at, xb.chain, cb, hb.hash_every)?;
         let exact = bisect(sa, sb, p, None, &check_a, &check_b)?;
         match exact {
             Some(x) => d = x,
@@ -1247,4 +1566,54 @@ fn state_hash_found() -> Found {
         difference: f64::NAN,
         ulps: 0,
     }
+}
+
+/// The scene texts' `key = value` lines (under their `[section]`), by name.
+fn scene_fields(text: &str) -> Vec<(alloc::string::String, alloc::string::String)> {
+    let mut section = alloc::string::String::new();
+    let mut out = Vec::new();
+    for (k, line) in text.lines().enumerate() {
+        let l = line.split('#').next().unwrap_or("").trim();
+        if l.is_empty() {
+            continue;
+        }
+        if let Some(name) = l.strip_prefix('[').and_then(|x| x.strip_suffix(']')) {
+            section = name.trim().into();
+        } else if let Some((key, value)) = l.split_once('=') {
+            let key = key.trim();
+            let name = if section.is_empty() {
+                key.into()
+            } else {
+                format!("{section}.{key}")
+            };
+            out.push((name, value.trim().into()));
+        } else {
+            out.push((format!("line {}", k + 1), l.into()));
+        }
+    }
+    out
+}
+
+/// Every field in which two stored scenes differ, as `scene name: a -> b`.
+fn scene_differences(a: &str, b: &str) -> Vec<alloc::string::String> {
+    let (fa, fb) = (scene_fields(a), scene_fields(b));
+    let get = |f: &[(alloc::string::String, alloc::string::String)], k: &str| {
+        f.iter().find(|(n, _)| n == k).map(|(_, v)| v.clone())
+    };
+    let mut names: Vec<&alloc::string::String> = fa.iter().chain(&fb).map(|(n, _)| n).collect();
+    names.dedup();
+    let mut seen = Vec::new();
+    let mut out = Vec::new();
+    for n in names {
+        if seen.contains(&n) {
+            continue;
+        }
+        seen.push(n);
+        let (x, y) = (get(&fa, n), get(&fb, n));
+        if x != y {
+            let show = |v: Option<alloc::string::String>| v.unwrap_or_else(|| "(absent)".into());
+            out.push(format!("scene {n}: {} -> {}", show(x), show(y)));
+        }
+    }
+    out
 }
