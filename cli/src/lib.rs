@@ -18,6 +18,7 @@ pub mod progress;
 pub mod results;
 pub mod sampling;
 pub mod scene_file;
+pub mod signal;
 pub mod study;
 pub mod table;
 pub mod trace_cmd;

@@ -4,14 +4,16 @@
 //! output folder.
 
 use granular_cli::{
-    folder, memory, output, plan, plot, progress::Progress, scene_file, study, table, trace_cmd,
+    folder, memory, output, plan, plot, progress::Progress, scene_file, signal, study, table,
+    trace_cmd,
 };
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
 const USAGE: &str = "\
-usage: granular [SCENE.toml | SCENE.json] [--quiet] [--output DIR] [--force]
+usage: granular [SCENE.toml | SCENE.json] [-q | --quiet] [-o | --output DIR] [--force]
+       granular --version
        granular trace record|verify|diff|compare-log|export-initial …  (granular trace --help)
 
 Runs the scene file, or with no file the paper's study (scenes/paper.toml, built in:
@@ -19,15 +21,24 @@ N = 90000, rho* = 0.25, r_M = 0.9 for 4 million collisions, and Fig. 1's curves)
 Writes CSV tables, PNG figures, configuration pictures, an animated GIF and
 extended-XYZ files into the scene's output folder, and prints the final table.
 
-  --quiet         no progress on stderr (the final table still goes to stdout)
-  --output DIR    write into DIR instead of the scene's `output` (which may then
-                  be left out of the scene file)
-  --force         run a scene even when its estimated memory exceeds the memory
-                  the machine has available
-  --help          this text
+  -q, --quiet       no progress on stderr (the final table still goes to stdout)
+  -o, --output DIR  write into DIR instead of the scene's `output` (which may then
+                    be left out of the scene file)
+  --force           run a scene even when its estimated memory exceeds the memory
+                    the machine has available
+  -h, --help        this text
+  --version         the program's version
 
 Every output file is written under a temporary name and renamed when complete.
-Errors exit with status 2.";
+Errors exit with status 2; Ctrl-C (SIGINT) or SIGTERM removes the unfinished
+files and exits with status 130 or 143.";
+
+/// What the command line asks for.
+enum Asked {
+    Run(Args),
+    Help,
+    Version,
+}
 
 struct Args {
     scene: Option<PathBuf>,
@@ -36,7 +47,7 @@ struct Args {
     output: Option<PathBuf>,
 }
 
-fn parse_args() -> Result<Option<Args>, String> {
+fn parse_args() -> Result<Asked, String> {
     let mut args = Args {
         scene: None,
         quiet: false,
@@ -46,7 +57,8 @@ fn parse_args() -> Result<Option<Args>, String> {
     let mut it = std::env::args_os().skip(1);
     while let Some(a) = it.next() {
         match a.to_str() {
-            Some("--help") | Some("-h") => return Ok(None),
+            Some("--help") | Some("-h") => return Ok(Asked::Help),
+            Some("--version") | Some("-V") => return Ok(Asked::Version),
             Some("--quiet") | Some("-q") => args.quiet = true,
             Some("--force") => args.force = true,
             Some("--output") | Some("-o") => {
@@ -62,23 +74,36 @@ fn parse_args() -> Result<Option<Args>, String> {
             }
         }
     }
-    Ok(Some(args))
+    Ok(Asked::Run(args))
 }
 
 fn run() -> Result<(), String> {
-    let Some(args) = parse_args()? else {
-        say(&format!("{USAGE}\n"));
-        return Ok(());
+    let args = match parse_args()? {
+        Asked::Run(args) => args,
+        Asked::Help => {
+            say(&format!("{USAGE}\n"));
+            return Ok(());
+        }
+        Asked::Version => {
+            say(&format!("granular {}\n", env!("CARGO_PKG_VERSION")));
+            return Ok(());
+        }
     };
     let progress = Progress { quiet: args.quiet };
     let plan = match &args.scene {
         Some(path) => plan::validate(scene_file::read(path)?, args.output)?,
         None => {
-            progress.note(&format!(
-                "no scene file given: running the paper's study (the built-in {})",
-                scene_file::DEFAULT_SCENE_NAME
-            ));
-            plan::default_plan(args.output)?
+            let plan = plan::default_plan(args.output)?;
+            // Said even with --quiet: a long study into the current folder is not
+            // what a mistyped command line should start silently.
+            eprintln!(
+                "no scene file given: running the paper's study (the built-in {}, N = {}, \
+                 several minutes) into {}",
+                scene_file::DEFAULT_SCENE_NAME,
+                plan.n,
+                plan.output.display()
+            );
+            plan
         }
     };
     // Before anything is built: the memory the scene needs, and a folder that takes
@@ -96,6 +121,7 @@ fn run() -> Result<(), String> {
             return Err(e);
         }
     };
+    signal::check()?;
     let mut files = outcome.written;
     files.extend(output::tables::write_all(
         &plan,
@@ -103,6 +129,7 @@ fn run() -> Result<(), String> {
         &plan.output,
     )?);
     if plan.outputs.figures {
+        signal::check()?;
         progress.note("drawing the figures…");
         files.extend(plot::figures::write_all(
             &plan,
@@ -136,24 +163,39 @@ fn say(text: &str) {
     let _ = out.write_all(text.as_bytes()).and_then(|()| out.flush());
 }
 
+/// The exit of a failed command: an interruption (whatever error it caused on
+/// the way out) with 128 + the signal's number, any other error with 2.
+fn failed(e: String) -> ExitCode {
+    match signal::received() {
+        Some(sig) => {
+            eprintln!(
+                "interrupted by {}: the unfinished files were removed",
+                signal::name(sig)
+            );
+            ExitCode::from((128 + sig).clamp(0, 255) as u8)
+        }
+        None => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
 fn main() -> ExitCode {
+    signal::install();
     // `granular trace …`: golden trajectories (0 agree, 1 divergence, 2 bad input).
     let args: Vec<std::ffi::OsString> = std::env::args_os().skip(1).collect();
     if args.first().and_then(|a| a.to_str()) == Some("trace") {
         return match trace_cmd::run(&args[1..], &mut std::io::stdout().lock()) {
+            Ok(_) if signal::received().is_some() => failed(String::new()),
             Ok(trace_cmd::Ended::Agree) => ExitCode::SUCCESS,
             Ok(trace_cmd::Ended::Diverged) => ExitCode::from(1),
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::from(2)
-            }
+            Err(e) => failed(e),
         };
     }
     match run() {
+        Ok(()) if signal::received().is_some() => failed(String::new()),
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(2)
-        }
+        Err(e) => failed(e),
     }
 }

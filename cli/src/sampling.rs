@@ -190,7 +190,8 @@ pub fn budget(per_collision: u64, collisions: u64) -> u64 {
 
 /// Drives `sim` through the schedule, calling `look` at every stopping point
 /// (including the start, with every mark set that the caller asks for there).
-/// `look` gets the marks and the simulation; an error from it stops the run.
+/// `look` gets the marks and the simulation; an error from it stops the run, as
+/// does a signal ([`crate::signal`]), polled before every call into the engine.
 pub fn drive<F>(sim: &mut Simulation, schedule: &Schedule, mut look: F) -> Result<End, String>
 where
     F: FnMut(Marks, &Simulation) -> Result<(), String>,
@@ -199,6 +200,8 @@ where
     let per = schedule.max_events_per_collision;
     for &(target, marks) in &schedule.at_collisions {
         loop {
+            // Ctrl-C or SIGTERM: stop here (the files being written go).
+            crate::signal::check()?;
             let now = sim.collisions();
             if now >= target {
                 break;

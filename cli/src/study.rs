@@ -295,6 +295,7 @@ fn curve(
     // reach the limit (twice the previous chunk's time from it, and the first).
     let mut last_dt: Option<f64> = None;
     let end = loop {
+        crate::signal::check()?;
         let done = sim.collisions();
         if done >= c.collisions {
             break End::Collisions;
