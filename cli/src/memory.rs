@@ -14,13 +14,16 @@
 //! - at sample points, the snapshot of the state and the largest analysis
 //!   ([`SAMPLE`]), and 8 bytes per disk per kept cluster size distribution
 //!   (nothing for binned pictures, which read the engine in place);
-//! - per picture or animation pixel, the coverage and colour buffers (or the
-//!   binned sums and window averages) and the encoded image ([`PIXEL`]), the
-//!   figures' buffers ([`FIGURES`]) and the program itself ([`FIXED`]);
+//! - per pixel of a framed picture or animation frame (title and colour bar
+//!   included: the size [`crate::picture::framed_size`] gives), the coverage and
+//!   colour buffers (or the binned sums and window averages) and the encoded
+//!   image ([`PIXEL`]), the figures' buffers ([`FIGURES`]) and the program itself
+//!   ([`FIXED`]);
 //! - the time series and Fig. 1 rows kept for the tables and figures.
 //!
 //! `cli/tests/outputs.rs` runs scenes of several sizes and checks that the peak the
-//! program reports stays below the estimate and above a third of it.
+//! program reports stays below the estimate and above a third of it. Every sum
+//! saturates: an absurd scene gets an absurd number, refused, not an overflow.
 
 use crate::plan::Plan;
 
@@ -52,6 +55,15 @@ pub struct Estimate {
     pub bytes: u64,
     /// Engine copies alive at the same time.
     pub engines: u64,
+    /// The part of `bytes` for the pictures and animation frames.
+    pub pictures: u64,
+}
+
+/// The bytes a picture or animation frame `pixels` wide of the plan's box takes.
+fn picture_bytes(plan: &Plan, pixels: u32) -> u64 {
+    let (w, h) = crate::picture::raster_size(pixels, plan.box_size);
+    let (w, h) = crate::picture::framed_size(w, h);
+    (w as u64).saturating_mul(h as u64).saturating_mul(PIXEL)
 }
 
 /// Estimates the peak memory of running `plan`.
@@ -72,29 +84,35 @@ pub fn estimate(plan: &Plan) -> Estimate {
     }
     if o.clusters.is_some() {
         // The size distribution of the start and of every sample point.
-        per_disk += 8 * (1 + plan.at_collisions.len() + plan.at_times.len()) as u64;
+        let kept = 1 + plan.at_collisions.len() as u64 + plan.at_times.len() as u64;
+        per_disk = per_disk.saturating_add(kept.saturating_mul(8));
     }
     let mut bytes = FIXED.saturating_add(n.saturating_mul(per_disk));
     if o.figures {
-        bytes += FIGURES;
+        bytes = bytes.saturating_add(FIGURES);
     }
-    // A picture is `pixels` wide and as tall as the box's aspect makes it.
-    let aspect = (plan.box_size[1] / plan.box_size[0]).max(1.0);
-    let pixels = |p: u32| ((p as f64).powi(2) * aspect).ceil() as u64 * PIXEL;
-    if let Some(p) = o.pictures {
-        bytes += pixels(p.pixels);
-    }
-    if let Some(a) = o.animation {
-        bytes += pixels(a.pixels);
-    }
+    // A picture is `pixels` wide and as tall as the box's aspect makes it, with
+    // its title and colour bar; one picture and one frame are alive at a time.
+    let pictures = o
+        .pictures
+        .map_or(0, |p| picture_bytes(plan, p.pixels))
+        .saturating_add(o.animation.map_or(0, |a| picture_bytes(plan, a.pixels)));
+    bytes = bytes.saturating_add(pictures);
     let series = o.series || o.figures;
     if series {
-        bytes += (plan.collisions / plan.series_every + 2) * ROW;
+        let rows = (plan.collisions / plan.series_every).saturating_add(2);
+        bytes = bytes.saturating_add(rows.saturating_mul(ROW));
     }
     if let Some(c) = &plan.curves {
-        bytes += (c.points + 2) * (c.r_m.len() * c.tc.len()) as u64 * ROW;
+        let runs = (c.r_m.len() as u64).saturating_mul(c.tc.len() as u64);
+        let points = c.points.saturating_add(2).saturating_mul(runs);
+        bytes = bytes.saturating_add(points.saturating_mul(ROW));
     }
-    Estimate { bytes, engines }
+    Estimate {
+        bytes,
+        engines,
+        pictures,
+    }
 }
 
 /// The memory available to a new program (Linux: `MemAvailable` of
@@ -147,18 +165,36 @@ pub fn check(
     if need.bytes <= free || force {
         return Ok(());
     }
+    // Named by what takes most of it: the disks, or the pictures.
+    let (what, parts, advice) = if need.pictures.saturating_mul(2) > need.bytes {
+        (
+            "outputs.pictures.pixels / outputs.animation.pixels".to_string(),
+            format!(
+                "{} for the pictures and animation frames, as wide as `pixels` and as tall as \
+                 the box's aspect makes them",
+                human(need.pictures)
+            ),
+            "Give fewer pixels or a box closer to square",
+        )
+    } else {
+        (
+            format!("system.n = {}", plan.n),
+            format!(
+                "{} of the engine at {} bytes per disk, with the sampling and pictures asked for",
+                match need.engines {
+                    1 => "one copy".to_string(),
+                    k => format!("{k} copies"),
+                },
+                ENGINE
+            ),
+            "Give fewer disks",
+        )
+    };
     Err(format!(
-        "system.n = {}: this scene needs about {} of memory ({} of the engine at {} bytes \
-         per disk, with the sampling and pictures asked for), but the machine has {} \
-         available (MemAvailable in /proc/meminfo). Give fewer disks, or pass --force to \
-         run it anyway.",
-        plan.n,
+        "{what}: this scene needs about {} of memory ({parts}), but the machine has {} \
+         available (MemAvailable in /proc/meminfo). {advice}, or pass --force to run it \
+         anyway.",
         human(need.bytes),
-        match need.engines {
-            1 => "one copy".to_string(),
-            k => format!("{k} copies"),
-        },
-        ENGINE,
         human(free)
     ))
 }
@@ -224,7 +260,11 @@ mod tests {
             crate::plan::validate(crate::scene_file::parse(&text, "x.toml").unwrap(), None).unwrap()
         };
         let n = 100_000_000u64;
-        let pixels = (8192u64 * 8192 + 2048 * 2048) * PIXEL;
+        let framed = |w: usize| {
+            let (w, h) = crate::picture::framed_size(w, w);
+            (w * h) as u64
+        };
+        let pixels = (framed(8192) + framed(2048)) * PIXEL;
         let binned = estimate(&plan("auto"));
         assert_eq!(binned.bytes, FIXED + n * (ENGINE + BUILD) + pixels);
         assert!(binned.bytes < 20 << 30, "{}", human(binned.bytes));

@@ -172,11 +172,44 @@ fn wall_colour(w: Wall) -> [u8; 3] {
 }
 
 /// The configuration's raster for a picture `pixels` wide: as tall as the box's
-/// aspect makes it, and at least 16 pixels.
+/// aspect makes it, and at least 16 pixels (validation keeps the framed picture
+/// within [`MAX_SIDE`]: see [`framed_height`]).
 pub fn raster_size(pixels: u32, box_size: [f64; 2]) -> (usize, usize) {
     let w = pixels as usize;
     let h = ((pixels as f64 * box_size[1] / box_size[0]).round() as usize).max(16);
     (w, h)
+}
+
+/// The most pixels a picture or animation frame has along a side: GIF's limit
+/// (its sizes are 16-bit), kept for the PNG pictures too.
+pub const MAX_SIDE: usize = 65_535;
+
+/// The frame's room about a `w`-wide raster: the font size, the header above
+/// (the title and a two-line colour-bar label), the margin and the colour bar's
+/// width.
+fn layout(w: usize) -> (f64, usize, usize, usize) {
+    let font = (w as f64 / 40.0).clamp(12.0, 30.0);
+    let header = (2.7 * font).round() as usize;
+    let margin = (0.8 * font).round() as usize;
+    let bar_w = (4.5 * font).round() as usize;
+    (font, header, margin, bar_w)
+}
+
+/// The framed picture's width and height about a `w` × `h` raster.
+pub fn framed_size(w: usize, h: usize) -> (usize, usize) {
+    let (_, header, margin, bar_w) = layout(w);
+    (margin + w + margin + bar_w + margin, header + h + margin)
+}
+
+/// The framed picture's height for a picture `pixels` wide of the box, computed
+/// in floating point so that any box gives a number (to compare with
+/// [`MAX_SIDE`] before anything is sized by it).
+pub fn framed_height(pixels: u32, box_size: [f64; 2]) -> f64 {
+    let (_, header, margin, _) = layout(pixels as usize);
+    let h = (pixels as f64 * box_size[1] / box_size[0])
+        .round()
+        .max(16.0);
+    (header + margin) as f64 + h
 }
 
 /// The disks drawn into a `w` × `h` RGB raster: coverage and colour accumulated
@@ -292,13 +325,8 @@ pub fn frame(
     boundary: &Boundary,
 ) -> Result<Image, String> {
     init_fonts();
-    let font = (w as f64 / 40.0).clamp(12.0, 30.0);
-    // Room for the title and for a two-line colour-bar label above the bar.
-    let header = (2.7 * font).round() as usize;
-    let margin = (0.8 * font).round() as usize;
-    let bar_w = (4.5 * font).round() as usize;
-    let width = margin + w + margin + bar_w + margin;
-    let height = header + h + margin;
+    let (font, header, margin, _) = layout(w);
+    let (width, height) = framed_size(w, h);
     let mut rgb = vec![255u8; width * height * 3];
     blit(&mut rgb, width, margin, header, raster, w, h);
     // Walls: bars in the margin along the walled edges.

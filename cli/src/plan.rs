@@ -434,6 +434,82 @@ fn restitution_law(r: &scene_file::RestitutionFile) -> Result<Restitution, Strin
     })
 }
 
+/// The scene file's key (or the command line's option) of every parameter the
+/// library names in `SceneError::InvalidParameter`, so that its refusals name the
+/// field as the user wrote it: the one table from the core's names to the file's.
+const CORE_KEYS: &[(&str, &str)] = &[
+    ("box_size[0]", "system.box[0]"),
+    ("box_size[1]", "system.box[1]"),
+    ("rho", "system.rho"),
+    ("sigma", "system.sigma"),
+    ("mass", "system.mass"),
+    ("kt", "system.kt"),
+    ("thermalise", "system.thermalise"),
+    ("gravity[0]", "system.gravity[0]"),
+    ("gravity[1]", "system.gravity[1]"),
+    ("shear_rate", "system.shear_rate"),
+    ("restitution r", "restitution.r"),
+    ("momentum exchange r_M", "restitution.r_m"),
+    ("threshold law r", "restitution.r"),
+    ("threshold law v0", "restitution.v0"),
+    ("viscoelastic delta", "restitution.delta"),
+    ("tc", "restitution.tc"),
+    ("roughness.beta", "roughness.beta"),
+    ("roughness.q", "roughness.q"),
+    ("thermostat.rate", "thermostat.rate"),
+    ("thermostat.strength", "thermostat.strength"),
+    ("walls.x.lower", "walls.x.lower"),
+    ("walls.x.upper", "walls.x.upper"),
+    ("walls.y.lower", "walls.y.lower"),
+    ("walls.y.upper", "walls.y.upper"),
+    ("precision", "--precision"),
+];
+
+/// The scene file's key for a parameter the library names (its own name when
+/// the table does not know it).
+pub fn file_key(core_name: &str) -> &str {
+    CORE_KEYS
+        .iter()
+        .find(|(core, _)| *core == core_name)
+        .map_or(core_name, |(_, key)| key)
+}
+
+/// The library's refusal of a scene, naming the field as the user wrote it:
+/// `key = value: must be …` for a parameter (a precision by its name, as
+/// `--precision` takes it), the library's own message otherwise.
+pub fn library_error(e: &granular::SceneError) -> String {
+    match e {
+        granular::SceneError::InvalidParameter {
+            name,
+            value,
+            allowed,
+        } => {
+            let key = file_key(name);
+            let precision = [
+                granular::Precision::F32,
+                granular::Precision::F64,
+                granular::Precision::DoubleDouble,
+            ]
+            .into_iter()
+            .find(|p| *name == "precision" && p.significand_bits() as f64 == *value);
+            match precision {
+                Some(p) => format!("{key} {}: must be {allowed}", precision_name(p)),
+                None => format!("{key} = {value}: must be {allowed}"),
+            }
+        }
+        e => e.to_string(),
+    }
+}
+
+/// A precision as `--precision` takes it.
+pub fn precision_name(p: granular::Precision) -> &'static str {
+    match p {
+        granular::Precision::F32 => "f32",
+        granular::Precision::F64 => "f64",
+        granular::Precision::DoubleDouble => "double-double",
+    }
+}
+
 fn need(field: &str, value: impl Display, ok: bool, allowed: &str) -> Result<(), String> {
     if ok {
         Ok(())
@@ -487,6 +563,25 @@ fn binned(
             Ok(true)
         }
     }
+}
+
+/// A picture (or frame) `pixels` wide of the box stays within
+/// [`crate::picture::MAX_SIDE`] pixels a side with its title: a long box would
+/// otherwise size buffers past any memory (or past GIF's 16-bit sizes).
+fn picture_fits(field: &str, pixels: u32, box_size: [f64; 2], what: &str) -> Result<(), String> {
+    let tall = crate::picture::framed_height(pixels, box_size);
+    need(
+        field,
+        pixels,
+        tall <= crate::picture::MAX_SIDE as f64,
+        &format!(
+            "such that {what} are at most {} pixels tall: the box's aspect (box[1]/box[0] = \
+             {:.3e}) makes them {tall:.3e} pixels tall with their title (give fewer pixels or \
+             a box closer to square)",
+            crate::picture::MAX_SIDE,
+            box_size[1] / box_size[0]
+        ),
+    )
 }
 
 /// Above this many disks XYZ files are written only when asked for (`xyz_large`).
@@ -709,6 +804,19 @@ pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
                         finite(a) && a > 0.0 && a < limit,
                         &format!("in (0, {limit:.4}) (R = alpha sigma below half the box side)"),
                     )?;
+                    // The densities written are counts over pi alpha^2, the
+                    // largest N / (pi alpha^2): too small an alpha makes them inf.
+                    let densest = n as f64 / (std::f64::consts::PI * a * a);
+                    need(
+                        field,
+                        format!("{a:e}"),
+                        densest.is_finite(),
+                        &format!(
+                            "larger than about {:.1e}, so that the densities count / (pi \
+                             alpha^2) written for it stay finite",
+                            (n as f64 / std::f64::consts::PI).sqrt() / f64::MAX.sqrt()
+                        ),
+                    )?;
                 }
             }
             let mut start_alpha = nb.alpha.clone();
@@ -784,6 +892,12 @@ pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
                 (64..=8192).contains(&p.pixels),
                 "in [64, 8192]",
             )?;
+            picture_fits(
+                "outputs.pictures.pixels",
+                p.pixels,
+                s.box_size,
+                "the pictures",
+            )?;
             Some(Pictures {
                 colour: p.colour,
                 pixels: p.pixels,
@@ -812,6 +926,12 @@ pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
                 a.pixels,
                 (64..=2048).contains(&a.pixels),
                 "in [64, 2048]",
+            )?;
+            picture_fits(
+                "outputs.animation.pixels",
+                a.pixels,
+                s.box_size,
+                "the frames",
             )?;
             need(
                 "outputs.animation.delay",

@@ -2,9 +2,58 @@
 //! writes it (TOML or JSON, chosen by the file's extension). Every table denies
 //! unknown fields, so a typo is an error instead of a silently ignored setting.
 //! Ranges are checked in [`crate::plan::validate`], which turns this into a [`crate::plan::Plan`].
+//! Every table is read from a table only: serde's derive would also read a struct
+//! from an array of its fields in order (`roughness = [0.5, 0.5]`, or `animation =
+//! []` for the defaults), silently dropping whatever the array holds beyond them.
+//! A scene file above [`MAX_SCENE_BYTES`] is refused before it is parsed.
 
+use serde::de::{self, Deserializer, MapAccess, Visitor};
 use serde::Deserialize;
+use std::io::Read;
 use std::path::Path;
+
+/// The largest scene file read: a scene is parameters, not data (the shipped ones
+/// are under 2 kB), and parsing a huge one could exhaust the memory first.
+pub const MAX_SCENE_BYTES: u64 = 1 << 20;
+
+/// A struct read from a table (TOML) or an object (JSON) only: the derived
+/// `Deserialize` of a struct also takes a sequence, which is refused here.
+fn table<'de, D: Deserializer<'de>, T: Deserialize<'de>>(d: D) -> Result<T, D::Error> {
+    struct Table<T>(std::marker::PhantomData<T>);
+    impl<'de, T: Deserialize<'de>> Visitor<'de> for Table<T> {
+        type Value = T;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a table")
+        }
+        fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<T, A::Error> {
+            T::deserialize(de::value::MapAccessDeserializer::new(map))
+        }
+    }
+    d.deserialize_map(Table(std::marker::PhantomData))
+}
+
+/// An optional table: absent (or JSON `null`) is `None`, else [`table`].
+fn optional_table<'de, D: Deserializer<'de>, T: Deserialize<'de>>(
+    d: D,
+) -> Result<Option<T>, D::Error> {
+    struct Optional<T>(std::marker::PhantomData<T>);
+    impl<'de, T: Deserialize<'de>> Visitor<'de> for Optional<T> {
+        type Value = Option<T>;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a table")
+        }
+        fn visit_none<E: de::Error>(self) -> Result<Option<T>, E> {
+            Ok(None)
+        }
+        fn visit_unit<E: de::Error>(self) -> Result<Option<T>, E> {
+            Ok(None)
+        }
+        fn visit_some<D: Deserializer<'de>>(self, d: D) -> Result<Option<T>, D::Error> {
+            table(d).map(Some)
+        }
+    }
+    d.deserialize_option(Optional(std::marker::PhantomData))
+}
 
 /// The paper's study, built in: running with no arguments runs exactly this file.
 pub const DEFAULT_SCENE: &str = include_str!("../../scenes/paper.toml");
@@ -17,21 +66,27 @@ pub struct SceneFile {
     /// Output folder (created if missing); relative paths are relative to the
     /// current directory. Optional when the command line gives `--output DIR`.
     pub output: Option<String>,
+    #[serde(deserialize_with = "table")]
     pub system: System,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "table")]
     pub restitution: RestitutionFile,
+    #[serde(deserialize_with = "table")]
     pub run: Run,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "table")]
     pub sampling: Sampling,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "table")]
     pub outputs: Outputs,
     /// Walls bounding x and/or y; an axis without them is periodic.
+    #[serde(default, deserialize_with = "optional_table")]
     pub walls: Option<WallsFile>,
     /// White-noise driving: random velocity kicks at Poisson times.
+    #[serde(default, deserialize_with = "optional_table")]
     pub thermostat: Option<ThermostatFile>,
     /// Rough disks: tangential restitution and moment of inertia (smooth without).
+    #[serde(default, deserialize_with = "optional_table")]
     pub roughness: Option<RoughnessFile>,
     /// Fig. 1: N_col(t) for several r_M from the same thermalised start.
+    #[serde(default, deserialize_with = "optional_table")]
     pub collision_curves: Option<CollisionCurves>,
 }
 
@@ -68,7 +123,9 @@ pub struct System {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WallsFile {
+    #[serde(default, deserialize_with = "optional_table")]
     pub x: Option<WallPairFile>,
+    #[serde(default, deserialize_with = "optional_table")]
     pub y: Option<WallPairFile>,
 }
 
@@ -76,8 +133,10 @@ pub struct WallsFile {
 #[serde(deny_unknown_fields)]
 pub struct WallPairFile {
     /// The wall at coordinate 0.
+    #[serde(deserialize_with = "table")]
     pub lower: WallFile,
     /// The wall at the box side.
+    #[serde(deserialize_with = "table")]
     pub upper: WallFile,
 }
 
@@ -186,12 +245,18 @@ pub struct Outputs {
     #[serde(default)]
     pub series: bool,
     /// Cluster moments M_1–M_3 and the largest cluster (series and sample points).
+    #[serde(default, deserialize_with = "optional_table")]
     pub clusters: Option<ClustersOut>,
+    #[serde(default, deserialize_with = "optional_table")]
     pub neighbourhood: Option<NeighbourhoodOut>,
+    #[serde(default, deserialize_with = "optional_table")]
     pub anti_percolation: Option<AntiPercolationOut>,
+    #[serde(default, deserialize_with = "optional_table")]
     pub pictures: Option<PicturesOut>,
+    #[serde(default, deserialize_with = "optional_table")]
     pub animation: Option<AnimationOut>,
     /// Density, temperature and flow profiles along y, averaged over time.
+    #[serde(default, deserialize_with = "optional_table")]
     pub profiles: Option<ProfilesOut>,
     /// Extended-XYZ configurations at the sample points.
     #[serde(default)]
@@ -378,14 +443,20 @@ fn default_points() -> u64 {
 /// Parses scene text; `name` (a file name) chooses the format by its extension,
 /// and a parse error says which format the file was read as, and why.
 pub fn parse(text: &str, name: &str) -> Result<SceneFile, String> {
+    too_large(name, text.len() as u64)?;
     let ext = Path::new(name)
         .extension()
         .and_then(|e| e.to_str())
         .map(|e| e.to_ascii_lowercase());
     match ext.as_deref() {
+        // A TOML document is a table by its syntax.
         Some("toml") => toml::from_str(text)
             .map_err(|e| format!("{name} (read as TOML, by its .toml extension): {e}")),
-        Some("json") => serde_json::from_str(text).map_err(|e| {
+        Some("json") => {
+            let mut de = serde_json::Deserializer::from_str(text);
+            table(&mut de).and_then(|f| de.end().map(|()| f))
+        }
+        .map_err(|e| {
             // A syntax error in the first line usually means the file is not JSON.
             let hint = if e.is_syntax() && e.line() == 1 && !text.trim_start().starts_with('{') {
                 " (a JSON scene is one object, `{ ... }`; a TOML scene needs a .toml name)"
@@ -400,9 +471,28 @@ pub fn parse(text: &str, name: &str) -> Result<SceneFile, String> {
     }
 }
 
-/// Reads and parses a scene file.
+/// The refusal of a scene file of `bytes` bytes, if above the limit.
+fn too_large(name: &str, bytes: u64) -> Result<(), String> {
+    if bytes <= MAX_SCENE_BYTES {
+        return Ok(());
+    }
+    Err(format!(
+        "{name}: {bytes} bytes: a scene file holds at most {MAX_SCENE_BYTES} bytes (1 MiB); \
+         a scene is parameters, not data"
+    ))
+}
+
+/// Reads and parses a scene file (refused unread when above the size limit).
 pub fn read(path: &Path) -> Result<SceneFile, String> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{name}: cannot read: {e}"))?;
+    let cannot = |e: std::io::Error| format!("{name}: cannot read: {e}");
+    let file = std::fs::File::open(path).map_err(cannot)?;
+    too_large(&name, file.metadata().map_err(cannot)?.len())?;
+    // At most one byte past the limit, whatever the size said (a pipe, a file
+    // still growing).
+    let mut text = String::new();
+    file.take(MAX_SCENE_BYTES + 1)
+        .read_to_string(&mut text)
+        .map_err(cannot)?;
     parse(&text, &name)
 }

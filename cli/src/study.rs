@@ -424,7 +424,7 @@ fn scene_error(plan: &Plan, e: SceneError) -> String {
         SceneError::TooDenseForLattice { .. } => {
             format!("scene: {e}. Give a lower system.rho (or a larger box)")
         }
-        e => format!("scene: {e}"),
+        e => format!("scene: {}", crate::plan::library_error(&e)),
     }
 }
 

@@ -232,7 +232,8 @@ fn build(path: &Path, precision: Option<Precision>) -> Result<(Simulation, Strin
     if let Some(p) = precision {
         scene = scene.precision(p);
     }
-    let sim = Simulation::new(&scene).map_err(|e| format!("{}: {e}", path.display()))?;
+    let sim = Simulation::new(&scene)
+        .map_err(|e| format!("{}: {}", path.display(), plan::library_error(&e)))?;
     Ok((sim, text, plan.collisions))
 }
 
