@@ -272,6 +272,30 @@ mod tests {
         assert_eq!(disks.bytes, binned.bytes + n * SAMPLE);
     }
 
+    /// A long box's picture is as tall as its aspect makes it: 8192 pixels wide
+    /// and 64 856 tall (65 000 with its title) are counted with their frame, and
+    /// the refusal names the pictures, not the 100 disks.
+    #[test]
+    fn pictures_of_long_boxes_are_counted_whole_and_named() {
+        let text = "output = \"o\"\n[system]\nn = 100\nsigma = 1.0\nbox = [28.28, 223.9]\n\
+                    [run]\ncollisions = 10\n[sampling]\nat_collisions = [10]\n\
+                    [outputs.pictures]\npixels = 8192\ncolour = \"speed\"\n";
+        let plan =
+            crate::plan::validate(crate::scene_file::parse(text, "x.toml").unwrap(), None).unwrap();
+        let need = estimate(&plan);
+        let (w, h) = crate::picture::framed_size(8192, 64_856);
+        assert_eq!(need.pictures, (w * h) as u64 * PIXEL);
+        assert!(need.pictures > 14 << 30, "{}", human(need.pictures));
+        let err = check(&plan, need, Some(8 << 30), false).unwrap_err();
+        assert!(
+            err.starts_with(
+                "outputs.pictures.pixels / outputs.animation.pixels: this scene needs about"
+            ) && err.contains("for the pictures and animation frames")
+                && err.contains("Give fewer pixels or a box closer to square, or pass --force"),
+            "{err}"
+        );
+    }
+
     #[test]
     fn a_scene_that_cannot_fit_is_refused_unless_forced() {
         let text = "output = \"o\"\n[system]\nn = 200000000\nrho = 0.25\n[run]\ncollisions = 10\n";

@@ -665,3 +665,240 @@ fn render_names_the_field_and_its_range() {
     );
     assert_says(&err, "outputs.animation.render = \"binned\": must be");
 }
+
+/// A table written as an array (serde's sequence form of a struct) is refused:
+/// `roughness = [0.5, 0.5, "junk", {a = 1}]` is not beta = 0.5, q = 0.5, and
+/// `animation = []` is not the defaults.
+#[test]
+fn tables_written_as_arrays_are_refused() {
+    let cases: &[(&str, String)] = &[
+        (
+            "roughness.toml",
+            format!(
+                "output = \"out\"\nroughness = [0.5, 0.5, \"junk\", {{a = 1}}]\n{}",
+                scene(SYSTEM, "").trim_start_matches("output = \"out\"\n")
+            ),
+        ),
+        (
+            "animation.toml",
+            scene(SYSTEM, "[outputs]\nanimation = []"),
+        ),
+        (
+            "walls.toml",
+            scene(
+                "n = 100\nsigma = 0.01",
+                "[walls.y]\nlower = [\"hard\", 1.0]\nupper = { kind = \"hard\", restitution = 1.0 }",
+            ),
+        ),
+        (
+            "system.json",
+            r#"{"output": "out", "system": [100, 0.25], "run": {"collisions": 1000}}"#.into(),
+        ),
+        (
+            "outputs.json",
+            r#"{"output": "out", "system": {"n": 100, "rho": 0.25}, "run": {"collisions": 1000},
+                "outputs": {"pictures": []}}"#
+                .into(),
+        ),
+        ("whole.json", r#"["out", {"n": 100, "rho": 0.25}]"#.into()),
+    ];
+    for (name, text) in cases {
+        let err = refused(name, text);
+        assert!(
+            err.contains("invalid type: sequence, expected a table"),
+            "{name}:\n{err}"
+        );
+    }
+    // JSON null stays an absent table.
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("null.json");
+    fs::write(
+        &path,
+        r#"{"output": "out", "system": {"n": 100, "rho": 0.25}, "run": {"collisions": 100},
+            "roughness": null, "outputs": {"series": true}}"#,
+    )
+    .unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_granular"))
+        .arg(&path)
+        .arg("--quiet")
+        .current_dir(tmp.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// alpha = 1e-300 is in (0, half the box) but its densities, counts over
+/// pi alpha^2, are infinite: refused by name, with the smallest usable alpha.
+#[test]
+fn an_alpha_whose_densities_are_infinite_is_refused() {
+    for (field, list) in [
+        ("alpha", "alpha = [4.0, 1e-300]"),
+        (
+            "homogeneous_alpha",
+            "alpha = [4.0]\nhomogeneous_alpha = [1e-160]",
+        ),
+    ] {
+        let err = refused(
+            "alpha.toml",
+            &scene(SYSTEM, &format!("[outputs.neighbourhood]\n{list}")),
+        );
+        assert_says(&err, &format!("outputs.neighbourhood.{field} = 1e-"));
+        assert_says(&err, "must be larger than about 4.2e-154");
+        assert_says(&err, "stay finite");
+    }
+}
+
+/// A scene file above 1 MiB is refused before it is parsed (a 50-million-element
+/// array under an unknown key made the parser abort on its memory).
+#[test]
+fn a_scene_file_above_the_size_limit_is_refused_unread() {
+    let mut text = scene(SYSTEM, "");
+    text.insert_str(0, &format!("junk = [{}]\n", "1,".repeat(600_000)));
+    let err = refused("big.toml", &text);
+    assert_says(&err, &format!("big.toml: {} bytes", text.len()));
+    assert_says(&err, "a scene file holds at most 1048576 bytes (1 MiB)");
+    assert!(!err.contains("unknown field"), "parsed: {err}");
+    // The same text just under the limit is parsed (and its key refused).
+    let small = format!("junk = [{}]\n{}", "1,".repeat(1000), scene(SYSTEM, ""));
+    assert_says(&refused("small.toml", &small), "unknown field `junk`");
+}
+
+/// Long boxes with pictures or an animation: the sizes are checked, with or
+/// without --force, and named (no overflow panic, no allocation abort).
+#[test]
+fn pictures_of_long_boxes_are_refused_by_size_not_by_a_crash() {
+    for box_size in ["[28.28, 1e12]", "[28.28, 9223372036854775807]"] {
+        for (table, field, what) in [
+            ("animation", "outputs.animation.pixels = 480", "the frames"),
+            ("pictures", "outputs.pictures.pixels = 1000", "the pictures"),
+        ] {
+            let text = scene(
+                &format!("n = 100\nsigma = 1.0\nbox = {box_size}"),
+                &format!("[sampling]\nat_collisions = [10]\n[outputs.{table}]\ncolour = \"speed\""),
+            );
+            for args in [&[][..], &["--force"][..]] {
+                let err = refused_with("long.toml", &text, args);
+                assert_says(&err, field);
+                assert_says(&err, &format!("{what} are at most 65535 pixels tall"));
+            }
+        }
+    }
+    // Wide boxes are drawn 16 pixels tall at least: they run (quickly, the
+    // event budget stops a gas that barely collides).
+    for box_size in ["[1e12, 28.28]", "[9223372036854775807, 28.28]"] {
+        let tmp = tempfile::tempdir().unwrap();
+        let path = tmp.path().join("wide.toml");
+        fs::write(
+            &path,
+            scene(
+                &format!("n = 100\nsigma = 1.0\nbox = {box_size}"),
+                "[outputs.animation]\nframes = 2\npixels = 64",
+            ),
+        )
+        .unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_granular"))
+            .arg(&path)
+            .arg("--quiet")
+            .current_dir(tmp.path())
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{box_size}: {err}");
+        assert!(tmp.path().join("out/cooling.gif").is_file(), "{box_size}");
+    }
+}
+
+/// `trace record --precision f32` on a walled scene names the option as typed
+/// and why, not the core's `precision = 24`.
+#[test]
+fn a_precision_the_scene_cannot_take_is_named_as_typed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("walled.toml");
+    fs::write(
+        &path,
+        scene(
+            "n = 100\nsigma = 0.01",
+            "[walls.y]\nlower = { kind = \"hard\", restitution = 1.0 }\n\
+             upper = { kind = \"hard\", restitution = 1.0 }",
+        ),
+    )
+    .unwrap();
+    for (p, shown) in [("f32", "f32"), ("dd", "double-double")] {
+        let o = Command::new(env!("CARGO_BIN_EXE_granular"))
+            .args(["trace", "record"])
+            .arg(&path)
+            .args(["-o", "t.trace", "--precision", p])
+            .current_dir(tmp.path())
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert_says(
+            &err,
+            &format!("--precision {shown}: must be f64 (53 bits) for scenes with walls"),
+        );
+        assert!(!err.contains("= 24") && !err.contains("= 106"), "{err}");
+        assert!(!tmp.path().join("t.trace").exists());
+    }
+}
+
+#[test]
+fn version_and_help_list_what_the_docs_list() {
+    let o = Command::new(env!("CARGO_BIN_EXE_granular"))
+        .arg("--version")
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    assert_eq!(
+        String::from_utf8_lossy(&o.stdout),
+        format!("granular {}\n", env!("CARGO_PKG_VERSION"))
+    );
+    let o = Command::new(env!("CARGO_BIN_EXE_granular"))
+        .arg("--help")
+        .output()
+        .unwrap();
+    let help = String::from_utf8_lossy(&o.stdout);
+    for flag in [
+        "-q, --quiet",
+        "-o, --output DIR",
+        "--force",
+        "-h, --help",
+        "--version",
+    ] {
+        assert_says(&help, flag);
+    }
+    // What docs/cli.md's table of options lists, --help lists.
+    let docs = fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/cli.md")).unwrap();
+    for row in docs.lines().filter(|l| l.starts_with("| `-")) {
+        let cell = row.split('|').nth(1).unwrap();
+        for flag in cell.split(", ") {
+            let flag = flag.trim().trim_matches('`');
+            let flag = flag.split_whitespace().next().unwrap();
+            assert_says(&help, flag);
+        }
+    }
+}
+
+/// With no scene file, --quiet or not, one line on stderr says that the paper's
+/// study starts, and where, before anything else happens.
+#[test]
+fn the_paper_study_is_announced_even_when_quiet() {
+    let tmp = tempfile::tempdir().unwrap();
+    // An output folder that cannot be made: the program stops right after the
+    // announcement.
+    fs::write(tmp.path().join("a_file"), "").unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_granular"))
+        .args(["--quiet", "--output", "a_file/paper"])
+        .current_dir(tmp.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    let first = err.lines().next().unwrap_or_default();
+    assert!(
+        first.starts_with("no scene file given: running the paper's study")
+            && first.contains("scenes/paper.toml")
+            && first.ends_with("into a_file/paper"),
+        "{err}"
+    );
+}
