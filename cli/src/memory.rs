@@ -273,7 +273,7 @@ mod tests {
     }
 
     /// A long box's picture is as tall as its aspect makes it: 8192 pixels wide
-    /// and 64 856 tall (65 000 with its title) are counted with their frame, and
+    /// and 64 858 tall (64 963 with its title) are counted with their frame, and
     /// the refusal names the pictures, not the 100 disks.
     #[test]
     fn pictures_of_long_boxes_are_counted_whole_and_named() {
@@ -283,7 +283,9 @@ mod tests {
         let plan =
             crate::plan::validate(crate::scene_file::parse(text, "x.toml").unwrap(), None).unwrap();
         let need = estimate(&plan);
-        let (w, h) = crate::picture::framed_size(8192, 64_856);
+        let (w, h) = crate::picture::raster_size(8192, [28.28, 223.9]);
+        assert_eq!((w, h), (8192, 64_858));
+        let (w, h) = crate::picture::framed_size(w, h);
         assert_eq!(need.pictures, (w * h) as u64 * PIXEL);
         assert!(need.pictures > 14 << 30, "{}", human(need.pictures));
         let err = check(&plan, need, Some(8 << 30), false).unwrap_err();

@@ -285,27 +285,11 @@ fn surroundings(f: &SceneFile) -> Result<Surroundings, String> {
         shear_rate == 0.0 || walls == Walls::default(),
         "0 in a scene with [walls] (Lees-Edwards shear needs both axes periodic)",
     )?;
-    let thermostat = match &f.thermostat {
-        Some(t) => {
-            need(
-                "thermostat.rate",
-                t.rate,
-                finite(t.rate) && t.rate > 0.0,
-                "finite and > 0 (kicks per disk per unit time)",
-            )?;
-            need(
-                "thermostat.strength",
-                t.strength,
-                finite(t.strength) && t.strength > 0.0,
-                "finite and > 0 (velocity spread of a kick, per component)",
-            )?;
-            Some(Thermostat {
-                rate: t.rate,
-                strength: t.strength,
-            })
-        }
-        None => None,
-    };
+    // Its ranges are the library's, checked when the scene is built.
+    let thermostat = f.thermostat.as_ref().map(|t| Thermostat {
+        rate: t.rate,
+        strength: t.strength,
+    });
     Ok(Surroundings {
         walls,
         gravity,
@@ -382,56 +366,21 @@ fn restitution_law(r: &scene_file::RestitutionFile) -> Result<Restitution, Strin
             .and_then(|(_, v)| *v)
             .ok_or(format!("restitution.{key}: required by model = \"{name}\""))
     };
-    Ok(match r.model {
+    let law = match r.model {
         Model::Elastic => Restitution::Elastic,
-        Model::ContactVelocity => {
-            let v = value("r")?;
-            need(
-                "restitution.r",
-                v,
-                finite(v) && (0.0..=1.0).contains(&v),
-                "in [0, 1]",
-            )?;
-            Restitution::ContactVelocity(v)
-        }
-        Model::MomentumExchange => {
-            let v = value("r_m")?;
-            need(
-                "restitution.r_m",
-                v,
-                finite(v) && (0.5..=1.0).contains(&v),
-                "in [0.5, 1]",
-            )?;
-            Restitution::MomentumExchange(v)
-        }
-        Model::Threshold => {
-            let v = value("r")?;
-            need(
-                "restitution.r",
-                v,
-                finite(v) && (0.0..=1.0).contains(&v),
-                "in [0, 1] (the restitution of impacts at normal speed v_n >= v0)",
-            )?;
-            let v0 = value("v0")?;
-            need(
-                "restitution.v0",
-                v0,
-                finite(v0) && v0 >= 0.0,
-                "finite and >= 0 (impacts slower than v0 are elastic)",
-            )?;
-            Restitution::Threshold { r: v, v0 }
-        }
-        Model::Viscoelastic => {
-            let d = value("delta")?;
-            need(
-                "restitution.delta",
-                d,
-                finite(d) && d >= 0.0,
-                "finite and >= 0 (delta = A kappa^(2/5), in velocity^(-1/5); 0 is elastic)",
-            )?;
-            Restitution::Viscoelastic { delta: d }
-        }
-    })
+        Model::ContactVelocity => Restitution::ContactVelocity(value("r")?),
+        Model::MomentumExchange => Restitution::MomentumExchange(value("r_m")?),
+        Model::Threshold => Restitution::Threshold {
+            r: value("r")?,
+            v0: value("v0")?,
+        },
+        Model::Viscoelastic => Restitution::Viscoelastic {
+            delta: value("delta")?,
+        },
+    };
+    // The ranges are the library's, checked here before anything is built.
+    law.validate_with_tc(r.tc).map_err(|e| library_error(&e))?;
+    Ok(law)
 }
 
 /// The scene file's key (or the command line's option) of every parameter the
@@ -465,11 +414,20 @@ const CORE_KEYS: &[(&str, &str)] = &[
     ("precision", "--precision"),
 ];
 
-/// The scene file's key for a parameter the library names (its own name when
-/// the table does not know it).
-pub fn file_key(core_name: &str) -> &str {
-    CORE_KEYS
+/// Where `[collision_curves]` gives the Fig. 1 runs' laws, its keys take the
+/// place of `[restitution]`'s.
+const CURVE_KEYS: &[(&str, &str)] = &[
+    ("momentum exchange r_M", "collision_curves.r_m"),
+    ("tc", "collision_curves.tc"),
+];
+
+/// The scene file's key for a parameter the library names, looked up in
+/// `first` and then in [`CORE_KEYS`] (the library's own name when neither knows
+/// it).
+fn file_key<'a>(core_name: &'a str, first: &'a [(&'a str, &'a str)]) -> &'a str {
+    first
         .iter()
+        .chain(CORE_KEYS)
         .find(|(core, _)| *core == core_name)
         .map_or(core_name, |(_, key)| key)
 }
@@ -478,13 +436,18 @@ pub fn file_key(core_name: &str) -> &str {
 /// `key = value: must be …` for a parameter (a precision by its name, as
 /// `--precision` takes it), the library's own message otherwise.
 pub fn library_error(e: &granular::SceneError) -> String {
+    library_error_in(e, &[])
+}
+
+/// [`library_error`], with the keys of `first` before the scene's.
+fn library_error_in(e: &granular::SceneError, first: &[(&str, &str)]) -> String {
     match e {
         granular::SceneError::InvalidParameter {
             name,
             value,
             allowed,
         } => {
-            let key = file_key(name);
+            let key = file_key(name, first);
             let precision = [
                 granular::Precision::F32,
                 granular::Precision::F64,
@@ -671,35 +634,14 @@ pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
 
     let restitution = restitution_law(&f.restitution)?;
     let r = &f.restitution;
-    need(
-        "restitution.tc",
-        r.tc,
-        finite(r.tc) && r.tc >= 0.0,
-        "finite and >= 0 (0 = TC model off)",
-    )?;
 
-    let roughness = match &f.roughness {
-        Some(g) => {
-            need(
-                "roughness.beta",
-                g.beta,
-                (-1.0..=1.0).contains(&g.beta),
-                "in [-1, 1] (-1 smooth, +1 perfectly rough)",
-            )?;
-            need(
-                "roughness.q",
-                g.q,
-                g.q > 0.0 && g.q <= 1.0,
-                "in (0, 1] (I = q m (sigma/2)^2; 1/2 for a uniform disk)",
-            )?;
-            let r = Roughness {
-                beta: g.beta,
-                q: g.q,
-            };
-            r.is_rough().then_some(r)
-        }
-        None => None,
-    };
+    // The table as written goes to the library, which checks its ranges (also at
+    // beta = -1, smooth); the plan keeps it for rough disks only.
+    let roughness_asked = f.roughness.as_ref().map(|g| Roughness {
+        beta: g.beta,
+        q: g.q,
+    });
+    let roughness = roughness_asked.filter(Roughness::is_rough);
 
     let run = &f.run;
     need(
@@ -1032,14 +974,6 @@ pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
             if c.r_m.is_empty() {
                 return Err("collision_curves.r_m: give at least one r_M".into());
             }
-            for &v in &c.r_m {
-                need(
-                    "collision_curves.r_m",
-                    v,
-                    finite(v) && (0.5..=1.0).contains(&v),
-                    "in [0.5, 1]",
-                )?;
-            }
             need(
                 "collision_curves.collisions",
                 c.collisions,
@@ -1061,13 +995,14 @@ pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
             if c.tc.is_empty() {
                 return Err("collision_curves.tc: give at least one t_c (0 = TC model off)".into());
             }
+            // Each run's law, checked by the library as the run will set it (r_M
+            // = 1 runs elastic), named as [collision_curves] writes it.
             for &tc in &c.tc {
-                need(
-                    "collision_curves.tc",
-                    tc,
-                    finite(tc) && tc >= 0.0,
-                    "finite and >= 0 (0 = TC model off)",
-                )?;
+                for &v in &c.r_m {
+                    Restitution::MomentumExchange(v)
+                        .validate_with_tc(tc)
+                        .map_err(|e| library_error_in(&e, CURVE_KEYS))?;
+                }
             }
             Some(Curves {
                 r_m: c.r_m.clone(),
@@ -1099,7 +1034,7 @@ pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
         .thermostat(sur.thermostat)
         .shear_rate(sur.shear_rate)
         .drive_seed(sur.drive_seed)
-        .roughness(roughness);
+        .roughness(roughness_asked);
     // An XYZ line is about 100 bytes: 10⁸ disks would write 10 GB per sample.
     if o.xyz && n > XYZ_LARGE && !o.xyz_large {
         let samples = at_collisions.len() + at_times.len();

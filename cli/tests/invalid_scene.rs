@@ -61,7 +61,7 @@ fn out_of_range_values_name_the_field_and_the_range() {
                 SYSTEM,
                 "[restitution]\nmodel = \"momentum_exchange\"\nr_m = 0.3",
             ),
-            "restitution.r_m = 0.3: must be in [0.5, 1]",
+            "restitution.r_m = 0.3: must be 0.5 <= r_M <= 1 (r_M < 0.5 leaves the disks overlapping",
         ),
         (
             "restitution.r",
@@ -69,12 +69,12 @@ fn out_of_range_values_name_the_field_and_the_range() {
                 SYSTEM,
                 "[restitution]\nmodel = \"contact_velocity\"\nr = 1.5",
             ),
-            "restitution.r = 1.5: must be in [0, 1]",
+            "restitution.r = 1.5: must be 0 <= r <= 1",
         ),
         (
             "restitution.tc",
             scene(SYSTEM, "[restitution]\ntc = -1.0"),
-            "restitution.tc = -1: must be finite and >= 0",
+            "restitution.tc = -1: must be finite, >= 0 (0 switches the TC model off)",
         ),
         (
             "restitution.v0",
@@ -82,7 +82,7 @@ fn out_of_range_values_name_the_field_and_the_range() {
                 SYSTEM,
                 "[restitution]\nmodel = \"threshold\"\nr = 0.5\nv0 = -0.1",
             ),
-            "restitution.v0 = -0.1: must be finite and >= 0 (impacts slower than v0 are elastic)",
+            "restitution.v0 = -0.1: must be finite, >= 0 (impacts slower than v0 are elastic)",
         ),
         (
             "restitution.r",
@@ -90,7 +90,7 @@ fn out_of_range_values_name_the_field_and_the_range() {
                 SYSTEM,
                 "[restitution]\nmodel = \"threshold\"\nr = 2.0\nv0 = 0.1",
             ),
-            "restitution.r = 2: must be in [0, 1] (the restitution of impacts at normal speed v_n >= v0)",
+            "restitution.r = 2: must be 0 <= r <= 1 (the restitution of impacts at v_n >= v0)",
         ),
         (
             "restitution.delta",
@@ -98,7 +98,7 @@ fn out_of_range_values_name_the_field_and_the_range() {
                 SYSTEM,
                 "[restitution]\nmodel = \"viscoelastic\"\ndelta = -0.05",
             ),
-            "restitution.delta = -0.05: must be finite and >= 0",
+            "restitution.delta = -0.05: must be finite, >= 0 (delta = A kappa^(2/5)",
         ),
         (
             "system.n",
@@ -147,7 +147,7 @@ fn out_of_range_values_name_the_field_and_the_range() {
                 SYSTEM,
                 "[collision_curves]\nr_m = [0.9, 0.4]\ncollisions = 100\ntime = 1.0\npoints = 10",
             ),
-            "collision_curves.r_m = 0.4: must be in [0.5, 1]",
+            "collision_curves.r_m = 0.4: must be 0.5 <= r_M <= 1",
         ),
     ];
     for (field, text, expected) in cases {
@@ -164,7 +164,10 @@ fn json_scenes_get_the_same_messages() {
         r#"{"output": "out", "system": {"n": 100, "rho": 0.25}, "run": {"collisions": 10},
             "restitution": {"model": "momentum_exchange", "r_m": 0.3}}"#,
     );
-    assert_says(&err, "restitution.r_m = 0.3: must be in [0.5, 1]");
+    assert_says(
+        &err,
+        "restitution.r_m = 0.3: must be 0.5 <= r_M <= 1 (r_M < 0.5 leaves the disks overlapping",
+    );
 }
 
 #[test]
@@ -461,12 +464,12 @@ fn scene_surroundings_name_the_field_and_the_range() {
         (
             "thermostat rate",
             scene(SYSTEM, "[thermostat]\nrate = 0.0\nstrength = 1.0"),
-            "thermostat.rate = 0: must be finite and > 0",
+            "thermostat.rate = 0: must be finite, > 0 kicks per disk per unit time",
         ),
         (
             "thermostat strength",
             scene(SYSTEM, "[thermostat]\nrate = 1.0\nstrength = -0.1"),
-            "thermostat.strength = -0.1: must be finite and > 0",
+            "thermostat.strength = -0.1: must be finite, > 0",
         ),
         (
             "profile bins",
@@ -543,22 +546,27 @@ fn roughness_names_the_field_and_the_range() {
         (
             "beta above 1",
             scene(SYSTEM, "[roughness]\nbeta = 1.5"),
-            "roughness.beta = 1.5: must be in [-1, 1] (-1 smooth, +1 perfectly rough)",
+            "roughness.beta = 1.5: must be -1 <= beta <= 1 (-1 smooth, +1 perfectly rough)",
         ),
         (
             "beta not a number",
             scene(SYSTEM, "[roughness]\nbeta = nan"),
-            "roughness.beta = NaN: must be in [-1, 1]",
+            "roughness.beta = NaN: must be -1 <= beta <= 1",
         ),
         (
             "q zero",
             scene(SYSTEM, "[roughness]\nbeta = 0.5\nq = 0.0"),
-            "roughness.q = 0: must be in (0, 1]",
+            "roughness.q = 0: must be 0 < q <= 1 (I = q m (sigma/2)^2",
         ),
         (
             "q above 1",
             scene(SYSTEM, "[roughness]\nbeta = 0.5\nq = 2.0"),
-            "roughness.q = 2: must be in (0, 1]",
+            "roughness.q = 2: must be 0 < q <= 1",
+        ),
+        (
+            "q above 1 on smooth disks",
+            scene(SYSTEM, "[roughness]\nbeta = -1.0\nq = 2.0"),
+            "roughness.q = 2: must be 0 < q <= 1",
         ),
         (
             "no beta",
@@ -602,7 +610,7 @@ fn roughness_names_the_field_and_the_range() {
         r#"{"output": "out", "system": {"n": 100, "rho": 0.25}, "run": {"collisions": 1000},
             "roughness": {"beta": -2}}"#,
     );
-    assert_says(&err, "roughness.beta = -2: must be in [-1, 1]");
+    assert_says(&err, "roughness.beta = -2: must be -1 <= beta <= 1");
 }
 
 /// XYZ files of more than 10⁷ disks (about 100 bytes a disk, per sample) are written
