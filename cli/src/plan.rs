@@ -285,27 +285,11 @@ fn surroundings(f: &SceneFile) -> Result<Surroundings, String> {
         shear_rate == 0.0 || walls == Walls::default(),
         "0 in a scene with [walls] (Lees-Edwards shear needs both axes periodic)",
     )?;
-    let thermostat = match &f.thermostat {
-        Some(t) => {
-            need(
-                "thermostat.rate",
-                t.rate,
-                finite(t.rate) && t.rate > 0.0,
-                "finite and > 0 (kicks per disk per unit time)",
-            )?;
-            need(
-                "thermostat.strength",
-                t.strength,
-                finite(t.strength) && t.strength > 0.0,
-                "finite and > 0 (velocity spread of a kick, per component)",
-            )?;
-            Some(Thermostat {
-                rate: t.rate,
-                strength: t.strength,
-            })
-        }
-        None => None,
-    };
+    // Its ranges are the library's, checked when the scene is built.
+    let thermostat = f.thermostat.as_ref().map(|t| Thermostat {
+        rate: t.rate,
+        strength: t.strength,
+    });
     Ok(Surroundings {
         walls,
         gravity,
@@ -382,56 +366,111 @@ fn restitution_law(r: &scene_file::RestitutionFile) -> Result<Restitution, Strin
             .and_then(|(_, v)| *v)
             .ok_or(format!("restitution.{key}: required by model = \"{name}\""))
     };
-    Ok(match r.model {
+    let law = match r.model {
         Model::Elastic => Restitution::Elastic,
-        Model::ContactVelocity => {
-            let v = value("r")?;
-            need(
-                "restitution.r",
-                v,
-                finite(v) && (0.0..=1.0).contains(&v),
-                "in [0, 1]",
-            )?;
-            Restitution::ContactVelocity(v)
+        Model::ContactVelocity => Restitution::ContactVelocity(value("r")?),
+        Model::MomentumExchange => Restitution::MomentumExchange(value("r_m")?),
+        Model::Threshold => Restitution::Threshold {
+            r: value("r")?,
+            v0: value("v0")?,
+        },
+        Model::Viscoelastic => Restitution::Viscoelastic {
+            delta: value("delta")?,
+        },
+    };
+    // The ranges are the library's, checked here before anything is built.
+    law.validate_with_tc(r.tc).map_err(|e| library_error(&e))?;
+    Ok(law)
+}
+
+/// The scene file's key (or the command line's option) of every parameter the
+/// library names in `SceneError::InvalidParameter`, so that its refusals name the
+/// field as the user wrote it: the one table from the core's names to the file's.
+const CORE_KEYS: &[(&str, &str)] = &[
+    ("box_size[0]", "system.box[0]"),
+    ("box_size[1]", "system.box[1]"),
+    ("rho", "system.rho"),
+    ("sigma", "system.sigma"),
+    ("mass", "system.mass"),
+    ("kt", "system.kt"),
+    ("thermalise", "system.thermalise"),
+    ("gravity[0]", "system.gravity[0]"),
+    ("gravity[1]", "system.gravity[1]"),
+    ("shear_rate", "system.shear_rate"),
+    ("restitution r", "restitution.r"),
+    ("momentum exchange r_M", "restitution.r_m"),
+    ("threshold law r", "restitution.r"),
+    ("threshold law v0", "restitution.v0"),
+    ("viscoelastic delta", "restitution.delta"),
+    ("tc", "restitution.tc"),
+    ("roughness.beta", "roughness.beta"),
+    ("roughness.q", "roughness.q"),
+    ("thermostat.rate", "thermostat.rate"),
+    ("thermostat.strength", "thermostat.strength"),
+    ("walls.x.lower", "walls.x.lower"),
+    ("walls.x.upper", "walls.x.upper"),
+    ("walls.y.lower", "walls.y.lower"),
+    ("walls.y.upper", "walls.y.upper"),
+    ("precision", "--precision"),
+];
+
+/// Where `[collision_curves]` gives the Fig. 1 runs' laws, its keys take the
+/// place of `[restitution]`'s.
+const CURVE_KEYS: &[(&str, &str)] = &[
+    ("momentum exchange r_M", "collision_curves.r_m"),
+    ("tc", "collision_curves.tc"),
+];
+
+/// The scene file's key for a parameter the library names, looked up in
+/// `first` and then in [`CORE_KEYS`] (the library's own name when neither knows
+/// it).
+fn file_key<'a>(core_name: &'a str, first: &'a [(&'a str, &'a str)]) -> &'a str {
+    first
+        .iter()
+        .chain(CORE_KEYS)
+        .find(|(core, _)| *core == core_name)
+        .map_or(core_name, |(_, key)| key)
+}
+
+/// The library's refusal of a scene, naming the field as the user wrote it:
+/// `key = value: must be …` for a parameter (a precision by its name, as
+/// `--precision` takes it), the library's own message otherwise.
+pub fn library_error(e: &granular::SceneError) -> String {
+    library_error_in(e, &[])
+}
+
+/// [`library_error`], with the keys of `first` before the scene's.
+fn library_error_in(e: &granular::SceneError, first: &[(&str, &str)]) -> String {
+    match e {
+        granular::SceneError::InvalidParameter {
+            name,
+            value,
+            allowed,
+        } => {
+            let key = file_key(name, first);
+            let precision = [
+                granular::Precision::F32,
+                granular::Precision::F64,
+                granular::Precision::DoubleDouble,
+            ]
+            .into_iter()
+            .find(|p| *name == "precision" && p.significand_bits() as f64 == *value);
+            match precision {
+                Some(p) => format!("{key} {}: must be {allowed}", precision_name(p)),
+                None => format!("{key} = {value}: must be {allowed}"),
+            }
         }
-        Model::MomentumExchange => {
-            let v = value("r_m")?;
-            need(
-                "restitution.r_m",
-                v,
-                finite(v) && (0.5..=1.0).contains(&v),
-                "in [0.5, 1]",
-            )?;
-            Restitution::MomentumExchange(v)
-        }
-        Model::Threshold => {
-            let v = value("r")?;
-            need(
-                "restitution.r",
-                v,
-                finite(v) && (0.0..=1.0).contains(&v),
-                "in [0, 1] (the restitution of impacts at normal speed v_n >= v0)",
-            )?;
-            let v0 = value("v0")?;
-            need(
-                "restitution.v0",
-                v0,
-                finite(v0) && v0 >= 0.0,
-                "finite and >= 0 (impacts slower than v0 are elastic)",
-            )?;
-            Restitution::Threshold { r: v, v0 }
-        }
-        Model::Viscoelastic => {
-            let d = value("delta")?;
-            need(
-                "restitution.delta",
-                d,
-                finite(d) && d >= 0.0,
-                "finite and >= 0 (delta = A kappa^(2/5), in velocity^(-1/5); 0 is elastic)",
-            )?;
-            Restitution::Viscoelastic { delta: d }
-        }
-    })
+        e => e.to_string(),
+    }
+}
+
+/// A precision as `--precision` takes it.
+pub fn precision_name(p: granular::Precision) -> &'static str {
+    match p {
+        granular::Precision::F32 => "f32",
+        granular::Precision::F64 => "f64",
+        granular::Precision::DoubleDouble => "double-double",
+    }
 }
 
 fn need(field: &str, value: impl Display, ok: bool, allowed: &str) -> Result<(), String> {
@@ -487,6 +526,25 @@ fn binned(
             Ok(true)
         }
     }
+}
+
+/// A picture (or frame) `pixels` wide of the box stays within
+/// [`crate::picture::MAX_SIDE`] pixels a side with its title: a long box would
+/// otherwise size buffers past any memory (or past GIF's 16-bit sizes).
+fn picture_fits(field: &str, pixels: u32, box_size: [f64; 2], what: &str) -> Result<(), String> {
+    let tall = crate::picture::framed_height(pixels, box_size);
+    need(
+        field,
+        pixels,
+        tall <= crate::picture::MAX_SIDE as f64,
+        &format!(
+            "such that {what} are at most {} pixels tall: the box's aspect (box[1]/box[0] = \
+             {:.3e}) makes them {tall:.3e} pixels tall with their title (give fewer pixels or \
+             a box closer to square)",
+            crate::picture::MAX_SIDE,
+            box_size[1] / box_size[0]
+        ),
+    )
 }
 
 /// Above this many disks XYZ files are written only when asked for (`xyz_large`).
@@ -576,35 +634,14 @@ pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
 
     let restitution = restitution_law(&f.restitution)?;
     let r = &f.restitution;
-    need(
-        "restitution.tc",
-        r.tc,
-        finite(r.tc) && r.tc >= 0.0,
-        "finite and >= 0 (0 = TC model off)",
-    )?;
 
-    let roughness = match &f.roughness {
-        Some(g) => {
-            need(
-                "roughness.beta",
-                g.beta,
-                (-1.0..=1.0).contains(&g.beta),
-                "in [-1, 1] (-1 smooth, +1 perfectly rough)",
-            )?;
-            need(
-                "roughness.q",
-                g.q,
-                g.q > 0.0 && g.q <= 1.0,
-                "in (0, 1] (I = q m (sigma/2)^2; 1/2 for a uniform disk)",
-            )?;
-            let r = Roughness {
-                beta: g.beta,
-                q: g.q,
-            };
-            r.is_rough().then_some(r)
-        }
-        None => None,
-    };
+    // The table as written goes to the library, which checks its ranges (also at
+    // beta = -1, smooth); the plan keeps it for rough disks only.
+    let roughness_asked = f.roughness.as_ref().map(|g| Roughness {
+        beta: g.beta,
+        q: g.q,
+    });
+    let roughness = roughness_asked.filter(Roughness::is_rough);
 
     let run = &f.run;
     need(
@@ -709,6 +746,19 @@ pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
                         finite(a) && a > 0.0 && a < limit,
                         &format!("in (0, {limit:.4}) (R = alpha sigma below half the box side)"),
                     )?;
+                    // The densities written are counts over pi alpha^2, the
+                    // largest N / (pi alpha^2): too small an alpha makes them inf.
+                    let densest = n as f64 / (std::f64::consts::PI * a * a);
+                    need(
+                        field,
+                        format!("{a:e}"),
+                        densest.is_finite(),
+                        &format!(
+                            "larger than about {:.1e}, so that the densities count / (pi \
+                             alpha^2) written for it stay finite",
+                            (n as f64 / std::f64::consts::PI).sqrt() / f64::MAX.sqrt()
+                        ),
+                    )?;
                 }
             }
             let mut start_alpha = nb.alpha.clone();
@@ -784,6 +834,12 @@ pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
                 (64..=8192).contains(&p.pixels),
                 "in [64, 8192]",
             )?;
+            picture_fits(
+                "outputs.pictures.pixels",
+                p.pixels,
+                s.box_size,
+                "the pictures",
+            )?;
             Some(Pictures {
                 colour: p.colour,
                 pixels: p.pixels,
@@ -812,6 +868,12 @@ pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
                 a.pixels,
                 (64..=2048).contains(&a.pixels),
                 "in [64, 2048]",
+            )?;
+            picture_fits(
+                "outputs.animation.pixels",
+                a.pixels,
+                s.box_size,
+                "the frames",
             )?;
             need(
                 "outputs.animation.delay",
@@ -912,14 +974,6 @@ pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
             if c.r_m.is_empty() {
                 return Err("collision_curves.r_m: give at least one r_M".into());
             }
-            for &v in &c.r_m {
-                need(
-                    "collision_curves.r_m",
-                    v,
-                    finite(v) && (0.5..=1.0).contains(&v),
-                    "in [0.5, 1]",
-                )?;
-            }
             need(
                 "collision_curves.collisions",
                 c.collisions,
@@ -941,13 +995,14 @@ pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
             if c.tc.is_empty() {
                 return Err("collision_curves.tc: give at least one t_c (0 = TC model off)".into());
             }
+            // Each run's law, checked by the library as the run will set it (r_M
+            // = 1 runs elastic), named as [collision_curves] writes it.
             for &tc in &c.tc {
-                need(
-                    "collision_curves.tc",
-                    tc,
-                    finite(tc) && tc >= 0.0,
-                    "finite and >= 0 (0 = TC model off)",
-                )?;
+                for &v in &c.r_m {
+                    Restitution::MomentumExchange(v)
+                        .validate_with_tc(tc)
+                        .map_err(|e| library_error_in(&e, CURVE_KEYS))?;
+                }
             }
             Some(Curves {
                 r_m: c.r_m.clone(),
@@ -979,7 +1034,7 @@ pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
         .thermostat(sur.thermostat)
         .shear_rate(sur.shear_rate)
         .drive_seed(sur.drive_seed)
-        .roughness(roughness);
+        .roughness(roughness_asked);
     // An XYZ line is about 100 bytes: 10⁸ disks would write 10 GB per sample.
     if o.xyz && n > XYZ_LARGE && !o.xyz_large {
         let samples = at_collisions.len() + at_times.len();

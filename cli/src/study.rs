@@ -295,6 +295,7 @@ fn curve(
     // reach the limit (twice the previous chunk's time from it, and the first).
     let mut last_dt: Option<f64> = None;
     let end = loop {
+        crate::signal::check()?;
         let done = sim.collisions();
         if done >= c.collisions {
             break End::Collisions;
@@ -423,7 +424,7 @@ fn scene_error(plan: &Plan, e: SceneError) -> String {
         SceneError::TooDenseForLattice { .. } => {
             format!("scene: {e}. Give a lower system.rho (or a larger box)")
         }
-        e => format!("scene: {e}"),
+        e => format!("scene: {}", crate::plan::library_error(&e)),
     }
 }
 

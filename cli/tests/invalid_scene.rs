@@ -61,7 +61,7 @@ fn out_of_range_values_name_the_field_and_the_range() {
                 SYSTEM,
                 "[restitution]\nmodel = \"momentum_exchange\"\nr_m = 0.3",
             ),
-            "restitution.r_m = 0.3: must be in [0.5, 1]",
+            "restitution.r_m = 0.3: must be 0.5 <= r_M <= 1 (r_M < 0.5 leaves the disks overlapping",
         ),
         (
             "restitution.r",
@@ -69,12 +69,12 @@ fn out_of_range_values_name_the_field_and_the_range() {
                 SYSTEM,
                 "[restitution]\nmodel = \"contact_velocity\"\nr = 1.5",
             ),
-            "restitution.r = 1.5: must be in [0, 1]",
+            "restitution.r = 1.5: must be 0 <= r <= 1",
         ),
         (
             "restitution.tc",
             scene(SYSTEM, "[restitution]\ntc = -1.0"),
-            "restitution.tc = -1: must be finite and >= 0",
+            "restitution.tc = -1: must be finite, >= 0 (0 switches the TC model off)",
         ),
         (
             "restitution.v0",
@@ -82,7 +82,7 @@ fn out_of_range_values_name_the_field_and_the_range() {
                 SYSTEM,
                 "[restitution]\nmodel = \"threshold\"\nr = 0.5\nv0 = -0.1",
             ),
-            "restitution.v0 = -0.1: must be finite and >= 0 (impacts slower than v0 are elastic)",
+            "restitution.v0 = -0.1: must be finite, >= 0 (impacts slower than v0 are elastic)",
         ),
         (
             "restitution.r",
@@ -90,7 +90,7 @@ fn out_of_range_values_name_the_field_and_the_range() {
                 SYSTEM,
                 "[restitution]\nmodel = \"threshold\"\nr = 2.0\nv0 = 0.1",
             ),
-            "restitution.r = 2: must be in [0, 1] (the restitution of impacts at normal speed v_n >= v0)",
+            "restitution.r = 2: must be 0 <= r <= 1 (the restitution of impacts at v_n >= v0)",
         ),
         (
             "restitution.delta",
@@ -98,7 +98,7 @@ fn out_of_range_values_name_the_field_and_the_range() {
                 SYSTEM,
                 "[restitution]\nmodel = \"viscoelastic\"\ndelta = -0.05",
             ),
-            "restitution.delta = -0.05: must be finite and >= 0",
+            "restitution.delta = -0.05: must be finite, >= 0 (delta = A kappa^(2/5)",
         ),
         (
             "system.n",
@@ -147,7 +147,7 @@ fn out_of_range_values_name_the_field_and_the_range() {
                 SYSTEM,
                 "[collision_curves]\nr_m = [0.9, 0.4]\ncollisions = 100\ntime = 1.0\npoints = 10",
             ),
-            "collision_curves.r_m = 0.4: must be in [0.5, 1]",
+            "collision_curves.r_m = 0.4: must be 0.5 <= r_M <= 1",
         ),
     ];
     for (field, text, expected) in cases {
@@ -164,7 +164,10 @@ fn json_scenes_get_the_same_messages() {
         r#"{"output": "out", "system": {"n": 100, "rho": 0.25}, "run": {"collisions": 10},
             "restitution": {"model": "momentum_exchange", "r_m": 0.3}}"#,
     );
-    assert_says(&err, "restitution.r_m = 0.3: must be in [0.5, 1]");
+    assert_says(
+        &err,
+        "restitution.r_m = 0.3: must be 0.5 <= r_M <= 1 (r_M < 0.5 leaves the disks overlapping",
+    );
 }
 
 #[test]
@@ -461,12 +464,12 @@ fn scene_surroundings_name_the_field_and_the_range() {
         (
             "thermostat rate",
             scene(SYSTEM, "[thermostat]\nrate = 0.0\nstrength = 1.0"),
-            "thermostat.rate = 0: must be finite and > 0",
+            "thermostat.rate = 0: must be finite, > 0 kicks per disk per unit time",
         ),
         (
             "thermostat strength",
             scene(SYSTEM, "[thermostat]\nrate = 1.0\nstrength = -0.1"),
-            "thermostat.strength = -0.1: must be finite and > 0",
+            "thermostat.strength = -0.1: must be finite, > 0",
         ),
         (
             "profile bins",
@@ -543,22 +546,27 @@ fn roughness_names_the_field_and_the_range() {
         (
             "beta above 1",
             scene(SYSTEM, "[roughness]\nbeta = 1.5"),
-            "roughness.beta = 1.5: must be in [-1, 1] (-1 smooth, +1 perfectly rough)",
+            "roughness.beta = 1.5: must be -1 <= beta <= 1 (-1 smooth, +1 perfectly rough)",
         ),
         (
             "beta not a number",
             scene(SYSTEM, "[roughness]\nbeta = nan"),
-            "roughness.beta = NaN: must be in [-1, 1]",
+            "roughness.beta = NaN: must be -1 <= beta <= 1",
         ),
         (
             "q zero",
             scene(SYSTEM, "[roughness]\nbeta = 0.5\nq = 0.0"),
-            "roughness.q = 0: must be in (0, 1]",
+            "roughness.q = 0: must be 0 < q <= 1 (I = q m (sigma/2)^2",
         ),
         (
             "q above 1",
             scene(SYSTEM, "[roughness]\nbeta = 0.5\nq = 2.0"),
-            "roughness.q = 2: must be in (0, 1]",
+            "roughness.q = 2: must be 0 < q <= 1",
+        ),
+        (
+            "q above 1 on smooth disks",
+            scene(SYSTEM, "[roughness]\nbeta = -1.0\nq = 2.0"),
+            "roughness.q = 2: must be 0 < q <= 1",
         ),
         (
             "no beta",
@@ -602,7 +610,7 @@ fn roughness_names_the_field_and_the_range() {
         r#"{"output": "out", "system": {"n": 100, "rho": 0.25}, "run": {"collisions": 1000},
             "roughness": {"beta": -2}}"#,
     );
-    assert_says(&err, "roughness.beta = -2: must be in [-1, 1]");
+    assert_says(&err, "roughness.beta = -2: must be -1 <= beta <= 1");
 }
 
 /// XYZ files of more than 10⁷ disks (about 100 bytes a disk, per sample) are written
@@ -664,4 +672,241 @@ fn render_names_the_field_and_its_range() {
             "outputs": {"animation": {"render": "binned"}}}"#,
     );
     assert_says(&err, "outputs.animation.render = \"binned\": must be");
+}
+
+/// A table written as an array (serde's sequence form of a struct) is refused:
+/// `roughness = [0.5, 0.5, "junk", {a = 1}]` is not beta = 0.5, q = 0.5, and
+/// `animation = []` is not the defaults.
+#[test]
+fn tables_written_as_arrays_are_refused() {
+    let cases: &[(&str, String)] = &[
+        (
+            "roughness.toml",
+            format!(
+                "output = \"out\"\nroughness = [0.5, 0.5, \"junk\", {{a = 1}}]\n{}",
+                scene(SYSTEM, "").trim_start_matches("output = \"out\"\n")
+            ),
+        ),
+        (
+            "animation.toml",
+            scene(SYSTEM, "[outputs]\nanimation = []"),
+        ),
+        (
+            "walls.toml",
+            scene(
+                "n = 100\nsigma = 0.01",
+                "[walls.y]\nlower = [\"hard\", 1.0]\nupper = { kind = \"hard\", restitution = 1.0 }",
+            ),
+        ),
+        (
+            "system.json",
+            r#"{"output": "out", "system": [100, 0.25], "run": {"collisions": 1000}}"#.into(),
+        ),
+        (
+            "outputs.json",
+            r#"{"output": "out", "system": {"n": 100, "rho": 0.25}, "run": {"collisions": 1000},
+                "outputs": {"pictures": []}}"#
+                .into(),
+        ),
+        ("whole.json", r#"["out", {"n": 100, "rho": 0.25}]"#.into()),
+    ];
+    for (name, text) in cases {
+        let err = refused(name, text);
+        assert!(
+            err.contains("invalid type: sequence, expected a table"),
+            "{name}:\n{err}"
+        );
+    }
+    // JSON null stays an absent table.
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("null.json");
+    fs::write(
+        &path,
+        r#"{"output": "out", "system": {"n": 100, "rho": 0.25}, "run": {"collisions": 100},
+            "roughness": null, "outputs": {"series": true}}"#,
+    )
+    .unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_granular"))
+        .arg(&path)
+        .arg("--quiet")
+        .current_dir(tmp.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// alpha = 1e-300 is in (0, half the box) but its densities, counts over
+/// pi alpha^2, are infinite: refused by name, with the smallest usable alpha.
+#[test]
+fn an_alpha_whose_densities_are_infinite_is_refused() {
+    for (field, list) in [
+        ("alpha", "alpha = [4.0, 1e-300]"),
+        (
+            "homogeneous_alpha",
+            "alpha = [4.0]\nhomogeneous_alpha = [1e-160]",
+        ),
+    ] {
+        let err = refused(
+            "alpha.toml",
+            &scene(SYSTEM, &format!("[outputs.neighbourhood]\n{list}")),
+        );
+        assert_says(&err, &format!("outputs.neighbourhood.{field} = 1e-"));
+        assert_says(&err, "must be larger than about 4.2e-154");
+        assert_says(&err, "stay finite");
+    }
+}
+
+/// A scene file above 1 MiB is refused before it is parsed (a 50-million-element
+/// array under an unknown key made the parser abort on its memory).
+#[test]
+fn a_scene_file_above_the_size_limit_is_refused_unread() {
+    let mut text = scene(SYSTEM, "");
+    text.insert_str(0, &format!("junk = [{}]\n", "1,".repeat(600_000)));
+    let err = refused("big.toml", &text);
+    assert_says(&err, &format!("big.toml: {} bytes", text.len()));
+    assert_says(&err, "a scene file holds at most 1048576 bytes (1 MiB)");
+    assert!(!err.contains("unknown field"), "parsed: {err}");
+    // The same text just under the limit is parsed (and its key refused).
+    let small = format!("junk = [{}]\n{}", "1,".repeat(1000), scene(SYSTEM, ""));
+    assert_says(&refused("small.toml", &small), "unknown field `junk`");
+}
+
+/// Long boxes with pictures or an animation: the sizes are checked, with or
+/// without --force, and named (no overflow panic, no allocation abort).
+#[test]
+fn pictures_of_long_boxes_are_refused_by_size_not_by_a_crash() {
+    for box_size in ["[28.28, 1e12]", "[28.28, 9223372036854775807]"] {
+        for (table, field, what) in [
+            ("animation", "outputs.animation.pixels = 480", "the frames"),
+            ("pictures", "outputs.pictures.pixels = 1000", "the pictures"),
+        ] {
+            let text = scene(
+                &format!("n = 100\nsigma = 1.0\nbox = {box_size}"),
+                &format!("[sampling]\nat_collisions = [10]\n[outputs.{table}]\ncolour = \"speed\""),
+            );
+            for args in [&[][..], &["--force"][..]] {
+                let err = refused_with("long.toml", &text, args);
+                assert_says(&err, field);
+                assert_says(&err, &format!("{what} are at most 65535 pixels tall"));
+            }
+        }
+    }
+    // Wide boxes are drawn 16 pixels tall at least: they run (quickly, the
+    // event budget stops a gas that barely collides).
+    for box_size in ["[1e12, 28.28]", "[9223372036854775807, 28.28]"] {
+        let tmp = tempfile::tempdir().unwrap();
+        let path = tmp.path().join("wide.toml");
+        fs::write(
+            &path,
+            scene(
+                &format!("n = 100\nsigma = 1.0\nbox = {box_size}"),
+                "[outputs.animation]\nframes = 2\npixels = 64",
+            ),
+        )
+        .unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_granular"))
+            .arg(&path)
+            .arg("--quiet")
+            .current_dir(tmp.path())
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{box_size}: {err}");
+        assert!(tmp.path().join("out/cooling.gif").is_file(), "{box_size}");
+    }
+}
+
+/// `trace record --precision f32` on a walled scene names the option as typed
+/// and why, not the core's `precision = 24`.
+#[test]
+fn a_precision_the_scene_cannot_take_is_named_as_typed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("walled.toml");
+    fs::write(
+        &path,
+        scene(
+            "n = 100\nsigma = 0.01",
+            "[walls.y]\nlower = { kind = \"hard\", restitution = 1.0 }\n\
+             upper = { kind = \"hard\", restitution = 1.0 }",
+        ),
+    )
+    .unwrap();
+    for (p, shown) in [("f32", "f32"), ("dd", "double-double")] {
+        let o = Command::new(env!("CARGO_BIN_EXE_granular"))
+            .args(["trace", "record"])
+            .arg(&path)
+            .args(["-o", "t.trace", "--precision", p])
+            .current_dir(tmp.path())
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert_says(
+            &err,
+            &format!("--precision {shown}: must be f64 (53 bits) for scenes with walls"),
+        );
+        assert!(!err.contains("= 24") && !err.contains("= 106"), "{err}");
+        assert!(!tmp.path().join("t.trace").exists());
+    }
+}
+
+#[test]
+fn version_and_help_list_what_the_docs_list() {
+    let o = Command::new(env!("CARGO_BIN_EXE_granular"))
+        .arg("--version")
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    assert_eq!(
+        String::from_utf8_lossy(&o.stdout),
+        format!("granular {}\n", env!("CARGO_PKG_VERSION"))
+    );
+    let o = Command::new(env!("CARGO_BIN_EXE_granular"))
+        .arg("--help")
+        .output()
+        .unwrap();
+    let help = String::from_utf8_lossy(&o.stdout);
+    for flag in [
+        "-q, --quiet",
+        "-o, --output DIR",
+        "--force",
+        "-h, --help",
+        "--version",
+    ] {
+        assert_says(&help, flag);
+    }
+    // What docs/cli.md's table of options lists, --help lists.
+    let docs = fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/cli.md")).unwrap();
+    for row in docs.lines().filter(|l| l.starts_with("| `-")) {
+        let cell = row.split('|').nth(1).unwrap();
+        for flag in cell.split(", ") {
+            let flag = flag.trim().trim_matches('`');
+            let flag = flag.split_whitespace().next().unwrap();
+            assert_says(&help, flag);
+        }
+    }
+}
+
+/// With no scene file, --quiet or not, one line on stderr says that the paper's
+/// study starts, and where, before anything else happens.
+#[test]
+fn the_paper_study_is_announced_even_when_quiet() {
+    let tmp = tempfile::tempdir().unwrap();
+    // An output folder that cannot be made: the program stops right after the
+    // announcement.
+    fs::write(tmp.path().join("a_file"), "").unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_granular"))
+        .args(["--quiet", "--output", "a_file/paper"])
+        .current_dir(tmp.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    let first = err.lines().next().unwrap_or_default();
+    assert!(
+        first.starts_with("no scene file given: running the paper's study")
+            && first.contains("scenes/paper.toml")
+            && first.ends_with("into a_file/paper"),
+        "{err}"
+    );
 }
