@@ -77,7 +77,8 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
         return Err(SceneError::InvalidParameter {
             name: "spins",
             value: w.len() as f64,
-            allowed: "none for a lattice start (its spins are drawn at kT); give a state's spins with it",
+            allowed:
+                "none for a lattice start (its spins are drawn at kT); give a state's spins with it",
         });
     }
     let (kind, start, spins, therm) = match &scene.initial {

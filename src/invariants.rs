@@ -119,7 +119,11 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
             }
             // A pending prediction never lies before the present (it would have fired).
             if pred.is_nan() || d.pred.time < now {
-                return broken(i, "its next collision is predicted before the present", pred);
+                return broken(
+                    i,
+                    "its next collision is predicted before the present",
+                    pred,
+                );
             }
             let p = d.pred.partner;
             if p != NONE && ((p >> 4) as usize >= self.n() || (p & 15) > 8) {
@@ -168,8 +172,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
                 if let Some(w) = world {
                     for (axis, c, l) in [(0, px, lx), (1, py, ly)] {
                         let tol = WALL_TOLERANCE * half + 16.0 * eps * l;
-                        if w.walls_of(axis).is_some() && !(c >= half - tol && c <= l - half + tol)
-                        {
+                        if w.walls_of(axis).is_some() && !(c >= half - tol && c <= l - half + tol) {
                             return Err(SceneError::BeyondWall {
                                 disk: self.ids[i] as usize,
                                 axis: ["x", "y"][axis],

@@ -140,13 +140,17 @@ impl Restitution {
     pub(crate) fn validate(&self) -> Result<(), SceneError> {
         match *self {
             Restitution::Elastic => Ok(()),
-            Restitution::ContactVelocity(r) => rules::RESTITUTION.check("restitution r", r).map(|_| ()),
+            Restitution::ContactVelocity(r) => {
+                rules::RESTITUTION.check("restitution r", r).map(|_| ())
+            }
             Restitution::MomentumExchange(rm) => rules::MOMENTUM_EXCHANGE
                 .check("momentum exchange r_M", rm)
                 .map(|_| ()),
             Restitution::Threshold { r, v0 } => {
                 rules::THRESHOLD_R.check("threshold law r", r)?;
-                rules::THRESHOLD_V0.check("threshold law v0", v0).map(|_| ())
+                rules::THRESHOLD_V0
+                    .check("threshold law v0", v0)
+                    .map(|_| ())
             }
             Restitution::Viscoelastic { delta } => rules::VISCOELASTIC_DELTA
                 .check("viscoelastic delta", delta)

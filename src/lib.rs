@@ -208,11 +208,9 @@ mod calendar;
 mod checkpoint;
 mod engine;
 mod error;
-#[cfg(feature = "std")]
-mod files;
 mod grid;
-mod invariants;
 mod hash;
+mod invariants;
 mod law;
 mod math;
 mod pages;

@@ -58,7 +58,11 @@ impl Extent {
         let within = |x: f64| (1.0 / SCALE_LIMIT..=SCALE_LIMIT).contains(&x);
         let allowed = "a value between 1e-100 and 1e100 (the engine's range of scales)";
         if !(within(self.m_min) && within(self.m_max)) {
-            let m = if within(self.m_min) { self.m_max } else { self.m_min };
+            let m = if within(self.m_min) {
+                self.m_max
+            } else {
+                self.m_min
+            };
             return refuse("mass", m, allowed);
         }
         if !within(self.d_min) {
@@ -86,11 +90,7 @@ fn refuse(name: &'static str, value: f64, allowed: &'static str) -> Result<(), S
 
 /// A temperature: its thermal speed (√(kT/m) of the lightest disk) times the box
 /// side, and N kT, within the bound.
-pub(crate) fn check_temperature(
-    name: &'static str,
-    kt: f64,
-    x: &Extent,
-) -> Result<(), SceneError> {
+pub(crate) fn check_temperature(name: &'static str, kt: f64, x: &Extent) -> Result<(), SceneError> {
     if x.speed_ok(x.thermal_speed(kt)) && x.energy_ok(kt) {
         Ok(())
     } else {

@@ -645,26 +645,6 @@ impl Simulation {
         }
     }
 
-    /// Restores the checkpoint that a file holds ([`restore_whole_with`](
-    /// Self::restore_whole_with) on it). Only a regular file is read: a FIFO without
-    /// a writer, a device or a directory is refused before anything is read from it
-    /// ([`CheckpointError::Read`]).
-    #[cfg(feature = "std")]
-    pub fn restore_from_file(
-        path: impl AsRef<std::path::Path>,
-    ) -> Result<Simulation, CheckpointError> {
-        use std::io::Read;
-        let file = crate::files::open_regular(path.as_ref())
-            .map_err(|e| CheckpointError::Read(e.to_string()))?;
-        let mut file = std::io::BufReader::new(file);
-        Self::restore_whole_with(&mut |b| loop {
-            match file.read(b) {
-                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
-                r => return r.map_err(|e| e.to_string()),
-            }
-        })
-    }
-
     /// [`restore_with`](Self::restore_with) from a reader (wrap a file in a
     /// `BufReader`).
     #[cfg(feature = "std")]

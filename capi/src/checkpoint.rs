@@ -133,9 +133,17 @@ pub unsafe extern "C" fn gr_restore_from_file(
         unsafe { clear_out(out) }?;
         // SAFETY: `path` per the contract.
         let path = unsafe { text(path, "path") }?;
-        // The core's reader: regular files only, and the whole file is the checkpoint
-        // (the verdict of `gr_restore` on its bytes).
-        let sim = Simulation::restore_from_file(path).map_err(|e| {
+        // Regular files only (a FIFO or a device is refused before a read), and the
+        // whole file is the checkpoint: the verdict of `gr_restore` on its bytes.
+        let (file, _) = super::trace::open_regular(path)?;
+        let mut file = BufReader::new(file);
+        let sim = Simulation::restore_whole_with(&mut |b| loop {
+            match file.read(b) {
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+                r => return r.map_err(|e| e.to_string()),
+            }
+        })
+        .map_err(|e| {
             let r = checkpoint_error(&e);
             Report::new(r.status, format!("{path}: {e}"))
         })?;

@@ -245,4 +245,3 @@ pub(crate) unsafe fn output<T: Copy>(
     fill(out);
     Ok(())
 }
-

@@ -1003,7 +1003,8 @@ pub unsafe extern "C" fn gr_scene_set_thermalise(scene: *mut GrScene, per_partic
     unsafe {
         with_scene(scene, |s| {
             lattice_only(s, "gr_scene_set_thermalise")?;
-            *lattice_field!(s, thermalise) = rule(&rules::THERMALISE, "per_particle", per_particle)?;
+            *lattice_field!(s, thermalise) =
+                rule(&rules::THERMALISE, "per_particle", per_particle)?;
             Ok(())
         })
     }
@@ -1058,7 +1059,11 @@ pub unsafe extern "C" fn gr_scene_set_engine_options(
     unsafe {
         with_scene(scene, |s| {
             rule(&rules::CELL_FACTOR, "cell_factor", cell_factor)?;
-            rule(&rules::MAX_CELLS_PER_DISK, "max_cells_per_disk", max_cells_per_disk)?;
+            rule(
+                &rules::MAX_CELLS_PER_DISK,
+                "max_cells_per_disk",
+                max_cells_per_disk,
+            )?;
             rule(&rules::COLLAPSE_REL, "collapse_rel", collapse_rel)?;
             if collapse_limit == 0 || collapse_limit > u16::MAX as u32 {
                 return Err(Report::invalid(format!(

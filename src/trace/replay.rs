@@ -9,6 +9,7 @@ use super::{
 use crate::{Event, Restitution, Simulation};
 use alloc::boxed::Box;
 use alloc::format;
+use alloc::string::ToString;
 use alloc::vec::Vec;
 
 /// Host code that acts on a replayed run after each event (a changed driver, or a

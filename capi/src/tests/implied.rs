@@ -73,7 +73,14 @@ fn scenes_whose_scales_overflow_are_refused_naming_the_parameter() {
         );
         let walls_y = |lower: i32, lv: f64| {
             move |s: *mut GrScene| {
-                ok(gr_scene_set_walls(s, GR_AXIS_Y, lower, lv, GR_WALL_HARD, 1.0));
+                ok(gr_scene_set_walls(
+                    s,
+                    GR_AXIS_Y,
+                    lower,
+                    lv,
+                    GR_WALL_HARD,
+                    1.0,
+                ));
             }
         };
         refused(
@@ -183,7 +190,9 @@ fn no_setter_at_its_extremes_leaves_a_non_finite_state() {
         ("mass", |s, x| unsafe { gr_scene_set_mass(s, x) }),
         ("density", |s, x| unsafe { gr_scene_set_density(s, x) }),
         ("tc", |s, x| unsafe { gr_scene_set_tc(s, x) }),
-        ("thermalise", |s, x| unsafe { gr_scene_set_thermalise(s, x) }),
+        ("thermalise", |s, x| unsafe {
+            gr_scene_set_thermalise(s, x)
+        }),
         ("restitution", |s, x| unsafe {
             gr_scene_set_restitution(s, GR_LAW_CONTACT_VELOCITY, x)
         }),
@@ -193,7 +202,9 @@ fn no_setter_at_its_extremes_leaves_a_non_finite_state() {
         ("threshold v0", |s, x| unsafe {
             gr_scene_set_restitution_law(s, GR_LAW_THRESHOLD, 0.5, x)
         }),
-        ("roughness q", |s, x| unsafe { gr_scene_set_roughness(s, 0.5, x) }),
+        ("roughness q", |s, x| unsafe {
+            gr_scene_set_roughness(s, 0.5, x)
+        }),
         ("thermal wall", |s, x| unsafe {
             gr_scene_set_walls(s, GR_AXIS_Y, GR_WALL_THERMAL, x, GR_WALL_HARD, 1.0)
         }),
@@ -205,11 +216,15 @@ fn no_setter_at_its_extremes_leaves_a_non_finite_state() {
             gr_scene_set_walls(s, GR_AXIS_Y, GR_WALL_HARD, 0.9, GR_WALL_HARD, 0.9);
             gr_scene_set_gravity(s, 0.0, x)
         }),
-        ("thermostat rate", |s, x| unsafe { gr_scene_set_thermostat(s, x, 1.0) }),
+        ("thermostat rate", |s, x| unsafe {
+            gr_scene_set_thermostat(s, x, 1.0)
+        }),
         ("thermostat strength", |s, x| unsafe {
             gr_scene_set_thermostat(s, 1.0, x)
         }),
-        ("shear rate", |s, x| unsafe { gr_scene_set_shear_rate(s, x) }),
+        ("shear rate", |s, x| unsafe {
+            gr_scene_set_shear_rate(s, x)
+        }),
         ("cell factor", |s, x| unsafe {
             gr_scene_set_engine_options(s, x, 2.25, 1e-10, 1000)
         }),

@@ -64,7 +64,10 @@ fn a_checkpoint_file_and_its_bytes_get_one_verdict() {
     let [(a, am), (b, bm)] = both_verdicts(&longer, "trailing");
     assert_eq!(a, GR_ERR_CHECKPOINT_CORRUPT, "{am}");
     assert_eq!(b, a, "file: {bm}; memory: {am}");
-    assert!(am.contains("trailing") && bm.contains("trailing"), "{am} / {bm}");
+    assert!(
+        am.contains("trailing") && bm.contains("trailing"),
+        "{am} / {bm}"
+    );
     // A cut checkpoint: truncated both ways.
     let [(a, am), (b, bm)] = both_verdicts(&bytes[..bytes.len() - 5], "cut");
     assert_eq!((a, b), (GR_ERR_CHECKPOINT_TRUNCATED, a), "{am} / {bm}");
