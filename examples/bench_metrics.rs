@@ -85,7 +85,7 @@ fn main() {
         s,
         format!("g(sigma+) = {gc:.3}"),
     );
-    let sizes = observe::paper_bullet_sizes(sigma);
+    let sizes = observe::paper_bullet_sizes(sigma).unwrap();
     let (s, mc) =
         median(|| observe::anti_percolation_mc(&disks, &sizes, MonteCarlo::default()).unwrap());
     row(

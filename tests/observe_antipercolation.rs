@@ -181,7 +181,7 @@ fn monte_carlo_agrees_with_exact_within_three_standard_errors() {
     assert!(mc.windows(2).all(|w| w[1].passed <= w[0].passed));
     let w = observe::sim::anti_percolation_mc(&sim, &sizes, MonteCarlo::default()).unwrap();
     assert_eq!(w, mc);
-    assert_eq!(observe::paper_bullet_sizes(sigma).len(), 40);
+    assert_eq!(observe::paper_bullet_sizes(sigma).unwrap().len(), 40);
 }
 
 /// Elastic fluid at ρ* = 0.25 (ν = 0.19635): P(σ_B = σ) is the Widom insertion

@@ -23,7 +23,7 @@ fn observing_does_not_perturb_the_trajectory() {
         sim::anti_percolation(&watched, sigma).unwrap();
         sim::anti_percolation_mc(
             &watched,
-            &observe::paper_bullet_sizes(sigma),
+            &observe::paper_bullet_sizes(sigma).unwrap(),
             MonteCarlo::default(),
         )
         .unwrap();
@@ -77,7 +77,7 @@ fn plain_data_is_validated() {
     ));
     // Unwrapped coordinates from another code: wrap first.
     let mut q = [[-0.25, 1.5], [3.0, -2.0]];
-    observe::wrap_into_box(&mut q, [1.0, 1.0]);
+    observe::wrap_into_box(&mut q, [1.0, 1.0]).unwrap();
     assert_eq!(q, [[0.75, 0.5], [0.0, 0.0]]);
     assert!(Disks::new(&q, [1.0, 1.0], PerDisk::All(0.1)).is_ok());
     // The disks view reports its derived quantities.

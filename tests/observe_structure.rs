@@ -112,7 +112,7 @@ fn fluid_pair_correlation_and_speed_distribution() {
     let mut worst: f64 = 0.0;
     for (k, &got) in dens.iter().enumerate() {
         let v = h.centre(k);
-        let want = observe::maxwell_speed_density(v, kt, 1.0);
+        let want = observe::maxwell_speed_density(v, kt, 1.0).unwrap();
         let p = want * h.width;
         let se = (p * (1.0 - p) / total).sqrt() / h.width;
         let dev = (got - want).abs();

@@ -20,8 +20,10 @@ use alloc::vec::Vec;
 pub const PAPER_BULLETS: usize = 10_000;
 
 /// Bullet diameters from 0.2σ to 8σ in steps of 0.2σ (the paper's range, 40 sizes).
-pub fn paper_bullet_sizes(sigma: f64) -> Vec<f64> {
-    (1..=40).map(|k| 0.2 * k as f64 * sigma).collect()
+/// `sigma` must be finite and > 0 ([`ObserveError::InvalidParameter`] otherwise).
+pub fn paper_bullet_sizes(sigma: f64) -> Result<Vec<f64>, ObserveError> {
+    check("sigma", sigma, sigma > 0.0, "finite and > 0")?;
+    Ok((1..=40).map(|k| 0.2 * k as f64 * sigma).collect())
 }
 
 /// The fraction of the box [0, Lx) × [0, Ly) (periodic) not covered by the union
@@ -241,4 +243,22 @@ pub fn anti_percolation_mc(
             }
         })
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// NaN or a negative σ gives no sizes (it gave NaN and negative diameters).
+    #[test]
+    fn bullet_sizes_need_a_diameter() {
+        for bad in [f64::NAN, -1.0, 0.0, f64::INFINITY] {
+            assert!(matches!(
+                paper_bullet_sizes(bad),
+                Err(ObserveError::InvalidParameter { name: "sigma", .. })
+            ));
+        }
+        let s = paper_bullet_sizes(0.5).unwrap();
+        assert_eq!((s.len(), s[0], s[39]), (40, 0.2 * 0.5, 8.0 * 0.5));
+    }
 }

@@ -513,8 +513,8 @@ mod tests {
             });
             for i in 0..n {
                 for j in i + 1..n {
-                    let dx = crate::observe::minimum_image(pts[j][0] - pts[i][0], l[0]);
-                    let dy = crate::observe::minimum_image(pts[j][1] - pts[i][1], l[1]);
+                    let dx = crate::observe::disks::image(pts[j][0] - pts[i][0], l[0]);
+                    let dy = crate::observe::disks::image(pts[j][1] - pts[i][1], l[1]);
                     let want = (dx * dx + dy * dy < cut * cut) as u32;
                     assert_eq!(seen[i * n + j], want, "pair {i},{j} n={n} cut={cut}");
                 }
@@ -530,8 +530,8 @@ mod tests {
                 let i = list.index(a);
                 let want = (0..n)
                     .filter(|&j| {
-                        let dx = crate::observe::minimum_image(pts[j][0] - pts[i][0], l[0]);
-                        let dy = crate::observe::minimum_image(pts[j][1] - pts[i][1], l[1]);
+                        let dx = crate::observe::disks::image(pts[j][0] - pts[i][0], l[0]);
+                        let dy = crate::observe::disks::image(pts[j][1] - pts[i][1], l[1]);
                         j != i && dx * dx + dy * dy < cut * cut
                     })
                     .count();

@@ -3,7 +3,7 @@
 //! once, borrowed by every metric.
 
 use super::cells::CellList;
-use super::error::ObserveError;
+use super::error::{check, ObserveError};
 
 /// One value for every disk, or one per disk (diameters, masses, radii).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -239,7 +239,7 @@ impl<'a> Disks<'a> {
             None => {
                 let along = |a: usize| {
                     if self.periodic[a] {
-                        minimum_image(d[a], self.box_size[a])
+                        image(d[a], self.box_size[a])
                     } else {
                         d[a]
                     }
@@ -344,8 +344,24 @@ impl<'a> Disks<'a> {
 
 /// The displacement `d` (a difference of two coordinates inside [0, L)) reduced to
 /// the nearest periodic image: `d − L` if `d > L/2`, `d + L` if `d < −L/2`, else `d`.
+///
+/// `side` must be finite and > 0, and `d` finite within [−L, L] (one shift reaches
+/// the nearest image only there): [`ObserveError::InvalidParameter`] otherwise.
+pub fn minimum_image(d: f64, side: f64) -> Result<f64, ObserveError> {
+    check("side", side, side > 0.0, "finite and > 0 (a box side)")?;
+    check(
+        "d",
+        d,
+        d.abs() <= side,
+        "finite, within [-side, side] (a difference of two coordinates in the box)",
+    )?;
+    Ok(image(d, side))
+}
+
+/// [`minimum_image`] unchecked, for the metrics' inner loops (their boxes and
+/// coordinates are checked once, before).
 #[inline(always)]
-pub fn minimum_image(d: f64, side: f64) -> f64 {
+pub(crate) fn image(d: f64, side: f64) -> f64 {
     let half = 0.5 * side;
     if d > half {
         d - side
@@ -392,13 +408,16 @@ pub(crate) fn sheared_image(d: [f64; 2], l: [f64; 2], delta: f64) -> ([f64; 2], 
 
 /// Wraps coordinates into [0, Lx) × [0, Ly) (for configurations from other codes,
 /// whose centres may be unwrapped). Non-finite coordinates are left as they are
-/// (and rejected later by [`Disks::new`]).
-pub fn wrap_into_box(positions: &mut [[f64; 2]], box_size: [f64; 2]) {
+/// (and rejected later by [`Disks::new`]). Both box sides must be finite and > 0
+/// ([`ObserveError::InvalidBox`], nothing changed, otherwise).
+pub fn wrap_into_box(positions: &mut [[f64; 2]], box_size: [f64; 2]) -> Result<(), ObserveError> {
+    check_box(box_size)?;
     for p in positions.iter_mut() {
         for a in 0..2 {
             p[a] = wrap(p[a], box_size[a]);
         }
     }
+    Ok(())
 }
 
 /// x mod L in [0, L).
@@ -490,10 +509,36 @@ mod tests {
             let w = wrap(x, l);
             assert!((0.0..l).contains(&w), "{x} mod {l} = {w}");
         }
-        assert_eq!(minimum_image(0.75, 1.0), -0.25);
-        assert_eq!(minimum_image(-0.75, 1.0), 0.25);
-        assert_eq!(minimum_image(0.5, 1.0), 0.5);
+        assert_eq!(minimum_image(0.75, 1.0), Ok(-0.25));
+        assert_eq!(minimum_image(-0.75, 1.0), Ok(0.25));
+        assert_eq!(minimum_image(0.5, 1.0), Ok(0.5));
         assert_eq!(minimum_image_shift(0.75, 1.0), (-0.25, -1));
+    }
+
+    /// A side that is no box side, or a difference no two coordinates in the box
+    /// make, is refused by name instead of giving a number (`(1, -1)` gave 2).
+    #[test]
+    fn minimum_image_and_wrapping_refuse_impossible_boxes() {
+        let named = |r: Result<f64, ObserveError>| match r {
+            Err(ObserveError::InvalidParameter { name, .. }) => name,
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(named(minimum_image(1.0, -1.0)), "side");
+        assert_eq!(named(minimum_image(0.1, 0.0)), "side");
+        assert_eq!(named(minimum_image(0.1, f64::NAN)), "side");
+        assert_eq!(named(minimum_image(f64::NAN, 1.0)), "d");
+        assert_eq!(named(minimum_image(2.5, 1.0)), "d");
+        assert_eq!(minimum_image(-1.0, 1.0), Ok(0.0));
+        let mut p = [[0.5, 1.5]];
+        for bad in [[0.0, 0.0], [1.0, -1.0], [f64::INFINITY, 1.0]] {
+            assert!(matches!(
+                wrap_into_box(&mut p, bad),
+                Err(ObserveError::InvalidBox { .. })
+            ));
+            assert_eq!(p, [[0.5, 1.5]], "nothing is changed");
+        }
+        wrap_into_box(&mut p, [1.0, 1.0]).unwrap();
+        assert_eq!(p, [[0.5, 0.5]]);
     }
 
     #[test]

@@ -589,8 +589,8 @@ mod tests {
             ([0.97, 0.4], [0.04, 0.45]),
             ([0.97, 0.78], [0.03, 0.02]),
         ] {
-            let dx = crate::observe::minimum_image(q[0] - p[0], l[0]);
-            let dy = crate::observe::minimum_image(q[1] - p[1], l[1]);
+            let dx = crate::observe::disks::image(q[0] - p[0], l[0]);
+            let dy = crate::observe::disks::image(q[1] - p[1], l[1]);
             let d = libm::sqrt(dx * dx + dy * dy);
             let want = 2.0 * PI * r * r - lens(r, d);
             let a = area(&[p, q], l, r);

@@ -140,7 +140,34 @@ pub fn component_distribution(
     Ok(h)
 }
 
-/// The 2D Maxwell speed density (m v / kT) exp(−m v² / (2kT)).
-pub fn maxwell_speed_density(v: f64, kt: f64, mass: f64) -> f64 {
-    mass * v / kt * libm::exp(-mass * v * v / (2.0 * kt))
+/// The 2D Maxwell speed density (m v / kT) exp(−m v² / (2kT)) of a speed `v` ≥ 0
+/// at temperature `kt` > 0 of disks of mass `mass` > 0, all finite
+/// ([`ObserveError::InvalidParameter`] naming the first that is not).
+pub fn maxwell_speed_density(v: f64, kt: f64, mass: f64) -> Result<f64, ObserveError> {
+    check("v", v, v >= 0.0, "finite and >= 0 (a speed)")?;
+    check("kt", kt, kt > 0.0, "finite and > 0")?;
+    check("mass", mass, mass > 0.0, "finite and > 0")?;
+    Ok(mass * v / kt * libm::exp(-mass * v * v / (2.0 * kt)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A negative mass or a zero temperature is refused by name (they gave −1.65
+    /// and NaN).
+    #[test]
+    fn the_maxwell_density_refuses_impossible_parameters() {
+        let named = |r: Result<f64, ObserveError>| match r {
+            Err(ObserveError::InvalidParameter { name, .. }) => name,
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(named(maxwell_speed_density(1.0, -1.0, 1.0)), "kt");
+        assert_eq!(named(maxwell_speed_density(1.0, 0.0, 1.0)), "kt");
+        assert_eq!(named(maxwell_speed_density(1.0, 1.0, -1.0)), "mass");
+        assert_eq!(named(maxwell_speed_density(-1.0, 1.0, 1.0)), "v");
+        assert_eq!(named(maxwell_speed_density(f64::NAN, 1.0, 1.0)), "v");
+        let d = maxwell_speed_density(1.0, 1.0, 1.0).unwrap();
+        assert_eq!(d, libm::exp(-0.5));
+    }
 }

@@ -389,7 +389,7 @@ fn uncovered_fraction(
 /// The paper's bullet diameters 0.2 sigma ... 8 sigma (40 sizes).
 #[pyfunction]
 fn paper_bullet_sizes(py: Python<'_>, sigma: f64) -> PyResult<Bound<'_, PyAny>> {
-    vec_out(py, o::paper_bullet_sizes(sigma))
+    vec_out(py, o::paper_bullet_sizes(sigma).map_err(errors::observe)?)
 }
 
 /// ``count`` uniform points in the box from the seeded stream (the Monte Carlo
@@ -671,8 +671,8 @@ fn component_distribution(
 
 /// The 2D Maxwell speed density (m v / kT) exp(-m v^2 / (2 kT)).
 #[pyfunction]
-fn maxwell_speed_density(v: f64, kt: f64, mass: f64) -> f64 {
-    o::maxwell_speed_density(v, kt, mass)
+fn maxwell_speed_density(v: f64, kt: f64, mass: f64) -> PyResult<f64> {
+    o::maxwell_speed_density(v, kt, mass).map_err(errors::observe)
 }
 
 /// Granular temperature kT in the centre-of-mass frame: of a Simulation, or
@@ -987,8 +987,8 @@ fn collisions_per_particle(source: &Bound<'_, PyAny>, n: Option<i128>) -> PyResu
 
 /// A coordinate difference reduced to its nearest periodic image.
 #[pyfunction]
-fn minimum_image(d: f64, side: f64) -> f64 {
-    o::minimum_image(d, side)
+fn minimum_image(d: f64, side: f64) -> PyResult<f64> {
+    o::minimum_image(d, side).map_err(errors::observe)
 }
 
 /// A copy of ``positions`` (shape (N, 2)) wrapped into [0, Lx) x [0, Ly).
@@ -999,7 +999,7 @@ fn wrap_into_box<'py>(
     r#box: (f64, f64),
 ) -> PyResult<Bound<'py, PyAny>> {
     let mut p = arrays::points(positions, "positions")?;
-    o::wrap_into_box(&mut p, [r#box.0, r#box.1]);
+    o::wrap_into_box(&mut p, [r#box.0, r#box.1]).map_err(errors::observe)?;
     points_out(py, p)
 }
 

@@ -16,10 +16,19 @@ use pyo3::types::PyTuple;
 /// elastic below) and ``Restitution.viscoelastic(delta)`` (Brilliantov et al. 1996:
 /// eps = 1 - C1 delta v_n^(1/5) + C2 delta^2 v_n^(2/5), held at its minimum 7/12
 /// beyond delta v_n^(1/5) = 0.7225; delta = A kappa^(2/5) in velocity^(-1/5)).
-/// Values are checked by ``Simulation(scene)`` and ``set_restitution``.
+/// Values are checked as the law is made, by the core's own check (``SceneError``,
+/// a ``ValueError``, naming the parameter), so no law holds an impossible value.
 #[pyclass(module = "granular", frozen, eq)]
 #[derive(Clone, Copy, PartialEq)]
 pub struct Restitution(pub granular::Restitution);
+
+impl Restitution {
+    /// The law, if the core's validation (the one scenes and the C ABI use) takes it.
+    fn checked(r: granular::Restitution) -> PyResult<Self> {
+        r.validate_with_tc(0.0).map_err(errors::scene)?;
+        Ok(Restitution(r))
+    }
+}
 
 #[pymethods]
 impl Restitution {
@@ -30,24 +39,24 @@ impl Restitution {
     }
     /// The contact-velocity law with coefficient r in [0, 1].
     #[staticmethod]
-    fn contact_velocity(r: f64) -> Self {
-        Restitution(granular::Restitution::ContactVelocity(r))
+    fn contact_velocity(r: f64) -> PyResult<Self> {
+        Restitution::checked(granular::Restitution::ContactVelocity(r))
     }
     /// The momentum-exchange law with r_M in [0.5, 1] (r = 2 r_M - 1).
     #[staticmethod]
-    fn momentum_exchange(r_m: f64) -> Self {
-        Restitution(granular::Restitution::MomentumExchange(r_m))
+    fn momentum_exchange(r_m: f64) -> PyResult<Self> {
+        Restitution::checked(granular::Restitution::MomentumExchange(r_m))
     }
     /// The threshold law: r in [0, 1] for impacts at normal speed v_n >= v0, elastic
     /// for slower ones; v0 finite and >= 0.
     #[staticmethod]
-    fn threshold(r: f64, v0: f64) -> Self {
-        Restitution(granular::Restitution::Threshold { r, v0 })
+    fn threshold(r: f64, v0: f64) -> PyResult<Self> {
+        Restitution::checked(granular::Restitution::Threshold { r, v0 })
     }
     /// The viscoelastic law with delta = A kappa^(2/5) >= 0 (velocity^(-1/5)).
     #[staticmethod]
-    fn viscoelastic(delta: f64) -> Self {
-        Restitution(granular::Restitution::Viscoelastic { delta })
+    fn viscoelastic(delta: f64) -> PyResult<Self> {
+        Restitution::checked(granular::Restitution::Viscoelastic { delta })
     }
     /// The law's name: "elastic", "contact_velocity", "momentum_exchange",
     /// "threshold" or "viscoelastic".

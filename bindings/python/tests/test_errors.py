@@ -155,3 +155,34 @@ def test_no_collisions_outcome():
     assert out.kind == "no_collisions" and out.events == 0
     step = sim.step()
     assert step.event is None and step.outcome.kind == "no_collisions"
+
+
+def test_impossible_laws_and_geometry_raise_instead_of_answering():
+    # Each of these returned a number (2.0, NaN, negative sizes, 2.0, -1.65, NaN).
+    R = granular.Restitution
+    with pytest.raises(granular.SceneError, match=r"^parameter `restitution r` = 2 is invalid"):
+        R.contact_velocity(2.0).coefficient(1.0)
+    with pytest.raises(granular.SceneError, match="momentum exchange r_M"):
+        R.momentum_exchange(0.4)
+    with pytest.raises(granular.SceneError, match="threshold law r"):
+        R.threshold(1.5, 0.1)
+    with pytest.raises(granular.SceneError, match="viscoelastic delta"):
+        R.viscoelastic(-1.0)
+    assert R.contact_velocity(1.0).coefficient(1.0) == 1.0
+    for sigma in (float("nan"), -1.0):
+        with pytest.raises(granular.ObserveError, match=r"^parameter `sigma` ="):
+            observe.paper_bullet_sizes(sigma)
+    with pytest.raises(granular.ObserveError, match=r"^box sides \(0, 0\) are invalid"):
+        observe.wrap_into_box(TWO, (0.0, 0.0))
+    with pytest.raises(granular.ObserveError, match=r"^parameter `side` = -1 is invalid"):
+        observe.minimum_image(1.0, -1.0)
+    with pytest.raises(granular.ObserveError, match=r"^parameter `d` = 3 is invalid"):
+        observe.minimum_image(3.0, 1.0)
+    with pytest.raises(granular.ObserveError, match=r"^parameter `kt` = -1 is invalid"):
+        observe.maxwell_speed_density(1.0, -1.0, 1.0)
+    with pytest.raises(granular.ObserveError, match=r"^parameter `kt` = 0 is invalid"):
+        observe.maxwell_speed_density(1.0, 0.0, 1.0)
+    with pytest.raises(granular.ObserveError, match=r"^parameter `mass` = -1 is invalid"):
+        observe.maxwell_speed_density(1.0, 1.0, -1.0)
+    assert observe.minimum_image(0.75, 1.0) == -0.25
+    assert observe.maxwell_speed_density(1.0, 1.0, 1.0) == pytest.approx(np.exp(-0.5))
