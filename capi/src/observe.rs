@@ -867,8 +867,9 @@ pub unsafe extern "C" fn gr_observe_radial_distribution(
         with_sim(sim, |s| {
             require(written, "written")?;
             if buf.is_null() && len == 0 {
-                // A size query validates the request but computes nothing.
-                observe::RadialDistribution::for_box(s.sim.box_size(), r_min, r_max, bins)
+                // A size query checks the request as the filling call does (walls
+                // included) but measures nothing.
+                let bins = observe::sim::radial_distribution_bins(&s.sim, r_min, r_max, bins)
                     .map_err(obs)?;
                 return output(buf, len, written, "buf", bins, |_| {});
             }

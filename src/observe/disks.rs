@@ -117,7 +117,7 @@ pub struct Disks<'a> {
     positions: &'a [[f64; 2]],
     box_size: [f64; 2],
     /// Which axes are periodic (both, unless built with [`Disks::with_walls`]).
-    periodic: [bool; 2],
+    pub(crate) periodic: [bool; 2],
     /// The Lees–Edwards offset reduced into (−Lx/2, Lx/2] (exactly, by the IEEE
     /// remainder), or `None` for a box whose images are not offset.
     shear: Option<f64>,

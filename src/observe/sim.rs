@@ -179,6 +179,20 @@ pub fn radial_distribution(
     with_disks(sim, |d| super::radial_distribution(d, r_min, r_max, bins))
 }
 
+/// The number of bins [`radial_distribution`] gives for `sim` (`bins`), checked
+/// exactly as it checks them (walls, the range against the box), without copying or
+/// measuring anything: for hosts that size a buffer first.
+pub fn radial_distribution_bins(
+    sim: &Simulation,
+    r_min: f64,
+    r_max: f64,
+    bins: usize,
+) -> Result<usize, ObserveError> {
+    let g = RadialDistribution::new(r_min, r_max, bins)?;
+    g.check_geometry(sim.box_size(), periodic_axes(sim))?;
+    Ok(g.bins())
+}
+
 /// [`super::structure_factor`] of the current configuration.
 pub fn structure_factor(sim: &Simulation, k_max: f64) -> Result<Vec<SkPoint>, ObserveError> {
     with_disks(sim, |d| super::structure_factor(d, k_max))

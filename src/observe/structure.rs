@@ -89,12 +89,25 @@ impl RadialDistribution {
         Ok(g)
     }
 
+    /// Whether configurations in a box of sides `box_size` with these `periodic`
+    /// axes can be added: the one check of [`add`](Self::add), also behind a size
+    /// query that measures nothing ([`sim::radial_distribution_bins`](super::sim::radial_distribution_bins)).
+    pub(crate) fn check_geometry(
+        &self,
+        box_size: [f64; 2],
+        periodic: [bool; 2],
+    ) -> Result<(), ObserveError> {
+        // Its normalisation assumes every shell lies in the box: no walls.
+        if periodic != [true, true] {
+            return Err(ObserveError::NotPeriodic { boundary: "walls" });
+        }
+        super::disks::check_range_in(box_size, "g(r) range r_max", self.r_max)
+    }
+
     /// Adds the pairs of one configuration (O(N) with a cell list). r_max must be
     /// below half its smaller box side.
     pub fn add(&mut self, disks: &Disks<'_>) -> Result<(), ObserveError> {
-        // Its normalisation assumes every shell lies in the box: no walls.
-        disks.require_periodic()?;
-        disks.check_range("g(r) range r_max", self.r_max)?;
+        self.check_geometry(disks.box_size(), disks.periodic)?;
         let n = disks.n();
         let spacing = crate::math::sqrt(disks.area() / n as f64);
         let k = libm::round(self.r_max / spacing).clamp(1.0, 4.0) as usize;

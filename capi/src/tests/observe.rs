@@ -771,3 +771,42 @@ fn constants_are_pinned() {
     assert_eq!(GR_DEFAULT_GAP, observe::DEFAULT_GAP);
     assert_eq!(GR_PAPER_BULLETS, observe::PAPER_BULLETS as u64);
 }
+
+/// g(r)'s size query refuses a walled simulation as its filling call does (the
+/// query answered `bins` and GR_OK, and the call with that buffer then refused).
+#[test]
+fn the_radial_distribution_size_query_refuses_walls_as_the_fill_does() {
+    unsafe {
+        let mut s = null_mut();
+        ok(gr_scene_new_lattice(200, 0.3, &mut s));
+        ok(gr_scene_set_walls(
+            s,
+            GR_AXIS_Y,
+            GR_WALL_HARD,
+            1.0,
+            GR_WALL_HARD,
+            1.0,
+        ));
+        let mut p = null_mut();
+        ok(gr_simulation_new(s, &mut p));
+        gr_scene_destroy(s);
+        let sim = Sim(p);
+        let mut w = 7usize;
+        let query = err(
+            gr_observe_radial_distribution(sim.0, 0.0, 0.1, 10, null_mut(), 0, &mut w),
+            GR_ERR_INVALID_ARGUMENT,
+        );
+        let mut buf = [0.0; 10];
+        let fill = err(
+            gr_observe_radial_distribution(sim.0, 0.0, 0.1, 10, buf.as_mut_ptr(), 10, &mut w),
+            GR_ERR_INVALID_ARGUMENT,
+        );
+        assert_eq!(query, fill);
+        assert!(query.contains("walls"), "{query}");
+        // Periodic: both answer, the query with the length the fill writes.
+        let (open, _) = scene();
+        ok(gr_observe_radial_distribution(open.0, 0.0, 0.1, 10, null_mut(), 0, &mut w));
+        assert_eq!(w, 10);
+        ok(gr_observe_radial_distribution(open.0, 0.0, 0.1, 10, buf.as_mut_ptr(), 10, &mut w));
+    }
+}
