@@ -38,6 +38,8 @@ module granular
   integer(c_int32_t), parameter, public :: GR_ERR_TRACE_TRUNCATED = 110
   integer(c_int32_t), parameter, public :: GR_ERR_TRACE_VERSION = 111
   integer(c_int32_t), parameter, public :: GR_ERR_IO = 112
+  integer(c_int32_t), parameter, public :: GR_ERR_BUSY = 113
+  integer(c_int32_t), parameter, public :: GR_ERR_OUT_OF_MEMORY = 114
   integer(c_int32_t), parameter, public :: GR_LAW_ELASTIC = 0
   integer(c_int32_t), parameter, public :: GR_LAW_CONTACT_VELOCITY = 1
   integer(c_int32_t), parameter, public :: GR_LAW_MOMENTUM_EXCHANGE = 2

@@ -1,11 +1,14 @@
-//! The boundary: panic catching, pointer checks and the array-output convention.
+//! The boundary: panic catching, handle borrowing (the busy flag), pointer checks
+//! and the array-output convention.
 
 use super::error::{clear_last_error, set_last_error, Report};
-use super::simulation::GrSimulation;
+use super::simulation::{GrSimulation, SimState};
 use super::status::*;
 use std::any::Any;
-use std::cell::Cell;
-use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
+use std::cell::{Cell, UnsafeCell};
+use std::ops::{Deref, DerefMut};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::Once;
 
 thread_local! {
@@ -79,64 +82,221 @@ pub(crate) fn guard<F: FnOnce() -> Result<(), Report>>(f: F) -> i32 {
 
 /// Releases a handle made by `Box::into_raw` (NULL is a no-op). The `*_destroy`
 /// calls use it instead of [`guard`]: they cannot fail, so they leave the thread's
-/// last error message alone and a host may clean up before it reports.
+/// last error message alone and a host may clean up before it reports. The one
+/// exception is a handle another thread is inside a call on: it is not released
+/// (that call would go on in freed memory) and the status is `GR_ERR_BUSY`, with
+/// its message.
 ///
 /// # Safety
 /// `p` must be NULL or a live handle from `Box::into_raw`, not used afterwards.
-pub(crate) unsafe fn release<T>(p: *mut T) -> i32 {
+pub(crate) unsafe fn release<H: Guarded>(p: *mut H) -> i32 {
     if !p.is_null() {
+        // SAFETY: live per the contract.
+        let state = &unsafe { &*p }.handle().state;
+        // Held alone for good: a call starting now sees it busy, not freed memory
+        // (a call after the release is the host's use after free, as ever).
+        let mut now = state.load(Ordering::Relaxed);
+        loop {
+            if now & !POISONED != 0 {
+                set_last_error(&busy(H::KIND, "handle").message);
+                return GR_ERR_BUSY;
+            }
+            match state.compare_exchange_weak(now, ALONE, Ordering::Acquire, Ordering::Relaxed) {
+                Ok(_) => break,
+                Err(seen) => now = seen,
+            }
+        }
         let _inside = Inside::enter();
         silence_boundary_panics();
         // A panic in a destructor (none is known) must still not unwind into C.
-        // SAFETY: per the contract, released once.
+        // SAFETY: per the contract, released once, and no call holds it.
         let _ = catch_unwind(AssertUnwindSafe(|| drop(unsafe { Box::from_raw(p) })));
     }
     GR_OK
 }
 
-/// A shared reference to a live, unpoisoned simulation.
+/// A handle's value with its use flag, the one place every handle type is borrowed.
 ///
-/// # Safety
-/// `p` must be NULL or a handle from this library that has not been destroyed.
-pub(crate) unsafe fn sim_ref<'a>(p: *const GrSimulation) -> Result<&'a GrSimulation, Report> {
-    // SAFETY: per the contract above.
-    let s = unsafe { p.as_ref() }.ok_or_else(|| Report::null("sim"))?;
-    if s.poisoned {
-        return Err(poisoned());
-    }
-    Ok(s)
+/// The header forbids using one handle from two threads at once; a host that does
+/// anyway gets `GR_ERR_BUSY` from the call that came second (which does nothing),
+/// never a torn state. Calls that only read share the handle (any number at
+/// once); a call that changes it holds it alone. The flag also carries the poison
+/// mark: a call that panicked while holding the handle alone leaves it poisoned.
+/// The value sits in an `UnsafeCell` so that no `&mut` to the whole handle is ever
+/// made: another thread may read the flag at any time.
+pub(crate) struct Handle<T> {
+    state: AtomicU32,
+    value: UnsafeCell<T>,
 }
 
-pub(crate) fn poisoned() -> Report {
+/// `state`: held alone (by a call that changes the value).
+const ALONE: u32 = 1 << 31;
+/// `state`: poisoned by a panic while held alone.
+const POISONED: u32 = 1 << 30;
+/// `state`: the number of calls sharing it (the low bits).
+const SHARED: u32 = POISONED - 1;
+
+impl<T> Handle<T> {
+    pub(crate) fn new(value: T) -> Handle<T> {
+        Handle {
+            state: AtomicU32::new(0),
+            value: UnsafeCell::new(value),
+        }
+    }
+}
+
+/// A handle type of the ABI: its value and the word its messages use for it.
+pub(crate) trait Guarded {
+    /// What the handle holds.
+    type Value;
+    /// The handle's kind in messages ("simulation", "scene", …).
+    const KIND: &'static str;
+    /// The value with its use flag.
+    fn handle(&self) -> &Handle<Self::Value>;
+}
+
+fn busy(kind: &str, name: &str) -> Report {
     Report::new(
-        GR_ERR_INTERNAL,
-        "this simulation handle is poisoned by an earlier internal error; destroy it",
+        GR_ERR_BUSY,
+        format!(
+            "the {kind} handle `{name}` is in use by another call right now (a handle must              not be used by two threads at once); nothing was done"
+        ),
     )
 }
 
-/// Runs `f` on a live, unpoisoned simulation; a panic inside poisons the handle.
+pub(crate) fn poisoned(kind: &str) -> Report {
+    Report::new(
+        GR_ERR_INTERNAL,
+        format!("this {kind} handle is poisoned by an earlier internal error; destroy it"),
+    )
+}
+
+/// The value of a handle shared by calls that only read it.
+pub(crate) struct Shared<'a, T> {
+    handle: &'a Handle<T>,
+}
+
+impl<T> Deref for Shared<'_, T> {
+    type Target = T;
+    fn deref(&self) -> &T {
+        // SAFETY: while this borrow lives the flag counts it, so no call holds the
+        // value alone: only shared references to it exist.
+        unsafe { &*self.handle.value.get() }
+    }
+}
+
+impl<T> Drop for Shared<'_, T> {
+    fn drop(&mut self) {
+        self.handle.state.fetch_sub(1, Ordering::Release);
+    }
+}
+
+/// The value of a handle held alone by a call that changes it.
+pub(crate) struct Alone<'a, T> {
+    handle: &'a Handle<T>,
+}
+
+impl<T> Deref for Alone<'_, T> {
+    type Target = T;
+    fn deref(&self) -> &T {
+        // SAFETY: the flag says this borrow is the only one.
+        unsafe { &*self.handle.value.get() }
+    }
+}
+
+impl<T> DerefMut for Alone<'_, T> {
+    fn deref_mut(&mut self) -> &mut T {
+        // SAFETY: the flag says this borrow is the only one.
+        unsafe { &mut *self.handle.value.get() }
+    }
+}
+
+impl<T> Drop for Alone<'_, T> {
+    fn drop(&mut self) {
+        // A panic that unwinds through a change may have left the value half done.
+        let after = if std::thread::panicking() { POISONED } else { 0 };
+        self.handle.state.store(after, Ordering::Release);
+    }
+}
+
+/// Borrows a live, unpoisoned handle for reading, shared with other readers;
+/// `GR_ERR_BUSY` while a call holds it alone.
 ///
 /// # Safety
-/// `p` must be NULL or a handle from this library that has not been destroyed, used
-/// by no other thread at the same time.
+/// `p` must be NULL or a live handle of this library (not destroyed).
+pub(crate) unsafe fn shared<'a, H: Guarded + 'a>(
+    p: *const H,
+    name: &str,
+) -> Result<Shared<'a, H::Value>, Report>
+where
+    H::Value: Sync,
+{
+    // SAFETY: per the contract; a shared reference to the handle itself is sound at
+    // any time (its value is behind the UnsafeCell).
+    let handle = unsafe { p.as_ref() }.ok_or_else(|| Report::null(name))?.handle();
+    let mut now = handle.state.load(Ordering::Relaxed);
+    loop {
+        if now & POISONED != 0 {
+            return Err(poisoned(H::KIND));
+        }
+        if now & ALONE != 0 || now & SHARED == SHARED {
+            return Err(busy(H::KIND, name));
+        }
+        match handle.state.compare_exchange_weak(
+            now,
+            now + 1,
+            Ordering::Acquire,
+            Ordering::Relaxed,
+        ) {
+            Ok(_) => return Ok(Shared { handle }),
+            Err(seen) => now = seen,
+        }
+    }
+}
+
+/// Borrows a live, unpoisoned handle alone, for a call that changes it;
+/// `GR_ERR_BUSY` while any other call uses it. A panic while it is held poisons it.
+///
+/// # Safety
+/// As [`shared`].
+pub(crate) unsafe fn alone<'a, H: Guarded + 'a>(
+    p: *const H,
+    name: &str,
+) -> Result<Alone<'a, H::Value>, Report> {
+    // SAFETY: per the contract, as in `shared`.
+    let handle = unsafe { p.as_ref() }.ok_or_else(|| Report::null(name))?.handle();
+    match handle
+        .state
+        .compare_exchange(0, ALONE, Ordering::Acquire, Ordering::Relaxed)
+    {
+        Ok(_) => Ok(Alone { handle }),
+        Err(seen) if seen & POISONED != 0 => Err(poisoned(H::KIND)),
+        Err(_) => Err(busy(H::KIND, name)),
+    }
+}
+
+/// A live, unpoisoned simulation, shared for reading.
+///
+/// # Safety
+/// `p` must be NULL or a handle from this library that has not been destroyed.
+pub(crate) unsafe fn sim_ref<'a>(p: *const GrSimulation) -> Result<Shared<'a, SimState>, Report> {
+    // SAFETY: per the contract above.
+    unsafe { shared(p, "sim") }
+}
+
+/// Runs `f` on a live, unpoisoned simulation held alone; a panic inside poisons
+/// the handle.
+///
+/// # Safety
+/// `p` must be NULL or a handle from this library that has not been destroyed.
 pub(crate) unsafe fn with_sim_mut<F>(p: *mut GrSimulation, f: F) -> i32
 where
-    F: FnOnce(&mut GrSimulation) -> Result<(), Report>,
+    F: FnOnce(&mut SimState) -> Result<(), Report>,
 {
     guard(|| {
         // SAFETY: per the contract above.
-        let s = unsafe { p.as_mut() }.ok_or_else(|| Report::null("sim"))?;
-        if s.poisoned {
-            return Err(poisoned());
-        }
-        match catch_unwind(AssertUnwindSafe(|| f(s))) {
-            Ok(r) => r,
-            Err(payload) => {
-                // SAFETY: `p` is a live handle; the borrow given to `f` has ended.
-                unsafe { (*p).poisoned = true };
-                resume_unwind(payload)
-            }
-        }
+        let mut s = unsafe { alone(p.cast_const(), "sim") }?;
+        f(&mut s)
     })
 }
 
@@ -146,12 +306,12 @@ where
 /// As [`sim_ref`].
 pub(crate) unsafe fn with_sim<F>(p: *const GrSimulation, f: F) -> i32
 where
-    F: FnOnce(&GrSimulation) -> Result<(), Report>,
+    F: FnOnce(&SimState) -> Result<(), Report>,
 {
     guard(|| {
         // SAFETY: per the contract above.
         let s = unsafe { sim_ref(p) }?;
-        f(s)
+        f(&s)
     })
 }
 

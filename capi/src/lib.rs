@@ -29,10 +29,13 @@
 //! - Every pointer argument must be non-NULL unless its documentation says it may be.
 //!   `double` arrays must be aligned for `double`.
 //! - No Rust panic crosses the boundary: every entry point catches it and returns
-//!   `GR_ERR_INTERNAL`. A simulation handle whose call panicked is *poisoned*: every
-//!   later call on it but `gr_simulation_destroy` returns `GR_ERR_INTERNAL`.
+//!   `GR_ERR_INTERNAL`. A handle whose changing call panicked is *poisoned*: every
+//!   later call on it but its `*_destroy` returns `GR_ERR_INTERNAL`.
 //! - Handles are not synchronised: a handle may move between threads but must not be
-//!   used by two threads at once. Distinct handles are independent.
+//!   used by two threads at once. Every handle carries a busy flag (`guard`), so a
+//!   call that finds its handle in use by another thread returns `GR_ERR_BUSY` and
+//!   does nothing; calls that only read may share a handle. Distinct handles are
+//!   independent.
 //! - No `bool` and no C `enum` types cross the ABI: choices and flags are `int32_t`
 //!   with the `GR_*` constants below.
 //!

@@ -22,8 +22,10 @@
 #![allow(clippy::too_many_arguments)]
 
 use super::error::Report;
-use super::guard::{guard, input, output, put, release, require, sim_ref, with_sim};
-use super::simulation::GrSimulation;
+use super::guard::{
+    guard, input, output, put, release, require, shared, sim_ref, with_sim, Guarded, Handle, Shared,
+};
+use super::simulation::{GrSimulation, SimState};
 use granular_core::observe::{
     self, sim::Snapshot, CentralDisk, Clusters, Disks, MonteCarlo, ObserveError, PerDisk, Sample,
     TauConvention,
@@ -64,8 +66,14 @@ pub const GR_MIN_BULLET_LIMIT: u64 = 1 << 20;
 /// or `gr_clusters_new_arrays`, read it with `gr_clusters_*`, release it with
 /// `gr_clusters_destroy`. It does not refer to the simulation or arrays it was
 /// computed from.
-pub struct GrClusters {
-    clusters: Clusters,
+pub struct GrClusters(Handle<Clusters>);
+
+impl Guarded for GrClusters {
+    type Value = Clusters;
+    const KIND: &'static str = "clusters";
+    fn handle(&self) -> &Handle<Clusters> {
+        &self.0
+    }
 }
 
 /// A summary of a cluster analysis.
@@ -186,7 +194,7 @@ fn tau_convention(c: i32) -> Result<TauConvention, Report> {
 
 /// Runs `f` on the disks of a simulation's current configuration.
 fn on_sim<R>(
-    s: &GrSimulation,
+    s: &SimState,
     f: impl FnOnce(&Disks<'_>) -> Result<R, ObserveError>,
 ) -> Result<R, Report> {
     let snap = Snapshot::of(&s.sim);
@@ -228,17 +236,15 @@ unsafe fn on_arrays<R>(
 
 fn new_clusters(c: Clusters, out: *mut *mut GrClusters) -> Result<(), Report> {
     // SAFETY: `out` was checked non-NULL by the caller and is writable per the contract.
-    unsafe { *out = Box::into_raw(Box::new(GrClusters { clusters: c })) };
+    unsafe { *out = Box::into_raw(Box::new(GrClusters(Handle::new(c)))) };
     Ok(())
 }
 
 /// # Safety
 /// `c` must be NULL or a live clusters handle.
-unsafe fn clusters_ref<'a>(c: *const GrClusters) -> Result<&'a Clusters, Report> {
+unsafe fn clusters_ref<'a>(c: *const GrClusters) -> Result<Shared<'a, Clusters>, Report> {
     // SAFETY: per the contract.
-    unsafe { c.as_ref() }
-        .map(|c| &c.clusters)
-        .ok_or_else(|| Report::null("clusters"))
+    unsafe { shared(c, "clusters") }
 }
 
 /// Computes the clusters of the simulation's current configuration for bond gap
@@ -268,7 +274,7 @@ pub unsafe extern "C" fn gr_clusters_new(
         unsafe { *out = std::ptr::null_mut() };
         // SAFETY: per the contract.
         let s = unsafe { sim_ref(sim) }?;
-        let c = on_sim(s, |d| observe::clusters(d, gap))?;
+        let c = on_sim(&s, |d| observe::clusters(d, gap))?;
         new_clusters(c, out)
     })
 }
@@ -310,8 +316,9 @@ pub unsafe extern "C" fn gr_clusters_new_arrays(
     })
 }
 
-/// Releases a clusters handle. NULL is accepted (and does nothing). Always returns
-/// `GR_OK`, and leaves the thread's last error message as it was.
+/// Releases a clusters handle. NULL is accepted (and does nothing). Returns `GR_OK`
+/// and leaves the thread's last error message as it was, except while another
+/// thread is inside a call on it: then nothing is released (`GR_ERR_BUSY`).
 ///
 /// # Safety
 /// `clusters` must be NULL or a live clusters handle, not used afterwards.

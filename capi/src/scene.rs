@@ -1,7 +1,7 @@
 //! The scene builder: what to simulate, assembled call by call.
 
 use super::error::{scene_error, Report};
-use super::guard::{finite, guard, input, put, release, sim_ref};
+use super::guard::{alone, finite, guard, input, put, release, shared, sim_ref, Guarded, Handle};
 use super::simulation::GrSimulation;
 use super::status::*;
 use granular_core::{
@@ -13,7 +13,18 @@ use granular_core::{
 /// `gr_scene_new_given`, adjust it with the `gr_scene_set_*` calls, turn it into a
 /// simulation with `gr_simulation_new` (as often as wanted), and release it with
 /// `gr_scene_destroy`.
-pub struct GrScene {
+pub struct GrScene(Handle<SceneState>);
+
+impl Guarded for GrScene {
+    type Value = SceneState;
+    const KIND: &'static str = "scene";
+    fn handle(&self) -> &Handle<SceneState> {
+        &self.0
+    }
+}
+
+/// What a scene handle holds.
+pub(crate) struct SceneState {
     box_size: [f64; 2],
     restitution: Restitution,
     tc: f64,
@@ -53,7 +64,7 @@ enum Start {
     },
 }
 
-impl GrScene {
+impl SceneState {
     fn n(&self) -> usize {
         match &self.start {
             Start::Lattice { n, .. } => *n,
@@ -241,17 +252,17 @@ fn check_n(n: usize) -> Result<usize, Report> {
 /// `p` must be NULL or a live scene handle, not used by another thread at once.
 unsafe fn with_scene<F>(p: *mut GrScene, f: F) -> i32
 where
-    F: FnOnce(&mut GrScene) -> Result<(), Report>,
+    F: FnOnce(&mut SceneState) -> Result<(), Report>,
 {
     guard(|| {
         // SAFETY: per the contract above.
-        let s = unsafe { p.as_mut() }.ok_or_else(|| Report::null("scene"))?;
-        f(s)
+        let mut s = unsafe { alone(p.cast_const(), "scene") }?;
+        f(&mut s)
     })
 }
 
-fn new_handle(s: GrScene) -> *mut GrScene {
-    Box::into_raw(Box::new(s))
+fn new_handle(s: SceneState) -> *mut GrScene {
+    Box::into_raw(Box::new(GrScene(Handle::new(s))))
 }
 
 /// Clears an out-handle first, so that it is NULL whenever the call fails.
@@ -280,7 +291,7 @@ pub unsafe extern "C" fn gr_scene_new_lattice(n: usize, rho: f64, out: *mut *mut
         unsafe { clear_out(out) }?;
         let n = check_n(n)?;
         let rho = positive("rho", rho)?;
-        let s = GrScene {
+        let s = SceneState {
             box_size: [1.0, 1.0],
             restitution: Restitution::Elastic,
             tc: 0.0,
@@ -345,7 +356,7 @@ pub unsafe extern "C" fn gr_scene_new_given(
         // SAFETY: as above.
         let v = unsafe { input(velocities, 2 * n, "velocities") }?;
         let pairs = |a: &[f64]| a.chunks_exact(2).map(|c| [c[0], c[1]]).collect();
-        let s = GrScene {
+        let s = SceneState {
             box_size: [1.0, 1.0],
             restitution: Restitution::Elastic,
             tc: 0.0,
@@ -404,7 +415,7 @@ pub unsafe extern "C" fn gr_scene_from_simulation(
         let poly = s.is_polydisperse();
         let d = s.diameters();
         let m = s.masses();
-        let scene = GrScene {
+        let scene = SceneState {
             box_size: s.box_size(),
             restitution: s.restitution(),
             tc: s.tc(),
@@ -432,7 +443,8 @@ pub unsafe extern "C" fn gr_scene_from_simulation(
 }
 
 /// Releases a scene. NULL is accepted and ignored. Simulations created from the
-/// scene are independent of it. Always returns `GR_OK`, and leaves the thread's
+/// scene are independent of it. Returns `GR_OK` (`GR_ERR_BUSY`, nothing released,
+/// while another thread is inside a call on it), and leaves the thread's
 /// last error message as it was.
 ///
 /// # Safety
@@ -950,7 +962,7 @@ pub unsafe extern "C" fn gr_scene_set_per_disk(
     }
 }
 
-fn lattice_only(s: &mut GrScene, what: &str) -> Result<(), Report> {
+fn lattice_only(s: &mut SceneState, what: &str) -> Result<(), Report> {
     match s.start {
         Start::Lattice { .. } => Ok(()),
         Start::Given { .. } => Err(Report::invalid(format!(
@@ -1115,7 +1127,7 @@ pub unsafe extern "C" fn gr_scene_set_engine_options(
 pub unsafe extern "C" fn gr_scene_n(scene: *const GrScene, n: *mut usize) -> i32 {
     guard(|| {
         // SAFETY: per the contract.
-        let s = unsafe { scene.as_ref() }.ok_or_else(|| Report::null("scene"))?;
+        let s = unsafe { shared(scene, "scene") }?;
         // SAFETY: per the contract.
         unsafe { put(n, "n", s.n()) }
     })

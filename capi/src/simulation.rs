@@ -1,30 +1,42 @@
 //! Simulation handles: create, step, advance, and the collision law in force.
 
 use super::error::{outcome, scene_error, Report};
-use super::guard::{guard, put, release, require, sim_ref, with_sim, with_sim_mut};
+use super::guard::{
+    guard, put, release, require, shared, sim_ref, with_sim, with_sim_mut, Guarded, Handle,
+};
 use super::scene::{clear_out, law, law2, law_parts, GrScene};
 use super::status::*;
 use granular_core::{CollapseInfo, Event, Outcome, Simulation};
 
 /// A running simulation (opaque). Create it with `gr_simulation_new`,
 /// `gr_simulation_clone` or `gr_restore`; release it with `gr_simulation_destroy`.
-pub struct GrSimulation {
+pub struct GrSimulation(Handle<SimState>);
+
+/// What a simulation handle holds.
+pub(crate) struct SimState {
     pub(crate) sim: Simulation,
     /// The collapse reported by the last call that moved the simulation, if any.
     pub(crate) collapse: Option<CollapseInfo>,
-    /// Set when a call on this handle panicked: the state may be inconsistent.
-    pub(crate) poisoned: bool,
+}
+
+impl Guarded for GrSimulation {
+    type Value = SimState;
+    const KIND: &'static str = "simulation";
+    fn handle(&self) -> &Handle<SimState> {
+        &self.0
+    }
 }
 
 impl GrSimulation {
     pub(crate) fn new(sim: Simulation) -> GrSimulation {
-        GrSimulation {
+        GrSimulation(Handle::new(SimState {
             sim,
             collapse: None,
-            poisoned: false,
-        }
+        }))
     }
+}
 
+impl SimState {
     /// Records an advance call's outcome and turns it into a status.
     fn finish(&mut self, o: Outcome) -> Result<(), Report> {
         self.collapse = match o {
@@ -60,7 +72,7 @@ pub unsafe extern "C" fn gr_simulation_new(
         // SAFETY: `out` per the contract.
         unsafe { clear_out(out) }?;
         // SAFETY: `scene` per the contract.
-        let scene = unsafe { scene.as_ref() }.ok_or_else(|| Report::null("scene"))?;
+        let scene = unsafe { shared(scene, "scene") }?;
         let sim = Simulation::new(&scene.to_scene()?).map_err(|e| scene_error(&e))?;
         // SAFETY: `out` is non-NULL.
         unsafe { *out = into_handle(GrSimulation::new(sim)) };
@@ -83,11 +95,10 @@ pub unsafe extern "C" fn gr_simulation_clone(
         unsafe { clear_out(out) }?;
         // SAFETY: `sim` per the contract.
         let s = unsafe { sim_ref(sim) }?;
-        let copy = GrSimulation {
+        let copy = GrSimulation(Handle::new(SimState {
             sim: s.sim.clone(),
             collapse: s.collapse,
-            poisoned: false,
-        };
+        }));
         // SAFETY: `out` is non-NULL.
         unsafe { *out = into_handle(copy) };
         Ok(())
@@ -95,7 +106,9 @@ pub unsafe extern "C" fn gr_simulation_clone(
 }
 
 /// Releases a simulation (also a poisoned one). NULL is accepted and ignored.
-/// Always returns `GR_OK`, and leaves the thread's last error message as it was.
+/// Returns `GR_OK` and leaves the thread's last error message as it was, except
+/// while another thread is inside a call on `sim`: then nothing is released and the
+/// status is `GR_ERR_BUSY`.
 ///
 /// # Safety
 /// `sim` must be NULL or a live simulation handle, not used afterwards.
@@ -167,6 +180,11 @@ pub unsafe extern "C" fn gr_step(
 /// consistent, at the time of the last event); `GR_ERR_INVALID_ARGUMENT` (nothing
 /// done) for a NaN, infinite or past `t`.
 ///
+/// Unbounded by contract: the call returns only when `t` is reached or the run
+/// stops, however many events that takes (a far `t` such as 1e300 runs until a
+/// collapse, the end of collisions or a stall, possibly for ever). A host that must
+/// stay responsive uses `gr_advance_to_bounded` in a loop.
+///
 /// # Safety
 /// `sim` must be NULL or a live simulation handle.
 #[no_mangle]
@@ -177,7 +195,8 @@ pub unsafe extern "C" fn gr_advance_to(sim: *mut GrSimulation, t: f64) -> i32 {
 
 /// As `gr_advance_to`, processing at most `max_events` events (of any kind); returns
 /// `GR_BUDGET_EXHAUSTED` when the budget ran out first (the state is consistent and
-/// the call may be repeated; `max_events == 0` processes nothing).
+/// the call may be repeated; `max_events == 0` processes nothing). Its work is
+/// bounded by `max_events`, whatever `t`.
 ///
 /// # Safety
 /// `sim` must be NULL or a live simulation handle.
@@ -202,6 +221,11 @@ pub unsafe extern "C" fn gr_advance_to_bounded(
 /// Returns `GR_OK`, or the outcomes `GR_COLLAPSE`, `GR_NO_COLLISIONS`, `GR_STALLED`
 /// when the call stopped early (the state is consistent).
 ///
+/// Unbounded by contract: the call returns only when the `n` collisions have
+/// happened or the run stops (`n == UINT64_MAX` runs until a collapse, the end of
+/// collisions or a stall, possibly for ever). A host that must stay responsive uses
+/// `gr_advance_collisions_bounded` in a loop.
+///
 /// # Safety
 /// `sim` must be NULL or a live simulation handle.
 #[no_mangle]
@@ -211,7 +235,8 @@ pub unsafe extern "C" fn gr_advance_collisions(sim: *mut GrSimulation, n: u64) -
 }
 
 /// As `gr_advance_collisions`, processing at most `max_events` events (of any kind);
-/// returns `GR_BUDGET_EXHAUSTED` when the budget ran out first.
+/// returns `GR_BUDGET_EXHAUSTED` when the budget ran out first. Its work is bounded
+/// by `max_events`, whatever `n`.
 ///
 /// # Safety
 /// `sim` must be NULL or a live simulation handle.

@@ -63,6 +63,15 @@ pub const GR_ERR_TRACE_TRUNCATED: i32 = 110;
 pub const GR_ERR_TRACE_VERSION: i32 = 111;
 /// Error: a file cannot be created, read or written.
 pub const GR_ERR_IO: i32 = 112;
+/// Error: the handle is in use by a call on another thread right now (the header
+/// forbids using one handle from two threads at once); this call did nothing.
+/// Calls that only read may share a handle; a call that changes it, or destroys
+/// it, finds it busy while any other call is inside.
+pub const GR_ERR_BUSY: i32 = 113;
+/// Error: memory for the call's result or state could not be allocated (the sizes
+/// were within their limits, but the memory is not there); the call changed
+/// nothing and the host keeps running.
+pub const GR_ERR_OUT_OF_MEMORY: i32 = 114;
 
 /// Restitution model: elastic collisions (r = 1); the value argument is ignored.
 pub const GR_LAW_ELASTIC: i32 = 0;
@@ -188,6 +197,8 @@ pub(crate) fn status_str(status: i32) -> &'static std::ffi::CStr {
         GR_ERR_TRACE_TRUNCATED => c"GR_ERR_TRACE_TRUNCATED: the trace file is truncated",
         GR_ERR_TRACE_VERSION => c"GR_ERR_TRACE_VERSION: unsupported trace format version",
         GR_ERR_IO => c"GR_ERR_IO: a file cannot be created, read or written",
+        GR_ERR_BUSY => c"GR_ERR_BUSY: the handle is in use by another thread",
+        GR_ERR_OUT_OF_MEMORY => c"GR_ERR_OUT_OF_MEMORY: memory could not be allocated",
         _ => c"unknown libgranular status",
     }
 }

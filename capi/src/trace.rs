@@ -2,7 +2,7 @@
 //! with this library, diff two traces; the first divergence as a plain struct.
 
 use super::error::{outcome, scene_error, Report};
-use super::guard::{guard, poisoned, put, release, require, sim_ref};
+use super::guard::{alone, guard, put, release, require, shared, sim_ref, Guarded, Handle};
 use super::scene::{clear_out, law, law2};
 use super::simulation::{into_handle, GrSimulation};
 use super::status::*;
@@ -13,7 +13,6 @@ use granular_core::Event;
 use std::ffi::{c_char, CStr};
 use std::fs::File;
 use std::io::{BufWriter, Write};
-use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
 
 /// The trace's bytes go to a buffered file.
 pub(crate) struct FileSink(BufWriter<File>);
@@ -28,10 +27,20 @@ impl Sink for FileSink {
 /// `gr_trace_record_start`, move it with `gr_trace_record_step` and
 /// `gr_trace_record_advance_collisions`, end it with `gr_trace_record_finish`, and
 /// release it with `gr_trace_recorder_destroy`.
-pub struct GrTraceRecorder {
+pub struct GrTraceRecorder(Handle<RecorderState>);
+
+impl Guarded for GrTraceRecorder {
+    type Value = RecorderState;
+    const KIND: &'static str = "trace recorder";
+    fn handle(&self) -> &Handle<RecorderState> {
+        &self.0
+    }
+}
+
+/// What a recorder handle holds.
+pub(crate) struct RecorderState {
     rec: Option<Recorder<FileSink>>,
     path: String,
-    poisoned: bool,
 }
 
 /// The first divergence of two runs, as `gr_trace_verify_file` and
@@ -244,11 +253,10 @@ pub unsafe extern "C" fn gr_trace_record_start(
             FileSink(BufWriter::with_capacity(1 << 16, file)),
         )
         .map_err(|e| trace_error(&path, &e))?;
-        let h = GrTraceRecorder {
+        let h = GrTraceRecorder(Handle::new(RecorderState {
             rec: Some(rec),
             path,
-            poisoned: false,
-        };
+        }));
         // SAFETY: `out` is non-NULL.
         unsafe { *out = Box::into_raw(Box::new(h)) };
         Ok(())
@@ -265,24 +273,15 @@ where
 {
     guard(|| {
         // SAFETY: per the contract.
-        let h = unsafe { p.as_mut() }.ok_or_else(|| Report::null("rec"))?;
-        if h.poisoned {
-            return Err(poisoned());
-        }
+        // A panic inside poisons the handle (see `alone`).
+        let mut h = unsafe { alone(p.cast_const(), "rec") }?;
         let path = h.path.clone();
         let rec = h.rec.as_mut().ok_or_else(|| {
             Report::invalid(format!(
                 "the trace {path} is finished: nothing more can be recorded"
             ))
         })?;
-        match catch_unwind(AssertUnwindSafe(|| f(rec, &path))) {
-            Ok(r) => r,
-            Err(payload) => {
-                // SAFETY: `p` is live; the borrow given to `f` has ended.
-                unsafe { (*p).poisoned = true };
-                resume_unwind(payload)
-            }
-        }
+        f(rec, &path)
     })
 }
 
@@ -394,10 +393,7 @@ pub unsafe extern "C" fn gr_trace_record_finish(
             unsafe { clear_out(sim) }?;
         }
         // SAFETY: per the contract.
-        let h = unsafe { rec.as_mut() }.ok_or_else(|| Report::null("rec"))?;
-        if h.poisoned {
-            return Err(poisoned());
-        }
+        let mut h = unsafe { alone(rec.cast_const(), "rec") }?;
         let r = h
             .rec
             .take()
@@ -425,14 +421,15 @@ pub unsafe extern "C" fn gr_trace_record_events(rec: *const GrTraceRecorder, out
     guard(|| {
         require(out, "out")?;
         // SAFETY: per the contract.
-        let h = unsafe { rec.as_ref() }.ok_or_else(|| Report::null("rec"))?;
+        let h = unsafe { shared(rec, "rec") }?;
         let n = h.rec.as_ref().map_or(0, |r| r.events());
         // SAFETY: non-NULL and writable.
         unsafe { put(out, "out", n) }
     })
 }
 
-/// Releases a recorder (NULL is a no-op). Cannot fail.
+/// Releases a recorder (NULL is a no-op). Returns `GR_OK`, or `GR_ERR_BUSY`
+/// (nothing released) while another thread is inside a call on it.
 ///
 /// # Safety
 /// `rec` must be NULL or a live recorder handle, not used afterwards.
