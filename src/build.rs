@@ -202,7 +202,7 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
                     speeds2 += v[0] * v[0] + v[1] * v[1];
                     Disk::at_rest(p[0], p[1], v[0], v[1])
                 }),
-            );
+            )?;
             (kind, Start { disks, speeds2 }, spins, 0.0)
         }
     };
@@ -235,11 +235,11 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
         Kind::Mono(m) => in_precision(
             assemble(m, Periodic, law, spin, &o, lx, ly, start, therm)?,
             o.precision,
-        ),
+        )?,
         Kind::Poly(p) => in_precision(
             assemble(p, Periodic, law, spin, &o, lx, ly, start, therm)?,
             o.precision,
-        ),
+        )?,
     };
     Ok(Simulation::from_body(body))
 }
@@ -319,15 +319,15 @@ fn check_walls_clear(
 }
 
 /// The built (f64) engine in the scene's precision.
-fn in_precision<S: Species>(e: Engine<S, f64, Periodic>, p: Precision) -> Body
+fn in_precision<S: Species>(e: Engine<S, f64, Periodic>, p: Precision) -> Result<Body, SceneError>
 where
     Body: From<Engine<S, f64>> + From<Engine<S, f32>> + From<Engine<S, crate::real::Dd>>,
 {
-    match p {
+    Ok(match p {
         Precision::F64 => e.into(),
-        Precision::F32 => e.into_precision::<f32>().into(),
-        Precision::DoubleDouble => e.into_precision::<crate::real::Dd>().into(),
-    }
+        Precision::F32 => e.into_precision::<f32>()?.into(),
+        Precision::DoubleDouble => e.into_precision::<crate::real::Dd>()?.into(),
+    })
 }
 
 fn check_options(o: &EngineOptions) -> Result<(), SceneError> {
@@ -487,7 +487,7 @@ fn lattice_disks(
         let (x, y) = ((i as f64 + 0.5 + shift) * ax % lx, (j as f64 + 0.5) * ay);
         let (vx, vy) = velocity(k);
         Disk::at_rest(x, y, vx, vy)
-    }))
+    })?)
 }
 
 /// The closest distance between two sites of an array of `nx` columns and `ny`
@@ -557,12 +557,12 @@ fn assemble<S: Species, W: World>(
             grid,
             disks,
             fresh: true,
-            burst: huge_zeroed(n),
+            burst: huge_zeroed(n)?,
             last_collision: Vec::new(),
             rough: None,
             spin: Vec::new(),
             cell: None,
-            ids: huge_vec(n, |i| i as u32),
+            ids: huge_vec(n, |i| i as u32)?,
             now: 0.0,
             obs: 0.0,
             obs_abs: 0.0,
@@ -604,7 +604,7 @@ fn assemble<S: Species, W: World>(
         e.start_driving();
     }
     if law.tc > 0.0 {
-        e.last_collision = huge_filled(n, f64::NEG_INFINITY);
+        e.last_collision = huge_filled(n, f64::NEG_INFINITY)?;
     }
     if rough.is_some() {
         // The thermalisation was smooth; the spins join at time zero, each in its

@@ -14,8 +14,8 @@
 //! the keys only, never on the calendar's internal layout (bucket width, origin),
 //! which is retuned at every rebuild.
 
+use crate::pages::OutOfMemory;
 use crate::real::Real;
-use alloc::vec;
 use alloc::vec::Vec;
 use core::cmp::Ordering;
 use core::sync::atomic::{AtomicU32, Ordering::Relaxed};
@@ -105,9 +105,9 @@ pub(crate) struct Calendar<K> {
 }
 
 impl<K: Real> Calendar<K> {
-    pub fn new(n: usize) -> Calendar<K> {
+    pub fn new(n: usize) -> Result<Calendar<K>, OutOfMemory> {
         let nb = (n / 8).max(2).next_power_of_two();
-        Calendar {
+        Ok(Calendar {
             e: crate::pages::huge_filled(
                 n,
                 Entry {
@@ -115,8 +115,8 @@ impl<K: Real> Calendar<K> {
                     next: NIL,
                     prev: UNSCHEDULED,
                 },
-            ),
-            heads: vec![NIL; nb + 1],
+            )?,
+            heads: crate::pages::huge_filled(nb + 1, NIL)?,
             current: Vec::new(),
             front: 0,
             nb,
@@ -126,7 +126,7 @@ impl<K: Real> Calendar<K> {
             listed: 0,
             overflowed: 0,
             ahead: Hint(AtomicU32::new(NIL)),
-        }
+        })
     }
 
     /// Puts the per-disk entries on huge pages (`pages.rs`).
@@ -473,7 +473,7 @@ mod tests {
 
     #[test]
     fn finds_minimum_with_index_tie_break() {
-        let mut c = Calendar::<f64>::new(5);
+        let mut c = Calendar::<f64>::new(5).unwrap();
         for (i, t) in [3.0, 1.0, 2.0, 1.0, 5.0].iter().enumerate() {
             c.set_key_only(i, *t);
         }
@@ -493,7 +493,7 @@ mod tests {
     #[test]
     fn matches_brute_force_under_an_event_loop() {
         for &n in &[1usize, 2, 3, 37, 500] {
-            let mut c = Calendar::<f64>::new(n);
+            let mut c = Calendar::<f64>::new(n).unwrap();
             let mut x: u64 = 12345 + n as u64;
             let mut rnd = move || {
                 x = x

@@ -522,11 +522,7 @@ impl Rd<'_> {
 /// a stream's N is checked against the length its header claims, not against bytes
 /// in hand, so a forged header is refused here rather than aborting the process.
 fn per_disk_vec<T>(n: usize) -> Result<Vec<T>, CheckpointError> {
-    let mut v = Vec::new();
-    v.try_reserve_exact(n)
-        .map_err(|_| CheckpointError::Invalid("not enough memory for the disk count"))?;
-    crate::pages::advise_room(&v);
-    Ok(v)
+    Ok(crate::pages::huge_room(n)?)
 }
 
 fn invalid(ok: bool, what: &'static str) -> Result<(), CheckpointError> {
@@ -1147,7 +1143,7 @@ fn read_disks<S: Species, R: Real, Wo: World>(
         t_scale,
         window_start,
         same_time_events: same,
-    });
+    })?;
     // The clock limit was set at the last rebase from the energy then; the energy
     // never grows, so the limit the present state gives is no smaller (1 % slack for
     // the rounding of the energy in long runs). A larger one is a forged limit.

@@ -37,6 +37,7 @@ use crate::calendar::Calendar;
 use crate::grid::{pack_cell, unpack_cell, Grid, THROUGH_X};
 use crate::law::{Law, Restitution, Speed};
 use crate::math::two_sum;
+use crate::pages::OutOfMemory;
 use crate::predict::collision_time;
 use crate::real::Real;
 use crate::rough::Rough;
@@ -316,18 +317,16 @@ pub(crate) struct Parts<S, R: Real, W = Periodic> {
 
 impl<S: Species, R: Real, W: World> Engine<S, R, W> {
     /// Assembles an engine. Without stored predictions and cells (a fresh scene), all
-    /// disks must be at time `now`; they are placed in cells and predicted.
-    pub fn assemble(p: Parts<S, R, W>) -> Engine<S, R, W> {
-        match Self::assemble_checked(p, |_| Ok::<(), core::convert::Infallible>(())) {
-            Ok(e) => e,
-            Err(never) => match never {},
-        }
+    /// disks must be at time `now`; they are placed in cells and predicted. Its
+    /// arrays (cells, heads, calendar) are allocated fallibly.
+    pub fn assemble(p: Parts<S, R, W>) -> Result<Engine<S, R, W>, OutOfMemory> {
+        Self::assemble_checked(p, |_| Ok::<(), OutOfMemory>(()))
     }
 
     /// [`assemble`](Self::assemble), with `check` run on the linked cell lists before
     /// any prediction: a state it refuses costs no scan (an overlapping heap of disks
     /// in one cell would cost O(N²)).
-    pub fn assemble_checked<E>(
+    pub fn assemble_checked<E: From<OutOfMemory>>(
         p: Parts<S, R, W>,
         check: impl FnOnce(&Self) -> Result<(), E>,
     ) -> Result<Engine<S, R, W>, E> {
@@ -336,19 +335,20 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         let grid = p.grid;
         // A general world's system events (the thermostat's kicks) take slot N.
         let slots = n + !W::PLAIN as usize;
-        let cell = p.cell.unwrap_or_else(|| {
-            crate::pages::huge_collect(
+        let cell = match p.cell {
+            Some(c) => c,
+            None => crate::pages::huge_collect(
                 n,
                 p.disks
                     .iter()
                     .map(|d| pack_cell(grid.column(d.x), grid.row(d.y))),
-            )
-        });
+            )?,
+        };
         let mut e = Engine {
             species: p.species,
             world: p.world,
             law: p.law,
-            head: crate::pages::huge_filled(grid.cells(), NONE),
+            head: crate::pages::huge_filled(grid.cells(), NONE)?,
             grid,
             disks: p.disks,
             burst: p.burst,
@@ -357,7 +357,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
             spin: p.spin,
             cell,
             ids: p.ids,
-            calendar: Calendar::new(slots),
+            calendar: Calendar::new(slots)?,
             now: p.now,
             obs: p.obs,
             obs_abs: p.obs_abs,
@@ -2037,7 +2037,7 @@ impl<S: Species, W: World> Engine<S, f64, W> {
     /// and velocities rounded to R, cells and predictions recomputed. Used once, when
     /// a scene is built (the clock has just been restarted, so every disk is at the
     /// present, time zero).
-    pub fn into_precision<R: Real>(mut self) -> Engine<S, R, W> {
+    pub fn into_precision<R: Real>(mut self) -> Result<Engine<S, R, W>, OutOfMemory> {
         debug_assert!(self.now == 0.0 && self.disks.iter().all(|d| d.t == 0.0));
         let (lx, ly) = (R::from_f64(self.grid.lx), R::from_f64(self.grid.ly));
         let n = self.n();
@@ -2046,7 +2046,7 @@ impl<S: Species, W: World> Engine<S, f64, W> {
         // coexist (at 10⁸ disks, f32 from f64 peaked at 163 bytes a disk).
         (self.head, self.cell, self.burst, self.last_collision) =
             (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-        self.calendar = Calendar::new(0);
+        self.calendar = Calendar::new(0)?;
         let disks = crate::pages::map_releasing(core::mem::take(&mut self.disks), |d| {
             Disk::at_rest(
                 wrap(R::from_f64(d.x), lx),
@@ -2054,7 +2054,7 @@ impl<S: Species, W: World> Engine<S, f64, W> {
                 R::from_f64(d.vx),
                 R::from_f64(d.vy),
             )
-        });
+        })?;
         Engine::assemble(Parts {
             species: self.species,
             world: self.world,
@@ -2062,9 +2062,9 @@ impl<S: Species, W: World> Engine<S, f64, W> {
             grid: self.grid,
             disks,
             fresh: true,
-            burst: vec![0; n],
+            burst: crate::pages::huge_zeroed(n)?,
             last_collision: if self.law.tc > 0.0 {
-                vec![R::NEG_INFINITY; n]
+                crate::pages::huge_filled(n, R::NEG_INFINITY)?
             } else {
                 Vec::new()
             },

@@ -89,6 +89,12 @@ pub enum SceneError {
         /// The largest N supported.
         max: usize,
     },
+    /// The memory for the engine's arrays could not be allocated (N was within its
+    /// limit): nothing was built, and the process goes on.
+    OutOfMemory {
+        /// The bytes of the array that could not be allocated.
+        bytes: u64,
+    },
 }
 
 impl fmt::Display for SceneError {
@@ -172,6 +178,10 @@ impl fmt::Display for SceneError {
             SceneError::TooManyDisks { n, max } => {
                 write!(f, "N = {n} disks is more than the supported maximum {max}")
             }
+            SceneError::OutOfMemory { bytes } => write!(
+                f,
+                "out of memory: an array of {bytes} bytes for the disks could not be allocated"
+            ),
         }
     }
 }
@@ -219,6 +229,11 @@ pub enum CheckpointError {
     Scene(SceneError),
     /// The stream a checkpoint was read from failed (other than by ending early).
     Read(alloc::string::String),
+    /// The memory for the restored state could not be allocated.
+    OutOfMemory {
+        /// The bytes of the array that could not be allocated.
+        bytes: u64,
+    },
 }
 
 impl fmt::Display for CheckpointError {
@@ -248,6 +263,11 @@ impl fmt::Display for CheckpointError {
             }
             CheckpointError::Scene(e) => write!(f, "checkpoint holds an invalid scene: {e}"),
             CheckpointError::Read(e) => write!(f, "reading the checkpoint failed: {e}"),
+            CheckpointError::OutOfMemory { bytes } => write!(
+                f,
+                "out of memory: an array of {bytes} bytes for the restored state could not \
+                 be allocated"
+            ),
         }
     }
 }

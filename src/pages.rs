@@ -10,8 +10,38 @@
 //! kernel refuses or the system is not Linux nothing happens. An engine's arrays are
 //! advised as they are made (`huge_vec`), before their pages are first touched;
 //! `advise_huge` catches arrays made elsewhere (a clone) at the first advance.
+//!
+//! Every helper that makes an array is fallible: the room is reserved with
+//! `try_reserve_exact` (or a zeroed allocation checked for NULL), so that a host
+//! short of memory gets [`OutOfMemory`] (a typed error up the build) instead of an
+//! abort of its process.
 
+use crate::error::{CheckpointError, SceneError};
 use alloc::vec::Vec;
+
+/// An array of `bytes` bytes could not be allocated (an `OutOfMemory` of the errors
+/// that reach hosts).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct OutOfMemory {
+    /// The bytes asked for.
+    pub bytes: u64,
+}
+
+impl From<OutOfMemory> for CheckpointError {
+    fn from(e: OutOfMemory) -> CheckpointError {
+        CheckpointError::OutOfMemory { bytes: e.bytes }
+    }
+}
+
+impl From<OutOfMemory> for SceneError {
+    fn from(e: OutOfMemory) -> SceneError {
+        SceneError::OutOfMemory { bytes: e.bytes }
+    }
+}
+
+fn bytes_of<T>(n: usize) -> u64 {
+    (n as u64).saturating_mul(core::mem::size_of::<T>() as u64)
+}
 
 /// Arrays smaller than this stay as they are: a few 2 MB pages change nothing, and
 /// collapsing costs a copy.
@@ -27,10 +57,13 @@ pub(crate) fn advise_huge<T>(items: &[T]) {
 /// Room for `n` items whose pages are advised huge before anything touches them, so
 /// that the first write of each 2 MB faults in one huge page (no copy later, and
 /// 512 times fewer page faults while an engine is built).
-pub(crate) fn huge_room<T>(n: usize) -> Vec<T> {
-    let v = Vec::with_capacity(n);
+pub(crate) fn huge_room<T>(n: usize) -> Result<Vec<T>, OutOfMemory> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(n).map_err(|_| OutOfMemory {
+        bytes: bytes_of::<T>(n),
+    })?;
     advise_room(&v);
-    v
+    Ok(v)
 }
 
 /// Advises the reserved room of an empty vector (see [`huge_room`]).
@@ -39,31 +72,49 @@ pub(crate) fn advise_room<T>(v: &Vec<T>) {
 }
 
 /// `n` items `f(0), f(1), …` in a [`huge_room`].
-pub(crate) fn huge_vec<T>(n: usize, f: impl FnMut(usize) -> T) -> Vec<T> {
-    let mut v = huge_room(n);
+pub(crate) fn huge_vec<T>(n: usize, f: impl FnMut(usize) -> T) -> Result<Vec<T>, OutOfMemory> {
+    let mut v = huge_room(n)?;
     v.extend((0..n).map(f));
-    v
+    Ok(v)
 }
 
 /// `n` copies of `x` in a [`huge_room`].
-pub(crate) fn huge_filled<T: Copy>(n: usize, x: T) -> Vec<T> {
+pub(crate) fn huge_filled<T: Copy>(n: usize, x: T) -> Result<Vec<T>, OutOfMemory> {
     huge_vec(n, |_| x)
 }
 
 /// `n` zeros, left untouched until written (a fresh zeroed mapping), advised
 /// huge: an array that an elastic run never writes (the collapse counters) then
 /// costs no resident memory.
-pub(crate) fn huge_zeroed(n: usize) -> Vec<u16> {
-    let v = alloc::vec![0; n];
+pub(crate) fn huge_zeroed(n: usize) -> Result<Vec<u16>, OutOfMemory> {
+    let no_room = OutOfMemory {
+        bytes: bytes_of::<u16>(n),
+    };
+    if n == 0 {
+        return Ok(Vec::new());
+    }
+    let layout = core::alloc::Layout::array::<u16>(n).map_err(|_| no_room)?;
+    // A zeroed allocation (not a reserve and a fill) keeps the pages untouched.
+    // SAFETY: `layout` has a nonzero size.
+    let p = unsafe { alloc::alloc::alloc_zeroed(layout) }.cast::<u16>();
+    if p.is_null() {
+        return Err(no_room);
+    }
+    // SAFETY: `p` was allocated by the global allocator with the layout of `n`
+    // u16s, all initialised (zero is a u16).
+    let v = unsafe { Vec::from_raw_parts(p, n, n) };
     advise(v.as_ptr(), n * 2, false);
-    v
+    Ok(v)
 }
 
 /// Items collected from an iterator of known length `n` into a [`huge_room`].
-pub(crate) fn huge_collect<T>(n: usize, items: impl Iterator<Item = T>) -> Vec<T> {
-    let mut v = huge_room(n);
+pub(crate) fn huge_collect<T>(
+    n: usize,
+    items: impl Iterator<Item = T>,
+) -> Result<Vec<T>, OutOfMemory> {
+    let mut v = huge_room(n)?;
     v.extend(items);
-    v
+    Ok(v)
 }
 
 /// `f` of each item of `v`, in order, into a [`huge_room`], handing the pages of `v`
@@ -71,10 +122,13 @@ pub(crate) fn huge_collect<T>(n: usize, items: impl Iterator<Item = T>) -> Vec<T
 /// pages only), so that a conversion of a big array holds little more than the larger
 /// of the two arrays at any time instead of both. `T: Copy`: no drop code ever reads
 /// the items handed back.
-pub(crate) fn map_releasing<T: Copy, U>(mut v: Vec<T>, mut f: impl FnMut(&T) -> U) -> Vec<U> {
+pub(crate) fn map_releasing<T: Copy, U>(
+    mut v: Vec<T>,
+    mut f: impl FnMut(&T) -> U,
+) -> Result<Vec<U>, OutOfMemory> {
     const CHUNK: usize = 8 << 20;
     let n = v.len();
-    let mut out = huge_room(n);
+    let mut out = huge_room(n)?;
     let per_chunk = (CHUNK / core::mem::size_of::<T>().max(1)).max(1);
     let release = core::mem::size_of_val(v.as_slice()) >= MIN_BYTES;
     let (begin, size) = (v.as_mut_ptr() as usize, core::mem::size_of::<T>());
@@ -99,7 +153,7 @@ pub(crate) fn map_releasing<T: Copy, U>(mut v: Vec<T>, mut f: impl FnMut(&T) -> 
             }
         }
     }
-    out
+    Ok(out)
 }
 
 /// The whole 2 MB pages inside `bytes` bytes from address `begin`: (start, length).
@@ -158,16 +212,34 @@ mod tests {
     #[test]
     fn huge_vectors_hold_their_items() {
         let n = 3 << 20;
-        let v = huge_vec(n, |i| i as u32 ^ 0x5a5a);
+        let v = huge_vec(n, |i| i as u32 ^ 0x5a5a).unwrap();
         assert_eq!(v.len(), n);
         assert!(v.iter().enumerate().all(|(i, &x)| x == i as u32 ^ 0x5a5a));
-        let f = huge_filled(n, u32::MAX);
+        let f = huge_filled(n, u32::MAX).unwrap();
         assert!(f.len() == n && f.iter().all(|&x| x == u32::MAX));
-        let c = huge_collect(5, [1u8, 2, 3, 4, 5].into_iter());
+        let c = huge_collect(5, [1u8, 2, 3, 4, 5].into_iter()).unwrap();
         assert_eq!(c, [1, 2, 3, 4, 5]);
-        assert!(huge_room::<u64>(0).is_empty());
-        let z = huge_zeroed(n);
+        assert!(huge_room::<u64>(0).unwrap().is_empty());
+        let z = huge_zeroed(n).unwrap();
         assert!(z.len() == n && z.iter().all(|&x| x == 0));
+        assert!(huge_zeroed(0).unwrap().is_empty());
+    }
+
+    /// Rooms beyond any memory are refused with their size, not an abort.
+    #[test]
+    fn impossible_rooms_are_errors() {
+        let n = usize::MAX / 64;
+        let want = OutOfMemory {
+            bytes: bytes_of::<[u8; 16]>(n),
+        };
+        assert_eq!(huge_room::<[u8; 16]>(n).unwrap_err(), want);
+        assert_eq!(huge_filled(n, [0u8; 16]).unwrap_err(), want);
+        let z = huge_zeroed(usize::MAX / 4).unwrap_err();
+        assert_eq!(z.bytes, bytes_of::<u16>(usize::MAX / 4));
+        assert!(matches!(
+            SceneError::from(want),
+            SceneError::OutOfMemory { bytes } if bytes == want.bytes
+        ));
     }
 
     /// A releasing map gives what a plain map gives, past the threshold (where
@@ -177,7 +249,7 @@ mod tests {
         for n in [0, 7, 5 << 20] {
             let v: Vec<u64> = (0..n as u64).map(|i| i.wrapping_mul(0x9e37_79b9)).collect();
             let want: Vec<u32> = v.iter().map(|&x| (x >> 7) as u32).collect();
-            assert_eq!(map_releasing(v, |&x| (x >> 7) as u32), want);
+            assert_eq!(map_releasing(v, |&x| (x >> 7) as u32).unwrap(), want);
         }
     }
 }

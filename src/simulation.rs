@@ -8,7 +8,6 @@ use crate::real::{Dd, Precision, Real};
 use crate::scene::Scene;
 use crate::species::{Mono, Poly, Species};
 use crate::world::{General, Thermostat, Walls, World};
-use alloc::vec;
 use alloc::vec::Vec;
 
 /// The engine, specialised at compile time for the scene's species, the precision
@@ -167,15 +166,16 @@ impl Simulation {
     pub fn set_restitution(&mut self, restitution: Restitution, tc: f64) -> Result<(), SceneError> {
         let law = Law::new(restitution, tc)?;
         with_mut!(self, e => {
+            // Allocated first, so that a refusal changes nothing.
+            if tc > 0.0 && e.last_collision.is_empty() {
+                e.last_collision = crate::pages::huge_filled(e.n(), Real::NEG_INFINITY)?;
+            } else if tc == 0.0 {
+                e.last_collision = Vec::new();
+            }
             e.law = law;
             // Stalls counted under the old law say nothing about the new one (a
             // collapse reported, then the TC model switched on, starts afresh).
             e.burst.iter_mut().for_each(|b| *b = 0);
-            if tc > 0.0 && e.last_collision.is_empty() {
-                e.last_collision = vec![Real::NEG_INFINITY; e.n()];
-            } else if tc == 0.0 {
-                e.last_collision = Vec::new();
-            }
         });
         Ok(())
     }

@@ -101,6 +101,7 @@ pub unsafe extern "C" fn gr_last_error_message(
 pub(crate) fn scene_error(e: &SceneError) -> Report {
     let status = match e {
         SceneError::Overlap { .. } | SceneError::TooDenseForLattice { .. } => GR_ERR_OVERLAP,
+        SceneError::OutOfMemory { .. } => GR_ERR_OUT_OF_MEMORY,
         _ => GR_ERR_INVALID_ARGUMENT,
     };
     Report::new(status, e.to_string())
@@ -112,6 +113,8 @@ pub(crate) fn checkpoint_error(e: &CheckpointError) -> Report {
         CheckpointError::Truncated => GR_ERR_CHECKPOINT_TRUNCATED,
         CheckpointError::UnsupportedVersion(_) => GR_ERR_CHECKPOINT_VERSION,
         CheckpointError::Read(_) => GR_ERR_IO,
+        CheckpointError::OutOfMemory { .. }
+        | CheckpointError::Scene(SceneError::OutOfMemory { .. }) => GR_ERR_OUT_OF_MEMORY,
         _ => GR_ERR_CHECKPOINT_CORRUPT,
     };
     Report::new(status, e.to_string())

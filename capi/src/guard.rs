@@ -214,7 +214,11 @@ impl<T> DerefMut for Alone<'_, T> {
 impl<T> Drop for Alone<'_, T> {
     fn drop(&mut self) {
         // A panic that unwinds through a change may have left the value half done.
-        let after = if std::thread::panicking() { POISONED } else { 0 };
+        let after = if std::thread::panicking() {
+            POISONED
+        } else {
+            0
+        };
         self.handle.state.store(after, Ordering::Release);
     }
 }
@@ -233,7 +237,9 @@ where
 {
     // SAFETY: per the contract; a shared reference to the handle itself is sound at
     // any time (its value is behind the UnsafeCell).
-    let handle = unsafe { p.as_ref() }.ok_or_else(|| Report::null(name))?.handle();
+    let handle = unsafe { p.as_ref() }
+        .ok_or_else(|| Report::null(name))?
+        .handle();
     let mut now = handle.state.load(Ordering::Relaxed);
     loop {
         if now & POISONED != 0 {
@@ -242,12 +248,10 @@ where
         if now & ALONE != 0 || now & SHARED == SHARED {
             return Err(busy(H::KIND, name));
         }
-        match handle.state.compare_exchange_weak(
-            now,
-            now + 1,
-            Ordering::Acquire,
-            Ordering::Relaxed,
-        ) {
+        match handle
+            .state
+            .compare_exchange_weak(now, now + 1, Ordering::Acquire, Ordering::Relaxed)
+        {
             Ok(_) => return Ok(Shared { handle }),
             Err(seen) => now = seen,
         }
@@ -264,7 +268,9 @@ pub(crate) unsafe fn alone<'a, H: Guarded + 'a>(
     name: &str,
 ) -> Result<Alone<'a, H::Value>, Report> {
     // SAFETY: per the contract, as in `shared`.
-    let handle = unsafe { p.as_ref() }.ok_or_else(|| Report::null(name))?.handle();
+    let handle = unsafe { p.as_ref() }
+        .ok_or_else(|| Report::null(name))?
+        .handle();
     match handle
         .state
         .compare_exchange(0, ALONE, Ordering::Acquire, Ordering::Relaxed)

@@ -6,7 +6,8 @@
 //! (`gr_observe_<metric>_arrays`: `positions` 2N doubles inside [0, Lx) × [0, Ly),
 //! and either `diameters` N doubles or, with `diameters == NULL`, one `diameter` for
 //! all disks), so a host can analyse configurations from other codes. Every
-//! `ObserveError` maps to `GR_ERR_INVALID_ARGUMENT` with the metric's message.
+//! `ObserveError` maps to `GR_ERR_INVALID_ARGUMENT` with the metric's message (an
+//! allocation that failed to `GR_ERR_OUT_OF_MEMORY`).
 //!
 //! On a simulation handle the metrics see the box as the simulation has it: walls
 //! (no image across them) and Lees–Edwards shear (the image one box up shifted along
@@ -167,7 +168,10 @@ impl From<GrSample> for Sample {
 }
 
 fn obs(e: ObserveError) -> Report {
-    Report::invalid(e.to_string())
+    match e {
+        ObserveError::OutOfMemory { .. } => Report::new(crate::GR_ERR_OUT_OF_MEMORY, e.to_string()),
+        _ => Report::invalid(e.to_string()),
+    }
 }
 
 fn central(c: i32) -> Result<CentralDisk, Report> {

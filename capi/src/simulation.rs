@@ -58,7 +58,8 @@ pub(crate) fn into_handle(s: GrSimulation) -> *mut GrSimulation {
 /// Returns `GR_ERR_NULL_POINTER`, `GR_ERR_INVALID_ARGUMENT` (a parameter out of
 /// range, a disk outside the box, no disk size, …) or `GR_ERR_OVERLAP` (two disks
 /// overlap, or the lattice is too dense), with a message naming the offending value
-/// or disks.
+/// or disks, or `GR_ERR_OUT_OF_MEMORY` (the engine's arrays could not be allocated;
+/// the host goes on).
 ///
 /// # Safety
 /// `scene` must be NULL or a live scene handle; `out` must point to a writable

@@ -397,10 +397,11 @@ pub unsafe extern "C" fn gr_positions(
     // SAFETY: per the contract.
     unsafe {
         with_sim(sim, |s| {
+            // Straight into the host's buffer: no copy of the state to allocate.
             output(buf, len, written, "buf", 2 * s.sim.n(), |out| {
-                for (o, p) in out.chunks_exact_mut(2).zip(s.sim.positions()) {
-                    o.copy_from_slice(&p);
-                }
+                s.sim.for_each_disk(|d| {
+                    out[2 * d.index..2 * d.index + 2].copy_from_slice(&d.position)
+                })
             })
         })
     }
@@ -426,9 +427,9 @@ pub unsafe extern "C" fn gr_velocities(
     unsafe {
         with_sim(sim, |s| {
             output(buf, len, written, "buf", 2 * s.sim.n(), |out| {
-                for (o, v) in out.chunks_exact_mut(2).zip(s.sim.velocities()) {
-                    o.copy_from_slice(&v);
-                }
+                s.sim.for_each_disk(|d| {
+                    out[2 * d.index..2 * d.index + 2].copy_from_slice(&d.velocity)
+                })
             })
         })
     }
@@ -454,9 +455,15 @@ pub unsafe extern "C" fn gr_spins(
     // SAFETY: per the contract.
     unsafe {
         with_sim(sim, |s| {
-            let w = s.sim.spins();
-            output(buf, len, written, "buf", w.len(), |out| {
-                out.copy_from_slice(&w);
+            let n = if s.sim.roughness().is_some() {
+                s.sim.n()
+            } else {
+                0
+            };
+            output(buf, len, written, "buf", n, |out| {
+                if n > 0 {
+                    s.sim.for_each_disk(|d| out[d.index] = d.spin)
+                }
             })
         })
     }
@@ -482,7 +489,7 @@ pub unsafe extern "C" fn gr_diameters(
     unsafe {
         with_sim(sim, |s| {
             output(buf, len, written, "buf", s.sim.n(), |out| {
-                out.copy_from_slice(&s.sim.diameters())
+                s.sim.for_each_disk(|d| out[d.index] = d.diameter)
             })
         })
     }

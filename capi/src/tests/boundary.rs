@@ -62,7 +62,11 @@ fn hammer(a: impl Fn() -> i32 + Sync, b: impl Fn() -> i32 + Sync) -> (u64, u64) 
                 message()
             );
             if st == GR_ERR_BUSY {
-                assert!(message().contains("in use by another call"), "{}", message());
+                assert!(
+                    message().contains("in use by another call"),
+                    "{}",
+                    message()
+                );
                 busy += 1;
                 seen.store(true, Ordering::Relaxed);
             } else {
@@ -117,14 +121,25 @@ fn a_checkpoint_racing_an_advance_is_busy_or_whole() {
             }
             let mut copy = null_mut();
             let r = gr_restore(buf.as_ptr(), n, &mut copy);
-            assert_eq!(r, GR_OK, "a checkpoint taken as GR_OK restores: {}", message());
+            assert_eq!(
+                r,
+                GR_OK,
+                "a checkpoint taken as GR_OK restores: {}",
+                message()
+            );
             gr_simulation_destroy(copy);
             restored.fetch_add(1, Ordering::Relaxed);
             GR_OK
         },
     );
-    assert!(busy_advance + busy_checkpoint > 0, "no call ever overlapped");
-    assert!(restored.load(Ordering::Relaxed) > 0, "no checkpoint was taken");
+    assert!(
+        busy_advance + busy_checkpoint > 0,
+        "no call ever overlapped"
+    );
+    assert!(
+        restored.load(Ordering::Relaxed) > 0,
+        "no checkpoint was taken"
+    );
     // SAFETY: live, released once, no other thread left.
     assert_eq!(unsafe { gr_simulation_destroy(h.0) }, GR_OK);
 }
@@ -170,18 +185,26 @@ fn two_threads_on_one_trace_recorder_get_busy_not_a_crash() {
 #[test]
 fn a_handle_held_by_a_call_is_busy_for_other_threads() {
     let h = Raw(lattice_handle(64, 5));
-    let other = |f: &(dyn Fn() -> i32 + Sync)| std::thread::scope(|s| s.spawn(|| f()).join().unwrap());
+    let other =
+        |f: &(dyn Fn() -> i32 + Sync)| std::thread::scope(|s| s.spawn(|| f()).join().unwrap());
     unsafe {
         let held = crate::guard::alone(h.0.cast_const(), "sim").unwrap();
         let mut n = 0usize;
-        assert_eq!(other(&|| gr_step(h.p(), null_mut(), null_mut(), null_mut())), GR_ERR_BUSY);
+        assert_eq!(
+            other(&|| gr_step(h.p(), null_mut(), null_mut(), null_mut())),
+            GR_ERR_BUSY
+        );
         assert_eq!(other(&|| gr_n(h.p(), &mut 0)), GR_ERR_BUSY);
         assert_eq!(other(&|| gr_simulation_destroy(h.p())), GR_ERR_BUSY);
         drop(held);
         ok(gr_n(h.0, &mut n));
         assert_eq!(n, 64);
         let read = crate::guard::shared(h.0.cast_const(), "sim").unwrap();
-        assert_eq!(other(&|| gr_n(h.p(), &mut 0)), GR_OK, "reads share a handle");
+        assert_eq!(
+            other(&|| gr_n(h.p(), &mut 0)),
+            GR_OK,
+            "reads share a handle"
+        );
         assert_eq!(other(&|| gr_advance_collisions(h.p(), 1)), GR_ERR_BUSY);
         drop(read);
         ok(gr_advance_collisions(h.0, 1));

@@ -9,16 +9,33 @@ use std::cell::Cell;
 use std::ptr::null_mut;
 
 /// Counts the bytes this thread allocates, so a test can show that a call
-/// allocates nothing large (other tests' threads do not disturb the count).
+/// allocates nothing large (other tests' threads do not disturb the count), and
+/// fails one chosen large allocation of this thread on request, as a system out of
+/// memory would.
 struct Counting;
 thread_local! {
     static ALLOCATED: Cell<usize> = const { Cell::new(0) };
+    /// (size, k): the k-th allocation from now of at least `size` bytes fails.
+    static FAIL: Cell<(usize, usize)> = const { Cell::new((usize::MAX, 0)) };
 }
-// SAFETY: forwards to the system allocator; the counter is a const thread-local
-// that needs no allocation.
+// SAFETY: forwards to the system allocator (or returns NULL, which GlobalAlloc
+// allows); the counters are const thread-locals that need no allocation.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
         let _ = ALLOCATED.try_with(|a| a.set(a.get() + l.size()));
+        let refuse = FAIL
+            .try_with(|f| {
+                let (size, k) = f.get();
+                if l.size() < size || k == 0 {
+                    return false;
+                }
+                f.set((size, k - 1));
+                k == 1
+            })
+            .unwrap_or(false);
+        if refuse {
+            return null_mut();
+        }
         // SAFETY: per GlobalAlloc's contract.
         unsafe { System.alloc(l) }
     }
@@ -509,5 +526,148 @@ fn the_velocity_dependent_laws_are_set_read_and_refused_with_their_names() {
         assert_eq!(h, rust.state_hash());
         gr_simulation_destroy(from_c);
         gr_scene_destroy(scene);
+    }
+}
+
+/// Fails the `k`-th allocation of at least `size` bytes this thread makes from now
+/// (`k == 0`: none).
+fn fail_allocation(size: usize, k: usize) {
+    FAIL.with(|f| f.set((size, k)));
+}
+
+/// Runs `call` with its first, second, … large allocation failing in turn until it
+/// succeeds: each failure must be reported as `GR_ERR_OUT_OF_MEMORY` with a
+/// message (an infallible allocation would abort the test process instead).
+/// Returns how many allocations were failed.
+fn each_allocation_fails(what: &str, mut call: impl FnMut() -> i32) -> usize {
+    for k in 1.. {
+        fail_allocation(64 << 10, k);
+        let st = call();
+        let left = FAIL.with(|f| f.get().1);
+        fail_allocation(usize::MAX, 0);
+        if st == GR_OK {
+            assert!(left > 0, "{what}: succeeded although allocation {k} failed");
+            return k - 1;
+        }
+        let m = message();
+        assert_eq!(
+            st, GR_ERR_OUT_OF_MEMORY,
+            "{what}, allocation {k}: status {st}: {m}"
+        );
+        assert!(m.contains("out of memory"), "{what}: {m}");
+    }
+    unreachable!()
+}
+
+/// Every large allocation of a build, a restore, a clone-free state copy and the
+/// observables that copy the state, failed in turn, is `GR_ERR_OUT_OF_MEMORY`
+/// (they aborted the host: "memory allocation of … bytes failed").
+#[test]
+fn failed_allocations_are_out_of_memory_not_aborts() {
+    const N: usize = 20_000;
+    unsafe {
+        let mut scene = null_mut();
+        ok(gr_scene_new_lattice(N, 0.25, &mut scene));
+        ok(gr_scene_set_thermalise(scene, 0.0));
+        let mut built = 0;
+        for precision in [
+            GR_PRECISION_F64,
+            GR_PRECISION_F32,
+            GR_PRECISION_DOUBLE_DOUBLE,
+        ] {
+            ok(gr_scene_set_precision(scene, precision));
+            ok(gr_scene_set_tc(
+                scene,
+                if precision == GR_PRECISION_F32 {
+                    1e-6
+                } else {
+                    0.0
+                },
+            ));
+            let mut sim = null_mut();
+            let failed = each_allocation_fails("gr_simulation_new", || {
+                let st = gr_simulation_new(scene, &mut sim);
+                if st != GR_OK {
+                    assert!(sim.is_null());
+                }
+                st
+            });
+            assert!(failed >= 5, "only {failed} allocations on the build path");
+            built += failed;
+            gr_simulation_destroy(sim);
+        }
+        ok(gr_scene_set_precision(scene, GR_PRECISION_F64));
+        ok(gr_scene_set_tc(scene, 0.0));
+        let mut sim = null_mut();
+        ok(gr_simulation_new(scene, &mut sim));
+        gr_scene_destroy(scene);
+        let s = Sim(sim);
+        let mut n = 0usize;
+        ok(gr_checkpoint(s.0, null_mut(), 0, &mut n));
+        let mut bytes = vec![0u8; n];
+        ok(gr_checkpoint(s.0, bytes.as_mut_ptr(), n, &mut n));
+        let mut copy = null_mut();
+        let failed =
+            each_allocation_fails("gr_restore", || gr_restore(bytes.as_ptr(), n, &mut copy));
+        assert!(failed >= 3, "only {failed} allocations on the restore path");
+        gr_simulation_destroy(copy);
+        // The state copies write straight into the host's buffer.
+        let mut buf = vec![0.0f64; 2 * N];
+        let mut w = 0usize;
+        fail_allocation(64 << 10, 1);
+        ok(gr_positions(s.0, buf.as_mut_ptr(), 2 * N, &mut w));
+        ok(gr_velocities(s.0, buf.as_mut_ptr(), 2 * N, &mut w));
+        ok(gr_diameters(s.0, buf.as_mut_ptr(), N, &mut w));
+        assert_eq!(FAIL.with(|f| f.get().1), 1, "a state copy allocated");
+        fail_allocation(usize::MAX, 0);
+        assert!(built > 0);
+    }
+}
+
+/// A host process under `ulimit -v` that asks for more disks than fit gets
+/// `GR_ERR_OUT_OF_MEMORY` and goes on (it was killed: "memory allocation of
+/// 449948944 bytes failed", exit 134). This test runs itself again as that host.
+#[test]
+fn a_host_under_ulimit_gets_out_of_memory() {
+    const CHILD: &str = "GRANULAR_TEST_OOM_CHILD";
+    if let Ok(n) = std::env::var(CHILD) {
+        let n: usize = n.parse().unwrap();
+        unsafe {
+            let mut scene = null_mut();
+            ok(gr_scene_new_lattice(n, 0.25, &mut scene));
+            ok(gr_scene_set_thermalise(scene, 0.0));
+            let mut sim = null_mut();
+            let st = gr_simulation_new(scene, &mut sim);
+            println!("status={st} null={} message={}", sim.is_null(), message());
+            gr_simulation_destroy(sim);
+            gr_scene_destroy(scene);
+        }
+        return;
+    }
+    let exe = std::env::current_exe().unwrap();
+    // 1 GB of address space: 2·10⁷ disks fail at their first array, 10⁷ further
+    // into the engine (the records fit).
+    for n in [20_000_000usize, 10_000_000] {
+        let out = std::process::Command::new("sh")
+            .arg("-c")
+            .arg("ulimit -v 1000000 && exec \"$0\" --exact tests::hardening::a_host_under_ulimit_gets_out_of_memory --nocapture --test-threads=1")
+            .arg(&exe)
+            .env(CHILD, n.to_string())
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success(),
+            "N = {n}: the host died ({:?}): {}{}",
+            out.status,
+            stdout,
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(
+            stdout.contains(&format!(
+                "status={GR_ERR_OUT_OF_MEMORY} null=true message=out of memory"
+            )),
+            "N = {n}: {stdout}"
+        );
     }
 }

@@ -805,8 +805,24 @@ fn the_radial_distribution_size_query_refuses_walls_as_the_fill_does() {
         assert!(query.contains("walls"), "{query}");
         // Periodic: both answer, the query with the length the fill writes.
         let (open, _) = scene();
-        ok(gr_observe_radial_distribution(open.0, 0.0, 0.1, 10, null_mut(), 0, &mut w));
+        ok(gr_observe_radial_distribution(
+            open.0,
+            0.0,
+            0.1,
+            10,
+            null_mut(),
+            0,
+            &mut w,
+        ));
         assert_eq!(w, 10);
-        ok(gr_observe_radial_distribution(open.0, 0.0, 0.1, 10, buf.as_mut_ptr(), 10, &mut w));
+        ok(gr_observe_radial_distribution(
+            open.0,
+            0.0,
+            0.1,
+            10,
+            buf.as_mut_ptr(),
+            10,
+            &mut w,
+        ));
     }
 }
