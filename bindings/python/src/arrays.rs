@@ -53,14 +53,19 @@ pub fn points(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<[f64; 2]>> {
     let a = float_array(obj, name, &[None, Some(2)], "(N, 2)")?;
     let ro = a.readonly();
     let flat = ro.as_slice()?;
-    Ok(flat.chunks_exact(2).map(|c| [c[0], c[1]]).collect())
+    let mut p = crate::errors::room(flat.len() / 2, name)?;
+    p.extend(flat.chunks_exact(2).map(|c| [c[0], c[1]]));
+    Ok(p)
 }
 
 /// An (N,) float64 array.
 pub fn values(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<f64>> {
     let a = float_array(obj, name, &[None], "(N,)")?;
     let ro = a.readonly();
-    Ok(ro.as_slice()?.to_vec())
+    let flat = ro.as_slice()?;
+    let mut v = crate::errors::room(flat.len(), name)?;
+    v.extend_from_slice(flat);
+    Ok(v)
 }
 
 /// A float, or an (N,) float64 array: one value for all disks, or one each.

@@ -1,9 +1,10 @@
 //! The core's errors as Python exceptions, each carrying the core's message.
 //! All derive from ValueError: each says that an argument (a scene, a target
-//! time, checkpoint bytes, a configuration) was wrong.
+//! time, checkpoint bytes, a configuration) was wrong. The one exception is an
+//! allocation that failed, which is Python's own MemoryError.
 
 use pyo3::create_exception;
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyMemoryError, PyValueError};
 use pyo3::PyErr;
 
 create_exception!(
@@ -32,7 +33,10 @@ create_exception!(
 );
 
 pub fn scene(e: granular::SceneError) -> PyErr {
-    SceneError::new_err(e.to_string())
+    match e {
+        granular::SceneError::OutOfMemory { .. } => PyMemoryError::new_err(e.to_string()),
+        _ => SceneError::new_err(e.to_string()),
+    }
 }
 
 pub fn advance(e: granular::AdvanceError) -> PyErr {
@@ -40,9 +44,28 @@ pub fn advance(e: granular::AdvanceError) -> PyErr {
 }
 
 pub fn checkpoint(e: granular::CheckpointError) -> PyErr {
-    CheckpointError::new_err(e.to_string())
+    match e {
+        granular::CheckpointError::OutOfMemory { .. } => PyMemoryError::new_err(e.to_string()),
+        _ => CheckpointError::new_err(e.to_string()),
+    }
 }
 
 pub fn observe(e: granular::observe::ObserveError) -> PyErr {
-    ObserveError::new_err(e.to_string())
+    match e {
+        granular::observe::ObserveError::OutOfMemory { .. } => {
+            PyMemoryError::new_err(e.to_string())
+        }
+        _ => ObserveError::new_err(e.to_string()),
+    }
+}
+
+/// Room for `n` items of the array `name`, or a MemoryError naming it.
+pub fn room<T>(n: usize, name: &str) -> Result<Vec<T>, PyErr> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(n).map_err(|_| {
+        PyMemoryError::new_err(format!(
+            "out of memory: no room for a copy of `{name}` ({n} items)"
+        ))
+    })?;
+    Ok(v)
 }

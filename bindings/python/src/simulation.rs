@@ -122,9 +122,10 @@ impl Simulation {
     /// state and thermalises it (with the GIL released).
     #[new]
     fn new(py: Python<'_>, scene: &Scene) -> PyResult<Simulation> {
-        let scene = scene.0.clone();
+        // The scene is read in place (a copy of its disks could itself exhaust memory).
+        let scene = &scene.0;
         let inner = py
-            .detach(|| granular::Simulation::new(&scene))
+            .detach(|| granular::Simulation::new(scene))
             .map_err(errors::scene)?;
         Ok(Simulation { inner })
     }

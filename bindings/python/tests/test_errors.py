@@ -1,6 +1,10 @@
 """Bad input raises the documented exceptions with the library's messages
 (granular's src/error.rs and src/observe/error.rs); nothing crashes."""
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -186,3 +190,46 @@ def test_impossible_laws_and_geometry_raise_instead_of_answering():
         observe.maxwell_speed_density(1.0, 1.0, -1.0)
     assert observe.minimum_image(0.75, 1.0) == -0.25
     assert observe.maxwell_speed_density(1.0, 1.0, 1.0) == pytest.approx(np.exp(-0.5))
+
+
+# A child interpreter that limits its own address space (ulimit -v) just above what
+# it holds, then asks for more disks than fit: it must get MemoryError and go on
+# (Scene.given with 3e7 disks under 4 GB killed the interpreter).
+_OUT_OF_MEMORY_CHILD = r"""
+import resource, sys
+import numpy as np
+import granular
+
+n = 10_000_000
+side = int(np.ceil(np.sqrt(n)))
+k = np.arange(n)
+positions = np.column_stack(((k % side + 0.5) / side, (k // side + 0.5) / side))
+velocities = np.zeros((n, 2))
+vm = next(int(l.split()[1]) for l in open("/proc/self/status") if l.startswith("VmSize:"))
+limit = (vm + 400_000) * 1024
+resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+for what, make in [
+    ("given", lambda: granular.Simulation(
+        granular.Scene.given(positions, velocities, (1.0, 1.0), diameter=0.1 / side))),
+    ("lattice", lambda: granular.Simulation(granular.Scene.lattice(2 * n, 0.25, thermalise=0.0))),
+]:
+    try:
+        make()
+        print(what, "built")
+    except MemoryError as e:
+        print(what, "MemoryError", e)
+print("alive")
+"""
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="needs /proc and RLIMIT_AS")
+def test_running_out_of_memory_is_a_memory_error_not_a_crash():
+    env = dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1")
+    r = subprocess.run([sys.executable, "-c", _OUT_OF_MEMORY_CHILD], capture_output=True, text=True,
+                       env=env, timeout=300)
+    assert r.returncode == 0, f"the interpreter died ({r.returncode}): {r.stdout}{r.stderr}"
+    lines = r.stdout.splitlines()
+    assert lines[-1] == "alive", r.stdout
+    for what in ("given", "lattice"):
+        line = next(l for l in lines if l.startswith(what + " "))
+        assert line.startswith(what + " MemoryError out of memory"), r.stdout
