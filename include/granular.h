@@ -17,7 +17,9 @@
  *   with len == 0 asks for the length; a short buffer gets nothing and
  *   GR_ERR_BUFFER_TOO_SMALL.
  * - Pointer arguments must be non-NULL unless documented otherwise.
- * - A handle must not be used by two threads at once.
+ * - A handle must not be used by two threads at once. A call that finds it in use
+ *   by another thread returns GR_ERR_BUSY and does nothing (calls that only read
+ *   may share it), so a host's slip is reported, never a torn state.
  * - Names: gr_scene_* build scenes, gr_clusters_* read cluster handles, gr_observe_*
  *   measure; the calls that move or read a simulation keep short verbs (gr_step,
  *   gr_advance_*, gr_time, gr_positions, ...), always with the handle first, plus
@@ -28,7 +30,8 @@
  *   these set, sqrt(mass * length^2 / energy): with the defaults (unit box, m = 1,
  *   kT = 1) a disk at the thermal speed sqrt(2 kT / m) crosses the box in 1/sqrt(2).
  * - The last error message stays until the next call that fails or succeeds;
- *   the *_destroy calls never change it, so a host may clean up before it reports.
+ *   the *_destroy calls never change it (unless they find the handle busy), so a
+ *   host may clean up before it reports.
  * - Sizes a host passes (bins, bullets, wave vectors, moment orders, thermalisation)
  *   have limits (GR_MAX_*): beyond them a call returns GR_ERR_INVALID_ARGUMENT, and an
  *   allocation that fails within them is reported, never an abort of the host.
@@ -187,6 +190,21 @@
  * Error: a file cannot be created, read or written.
  */
 #define GR_ERR_IO 112
+
+/**
+ * Error: the handle is in use by a call on another thread right now (the header
+ * forbids using one handle from two threads at once); this call did nothing.
+ * Calls that only read may share a handle; a call that changes it, or destroys
+ * it, finds it busy while any other call is inside.
+ */
+#define GR_ERR_BUSY 113
+
+/**
+ * Error: memory for the call's result or state could not be allocated (the sizes
+ * were within their limits, but the memory is not there); the call changed
+ * nothing and the host keeps running.
+ */
+#define GR_ERR_OUT_OF_MEMORY 114
 
 /**
  * Restitution model: elastic collisions (r = 1); the value argument is ignored.
@@ -742,7 +760,8 @@ int32_t gr_scene_from_simulation(const GrSimulation *sim, GrScene **out);
 
 /**
  * Releases a scene. NULL is accepted and ignored. Simulations created from the
- * scene are independent of it. Always returns `GR_OK`, and leaves the thread's
+ * scene are independent of it. Returns `GR_OK` (`GR_ERR_BUSY`, nothing released,
+ * while another thread is inside a call on it), and leaves the thread's
  * last error message as it was.
  *
  * # Safety
@@ -1022,7 +1041,8 @@ int32_t gr_scene_n(const GrScene *scene, size_t *n);
  * Returns `GR_ERR_NULL_POINTER`, `GR_ERR_INVALID_ARGUMENT` (a parameter out of
  * range, a disk outside the box, no disk size, …) or `GR_ERR_OVERLAP` (two disks
  * overlap, or the lattice is too dense), with a message naming the offending value
- * or disks.
+ * or disks, or `GR_ERR_OUT_OF_MEMORY` (the engine's arrays could not be allocated;
+ * the host goes on).
  *
  * # Safety
  * `scene` must be NULL or a live scene handle; `out` must point to a writable
@@ -1041,7 +1061,9 @@ int32_t gr_simulation_clone(const GrSimulation *sim, GrSimulation **out);
 
 /**
  * Releases a simulation (also a poisoned one). NULL is accepted and ignored.
- * Always returns `GR_OK`, and leaves the thread's last error message as it was.
+ * Returns `GR_OK` and leaves the thread's last error message as it was, except
+ * while another thread is inside a call on `sim`: then nothing is released and the
+ * status is `GR_ERR_BUSY`.
  *
  * # Safety
  * `sim` must be NULL or a live simulation handle, not used afterwards.
@@ -1072,6 +1094,11 @@ int32_t gr_step(GrSimulation *sim, int32_t *kind, size_t *a, size_t *b);
  * consistent, at the time of the last event); `GR_ERR_INVALID_ARGUMENT` (nothing
  * done) for a NaN, infinite or past `t`.
  *
+ * Unbounded by contract: the call returns only when `t` is reached or the run
+ * stops, however many events that takes (a far `t` such as 1e300 runs until a
+ * collapse, the end of collisions or a stall, possibly for ever). A host that must
+ * stay responsive uses `gr_advance_to_bounded` in a loop.
+ *
  * # Safety
  * `sim` must be NULL or a live simulation handle.
  */
@@ -1080,7 +1107,8 @@ int32_t gr_advance_to(GrSimulation *sim, double t);
 /**
  * As `gr_advance_to`, processing at most `max_events` events (of any kind); returns
  * `GR_BUDGET_EXHAUSTED` when the budget ran out first (the state is consistent and
- * the call may be repeated; `max_events == 0` processes nothing).
+ * the call may be repeated; `max_events == 0` processes nothing). Its work is
+ * bounded by `max_events`, whatever `t`.
  *
  * # Safety
  * `sim` must be NULL or a live simulation handle.
@@ -1094,6 +1122,11 @@ int32_t gr_advance_to_bounded(GrSimulation *sim, double t, uint64_t max_events);
  * Returns `GR_OK`, or the outcomes `GR_COLLAPSE`, `GR_NO_COLLISIONS`, `GR_STALLED`
  * when the call stopped early (the state is consistent).
  *
+ * Unbounded by contract: the call returns only when the `n` collisions have
+ * happened or the run stops (`n == UINT64_MAX` runs until a collapse, the end of
+ * collisions or a stall, possibly for ever). A host that must stay responsive uses
+ * `gr_advance_collisions_bounded` in a loop.
+ *
  * # Safety
  * `sim` must be NULL or a live simulation handle.
  */
@@ -1101,7 +1134,8 @@ int32_t gr_advance_collisions(GrSimulation *sim, uint64_t n);
 
 /**
  * As `gr_advance_collisions`, processing at most `max_events` events (of any kind);
- * returns `GR_BUDGET_EXHAUSTED` when the budget ran out first.
+ * returns `GR_BUDGET_EXHAUSTED` when the budget ran out first. Its work is bounded
+ * by `max_events`, whatever `n`.
  *
  * # Safety
  * `sim` must be NULL or a live simulation handle.
@@ -1592,8 +1626,9 @@ int32_t gr_clusters_new(const GrSimulation *sim, double gap, GrClusters **out);
 int32_t gr_clusters_new_arrays(const double *positions, size_t n, double lx, double ly, const double *diameters, double diameter, double gap, GrClusters **out);
 
 /**
- * Releases a clusters handle. NULL is accepted (and does nothing). Always returns
- * `GR_OK`, and leaves the thread's last error message as it was.
+ * Releases a clusters handle. NULL is accepted (and does nothing). Returns `GR_OK`
+ * and leaves the thread's last error message as it was, except while another
+ * thread is inside a call on it: then nothing is released (`GR_ERR_BUSY`).
  *
  * # Safety
  * `clusters` must be NULL or a live clusters handle, not used afterwards.
@@ -1989,7 +2024,8 @@ int32_t gr_trace_record_finish(GrTraceRecorder *rec, GrSimulation **sim);
 int32_t gr_trace_record_events(const GrTraceRecorder *rec, uint64_t *out);
 
 /**
- * Releases a recorder (NULL is a no-op). Cannot fail.
+ * Releases a recorder (NULL is a no-op). Returns `GR_OK`, or `GR_ERR_BUSY`
+ * (nothing released) while another thread is inside a call on it.
  *
  * # Safety
  * `rec` must be NULL or a live recorder handle, not used afterwards.

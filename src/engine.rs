@@ -1849,6 +1849,18 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
     }
 
     /// Per-disk values in the host's order.
+    pub fn try_in_host_order<T: Copy + Default>(
+        &self,
+        f: impl Fn(usize) -> T,
+    ) -> Result<Vec<T>, OutOfMemory> {
+        let mut out = crate::pages::huge_filled(self.n(), T::default())?;
+        for (k, &id) in self.ids.iter().enumerate() {
+            out[id as usize] = f(k);
+        }
+        Ok(out)
+    }
+
+    /// As [`try_in_host_order`](Self::try_in_host_order), aborting if memory runs out.
     pub fn in_host_order<T: Copy + Default>(&self, f: impl Fn(usize) -> T) -> Vec<T> {
         let mut out = vec![T::default(); self.n()];
         for (k, &id) in self.ids.iter().enumerate() {

@@ -259,6 +259,26 @@ impl Simulation {
         with!(self, e => e.in_host_order(|k| e.species.diameter(k)))
     }
 
+    /// [`positions`](Self::positions), allocated fallibly (for hosts: observables).
+    pub(crate) fn try_positions(&self) -> Result<Vec<[f64; 2]>, crate::pages::OutOfMemory> {
+        with!(self, e => e.try_in_host_order(|k| { let (x, y) = e.position(k); [x, y] }))
+    }
+
+    /// [`velocities`](Self::velocities), allocated fallibly.
+    pub(crate) fn try_velocities(&self) -> Result<Vec<[f64; 2]>, crate::pages::OutOfMemory> {
+        with!(self, e => e.try_in_host_order(|k| { let (vx, vy) = e.velocity(k); [vx.to_f64(), vy.to_f64()] }))
+    }
+
+    /// [`diameters`](Self::diameters), allocated fallibly.
+    pub(crate) fn try_diameters(&self) -> Result<Vec<f64>, crate::pages::OutOfMemory> {
+        with!(self, e => e.try_in_host_order(|k| e.species.diameter(k)))
+    }
+
+    /// [`masses`](Self::masses), allocated fallibly.
+    pub(crate) fn try_masses(&self) -> Result<Vec<f64>, crate::pages::OutOfMemory> {
+        with!(self, e => e.try_in_host_order(|k| e.species.mass(k)))
+    }
+
     /// The first disk's diameter (every disk's, in a monodisperse scene), without
     /// a per-disk copy.
     pub(crate) fn first_diameter(&self) -> f64 {

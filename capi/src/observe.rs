@@ -201,7 +201,7 @@ fn on_sim<R>(
     s: &SimState,
     f: impl FnOnce(&Disks<'_>) -> Result<R, ObserveError>,
 ) -> Result<R, Report> {
-    let snap = Snapshot::of(&s.sim);
+    let snap = Snapshot::try_of(&s.sim).map_err(obs)?;
     let disks = snap.disks().map_err(obs)?;
     f(&disks).map_err(obs)
 }
@@ -1016,7 +1016,8 @@ pub unsafe extern "C" fn gr_observe_a2(sim: *const GrSimulation, out: *mut f64) 
     unsafe {
         with_sim(sim, |s| {
             require(out, "out")?;
-            let a2 = observe::a2(&s.sim.velocities()).map_err(obs)?;
+            let v = observe::sim::velocities(&s.sim).map_err(obs)?;
+            let a2 = observe::a2(&v).map_err(obs)?;
             put(out, "out", a2)
         })
     }
@@ -1047,7 +1048,8 @@ pub unsafe extern "C" fn gr_observe_speed_histogram(
         with_sim(sim, |s| {
             require(written, "written")?;
             require(outside, "outside")?;
-            let h = observe::speed_distribution(&s.sim.velocities(), v_max, bins).map_err(obs)?;
+            let v = observe::sim::velocities(&s.sim).map_err(obs)?;
+            let h = observe::speed_distribution(&v, v_max, bins).map_err(obs)?;
             output(buf, len, written, "buf", h.counts.len(), |o| {
                 o.copy_from_slice(&h.counts)
             })?;
@@ -1129,7 +1131,12 @@ pub unsafe extern "C" fn gr_observe_tau(
 #[no_mangle]
 pub unsafe extern "C" fn gr_observe_sample(sim: *const GrSimulation, out: *mut GrSample) -> i32 {
     // SAFETY: per the contract.
-    unsafe { with_sim(sim, |s| put(out, "out", GrSample::from(Sample::of(&s.sim)))) }
+    unsafe {
+        with_sim(sim, |s| {
+            let sample = Sample::try_of(&s.sim).map_err(obs)?;
+            put(out, "out", GrSample::from(sample))
+        })
+    }
 }
 
 /// The virial pressure over the window from sample `a` to the later sample `b`

@@ -53,7 +53,7 @@ pub fn uncovered_fraction<'a>(
     let n = centres.len();
     let spacing = crate::math::sqrt(box_size[0] * box_size[1] / n as f64);
     let k = libm::round(2.0 * r_max / spacing).clamp(1.0, 4.0) as usize;
-    let cells = CellList::new(centres, box_size, 2.0 * r_max, k);
+    let cells = CellList::new(centres, box_size, 2.0 * r_max, k)?;
     let area = covered_area(&cells, box_size, |i| radii.get(i));
     let p = 1.0 - area / (box_size[0] * box_size[1]);
     Ok(p.clamp(0.0, 1.0))
@@ -155,7 +155,7 @@ pub fn count_passing(
     disks.check_range("bullet reach (sigma + sigma_b)/2", reach)?;
     let spacing = crate::math::sqrt(disks.area() / disks.n() as f64);
     let k = libm::round(reach / spacing).clamp(1.0, 4.0) as usize;
-    let cells = disks.cells(reach, k);
+    let cells = disks.cells(reach, k)?;
     // Candidates beyond reach·(1 + 10⁻⁶) cannot decide any size (their gap exceeds
     // σ_B,max/2 by far more than rounding), so skipping them changes no count.
     let reach2 = (reach * (1.0 + 1e-6)) * (reach * (1.0 + 1e-6));

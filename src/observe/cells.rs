@@ -25,6 +25,8 @@
 //! Without shear none of this runs: the periodic path is unchanged.
 
 use super::disks::{minimum_image_shift, sheared_image};
+use super::error::{zeroed, ObserveError};
+#[cfg(test)]
 use alloc::vec;
 use alloc::vec::Vec;
 
@@ -80,8 +82,14 @@ struct Axis {
 
 impl CellList {
     /// Sorts `points` (inside [0, L)) into cells of side ≥ `cutoff / subdivide`,
-    /// at most about 4N + 64 cells in all.
-    pub fn new(points: &[[f64; 2]], l: [f64; 2], cutoff: f64, subdivide: usize) -> CellList {
+    /// at most about 4N + 64 cells in all. Its arrays are allocated fallibly
+    /// ([`ObserveError::OutOfMemory`]).
+    pub fn new(
+        points: &[[f64; 2]],
+        l: [f64; 2],
+        cutoff: f64,
+        subdivide: usize,
+    ) -> Result<CellList, ObserveError> {
         CellList::with_axes(points, l, [true, true], cutoff, subdivide)
     }
 
@@ -93,7 +101,7 @@ impl CellList {
         periodic: [bool; 2],
         cutoff: f64,
         subdivide: usize,
-    ) -> CellList {
+    ) -> Result<CellList, ObserveError> {
         let k = subdivide.clamp(1, MAX_REACH) as f64;
         let target = cutoff * (1.0 + SLACK) / k;
         let fit = |side: f64| -> usize {
@@ -151,17 +159,21 @@ impl CellList {
             slide: None,
         };
         let cells = m[0] * m[1];
-        let cell: Vec<u32> = points.iter().map(|p| list.cell_of(*p) as u32).collect();
-        let mut start = vec![0u32; cells + 1];
+        let mut cell: Vec<u32> = zeroed(points.len(), "a cell list")?;
+        for (c, p) in cell.iter_mut().zip(points) {
+            *c = list.cell_of(*p) as u32;
+        }
+        let mut start: Vec<u32> = zeroed(cells + 1, "a cell list")?;
         for &c in &cell {
             start[c as usize + 1] += 1;
         }
         for c in 0..cells {
             start[c + 1] += start[c];
         }
-        let mut fill = start.clone();
-        let mut pts = vec![[0.0; 2]; points.len()];
-        let mut idx = vec![0u32; points.len()];
+        let mut fill: Vec<u32> = zeroed(cells + 1, "a cell list")?;
+        fill.copy_from_slice(&start);
+        let mut pts: Vec<[f64; 2]> = zeroed(points.len(), "a cell list")?;
+        let mut idx: Vec<u32> = zeroed(points.len(), "a cell list")?;
         for (i, &c) in cell.iter().enumerate() {
             let s = fill[c as usize] as usize;
             fill[c as usize] += 1;
@@ -171,7 +183,7 @@ impl CellList {
         list.start = start;
         list.pts = pts;
         list.idx = idx;
-        list
+        Ok(list)
     }
 
     /// The same list with a sliding Lees–Edwards boundary: the image one box up sits
@@ -503,7 +515,7 @@ mod tests {
             (1, [1.0, 1.0], 0.1, 1),
         ] {
             let pts = random_points(&mut r, n, l);
-            let list = CellList::new(&pts, l, cut, k);
+            let list = CellList::new(&pts, l, cut, k).unwrap();
             let mut seen = vec![0u32; n * n];
             list.for_each_pair(|a, b, dx, dy, _, _| {
                 if dx * dx + dy * dy < cut * cut {
@@ -578,7 +590,7 @@ mod tests {
                 0.0, 1e-3, 0.13, 0.25, 0.37, 0.4999, 0.5, -0.5, -0.25, -0.21, -1e-3,
             ] {
                 let delta = frac * l[0];
-                let list = CellList::new(&pts, l, cut, k).with_shear(delta);
+                let list = CellList::new(&pts, l, cut, k).unwrap().with_shear(delta);
                 let mut seen = vec![0u32; n * n];
                 let mut proposed = vec![0u32; n * n];
                 list.for_each_pair(|a, b, dx, dy, kx, ky| {
@@ -639,7 +651,7 @@ mod tests {
             (50, [2.0, 0.3], 0.12, 3),
         ] {
             let pts = random_points(&mut r, n, l);
-            let list = CellList::new(&pts, l, cut, k);
+            let list = CellList::new(&pts, l, cut, k).unwrap();
             for inner in 0..=MAX_REACH {
                 for a in (0..n).step_by(7) {
                     let p = list.point(a);

@@ -233,7 +233,7 @@ pub fn clusters(disks: &Disks<'_>, gap: f64) -> Result<Clusters, ObserveError> {
     let cut_max = (1.0 + gap) * disks.max_diameter();
     disks.check_range("bond cutoff (1 + s)*sigma", cut_max)?;
     let n = disks.n();
-    let cells = disks.cells(cut_max, 1);
+    let cells = disks.cells(cut_max, 1)?;
     let mut forest = Forest::new(n);
     let mut bonds = 0u64;
     let d = disks.diameters();

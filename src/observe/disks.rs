@@ -273,18 +273,18 @@ impl<'a> Disks<'a> {
 
     /// The cell list of these disks for neighbours within `cutoff` (cells of side
     /// ≥ cutoff / `subdivide`), with their walls or sliding boundary.
-    pub(crate) fn cells(&self, cutoff: f64, subdivide: usize) -> CellList {
+    pub(crate) fn cells(&self, cutoff: f64, subdivide: usize) -> Result<CellList, ObserveError> {
         let list = CellList::with_axes(
             self.positions,
             self.box_size,
             self.periodic,
             cutoff,
             subdivide,
-        );
-        match self.shear {
+        )?;
+        Ok(match self.shear {
             Some(delta) => list.with_shear(delta),
             None => list,
-        }
+        })
     }
 
     /// Number of disks N.

@@ -97,7 +97,7 @@ pub fn neighbourhood(
     let n = disks.n();
     let spacing = crate::math::sqrt(disks.area() / n as f64);
     let k = libm::round(r_max / spacing).clamp(1.0, 4.0) as usize;
-    let cells = disks.cells(r_max, k);
+    let cells = disks.cells(r_max, k)?;
     let mut slot_counts = vec![0u32; n];
     let d = disks.diameters();
     match d {

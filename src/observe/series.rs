@@ -32,13 +32,26 @@ pub struct Sample {
 impl Sample {
     /// The simulation's scalars now (pure: the trajectory is untouched).
     pub fn of(sim: &Simulation) -> Sample {
+        Sample::with_masses(sim, &sim.masses())
+    }
+
+    /// [`of`](Self::of) with its copy of the masses allocated fallibly
+    /// ([`ObserveError::OutOfMemory`]).
+    pub fn try_of(sim: &Simulation) -> Result<Sample, ObserveError> {
+        let masses = sim.try_masses().map_err(super::sim::no_room)?;
+        Ok(Sample::with_masses(sim, &masses))
+    }
+
+    /// The scalars, with the total mass summed over `masses` (the simulation's, in
+    /// the host's order).
+    pub(crate) fn with_masses(sim: &Simulation, masses: &[f64]) -> Sample {
         Sample {
             time: sim.time(),
             collisions: sim.collisions(),
             virial: sim.collision_virial(),
             kinetic_energy: sim.kinetic_energy(),
             momentum: sim.momentum(),
-            total_mass: sim.masses().iter().sum(),
+            total_mass: masses.iter().sum(),
             n: sim.n(),
             box_size: sim.box_size(),
         }

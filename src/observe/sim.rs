@@ -43,6 +43,24 @@ pub struct Snapshot {
 }
 
 impl Snapshot {
+    /// [`of`](Self::of) with its copies allocated fallibly: a host short of memory
+    /// gets [`ObserveError::OutOfMemory`] instead of an abort.
+    pub fn try_of(sim: &Simulation) -> Result<Snapshot, ObserveError> {
+        let masses = sim.try_masses().map_err(no_room)?;
+        Ok(Snapshot {
+            positions: sim.try_positions().map_err(no_room)?,
+            velocities: sim.try_velocities().map_err(no_room)?,
+            diameters: sim.try_diameters().map_err(no_room)?,
+            sample: Sample::with_masses(sim, &masses),
+            masses,
+            box_size: sim.box_size(),
+            monodisperse: !sim.is_polydisperse(),
+            periodic: periodic_axes(sim),
+            sheared: sim.shear_rate() != 0.0,
+            shear_offset: sim.shear_offset(),
+        })
+    }
+
     /// Copies the simulation's state now.
     pub fn of(sim: &Simulation) -> Snapshot {
         Snapshot {
@@ -95,8 +113,11 @@ fn with_disks<T>(
     sim: &Simulation,
     metric: impl FnOnce(&Disks<'_>) -> Result<T, ObserveError>,
 ) -> Result<T, ObserveError> {
-    let positions = sim.positions();
-    let diameters = sim.is_polydisperse().then(|| sim.diameters());
+    let positions = sim.try_positions().map_err(no_room)?;
+    let diameters = match sim.is_polydisperse() {
+        true => Some(sim.try_diameters().map_err(no_room)?),
+        false => None,
+    };
     let per = match &diameters {
         Some(d) => PerDisk::Each(d),
         None => PerDisk::All(sim.first_diameter()),
@@ -107,6 +128,20 @@ fn with_disks<T>(
         periodic_axes(sim),
         shear,
     )?)
+}
+
+/// A copy of the state that could not be allocated.
+pub(crate) fn no_room(e: crate::pages::OutOfMemory) -> ObserveError {
+    ObserveError::OutOfMemory {
+        what: "a copy of the simulation's state",
+        bytes: e.bytes,
+    }
+}
+
+/// The velocities at the observation time ([`Simulation::velocities`]), copied
+/// fallibly ([`ObserveError::OutOfMemory`]).
+pub fn velocities(sim: &Simulation) -> Result<Vec<[f64; 2]>, ObserveError> {
+    sim.try_velocities().map_err(no_room)
 }
 
 /// Which axes of the simulation's box are periodic (an axis between walls is not).

@@ -111,7 +111,7 @@ impl RadialDistribution {
         let n = disks.n();
         let spacing = crate::math::sqrt(disks.area() / n as f64);
         let k = libm::round(self.r_max / spacing).clamp(1.0, 4.0) as usize;
-        let cells = disks.cells(self.r_max, k);
+        let cells = disks.cells(self.r_max, k)?;
         let (r_min, r_max2) = (self.r_min, self.r_max * self.r_max);
         let dr = self.width();
         let last = self.bins() - 1;

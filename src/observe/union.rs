@@ -449,7 +449,7 @@ mod tests {
     use crate::observe::cells::MAX_REACH;
 
     fn area(pts: &[[f64; 2]], l: [f64; 2], r: f64) -> f64 {
-        let cells = CellList::new(pts, l, 2.0 * r, 1);
+        let cells = CellList::new(pts, l, 2.0 * r, 1).unwrap();
         covered_area(&cells, l, |_| r)
     }
 
@@ -484,7 +484,7 @@ mod tests {
                 let mut most_skipped = 0.0f64;
                 for &rad in &[0.002, 0.01, 0.02, 0.04, 0.08] {
                     let radius = |i: usize| if mixed { rad * spread(i) } else { rad };
-                    let cells = CellList::new(pts, l, 2.0 * rad, 4);
+                    let cells = CellList::new(pts, l, 2.0 * rad, 4).unwrap();
                     let (one_pass, none) = covered_area_in_passes(&cells, l, radius, None);
                     assert_eq!(none, 0);
                     for inner in 0..=MAX_REACH {
@@ -537,7 +537,7 @@ mod tests {
                 libm::hypot(b2[0] - p[0], b2[1] - p[1]),
             ];
             let pts = [a, b1, b2];
-            let cells = CellList::new(&pts, l, 2.0 * rad[0].max(rad[1]).max(rad[2]), 4);
+            let cells = CellList::new(&pts, l, 2.0 * rad[0].max(rad[1]).max(rad[2]), 4).unwrap();
             let mut pieces = Vec::new();
             for b in [1, 2] {
                 let d = [pts[b][0] - a[0], pts[b][1] - a[1]];

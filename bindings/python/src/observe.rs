@@ -32,7 +32,8 @@ impl Config {
                     "box and diameters come from the simulation: pass them only with a positions array",
                 ));
             }
-            return Ok(Config::Snapshot(Snapshot::of(&sim.try_borrow()?.inner)));
+            let snap = Snapshot::try_of(&sim.try_borrow()?.inner).map_err(errors::observe)?;
+            return Ok(Config::Snapshot(snap));
         }
         let (Some(b), Some(d)) = (r#box, diameters) else {
             return Err(PyTypeError::new_err(
@@ -61,7 +62,7 @@ impl Config {
 /// Velocities to measure: a simulation's, or an (N, 2) array.
 fn velocities(source: &Bound<'_, PyAny>) -> PyResult<Vec<[f64; 2]>> {
     match source.cast::<Simulation>() {
-        Ok(sim) => Ok(sim.try_borrow()?.inner.velocities()),
+        Ok(sim) => o::sim::velocities(&sim.try_borrow()?.inner).map_err(errors::observe),
         Err(_) => arrays::points(source, "velocities"),
     }
 }
@@ -850,9 +851,9 @@ impl Sample {
     }
     /// The simulation's scalars now.
     #[staticmethod]
-    fn of(sim: PyRef<'_, Simulation>) -> Sample {
-        let s = o::Sample::of(&sim.inner);
-        Sample {
+    fn of(sim: PyRef<'_, Simulation>) -> PyResult<Sample> {
+        let s = o::Sample::try_of(&sim.inner).map_err(errors::observe)?;
+        Ok(Sample {
             time: s.time,
             collisions: s.collisions,
             virial: s.virial,
@@ -861,7 +862,7 @@ impl Sample {
             total_mass: s.total_mass,
             n: s.n,
             r#box: (s.box_size[0], s.box_size[1]),
-        }
+        })
     }
     /// kT = (E_kin - |P|^2 / (2M)) / (N - 1).
     fn temperature(&self) -> PyResult<f64> {

@@ -185,8 +185,7 @@ fn two_threads_on_one_trace_recorder_get_busy_not_a_crash() {
 #[test]
 fn a_handle_held_by_a_call_is_busy_for_other_threads() {
     let h = Raw(lattice_handle(64, 5));
-    let other =
-        |f: &(dyn Fn() -> i32 + Sync)| std::thread::scope(|s| s.spawn(f).join().unwrap());
+    let other = |f: &(dyn Fn() -> i32 + Sync)| std::thread::scope(|s| s.spawn(f).join().unwrap());
     unsafe {
         let held = crate::guard::alone(h.0.cast_const(), "sim").unwrap();
         let mut n = 0usize;

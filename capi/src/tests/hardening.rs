@@ -620,6 +620,14 @@ fn failed_allocations_are_out_of_memory_not_aborts() {
         ok(gr_diameters(s.0, buf.as_mut_ptr(), N, &mut w));
         assert_eq!(FAIL.with(|f| f.get().1), 1, "a state copy allocated");
         fail_allocation(usize::MAX, 0);
+        // An observable's copy of the state and its cell list.
+        let failed = each_allocation_fails("gr_observe_radial_distribution", || {
+            gr_observe_radial_distribution(s.0, 0.0, 0.05, 16, buf.as_mut_ptr(), 16, &mut w)
+        });
+        assert!(failed >= 2, "only {failed} allocations in g(r)");
+        let mut v = 0.0;
+        let failed = each_allocation_fails("gr_observe_a2", || gr_observe_a2(s.0, &mut v));
+        assert!(failed >= 1, "only {failed} allocations in a2");
         assert!(built > 0);
     }
 }
