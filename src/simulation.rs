@@ -8,7 +8,6 @@ use crate::real::{Dd, Precision, Real};
 use crate::scene::Scene;
 use crate::species::{Mono, Poly, Species};
 use crate::world::{General, Thermostat, Walls, World};
-use alloc::vec;
 use alloc::vec::Vec;
 
 /// The engine, specialised at compile time for the scene's species, the precision
@@ -167,15 +166,16 @@ impl Simulation {
     pub fn set_restitution(&mut self, restitution: Restitution, tc: f64) -> Result<(), SceneError> {
         let law = Law::new(restitution, tc)?;
         with_mut!(self, e => {
+            // Allocated first, so that a refusal changes nothing.
+            if tc > 0.0 && e.last_collision.is_empty() {
+                e.last_collision = crate::pages::huge_filled(e.n(), Real::NEG_INFINITY)?;
+            } else if tc == 0.0 {
+                e.last_collision = Vec::new();
+            }
             e.law = law;
             // Stalls counted under the old law say nothing about the new one (a
             // collapse reported, then the TC model switched on, starts afresh).
             e.burst.iter_mut().for_each(|b| *b = 0);
-            if tc > 0.0 && e.last_collision.is_empty() {
-                e.last_collision = vec![Real::NEG_INFINITY; e.n()];
-            } else if tc == 0.0 {
-                e.last_collision = Vec::new();
-            }
         });
         Ok(())
     }
@@ -257,6 +257,26 @@ impl Simulation {
     /// Diameters.
     pub fn diameters(&self) -> Vec<f64> {
         with!(self, e => e.in_host_order(|k| e.species.diameter(k)))
+    }
+
+    /// [`positions`](Self::positions), allocated fallibly (for hosts: observables).
+    pub(crate) fn try_positions(&self) -> Result<Vec<[f64; 2]>, crate::pages::OutOfMemory> {
+        with!(self, e => e.try_in_host_order(|k| { let (x, y) = e.position(k); [x, y] }))
+    }
+
+    /// [`velocities`](Self::velocities), allocated fallibly.
+    pub(crate) fn try_velocities(&self) -> Result<Vec<[f64; 2]>, crate::pages::OutOfMemory> {
+        with!(self, e => e.try_in_host_order(|k| { let (vx, vy) = e.velocity(k); [vx.to_f64(), vy.to_f64()] }))
+    }
+
+    /// [`diameters`](Self::diameters), allocated fallibly.
+    pub(crate) fn try_diameters(&self) -> Result<Vec<f64>, crate::pages::OutOfMemory> {
+        with!(self, e => e.try_in_host_order(|k| e.species.diameter(k)))
+    }
+
+    /// [`masses`](Self::masses), allocated fallibly.
+    pub(crate) fn try_masses(&self) -> Result<Vec<f64>, crate::pages::OutOfMemory> {
+        with!(self, e => e.try_in_host_order(|k| e.species.mass(k)))
     }
 
     /// The first disk's diameter (every disk's, in a monodisperse scene), without

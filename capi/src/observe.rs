@@ -6,7 +6,8 @@
 //! (`gr_observe_<metric>_arrays`: `positions` 2N doubles inside [0, Lx) × [0, Ly),
 //! and either `diameters` N doubles or, with `diameters == NULL`, one `diameter` for
 //! all disks), so a host can analyse configurations from other codes. Every
-//! `ObserveError` maps to `GR_ERR_INVALID_ARGUMENT` with the metric's message.
+//! `ObserveError` maps to `GR_ERR_INVALID_ARGUMENT` with the metric's message (an
+//! allocation that failed to `GR_ERR_OUT_OF_MEMORY`).
 //!
 //! On a simulation handle the metrics see the box as the simulation has it: walls
 //! (no image across them) and Lees–Edwards shear (the image one box up shifted along
@@ -22,8 +23,10 @@
 #![allow(clippy::too_many_arguments)]
 
 use super::error::Report;
-use super::guard::{guard, input, output, put, release, require, sim_ref, with_sim};
-use super::simulation::GrSimulation;
+use super::guard::{
+    guard, input, output, put, release, require, shared, sim_ref, with_sim, Guarded, Handle, Shared,
+};
+use super::simulation::{GrSimulation, SimState};
 use granular_core::observe::{
     self, sim::Snapshot, CentralDisk, Clusters, Disks, MonteCarlo, ObserveError, PerDisk, Sample,
     TauConvention,
@@ -64,8 +67,14 @@ pub const GR_MIN_BULLET_LIMIT: u64 = 1 << 20;
 /// or `gr_clusters_new_arrays`, read it with `gr_clusters_*`, release it with
 /// `gr_clusters_destroy`. It does not refer to the simulation or arrays it was
 /// computed from.
-pub struct GrClusters {
-    clusters: Clusters,
+pub struct GrClusters(Handle<Clusters>);
+
+impl Guarded for GrClusters {
+    type Value = Clusters;
+    const KIND: &'static str = "clusters";
+    fn handle(&self) -> &Handle<Clusters> {
+        &self.0
+    }
 }
 
 /// A summary of a cluster analysis.
@@ -159,7 +168,10 @@ impl From<GrSample> for Sample {
 }
 
 fn obs(e: ObserveError) -> Report {
-    Report::invalid(e.to_string())
+    match e {
+        ObserveError::OutOfMemory { .. } => Report::new(crate::GR_ERR_OUT_OF_MEMORY, e.to_string()),
+        _ => Report::invalid(e.to_string()),
+    }
 }
 
 fn central(c: i32) -> Result<CentralDisk, Report> {
@@ -186,10 +198,10 @@ fn tau_convention(c: i32) -> Result<TauConvention, Report> {
 
 /// Runs `f` on the disks of a simulation's current configuration.
 fn on_sim<R>(
-    s: &GrSimulation,
+    s: &SimState,
     f: impl FnOnce(&Disks<'_>) -> Result<R, ObserveError>,
 ) -> Result<R, Report> {
-    let snap = Snapshot::of(&s.sim);
+    let snap = Snapshot::try_of(&s.sim).map_err(obs)?;
     let disks = snap.disks().map_err(obs)?;
     f(&disks).map_err(obs)
 }
@@ -228,17 +240,15 @@ unsafe fn on_arrays<R>(
 
 fn new_clusters(c: Clusters, out: *mut *mut GrClusters) -> Result<(), Report> {
     // SAFETY: `out` was checked non-NULL by the caller and is writable per the contract.
-    unsafe { *out = Box::into_raw(Box::new(GrClusters { clusters: c })) };
+    unsafe { *out = Box::into_raw(Box::new(GrClusters(Handle::new(c)))) };
     Ok(())
 }
 
 /// # Safety
 /// `c` must be NULL or a live clusters handle.
-unsafe fn clusters_ref<'a>(c: *const GrClusters) -> Result<&'a Clusters, Report> {
+unsafe fn clusters_ref<'a>(c: *const GrClusters) -> Result<Shared<'a, Clusters>, Report> {
     // SAFETY: per the contract.
-    unsafe { c.as_ref() }
-        .map(|c| &c.clusters)
-        .ok_or_else(|| Report::null("clusters"))
+    unsafe { shared(c, "clusters") }
 }
 
 /// Computes the clusters of the simulation's current configuration for bond gap
@@ -268,7 +278,7 @@ pub unsafe extern "C" fn gr_clusters_new(
         unsafe { *out = std::ptr::null_mut() };
         // SAFETY: per the contract.
         let s = unsafe { sim_ref(sim) }?;
-        let c = on_sim(s, |d| observe::clusters(d, gap))?;
+        let c = on_sim(&s, |d| observe::clusters(d, gap))?;
         new_clusters(c, out)
     })
 }
@@ -310,8 +320,9 @@ pub unsafe extern "C" fn gr_clusters_new_arrays(
     })
 }
 
-/// Releases a clusters handle. NULL is accepted (and does nothing). Always returns
-/// `GR_OK`, and leaves the thread's last error message as it was.
+/// Releases a clusters handle. NULL is accepted (and does nothing). Returns `GR_OK`
+/// and leaves the thread's last error message as it was, except while another
+/// thread is inside a call on it: then nothing is released (`GR_ERR_BUSY`).
 ///
 /// # Safety
 /// `clusters` must be NULL or a live clusters handle, not used afterwards.
@@ -867,8 +878,9 @@ pub unsafe extern "C" fn gr_observe_radial_distribution(
         with_sim(sim, |s| {
             require(written, "written")?;
             if buf.is_null() && len == 0 {
-                // A size query validates the request but computes nothing.
-                observe::RadialDistribution::for_box(s.sim.box_size(), r_min, r_max, bins)
+                // A size query checks the request as the filling call does (walls
+                // included) but measures nothing.
+                let bins = observe::sim::radial_distribution_bins(&s.sim, r_min, r_max, bins)
                     .map_err(obs)?;
                 return output(buf, len, written, "buf", bins, |_| {});
             }
@@ -1004,7 +1016,8 @@ pub unsafe extern "C" fn gr_observe_a2(sim: *const GrSimulation, out: *mut f64) 
     unsafe {
         with_sim(sim, |s| {
             require(out, "out")?;
-            let a2 = observe::a2(&s.sim.velocities()).map_err(obs)?;
+            let v = observe::sim::velocities(&s.sim).map_err(obs)?;
+            let a2 = observe::a2(&v).map_err(obs)?;
             put(out, "out", a2)
         })
     }
@@ -1035,7 +1048,8 @@ pub unsafe extern "C" fn gr_observe_speed_histogram(
         with_sim(sim, |s| {
             require(written, "written")?;
             require(outside, "outside")?;
-            let h = observe::speed_distribution(&s.sim.velocities(), v_max, bins).map_err(obs)?;
+            let v = observe::sim::velocities(&s.sim).map_err(obs)?;
+            let h = observe::speed_distribution(&v, v_max, bins).map_err(obs)?;
             output(buf, len, written, "buf", h.counts.len(), |o| {
                 o.copy_from_slice(&h.counts)
             })?;
@@ -1117,7 +1131,12 @@ pub unsafe extern "C" fn gr_observe_tau(
 #[no_mangle]
 pub unsafe extern "C" fn gr_observe_sample(sim: *const GrSimulation, out: *mut GrSample) -> i32 {
     // SAFETY: per the contract.
-    unsafe { with_sim(sim, |s| put(out, "out", GrSample::from(Sample::of(&s.sim)))) }
+    unsafe {
+        with_sim(sim, |s| {
+            let sample = Sample::try_of(&s.sim).map_err(obs)?;
+            put(out, "out", GrSample::from(sample))
+        })
+    }
 }
 
 /// The virial pressure over the window from sample `a` to the later sample `b`

@@ -43,6 +43,24 @@ pub struct Snapshot {
 }
 
 impl Snapshot {
+    /// [`of`](Self::of) with its copies allocated fallibly: a host short of memory
+    /// gets [`ObserveError::OutOfMemory`] instead of an abort.
+    pub fn try_of(sim: &Simulation) -> Result<Snapshot, ObserveError> {
+        let masses = sim.try_masses().map_err(no_room)?;
+        Ok(Snapshot {
+            positions: sim.try_positions().map_err(no_room)?,
+            velocities: sim.try_velocities().map_err(no_room)?,
+            diameters: sim.try_diameters().map_err(no_room)?,
+            sample: Sample::with_masses(sim, &masses),
+            masses,
+            box_size: sim.box_size(),
+            monodisperse: !sim.is_polydisperse(),
+            periodic: periodic_axes(sim),
+            sheared: sim.shear_rate() != 0.0,
+            shear_offset: sim.shear_offset(),
+        })
+    }
+
     /// Copies the simulation's state now.
     pub fn of(sim: &Simulation) -> Snapshot {
         Snapshot {
@@ -95,8 +113,11 @@ fn with_disks<T>(
     sim: &Simulation,
     metric: impl FnOnce(&Disks<'_>) -> Result<T, ObserveError>,
 ) -> Result<T, ObserveError> {
-    let positions = sim.positions();
-    let diameters = sim.is_polydisperse().then(|| sim.diameters());
+    let positions = sim.try_positions().map_err(no_room)?;
+    let diameters = match sim.is_polydisperse() {
+        true => Some(sim.try_diameters().map_err(no_room)?),
+        false => None,
+    };
     let per = match &diameters {
         Some(d) => PerDisk::Each(d),
         None => PerDisk::All(sim.first_diameter()),
@@ -107,6 +128,20 @@ fn with_disks<T>(
         periodic_axes(sim),
         shear,
     )?)
+}
+
+/// A copy of the state that could not be allocated.
+pub(crate) fn no_room(e: crate::pages::OutOfMemory) -> ObserveError {
+    ObserveError::OutOfMemory {
+        what: "a copy of the simulation's state",
+        bytes: e.bytes,
+    }
+}
+
+/// The velocities at the observation time ([`Simulation::velocities`]), copied
+/// fallibly ([`ObserveError::OutOfMemory`]).
+pub fn velocities(sim: &Simulation) -> Result<Vec<[f64; 2]>, ObserveError> {
+    sim.try_velocities().map_err(no_room)
 }
 
 /// Which axes of the simulation's box are periodic (an axis between walls is not).
@@ -177,6 +212,20 @@ pub fn radial_distribution(
     bins: usize,
 ) -> Result<RadialDistribution, ObserveError> {
     with_disks(sim, |d| super::radial_distribution(d, r_min, r_max, bins))
+}
+
+/// The number of bins [`radial_distribution`] gives for `sim` (`bins`), checked
+/// exactly as it checks them (walls, the range against the box), without copying or
+/// measuring anything: for hosts that size a buffer first.
+pub fn radial_distribution_bins(
+    sim: &Simulation,
+    r_min: f64,
+    r_max: f64,
+    bins: usize,
+) -> Result<usize, ObserveError> {
+    let g = RadialDistribution::new(r_min, r_max, bins)?;
+    g.check_geometry(sim.box_size(), periodic_axes(sim))?;
+    Ok(g.bins())
 }
 
 /// [`super::structure_factor`] of the current configuration.

@@ -32,7 +32,8 @@ impl Config {
                     "box and diameters come from the simulation: pass them only with a positions array",
                 ));
             }
-            return Ok(Config::Snapshot(Snapshot::of(&sim.try_borrow()?.inner)));
+            let snap = Snapshot::try_of(&sim.try_borrow()?.inner).map_err(errors::observe)?;
+            return Ok(Config::Snapshot(snap));
         }
         let (Some(b), Some(d)) = (r#box, diameters) else {
             return Err(PyTypeError::new_err(
@@ -61,7 +62,7 @@ impl Config {
 /// Velocities to measure: a simulation's, or an (N, 2) array.
 fn velocities(source: &Bound<'_, PyAny>) -> PyResult<Vec<[f64; 2]>> {
     match source.cast::<Simulation>() {
-        Ok(sim) => Ok(sim.try_borrow()?.inner.velocities()),
+        Ok(sim) => o::sim::velocities(&sim.try_borrow()?.inner).map_err(errors::observe),
         Err(_) => arrays::points(source, "velocities"),
     }
 }
@@ -389,7 +390,7 @@ fn uncovered_fraction(
 /// The paper's bullet diameters 0.2 sigma ... 8 sigma (40 sizes).
 #[pyfunction]
 fn paper_bullet_sizes(py: Python<'_>, sigma: f64) -> PyResult<Bound<'_, PyAny>> {
-    vec_out(py, o::paper_bullet_sizes(sigma))
+    vec_out(py, o::paper_bullet_sizes(sigma).map_err(errors::observe)?)
 }
 
 /// ``count`` uniform points in the box from the seeded stream (the Monte Carlo
@@ -671,8 +672,8 @@ fn component_distribution(
 
 /// The 2D Maxwell speed density (m v / kT) exp(-m v^2 / (2 kT)).
 #[pyfunction]
-fn maxwell_speed_density(v: f64, kt: f64, mass: f64) -> f64 {
-    o::maxwell_speed_density(v, kt, mass)
+fn maxwell_speed_density(v: f64, kt: f64, mass: f64) -> PyResult<f64> {
+    o::maxwell_speed_density(v, kt, mass).map_err(errors::observe)
 }
 
 /// Granular temperature kT in the centre-of-mass frame: of a Simulation, or
@@ -850,9 +851,9 @@ impl Sample {
     }
     /// The simulation's scalars now.
     #[staticmethod]
-    fn of(sim: PyRef<'_, Simulation>) -> Sample {
-        let s = o::Sample::of(&sim.inner);
-        Sample {
+    fn of(sim: PyRef<'_, Simulation>) -> PyResult<Sample> {
+        let s = o::Sample::try_of(&sim.inner).map_err(errors::observe)?;
+        Ok(Sample {
             time: s.time,
             collisions: s.collisions,
             virial: s.virial,
@@ -861,7 +862,7 @@ impl Sample {
             total_mass: s.total_mass,
             n: s.n,
             r#box: (s.box_size[0], s.box_size[1]),
-        }
+        })
     }
     /// kT = (E_kin - |P|^2 / (2M)) / (N - 1).
     fn temperature(&self) -> PyResult<f64> {
@@ -987,8 +988,8 @@ fn collisions_per_particle(source: &Bound<'_, PyAny>, n: Option<i128>) -> PyResu
 
 /// A coordinate difference reduced to its nearest periodic image.
 #[pyfunction]
-fn minimum_image(d: f64, side: f64) -> f64 {
-    o::minimum_image(d, side)
+fn minimum_image(d: f64, side: f64) -> PyResult<f64> {
+    o::minimum_image(d, side).map_err(errors::observe)
 }
 
 /// A copy of ``positions`` (shape (N, 2)) wrapped into [0, Lx) x [0, Ly).
@@ -999,7 +1000,7 @@ fn wrap_into_box<'py>(
     r#box: (f64, f64),
 ) -> PyResult<Bound<'py, PyAny>> {
     let mut p = arrays::points(positions, "positions")?;
-    o::wrap_into_box(&mut p, [r#box.0, r#box.1]);
+    o::wrap_into_box(&mut p, [r#box.0, r#box.1]).map_err(errors::observe)?;
     points_out(py, p)
 }
 
