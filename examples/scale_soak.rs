@@ -14,7 +14,8 @@
 //! clusters (gap 0.1σ), the neighbourhood counts (α = 4), the exact P(σ_B) at
 //! σ_B = σ and g(r) (100 bins to 5σ). With `checkpoint=PATH`, the state streams to a
 //! file, the simulation is dropped and restored from the file, and its hash must be
-//! the one before (the observables then run on the restored state). Peak RSS is
+//! the one before (the observables then run on the restored state), and the state
+//! check that the restore ran is timed again on its own. Peak RSS is
 //! VmHWM, reset per phase.
 //!
 //! `f32` runs the state in single precision: 40-byte records instead of 64, the
@@ -334,6 +335,12 @@ fn main() {
         assert_eq!(sim.state_hash(), hash, "the restored state differs");
         println!("  the same state hash {hash:016x}");
         let _ = std::fs::remove_file(path);
+        // The state check alone (the restore above ran it once).
+        reset_peak();
+        cpu_start.set(cpu_seconds());
+        let t = Instant::now();
+        sim.check_state().expect("a restored state passes the state check");
+        row("state check", t.elapsed().as_secs_f64());
     }
     if observe {
         reset_peak();

@@ -597,6 +597,14 @@ impl Simulation {
         }
     }
 
+    /// Checks every invariant of the state: the check every restore runs (finite
+    /// values within the scales the engine computes with, each disk in its cell and
+    /// clear of the walls, no overlap, no pair meeting before either's next
+    /// predicted event). A state the engine reached always passes; O(N).
+    pub fn check_state(&self) -> Result<(), SceneError> {
+        with!(self, e => e.check_state(true))
+    }
+
     /// The length of [`checkpoint`](Self::checkpoint)'s bytes, computed without
     /// producing them (O(1) memory): it depends on N, the species (one diameter and
     /// mass, or one per disk), the precision (double-double values take two words)

@@ -389,6 +389,8 @@ pub unsafe extern "C" fn gr_scene_from_simulation(
         unsafe { clear_out(out) }?;
         // SAFETY: `sim` per the contract.
         let s = &unsafe { sim_ref(sim) }?.sim;
+        // The state that the new scene will hold passes the one state check first.
+        s.check_state().map_err(|e| scene_error(&e))?;
         if s.shear_rate() != 0.0 {
             // Its configuration holds only with its images offset as they are now; a
             // new scene starts with none.
