@@ -593,8 +593,10 @@ fn assemble<S: Species, W: World>(
         e.spin = e.ids.iter().map(|&id| spins[id as usize]).collect();
     }
     // The spins and the shear profile joined after the first check: the disks'
-    // values again (their places stand, moved only by the engine).
-    e.check_disks()?;
+    // values again where they did (their places stand, moved only by the engine).
+    if e.rough.is_some() || e.world.get().is_some_and(|w| w.shear.is_some()) {
+        e.check_disks()?;
+    }
     Ok(e)
 }
 

@@ -243,8 +243,12 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
                         let (dx, dy) = (xi - (xj + ox), yi - (yj + oy));
                         let d2 = dx * dx + dy * dy;
                         let c2: f64 = self.species.contact2(i, ju);
-                        let c = libm::sqrt(c2);
-                        let reach = c * (1.0 - 0.5 * OVERLAP_TOLERANCE) - slack;
+                        // The exact bound only for pairs within contact (few).
+                        let bound = || {
+                            let c = libm::sqrt(c2);
+                            (c, c * (1.0 - 0.5 * OVERLAP_TOLERANCE) - slack)
+                        };
+                        let (c, reach) = if d2 < c2 { bound() } else { (0.0, 0.0) };
                         if reach > 0.0 && d2 < reach * reach {
                             let (a, b) = (self.ids[i] as usize, self.ids[ju] as usize);
                             return Err(SceneError::Overlap {
@@ -262,11 +266,18 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
                         // (and while both stay in their blocks).
                         let (ux, uy) = (vxi - (vxj + ou), vyi - vyj);
                         let u2 = ux * ux + uy * uy;
+                        let du = dx * ux + dy * uy;
+                        // Only approaching pairs whose line passes within contact.
+                        if !(predicted && du < 0.0 && d2 - du * du / u2 < c2) {
+                            j = self.disks[ju].next;
+                            continue;
+                        }
+                        let (_, reach) = bound();
                         let next = (self.disks[i].pred.time.to_f64())
                             .min(self.disks[ju].pred.time.to_f64());
                         let until = (next - now.to_f64()).min(reach_time / libm::sqrt(u2));
-                        let t = -(dx * ux + dy * uy) / u2;
-                        if predicted && reach > 0.0 && u2 > 0.0 && t > 0.0 && until >= 0.0 {
+                        let t = -du / u2;
+                        if reach > 0.0 && until >= 0.0 {
                             let t = t.min(until);
                             let (ex, ey) = (dx + ux * t, dy + uy * t);
                             if ex * ex + ey * ey < reach * reach {
@@ -325,7 +336,9 @@ fn path_points<R: Real>(
         let (y, _) = crate::world::at(d.y, d.vy, R::from_f64(a[1]), t);
         (x.to_f64(), y.to_f64())
     };
-    let mut out = [Some((d.x.to_f64(), d.y.to_f64())), Some(at(dt)), None, None];
+    // A disk at the present (every disk of a fresh start) has one point.
+    let end = (dt != R::ZERO).then(|| at(dt));
+    let mut out = [Some((d.x.to_f64(), d.y.to_f64())), end, None, None];
     for (k, (v, acc)) in [(d.vx, a[0]), (d.vy, a[1])].into_iter().enumerate() {
         if acc != 0.0 {
             let apex = -v.to_f64() / acc;

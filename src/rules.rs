@@ -54,7 +54,7 @@ rules! {
     TEMPERATURE: |x| x >= 0.0, "finite, >= 0";
     /// The elastic thermalisation's length, in collisions per particle.
     THERMALISE: |x| (0.0..=crate::build::MAX_THERMALISE).contains(&x),
-        "0 ..= 1e4 collisions per particle";
+        "in [0, 1e4] (elastic collisions per particle)";
     /// The TC model's duration t_c.
     TC: |x| x >= 0.0, "finite, >= 0 (0 switches the TC model off)";
     /// Contact-velocity restitution r.
@@ -77,11 +77,11 @@ rules! {
     ROUGHNESS_Q: |x| x > 0.0 && x <= 1.0,
         "0 < q <= 1 (I = q m (sigma/2)^2; 1/2 for a uniform disk)";
     /// A hard wall's normal restitution.
-    WALL_RESTITUTION: |x| (0.0..=1.0).contains(&x), "wall restitution 0 <= r <= 1";
+    WALL_RESTITUTION: |x| (0.0..=1.0).contains(&x), "in [0, 1] (a hard wall's normal restitution)";
     /// A thermal wall's temperature.
-    WALL_TEMPERATURE: |x| x > 0.0, "wall temperature kt > 0";
+    WALL_TEMPERATURE: |x| x > 0.0, "finite, > 0 (a thermal wall's kT)";
     /// A sliding wall's speed along itself.
-    WALL_SPEED: |_x| true, "a finite wall speed";
+    WALL_SPEED: |_x| true, "finite (a sliding wall's speed)";
     /// A component of the field (gravity).
     GRAVITY: |_x| true, "finite";
     /// The thermostat's kicks per disk per unit time.

@@ -243,5 +243,7 @@ pub(crate) fn check_drives(x: &Extent, d: &Drives) -> Result<(), SceneError> {
 /// One disk's velocity and spin (ω σ/2 is its rim's speed) within the bounds; the
 /// invariant that `Engine::check_state` checks for every disk.
 pub(crate) fn disk_speeds_ok(x: &Extent, v2: f64, rim: f64) -> bool {
-    x.speed_ok(sqrt(v2)) && x.speed_ok(libm::fabs(rim))
+    // v L ≤ limit as v² L² ≤ limit² (no root per disk).
+    let l2 = x.length * x.length;
+    v2 * l2 <= SCALE_LIMIT * SCALE_LIMIT && rim * rim * l2 <= SCALE_LIMIT * SCALE_LIMIT
 }

@@ -3,6 +3,7 @@
 //! `field = value: must be …`, naming the field as it is written in the file.
 
 use crate::scene_file::{self, Colour, Lattice, Model, Render, SceneFile, WallFile, WallKind};
+use granular::rules;
 use granular::{
     Arrangement, Restitution, Roughness, Scene, Sizes, Thermostat, Wall, WallPair, Walls,
 };
@@ -194,12 +195,7 @@ fn wall(field: &str, w: &WallFile) -> Result<Wall, String> {
             let r = w
                 .restitution
                 .ok_or(format!("{field}.restitution: required by kind = \"hard\""))?;
-            need(
-                &format!("{field}.restitution"),
-                r,
-                finite(r) && (0.0..=1.0).contains(&r),
-                "in [0, 1]",
-            )?;
+            rule(&format!("{field}.restitution"), r, &rules::WALL_RESTITUTION)?;
             Ok(Wall::Hard { restitution: r })
         }
         WallKind::Thermal => {
@@ -210,16 +206,11 @@ fn wall(field: &str, w: &WallFile) -> Result<Wall, String> {
             }
             let kt =
                 w.kt.ok_or(format!("{field}.kt: required by kind = \"thermal\""))?;
-            need(
-                &format!("{field}.kt"),
-                kt,
-                finite(kt) && kt > 0.0,
-                "finite and > 0",
-            )?;
+            rule(&format!("{field}.kt"), kt, &rules::WALL_TEMPERATURE)?;
             match w.speed {
                 None => Ok(Wall::Thermal { kt }),
                 Some(speed) => {
-                    need(&format!("{field}.speed"), speed, finite(speed), "finite")?;
+                    rule(&format!("{field}.speed"), speed, &rules::WALL_SPEED)?;
                     Ok(Wall::SlidingThermal { kt, speed })
                 }
             }
@@ -264,7 +255,7 @@ fn surroundings(f: &SceneFile) -> Result<Surroundings, String> {
     .enumerate()
     {
         let field = format!("system.gravity[{k}]");
-        need(&field, g, finite(g), "finite")?;
+        rule(&field, g, &rules::GRAVITY)?;
         need(
             &field,
             g,
@@ -273,12 +264,7 @@ fn surroundings(f: &SceneFile) -> Result<Surroundings, String> {
         )?;
     }
     let shear_rate = f.system.shear_rate.unwrap_or(0.0);
-    need(
-        "system.shear_rate",
-        shear_rate,
-        finite(shear_rate),
-        "finite",
-    )?;
+    rule("system.shear_rate", shear_rate, &rules::SHEAR_RATE)?;
     need(
         "system.shear_rate",
         shear_rate,
@@ -485,6 +471,12 @@ fn finite(x: f64) -> bool {
     x.is_finite()
 }
 
+/// The library's rule for a parameter (`granular::rules`: the range stated once, for
+/// every surface), with the message naming the file's key.
+fn rule(field: &str, value: f64, r: &granular::rules::Rule) -> Result<(), String> {
+    need(field, value, r.allows(value), r.allowed)
+}
+
 /// Half the smaller box side over σ: every distance a metric looks out to, in units
 /// of σ, must stay below it.
 fn reach_limit(box_size: [f64; 2], sigma: f64) -> f64 {
@@ -589,12 +581,7 @@ pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
     )?;
     let n = s.n as usize;
     for (k, &side) in s.box_size.iter().enumerate() {
-        need(
-            &format!("system.box[{k}]"),
-            side,
-            finite(side) && side > 0.0,
-            "finite and > 0",
-        )?;
+        rule(&format!("system.box[{k}]"), side, &rules::BOX_SIDE)?;
     }
     let area = s.box_size[0] * s.box_size[1];
     let sizes;
@@ -606,31 +593,21 @@ pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
             (rho * area / n as f64).sqrt()
         }
         (None, Some(sigma)) => {
-            need("system.sigma", sigma, finite(sigma) && sigma > 0.0, "finite and > 0")?;
+            rule("system.sigma", sigma, &rules::DIAMETER)?;
             sizes = Sizes::Diameter { sigma, mass: s.mass };
             sigma
         }
         (Some(_), Some(_)) => return Err("system: give either `rho` or `sigma`, not both".into()),
         (None, None) => return Err("system: give the disk size as `rho` (reduced density N sigma^2 / A) or `sigma` (diameter)".into()),
     };
-    need(
-        "system.mass",
-        s.mass,
-        finite(s.mass) && s.mass > 0.0,
-        "finite and > 0",
-    )?;
+    rule("system.mass", s.mass, &rules::MASS)?;
     need(
         "system.kt",
         s.kt,
         finite(s.kt) && s.kt > 0.0,
         "finite and > 0",
     )?;
-    need(
-        "system.thermalise",
-        s.thermalise,
-        finite(s.thermalise) && s.thermalise >= 0.0,
-        "finite and >= 0 (elastic collisions per particle)",
-    )?;
+    rule("system.thermalise", s.thermalise, &rules::THERMALISE)?;
 
     let restitution = restitution_law(&f.restitution)?;
     let r = &f.restitution;

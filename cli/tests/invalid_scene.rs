@@ -118,7 +118,7 @@ fn out_of_range_values_name_the_field_and_the_range() {
         (
             "system.thermalise",
             scene("n = 100\nrho = 0.25\nthermalise = -3.0", ""),
-            "system.thermalise = -3: must be finite and >= 0",
+            "system.thermalise = -3: must be in [0, 1e4] (elastic collisions per particle)",
         ),
         (
             "sampling.at_collisions",
@@ -394,7 +394,7 @@ fn scene_surroundings_name_the_field_and_the_range() {
                 SYSTEM,
                 "[walls.y]\nlower = { kind = \"hard\", restitution = 1.5 }\nupper = { kind = \"hard\", restitution = 1.0 }",
             ),
-            "walls.y.lower.restitution = 1.5: must be in [0, 1]",
+            "walls.y.lower.restitution = 1.5: must be in [0, 1] (a hard wall's normal restitution)",
         ),
         (
             "thermal kt",
@@ -402,7 +402,7 @@ fn scene_surroundings_name_the_field_and_the_range() {
                 SYSTEM,
                 "[walls.x]\nlower = { kind = \"hard\", restitution = 1.0 }\nupper = { kind = \"thermal\", kt = -1.0 }",
             ),
-            "walls.x.upper.kt = -1: must be finite and > 0",
+            "walls.x.upper.kt = -1: must be finite, > 0 (a thermal wall's kT)",
         ),
         (
             "hard without restitution",
@@ -434,7 +434,7 @@ fn scene_surroundings_name_the_field_and_the_range() {
                 SYSTEM,
                 "[walls.y]\nlower = { kind = \"thermal\", kt = 1.0 }\nupper = { kind = \"thermal\", kt = 1.0, speed = inf }",
             ),
-            "walls.y.upper.speed = inf: must be finite",
+            "walls.y.upper.speed = inf: must be finite (a sliding wall's speed)",
         ),
         (
             "empty walls",

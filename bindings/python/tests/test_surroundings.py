@@ -226,13 +226,13 @@ def test_driven_runs_are_deterministic_across_chunks_copies_and_checkpoints():
 
 BAD_SCENES = [
     (dict(walls_y=WallPair.hard(-0.1)),
-     r"^parameter `walls\.y\.lower` = -0\.1 is invalid: allowed wall restitution 0 <= r <= 1$"),
+     r"^parameter `walls\.y\.lower` = -0\.1 is invalid: allowed in \[0, 1\] \(a hard wall's normal restitution\)$"),
     (dict(walls_x=(Wall.hard(), Wall.hard(1.5))),
-     r"^parameter `walls\.x\.upper` = 1\.5 is invalid: allowed wall restitution 0 <= r <= 1$"),
+     r"^parameter `walls\.x\.upper` = 1\.5 is invalid: allowed in \[0, 1\] \(a hard wall's normal restitution\)$"),
     (dict(walls_x=(Wall.thermal(0.0), Wall.hard())),
-     r"^parameter `walls\.x\.lower` = 0 is invalid: allowed wall temperature kt > 0$"),
+     r"^parameter `walls\.x\.lower` = 0 is invalid: allowed finite, > 0 \(a thermal wall's kT\)$"),
     (dict(walls_y=(Wall.hard(), Wall.thermal(-2.0))),
-     r"^parameter `walls\.y\.upper` = -2 is invalid: allowed wall temperature kt > 0$"),
+     r"^parameter `walls\.y\.upper` = -2 is invalid: allowed finite, > 0 \(a thermal wall's kT\)$"),
     (dict(walls_y=WallPair.hard(float("nan"))), r"^parameter `walls\.y\.lower` = NaN is invalid"),
     (dict(gravity=(0.0, -1.0)),
      r"^parameter `gravity\[1\]` = -1 is invalid: allowed 0 unless y is bounded by walls"),
