@@ -47,7 +47,7 @@ mod hosts;
 mod golden_bits;
 
 use granular::{Precision, Restitution, Scene, Simulation};
-use hosts::{run, root, CXX_FLAGS, C_FLAGS, F_FLAGS};
+use hosts::{root, run, CXX_FLAGS, C_FLAGS, F_FLAGS};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
@@ -319,8 +319,8 @@ fn machine_of(target: &str) -> u16 {
     }
 }
 
-/// The `rustc version …` strings of a binary's `.comment` section: one per
-/// compiler that built a part of it.
+/// The `rustc version …` strings in a binary (its `.comment` section and debug
+/// information): those of every compiler that built a part of it.
 fn rustc_comments(path: &Path) -> Vec<String> {
     let bytes = std::fs::read(path).unwrap();
     let key = b"rustc version ";
@@ -349,13 +349,60 @@ fn assert_built_by(path: &Path, rustc: &str, target: &str) {
         "{} is not an {target} binary",
         path.display()
     );
+    // `.comment` holds the line itself; the debug information's producer strings
+    // quote it (`clang LLVM (rustc version …)`).
     let want = rustc_version_line(rustc).replacen("rustc ", "rustc version ", 1);
-    assert_eq!(
-        rustc_comments(path),
-        [want],
-        "{} was not built by {rustc} alone",
+    let found = rustc_comments(path);
+    assert!(
+        found.contains(&want) && found.iter().all(|s| s.starts_with(&want)),
+        "{} was not built by {rustc} alone ({want}): {found:?}",
         path.display()
     );
+}
+
+/// The fused multiply-adds in AArch64 code (`fmadd`, `fmsub`, `fnmadd`, `fnmsub`,
+/// vector `fmla`, `fmls`), each with its function: LLVM fuses a product and a sum
+/// only where asked (`mul_add`, or fast-math flags, which Rust never sets), and the
+/// core asks nowhere (src/math.rs's rule), so a fused operation would round once
+/// where x86-64 rounds twice. The compiler's own runtime routines are not counted.
+/// Disassembled by `aarch64-linux-gnu-objdump`, if that
+/// runs (binutils-aarch64-linux-gnu, which the cross compiler depends on).
+fn fused_multiply_adds(path: &Path) -> Result<Vec<String>, Skip> {
+    let objdump = find_tool("GRANULAR_AARCH64_OBJDUMP", &["aarch64-linux-gnu-objdump"])
+        .ok_or_else(|| skip("aarch64-linux-gnu-objdump (binutils-aarch64-linux-gnu)"))?;
+    let out = run(Command::new(objdump)
+        .args(["-d", "--no-show-raw-insn"])
+        .arg(path));
+    let text = String::from_utf8_lossy(&out.stdout);
+    let mut function = String::new();
+    let mut found = Vec::new();
+    for line in text.lines() {
+        if let Some(name) = line.strip_suffix(">:") {
+            function = name.rsplit('<').next().unwrap_or("").to_string();
+            continue;
+        }
+        let mnemonic = line.split('\t').nth(1).unwrap_or("").trim();
+        // The compiler's runtime (compiler_builtins: the complex-arithmetic helpers
+        // `__muldc3` and kin, `fma` itself) comes whole with a static library; a
+        // linked program keeps only what it calls.
+        let runtime = function.starts_with("__")
+            || function == "fma"
+            || function == "fmaf"
+            || function.contains("compiler_builtins");
+        if !runtime && ["fmadd", "fmsub", "fnmadd", "fnmsub", "fmla", "fmls"].contains(&mnemonic) {
+            found.push(format!("{mnemonic} in {function}"));
+        }
+    }
+    // The disassembly is real: a release build of the engine multiplies.
+    assert!(
+        text.lines()
+            .filter(|l| l.split('\t').nth(1).is_some_and(|m| m.trim() == "fmul"))
+            .count()
+            > 100,
+        "objdump found almost no fmul in {}",
+        path.display()
+    );
+    Ok(found)
 }
 
 // ---- The golden program ------------------------------------------------------------
@@ -395,7 +442,11 @@ fn check_restated_scenes() {
             .flatten()
             .filter_map(|e| {
                 let f = e.file_name().to_string_lossy().into_owned();
-                Some(f.strip_prefix("golden__")?.strip_suffix(".snap")?.to_string())
+                Some(
+                    f.strip_prefix("golden__")?
+                        .strip_suffix(".snap")?
+                        .to_string(),
+                )
             })
             .collect();
         snapshots.sort();
@@ -452,7 +503,14 @@ fn debians_rustc_on_x86_64_gives_the_golden_bits() -> Outcome {
     let rustc = debian_rustc_for(X86_64)?;
     check_restated_scenes();
     let package = golden_package("golden-bits", "");
-    let (exe, out) = golden_run(&package, rustc, X86_64, "", &cross_dir(), "x86-64, Debian's rustc");
+    let (exe, out) = golden_run(
+        &package,
+        rustc,
+        X86_64,
+        "",
+        &cross_dir(),
+        "x86-64, Debian's rustc",
+    );
     assert_built_by(&exe, rustc, X86_64);
     assert_same_report(&out, "x86-64 built by Debian's rustc");
     Ok(())
@@ -463,9 +521,22 @@ fn aarch64_under_qemu_gives_the_golden_bits() -> Outcome {
     aarch64()?;
     check_restated_scenes();
     let package = golden_package("golden-bits", "");
-    let (exe, out) = golden_run(&package, rustc, AARCH64, "", &cross_dir(), "AArch64 golden program");
+    let (exe, out) = golden_run(
+        &package,
+        rustc,
+        AARCH64,
+        "",
+        &cross_dir(),
+        "AArch64 golden program",
+    );
     assert_built_by(&exe, rustc, AARCH64);
     assert_same_report(&out, "AArch64 under qemu");
+    // Beyond the scenes run: no fused multiply-add anywhere in the program.
+    let fused = fused_multiply_adds(&exe)?;
+    assert!(
+        fused.is_empty(),
+        "fused multiply-adds in the AArch64 build: {fused:?}"
+    );
     Ok(())
 }
 
@@ -534,7 +605,16 @@ fn cross_lib() -> Result<&'static CrossLib, Skip> {
             .map(String::from)
             .collect();
         let dir = cross_dir().join(AARCH64).join("release");
-        assert!(dir.join("libgranular.a").is_file(), "libgranular.a was not built");
+        assert!(
+            dir.join("libgranular.a").is_file(),
+            "libgranular.a was not built"
+        );
+        if let Ok(fused) = fused_multiply_adds(&dir.join("libgranular.a")) {
+            assert!(
+                fused.is_empty(),
+                "fused multiply-adds in the AArch64 libgranular.a: {fused:?}"
+            );
+        }
         CrossLib { dir, native }
     }))
 }
@@ -559,7 +639,11 @@ fn cross_compile(compiler: &str, flags: &[&str], sources: &[&str], name: &str) -
         cmd.arg(format!("-J{}", dir.display()));
     }
     run(&mut cmd);
-    assert_eq!(elf_machine(&exe), EM_AARCH64, "{name} is not an AArch64 binary");
+    assert_eq!(
+        elf_machine(&exe),
+        EM_AARCH64,
+        "{name} is not an AArch64 binary"
+    );
     exe
 }
 
@@ -609,7 +693,10 @@ fn driver_hash(n: usize, collisions: u64, bits: u32) -> String {
         .restitution(Restitution::MomentumExchange(0.9))
         .precision(precision(bits));
     let mut sim = Simulation::new(&scene).expect("valid scene");
-    assert_eq!(sim.advance_collisions(collisions), granular::Outcome::Reached);
+    assert_eq!(
+        sim.advance_collisions(collisions),
+        granular::Outcome::Reached
+    );
     format!("{:016x}", sim.state_hash())
 }
 
@@ -626,12 +713,26 @@ fn check_driver(exe: &Path, name: &str, precisions: &[u32]) {
                 32 => "32",
                 _ => "128",
             };
-            (vec!["--precision", bits, "--chunks", "3", "--checkpoint-after", "1"], b)
+            (
+                vec![
+                    "--precision",
+                    bits,
+                    "--chunks",
+                    "3",
+                    "--checkpoint-after",
+                    "1",
+                ],
+                b,
+            )
         }))
         .collect();
     for (args, bits) in cases {
         let text = qemu(exe, &args);
-        assert_eq!(field(&text, "collisions"), "100000", "{name} {args:?}:\n{text}");
+        assert_eq!(
+            field(&text, "collisions"),
+            "100000",
+            "{name} {args:?}:\n{text}"
+        );
         assert_eq!(
             field(&text, "hash"),
             driver_hash(2500, 100_000, bits),

@@ -82,9 +82,7 @@ pub fn golden_scenes() -> Vec<(&'static str, Scene)> {
         ),
         (
             "rough",
-            gas()
-                .restitution(rm)
-                .roughness(Some(Roughness::disks(0.4))),
+            gas().restitution(rm).roughness(Some(Roughness::disks(0.4))),
         ),
         (
             "rough_polydisperse",
