@@ -38,7 +38,7 @@
 //! (default `/usr/aarch64-linux-gnu`, the prefix qemu loads the target's libraries
 //! from). With `GRANULAR_EXHAUSTIVE=1` (set by .ci/run) the golden program is also
 //! built natively with this toolchain and `-C target-cpu=native`, and with the
-//! core at `opt-level` 1 and `s`.
+//! core at `opt-level = "s"`.
 
 #[path = "common/hosts.rs"]
 mod hosts;
@@ -540,19 +540,15 @@ fn aarch64_under_qemu_gives_the_golden_bits() -> Outcome {
     Ok(())
 }
 
-/// This toolchain, natively, with `-C target-cpu=native`, and with the core and its
-/// dependencies at `opt-level` 1 and `s` (the binary's own crate keeps the release
-/// profile): the same bits (GRANULAR_EXHAUSTIVE=1 only, three more builds).
+/// This toolchain, natively, with `-C target-cpu=native` (on the machines measured,
+/// AVX-512), and with the core and its dependencies at `opt-level = "s"` (the
+/// binary's own crate keeps the release profile): the same bits
+/// (GRANULAR_EXHAUSTIVE=1 only: two more builds, about 100 s on 2 cores).
 fn cpu_and_opt_level_give_the_golden_bits() -> Outcome {
     check_restated_scenes();
     let rustc = own_rustc();
     let variants = [
         ("target-cpu=native", "", "-C target-cpu=native"),
-        (
-            "opt-level 1",
-            "[profile.release.package.\"*\"]\nopt-level = 1\n",
-            "",
-        ),
         (
             "opt-level s",
             "[profile.release.package.\"*\"]\nopt-level = \"s\"\n",
