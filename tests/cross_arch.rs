@@ -1,5 +1,6 @@
 //! The same bits from another compiler and another architecture: goldens recorded on
-//! x86-64 are verified on AArch64, and the other way round.
+//! x86-64 are verified on AArch64, and the other way round (the bits are compared
+//! for equality, which is either way).
 //!
 //! - **Two compilers on x86-64.** tests/cross/golden_bits.rs (the four hashes of
 //!   examples/golden_hash.rs and the fingerprint of every scene of tests/golden.rs)
@@ -24,17 +25,20 @@
 //! (`CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_LINKER` and `_RUNNER`), never through a
 //! cargo configuration file. Each binary is checked to be what it should be: an
 //! AArch64 ELF file, built by the compiler that was asked for (the `rustc version`
-//! line that rustc writes into its `.comment` section).
+//! line that rustc writes into its `.comment` section). The AArch64 builds are also
+//! disassembled: no fused multiply-add, which would round once where x86-64 rounds
+//! twice, in any code the scenes do not reach either.
 //!
 //! A missing tool (Debian's compiler, its AArch64 standard library, the cross
 //! compilers, qemu) makes the tests that need it `ignored` with the tool's name in the
-//! summary and a loud SKIP, unless `GRANULAR_REQUIRE_HOSTS=1` or `CI=true` (both set
-//! in .ci/run), where it is a failure. This file has its own small harness
+//! summary and a loud SKIP, unless `GRANULAR_REQUIRE_HOSTS=1` (set by .ci/run) or
+//! `CI=true` (set by CI), where it is a failure. This file has its own small harness
 //! (`harness = false`, as tests/mpi_sweep.rs) so that a skip is counted as such.
 //! The tools are found by the variables `GRANULAR_CROSS_RUSTC` (default
 //! `/usr/bin/rustc`), `GRANULAR_AARCH64_CC`, `_CXX`, `_FC` (default
 //! `aarch64-linux-gnu-gcc`, `-g++`, `-gfortran`), `GRANULAR_QEMU_AARCH64` (default
-//! `qemu-aarch64`, else `qemu-aarch64-static`) and `GRANULAR_AARCH64_SYSROOT`
+//! `qemu-aarch64`, else `qemu-aarch64-static`), `GRANULAR_AARCH64_OBJDUMP` (default
+//! `aarch64-linux-gnu-objdump`) and `GRANULAR_AARCH64_SYSROOT`
 //! (default `/usr/aarch64-linux-gnu`, the prefix qemu loads the target's libraries
 //! from). With `GRANULAR_EXHAUSTIVE=1` (set by .ci/run) the golden program is also
 //! built natively with this toolchain and `-C target-cpu=native`, and with the
@@ -115,20 +119,19 @@ fn own_rustc() -> String {
 /// which must be another compiler than this toolchain's.
 fn debian_rustc() -> Result<&'static str, Skip> {
     static R: OnceLock<Option<String>> = OnceLock::new();
+    let rustc = std::env::var("GRANULAR_CROSS_RUSTC").unwrap_or_else(|_| "/usr/bin/rustc".into());
     let found = R.get_or_init(|| {
-        let rustc =
-            std::env::var("GRANULAR_CROSS_RUSTC").unwrap_or_else(|_| "/usr/bin/rustc".into());
         let theirs = rustc_verbose_version(&rustc)?;
         let ours = rustc_verbose_version(&own_rustc()).unwrap_or_default();
         assert_ne!(
             theirs, ours,
             "{rustc} is this toolchain's own compiler: set GRANULAR_CROSS_RUSTC to another"
         );
-        Some(rustc)
+        Some(rustc.clone())
     });
     found
         .as_deref()
-        .ok_or_else(|| skip("Debian's rustc (/usr/bin/rustc, package rustc-web)"))
+        .ok_or_else(|| skip(&format!("Debian's rustc ({rustc}, package rustc-web)")))
 }
 
 /// The `rustc X.Y.Z (hash date) …` line of a compiler (`rustc -V`).
@@ -865,13 +868,13 @@ fn aarch64_cpp_and_fortran_hosts_give_the_x86_64_hash() -> Outcome {
     let mut flags = CXX_FLAGS.to_vec();
     flags.push(&include);
     let exe = cross_compile(&cxx, &flags, &["examples/cpp/driver.cpp"], "cpp_driver");
-    check_driver(&exe, "examples/cpp/driver.cpp", &[]);
+    check_driver(&exe, "examples/cpp/driver.cpp", &[32]);
     let sources = [
         "bindings/fortran/granular.f90",
         "examples/fortran/driver.f90",
     ];
     let exe = cross_compile(&fc, F_FLAGS, &sources, "fortran_driver");
-    check_driver(&exe, "examples/fortran/driver.f90", &[]);
+    check_driver(&exe, "examples/fortran/driver.f90", &[32]);
     Ok(())
 }
 
@@ -879,7 +882,10 @@ fn aarch64_cpp_and_fortran_hosts_give_the_x86_64_hash() -> Outcome {
 
 /// The tests, in the order they run and are reported (one at a time: each builds
 /// with both cores).
-const TESTS: [(&str, fn() -> Outcome); 5] = [
+/// A test: its name and body.
+type Test = (&'static str, fn() -> Outcome);
+
+const TESTS: [Test; 5] = [
     (
         "debians_rustc_on_x86_64_gives_the_golden_bits",
         debians_rustc_on_x86_64_gives_the_golden_bits,
@@ -957,7 +963,7 @@ impl Options {
 
 fn main() {
     let o = options();
-    let chosen: Vec<(&str, fn() -> Outcome)> = TESTS
+    let chosen: Vec<Test> = TESTS
         .iter()
         .copied()
         .filter(|(n, _)| o.selects(n))
