@@ -339,7 +339,8 @@ fn main() {
         reset_peak();
         cpu_start.set(cpu_seconds());
         let t = Instant::now();
-        sim.check_state().expect("a restored state passes the state check");
+        sim.check_state()
+            .expect("a restored state passes the state check");
         row("state check", t.elapsed().as_secs_f64());
     }
     if observe {
