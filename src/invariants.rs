@@ -3,12 +3,15 @@
 //! stream, and so the checkpoints inside a trace). What it refuses names the
 //! invariant and the disks, in the host's numbering.
 //!
-//! The invariants: every value finite; every speed and spin within the scales of
-//! `scales.rs`, and the total energy too; each disk's clock not after the present
-//! and its pending prediction not before it; each disk inside its cell's extent
-//! widened by the skin (at its own time and at the present, so all along its path
-//! in between) and clear of the walls; no two disks overlapping at the present.
-//! Overlaps are found with the engine's own cell lists, each pair once.
+//! The invariants: every value finite; the masses, sizes, box and the world's drives
+//! within the scales of `scales.rs`, and every speed, spin and the total energy too;
+//! each disk's clock not after the present and its pending prediction not before
+//! it, a prediction with a partner exactly when it has a time, the thermostat's
+//! next kick not in the past; each disk inside its cell's extent widened by the skin
+//! (at its own time and at the present, so all along its path in between) and clear
+//! of the walls; no two disks overlapping at the present, and (for a state that
+//! carries predictions) no two neighbours meeting before either's next predicted
+//! event. Pairs are found with the engine's own cell lists, each pair once.
 
 use crate::engine::{Engine, NONE};
 use crate::error::SceneError;
