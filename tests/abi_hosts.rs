@@ -85,7 +85,8 @@ fn drive(exe: &Path, args: &[&str], valgrind: Option<&str>) -> (String, u64, Str
             .unwrap_or_else(|| panic!("{} printed no `{key}` line:\n{text}", exe.display()))
             .to_string()
     };
-    let hash = field("hash").to_lowercase();
+    // As printed: every host writes lower-case hex, so their outputs diff.
+    let hash = field("hash");
     let ncol = field("collisions").parse().expect("collision count");
     (hash, ncol, text)
 }

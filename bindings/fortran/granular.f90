@@ -94,7 +94,7 @@ module granular
      type(c_ptr) :: ptr = c_null_ptr
   end type gr_simulation_t
 
-  public :: gr_version, gr_check_abi, gr_status_string
+  public :: gr_version, gr_check_abi, gr_status_string, gr_hex
   public :: gr_scene_new_lattice, gr_scene_new_given, gr_scene_from_simulation, gr_scene_destroy
   public :: gr_scene_set_box, gr_scene_set_restitution, gr_scene_set_tc, gr_scene_set_diameter
   public :: gr_scene_set_density, gr_scene_set_mass, gr_scene_set_per_disk, gr_scene_set_seed
@@ -1492,8 +1492,21 @@ contains
     if (present(message)) message = last_message()
   end function gr_collision_virial
 
+  !> 64 bits as 16 lower-case hexadecimal digits, as the C and C++ hosts print them
+  !> (`%016llx`), so that every host's output diffs against every other's; Fortran's
+  !> own Z edit descriptor writes upper case.
+  function gr_hex(bits) result(text)
+    integer(c_int64_t), intent(in) :: bits
+    character(len=16) :: text
+    integer :: k
+    write (text, '(z16.16)') bits
+    do k = 1, 16
+      if (text(k:k) >= 'A' .and. text(k:k) <= 'F') text(k:k) = achar(iachar(text(k:k)) + 32)
+    end do
+  end function gr_hex
+
   !> The 64-bit state hash (as a signed integer with the same bits; print it with
-  !> the format '(z16.16)').
+  !> gr_hex, as the other hosts do).
   function gr_state_hash(sim, hash, message) result(st)
     type(gr_simulation_t), intent(in) :: sim
     integer(c_int64_t), intent(out) :: hash

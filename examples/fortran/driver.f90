@@ -98,7 +98,7 @@ program driver
   write (*, '(a,es25.17)') 'time       ', t
   write (*, '(a,i0)') 'collisions ', ncol
   write (*, '(a,es25.17)') 'E/E0       ', e / e0
-  write (*, '(a,z16.16)') 'hash       ', hash
+  write (*, '(2a)') 'hash       ', gr_hex(hash)
   call gr_simulation_destroy(sim)
   if (allocated(message)) deallocate (message)
   if (allocated(bytes)) deallocate (bytes)
@@ -124,8 +124,8 @@ contains
     call check(gr_kinetic_energy(sim, e, message), 'gr_kinetic_energy')
     call check(gr_initial_energy(sim, e0, message), 'gr_initial_energy')
     call check(gr_state_hash(sim, hash, message), 'gr_state_hash')
-    write (*, '(a,a,es25.17,a,i8,a,es25.17,a,z16.16)') column, ' t = ', t, '  N_col = ', ncol, &
-         '  E/E0 = ', e / e0, '  hash = ', hash
+    write (*, '(a,a,es25.17,a,i8,a,es25.17,2a)') column, ' t = ', t, '  N_col = ', ncol, &
+         '  E/E0 = ', e / e0, '  hash = ', gr_hex(hash)
   end subroutine report
 
 end program driver

@@ -103,7 +103,7 @@ program trace_golden
      call gr_trace_recorder_destroy(rec)
      call check(gr_state_hash(final, hash, message), 'gr_state_hash')
      call gr_simulation_destroy(final)
-     write (*, '(3a,z16.16)') 'recorded ', trim(path), ': final state hash ', hash
+     write (*, '(4a)') 'recorded ', trim(path), ': final state hash ', gr_hex(hash)
   case default
      call usage()
   end select
