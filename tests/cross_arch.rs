@@ -416,9 +416,10 @@ fn reference() -> &'static str {
     R.get_or_init(golden_bits::report)
 }
 
-/// The committed snapshots match this build's restated scenes: a scene of
-/// tests/cross/golden_bits.rs that drifted from tests/golden.rs is named as such.
-fn check_restated_scenes() {
+/// The reference report is the committed goldens: this build's fingerprints of the
+/// scenes of tests/common/golden_scenes.rs match tests/snapshots, one block each, so a
+/// difference found below is another build's, not a stale snapshot's.
+fn check_reference_is_the_goldens() {
     static DONE: OnceLock<()> = OnceLock::new();
     DONE.get_or_init(|| {
         let blocks = fingerprints(reference());
@@ -435,8 +436,8 @@ fn check_restated_scenes() {
             assert_eq!(
                 body.trim(),
                 committed,
-                "tests/cross/golden_bits.rs's scene `{name}` no longer gives the snapshot of \
-                 tests/golden.rs in this build: restate the scene as tests/golden.rs has it"
+                "the golden scene `{name}` no longer gives its snapshot in this build: \
+                 tests/golden.rs fails too"
             );
         }
         // Every snapshot of tests/golden.rs is covered.
@@ -457,7 +458,7 @@ fn check_restated_scenes() {
         ours.sort();
         assert_eq!(
             ours, snapshots,
-            "tests/cross/golden_bits.rs must restate every scene of tests/golden.rs"
+            "tests/common/golden_scenes.rs has one scene per golden snapshot"
         );
     });
 }
@@ -504,7 +505,7 @@ fn assert_same_report(got: &str, label: &str) {
 
 fn debians_rustc_on_x86_64_gives_the_golden_bits() -> Outcome {
     let rustc = debian_rustc_for(X86_64)?;
-    check_restated_scenes();
+    check_reference_is_the_goldens();
     let package = golden_package("golden-bits", "");
     let (exe, out) = golden_run(
         &package,
@@ -522,7 +523,7 @@ fn debians_rustc_on_x86_64_gives_the_golden_bits() -> Outcome {
 fn aarch64_under_qemu_gives_the_golden_bits() -> Outcome {
     let rustc = debian_rustc_for(AARCH64)?;
     aarch64()?;
-    check_restated_scenes();
+    check_reference_is_the_goldens();
     let package = golden_package("golden-bits", "");
     let (exe, out) = golden_run(
         &package,
@@ -548,7 +549,7 @@ fn aarch64_under_qemu_gives_the_golden_bits() -> Outcome {
 /// binary's own crate keeps the release profile): the same bits
 /// (GRANULAR_EXHAUSTIVE=1 only: two more builds, about 100 s on 2 cores).
 fn cpu_and_opt_level_give_the_golden_bits() -> Outcome {
-    check_restated_scenes();
+    check_reference_is_the_goldens();
     let rustc = own_rustc();
     let variants = [
         ("target-cpu=native", "", "-C target-cpu=native"),

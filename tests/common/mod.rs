@@ -3,6 +3,9 @@
 
 use granular::Simulation;
 
+mod sizes;
+pub use sizes::bidisperse;
+
 /// Minimum-image displacement in a periodic box of side `l`.
 pub fn min_image(d: f64, l: f64) -> f64 {
     d - l * (d / l).round()
@@ -129,20 +132,6 @@ pub fn closest_pair_ratio_cells(s: &Simulation) -> f64 {
         }
     }
     worst
-}
-
-/// A 1:1 mixture of diameters σ and 1.4σ with masses proportional to the area, as
-/// per-disk sizes for a lattice scene.
-#[allow(dead_code)]
-pub fn bidisperse(n: usize, sigma: f64) -> granular::Sizes {
-    let diameters: Vec<f64> = (0..n)
-        .map(|i| if i % 2 == 0 { sigma } else { 1.4 * sigma })
-        .collect();
-    let masses = diameters
-        .iter()
-        .map(|d| (d / sigma) * (d / sigma))
-        .collect();
-    granular::Sizes::PerDisk { diameters, masses }
 }
 
 /// Advances `s` until `collisions` more collisions have happened (or another
