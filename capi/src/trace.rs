@@ -192,55 +192,6 @@ fn trace_error(file: &str, e: &TraceError) -> Report {
     Report::new(status, format!("{file}: {e}"))
 }
 
-/// `O_NONBLOCK`, so that opening a FIFO without a writer returns at once (its
-/// type is then refused); where its value is not known here, the path's type is
-/// checked before the open only.
-#[cfg(all(
-    target_os = "linux",
-    any(
-        target_arch = "x86_64",
-        target_arch = "x86",
-        target_arch = "aarch64",
-        target_arch = "arm",
-        target_arch = "riscv64",
-        target_arch = "powerpc64",
-        target_arch = "s390x",
-        target_arch = "loongarch64"
-    )
-))]
-const O_NONBLOCK: Option<i32> = Some(0o4000);
-#[cfg(any(
-    target_os = "macos",
-    target_os = "ios",
-    target_os = "freebsd",
-    target_os = "netbsd",
-    target_os = "openbsd",
-    target_os = "dragonfly"
-))]
-const O_NONBLOCK: Option<i32> = Some(4);
-#[cfg(not(any(
-    all(
-        target_os = "linux",
-        any(
-            target_arch = "x86_64",
-            target_arch = "x86",
-            target_arch = "aarch64",
-            target_arch = "arm",
-            target_arch = "riscv64",
-            target_arch = "powerpc64",
-            target_arch = "s390x",
-            target_arch = "loongarch64"
-        )
-    ),
-    target_os = "macos",
-    target_os = "ios",
-    target_os = "freebsd",
-    target_os = "netbsd",
-    target_os = "openbsd",
-    target_os = "dragonfly"
-)))]
-const O_NONBLOCK: Option<i32> = None;
-
 fn not_regular(path: &str, t: std::fs::FileType) -> Report {
     let what = if t.is_dir() {
         "a directory"
@@ -283,11 +234,12 @@ pub(crate) fn open_regular(path: &str) -> Result<(File, u64), Report> {
     }
     let mut o = std::fs::OpenOptions::new();
     o.read(true);
+    // Non-blocking, so that opening a FIFO without a writer returns at once (its
+    // type is then refused); no effect on a regular file's reads.
     #[cfg(unix)]
-    if let Some(flag) = O_NONBLOCK {
+    {
         use std::os::unix::fs::OpenOptionsExt;
-        // (No effect on a regular file's reads.)
-        o.custom_flags(flag);
+        o.custom_flags(libc::O_NONBLOCK);
     }
     let file = o.open(path).map_err(io)?;
     let m = file.metadata().map_err(io)?;

@@ -281,42 +281,6 @@ fn say(out: &mut dyn Write, s: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// `O_NONBLOCK`, so that opening a FIFO without a writer returns at once (its type
-/// is then refused); elsewhere the path's type is checked before the open only.
-#[cfg(all(
-    target_os = "linux",
-    any(
-        target_arch = "x86_64",
-        target_arch = "x86",
-        target_arch = "aarch64",
-        target_arch = "arm",
-        target_arch = "riscv64",
-        target_arch = "powerpc64",
-        target_arch = "s390x",
-        target_arch = "loongarch64"
-    )
-))]
-const O_NONBLOCK: Option<i32> = Some(0o4000);
-#[cfg(target_os = "macos")]
-const O_NONBLOCK: Option<i32> = Some(4);
-#[cfg(not(any(
-    all(
-        target_os = "linux",
-        any(
-            target_arch = "x86_64",
-            target_arch = "x86",
-            target_arch = "aarch64",
-            target_arch = "arm",
-            target_arch = "riscv64",
-            target_arch = "powerpc64",
-            target_arch = "s390x",
-            target_arch = "loongarch64"
-        )
-    ),
-    target_os = "macos"
-)))]
-const O_NONBLOCK: Option<i32> = None;
-
 /// A regular file's bytes, read in blocks up to the size it had when opened: a
 /// FIFO, a device or a directory is refused before anything is read from it.
 fn read(path: &Path) -> Result<Vec<u8>, String> {
@@ -340,10 +304,12 @@ fn read(path: &Path) -> Result<Vec<u8>, String> {
     regular(&std::fs::metadata(path).map_err(io)?)?;
     let mut o = std::fs::OpenOptions::new();
     o.read(true);
+    // Non-blocking, so that opening a FIFO without a writer returns at once (its
+    // type is then refused).
     #[cfg(unix)]
-    if let Some(flag) = O_NONBLOCK {
+    {
         use std::os::unix::fs::OpenOptionsExt;
-        o.custom_flags(flag);
+        o.custom_flags(libc::O_NONBLOCK);
     }
     let file = o.open(path).map_err(io)?;
     let m = file.metadata().map_err(io)?;
