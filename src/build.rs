@@ -217,7 +217,7 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
         }
     };
 
-    crate::scales::check_scene(&extent(&kind, n_of(&start), [lx, ly]), scene)?;
+    crate::scales::check_scene(&extent(&kind, start.disks.len(), [lx, ly]), scene)?;
 
     if general {
         let mut world = Surroundings::new(
@@ -297,26 +297,14 @@ where
     })
 }
 
-fn n_of(start: &Start) -> usize {
-    start.disks.len()
-}
-
 /// What the scene's implied scales are measured against.
 fn extent(kind: &Kind, n: usize, [lx, ly]: [f64; 2]) -> crate::scales::Extent {
-    let (mut m_min, mut m_max, mut d_min) = (f64::INFINITY, 0.0f64, f64::INFINITY);
-    let mut add = |m: f64, d: f64| {
-        (m_min, m_max, d_min) = (m_min.min(m), m_max.max(m), d_min.min(d));
-    };
+    let l = lx.max(ly);
     match kind {
-        Kind::Mono(m) => add(m.mass, m.sigma),
-        Kind::Poly(p) => (0..n).for_each(|i| add(p.mass[i], p.diameter(i))),
-    }
-    crate::scales::Extent {
-        length: lx.max(ly),
-        n: n as f64,
-        m_min,
-        m_max,
-        d_min,
+        Kind::Mono(m) => crate::scales::Extent::of(l, n, core::iter::once((m.mass, m.sigma))),
+        Kind::Poly(p) => {
+            crate::scales::Extent::of(l, n, (0..n).map(|i| (p.mass[i], p.diameter(i))))
+        }
     }
 }
 

@@ -33,18 +33,9 @@ pub(crate) const WALL_TOLERANCE: f64 = 1e-9;
 impl<S: Species, R: Real, W: World> Engine<S, R, W> {
     /// What the state's scales are measured against.
     pub(crate) fn extent(&self) -> Extent {
-        let (mut m_min, mut m_max, mut d_min) = (f64::INFINITY, 0.0f64, f64::INFINITY);
-        for i in 0..self.n() {
-            let (m, d) = (self.species.mass(i), self.species.diameter(i));
-            (m_min, m_max, d_min) = (m_min.min(m), m_max.max(m), d_min.min(d));
-        }
-        Extent {
-            length: self.grid.lx.max(self.grid.ly),
-            n: self.n() as f64,
-            m_min,
-            m_max,
-            d_min,
-        }
+        let s = &self.species;
+        let disks = (0..self.n()).map(|i| (s.mass(i), s.diameter(i)));
+        Extent::of(self.grid.lx.max(self.grid.ly), self.n(), disks)
     }
 
     /// Every invariant of the state (see the module's header), or the first one

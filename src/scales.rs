@@ -41,6 +41,22 @@ pub(crate) struct Extent {
 }
 
 impl Extent {
+    /// The extent of `n` disks whose (mass, diameter) pairs `disks` gives (one pair
+    /// stands for all when they are alike), in a box of longer side `length`.
+    pub fn of(length: f64, n: usize, disks: impl Iterator<Item = (f64, f64)>) -> Extent {
+        let (mut m_min, mut m_max, mut d_min) = (f64::INFINITY, 0.0f64, f64::INFINITY);
+        for (m, d) in disks {
+            (m_min, m_max, d_min) = (m_min.min(m), m_max.max(m), d_min.min(d));
+        }
+        Extent {
+            length,
+            n: n as f64,
+            m_min,
+            m_max,
+            d_min,
+        }
+    }
+
     /// Whether a speed (≥ 0, possibly inf or NaN) is within bounds.
     pub fn speed_ok(&self, v: f64) -> bool {
         v * self.length <= SCALE_LIMIT

@@ -4,6 +4,7 @@
 use granular::Simulation;
 
 mod sizes;
+#[allow(unused_imports)] // not every test binary uses it
 pub use sizes::bidisperse;
 
 /// Minimum-image displacement in a periodic box of side `l`.
