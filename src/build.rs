@@ -498,7 +498,17 @@ fn assemble<S: Species, W: World>(
     let n = disks.len();
     let dmax = species.max_diameter();
     let max_cells = ((n as f64 * o.max_cells_per_disk) as u64).max(9);
-    let grid = Grid::new(lx, ly, dmax, o.cell_factor, max_cells);
+    // A moving wall's stroke stays within its end cell (`Surroundings::check_strokes`).
+    let amplitude = world.get().map_or(0.0, |w| w.largest_amplitude());
+    let cell_factor = if amplitude > 0.0 {
+        o.cell_factor.max((1.0 + 4.0 * amplitude / dmax) * (1.0 + 1e-9))
+    } else {
+        o.cell_factor
+    };
+    let grid = Grid::new(lx, ly, dmax, cell_factor, max_cells);
+    if let Some(w) = world.get() {
+        w.check_strokes(&grid, dmax)?;
+    }
     if world.get().is_some_and(|w| w.shear.is_some()) && (grid.mx < 5 || grid.my < 3) {
         return Err(SceneError::InvalidParameter {
             name: "shear_rate",

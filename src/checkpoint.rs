@@ -293,11 +293,9 @@ fn write_world(w: &mut W, s: &Surroundings, c: &Counters) {
             Some(p) => {
                 w.u32(1);
                 for wall in [p.lower, p.upper] {
-                    let (kind, value) = wall.code();
-                    w.u32(kind);
-                    w.f64(value);
-                    if let Some(speed) = wall.speed() {
-                        w.f64(speed);
+                    w.u32(wall.code());
+                    for &v in wall.parameters().values() {
+                        w.f64(v);
                     }
                 }
             }
@@ -851,18 +849,19 @@ fn read_world(r: &mut Rd) -> Result<(Surroundings, [u64; 3]), CheckpointError> {
             0 => {}
             1 => {
                 let mut wall = || -> Result<Wall, CheckpointError> {
-                    let kind = r.u32()?;
-                    let value = r.finite("wall")?;
-                    let w = match kind {
-                        0 => Wall::Hard { restitution: value },
-                        1 => Wall::Thermal { kt: value },
-                        2 if r.version >= 6 => Wall::SlidingThermal {
-                            kt: value,
-                            speed: r.finite("wall speed")?,
-                        },
-                        _ => return Err(CheckpointError::Invalid("unknown wall kind")),
-                    };
-                    crate::world::check_wall("wall", &w).map_err(CheckpointError::Scene)?;
+                    let code = r.u32()?;
+                    let kind = crate::world::wall::KINDS
+                        .get(code as usize)
+                        .filter(|k| r.version >= k.since_format)
+                        .ok_or(CheckpointError::Invalid("unknown wall kind"))?;
+                    let mut values = [0.0; 3];
+                    let values = &mut values[..kind.parameters.len()];
+                    for v in values.iter_mut() {
+                        *v = r.finite("wall")?;
+                    }
+                    let w = Wall::from_code(code, values)
+                        .ok_or(CheckpointError::Invalid("unknown wall kind"))?;
+                    w.check("wall").map_err(CheckpointError::Scene)?;
                     Ok(w)
                 };
                 let lower = wall()?;

@@ -67,6 +67,9 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
                 q: self.rough.map(|r| r.q),
             },
         )?;
+        if let Some(w) = w {
+            w.check_strokes(g, self.species.max_diameter())?;
+        }
         let (lx, ly) = (g.lx, g.ly);
         let now = self.now;
         // A system event (the thermostat's next kick) is never due before the
@@ -174,6 +177,23 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
                                 radius: half,
                             });
                         }
+                    }
+                }
+            }
+            // Clear of a moving wall where it is at the disk's own time.
+            if let Some(w) = world.filter(|w| w.moving_walls) {
+                let t = self.absolute(d.t);
+                for (axis, c, l) in [(0, d.x.to_f64(), lx), (1, d.y.to_f64(), ly)] {
+                    let Some(p) = w.walls_of(axis) else { continue };
+                    let tol = WALL_TOLERANCE * half + 16.0 * eps * l;
+                    let s = |wall: crate::Wall| wall.stroke().map_or(0.0, |s| s.offset(t));
+                    if !(c >= half + s(p.lower) - tol && c <= l - half - s(p.upper) + tol) {
+                        return Err(SceneError::BeyondWall {
+                            disk: self.ids[i] as usize,
+                            axis: ["x", "y"][axis],
+                            coordinate: c,
+                            radius: half,
+                        });
                     }
                 }
             }
@@ -326,8 +346,8 @@ fn path_points<R: Real>(
         None => [0.0; 2],
     };
     let at = |t: R| {
-        let (x, _) = crate::world::at(d.x, d.vx, R::from_f64(a[0]), t);
-        let (y, _) = crate::world::at(d.y, d.vy, R::from_f64(a[1]), t);
+        let (x, _) = crate::world::Flight::new(d.x, d.vx, R::from_f64(a[0])).at(t);
+        let (y, _) = crate::world::Flight::new(d.y, d.vy, R::from_f64(a[1])).at(t);
         (x.to_f64(), y.to_f64())
     };
     // A disk at the present (every disk of a fresh start) has one point.

@@ -241,4 +241,4 @@ pub use rough::Roughness;
 pub use scales::SCALE_LIMIT;
 pub use scene::{Arrangement, EngineOptions, Initial, Scene, Sizes, State};
 pub use simulation::{DiskState, Simulation, Step};
-pub use world::{Thermostat, Wall, WallPair, Walls};
+pub use world::{Thermostat, Wall, WallForm, WallPair, WallParameters, Walls};

@@ -82,6 +82,10 @@ rules! {
     WALL_TEMPERATURE: |x| x > 0.0, "finite, > 0 (a thermal wall's kT)";
     /// A sliding wall's speed along itself.
     WALL_SPEED: |_x| true, "finite (a sliding wall's speed)";
+    /// A vibrating wall's amplitude A.
+    WALL_AMPLITUDE: |x| x > 0.0, "finite, > 0 (a vibrating wall's amplitude A)";
+    /// A vibrating wall's angular frequency ω.
+    WALL_FREQUENCY: |x| x > 0.0, "finite, > 0 (a vibrating wall's angular frequency)";
     /// A component of the field (gravity).
     GRAVITY: |_x| true, "finite";
     /// The thermostat's kicks per disk per unit time.

@@ -182,7 +182,7 @@ pub(crate) fn check_drives(x: &Extent, d: &Drives) -> Result<(), SceneError> {
         let Some(pair) = pair else { continue };
         for (end, wall) in [(0, pair.lower), (1, pair.upper)] {
             let name = crate::world::wall_name(axis, end);
-            if let Some(kt) = wall.thermal_kt() {
+            if let Some(kt) = wall.temperature() {
                 check_temperature(name, kt, x)?;
             }
             if let Some(u) = wall.speed() {
@@ -192,6 +192,15 @@ pub(crate) fn check_drives(x: &Extent, d: &Drives) -> Result<(), SceneError> {
                     u,
                     x,
                     "a wall speed that times the box side and N m u^2 stays below 1e100",
+                )?;
+            }
+            if let Some(stroke) = wall.stroke() {
+                check_speed(
+                    name,
+                    stroke.frequency,
+                    stroke.peak_speed(),
+                    x,
+                    "a peak wall speed A*omega that times the box side and N m (A*omega)^2 stays below 1e100",
                 )?;
             }
         }

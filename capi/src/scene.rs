@@ -656,15 +656,14 @@ pub unsafe extern "C" fn gr_scene_set_wall_speeds(
             };
             let slide = |end: &'static str, wall: Wall, speed: f64| -> Result<Wall, Report> {
                 let speed = rule(&rules::WALL_SPEED, end, speed)?;
-                match wall {
-                    Wall::Hard { .. } if speed == 0.0 => Ok(wall),
-                    Wall::Hard { .. } => Err(Report::invalid(format!(
-                        "{end} = {} is invalid: a hard wall is smooth and cannot drag the gas (speed 0 only)",
-                        Short(speed)
+                match wall.temperature() {
+                    Some(kt) => Ok(Wall::sliding_thermal(kt, speed)),
+                    None if speed == 0.0 => Ok(wall),
+                    None => Err(Report::invalid(format!(
+                        "{end} = {} is invalid: a {} wall is smooth and cannot drag the gas (speed 0 only)",
+                        Short(speed),
+                        wall.kind()
                     ))),
-                    Wall::Thermal { kt } | Wall::SlidingThermal { kt, .. } => {
-                        Ok(Wall::SlidingThermal { kt, speed })
-                    }
                 }
             };
             let lower = slide("lower_speed", p.lower, lower_speed)?;

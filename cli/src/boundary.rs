@@ -74,11 +74,7 @@ impl Boundary {
 
     /// What the box edges are, for captions and file headers.
     pub fn describe(&self) -> String {
-        let side = |w: Wall| match w {
-            Wall::Hard { restitution } => format!("hard r = {restitution}"),
-            Wall::Thermal { kt } => format!("thermal kT = {kt}"),
-            Wall::SlidingThermal { kt, speed } => format!("thermal kT = {kt} sliding at {speed}"),
-        };
+        let side = |w: Wall| w.to_string();
         let mut parts = Vec::new();
         for (axis, p) in [("x", self.walls.x), ("y", self.walls.y)] {
             if let Some(p) = p {
@@ -99,10 +95,7 @@ impl Boundary {
 /// The speeds of the y walls (lower, upper) if either slides ([`Boundary::sliding`]).
 pub fn sliding(walls: &Walls) -> Option<(f64, f64)> {
     let p = walls.y?;
-    let speed = |w: Wall| match w {
-        Wall::SlidingThermal { speed, .. } => Some(speed),
-        _ => None,
-    };
+    let speed = |w: Wall| w.speed();
     match (speed(p.lower), speed(p.upper)) {
         (None, None) => None,
         (l, u) => Some((l.unwrap_or(0.0), u.unwrap_or(0.0))),

@@ -163,11 +163,14 @@ pub struct Scene<'a> {
     pub boundary: &'a Boundary,
 }
 
-/// Wall colours: hard walls dark grey, thermal walls red.
+/// Wall colours: thermal walls red, moving walls blue, hard walls dark grey.
 fn wall_colour(w: Wall) -> [u8; 3] {
-    match w {
-        Wall::Hard { .. } => [70, 70, 70],
-        Wall::Thermal { .. } | Wall::SlidingThermal { .. } => [214, 39, 40],
+    if w.is_thermal() {
+        [214, 39, 40]
+    } else if w.amplitude().is_some() {
+        [31, 119, 180]
+    } else {
+        [70, 70, 70]
     }
 }
 

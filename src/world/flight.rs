@@ -1,6 +1,8 @@
-//! Free flight under a constant acceleration a: x(t) = x + v t + ½ a t², and the
-//! first time a coordinate reaches a plane. With a = 0 (no field) these are the
-//! straight lines of the periodic engine, which keeps its own code for them.
+//! Free flight as a value: a coordinate `p`, its velocity `v` and a constant
+//! acceleration `a`, x(t) = p + v t + ½ a t², with the first time it reaches a plane
+//! or leaves an interval. With a = 0 (no field) these are straight lines; the
+//! periodic box's own form of the exit, [`straight_exit`], is kept beside them,
+//! written as selects for its hot loop.
 //!
 //! Pair predictions need nothing here: both disks of a pair feel the same
 //! acceleration, so their relative motion is a straight line and
@@ -8,6 +10,71 @@
 //! time, each velocity advanced by a·Δt to it).
 
 use crate::real::Real;
+
+/// One coordinate's flight from its disk's own time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Flight<R> {
+    pub p: R,
+    pub v: R,
+    pub a: R,
+}
+
+impl<R: Real> Flight<R> {
+    #[inline(always)]
+    pub fn new(p: R, v: R, a: R) -> Flight<R> {
+        Flight { p, v, a }
+    }
+
+    /// The coordinate and velocity after `dt`, as [`advance`] moves them.
+    #[inline(always)]
+    pub fn at(self, dt: R) -> (R, R) {
+        at(self.p, self.v, self.a, dt)
+    }
+
+    /// Time until the coordinate, below `plane`, rises to it (+∞ if never).
+    #[inline(always)]
+    pub fn rise_to(self, plane: R) -> R {
+        reach(plane - self.p, self.v, self.a)
+    }
+
+    /// Time until the coordinate, above `plane`, falls to it (+∞ if never).
+    #[inline(always)]
+    pub fn fall_to(self, plane: R) -> R {
+        reach(self.p - plane, -self.v, -self.a)
+    }
+
+    /// Time until the coordinate, at distance `p` ≥ 0 above zero, falls to zero.
+    #[inline(always)]
+    pub fn reach_zero(self) -> R {
+        self.fall_to(R::ZERO)
+    }
+
+    /// The first time the coordinate leaves [lo, hi], and whether through `hi`
+    /// (ties go to `hi`).
+    #[inline(always)]
+    pub fn exit(self, lo: R, hi: R) -> (R, bool) {
+        exit(self.p, self.v, self.a, lo, hi)
+    }
+}
+
+/// Time until a coordinate p moving at speed v leaves [lo − skin, hi + skin]; +∞ for
+/// v = 0, and 0 once past the bound (by rounding). Both bounds' times are computed
+/// and one is selected, so that for f64 and f32 the selection needs no branch (the
+/// double-double division branches anyway).
+#[inline(always)]
+pub(crate) fn straight_exit<R: Real>(p: R, v: R, lo: R, hi: R, skin: R) -> R {
+    let zero = R::ZERO;
+    let up = v > zero;
+    let bound = if up { hi + skin } else { lo - skin };
+    let t = (bound - p) / v;
+    let t = if t > zero { t } else { zero };
+    if v == zero {
+        R::INFINITY
+    } else {
+        t
+    }
+}
+
 
 /// Advances one coordinate and its velocity by `dt` under acceleration `a`.
 #[inline(always)]
@@ -63,8 +130,9 @@ pub(crate) fn reach<R: Real>(d: R, u: R, a: R) -> R {
 /// interval [lo, hi], and whether through `hi`. Ties go to `hi`.
 #[inline(always)]
 pub(crate) fn exit<R: Real>(p: R, v: R, a: R, lo: R, hi: R) -> (R, bool) {
-    let up = reach(hi - p, v, a);
-    let down = reach(p - lo, -v, -a);
+    let f = Flight::new(p, v, a);
+    let up = f.rise_to(hi);
+    let down = f.fall_to(lo);
     if up <= down {
         (up, true)
     } else {

@@ -31,16 +31,16 @@
 mod flight;
 mod shear;
 mod spec;
-mod walls;
+pub(crate) mod wall;
 
-pub(crate) use flight::{advance, at, exit};
+pub(crate) use flight::{advance, straight_exit, Flight};
 pub(crate) use shear::LeesEdwards;
-pub(crate) use spec::{
-    check_gravity, check_shear, check_thermostat, check_wall, check_walls, wall_name,
-};
-pub use spec::{Thermostat, Wall, WallPair, Walls};
-pub(crate) use walls::reemit;
+pub(crate) use spec::{check_gravity, check_shear, check_thermostat, check_walls};
+pub use spec::{Thermostat, WallPair, Walls};
+pub(crate) use wall::wall_name;
+pub use wall::{Parameters as WallParameters, Wall, WallForm};
 
+use crate::error::SceneError;
 use crate::random::Random;
 
 /// The engine's compile-time view of its world.
@@ -128,6 +128,9 @@ pub(crate) struct Surroundings {
     /// 1 upper]` (the drag of the gas on it, along the wall), kept only when a wall
     /// slides: other scenes carry, hash and checkpoint nothing for it.
     pub traction: Option<[[f64; 2]; 2]>,
+    /// Whether a wall moves (its contacts are searched for, not solved): derived
+    /// from `walls`, never stored.
+    pub moving_walls: bool,
 }
 
 /// What a disk does next, other than colliding with another disk.
@@ -137,6 +140,9 @@ pub(crate) enum Motion {
     Cross { axis: usize, up: bool },
     /// It touches the wall of `axis` at its upper end if `upper`.
     Wall { axis: usize, upper: bool },
+    /// The search for its contact with that moving wall stopped here without one
+    /// (a grazing flight); it resumes from here.
+    Near { axis: usize, upper: bool },
 }
 
 impl Surroundings {
@@ -162,6 +168,10 @@ impl Surroundings {
             heat: [[0.0; 2]; 2],
             stress: [0.0; 3],
             traction: slides.then_some([[0.0; 2]; 2]),
+            moving_walls: [walls.x, walls.y]
+                .into_iter()
+                .flatten()
+                .any(|p| p.lower.stroke().is_some() || p.upper.stroke().is_some()),
         }
     }
 
@@ -180,6 +190,46 @@ impl Surroundings {
         } else {
             (self.next_kick, false)
         }
+    }
+
+    /// Whether the moving walls leave room and stay within their end cells: a disk
+    /// fits between an axis' walls at their closest, and a disk filed in the cell
+    /// next to an end cell never reaches a moving wall (so only the end cells
+    /// search for its contact). The build widens the cells until they fit.
+    pub fn check_strokes(&self, g: &crate::grid::Grid, dmax: f64) -> Result<(), SceneError> {
+        for axis in 0..2 {
+            let Some(p) = self.walls_of(axis) else { continue };
+            let (l, m, w, skin) =
+                if axis == 0 { (g.lx, g.mx, g.wx, g.skin_x) } else { (g.ly, g.my, g.wy, g.skin_y) };
+            let reach = |wall: Wall| wall.stroke().map_or(0.0, |s| s.reach());
+            for (end, wall) in [(0, p.lower), (1, p.upper)] {
+                let Some(stroke) = wall.stroke() else { continue };
+                let room = reach(p.lower) + reach(p.upper) + dmax < l;
+                let in_cell = m == 1 || stroke.reach() + 0.5 * dmax < w - skin;
+                if !(room && in_cell) {
+                    return Err(SceneError::InvalidParameter {
+                        name: wall_name(axis, end),
+                        value: stroke.amplitude,
+                        allowed: if room {
+                            "an amplitude A whose stroke 2A stays within the wall's end cell (cells at least 4A + sigma wide)"
+                        } else {
+                            "an amplitude that leaves room for a disk between the walls at their closest (2A + 2A' + sigma < L)"
+                        },
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The largest amplitude of a moving wall (0 without one).
+    pub fn largest_amplitude(&self) -> f64 {
+        [self.walls.x, self.walls.y]
+            .into_iter()
+            .flatten()
+            .flat_map(|p| [p.lower, p.upper])
+            .filter_map(|w| w.stroke())
+            .fold(0.0, |a, s| a.max(s.amplitude))
     }
 
     /// The walls of an axis, `None` if it is periodic.
@@ -222,11 +272,9 @@ impl Surroundings {
                 Some(p) => {
                     h.u64(1);
                     for wall in [p.lower, p.upper] {
-                        let (kind, value) = wall.code();
-                        h.u64(kind as u64);
-                        h.f64(value);
-                        if let Some(speed) = wall.speed() {
-                            h.f64(speed);
+                        h.u64(wall.code() as u64);
+                        for &v in wall.parameters().values() {
+                            h.f64(v);
                         }
                     }
                 }
@@ -280,6 +328,7 @@ impl Surroundings {
         };
         s.thermostat = None;
         s.shear = None;
+        s.moving_walls = false;
         s
     }
 }

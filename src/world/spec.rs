@@ -2,38 +2,10 @@
 //! a constant field, a stochastic thermostat. Validated here; the engine's form of
 //! it is [`super::Surroundings`].
 
+use super::wall::{wall_name, Wall};
 use crate::error::SceneError;
 use crate::rules;
 use serde::{Deserialize, Serialize};
-
-/// One flat wall, normal to its axis, touched by a disk when its centre is σᵢ/2 away.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub enum Wall {
-    /// The normal velocity is reversed and scaled by `restitution` ∈ [0, 1]; the
-    /// tangential one is kept.
-    Hard {
-        /// Normal restitution of disk–wall impacts.
-        restitution: f64,
-    },
-    /// A thermal wall at temperature `kt`: it re-emits every disk that touches it
-    /// with a velocity drawn from the wall's Maxwell flux distribution (normal speed
-    /// with density ∝ v exp(−m v²/2kT), tangential velocity Gaussian of variance kT/m).
-    Thermal {
-        /// The wall's temperature kT_w (> 0).
-        kt: f64,
-    },
-    /// A thermal wall at temperature `kt` sliding along itself at `speed` (along
-    /// the other axis; plane Couette flow between two of them): it re-emits every
-    /// disk from the Maxwell flux distribution in its own frame, so the tangential
-    /// velocity is Gaussian of mean `speed` and variance kT/m. Scenes with a
-    /// sliding wall track each wall's traction ([`crate::Simulation::wall_traction`]).
-    SlidingThermal {
-        /// The wall's temperature kT_w (> 0) in its own frame.
-        kt: f64,
-        /// The wall's velocity along itself (finite).
-        speed: f64,
-    },
-}
 
 /// The two walls bounding one axis: `lower` at 0, `upper` at L.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -48,8 +20,8 @@ impl WallPair {
     /// Two hard walls of the same restitution.
     pub fn hard(restitution: f64) -> WallPair {
         WallPair {
-            lower: Wall::Hard { restitution },
-            upper: Wall::Hard { restitution },
+            lower: Wall::hard(restitution),
+            upper: Wall::hard(restitution),
         }
     }
 }
@@ -75,32 +47,11 @@ pub struct Thermostat {
     pub strength: f64,
 }
 
-pub(crate) fn check_wall(name: &'static str, w: &Wall) -> Result<(), SceneError> {
-    match *w {
-        Wall::Hard { restitution } => rules::WALL_RESTITUTION.check(name, restitution),
-        Wall::Thermal { kt } => rules::WALL_TEMPERATURE.check(name, kt),
-        Wall::SlidingThermal { kt, speed } => {
-            rules::WALL_TEMPERATURE.check(name, kt)?;
-            rules::WALL_SPEED.check(name, speed)
-        }
-    }
-    .map(|_| ())
-}
-
-/// A wall's name in messages: `walls.x.lower` for the wall at x = 0 (`end` 0) and
-/// so on, as [`Walls`] names its fields.
-pub(crate) fn wall_name(axis: usize, end: usize) -> &'static str {
-    [
-        ["walls.x.lower", "walls.x.upper"],
-        ["walls.y.lower", "walls.y.upper"],
-    ][axis & 1][end & 1]
-}
-
 pub(crate) fn check_walls(w: &Walls) -> Result<(), SceneError> {
     for (axis, pair) in [(0, &w.x), (1, &w.y)] {
         if let Some(p) = pair {
-            check_wall(wall_name(axis, 0), &p.lower)?;
-            check_wall(wall_name(axis, 1), &p.upper)?;
+            p.lower.check(wall_name(axis, 0))?;
+            p.upper.check(wall_name(axis, 1))?;
         }
     }
     Ok(())

@@ -33,6 +33,9 @@
 //!   it is excluded from the two re-predictions that follow the collision: rounding
 //!   can never make it collide again at zero time.
 
+mod clock;
+mod world_events;
+
 use crate::calendar::Calendar;
 use crate::grid::{pack_cell, unpack_cell, Grid, THROUGH_X};
 use crate::law::{Law, Restitution, Speed};
@@ -136,8 +139,9 @@ pub enum Event {
         /// The disk.
         disk: usize,
     },
-    /// A disk's predicted collision was stale (its partner had collided since); it was
-    /// predicted afresh.
+    /// A disk's predicted event was not one: its collision was stale (its partner
+    /// had collided since), or the search for its contact with a moving wall
+    /// stopped short of one. It was predicted afresh.
     Invalidated {
         /// The disk.
         disk: usize,
@@ -463,8 +467,8 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         let dt = t - d.t;
         if W::FIELD {
             let a = self.acceleration();
-            let (x, vx) = world::at(d.x, d.vx, a.0, dt);
-            let (y, vy) = world::at(d.y, d.vy, a.1, dt);
+            let (x, vx) = world::Flight::new(d.x, d.vx, a.0).at(dt);
+            let (y, vy) = world::Flight::new(d.y, d.vy, a.1).at(dt);
             (x, y, vx, vy)
         } else {
             (d.x + d.vx * dt, d.y + d.vy * dt, d.vx, d.vy)
@@ -480,8 +484,8 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         let d = &self.disks[i];
         let (cx, cy) = unpack_cell(self.cell[i]);
         let g = &self.grid;
-        let tx = exit_time(d.x, d.vx, g.lo_x(cx), g.hi_x(cx), R::from_f64(g.skin_x));
-        let ty = exit_time(d.y, d.vy, g.lo_y(cy), g.hi_y(cy), R::from_f64(g.skin_y));
+        let tx = world::straight_exit(d.x, d.vx, g.lo_x(cx), g.hi_x(cx), R::from_f64(g.skin_x));
+        let ty = world::straight_exit(d.y, d.vy, g.lo_y(cy), g.hi_y(cy), R::from_f64(g.skin_y));
         let through_x = tx <= ty;
         (if through_x { tx } else { ty }, through_x)
     }
@@ -513,88 +517,6 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
     #[inline(always)]
     fn moves_as_periodic(&self, cell: u32) -> bool {
         !W::FIELD && !self.by_a_wall(cell)
-    }
-
-    /// Whether a cell lies at a walled end of an axis.
-    #[inline(always)]
-    fn by_a_wall(&self, cell: u32) -> bool {
-        let Some(w) = self.world.get() else {
-            return false;
-        };
-        let (cx, cy) = unpack_cell(cell);
-        let g = &self.grid;
-        (w.walls.x.is_some() && (cx == 0 || cx + 1 == g.mx))
-            || (w.walls.y.is_some() && (cy == 0 || cy + 1 == g.my))
-    }
-
-    /// A general world's next event of disk i other than a collision, from its stored
-    /// state: the time from the disk's own time and what it is. Along each axis the
-    /// disk leaves its widened cell, or, in the first or last cell of a walled axis,
-    /// touches the wall at distance σᵢ/2 instead. Ties go to x, then to the upper end.
-    #[inline(always)]
-    fn motion(&self, i: usize) -> (R, Motion) {
-        let w = self.world.get().expect("a general world");
-        let d = &self.disks[i];
-        let (cx, cy) = unpack_cell(self.cell[i]);
-        let g = &self.grid;
-        let a = self.acceleration();
-        let mut best = (R::INFINITY, Motion::Cross { axis: 0, up: true });
-        for axis in 0..2 {
-            let (p, v, acc, c, m, skin, lo, hi, l) = if axis == 0 {
-                (
-                    d.x,
-                    d.vx,
-                    a.0,
-                    cx,
-                    g.mx,
-                    g.skin_x,
-                    g.lo_x::<R>(cx),
-                    g.hi_x::<R>(cx),
-                    g.lx,
-                )
-            } else {
-                (
-                    d.y,
-                    d.vy,
-                    a.1,
-                    cy,
-                    g.my,
-                    g.skin_y,
-                    g.lo_y::<R>(cy),
-                    g.hi_y::<R>(cy),
-                    g.ly,
-                )
-            };
-            let skin = R::from_f64(skin);
-            let walled = w.walls_of(axis).is_some();
-            let half = R::from_f64(0.5 * self.species.diameter(i));
-            // The upper plane: the wall contact in the last cell of a walled axis.
-            let (hi_plane, hi_wall) = if walled && c + 1 == m {
-                (R::from_f64(l) - half, true)
-            } else {
-                (hi + skin, false)
-            };
-            let (lo_plane, lo_wall) = if walled && c == 0 {
-                (half, true)
-            } else {
-                (lo - skin, false)
-            };
-            let (t, up) = if W::FIELD {
-                world::exit(p, v, acc, lo_plane, hi_plane)
-            } else {
-                (exit_time(p, v, lo_plane, hi_plane, R::ZERO), v > R::ZERO)
-            };
-            if t < best.0 {
-                let wall = if up { hi_wall } else { lo_wall };
-                let what = if wall {
-                    Motion::Wall { axis, upper: up }
-                } else {
-                    Motion::Cross { axis, up }
-                };
-                best = (t, what);
-            }
-        }
-        best
     }
 
     /// Tests disk i (state `me`) against disk j seen at image shift (sx, sy), and
@@ -958,279 +880,6 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         }
     }
 
-    /// A general world's cell crossing along `axis`: as [`cross`](Self::cross), with
-    /// the direction from the recomputed motion (under a field the velocity's sign
-    /// at the crossing says nothing about which side was reached), and the new cells
-    /// found through the world's neighbours.
-    fn cross_general(&mut self, i: usize, t: R, axis: usize, up: bool) {
-        self.move_to(i, t);
-        self.unlink(i);
-        let (cx, cy) = unpack_cell(self.cell[i]);
-        let dir: i32 = if up { 1 } else { -1 };
-        let w = self.world.get().expect("a general world");
-        let (mx, my) = (self.grid.mx, self.grid.my);
-        let wrapped = if axis == 0 {
-            let (nx, sx) = w
-                .neighbour(0, cx as i32 + dir, mx)
-                .expect("a crossing never leads through a wall");
-            self.cell[i] = pack_cell(nx, cy);
-            self.disks[i].x -= R::from_f64(sx as f64 * self.grid.lx);
-            sx != 0
-        } else {
-            let (ny, sy) = w
-                .neighbour(1, cy as i32 + dir, my)
-                .expect("a crossing never leads through a wall");
-            self.cell[i] = pack_cell(cx, ny);
-            self.disks[i].y -= R::from_f64(sy as f64 * self.grid.ly);
-            if sy != 0 {
-                if let Some(le) = w.shear {
-                    // Through the sliding boundary: into the image's frame, where the
-                    // disk lands at another column.
-                    let s = R::from_f64(sy as f64);
-                    let lx = R::from_f64(self.grid.lx);
-                    let d = &mut self.disks[i];
-                    d.x -= s * le.offset(t);
-                    d.vx -= s * R::from_f64(le.u);
-                    while d.x >= lx {
-                        d.x -= lx;
-                    }
-                    while d.x < R::ZERO {
-                        d.x += lx;
-                    }
-                    let nx = self.grid.column(d.x);
-                    self.cell[i] = pack_cell(nx, ny);
-                }
-            }
-            sy != 0
-        };
-        self.link(i);
-        self.counters.crossings += 1;
-        if wrapped {
-            self.disks[i].stamp = self.disks[i].stamp.wrapping_add(1);
-            self.predict::<true>(i, NONE);
-            return;
-        }
-        let (nx, ny) = unpack_cell(self.cell[i]);
-        if self.grid.is_interior(nx, ny) {
-            // No image, wall or sliding boundary near: the three new cells as in the
-            // periodic box.
-            self.scan_new_strip(i, nx, ny, axis == 0, dir);
-            return;
-        }
-        let sheared = self.world.get().is_some_and(|w| w.shear.is_some());
-        if sheared && (ny == 0 || ny + 1 == my) {
-            // Into or along a row by the sliding boundary: the cells faced across it
-            // are not the three a periodic box adds; scan all.
-            self.predict::<true>(i, NONE);
-            return;
-        }
-        let me = self.disks[i];
-        let mut best = me.pred;
-        let (cx, cy) = unpack_cell(self.cell[i]);
-        let w = self.world.get().expect("a general world");
-        for o in -1..=1 {
-            let (nx, ny) = if axis == 0 {
-                (
-                    w.neighbour(0, cx as i32 + dir, mx),
-                    w.neighbour(1, cy as i32 + o, my),
-                )
-            } else {
-                (
-                    w.neighbour(0, cx as i32 + o, mx),
-                    w.neighbour(1, cy as i32 + dir, my),
-                )
-            };
-            if let (Some((nx, sx)), Some((ny, sy))) = (nx, ny) {
-                self.scan_cell::<true>(&me, i, self.grid.index(nx, ny), sx, sy, NONE, &mut best);
-            }
-        }
-        self.disks[i].pred = best;
-        let k = self.event_key(i);
-        self.calendar.reschedule_first(i, k);
-    }
-
-    /// Disk i touches a wall of `axis` (the upper one if `upper`) at time t: a hard
-    /// wall reverses and scales its normal velocity (elastic under the TC rule when
-    /// the disk collided less than t_c before), a thermal wall re-emits it. The push
-    /// on the wall, and for a thermal wall the energy exchanged, are accumulated.
-    /// Hits of one disk faster than the stall threshold count towards a collapse,
-    /// as collisions do: a disk bouncing to rest on an inelastic floor under
-    /// gravity makes infinitely many contacts in a finite time.
-    fn hit_wall(
-        &mut self,
-        i: usize,
-        t: R,
-        axis: usize,
-        upper: bool,
-    ) -> (Event, Option<CollapseInfo>) {
-        let dti = t - self.disks[i].t;
-        self.move_to(i, t);
-        let mass = self.species.mass(i);
-        let tc = self.law.tc;
-        let tc_elastic = tc > 0.0 && t - self.last_collision[i] < R::from_f64(tc);
-        if tc > 0.0 {
-            self.last_collision[i] = t;
-        }
-        let w = self.world.get_mut().expect("a general world");
-        let pair = *w.walls_of(axis).expect("a wall on this axis");
-        let wall = if upper { pair.upper } else { pair.lower };
-        let d = &mut self.disks[i];
-        let (vn, vt) = if axis == 0 {
-            (&mut d.vx, &mut d.vy)
-        } else {
-            (&mut d.vy, &mut d.vx)
-        };
-        // Velocities towards the wall are positive in `toward`.
-        let sign = if upper {
-            R::from_f64(1.0)
-        } else {
-            R::from_f64(-1.0)
-        };
-        let toward = *vn * sign;
-        let before = (*vn * *vn + *vt * *vt).to_f64();
-        let inelastic = match wall {
-            world::Wall::Hard { restitution } => {
-                let e = if tc_elastic { 1.0 } else { restitution };
-                if toward > R::ZERO {
-                    *vn = -(R::from_f64(e) * toward) * sign;
-                }
-                e < 1.0
-            }
-            world::Wall::Thermal { kt } => {
-                let (speed, tangential) = world::reemit(&mut w.random, kt, mass);
-                *vn = -(R::from_f64(speed) * sign);
-                *vt = R::from_f64(tangential);
-                false
-            }
-            world::Wall::SlidingThermal { kt, speed: u } => {
-                let (speed, tangential) = world::reemit(&mut w.random, kt, mass);
-                let vt_before = vt.to_f64();
-                *vn = -(R::from_f64(speed) * sign);
-                *vt = R::from_f64(tangential + u);
-                if let Some(traction) = w.traction.as_mut() {
-                    traction[axis][upper as usize] += mass * (vt_before - vt.to_f64());
-                }
-                false
-            }
-        };
-        let after_toward = *vn * sign;
-        w.impulse[axis][upper as usize] += mass * (toward - after_toward).to_f64();
-        if wall.is_thermal() {
-            let after = (*vn * *vn + *vt * *vt).to_f64();
-            let given = 0.5 * mass * (after - before);
-            w.injected += given;
-            w.heat[axis][upper as usize] += given;
-        }
-        self.counters.walls += 1;
-        d.stamp = d.stamp.wrapping_add(1);
-        let collapse = if inelastic {
-            self.detect_wall_collapse(i, dti, t)
-        } else {
-            None
-        };
-        self.predict::<true>(i, NONE);
-        (Event::Wall { disk: i }, collapse)
-    }
-
-    /// The collapse detector for one disk's wall contacts (see `detect_collapse`).
-    fn detect_wall_collapse(&mut self, i: usize, dti: R, t: R) -> Option<CollapseInfo> {
-        let stall = self.collapse.rel * self.t_scale;
-        let b = &mut self.burst[i];
-        if dti.to_f64() <= stall {
-            *b = b.saturating_add(1);
-        } else {
-            *b = 0;
-        }
-        if *b >= self.collapse.limit {
-            let burst = *b as u32;
-            *b = 0;
-            Some(CollapseInfo {
-                time: self.absolute(t),
-                disks: (i, i),
-                burst,
-                stall_dt: stall,
-            })
-        } else {
-            None
-        }
-    }
-
-    /// The thermostat's kick at time t (the calendar's slot N): one disk drawn
-    /// uniformly gets a Gaussian velocity kick, and the next kick is drawn an
-    /// exponential time later. Draws, in order: the disk, the kick, the interval.
-    fn kick(&mut self, t: R) -> Event {
-        let n = self.n();
-        let w = self.world.get_mut().expect("a general world");
-        let th = w.thermostat.expect("kicks come from a thermostat");
-        let k = w.random.below(n);
-        let (gx, gy) = w.random.gaussian_pair();
-        let wait = w.kick_interval(th, n);
-        w.next_kick = t.to_f64() + wait;
-        self.counters.kicks += 1;
-        let next = R::from_f64(w.next_system(self.grid.wx).0);
-        // The system slot is the calendar's front: rescheduled before anything else.
-        self.calendar.reschedule_first(n, next);
-        self.move_to(k, t);
-        let mass = self.species.mass(k);
-        let d = &mut self.disks[k];
-        let before = (d.vx * d.vx + d.vy * d.vy).to_f64();
-        d.vx += R::from_f64(gx * th.strength);
-        d.vy += R::from_f64(gy * th.strength);
-        let after = (d.vx * d.vx + d.vy * d.vy).to_f64();
-        d.stamp = d.stamp.wrapping_add(1);
-        let w = self.world.get_mut().expect("a general world");
-        w.injected += 0.5 * mass * (after - before);
-        self.predict::<false>(k, NONE);
-        Event::Kick { disk: k }
-    }
-
-    /// Keys the calendar's system slot (general worlds) with the next kick or
-    /// shear window; the caller rebuilds or reschedules.
-    fn key_system_slot(&mut self) {
-        let n = self.n();
-        if let Some(w) = self.world.get() {
-            let t = R::from_f64(w.next_system(self.grid.wx).0);
-            self.calendar.set_key_only(n, t);
-        }
-    }
-
-    /// The Lees–Edwards offset leaves its cell-width window (the calendar's slot N):
-    /// the next window starts, and every disk in the two rows along the sliding
-    /// boundary is predicted afresh against the columns it now faces. When the
-    /// offset's branch moves by Lx, their stamps are bumped too, so that no stored
-    /// prediction names an image by the old branch.
-    fn shear_window(&mut self, t: R) -> Event {
-        let n = self.n();
-        let (mx, my, lx, wx) = (self.grid.mx, self.grid.my, self.grid.lx, self.grid.wx);
-        let w = self.world.get_mut().expect("a general world");
-        let le = w.shear.as_mut().expect("windows come from a shear flow");
-        let moved = le.advance_window(mx, lx);
-        self.counters.shear_windows += 1;
-        let next = R::from_f64(w.next_system(wx).0);
-        self.calendar.reschedule_first(n, next);
-        let mut rows = Vec::new();
-        for cy in [0, my - 1] {
-            for cx in 0..mx {
-                let mut j = self.head[self.grid.index(cx, cy)];
-                while j != NONE {
-                    rows.push(j as usize);
-                    j = self.disks[j as usize].next;
-                }
-            }
-            if my == 1 {
-                break;
-            }
-        }
-        for i in rows {
-            self.move_to(i, t);
-            if moved {
-                self.disks[i].stamp = self.disks[i].stamp.wrapping_add(1);
-            }
-            self.predict::<false>(i, NONE);
-        }
-        Event::ShearWindow
-    }
-
     /// Predicts every disk afresh from its stored state and rebuilds the calendar
     /// (when the surroundings change under a running engine, at the start of a
     /// sheared scene).
@@ -1243,20 +892,6 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         self.key_system_slot();
         let origin = self.now.to_f64();
         self.calendar.rebuild(origin);
-    }
-
-    /// Draws the first kick of a thermostat (at time zero of a built scene).
-    pub fn start_driving(&mut self) {
-        let n = self.n();
-        let now = self.now.to_f64();
-        let Some(w) = self.world.get_mut() else {
-            return;
-        };
-        let Some(th) = w.thermostat else { return };
-        let wait = w.kick_interval(th, n);
-        w.next_kick = now + wait;
-        let t = R::from_f64(w.next_system(self.grid.wx).0);
-        self.calendar.schedule(n, t);
     }
 
     /// After disk i (the calendar's first) crossed into interior cell (cx, cy), along
@@ -1488,6 +1123,18 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
             // The motion that was keyed, recomputed from the unchanged stored state.
             match self.motion(i).1 {
                 Motion::Wall { axis, upper } => return self.hit_wall(i, t, axis, upper),
+                Motion::Near { .. } => {
+                    // No contact up to here: the search resumes from the disk's state
+                    // now (its flight, and so its collision prediction, unchanged).
+                    if !progressed {
+                        self.same_time_events += 1;
+                    }
+                    self.move_to(i, t);
+                    let k = self.event_key(i);
+                    self.calendar.reschedule_first(i, k);
+                    self.counters.invalidated += 1;
+                    return (Event::Invalidated { disk: i }, None);
+                }
                 Motion::Cross { axis, up } => {
                     if !progressed {
                         self.same_time_events += 1;
@@ -1513,133 +1160,6 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
     fn observe_present(&mut self) {
         self.obs = self.now;
         self.obs_abs = self.absolute(self.now);
-    }
-
-    /// Absolute time of a local time.
-    #[inline]
-    pub fn absolute(&self, local: R) -> f64 {
-        let (h, l) = local.parts();
-        if R::WORDS == 1 {
-            self.base.0 + (self.base.1 + h)
-        } else {
-            self.base.0 + ((self.base.1 + h) + l)
-        }
-    }
-
-    /// Local time of an absolute time.
-    #[inline]
-    pub fn local(&self, absolute: f64) -> R {
-        R::from_f64((absolute - self.base.0) - self.base.1)
-    }
-
-    /// Moves every disk to `now` and makes `now` the new local zero, so event times
-    /// stay small and their resolution relative. Deterministic: it runs at fixed
-    /// points of the event sequence, never at the host's request.
-    pub fn rebase(&mut self) {
-        let now = self.now;
-        let n = self.n() as f64;
-        let window = self.counters.collisions - self.window_start;
-        if window > 0 && now > R::ZERO {
-            self.t_scale = now.to_f64() * n / (2.0 * window as f64);
-        }
-        self.window_start = self.counters.collisions;
-        if W::FIELD {
-            for i in 0..self.disks.len() {
-                self.move_to(i, now);
-            }
-        }
-        for d in self.disks.iter_mut() {
-            let dt = now - d.t;
-            d.x += d.vx * dt;
-            d.y += d.vy * dt;
-            d.t = R::ZERO;
-            d.pred.time -= now;
-        }
-        if let Some(w) = self.world.get_mut() {
-            w.next_kick -= now.to_f64();
-        }
-        for t in self.last_collision.iter_mut() {
-            *t -= now;
-        }
-        self.obs -= now;
-        self.rebase_before = self.clock_limit();
-        let (h, l) = now.parts();
-        let (s, e) = two_sum(self.base.0, h);
-        let low = if R::WORDS == 1 {
-            self.base.1 + e
-        } else {
-            (self.base.1 + e) + l
-        };
-        self.base = two_sum(s, low);
-        let (base, lx) = (self.base, self.grid.lx);
-        if let Some(le) = self.world.get_mut().and_then(|w| w.shear.as_mut()) {
-            let continued = le.offset0 + le.u * now.to_f64();
-            le.offset0 = le.rebased(base, continued, lx);
-        }
-        self.now = R::ZERO;
-        self.sort_by_cell();
-        for i in 0..self.disks.len() {
-            let k = self.event_key(i);
-            self.calendar.set_key_only(i, k);
-        }
-        self.key_system_slot();
-        self.calendar.rebuild(0.0);
-        self.events_since_rebase = 0;
-        self.counters.rebases += 1;
-    }
-
-    /// How far the local clock may run before a rebase, so that rounding event
-    /// times never moves a disk far past its crossing line: an event at local time
-    /// t is off by up to ulp(t) ≤ 2ε·t, a disk of speed v then by 2ε·t·v, and the
-    /// grid's rounding margin must cover that (a quarter of it, which leaves the rest
-    /// for the rounding of positions). No disk is faster than √(2E/m_min) until the
-    /// next rebase (collisions never add energy), so with the check once per event
-    /// (one event may overshoot) the limit is margin / (16 ε √(2E/m_min)). Only f32
-    /// states ever reach it (for f64 it is some 10⁷ box crossings of the fastest
-    /// possible disk): there, a few disks that travel thousands of box lengths
-    /// between event-count rebases would otherwise leave their widened cells.
-    pub(crate) fn clock_limit(&self) -> R {
-        let g = &self.grid;
-        let (mut e2, mut m_min) = (0.0, f64::INFINITY);
-        for (i, d) in self.disks.iter().enumerate() {
-            let (vx, vy) = (d.vx.to_f64(), d.vy.to_f64());
-            let m = self.species.mass(i);
-            e2 += m * (vx * vx + vy * vy);
-            m_min = m_min.min(m);
-        }
-        let mut v2 = e2 / m_min;
-        if let Some(w) = self.world.get() {
-            // Energy a disk may gain before the next rebase: falling across the box,
-            // re-emission by a thermal wall or kicks (each bounded by ten standard
-            // deviations of its distribution, where the stream's 53-bit variates end).
-            let gain = |kt: f64| 100.0 * kt / m_min;
-            v2 += 2.0 * (libm::fabs(w.gravity[0]) * g.lx + libm::fabs(w.gravity[1]) * g.ly);
-            for p in [w.walls.x, w.walls.y].into_iter().flatten() {
-                for wall in [p.lower, p.upper] {
-                    match (wall.thermal_kt(), wall.speed()) {
-                        (Some(kt), None) => v2 += gain(kt),
-                        // (a + b)² ≤ 2a² + 2b²: the wall's speed on top of its spread.
-                        (Some(kt), Some(u)) => v2 += 2.0 * gain(kt) + 2.0 * u * u,
-                        _ => {}
-                    }
-                }
-            }
-            if let Some(th) = w.thermostat {
-                v2 += 100.0 * th.strength * th.strength;
-            }
-            if let Some(le) = w.shear {
-                // Each pass through the sliding boundary changes v_x by u.
-                v2 += 100.0 * le.u * le.u;
-            }
-        }
-        let v_bound = crate::math::sqrt(v2);
-        let margin = crate::grid::rounding_margin(g.lx, g.ly, self.species.max_diameter());
-        let limit = margin / (16.0 * R::EPSILON * v_bound);
-        if limit.is_finite() {
-            R::from_f64(limit)
-        } else {
-            R::INFINITY
-        }
     }
 
     /// Renumbers the disks' slots in cell order (row-major), stable in the old order,
@@ -2009,24 +1529,6 @@ pub(crate) fn prefetch<T>(r: &T) {
     let _ = r;
 }
 
-/// Time until a coordinate p moving at speed v leaves [lo − skin, hi + skin]; +∞ for
-/// v = 0, and 0 once past the bound (by rounding). Both bounds' times are computed
-/// and one is selected, so that for f64 and f32 the selection needs no branch (the
-/// double-double division branches anyway).
-#[inline(always)]
-fn exit_time<R: Real>(p: R, v: R, lo: R, hi: R, skin: R) -> R {
-    let zero = R::ZERO;
-    let up = v > zero;
-    let bound = if up { hi + skin } else { lo - skin };
-    let t = (bound - p) / v;
-    let t = if t > zero { t } else { zero };
-    if v == zero {
-        R::INFINITY
-    } else {
-        t
-    }
-}
-
 /// Wraps a coordinate that is at most one box length outside [0, l) back into it.
 #[inline]
 pub(crate) fn wrap<R: Real>(p: R, l: R) -> R {
@@ -2097,32 +1599,6 @@ impl<S: Species, W: World> Engine<S, f64, W> {
             window_start: self.window_start,
             same_time_events: 0,
         })
-    }
-}
-
-impl<S: Species, R: Real, W: World> Engine<S, R, W> {
-    /// Makes the present time zero and clears the counters (end of thermalisation).
-    pub fn restart_clock(&mut self) {
-        self.rebase();
-        self.base = (0.0, 0.0);
-        self.obs = R::ZERO;
-        self.obs_abs = 0.0;
-        self.counters = Counters::default();
-        self.virial = 0.0;
-        self.window_start = 0;
-        self.same_time_events = 0;
-        for b in self.burst.iter_mut() {
-            *b = 0;
-        }
-        if let Some(w) = self.world.get_mut() {
-            w.impulse = [[0.0; 2]; 2];
-            w.injected = 0.0;
-            w.heat = [[0.0; 2]; 2];
-            w.stress = [0.0; 3];
-            if let Some(t) = w.traction.as_mut() {
-                *t = [[0.0; 2]; 2];
-            }
-        }
     }
 }
 
