@@ -36,11 +36,13 @@ const MAGIC: &[u8; 8] = b"GRANULAR";
 /// adds rough disks (their roughness and angular velocities) and the velocity-dependent
 /// laws (kinds 3 and 4, with a second parameter); versions 3 and 4 are read as before
 /// (their laws are the constant ones); version 6 adds sliding thermal walls (kind 2,
-/// with their speed) and the walls' traction. A checkpoint is written in the oldest
-/// version that holds its state, so scenes without a sliding wall keep writing
-/// version 5, byte for byte as before, and older readers refuse a version-6 file by
-/// its version rather than by an unknown wall kind.
-pub const FORMAT_VERSION: u32 = 6;
+/// with their speed) and the walls' traction; version 7 adds vibrating walls (kind 3,
+/// with their amplitude and frequency). A checkpoint is written in the oldest
+/// version that holds its state (each wall kind names its first version), so scenes
+/// without a sliding or vibrating wall keep writing version 5, byte for byte as
+/// before, and older readers refuse a newer file by its version rather than by an
+/// unknown wall kind.
+pub const FORMAT_VERSION: u32 = 7;
 /// The oldest version read.
 const OLDEST_READ: u32 = 3;
 const HEADER_BYTES: usize = 8 + 4 + 8 + 8;
@@ -195,14 +197,16 @@ pub(crate) fn size(sim: &Simulation) -> usize {
     w.len + 8
 }
 
-/// The oldest format version that holds the state: 6 with a sliding wall, else 5.
+/// The oldest format version that holds the state: 5, or the first version that
+/// knows each of its wall kinds.
 fn version_of(sim: &Simulation) -> u32 {
-    let slides = with_body!(&sim.body, e => e.world.get().is_some_and(|w| w.traction.is_some()));
-    if slides {
-        6
-    } else {
-        5
-    }
+    with_body!(&sim.body, e => e.world.get().map_or(5, |w| {
+        [w.walls.x, w.walls.y]
+            .into_iter()
+            .flatten()
+            .flat_map(|p| [p.lower, p.upper])
+            .fold(5, |v, wall| v.max(wall.registration().since_format))
+    }))
 }
 
 /// The header's total length and its own checksum, for a checkpoint of `total`

@@ -86,9 +86,10 @@ fn a_vibrated_bed_runs_the_same_bits_chunked_and_restored() {
 #[test]
 fn the_dilute_vibrated_bed_heats_as_its_energy_balance_predicts() {
     let (n, lx, r, gamma) = (40, 200.0, 0.8, 4.0);
+    // Dilute throughout: the density at the floor, (N/Lx) m g / T, is below 0.02 σ⁻².
     let theory = |v: f64| 2.0 * 2f64.sqrt() * v * v / (core::f64::consts::PI * (1.0 - r * r) * (n as f64 / lx));
     let mut ratios = Vec::new();
-    for (k, v) in [0.5f64, 1.58, 5.0].into_iter().enumerate() {
+    for (k, v) in [1.0f64, 3.16, 10.0].into_iter().enumerate() {
         let t_theory = theory(v);
         // A lid far above the bed (its scale height is T/mg).
         let ly = 40.0 * t_theory;
@@ -122,6 +123,6 @@ fn the_dilute_vibrated_bed_heats_as_its_energy_balance_predicts() {
     let (lo, hi) = ratios.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
     assert!(hi / lo < 1.1, "T/V^2 varies over the decade: {ratios:?}");
     for x in &ratios {
-        assert!((0.6..1.4).contains(x), "T against the energy balance: {ratios:?}");
+        assert!((0.85..1.15).contains(x), "T against the energy balance: {ratios:?}");
     }
 }

@@ -96,7 +96,7 @@ pub(crate) const KINDS: [Kind; 4] = [
         code: 3,
         name: "vibrating",
         parameters: &["restitution", "amplitude", "frequency"],
-        since_format: 6,
+        since_format: 7,
     },
 ];
 
