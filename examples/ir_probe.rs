@@ -8,8 +8,10 @@
 //! trajectory through the viscoelastic path) or `visco` (δ = 0.05). A law and its
 //! twin on the same trajectory differ only in what the law costs per collision.
 //! `rough` is the elastic gas with perfectly rough disks (β = 1, spins drawn at kT):
-//! its own trajectory, of the same statistics as `elastic`'s.
-use granular::{Restitution, Roughness, Scene, Simulation};
+//! its own trajectory, of the same statistics as `elastic`'s. `walled` is the
+//! elastic gas between hard elastic y walls under gravity −1: the general world's
+//! path (motion, wall contacts, parabolic flights).
+use granular::{Restitution, Roughness, Scene, Simulation, WallPair};
 fn main() {
     // Optional argument: collisions to run (default 3·10⁵, short enough for valgrind).
     let collisions = std::env::args()
@@ -30,7 +32,7 @@ fn main() {
         "threshold" => (Restitution::Threshold { r: 0.8, v0: 0.5 }, 0.0),
         "visco0" => (Restitution::Viscoelastic { delta: 0.0 }, 0.0),
         "visco" => (Restitution::Viscoelastic { delta: 0.05 }, 0.0),
-        "rough" => (Restitution::Elastic, 0.0),
+        "rough" | "walled" => (Restitution::Elastic, 0.0),
         other => panic!("unknown LAW {other}"),
     };
     let scene = Scene::lattice(n, 0.25)
@@ -38,6 +40,13 @@ fn main() {
         .restitution(restitution)
         .tc(tc)
         .roughness((law == "rough").then(|| Roughness::disks(1.0)));
+    let scene = if law == "walled" {
+        scene
+            .walls_y(Some(WallPair::hard(1.0)))
+            .gravity([0.0, -1.0])
+    } else {
+        scene
+    };
     let mut s = Simulation::new(&scene).expect("valid scene");
     assert_eq!(s.advance_collisions(collisions), granular::Outcome::Reached);
     println!(

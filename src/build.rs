@@ -229,6 +229,7 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
         if scene.shear_rate != 0.0 {
             world.shear = Some(crate::world::LeesEdwards::new(scene.shear_rate, ly));
         }
+        // A moving wall's engine always has the field (zero if the scene has none).
         let field = scene.gravity != [0.0; 2];
         let spin = (rough, spins);
         let body = match kind {
@@ -266,9 +267,24 @@ fn general_body<S: Species>(
     thermalise: f64,
 ) -> Result<Body, SceneError>
 where
-    Body: From<Engine<S, f64, General<false>>> + From<Engine<S, f64, General<true>>>,
+    Body: From<Engine<S, f64, General<false>>>
+        + From<Engine<S, f64, General<true>>>
+        + From<Engine<S, f64, General<true, true>>>,
 {
-    Ok(if field {
+    Ok(if world.moving_walls {
+        assemble(
+            species,
+            General::<true, true>(world),
+            law,
+            spin,
+            o,
+            lx,
+            ly,
+            start,
+            thermalise,
+        )?
+        .into()
+    } else if field {
         assemble(
             species,
             General::<true>(world),
@@ -501,7 +517,8 @@ fn assemble<S: Species, W: World>(
     // A moving wall's stroke stays within its end cell (`Surroundings::check_strokes`).
     let amplitude = world.get().map_or(0.0, |w| w.largest_amplitude());
     let cell_factor = if amplitude > 0.0 {
-        o.cell_factor.max((1.0 + 4.0 * amplitude / dmax) * (1.0 + 1e-9))
+        o.cell_factor
+            .max((1.0 + 4.0 * amplitude / dmax) * (1.0 + 1e-9))
     } else {
         o.cell_factor
     };

@@ -689,7 +689,10 @@ fn read_state(r: &mut Rd, version: u32) -> Result<Simulation, CheckpointError> {
         (Precision::F64, General::<true>::KIND) => {
             read_engine::<f64, General<true>>(r, kind, version)?
         }
-        (_, 1 | 2) => {
+        (Precision::F64, General::<true, true>::KIND) if version >= 7 => {
+            read_engine::<f64, General<true, true>>(r, kind, version)?
+        }
+        (_, 1..=3) => {
             return Err(CheckpointError::Invalid(
                 "walls, fields and driving run f64 states only",
             ))
@@ -719,7 +722,7 @@ where
             let world = if Wo::PLAIN {
                 None
             } else {
-                Some(read_world(r)?)
+                Some(read_world_of::<Wo>(r)?)
             };
             read_disks::<_, R, Wo>(r, Mono::new(sigma, mass), c, world, version)?.into()
         }
@@ -740,7 +743,7 @@ where
             let world = if Wo::PLAIN {
                 None
             } else {
-                Some(read_world(r)?)
+                Some(read_world_of::<Wo>(r)?)
             };
             read_disks::<_, R, Wo>(r, Poly::new(d, m), c, world, version)?.into()
         }
@@ -843,6 +846,17 @@ fn read_common<R: Real>(r: &mut Rd) -> Result<Common<R>, CheckpointError> {
         e0,
         counts,
     })
+}
+
+/// [`read_world`] for the engine of world `Wo`: its moving walls, and only they,
+/// make it the moving-wall engine.
+fn read_world_of<Wo: World>(r: &mut Rd) -> Result<(Surroundings, [u64; 3]), CheckpointError> {
+    let w = read_world(r)?;
+    invalid(
+        w.0.moving_walls == Wo::MOVING,
+        "the world kind does not match its walls",
+    )?;
+    Ok(w)
 }
 
 /// A general world's surroundings and their counters (walls, kicks, shear windows).

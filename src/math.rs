@@ -3,10 +3,12 @@
 //! Determinism rule: the collisions, flights and predictions use +, −, ×, ÷ and √
 //! only, all correctly rounded in IEEE 754. `sqrt` is the hardware instruction,
 //! through std or through libm's `arch` feature without it; correctly rounded, so
-//! the bits agree. Transcendentals, where random variates are drawn (initial
-//! velocities and spins, a thermal wall's re-emission, the thermostat's waits and
-//! kicks: `log`, `sin`, `cos`), always come from `libm`'s portable code, never from
-//! the platform's math library.
+//! the bits agree. Transcendentals (`log`, `sin`, `cos`) enter where random variates
+//! are drawn (initial velocities and spins, a thermal wall's re-emission in
+//! `world/wall/thermal.rs`, the thermostat's waits and kicks in `world/mod.rs`) and
+//! where a wall moves (`world/wall/vibrating.rs`: the wall's position and velocity,
+//! its contact search); they always come from `libm`'s portable code, never from the
+//! platform's math library, so they too give the same bits on every host.
 
 #[inline(always)]
 pub(crate) fn sqrt(x: f64) -> f64 {

@@ -76,7 +76,7 @@ rules! {
     /// The moment-of-inertia factor q of rough disks.
     ROUGHNESS_Q: |x| x > 0.0 && x <= 1.0,
         "0 < q <= 1 (I = q m (sigma/2)^2; 1/2 for a uniform disk)";
-    /// A hard wall's normal restitution.
+    /// A hard (or vibrating) wall's normal restitution.
     WALL_RESTITUTION: |x| (0.0..=1.0).contains(&x), "in [0, 1] (a hard wall's normal restitution)";
     /// A thermal wall's temperature.
     WALL_TEMPERATURE: |x| x > 0.0, "finite, > 0 (a thermal wall's kT)";

@@ -25,6 +25,8 @@ pub(crate) enum Body {
     PolyGeneral(Engine<Poly, f64, General<false>>),
     MonoField(Engine<Mono, f64, General<true>>),
     PolyField(Engine<Poly, f64, General<true>>),
+    MonoMoving(Engine<Mono, f64, General<true, true>>),
+    PolyMoving(Engine<Poly, f64, General<true, true>>),
 }
 
 macro_rules! body_from {
@@ -47,6 +49,8 @@ body_from! {
     PolyGeneral: Poly, f64, General<false>;
     MonoField: Mono, f64, General<true>;
     PolyField: Poly, f64, General<true>;
+    MonoMoving: Mono, f64, General<true, true>;
+    PolyMoving: Poly, f64, General<true, true>;
 }
 
 /// Runs `$body` with `$e` bound to the engine, whatever its type.
@@ -63,6 +67,8 @@ macro_rules! with_body {
             Body::PolyGeneral($e) => $body,
             Body::MonoField($e) => $body,
             Body::PolyField($e) => $body,
+            Body::MonoMoving($e) => $body,
+            Body::PolyMoving($e) => $body,
         }
     };
 }
@@ -211,6 +217,7 @@ impl Simulation {
                 | Body::PolyDd(_)
                 | Body::PolyGeneral(_)
                 | Body::PolyField(_)
+                | Body::PolyMoving(_)
         )
     }
 
@@ -476,8 +483,9 @@ impl Simulation {
         with!(self, e => e.world.get().and_then(|w| w.traction))
     }
 
-    /// Energy put in since time zero by thermal walls and the thermostat (negative
-    /// when thermal walls took out more than they gave).
+    /// Energy put in since time zero by thermal and vibrating walls and the
+    /// thermostat (negative when the walls took out more than they gave: a thermal
+    /// wall colder than the gas, a vibrating wall's inelastic impacts).
     pub fn energy_injected(&self) -> f64 {
         with!(self, e => e.world.get().map(|w| w.injected).unwrap_or(0.0))
     }

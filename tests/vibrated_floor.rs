@@ -1,7 +1,7 @@
 //! The vibrated floor (`Wall::Vibrating`): energy bookkeeping, determinism through
 //! chunking and checkpoints, and the dilute vibrated bed against its energy
-//! balance. Formulas, derivations and tolerances: docs/validation.md, "The
-//! vibrated bed".
+//! balance. The derivation: docs/physics.md, "Beyond the periodic box"; figures
+//! and tolerances: docs/validation.md, "Walls, gravity and driving".
 
 use granular::{Outcome, Restitution, Scene, Simulation, Sizes, Wall, WallPair};
 
@@ -12,7 +12,10 @@ fn bed(n: usize, lx: f64, ly: f64, v: f64, gamma: f64, r: f64, seed: u64) -> Sce
     let amplitude = v * v / (gamma * g);
     let frequency = gamma * g / v;
     Scene::lattice(n, 0.0)
-        .sizes(Sizes::Diameter { sigma: 1.0, mass: 1.0 })
+        .sizes(Sizes::Diameter {
+            sigma: 1.0,
+            mass: 1.0,
+        })
         .box_size(lx, ly)
         .walls_y(Some(WallPair {
             lower: Wall::vibrating(1.0, amplitude, frequency),
@@ -69,7 +72,10 @@ fn a_vibrated_bed_runs_the_same_bits_chunked_and_restored() {
         assert_eq!(chunked.advance_collisions(300), Outcome::Reached);
     }
     assert_eq!(chunked.state_hash(), whole.state_hash());
-    assert_eq!(chunked.energy_injected().to_bits(), whole.energy_injected().to_bits());
+    assert_eq!(
+        chunked.energy_injected().to_bits(),
+        whole.energy_injected().to_bits()
+    );
 
     let mut stepped = Simulation::new(&scene).unwrap();
     while stepped.collisions() < 6_000 {
@@ -78,7 +84,7 @@ fn a_vibrated_bed_runs_the_same_bits_chunked_and_restored() {
     assert_eq!(stepped.state_hash(), whole.state_hash());
 }
 
-/// The steady vibrated bed (docs/validation.md, "The vibrated bed"): over a decade
+/// The steady vibrated bed (docs/physics.md, "The dilute vibrated bed"): over a decade
 /// of floor speeds V = Aω at fixed Γ = 4 the floor's input balances the
 /// collisions' losses to 1 % in the steady state, the granular temperature scales
 /// as V² (T/V² the same to 10 %), and its value is the dilute energy balance's
@@ -87,7 +93,9 @@ fn a_vibrated_bed_runs_the_same_bits_chunked_and_restored() {
 fn the_dilute_vibrated_bed_heats_as_its_energy_balance_predicts() {
     let (n, lx, r, gamma) = (40, 200.0, 0.8, 4.0);
     // Dilute throughout: the density at the floor, (N/Lx) m g / T, is below 0.02 σ⁻².
-    let theory = |v: f64| 2.0 * 2f64.sqrt() * v * v / (core::f64::consts::PI * (1.0 - r * r) * (n as f64 / lx));
+    let theory = |v: f64| {
+        2.0 * 2f64.sqrt() * v * v / (core::f64::consts::PI * (1.0 - r * r) * (n as f64 / lx))
+    };
     let mut ratios = Vec::new();
     for (k, v) in [1.0f64, 3.16, 10.0].into_iter().enumerate() {
         let t_theory = theory(v);
@@ -120,9 +128,14 @@ fn the_dilute_vibrated_bed_heats_as_its_energy_balance_predicts() {
         );
         ratios.push(kt / t_theory);
     }
-    let (lo, hi) = ratios.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+    let (lo, hi) = ratios
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
     assert!(hi / lo < 1.1, "T/V^2 varies over the decade: {ratios:?}");
     for x in &ratios {
-        assert!((0.85..1.15).contains(x), "T against the energy balance: {ratios:?}");
+        assert!(
+            (0.85..1.15).contains(x),
+            "T against the energy balance: {ratios:?}"
+        );
     }
 }

@@ -24,9 +24,28 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
     /// state: the time from the disk's own time and what it is. Along each axis the
     /// disk leaves its widened cell, or, in the first or last cell of a walled axis,
     /// touches the wall at distance σᵢ/2 instead. Ties go to x, then to the upper end.
-    /// A moving wall's contact is searched for up to that time (`world/wall/vibrating.rs`).
+    /// A moving wall's contact is searched for up to that time (`world/wall/vibrating.rs`),
+    /// in an engine of its own ([`World::MOVING`]), so that scenes without one run the
+    /// fixed walls' code as it was (a run-time branch here cost 3.6 % of a walled
+    /// scene's instructions).
     #[inline(always)]
     pub(super) fn motion(&self, i: usize) -> (R, Motion) {
+        if W::MOVING {
+            self.motion_by_moving_walls(i)
+        } else {
+            self.fixed_motion(i)
+        }
+    }
+
+    #[inline(never)]
+    fn motion_by_moving_walls(&self, i: usize) -> (R, Motion) {
+        let best = self.fixed_motion(i);
+        self.moving_wall_contact(i, best)
+    }
+
+    /// [`motion`](Self::motion) with every wall at rest on its plane.
+    #[inline(always)]
+    fn fixed_motion(&self, i: usize) -> (R, Motion) {
         let w = self.world.get().expect("a general world");
         let d = &self.disks[i];
         let (cx, cy) = unpack_cell(self.cell[i]);
@@ -37,10 +56,26 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         for axis in 0..2 {
             let (flight, c, m, skin, lo, hi, l) = if axis == 0 {
                 let f = Flight::new(d.x, d.vx, a.0);
-                (f, cx, g.mx, g.skin_x, g.lo_x::<R>(cx), g.hi_x::<R>(cx), g.lx)
+                (
+                    f,
+                    cx,
+                    g.mx,
+                    g.skin_x,
+                    g.lo_x::<R>(cx),
+                    g.hi_x::<R>(cx),
+                    g.lx,
+                )
             } else {
                 let f = Flight::new(d.y, d.vy, a.1);
-                (f, cy, g.my, g.skin_y, g.lo_y::<R>(cy), g.hi_y::<R>(cy), g.ly)
+                (
+                    f,
+                    cy,
+                    g.my,
+                    g.skin_y,
+                    g.lo_y::<R>(cy),
+                    g.hi_y::<R>(cy),
+                    g.ly,
+                )
             };
             let skin = R::from_f64(skin);
             let walled = w.walls_of(axis).is_some();
@@ -60,7 +95,10 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
                 flight.exit(lo_plane, hi_plane)
             } else {
                 let (p, v) = (flight.p, flight.v);
-                (world::straight_exit(p, v, lo_plane, hi_plane, R::ZERO), v > R::ZERO)
+                (
+                    world::straight_exit(p, v, lo_plane, hi_plane, R::ZERO),
+                    v > R::ZERO,
+                )
             };
             if t < best.0 {
                 let wall = if up { hi_wall } else { lo_wall };
@@ -72,15 +110,12 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
                 best = (t, what);
             }
         }
-        if w.moving_walls {
-            best = self.moving_wall_contact(i, best);
-        }
         best
     }
 
     /// The earlier of `best` and disk i's first contact with a moving wall whose
     /// end cell it is in (or the point its search reached, [`Motion::Near`]).
-    #[inline(never)]
+    #[inline(always)]
     fn moving_wall_contact(&self, i: usize, mut best: (R, Motion)) -> (R, Motion) {
         let w = self.world.get().expect("a general world");
         let d = &self.disks[i];
@@ -90,7 +125,9 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         let half = 0.5 * self.species.diameter(i);
         let t0 = self.absolute(d.t);
         for axis in 0..2 {
-            let Some(pair) = w.walls_of(axis) else { continue };
+            let Some(pair) = w.walls_of(axis) else {
+                continue;
+            };
             let (p, v, acc, c, m, l) = if axis == 0 {
                 (d.x, d.vx, a.0, cx, g.mx, g.lx)
             } else {
@@ -98,7 +135,9 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
             };
             let (p, v, acc) = (p.to_f64(), v.to_f64(), acc.to_f64());
             for (upper, wall) in [(false, pair.lower), (true, pair.upper)] {
-                let Some(stroke) = wall.stroke() else { continue };
+                let Some(stroke) = wall.stroke() else {
+                    continue;
+                };
                 if (upper && c + 1 != m) || (!upper && c != 0) {
                     continue;
                 }
@@ -239,10 +278,17 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         if tc > 0.0 {
             self.last_collision[i] = t;
         }
-        let t_abs = self.absolute(t);
-        let w = self.world.get_mut().expect("a general world");
-        let pair = *w.walls_of(axis).expect("a wall on this axis");
+        let pair = *self
+            .world
+            .get()
+            .and_then(|w| w.walls_of(axis))
+            .expect("a wall on this axis");
         let wall = if upper { pair.upper } else { pair.lower };
+        let wall_velocity = match wall.stroke() {
+            Some(s) => s.velocity(self.absolute(t)),
+            None => 0.0,
+        };
+        let w = self.world.get_mut().expect("a general world");
         let d = &mut self.disks[i];
         let (vn, vt) = if axis == 0 {
             (&mut d.vx, &mut d.vy)
@@ -264,7 +310,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
                 along,
                 mass,
                 tc_elastic,
-                wall_velocity: wall.stroke().map_or(0.0, |s| s.velocity(t_abs)),
+                wall_velocity,
             },
             &mut w.random,
         );

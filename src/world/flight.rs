@@ -75,7 +75,6 @@ pub(crate) fn straight_exit<R: Real>(p: R, v: R, lo: R, hi: R, skin: R) -> R {
     }
 }
 
-
 /// Advances one coordinate and its velocity by `dt` under acceleration `a`.
 #[inline(always)]
 pub(crate) fn advance<R: Real>(p: &mut R, v: &mut R, a: R, dt: R) {

@@ -1,22 +1,27 @@
 //! What surrounds the disks: the box's boundaries, the external field and the energy
 //! input. A compile-time parameter of the engine, like the species and the scalar.
 //!
-//! Two worlds are compiled:
+//! Two kinds of world are compiled:
 //! - [`Periodic`]: both axes periodic, no field, no driving (the paper's box). It has
 //!   no data, and every `if !W::PLAIN` branch of the engine folds away, so it runs
 //!   exactly the code and the bits it always ran.
-//! - [`General`]: walls on either axis (hard or thermal), a constant field
-//!   (`FIELD`, a const parameter, so a scene without one keeps straight flights), a
-//!   thermostat. Its features are read from [`Surroundings`] at run time; each
-//!   check is a branch on a value fixed for the run.
+//! - [`General`]: walls on either axis (each kind in its file under `wall/`), a
+//!   constant field (`FIELD`, a const parameter, so a scene without one keeps
+//!   straight flights), moving walls (`MOVING`, with `FIELD`), a thermostat,
+//!   Lees–Edwards shear. Its features are read from [`Surroundings`] at run time;
+//!   each check is a branch on a value fixed for the run.
 //!
 //! # Adding a boundary, a field or an event kind
+//! - A wall kind: one file under `wall/` and its registration in `wall/mod.rs`
+//!   (that file's header says what); the hash and the checkpoint walk its
+//!   parameter list, the surfaces read it through `Wall`'s accessors.
 //! - The boundary's neighbours: [`Surroundings::neighbour`] says which cell lies
 //!   beyond an edge and at which periodic image, or that none does (a wall).
 //! - The disk's own events that are not pair collisions: `Engine::motion` (in
-//!   `engine.rs`) returns the earliest (a cell crossing or a wall contact) from the stored state,
-//!   so the engine can recompute it bit for bit when it fires; the engine's
-//!   `General` branch of `process` dispatches on the [`Motion`] it names.
+//!   `engine/world_events.rs`) returns the earliest (a cell crossing, a wall contact,
+//!   or where a moving wall's search stopped) from the stored state, so the engine
+//!   can recompute it bit for bit when it fires; the engine's `General` branch of
+//!   `process` dispatches on the [`Motion`] it names.
 //! - Events of the whole system (the thermostat's kicks) use the calendar's extra
 //!   slot N; their time is [`Surroundings::next_kick`], rebased with the clock.
 //! - State the world owns (random stream, wall impulses, energy input) is written in
@@ -49,6 +54,9 @@ pub(crate) trait World: Clone + core::fmt::Debug + Send + Sync {
     const PLAIN: bool;
     /// A constant field acts: flights are parabolas.
     const FIELD: bool;
+    /// A wall moves: its contacts are searched for. Its own engine type, so that
+    /// scenes with fixed walls never run (or branch on) the search.
+    const MOVING: bool;
     /// Checkpoint code of the world.
     const KIND: u32;
     /// The surroundings of a general world; `None` for the plain one.
@@ -64,6 +72,7 @@ pub(crate) struct Periodic;
 impl World for Periodic {
     const PLAIN: bool = true;
     const FIELD: bool = false;
+    const MOVING: bool = false;
     const KIND: u32 = 0;
     #[inline(always)]
     fn get(&self) -> Option<&Surroundings> {
@@ -78,14 +87,16 @@ impl World for Periodic {
     }
 }
 
-/// Walls, a field (`FIELD`) and driving, as [`Surroundings`] says.
+/// Walls, a field (`FIELD`), moving walls (`MOVING`, always with `FIELD`) and
+/// driving, as [`Surroundings`] says.
 #[derive(Clone, Debug, PartialEq)]
-pub(crate) struct General<const FIELD: bool>(pub Surroundings);
+pub(crate) struct General<const FIELD: bool, const MOVING: bool = false>(pub Surroundings);
 
-impl<const FIELD: bool> World for General<FIELD> {
+impl<const FIELD: bool, const MOVING: bool> World for General<FIELD, MOVING> {
     const PLAIN: bool = false;
     const FIELD: bool = FIELD;
-    const KIND: u32 = 1 + FIELD as u32;
+    const MOVING: bool = MOVING;
+    const KIND: u32 = if MOVING { 3 } else { 1 + FIELD as u32 };
     #[inline(always)]
     fn get(&self) -> Option<&Surroundings> {
         Some(&self.0)
@@ -198,12 +209,19 @@ impl Surroundings {
     /// search for its contact). The build widens the cells until they fit.
     pub fn check_strokes(&self, g: &crate::grid::Grid, dmax: f64) -> Result<(), SceneError> {
         for axis in 0..2 {
-            let Some(p) = self.walls_of(axis) else { continue };
-            let (l, m, w, skin) =
-                if axis == 0 { (g.lx, g.mx, g.wx, g.skin_x) } else { (g.ly, g.my, g.wy, g.skin_y) };
+            let Some(p) = self.walls_of(axis) else {
+                continue;
+            };
+            let (l, m, w, skin) = if axis == 0 {
+                (g.lx, g.mx, g.wx, g.skin_x)
+            } else {
+                (g.ly, g.my, g.wy, g.skin_y)
+            };
             let reach = |wall: Wall| wall.stroke().map_or(0.0, |s| s.reach());
             for (end, wall) in [(0, p.lower), (1, p.upper)] {
-                let Some(stroke) = wall.stroke() else { continue };
+                let Some(stroke) = wall.stroke() else {
+                    continue;
+                };
                 let room = reach(p.lower) + reach(p.upper) + dmax < l;
                 let in_cell = m == 1 || stroke.reach() + 0.5 * dmax < w - skin;
                 if !(room && in_cell) {

@@ -89,9 +89,24 @@ pub(crate) struct Kind {
 
 /// Every wall kind, by code.
 pub(crate) const KINDS: [Kind; 4] = [
-    Kind { code: 0, name: "hard", parameters: &["restitution"], since_format: 0 },
-    Kind { code: 1, name: "thermal", parameters: &["kt"], since_format: 0 },
-    Kind { code: 2, name: "sliding_thermal", parameters: &["kt", "speed"], since_format: 6 },
+    Kind {
+        code: 0,
+        name: "hard",
+        parameters: &["restitution"],
+        since_format: 0,
+    },
+    Kind {
+        code: 1,
+        name: "thermal",
+        parameters: &["kt"],
+        since_format: 0,
+    },
+    Kind {
+        code: 2,
+        name: "sliding_thermal",
+        parameters: &["kt", "speed"],
+        since_format: 6,
+    },
     Kind {
         code: 3,
         name: "vibrating",
@@ -115,7 +130,10 @@ impl Parameters {
     }
     /// (name, value) pairs, as scene files spell the names.
     pub fn iter(&self) -> impl Iterator<Item = (&'static str, f64)> + '_ {
-        self.names.iter().copied().zip(self.values().iter().copied())
+        self.names
+            .iter()
+            .copied()
+            .zip(self.values().iter().copied())
     }
 }
 
@@ -160,7 +178,11 @@ impl Wall {
     /// A hard wall of restitution `restitution` vibrating along its normal with
     /// amplitude `amplitude` and angular frequency `frequency`.
     pub fn vibrating(restitution: f64, amplitude: f64, frequency: f64) -> Wall {
-        Wall::Vibrating { restitution, amplitude, frequency }
+        Wall::Vibrating {
+            restitution,
+            amplitude,
+            frequency,
+        }
     }
 
     /// The kind's registration.
@@ -190,11 +212,17 @@ impl Wall {
             Wall::Hard { restitution } => ([restitution, 0.0, 0.0], 1),
             Wall::Thermal { kt } => ([kt, 0.0, 0.0], 1),
             Wall::SlidingThermal { kt, speed } => ([kt, speed, 0.0], 2),
-            Wall::Vibrating { restitution, amplitude, frequency } => {
-                ([restitution, amplitude, frequency], 3)
-            }
+            Wall::Vibrating {
+                restitution,
+                amplitude,
+                frequency,
+            } => ([restitution, amplitude, frequency], 3),
         };
-        Parameters { values, len, names: self.registration().parameters }
+        Parameters {
+            values,
+            len,
+            names: self.registration().parameters,
+        }
     }
 
     /// The wall of kind `code` with `values` in its order, unchecked; `None` for an
@@ -205,9 +233,14 @@ impl Wall {
             return None;
         }
         Some(match code {
-            0 => Wall::Hard { restitution: values[0] },
+            0 => Wall::Hard {
+                restitution: values[0],
+            },
             1 => Wall::Thermal { kt: values[0] },
-            2 => Wall::SlidingThermal { kt: values[0], speed: values[1] },
+            2 => Wall::SlidingThermal {
+                kt: values[0],
+                speed: values[1],
+            },
             _ => Wall::Vibrating {
                 restitution: values[0],
                 amplitude: values[1],
@@ -216,45 +249,63 @@ impl Wall {
         })
     }
 
-    /// A parameter by its name, if the kind has it.
-    fn parameter(&self, name: &str) -> Option<f64> {
-        self.parameters().iter().find(|(n, _)| *n == name).map(|(_, v)| v)
-    }
-
     /// The normal restitution, for the kinds that have one (hard, vibrating).
+    #[inline]
     pub fn restitution(&self) -> Option<f64> {
-        self.parameter("restitution")
+        match *self {
+            Wall::Hard { restitution } | Wall::Vibrating { restitution, .. } => Some(restitution),
+            _ => None,
+        }
     }
 
     /// The wall's temperature kT, if it is thermal (sliding or not).
+    #[inline]
     pub fn temperature(&self) -> Option<f64> {
-        self.parameter("kt")
+        match *self {
+            Wall::Thermal { kt } | Wall::SlidingThermal { kt, .. } => Some(kt),
+            _ => None,
+        }
     }
 
     /// The wall's velocity along itself, if it slides.
+    #[inline]
     pub fn speed(&self) -> Option<f64> {
-        self.parameter("speed")
+        match *self {
+            Wall::SlidingThermal { speed, .. } => Some(speed),
+            _ => None,
+        }
     }
 
     /// The amplitude A of a vibrating wall.
+    #[inline]
     pub fn amplitude(&self) -> Option<f64> {
-        self.parameter("amplitude")
+        self.stroke().map(|s| s.amplitude)
     }
 
     /// The angular frequency ω of a vibrating wall.
+    #[inline]
     pub fn frequency(&self) -> Option<f64> {
-        self.parameter("frequency")
+        self.stroke().map(|s| s.frequency)
     }
 
     /// Whether the wall re-emits disks at a temperature.
+    #[inline]
     pub fn is_thermal(&self) -> bool {
         self.temperature().is_some()
     }
 
     /// The wall's motion along its normal, if it moves.
+    #[inline]
     pub(crate) fn stroke(&self) -> Option<Stroke> {
         match *self {
-            Wall::Vibrating { amplitude, frequency, .. } => Some(Stroke { amplitude, frequency }),
+            Wall::Vibrating {
+                amplitude,
+                frequency,
+                ..
+            } => Some(Stroke {
+                amplitude,
+                frequency,
+            }),
             _ => None,
         }
     }
@@ -265,14 +316,17 @@ impl Wall {
             Wall::Hard { restitution } => hard::check(name, restitution),
             Wall::Thermal { kt } => thermal::check(name, kt),
             Wall::SlidingThermal { kt, speed } => sliding::check(name, kt, speed),
-            Wall::Vibrating { restitution, amplitude, frequency } => {
-                vibrating::check(name, restitution, amplitude, frequency)
-            }
+            Wall::Vibrating {
+                restitution,
+                amplitude,
+                frequency,
+            } => vibrating::check(name, restitution, amplitude, frequency),
         }
     }
 
     /// The wall's response to a disk that touches it. Thermal walls draw from
     /// `random`.
+    #[inline]
     pub(crate) fn respond(&self, c: Incoming, random: &mut Random) -> Outgoing {
         match *self {
             Wall::Hard { restitution } => hard::respond(restitution, c),
@@ -289,7 +343,11 @@ impl Wall {
             Wall::Hard { .. } => 0.0,
             Wall::Thermal { kt } => thermal::gain(kt, m),
             Wall::SlidingThermal { kt, speed } => sliding::gain(kt, speed, m),
-            Wall::Vibrating { amplitude, frequency, .. } => vibrating::gain(amplitude, frequency),
+            Wall::Vibrating {
+                amplitude,
+                frequency,
+                ..
+            } => vibrating::gain(amplitude, frequency),
         }
     }
 }
@@ -303,8 +361,15 @@ impl core::fmt::Display for Wall {
             Wall::Hard { restitution } => write!(f, "hard r = {restitution}"),
             Wall::Thermal { kt } => write!(f, "thermal kT = {kt}"),
             Wall::SlidingThermal { kt, speed } => write!(f, "thermal kT = {kt} sliding at {speed}"),
-            Wall::Vibrating { restitution, amplitude, frequency } => {
-                write!(f, "vibrating r = {restitution}, A = {amplitude}, ω = {frequency}")
+            Wall::Vibrating {
+                restitution,
+                amplitude,
+                frequency,
+            } => {
+                write!(
+                    f,
+                    "vibrating r = {restitution}, A = {amplitude}, ω = {frequency}"
+                )
             }
         }
     }

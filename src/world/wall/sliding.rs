@@ -14,7 +14,12 @@ pub(super) fn check(name: &'static str, kt: f64, speed: f64) -> Result<(), Scene
 
 pub(super) fn respond(kt: f64, speed: f64, c: Incoming, random: &mut Random) -> Outgoing {
     let (normal, tangential) = thermal::reemit(random, kt, c.mass);
-    Outgoing { toward: -normal, along: tangential + speed, inelastic: false, works: true }
+    Outgoing {
+        toward: -normal,
+        along: tangential + speed,
+        inelastic: false,
+        works: true,
+    }
 }
 
 /// (a + b)² ≤ 2a² + 2b²: the wall's speed on top of its spread.

@@ -24,7 +24,12 @@ pub(super) fn check(name: &'static str, kt: f64) -> Result<(), SceneError> {
 
 pub(super) fn respond(kt: f64, c: Incoming, random: &mut Random) -> Outgoing {
     let (speed, tangential) = reemit(random, kt, c.mass);
-    Outgoing { toward: -speed, along: tangential, inelastic: false, works: true }
+    Outgoing {
+        toward: -speed,
+        along: tangential,
+        inelastic: false,
+        works: true,
+    }
 }
 
 /// The speed² a re-emission may give, bounded by ten standard deviations of its

@@ -81,7 +81,11 @@ pub(crate) fn contact(q: f64, u: f64, a: f64, w: Stroke, t0: f64, horizon: f64, 
     };
     // Above the stroke no contact is possible: start where the flight enters it.
     let top = w.reach() + tol;
-    let mut s = if q > top { crate::world::Flight::new(q - top, u, a).reach_zero() } else { 0.0 };
+    let mut s = if q > top {
+        crate::world::Flight::new(q - top, u, a).reach_zero()
+    } else {
+        0.0
+    };
     if !(s < horizon) {
         return Found::None;
     }
@@ -97,7 +101,11 @@ pub(crate) fn contact(q: f64, u: f64, a: f64, w: Stroke, t0: f64, horizon: f64, 
         let c = if h > tol { h } else { h + tol };
         let c = if c > 0.0 { c } else { 0.0 };
         let root = crate::math::sqrt(dh * dh + 2.0 * m * c);
-        let step = if dh > 0.0 { (dh + root) / m } else { 2.0 * c / (root - dh) };
+        let step = if dh > 0.0 {
+            (dh + root) / m
+        } else {
+            2.0 * c / (root - dh)
+        };
         if !(step > 0.0) {
             // Held against the wall with nothing to move it off at this instant:
             // hand back the instant, and the engine's zero-progress guard counts it.
@@ -128,7 +136,11 @@ pub(super) fn respond(restitution: f64, c: Incoming) -> Outgoing {
     let e = if c.tc_elastic { 1.0 } else { restitution };
     let relative = c.toward + c.wall_velocity;
     Outgoing {
-        toward: if relative > 0.0 { -(e * relative) - c.wall_velocity } else { c.toward },
+        toward: if relative > 0.0 {
+            -(e * relative) - c.wall_velocity
+        } else {
+            c.toward
+        },
         along: c.along,
         inelastic: e < 1.0,
         works: true,
@@ -210,7 +222,10 @@ mod tests {
                     // Never later than the first root (it would have passed it),
                     // and at it to the sampling's resolution.
                     assert!(s <= t + 1e-9, "case {case}: found {s}, first root {t}");
-                    assert!(t - s < 2.0 * horizon / 200_000.0 + 1e-9, "case {case}: found {s}, first root {t}");
+                    assert!(
+                        t - s < 2.0 * horizon / 200_000.0 + 1e-9,
+                        "case {case}: found {s}, first root {t}"
+                    );
                 }
                 (None, None) => {}
                 // A root within the sampling's step of the horizon, or a graze the
@@ -218,7 +233,10 @@ mod tests {
                 (found, truth) => {
                     let s = found.or(truth).unwrap();
                     let h = q + (u + 0.5 * a * s) * s - w.offset(t0 + s);
-                    assert!(h.abs() < 1e-6 || horizon - s < 1e-4, "case {case}: {found:?} vs {truth:?}, gap {h}");
+                    assert!(
+                        h.abs() < 1e-6 || horizon - s < 1e-4,
+                        "case {case}: {found:?} vs {truth:?}, gap {h}"
+                    );
                 }
             }
         }
@@ -227,7 +245,10 @@ mod tests {
 
     #[test]
     fn a_disk_at_rest_on_the_plane_meets_the_rising_wall_at_once_and_a_falling_one_later() {
-        let w = Stroke { amplitude: 0.1, frequency: 2.0 };
+        let w = Stroke {
+            amplitude: 0.1,
+            frequency: 2.0,
+        };
         // At t0 = 0 the wall is at rest on its plane and about to rise.
         match contact(0.0, 0.0, -1.0, w, 0.0, 10.0, 1e-12) {
             Found::Contact(s) => assert!(s < 1e-5, "{s}"),
@@ -245,13 +266,22 @@ mod tests {
 
     #[test]
     fn the_wall_reflects_in_its_own_frame() {
-        let c = Incoming { toward: 1.0, along: 0.3, mass: 1.0, tc_elastic: false, wall_velocity: 0.5 };
+        let c = Incoming {
+            toward: 1.0,
+            along: 0.3,
+            mass: 1.0,
+            tc_elastic: false,
+            wall_velocity: 0.5,
+        };
         let out = respond(0.5, c);
         // Relative approach 1.5, after −0.75, so toward = −0.75 − 0.5.
         assert_eq!(out.toward, -1.25);
         assert_eq!(out.along, 0.3);
         // A disk the wall recedes from faster than it follows is not touched.
-        let c = Incoming { wall_velocity: -2.0, ..c };
+        let c = Incoming {
+            wall_velocity: -2.0,
+            ..c
+        };
         assert_eq!(respond(0.5, c).toward, 1.0);
     }
 }
