@@ -748,9 +748,11 @@ int32_t gr_scene_new_given(size_t n, const double *positions, const double *velo
  * velocities, sizes and masses (per disk for a mixture), box, collision law and TC
  * duration, walls, gravity and thermostat. Engine options and the drive seed are the
  * defaults. The new scene starts at time zero, so a host can edit the state (e.g.
- * with `gr_scene_new_given` on modified arrays) and continue from it. A sheared
- * simulation is refused (`GR_ERR_INVALID_ARGUMENT`): its state holds only with its
- * images offset as they are; continue it through a checkpoint.
+ * with `gr_scene_new_given` on modified arrays) and continue from it. A vibrating
+ * wall keeps its kind, amplitude and frequency but starts its motion again with the
+ * new clock (at rest on its plane): continue a vibrated simulation exactly through a
+ * checkpoint. A sheared simulation is refused (`GR_ERR_INVALID_ARGUMENT`): its state
+ * holds only with its images offset as they are; continue it through a checkpoint.
  *
  * # Safety
  * `sim` must be NULL or a live simulation handle; `out` must point to a writable
@@ -835,7 +837,8 @@ int32_t gr_scene_set_tc(GrScene *scene, double tc);
  * box side (`upper_*`): each a `GR_WALL_HARD` with its normal restitution in
  * [0, 1], or a `GR_WALL_THERMAL` with its temperature kT > 0. `GR_WALL_NONE` for
  * both makes the axis periodic again (the default). The walls are stationary;
- * `gr_scene_set_wall_speeds` then makes thermal ones slide. Walls, gravity and the
+ * `gr_scene_set_wall_speeds` then makes thermal ones slide, and
+ * `gr_scene_set_wall_vibration` hard ones vibrate. Walls, gravity and the
  * thermostat run f64 states only: `gr_simulation_new` refuses them with another
  * precision. A disk touches a wall when its centre is σᵢ/2 from it.
  *
@@ -849,14 +852,36 @@ int32_t gr_scene_set_walls(GrScene *scene, int32_t axis, int32_t lower_kind, dou
  * `lower_speed` and the upper at `upper_speed` (plane Couette flow): each re-emits
  * disks from the Maxwell flux distribution in its own frame, so their tangential
  * velocity has its speed as mean. Call it after `gr_scene_set_walls`, which makes
- * walls stationary again. A hard wall is smooth and takes speed 0 only. A speed of
- * 0 on a thermal wall keeps it still but tracks its traction (`gr_wall_traction`),
- * as every scene with a sliding wall does.
+ * walls stationary again. A hard wall (vibrating or not) is smooth and takes speed 0
+ * only. A speed of 0 on a thermal wall keeps it still but tracks its traction
+ * (`gr_wall_traction`), as every scene with a sliding wall does.
  *
  * # Safety
  * `scene` must be NULL or a live scene handle.
  */
 int32_t gr_scene_set_wall_speeds(GrScene *scene, int32_t axis, double lower_speed, double upper_speed);
+
+/**
+ * Makes the hard walls of `axis` vibrate along their normal: the lower with
+ * amplitude `lower_amplitude` A and angular frequency `lower_frequency` ω, the upper
+ * with `upper_amplitude` and `upper_frequency`. Each is displaced into the box by
+ * s(t) = A (1 − cos ωt) at the simulation's time t, so it is at rest on its plane at
+ * t = 0 and reaches 2A into the box. A disk that meets it has its normal velocity
+ * relative to the wall reversed and scaled by the wall's restitution (as
+ * `gr_scene_set_walls` gave it); the work the walls do on the disks is counted in
+ * `gr_energy_injected` (not in `gr_wall_heat`, which is the thermal walls'), their
+ * push in `gr_wall_impulse`. A vibrated bed is a vibrating floor under gravity.
+ * Call it after `gr_scene_set_walls`, which makes walls still again. An amplitude of
+ * 0 makes a wall still (a vibrating one plain hard again) and its frequency, which
+ * must still be finite, is ignored; otherwise A and ω must be finite and > 0. A
+ * thermal wall (sliding or not) takes amplitude 0 only. `gr_simulation_new` checks
+ * that the strokes leave room for a disk between the walls (2A + 2A' + σ < L) and,
+ * as for every wall, that the state is f64.
+ *
+ * # Safety
+ * `scene` must be NULL or a live scene handle.
+ */
+int32_t gr_scene_set_wall_vibration(GrScene *scene, int32_t axis, double lower_amplitude, double lower_frequency, double upper_amplitude, double upper_frequency);
 
 /**
  * Sets a constant acceleration (gravity) `(gx, gy)` acting on every disk; each
@@ -1369,8 +1394,9 @@ int32_t gr_wall_impulse(const GrSimulation *sim, double *out);
 /**
  * Stores the energy each thermal wall has given the gas since time zero in
  * `out[0..4]`: x lower, x upper, y lower, y upper (negative for a wall that took
- * more than it gave; zero for hard walls and periodic axes). Over a window Δt, a
- * wall's heat flux into the gas is the change of its entry / (wall length × Δt).
+ * more than it gave; zero for hard walls, vibrating ones too, whose work is in
+ * `gr_energy_injected`, and for periodic axes). Over a window Δt, a wall's heat flux
+ * into the gas is the change of its entry / (wall length × Δt).
  *
  * # Safety
  * `sim` must be NULL or a live simulation handle; `out` must point to 4 writable
@@ -1401,8 +1427,8 @@ int32_t gr_wall_traction(const GrSimulation *sim, double *out);
 int32_t gr_potential_energy(const GrSimulation *sim, double *out);
 
 /**
- * Stores the energy put in since time zero by thermal walls and the thermostat
- * (negative when thermal walls took out more than they gave).
+ * Stores the energy put in since time zero by thermal walls, vibrating walls and the
+ * thermostat (negative when the walls took out more than they gave).
  *
  * # Safety
  * `sim` must be NULL or a live simulation handle; `out` writable.

@@ -13,6 +13,8 @@
 
 #[path = "common/hosts.rs"]
 mod hosts;
+#[path = "common/c_scenes.rs"]
+mod c_scenes;
 use granular::{Restitution, Scene, Simulation};
 use hosts::{compile, lib, missing, out_dir, root, run, tool, Link, CXX_FLAGS, C_FLAGS, F_FLAGS};
 use std::path::{Path, PathBuf};
@@ -188,108 +190,16 @@ fn fortran_host_prints_the_rust_hash_with_static_and_shared_library() {
 }
 
 /// The scenes beyond the periodic box (walls with gravity, thermal walls with the
-/// thermostat, Lees–Edwards shear, rough disks with and without walls), built and run from C in chunks with a checkpoint
-/// (tests/c/scenes.c): the Rust API's bits, with both libraries.
+/// thermostat, sliding thermal walls, Lees–Edwards shear, rough disks with and without
+/// walls, the velocity-dependent laws, a vibrated bed), built and run from C in chunks
+/// with a checkpoint (tests/c/scenes.c): the Rust API's bits (tests/common/c_scenes.rs),
+/// with both libraries.
 #[test]
 fn c_host_runs_walled_driven_sheared_and_rough_scenes_with_the_rust_bits() {
-    use granular::{Thermostat, Wall, WallPair};
     let Some(cc) = tool("CC", "cc") else {
         return missing("cc", "c_scenes");
     };
-    let scenes = [
-        (
-            "walls_gravity",
-            Scene::lattice(1000, 0.25)
-                .seed(1)
-                .walls_x(Some(WallPair::hard(0.9)))
-                .walls_y(Some(WallPair::hard(1.0)))
-                .gravity([0.3, -2.0])
-                .thermalise(2.0)
-                .restitution(Restitution::MomentumExchange(0.9)),
-        ),
-        (
-            "thermal_thermostat",
-            Scene::lattice(1000, 0.25)
-                .seed(1)
-                .drive_seed(2)
-                .walls_y(Some(WallPair {
-                    lower: Wall::Thermal { kt: 2.0 },
-                    upper: Wall::Thermal { kt: 0.5 },
-                }))
-                .thermostat(Some(Thermostat {
-                    rate: 1.0,
-                    strength: 0.2,
-                }))
-                .thermalise(2.0)
-                .restitution(Restitution::ContactVelocity(0.8)),
-        ),
-        (
-            "couette",
-            Scene::lattice(1000, 0.25)
-                .seed(1)
-                .drive_seed(2)
-                .walls_y(Some(WallPair {
-                    lower: Wall::SlidingThermal {
-                        kt: 1.0,
-                        speed: -1.5,
-                    },
-                    upper: Wall::SlidingThermal {
-                        kt: 0.5,
-                        speed: 2.0,
-                    },
-                }))
-                .thermalise(2.0)
-                .restitution(Restitution::ContactVelocity(0.8)),
-        ),
-        (
-            "lees_edwards",
-            Scene::lattice(1000, 0.25)
-                .seed(1)
-                .shear_rate(5.0)
-                .thermalise(2.0)
-                .restitution(Restitution::ContactVelocity(0.9)),
-        ),
-        (
-            "rough",
-            Scene::lattice(1000, 0.25)
-                .seed(1)
-                .roughness(Some(granular::Roughness::disks(0.4)))
-                .thermalise(2.0)
-                .restitution(Restitution::MomentumExchange(0.9)),
-        ),
-        (
-            "rough_walls_gravity",
-            Scene::lattice(1000, 0.25)
-                .seed(1)
-                .roughness(Some(granular::Roughness { beta: -0.3, q: 0.4 }))
-                .walls_y(Some(WallPair::hard(0.8)))
-                .gravity([0.0, -1.0])
-                .thermalise(2.0)
-                .restitution(Restitution::ContactVelocity(0.9)),
-        ),
-        (
-            "threshold",
-            Scene::lattice(1000, 0.25)
-                .seed(1)
-                .thermalise(2.0)
-                .restitution(Restitution::Threshold { r: 0.5, v0: 1.0 }),
-        ),
-        (
-            "viscoelastic",
-            Scene::lattice(1000, 0.25)
-                .seed(1)
-                .thermalise(2.0)
-                .restitution(Restitution::Viscoelastic { delta: 0.1 }),
-        ),
-    ];
-    let want: Vec<String> = scenes
-        .iter()
-        .map(|(name, scene)| {
-            let mut sim = Simulation::new(scene).unwrap();
-            assert_eq!(sim.advance_collisions(20_000), granular::Outcome::Reached);
-            format!("{name} {:016x} 20000", sim.state_hash())
-        })
-        .collect();
+    let want = c_scenes::lines();
     for link in [Link::Static, Link::Shared] {
         let exe = compile(&cc, C_FLAGS, &["tests/c/scenes.c"], link, "c_scenes");
         let out = run(Command::new(&exe).env_remove("LD_LIBRARY_PATH"));
@@ -1021,4 +931,110 @@ fn cpp_and_fortran_wrappers_run_couette_flow_with_the_rust_bits() {
         assert_eq!(lines[2], "refused 101", "{name}: GR_ERR_INVALID_ARGUMENT");
     };
     wrapper_hosts("couette", COUETTE_CPP, COUETTE_F90, check);
+}
+
+/// A vibrated bed through the C++ and Fortran wrappers: hard walls set, the floor
+/// made to vibrate, run in two chunks; the state hash and the injected energy after
+/// 20 000 collisions bit for bit the Rust API's (tests/common/c_scenes.rs), and the
+/// refusal of a vibrating thermal wall.
+const VIBRATED_CPP: &str = r#"
+#include <granular.hpp>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+int main() {
+    granular::check_abi();
+    auto scene = granular::Scene::lattice(200, 0.25);
+    scene.diameter(1.0).box(40.0, 200.0);
+    scene.walls(GR_AXIS_Y, GR_WALL_HARD, 1.0, GR_WALL_HARD, 1.0);
+    scene.wall_vibration(GR_AXIS_Y, 0.5, 2.5, 0.0, 0.0);
+    scene.gravity(0.0, -1.0).restitution(granular::Law::ContactVelocity, 0.9);
+    scene.seed(1).kt(1.5625).thermalise(5.0);
+    granular::Simulation sim(scene);
+    sim.advance_collisions(12000);
+    sim.advance_collisions(8000);
+    std::printf("vibrated_bed %016llx\n", (unsigned long long)sim.state_hash());
+    double e = sim.energy_injected();
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &e, sizeof bits);
+    std::printf("injected %016llx\n", (unsigned long long)bits);
+    try {
+        scene.walls(GR_AXIS_Y, GR_WALL_THERMAL, 1.0, GR_WALL_HARD, 1.0);
+        scene.wall_vibration(GR_AXIS_Y, 0.5, 2.5, 0.0, 0.0);
+        std::printf("refused none\n");
+    } catch (const granular::Error &err) {
+        std::printf("refused %d\n", int(err.status()));
+    }
+    return 0;
+}
+"#;
+
+const VIBRATED_F90: &str = r#"
+program vibrated_host
+  use, intrinsic :: iso_c_binding, only: c_double, c_int32_t, c_int64_t
+  use granular
+  implicit none
+  type(gr_scene_t) :: scene
+  type(gr_simulation_t) :: sim
+  integer(c_int64_t) :: h
+  real(c_double) :: e
+  call ok(gr_scene_new_lattice(scene, 200, 0.25_c_double))
+  call ok(gr_scene_set_diameter(scene, 1.0_c_double))
+  call ok(gr_scene_set_box(scene, 40.0_c_double, 200.0_c_double))
+  call ok(gr_scene_set_walls(scene, GR_AXIS_Y, GR_WALL_HARD, 1.0_c_double, &
+       GR_WALL_HARD, 1.0_c_double))
+  call ok(gr_scene_set_wall_vibration(scene, GR_AXIS_Y, 0.5_c_double, 2.5_c_double, &
+       0.0_c_double, 0.0_c_double))
+  call ok(gr_scene_set_gravity(scene, 0.0_c_double, -1.0_c_double))
+  call ok(gr_scene_set_restitution(scene, GR_LAW_CONTACT_VELOCITY, 0.9_c_double))
+  call ok(gr_scene_set_seed(scene, 1_c_int64_t))
+  call ok(gr_scene_set_kt(scene, 1.5625_c_double))
+  call ok(gr_scene_set_thermalise(scene, 5.0_c_double))
+  call ok(gr_simulation_new(sim, scene))
+  call ok(gr_advance_collisions(sim, 12000_c_int64_t))
+  call ok(gr_advance_collisions(sim, 8000_c_int64_t))
+  call ok(gr_state_hash(sim, h))
+  write (*, '(a, z16.16)') 'vibrated_bed ', h
+  call ok(gr_energy_injected(sim, e))
+  write (*, '(a, z16.16)') 'injected ', transfer(e, h)
+  call ok(gr_scene_set_walls(scene, GR_AXIS_Y, GR_WALL_THERMAL, 1.0_c_double, &
+       GR_WALL_HARD, 1.0_c_double))
+  write (*, '(a, i0)') 'refused ', gr_scene_set_wall_vibration(scene, GR_AXIS_Y, &
+       0.5_c_double, 2.5_c_double, 0.0_c_double, 0.0_c_double)
+  call gr_simulation_destroy(sim)
+  call gr_scene_destroy(scene)
+contains
+  subroutine ok(st)
+    integer(c_int32_t), intent(in) :: st
+    if (st /= GR_OK) then
+       write (*, '(a, i0)') 'failed: ', st
+       stop 1
+    end if
+  end subroutine ok
+end program vibrated_host
+"#;
+
+#[test]
+fn cpp_and_fortran_wrappers_run_a_vibrated_bed_with_the_rust_bits() {
+    let mut sim = Simulation::new(&c_scenes::vibrated_bed()).unwrap();
+    assert_eq!(sim.advance_collisions(20_000), granular::Outcome::Reached);
+    let hash = sim.state_hash();
+    let injected = sim.energy_injected();
+    assert!(injected != 0.0);
+    let check = |name: &str, text: &str| {
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), 3, "{name}:\n{text}");
+        assert_eq!(
+            lines[0].to_lowercase(),
+            format!("vibrated_bed {hash:016x}"),
+            "{name}"
+        );
+        assert_eq!(
+            lines[1].to_lowercase(),
+            format!("injected {:016x}", injected.to_bits()),
+            "{name}"
+        );
+        assert_eq!(lines[2], "refused 101", "{name}: GR_ERR_INVALID_ARGUMENT");
+    };
+    wrapper_hosts("vibrated", VIBRATED_CPP, VIBRATED_F90, check);
 }

@@ -15,7 +15,8 @@
 //! - **C, C++ and Fortran hosts on AArch64.** The C ABI's static library
 //!   (`libgranular.a`, crate granular-c, release) is cross-built the same way, the
 //!   example drivers (examples/c, examples/cpp, examples/fortran), tests/c/scenes.c
-//!   (walls, thermostat, shear, rough, the velocity-dependent laws) and
+//!   (walls, thermostat, shear, rough, the velocity-dependent laws, a vibrated bed;
+//!   its scenes in tests/common/c_scenes.rs) and
 //!   tests/cross/large_run.c (3000 disks, 3·10⁵ collisions) are cross-compiled
 //!   against it and run under qemu: each prints the hash this x86-64 build computes.
 //!
@@ -49,6 +50,9 @@ mod hosts;
 
 #[path = "cross/golden_bits.rs"]
 mod golden_bits;
+
+#[path = "common/c_scenes.rs"]
+mod c_scenes;
 
 use granular::{Precision, Restitution, Scene, Simulation};
 use hosts::{root, run, CXX_FLAGS, C_FLAGS, F_FLAGS};
@@ -761,102 +765,9 @@ fn aarch64_c_hosts_give_the_x86_64_hashes() -> Outcome {
     let exe = cross_compile(&cc, C_FLAGS, &["tests/c/scenes.c"], "c_scenes");
     let text = qemu(&exe, &[]);
     let got: Vec<&str> = text.lines().collect();
-    let want = scenes_c_lines();
+    let want = c_scenes::lines();
     assert_eq!(got, want, "tests/c/scenes.c on AArch64");
     Ok(())
-}
-
-/// tests/c/scenes.c's lines as this build computes them (its scenes, restated from
-/// tests/abi_hosts.rs, 20000 collisions each).
-fn scenes_c_lines() -> Vec<String> {
-    use granular::{Roughness, Thermostat, Wall, WallPair};
-    let gas = || Scene::lattice(1000, 0.25).seed(1);
-    let scenes = [
-        (
-            "walls_gravity",
-            gas()
-                .walls_x(Some(WallPair::hard(0.9)))
-                .walls_y(Some(WallPair::hard(1.0)))
-                .gravity([0.3, -2.0])
-                .thermalise(2.0)
-                .restitution(Restitution::MomentumExchange(0.9)),
-        ),
-        (
-            "thermal_thermostat",
-            gas()
-                .drive_seed(2)
-                .walls_y(Some(WallPair {
-                    lower: Wall::Thermal { kt: 2.0 },
-                    upper: Wall::Thermal { kt: 0.5 },
-                }))
-                .thermostat(Some(Thermostat {
-                    rate: 1.0,
-                    strength: 0.2,
-                }))
-                .thermalise(2.0)
-                .restitution(Restitution::ContactVelocity(0.8)),
-        ),
-        (
-            "couette",
-            gas()
-                .drive_seed(2)
-                .walls_y(Some(WallPair {
-                    lower: Wall::SlidingThermal {
-                        kt: 1.0,
-                        speed: -1.5,
-                    },
-                    upper: Wall::SlidingThermal {
-                        kt: 0.5,
-                        speed: 2.0,
-                    },
-                }))
-                .thermalise(2.0)
-                .restitution(Restitution::ContactVelocity(0.8)),
-        ),
-        (
-            "lees_edwards",
-            gas()
-                .shear_rate(5.0)
-                .thermalise(2.0)
-                .restitution(Restitution::ContactVelocity(0.9)),
-        ),
-        (
-            "rough",
-            gas()
-                .roughness(Some(Roughness::disks(0.4)))
-                .thermalise(2.0)
-                .restitution(Restitution::MomentumExchange(0.9)),
-        ),
-        (
-            "rough_walls_gravity",
-            gas()
-                .roughness(Some(Roughness { beta: -0.3, q: 0.4 }))
-                .walls_y(Some(WallPair::hard(0.8)))
-                .gravity([0.0, -1.0])
-                .thermalise(2.0)
-                .restitution(Restitution::ContactVelocity(0.9)),
-        ),
-        (
-            "threshold",
-            gas()
-                .thermalise(2.0)
-                .restitution(Restitution::Threshold { r: 0.5, v0: 1.0 }),
-        ),
-        (
-            "viscoelastic",
-            gas()
-                .thermalise(2.0)
-                .restitution(Restitution::Viscoelastic { delta: 0.1 }),
-        ),
-    ];
-    scenes
-        .iter()
-        .map(|(name, scene)| {
-            let mut sim = Simulation::new(scene).unwrap();
-            assert_eq!(sim.advance_collisions(20_000), granular::Outcome::Reached);
-            format!("{name} {:016x} 20000", sim.state_hash())
-        })
-        .collect()
 }
 
 fn aarch64_cpp_and_fortran_hosts_give_the_x86_64_hash() -> Outcome {

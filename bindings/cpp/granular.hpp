@@ -237,6 +237,16 @@ public:
                       "gr_scene_set_wall_speeds");
         return *this;
     }
+    /// Makes the hard walls of `axis` vibrate along their normal, each displaced into
+    /// the box by A (1 - cos ωt) (amplitude A, angular frequency ω; A = 0: still); after
+    /// walls(), which makes them still again. Their work is in energy_injected().
+    Scene &wall_vibration(std::int32_t axis, double lower_amplitude, double lower_frequency,
+                          double upper_amplitude, double upper_frequency) {
+        detail::check(gr_scene_set_wall_vibration(p_, axis, lower_amplitude, lower_frequency,
+                                                  upper_amplitude, upper_frequency),
+                      "gr_scene_set_wall_vibration");
+        return *this;
+    }
     Scene &gravity(double gx, double gy) {
         detail::check(gr_scene_set_gravity(p_, gx, gy), "gr_scene_set_gravity");
         return *this;

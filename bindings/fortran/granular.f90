@@ -109,7 +109,7 @@ module granular
   public :: gr_scene_set_drive_seed, gr_wall_impulse, gr_potential_energy
   public :: gr_energy_injected, gr_wall_and_kick_counts, gr_scene_set_shear_rate
   public :: gr_collision_stress, gr_wall_heat, gr_shear_window_count
-  public :: gr_scene_set_wall_speeds, gr_wall_traction
+  public :: gr_scene_set_wall_speeds, gr_wall_traction, gr_scene_set_wall_vibration
   public :: gr_scene_set_roughness, gr_scene_set_spins, gr_spins, gr_rotational_energy
   public :: gr_angular_momentum, gr_checkpoint_to_file, gr_restore_from_file
   public :: gr_n, gr_time, gr_collisions, gr_kinetic_energy, gr_initial_energy
@@ -788,6 +788,14 @@ module granular
        real(c_double), value :: lower, upper
        integer(c_int32_t) :: st
      end function c_scene_set_wall_speeds
+     function c_scene_set_wall_vibration(scene, axis, la, lf, ua, uf) &
+          bind(c, name='gr_scene_set_wall_vibration') result(st)
+       import :: c_ptr, c_double, c_int32_t
+       type(c_ptr), value :: scene
+       integer(c_int32_t), value :: axis
+       real(c_double), value :: la, lf, ua, uf
+       integer(c_int32_t) :: st
+     end function c_scene_set_wall_vibration
      function c_scene_set_gravity(scene, gx, gy) bind(c, name='gr_scene_set_gravity') result(st)
        import :: c_ptr, c_double, c_int32_t
        type(c_ptr), value :: scene
@@ -1993,6 +2001,22 @@ contains
     st = c_scene_set_wall_speeds(scene%ptr, axis, lower_speed, upper_speed)
     if (present(message)) message = last_message()
   end function gr_scene_set_wall_speeds
+
+  !> Makes the hard walls of an axis vibrate along their normal, each displaced into
+  !> the box by A (1 - cos(omega t)) (amplitude 0: still); after gr_scene_set_walls,
+  !> which makes them still again. Their work is in gr_energy_injected.
+  function gr_scene_set_wall_vibration(scene, axis, lower_amplitude, lower_frequency, &
+       upper_amplitude, upper_frequency, message) result(st)
+    type(gr_scene_t), intent(in) :: scene
+    integer(c_int32_t), intent(in) :: axis
+    real(c_double), intent(in) :: lower_amplitude, lower_frequency
+    real(c_double), intent(in) :: upper_amplitude, upper_frequency
+    character(len=:), allocatable, intent(out), optional :: message
+    integer(c_int32_t) :: st
+    st = c_scene_set_wall_vibration(scene%ptr, axis, lower_amplitude, lower_frequency, &
+         upper_amplitude, upper_frequency)
+    if (present(message)) message = last_message()
+  end function gr_scene_set_wall_vibration
 
   function gr_scene_set_gravity(scene, gx, gy, message) result(st)
     type(gr_scene_t), intent(in) :: scene

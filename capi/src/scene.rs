@@ -372,9 +372,11 @@ pub unsafe extern "C" fn gr_scene_new_given(
 /// velocities, sizes and masses (per disk for a mixture), box, collision law and TC
 /// duration, walls, gravity and thermostat. Engine options and the drive seed are the
 /// defaults. The new scene starts at time zero, so a host can edit the state (e.g.
-/// with `gr_scene_new_given` on modified arrays) and continue from it. A sheared
-/// simulation is refused (`GR_ERR_INVALID_ARGUMENT`): its state holds only with its
-/// images offset as they are; continue it through a checkpoint.
+/// with `gr_scene_new_given` on modified arrays) and continue from it. A vibrating
+/// wall keeps its kind, amplitude and frequency but starts its motion again with the
+/// new clock (at rest on its plane): continue a vibrated simulation exactly through a
+/// checkpoint. A sheared simulation is refused (`GR_ERR_INVALID_ARGUMENT`): its state
+/// holds only with its images offset as they are; continue it through a checkpoint.
 ///
 /// # Safety
 /// `sim` must be NULL or a live simulation handle; `out` must point to a writable
@@ -564,7 +566,8 @@ pub unsafe extern "C" fn gr_scene_set_tc(scene: *mut GrScene, tc: f64) -> i32 {
 /// box side (`upper_*`): each a `GR_WALL_HARD` with its normal restitution in
 /// [0, 1], or a `GR_WALL_THERMAL` with its temperature kT > 0. `GR_WALL_NONE` for
 /// both makes the axis periodic again (the default). The walls are stationary;
-/// `gr_scene_set_wall_speeds` then makes thermal ones slide. Walls, gravity and the
+/// `gr_scene_set_wall_speeds` then makes thermal ones slide, and
+/// `gr_scene_set_wall_vibration` hard ones vibrate. Walls, gravity and the
 /// thermostat run f64 states only: `gr_simulation_new` refuses them with another
 /// precision. A disk touches a wall when its centre is σᵢ/2 from it.
 ///
@@ -624,9 +627,9 @@ pub unsafe extern "C" fn gr_scene_set_walls(
 /// `lower_speed` and the upper at `upper_speed` (plane Couette flow): each re-emits
 /// disks from the Maxwell flux distribution in its own frame, so their tangential
 /// velocity has its speed as mean. Call it after `gr_scene_set_walls`, which makes
-/// walls stationary again. A hard wall is smooth and takes speed 0 only. A speed of
-/// 0 on a thermal wall keeps it still but tracks its traction (`gr_wall_traction`),
-/// as every scene with a sliding wall does.
+/// walls stationary again. A hard wall (vibrating or not) is smooth and takes speed 0
+/// only. A speed of 0 on a thermal wall keeps it still but tracks its traction
+/// (`gr_wall_traction`), as every scene with a sliding wall does.
 ///
 /// # Safety
 /// `scene` must be NULL or a live scene handle.
@@ -668,6 +671,106 @@ pub unsafe extern "C" fn gr_scene_set_wall_speeds(
             };
             let lower = slide("lower_speed", p.lower, lower_speed)?;
             let upper = slide("upper_speed", p.upper, upper_speed)?;
+            *p = WallPair { lower, upper };
+            Ok(())
+        })
+    }
+}
+
+/// Makes the hard walls of `axis` vibrate along their normal: the lower with
+/// amplitude `lower_amplitude` A and angular frequency `lower_frequency` ω, the upper
+/// with `upper_amplitude` and `upper_frequency`. Each is displaced into the box by
+/// s(t) = A (1 − cos ωt) at the simulation's time t, so it is at rest on its plane at
+/// t = 0 and reaches 2A into the box. A disk that meets it has its normal velocity
+/// relative to the wall reversed and scaled by the wall's restitution (as
+/// `gr_scene_set_walls` gave it); the work the walls do on the disks is counted in
+/// `gr_energy_injected` (not in `gr_wall_heat`, which is the thermal walls'), their
+/// push in `gr_wall_impulse`. A vibrated bed is a vibrating floor under gravity.
+/// Call it after `gr_scene_set_walls`, which makes walls still again. An amplitude of
+/// 0 makes a wall still (a vibrating one plain hard again) and its frequency, which
+/// must still be finite, is ignored; otherwise A and ω must be finite and > 0. A
+/// thermal wall (sliding or not) takes amplitude 0 only. `gr_simulation_new` checks
+/// that the strokes leave room for a disk between the walls (2A + 2A' + σ < L) and,
+/// as for every wall, that the state is f64.
+///
+/// # Safety
+/// `scene` must be NULL or a live scene handle.
+#[no_mangle]
+pub unsafe extern "C" fn gr_scene_set_wall_vibration(
+    scene: *mut GrScene,
+    axis: i32,
+    lower_amplitude: f64,
+    lower_frequency: f64,
+    upper_amplitude: f64,
+    upper_frequency: f64,
+) -> i32 {
+    // SAFETY: per the contract.
+    unsafe {
+        with_scene(scene, |s| {
+            let pair = match axis {
+                GR_AXIS_X => &mut s.walls.x,
+                GR_AXIS_Y => &mut s.walls.y,
+                _ => {
+                    return Err(Report::invalid(format!(
+                        "axis {axis} is unknown: use GR_AXIS_X or GR_AXIS_Y"
+                    )))
+                }
+            };
+            let Some(p) = pair.as_mut() else {
+                return Err(Report::invalid(
+                    "the axis is periodic: give it walls with gr_scene_set_walls first",
+                ));
+            };
+            let vibrate = |end: &'static str,
+                           wall: Wall,
+                           (a_name, amplitude): (&'static str, f64),
+                           (f_name, frequency): (&'static str, f64)|
+             -> Result<Wall, Report> {
+                if amplitude == 0.0 {
+                    // Still: the frequency is ignored, but only a number is.
+                    if !frequency.is_finite() {
+                        return Err(Report::invalid(format!(
+                            "parameter `{f_name}` = {} is invalid: allowed finite \
+                             (ignored while `{a_name}` is 0)",
+                            Short(frequency)
+                        )));
+                    }
+                } else {
+                    rule(&rules::WALL_AMPLITUDE, a_name, amplitude).map_err(|e| {
+                        Report::new(e.status, format!("{}, or 0 (a still wall)", e.message))
+                    })?;
+                    rule(&rules::WALL_FREQUENCY, f_name, frequency)?;
+                }
+                // Hard walls, vibrating or not, take a motion and keep their
+                // restitution; the others stay as they are, and still.
+                let hard = match wall.kind() {
+                    "hard" | "vibrating" => wall.restitution(),
+                    _ => None,
+                };
+                match hard {
+                    Some(r) if amplitude == 0.0 => Ok(Wall::hard(r)),
+                    Some(r) => Ok(Wall::vibrating(r, amplitude, frequency)),
+                    None if amplitude == 0.0 => Ok(wall),
+                    None => Err(Report::invalid(format!(
+                        "{a_name} = {} is invalid: the {end} wall is {} and cannot vibrate \
+                         (amplitude 0 only): only GR_WALL_HARD walls vibrate",
+                        Short(amplitude),
+                        wall.kind().replace('_', " ")
+                    ))),
+                }
+            };
+            let lower = vibrate(
+                "lower",
+                p.lower,
+                ("lower_amplitude", lower_amplitude),
+                ("lower_frequency", lower_frequency),
+            )?;
+            let upper = vibrate(
+                "upper",
+                p.upper,
+                ("upper_amplitude", upper_amplitude),
+                ("upper_frequency", upper_frequency),
+            )?;
             *p = WallPair { lower, upper };
             Ok(())
         })

@@ -208,8 +208,9 @@ unsafe fn put_walls(out: *mut f64, v: [[f64; 2]; 2]) -> Result<(), Report> {
 
 /// Stores the energy each thermal wall has given the gas since time zero in
 /// `out[0..4]`: x lower, x upper, y lower, y upper (negative for a wall that took
-/// more than it gave; zero for hard walls and periodic axes). Over a window Δt, a
-/// wall's heat flux into the gas is the change of its entry / (wall length × Δt).
+/// more than it gave; zero for hard walls, vibrating ones too, whose work is in
+/// `gr_energy_injected`, and for periodic axes). Over a window Δt, a wall's heat flux
+/// into the gas is the change of its entry / (wall length × Δt).
 ///
 /// # Safety
 /// `sim` must be NULL or a live simulation handle; `out` must point to 4 writable
@@ -250,8 +251,8 @@ pub unsafe extern "C" fn gr_potential_energy(sim: *const GrSimulation, out: *mut
     unsafe { with_sim(sim, |s| put(out, "out", s.sim.potential_energy())) }
 }
 
-/// Stores the energy put in since time zero by thermal walls and the thermostat
-/// (negative when thermal walls took out more than they gave).
+/// Stores the energy put in since time zero by thermal walls, vibrating walls and the
+/// thermostat (negative when the walls took out more than they gave).
 ///
 /// # Safety
 /// `sim` must be NULL or a live simulation handle; `out` writable.

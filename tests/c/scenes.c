@@ -1,11 +1,13 @@
 /* The scenes beyond the periodic box from C: walls with gravity, thermal walls with
- * the thermostat, sliding thermal walls (Couette flow), Lees-Edwards shear, rough disks (periodic, and between walls
- * under gravity), and the velocity-dependent laws (the threshold law through
- * gr_scene_set_restitution_law, the viscoelastic law). Each is run in chunks with a checkpoint
- * and restore in the middle; the program prints one line per scene,
- * "<name> <state hash> <collisions>", which tests/abi_hosts.rs compares with the
- * Rust API's run of the same scene. Any failed call prints the library's message
- * and exits 1. */
+ * the thermostat, sliding thermal walls (Couette flow), Lees-Edwards shear, rough
+ * disks (periodic, and between walls under gravity), the velocity-dependent laws
+ * (the threshold law through gr_scene_set_restitution_law, the viscoelastic law),
+ * and a vibrated bed (a floor vibrating through gr_scene_set_wall_vibration, under
+ * gravity). Each is run in chunks with a checkpoint and restore in the middle; the
+ * program prints one line per scene, "<name> <state hash> <collisions>", which
+ * tests/abi_hosts.rs (and tests/cross_arch.rs, on AArch64) compares with the Rust
+ * API's run of the same scene (tests/common/c_scenes.rs). Any failed call prints the
+ * library's message and exits 1. */
 #include <granular.h>
 #include <inttypes.h>
 #include <stdio.h>
@@ -117,5 +119,19 @@ int main(void) {
     CHECK(gr_scene_set_thermalise(s, 2.0));
     CHECK(gr_scene_set_restitution(s, GR_LAW_VISCOELASTIC, 0.1));
     run("viscoelastic", s);
+
+    /* 200 unit disks in a 40 x 200 box over a floor vibrating with A = 0.5,
+     * omega = 2.5 (peak speed 1.25, Gamma = A omega^2 / g = 3.125), elastic lid. */
+    CHECK(gr_scene_new_lattice(200, 0.25, &s));
+    CHECK(gr_scene_set_diameter(s, 1.0));
+    CHECK(gr_scene_set_box(s, 40.0, 200.0));
+    CHECK(gr_scene_set_walls(s, GR_AXIS_Y, GR_WALL_HARD, 1.0, GR_WALL_HARD, 1.0));
+    CHECK(gr_scene_set_wall_vibration(s, GR_AXIS_Y, 0.5, 2.5, 0.0, 0.0));
+    CHECK(gr_scene_set_gravity(s, 0.0, -1.0));
+    CHECK(gr_scene_set_restitution(s, GR_LAW_CONTACT_VELOCITY, 0.9));
+    CHECK(gr_scene_set_seed(s, 1));
+    CHECK(gr_scene_set_kt(s, 1.5625));
+    CHECK(gr_scene_set_thermalise(s, 5.0));
+    run("vibrated_bed", s);
     return 0;
 }

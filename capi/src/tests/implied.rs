@@ -103,6 +103,16 @@ fn scenes_whose_scales_overflow_are_refused_naming_the_parameter() {
             }),
             "walls.y.lower",
         );
+        refused(
+            "wall frequency 1e300",
+            lattice(|s| {
+                walls_y(GR_WALL_HARD, 1.0)(s);
+                ok(gr_scene_set_wall_vibration(
+                    s, GR_AXIS_Y, 0.1, 1e300, 0.0, 0.0,
+                ));
+            }),
+            "walls.y.lower",
+        );
         for g in [f64::MAX, -f64::MAX] {
             refused(
                 "gravity at DBL_MAX",
@@ -184,7 +194,7 @@ fn no_setter_at_its_extremes_leaves_a_non_finite_state() {
     type Setter = fn(*mut GrScene, f64) -> i32;
     // Each setter on a scene where its value matters (walls, rough disks).
     // SAFETY (of each): `s` is a live scene handle.
-    let setters: [(&str, Setter); 17] = [
+    let setters: [(&str, Setter); 19] = [
         ("box", |s, x| unsafe { gr_scene_set_box(s, x, 4.0) }),
         ("kt", |s, x| unsafe { gr_scene_set_kt(s, x) }),
         ("mass", |s, x| unsafe { gr_scene_set_mass(s, x) }),
@@ -211,6 +221,14 @@ fn no_setter_at_its_extremes_leaves_a_non_finite_state() {
         ("wall speed", |s, x| unsafe {
             gr_scene_set_walls(s, GR_AXIS_Y, GR_WALL_THERMAL, 1.0, GR_WALL_THERMAL, 1.0);
             gr_scene_set_wall_speeds(s, GR_AXIS_Y, x, 0.0)
+        }),
+        ("wall amplitude", |s, x| unsafe {
+            gr_scene_set_walls(s, GR_AXIS_Y, GR_WALL_HARD, 1.0, GR_WALL_HARD, 1.0);
+            gr_scene_set_wall_vibration(s, GR_AXIS_Y, x, 5.0, 0.0, 0.0)
+        }),
+        ("wall frequency", |s, x| unsafe {
+            gr_scene_set_walls(s, GR_AXIS_Y, GR_WALL_HARD, 1.0, GR_WALL_HARD, 1.0);
+            gr_scene_set_wall_vibration(s, GR_AXIS_Y, 0.2, x, 0.0, 0.0)
         }),
         ("gravity", |s, x| unsafe {
             gr_scene_set_walls(s, GR_AXIS_Y, GR_WALL_HARD, 0.9, GR_WALL_HARD, 0.9);

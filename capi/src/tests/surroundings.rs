@@ -356,3 +356,385 @@ fn scenes_from_walled_and_sheared_simulations() {
         gr_scene_destroy(s);
     }
 }
+
+/// The walls a scene handle holds, as the scene it builds has them.
+unsafe fn scene_walls(s: *mut GrScene) -> granular_core::Walls {
+    // SAFETY: a live scene handle, per the caller.
+    let held = unsafe { crate::guard::shared(s.cast_const(), "scene") }.unwrap();
+    held.to_scene().unwrap().walls
+}
+
+/// Every refusal of `gr_scene_set_wall_vibration`, each with its status and a message
+/// naming the parameter; a refused call changes nothing, amplitude 0 keeps a wall
+/// still, and `gr_scene_set_walls` makes vibrating walls still again.
+#[test]
+fn invalid_wall_vibrations_are_refused_with_a_message() {
+    let hard = |r: f64| Wall::hard(r);
+    unsafe {
+        let mut s = null_mut();
+        ok(gr_scene_new_lattice(100, 0.25, &mut s));
+        let bad = |st: i32, words: &str| {
+            assert_eq!(st, GR_ERR_INVALID_ARGUMENT, "{words}");
+            let m = message();
+            assert!(m.contains(words), "{words}: {m}");
+        };
+        assert_eq!(
+            gr_scene_set_wall_vibration(null_mut(), GR_AXIS_Y, 0.1, 1.0, 0.0, 0.0),
+            GR_ERR_NULL_POINTER
+        );
+        assert!(message().contains("scene"), "{}", message());
+        // A known axis, with walls.
+        bad(
+            gr_scene_set_wall_vibration(s, 2, 0.1, 1.0, 0.0, 0.0),
+            "axis 2 is unknown",
+        );
+        bad(
+            gr_scene_set_wall_vibration(s, -1, 0.1, 1.0, 0.0, 0.0),
+            "axis -1 is unknown",
+        );
+        bad(
+            gr_scene_set_wall_vibration(s, GR_AXIS_Y, 0.1, 1.0, 0.0, 0.0),
+            "periodic",
+        );
+        ok(gr_scene_set_walls(
+            s,
+            GR_AXIS_Y,
+            GR_WALL_HARD,
+            0.9,
+            GR_WALL_HARD,
+            1.0,
+        ));
+        // Amplitudes: finite, > 0, or 0.
+        for (a, words) in [
+            (f64::NAN, "lower_amplitude"),
+            (f64::INFINITY, "lower_amplitude"),
+            (f64::NEG_INFINITY, "lower_amplitude"),
+            (-0.1, "lower_amplitude"),
+            (-5e-324, "lower_amplitude"),
+        ] {
+            bad(
+                gr_scene_set_wall_vibration(s, GR_AXIS_Y, a, 1.0, 0.0, 0.0),
+                words,
+            );
+            assert!(message().contains("or 0 (a still wall)"), "{}", message());
+            bad(
+                gr_scene_set_wall_vibration(s, GR_AXIS_Y, 0.0, 0.0, a, 1.0),
+                "upper_amplitude",
+            );
+        }
+        // Frequencies: finite and > 0 under a nonzero amplitude; finite under 0.
+        for f in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 0.0, -2.0] {
+            bad(
+                gr_scene_set_wall_vibration(s, GR_AXIS_Y, 0.1, f, 0.0, 0.0),
+                "lower_frequency",
+            );
+            bad(
+                gr_scene_set_wall_vibration(s, GR_AXIS_Y, 0.0, 0.0, 0.1, f),
+                "upper_frequency",
+            );
+        }
+        for f in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            bad(
+                gr_scene_set_wall_vibration(s, GR_AXIS_Y, 0.0, f, 0.0, 0.0),
+                "lower_frequency",
+            );
+            assert!(message().contains("ignored while `lower_amplitude` is 0"));
+            bad(
+                gr_scene_set_wall_vibration(s, GR_AXIS_Y, 0.0, 0.0, 0.0, f),
+                "upper_frequency",
+            );
+        }
+        // A good lower end does not save a bad upper one: nothing changed.
+        bad(
+            gr_scene_set_wall_vibration(s, GR_AXIS_Y, 0.1, 2.0, 0.1, f64::NAN),
+            "upper_frequency",
+        );
+        let still = WallPair {
+            lower: hard(0.9),
+            upper: hard(1.0),
+        };
+        assert_eq!(scene_walls(s).y, Some(still));
+        // Amplitude 0 with any finite frequency keeps a wall still.
+        ok(gr_scene_set_wall_vibration(
+            s, GR_AXIS_Y, 0.0, -3.0, 0.0, 0.0,
+        ));
+        assert_eq!(scene_walls(s).y, Some(still));
+        // Vibrating walls keep their restitution; the other axis is untouched.
+        ok(gr_scene_set_wall_vibration(
+            s, GR_AXIS_Y, 0.1, 2.0, 0.0, 7.0,
+        ));
+        let w = scene_walls(s);
+        assert_eq!(
+            w.y,
+            Some(WallPair {
+                lower: Wall::vibrating(0.9, 0.1, 2.0),
+                upper: hard(1.0),
+            })
+        );
+        assert_eq!(w.x, None);
+        // A vibrating wall is smooth: no speed along itself.
+        bad(
+            gr_scene_set_wall_speeds(s, GR_AXIS_Y, 1.0, 0.0),
+            "a vibrating wall is smooth",
+        );
+        ok(gr_scene_set_wall_speeds(s, GR_AXIS_Y, 0.0, 0.0));
+        // Set again: the new motion replaces the old; amplitude 0 stills it.
+        ok(gr_scene_set_wall_vibration(
+            s, GR_AXIS_Y, 0.0, 2.0, 0.2, 3.0,
+        ));
+        assert_eq!(
+            scene_walls(s).y,
+            Some(WallPair {
+                lower: hard(0.9),
+                upper: Wall::vibrating(1.0, 0.2, 3.0),
+            })
+        );
+        // gr_scene_set_walls makes walls still again.
+        ok(gr_scene_set_wall_vibration(
+            s, GR_AXIS_Y, 0.1, 2.0, 0.2, 3.0,
+        ));
+        ok(gr_scene_set_walls(
+            s,
+            GR_AXIS_Y,
+            GR_WALL_HARD,
+            0.9,
+            GR_WALL_HARD,
+            1.0,
+        ));
+        assert_eq!(scene_walls(s).y, Some(still));
+        // Thermal walls, sliding or not, take amplitude 0 only.
+        ok(gr_scene_set_walls(
+            s,
+            GR_AXIS_X,
+            GR_WALL_THERMAL,
+            1.0,
+            GR_WALL_HARD,
+            1.0,
+        ));
+        bad(
+            gr_scene_set_wall_vibration(s, GR_AXIS_X, 0.1, 1.0, 0.0, 0.0),
+            "lower_amplitude = 0.1 is invalid: the lower wall is thermal and cannot vibrate",
+        );
+        ok(gr_scene_set_wall_vibration(
+            s, GR_AXIS_X, 0.0, 1.0, 0.1, 1.0,
+        ));
+        ok(gr_scene_set_walls(
+            s,
+            GR_AXIS_X,
+            GR_WALL_HARD,
+            1.0,
+            GR_WALL_THERMAL,
+            2.0,
+        ));
+        ok(gr_scene_set_wall_speeds(s, GR_AXIS_X, 0.0, 1.5));
+        bad(
+            gr_scene_set_wall_vibration(s, GR_AXIS_X, 0.0, 0.0, 0.3, 1.0),
+            "the upper wall is sliding thermal and cannot vibrate",
+        );
+        let x = scene_walls(s).x.unwrap();
+        assert_eq!(x.upper, Wall::sliding_thermal(2.0, 1.5));
+        ok(gr_scene_set_wall_vibration(
+            s, GR_AXIS_X, 0.2, 1.0, 0.0, 1.0,
+        ));
+        assert_eq!(scene_walls(s).x.unwrap().upper, x.upper);
+        // Valid settings that cannot be built together: the simulation says why.
+        ok(gr_scene_set_walls(
+            s,
+            GR_AXIS_X,
+            GR_WALL_NONE,
+            0.0,
+            GR_WALL_NONE,
+            0.0,
+        ));
+        ok(gr_scene_set_box(s, 20.0, 20.0));
+        ok(gr_scene_set_diameter(s, 1.0));
+        // Strokes that meet: 2A + 2A' + σ > Ly.
+        ok(gr_scene_set_wall_vibration(
+            s, GR_AXIS_Y, 5.0, 1.0, 5.0, 1.0,
+        ));
+        let mut sim = null_mut();
+        assert_eq!(gr_simulation_new(s, &mut sim), GR_ERR_INVALID_ARGUMENT);
+        assert!(message().contains("walls.y.lower"), "{}", message());
+        assert!(message().contains("leaves room"), "{}", message());
+        assert!(sim.is_null());
+        // f64 states only.
+        ok(gr_scene_set_wall_vibration(
+            s, GR_AXIS_Y, 0.5, 1.0, 0.0, 0.0,
+        ));
+        ok(gr_scene_set_precision(s, GR_PRECISION_F32));
+        assert_eq!(gr_simulation_new(s, &mut sim), GR_ERR_INVALID_ARGUMENT);
+        assert!(message().contains("precision"), "{}", message());
+        ok(gr_scene_set_precision(s, GR_PRECISION_F64));
+        ok(gr_simulation_new(s, &mut sim));
+        gr_simulation_destroy(sim);
+        gr_scene_destroy(s);
+    }
+}
+
+/// The vibrated bed of tests/vibrated_floor.rs: unit disks, elastic among themselves,
+/// over an elastic floor vibrating at peak speed `v` with Γ = Aω²/g = 3 under
+/// g = 1, with an elastic lid, in a 40 × 200 box: (A, ω).
+fn bed_stroke(v: f64) -> (f64, f64) {
+    let gamma = 3.0;
+    (v * v / gamma, gamma / v)
+}
+
+/// The vibrated bed built through the Rust API.
+fn rust_bed(n: usize, v: f64, seed: u64) -> Scene {
+    let (a, w) = bed_stroke(v);
+    Scene::lattice(n, 0.25)
+        .sizes(granular_core::Sizes::Diameter {
+            sigma: 1.0,
+            mass: 1.0,
+        })
+        .box_size(40.0, 200.0)
+        .walls_y(Some(WallPair {
+            lower: Wall::vibrating(1.0, a, w),
+            upper: Wall::hard(1.0),
+        }))
+        .gravity([0.0, -1.0])
+        .restitution(Restitution::Elastic)
+        .seed(seed)
+        .kt(v * v)
+        .thermalise(5.0)
+}
+
+/// The same bed through the C ABI.
+unsafe fn c_bed(n: usize, v: f64, seed: u64) -> *mut GrScene {
+    let (a, w) = bed_stroke(v);
+    let mut s = null_mut();
+    unsafe {
+        ok(gr_scene_new_lattice(n, 0.25, &mut s));
+        ok(gr_scene_set_diameter(s, 1.0));
+        ok(gr_scene_set_box(s, 40.0, 200.0));
+        ok(gr_scene_set_walls(
+            s,
+            GR_AXIS_Y,
+            GR_WALL_HARD,
+            1.0,
+            GR_WALL_HARD,
+            1.0,
+        ));
+        ok(gr_scene_set_wall_vibration(s, GR_AXIS_Y, a, w, 0.0, 0.0));
+        ok(gr_scene_set_gravity(s, 0.0, -1.0));
+        ok(gr_scene_set_restitution(s, GR_LAW_ELASTIC, 1.0));
+        ok(gr_scene_set_seed(s, seed));
+        ok(gr_scene_set_kt(s, v * v));
+        ok(gr_scene_set_thermalise(s, 5.0));
+    }
+    s
+}
+
+/// A vibrated bed built through the C ABI: the floor injects energy, kinetic +
+/// potential − initial equals the injected energy to 1e-9 of the energy throughout,
+/// and the state hash, energies and counters are the Rust API's bits for the same
+/// scene built with `Wall::vibrating`.
+#[test]
+fn a_vibrated_bed_balances_its_energy_and_gives_the_rust_bits() {
+    let (n, v, seed) = (200, 2.0, 3);
+    let mut r = Simulation::new(&rust_bed(n, v, seed)).unwrap();
+    unsafe {
+        let s = c_bed(n, v, seed);
+        let mut sim = null_mut();
+        ok(gr_simulation_new(s, &mut sim));
+        gr_scene_destroy(s);
+        let energy = |sim: *mut GrSimulation| {
+            let (mut ke, mut pe, mut inj) = (0.0, 0.0, 0.0);
+            ok(gr_kinetic_energy(sim, &mut ke));
+            ok(gr_potential_energy(sim, &mut pe));
+            ok(gr_energy_injected(sim, &mut inj));
+            (ke + pe, inj)
+        };
+        let (e0, inj0) = energy(sim);
+        assert_eq!(inj0, 0.0);
+        assert_eq!(e0, r.kinetic_energy() + r.potential_energy());
+        let mut worst: f64 = 0.0;
+        for _ in 0..20 {
+            ok(gr_advance_collisions(sim, 2000));
+            let (e, inj) = energy(sim);
+            worst = worst.max(((e - e0) - inj).abs() / e);
+        }
+        assert_eq!(
+            r.advance_collisions(40_000),
+            granular_core::Outcome::Reached
+        );
+        let (e, inj) = energy(sim);
+        assert!(inj > 0.0, "the floor injected {inj}");
+        assert!(worst < 1e-9, "energy bookkeeping off by {worst:e}");
+        let mut h = 0u64;
+        ok(gr_state_hash(sim, &mut h));
+        assert_eq!(h, r.state_hash());
+        assert_eq!(
+            (e.to_bits(), inj.to_bits()),
+            (
+                (r.kinetic_energy() + r.potential_energy()).to_bits(),
+                r.energy_injected().to_bits()
+            )
+        );
+        let (mut walls, mut kicks) = (0u64, 0u64);
+        ok(gr_wall_and_kick_counts(sim, &mut walls, &mut kicks));
+        assert_eq!((walls, kicks), (r.counters().walls, 0));
+        assert!(walls > 1000, "{walls} wall contacts");
+        // The floor's work is injected energy, not heat.
+        let mut heat = [1.0; 4];
+        ok(gr_wall_heat(sim, heat.as_mut_ptr()));
+        assert_eq!(heat, [0.0; 4]);
+        let mut imp = [0.0; 4];
+        ok(gr_wall_impulse(sim, imp.as_mut_ptr()));
+        let ri = r.wall_impulse();
+        assert_eq!(imp, [ri[0][0], ri[0][1], ri[1][0], ri[1][1]]);
+        // A checkpoint carries the floor and its phase.
+        let mut len = 0usize;
+        assert_eq!(gr_checkpoint(sim, null_mut(), 0, &mut len), GR_OK);
+        let mut buf = vec![0u8; len];
+        ok(gr_checkpoint(sim, buf.as_mut_ptr(), len, &mut len));
+        let mut back = null_mut();
+        ok(gr_restore(buf.as_ptr(), len, &mut back));
+        ok(gr_advance_collisions(back, 3000));
+        ok(gr_advance_collisions(sim, 3000));
+        let (mut h1, mut h2) = (0u64, 0u64);
+        ok(gr_state_hash(sim, &mut h1));
+        ok(gr_state_hash(back, &mut h2));
+        assert_eq!(h1, h2);
+        gr_simulation_destroy(back);
+        gr_simulation_destroy(sim);
+    }
+}
+
+/// A vibrating wall round-trips through `gr_scene_from_simulation`: the new scene
+/// holds the same walls, builds, and runs its floor (from the new scene's time zero).
+#[test]
+fn a_vibrated_bed_makes_a_scene_with_its_vibrating_floor() {
+    let (n, v, seed) = (100, 1.5, 4);
+    unsafe {
+        let s = c_bed(n, v, seed);
+        let walls = scene_walls(s);
+        let (a, w) = bed_stroke(v);
+        assert_eq!(walls.y.unwrap().lower, Wall::vibrating(1.0, a, w));
+        let mut sim = null_mut();
+        ok(gr_simulation_new(s, &mut sim));
+        gr_scene_destroy(s);
+        ok(gr_advance_collisions(sim, 5000));
+        let mut copy = null_mut();
+        ok(gr_scene_from_simulation(sim, &mut copy));
+        assert_eq!(scene_walls(copy), walls);
+        let mut again = null_mut();
+        ok(gr_simulation_new(copy, &mut again));
+        gr_scene_destroy(copy);
+        {
+            let held = crate::guard::sim_ref(again).unwrap();
+            assert_eq!(held.sim.walls(), walls);
+            assert_eq!(held.sim.time(), 0.0);
+        }
+        let (mut pe1, mut pe2) = (0.0, 0.0);
+        ok(gr_potential_energy(sim, &mut pe1));
+        ok(gr_potential_energy(again, &mut pe2));
+        assert_eq!(pe1, pe2);
+        ok(gr_advance_collisions(again, 5000));
+        let mut inj = 0.0;
+        ok(gr_energy_injected(again, &mut inj));
+        assert!(inj != 0.0, "the copied floor did no work");
+        gr_simulation_destroy(again);
+        gr_simulation_destroy(sim);
+    }
+}
