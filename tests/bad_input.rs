@@ -797,7 +797,7 @@ fn forge_checksum(body: &[u8]) -> [u8; 8] {
 fn restore_of_forged_checkpoints_never_panics() {
     use granular::{Thermostat, Wall, WallPair};
     // The periodic box, a general world (walls hard and thermal, gravity, the
-    // thermostat) and a sheared one.
+    // thermostat), a sheared one, rough disks and a vibrated bed.
     let general = |scene: Scene| {
         let mut sim = Simulation::new(&scene).unwrap();
         let _ = sim.advance_collisions(200);
@@ -828,11 +828,24 @@ fn restore_of_forged_checkpoints_never_panics() {
             .seed(6)
             .roughness(Some(granular::Roughness::disks(0.5))),
     );
+    // A vibrated bed: the moving wall's engine and its checkpoint format.
+    let vibrated = general(
+        Scene::lattice(20, 0.0)
+            .sizes(granular::Sizes::Diameter { sigma: 1.0, mass: 1.0 })
+            .box_size(12.0, 30.0)
+            .seed(7)
+            .walls_y(Some(WallPair {
+                lower: Wall::vibrating(0.9, 0.3, 3.0),
+                upper: Wall::hard(1.0),
+            }))
+            .gravity([0.0, -1.0]),
+    );
     for (scene, bytes) in [
         ("periodic", small_checkpoint()),
         ("walled", walled),
         ("sheared", sheared),
         ("rough", rough),
+        ("vibrated", vibrated),
     ] {
         forge_each_field(scene, &bytes);
     }
