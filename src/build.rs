@@ -586,14 +586,18 @@ fn assemble<S: Species, W: World>(
         e.restart_clock();
     }
     if let (Some(w), Some(driven)) = (e.world.get_mut(), driven) {
-        // Wall kinds do not change when disks touch them, so every key stands.
+        // A fixed wall of any kind is met where the elastic one is, so every key
+        // stands; a moving wall is not (it rises off its plane from time zero).
         *w = driven;
+        let moving = w.moving_walls;
         if let Some(le) = w.shear {
             // The shear flow starts with its profile: every disk predicted afresh.
             let (rate, half) = (le.rate, 0.5 * e.grid.ly);
             for d in e.disks.iter_mut() {
                 d.vx += rate * (d.y - half);
             }
+            e.predict_all();
+        } else if moving {
             e.predict_all();
         }
         e.start_driving();

@@ -11,10 +11,10 @@
 //! `GRANULAR_REQUIRE_HOSTS=1` (set by .ci/run), which makes it fail. The helpers for
 //! that are shared with tests/mpi_sweep.rs in tests/common/hosts.rs.
 
-#[path = "common/hosts.rs"]
-mod hosts;
 #[path = "common/c_scenes.rs"]
 mod c_scenes;
+#[path = "common/hosts.rs"]
+mod hosts;
 use granular::{Restitution, Scene, Simulation};
 use hosts::{compile, lib, missing, out_dir, root, run, tool, Link, CXX_FLAGS, C_FLAGS, F_FLAGS};
 use std::path::{Path, PathBuf};

@@ -831,7 +831,10 @@ fn restore_of_forged_checkpoints_never_panics() {
     // A vibrated bed: the moving wall's engine and its checkpoint format.
     let vibrated = general(
         Scene::lattice(20, 0.0)
-            .sizes(granular::Sizes::Diameter { sigma: 1.0, mass: 1.0 })
+            .sizes(granular::Sizes::Diameter {
+                sigma: 1.0,
+                mass: 1.0,
+            })
             .box_size(12.0, 30.0)
             .seed(7)
             .walls_y(Some(WallPair {

@@ -56,6 +56,26 @@ fn elastic_disks_gain_exactly_the_energy_the_floor_injects() {
     assert!(worst < 1e-9, "energy bookkeeping off by {worst:e}");
 }
 
+/// A bed started without thermalisation (the first predictions made against the
+/// moving floor, not the elastic walls at rest of the thermalisation): every seed
+/// runs, and no disk is ever found behind the floor by the state check.
+#[test]
+fn an_unthermalised_bed_never_puts_a_disk_behind_the_floor() {
+    for seed in 0..8 {
+        let scene = bed(120, 30.0, 120.0, 1.5, 3.0, 0.9, seed).thermalise(0.0);
+        let mut sim = Simulation::new(&scene).unwrap();
+        for _ in 0..20 {
+            assert_eq!(
+                sim.advance_collisions(1_000),
+                Outcome::Reached,
+                "seed {seed}"
+            );
+            sim.check_state()
+                .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        }
+    }
+}
+
 /// The floor's phase is absolute time: a run in chunks, a run observed event by
 /// event and a run restored from a checkpoint give the same bits.
 #[test]

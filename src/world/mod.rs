@@ -225,8 +225,12 @@ impl Surroundings {
                 let room = reach(p.lower) + reach(p.upper) + dmax < l;
                 let in_cell = m == 1 || stroke.reach() + 0.5 * dmax < w - skin;
                 if !(room && in_cell) {
+                    const AMPLITUDE: [[&str; 2]; 2] = [
+                        ["walls.x.lower.amplitude", "walls.x.upper.amplitude"],
+                        ["walls.y.lower.amplitude", "walls.y.upper.amplitude"],
+                    ];
                     return Err(SceneError::InvalidParameter {
-                        name: wall_name(axis, end),
+                        name: AMPLITUDE[axis][end],
                         value: stroke.amplitude,
                         allowed: if room {
                             "an amplitude A whose stroke 2A stays within the wall's end cell (cells at least 4A + sigma wide)"

@@ -112,7 +112,10 @@ pub fn lines() -> Vec<String> {
         .iter()
         .map(|(name, scene)| {
             let mut sim = Simulation::new(scene).unwrap();
-            assert_eq!(sim.advance_collisions(COLLISIONS), granular::Outcome::Reached);
+            assert_eq!(
+                sim.advance_collisions(COLLISIONS),
+                granular::Outcome::Reached
+            );
             format!("{name} {:016x} {COLLISIONS}", sim.state_hash())
         })
         .collect()
