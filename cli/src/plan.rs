@@ -1,12 +1,12 @@
 //! The validated plan of a study: the scene file with every value range-checked
 //! and every default filled in. An invalid value is reported as
-//! `field = value: must be …`, naming the field as it is written in the file.
+//! `field = value: must be …`, naming the field as it is written in the file (a
+//! wall, checked by the library as the file is read, as `walls.y.lower: ` and the
+//! library's words: [`crate::scene_file`]).
 
-use crate::scene_file::{self, Colour, Lattice, Model, Render, SceneFile, WallFile, WallKind};
+use crate::scene_file::{self, Colour, Lattice, Model, Render, SceneFile};
 use granular::rules;
-use granular::{
-    Arrangement, Restitution, Roughness, Scene, Sizes, Thermostat, Wall, WallPair, Walls,
-};
+use granular::{Arrangement, Restitution, Roughness, Scene, Sizes, Thermostat, Walls};
 use std::fmt::Display;
 use std::path::PathBuf;
 
@@ -178,46 +178,6 @@ impl Plan {
     }
 }
 
-/// One wall of `[walls.AXIS]`, as `field` (e.g. `walls.y.lower`) names it.
-fn wall(field: &str, w: &WallFile) -> Result<Wall, String> {
-    match w.kind {
-        WallKind::Hard => {
-            if w.speed.is_some() {
-                return Err(format!(
-                    "{field}.speed: not used by kind = \"hard\" (a hard wall is smooth: only a thermal wall drags the gas along)"
-                ));
-            }
-            if w.kt.is_some() {
-                return Err(format!(
-                    "{field}.kt: not used by kind = \"hard\" (give `restitution`, or kind = \"thermal\")"
-                ));
-            }
-            let r = w
-                .restitution
-                .ok_or(format!("{field}.restitution: required by kind = \"hard\""))?;
-            rule(&format!("{field}.restitution"), r, &rules::WALL_RESTITUTION)?;
-            Ok(Wall::Hard { restitution: r })
-        }
-        WallKind::Thermal => {
-            if w.restitution.is_some() {
-                return Err(format!(
-                    "{field}.restitution: not used by kind = \"thermal\" (a thermal wall re-emits at its `kt`)"
-                ));
-            }
-            let kt =
-                w.kt.ok_or(format!("{field}.kt: required by kind = \"thermal\""))?;
-            rule(&format!("{field}.kt"), kt, &rules::WALL_TEMPERATURE)?;
-            match w.speed {
-                None => Ok(Wall::Thermal { kt }),
-                Some(speed) => {
-                    rule(&format!("{field}.speed"), speed, &rules::WALL_SPEED)?;
-                    Ok(Wall::SlidingThermal { kt, speed })
-                }
-            }
-        }
-    }
-}
-
 /// What surrounds the disks: walls, gravity, shear and the thermostat, checked
 /// against each other.
 struct Surroundings {
@@ -229,22 +189,13 @@ struct Surroundings {
 }
 
 fn surroundings(f: &SceneFile) -> Result<Surroundings, String> {
-    let mut walls = Walls::default();
-    if let Some(w) = &f.walls {
-        if w.x.is_none() && w.y.is_none() {
-            return Err(
-                "walls: give `x` and/or `y` (an axis without walls is periodic), or remove [walls]"
-                    .into(),
-            );
-        }
-        for (axis, pair, slot) in [("x", &w.x, &mut walls.x), ("y", &w.y, &mut walls.y)] {
-            if let Some(p) = pair {
-                *slot = Some(WallPair {
-                    lower: wall(&format!("walls.{axis}.lower"), &p.lower)?,
-                    upper: wall(&format!("walls.{axis}.upper"), &p.upper)?,
-                });
-            }
-        }
+    // Each wall was checked by the library as the file was read.
+    let walls = f.walls.as_ref().map_or(Walls::default(), |w| w.walls());
+    if f.walls.is_some() && walls == Walls::default() {
+        return Err(
+            "walls: give `x` and/or `y` (an axis without walls is periodic), or remove [walls]"
+                .into(),
+        );
     }
     let gravity = f.system.gravity.unwrap_or([0.0; 2]);
     for (k, (g, axis, walled)) in [

@@ -211,8 +211,8 @@ mod tests {
         use granular::{Wall, WallPair};
         let walls = |u: f64| {
             Some(WallPair {
-                lower: Wall::SlidingThermal { kt: 1.0, speed: -u },
-                upper: Wall::SlidingThermal { kt: 1.0, speed: u },
+                lower: Wall::sliding_thermal(1.0, -u),
+                upper: Wall::sliding_thermal(1.0, u),
             })
         };
         let sim = Simulation::new(&Scene::lattice(2000, 0.3).seed(3).walls_y(walls(0.0))).unwrap();

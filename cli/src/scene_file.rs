@@ -1,7 +1,9 @@
 //! The scene file: what to simulate, what to sample and what to write, as the user
 //! writes it (TOML or JSON, chosen by the file's extension). Every table denies
 //! unknown fields, so a typo is an error instead of a silently ignored setting.
-//! Ranges are checked in [`crate::plan::validate`], which turns this into a [`crate::plan::Plan`].
+//! Ranges are checked in [`crate::plan::validate`], which turns this into a [`crate::plan::Plan`],
+//! except the walls': each is the library's own [`granular::Wall`], read through its
+//! scene schema ([`granular::WallForm`]) and checked by its rules as it is parsed.
 //! Every table is read from a table only: serde's derive would also read a struct
 //! from an array of its fields in order (`roughness = [0.5, 0.5]`, or `animation =
 //! []` for the defaults), silently dropping whatever the array holds beyond them.
@@ -124,38 +126,59 @@ pub struct System {
 #[serde(deny_unknown_fields)]
 pub struct WallsFile {
     #[serde(default, deserialize_with = "optional_table")]
-    pub x: Option<WallPairFile>,
+    pub x: Option<WallPairFile<'x'>>,
     #[serde(default, deserialize_with = "optional_table")]
-    pub y: Option<WallPairFile>,
+    pub y: Option<WallPairFile<'y'>>,
 }
 
+impl WallsFile {
+    /// The walls as the library takes them.
+    pub fn walls(&self) -> granular::Walls {
+        granular::Walls {
+            x: self.x.as_ref().map(WallPairFile::pair),
+            y: self.y.as_ref().map(WallPairFile::pair),
+        }
+    }
+}
+
+/// `[walls.AXIS]`: the axis is a parameter only so that a refused wall is named
+/// by its place (`walls.y.lower`).
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct WallPairFile {
+pub struct WallPairFile<const AXIS: char> {
     /// The wall at coordinate 0.
-    #[serde(deserialize_with = "table")]
-    pub lower: WallFile,
+    #[serde(deserialize_with = "wall::<_, AXIS, false>")]
+    pub lower: granular::Wall,
     /// The wall at the box side.
-    #[serde(deserialize_with = "table")]
-    pub upper: WallFile,
+    #[serde(deserialize_with = "wall::<_, AXIS, true>")]
+    pub upper: granular::Wall,
 }
 
-#[derive(Debug, Clone, Copy, Deserialize, PartialEq)]
-#[serde(rename_all = "snake_case")]
-pub enum WallKind {
-    Hard,
-    Thermal,
+impl<const AXIS: char> WallPairFile<AXIS> {
+    fn pair(&self) -> granular::WallPair {
+        granular::WallPair {
+            lower: self.lower,
+            upper: self.upper,
+        }
+    }
 }
 
-/// One wall: `kind = "hard"` with its `restitution`, or `kind = "thermal"` with
-/// its temperature `kt` and, for a wall sliding along itself, its `speed`.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct WallFile {
-    pub kind: WallKind,
-    pub restitution: Option<f64>,
-    pub kt: Option<f64>,
-    pub speed: Option<f64>,
+/// One wall, as the library's scene schema states it ([`granular::WallForm`]:
+/// `kind` and its parameters by name, read from a table only) and checked by the
+/// library's rules (`TryFrom<WallForm> for Wall`). The library's refusal names
+/// the key (`restitution: required by kind = "hard"`); this adds where the wall
+/// sits: `walls.y.lower: restitution: required by kind = "hard"` (a TOML reader
+/// also points at the line). The form's own serde errors (an unknown key, a
+/// string for a number) pass through as the parser reports them, with their
+/// position.
+fn wall<'de, D: Deserializer<'de>, const AXIS: char, const UPPER: bool>(
+    d: D,
+) -> Result<granular::Wall, D::Error> {
+    let form: granular::WallForm = table(d)?;
+    granular::Wall::try_from(form).map_err(|e| {
+        let end = if UPPER { "upper" } else { "lower" };
+        de::Error::custom(format!("walls.{AXIS}.{end}: {e}"))
+    })
 }
 
 /// `[thermostat]`: kicks per disk per unit time and each kick's velocity spread.

@@ -394,7 +394,7 @@ fn scene_surroundings_name_the_field_and_the_range() {
                 SYSTEM,
                 "[walls.y]\nlower = { kind = \"hard\", restitution = 1.5 }\nupper = { kind = \"hard\", restitution = 1.0 }",
             ),
-            "walls.y.lower.restitution = 1.5: must be in [0, 1] (a hard wall's normal restitution)",
+            "walls.y.lower: restitution = 1.5: must be in [0, 1] (a hard wall's normal restitution)",
         ),
         (
             "thermal kt",
@@ -402,7 +402,7 @@ fn scene_surroundings_name_the_field_and_the_range() {
                 SYSTEM,
                 "[walls.x]\nlower = { kind = \"hard\", restitution = 1.0 }\nupper = { kind = \"thermal\", kt = -1.0 }",
             ),
-            "walls.x.upper.kt = -1: must be finite, > 0 (a thermal wall's kT)",
+            "walls.x.upper: kt = -1: must be finite, > 0 (a thermal wall's kT)",
         ),
         (
             "hard without restitution",
@@ -410,7 +410,7 @@ fn scene_surroundings_name_the_field_and_the_range() {
                 SYSTEM,
                 "[walls.y]\nlower = { kind = \"hard\" }\nupper = { kind = \"hard\", restitution = 1.0 }",
             ),
-            "walls.y.lower.restitution: required by kind = \"hard\"",
+            "walls.y.lower: restitution: required by kind = \"hard\"",
         ),
         (
             "thermal with restitution",
@@ -418,7 +418,7 @@ fn scene_surroundings_name_the_field_and_the_range() {
                 SYSTEM,
                 "[walls.y]\nlower = { kind = \"thermal\", kt = 1.0, restitution = 0.5 }\nupper = { kind = \"hard\", restitution = 1.0 }",
             ),
-            "walls.y.lower.restitution: not used by kind = \"thermal\"",
+            "walls.y.lower: restitution: not used by kind = \"thermal\" (it takes `kt`)",
         ),
         (
             "hard wall with a speed",
@@ -426,7 +426,7 @@ fn scene_surroundings_name_the_field_and_the_range() {
                 SYSTEM,
                 "[walls.y]\nlower = { kind = \"hard\", restitution = 1.0, speed = 2.0 }\nupper = { kind = \"hard\", restitution = 1.0 }",
             ),
-            "walls.y.lower.speed: not used by kind = \"hard\"",
+            "walls.y.lower: speed: not used by kind = \"hard\" (it takes `restitution`)",
         ),
         (
             "sliding wall with an infinite speed",
@@ -434,7 +434,7 @@ fn scene_surroundings_name_the_field_and_the_range() {
                 SYSTEM,
                 "[walls.y]\nlower = { kind = \"thermal\", kt = 1.0 }\nupper = { kind = \"thermal\", kt = 1.0, speed = inf }",
             ),
-            "walls.y.upper.speed = inf: must be finite (a sliding wall's speed)",
+            "walls.y.upper: speed = inf: must be finite (a sliding wall's speed)",
         ),
         (
             "empty walls",
@@ -501,12 +501,123 @@ fn scene_surroundings_name_the_field_and_the_range() {
             "[walls.y]\nlower = { kind = \"sticky\" }\nupper = { kind = \"hard\", restitution = 1.0 }",
         ),
     );
-    assert_says(&err, "unknown variant `sticky`");
+    assert_says(
+        &err,
+        "walls.y.lower: kind = \"sticky\": unknown; the kinds are \"hard\", \"thermal\"",
+    );
+    // The TOML reader points at the wall's line too.
+    assert_says(&err, "line 8");
+    assert_says(&err, "lower = { kind = \"sticky\" }");
     let err = refused(
         "typo.toml",
         &scene(SYSTEM, "[thermostat]\nrate = 1.0\nstrength = 1.0\nseed = 3"),
     );
     assert_says(&err, "unknown field `seed`");
+}
+
+/// A vibrating wall is read and checked by the library's wall schema: a bad value,
+/// a missing or foreign parameter and an unknown key are refused, naming the wall
+/// (`walls.y.lower: …`, or, for a key the schema does not know, the key on the
+/// line the TOML reader points at).
+#[test]
+fn bad_vibrating_walls_name_the_wall_and_the_parameter() {
+    let lid = "upper = { kind = \"hard\", restitution = 1.0 }";
+    let floor = |lower: &str| scene(SYSTEM, &format!("[walls.y]\nlower = {lower}\n{lid}"));
+    let cases: &[(&str, String, &[&str])] = &[
+        (
+            "negative amplitude",
+            floor("{ kind = \"vibrating\", restitution = 1.0, amplitude = -1.0, frequency = 20.0 }"),
+            &["walls.y.lower: amplitude = -1: must be finite, > 0 (a vibrating wall's amplitude A)", "line 8"],
+        ),
+        (
+            "zero frequency",
+            floor("{ kind = \"vibrating\", restitution = 1.0, amplitude = 0.1, frequency = 0.0 }"),
+            &["walls.y.lower: frequency = 0: must be finite, > 0 (a vibrating wall's angular frequency)"],
+        ),
+        (
+            "restitution above 1",
+            floor("{ kind = \"vibrating\", restitution = 1.5, amplitude = 0.1, frequency = 20.0 }"),
+            &["walls.y.lower: restitution = 1.5: must be in [0, 1]"],
+        ),
+        (
+            "missing frequency",
+            floor("{ kind = \"vibrating\", restitution = 1.0, amplitude = 0.1 }"),
+            &["walls.y.lower: frequency: required by kind = \"vibrating\""],
+        ),
+        (
+            "a thermal wall's kt",
+            floor("{ kind = \"vibrating\", restitution = 1.0, amplitude = 0.1, frequency = 20.0, kt = 1.0 }"),
+            &["walls.y.lower: kt: not used by kind = \"vibrating\" (it takes `restitution`, `amplitude` and `frequency`)"],
+        ),
+        (
+            "unknown key",
+            floor("{ kind = \"vibrating\", restitution = 1.0, amplitude = 0.1, frequency = 20.0, phase = 1.0 }"),
+            &["unknown field `phase`, expected one of `kind`", "line 8", "lower = { kind = \"vibrating\""],
+        ),
+        (
+            "as an array",
+            floor("[\"vibrating\", 1.0, 0.1, 20.0]"),
+            &["invalid type: sequence, expected a table", "line 8"],
+        ),
+        (
+            "as a table of its own",
+            scene(
+                SYSTEM,
+                "[walls.x.upper]\nkind = \"vibrating\"\nrestitution = 1.0\namplitude = 0.1\n\
+                 [walls.x.lower]\nkind = \"hard\"\nrestitution = 1.0",
+            ),
+            &["walls.x.upper: frequency: required by kind = \"vibrating\""],
+        ),
+    ];
+    for (what, text, expected) in cases {
+        let err = refused("scene.toml", text);
+        for e in *expected {
+            assert!(err.contains(e), "{what}: expected {e:?} in:\n{err}");
+        }
+    }
+    let json = |lower: &str| {
+        format!(
+            r#"{{"output": "out", "system": {{"n": 100, "rho": 0.25}}, "run": {{"collisions": 1000}},
+                "walls": {{"y": {{"lower": {{"kind": "hard", "restitution": 1.0}}, "upper": {lower}}}}}}}"#
+        )
+    };
+    let err = refused(
+        "scene.json",
+        &json(r#"{"kind": "vibrating", "restitution": 1.0, "amplitude": -1, "frequency": 20}"#),
+    );
+    assert_says(&err, "walls.y.upper: amplitude = -1: must be finite, > 0");
+    let err = refused(
+        "scene.json",
+        &json(r#"{"kind": "vibrating", "restitution": 1.0, "amplitude": 0.1}"#),
+    );
+    assert_says(
+        &err,
+        "walls.y.upper: frequency: required by kind = \"vibrating\"",
+    );
+    let err = refused(
+        "scene.json",
+        &json(
+            r#"{"kind": "vibrating", "restitution": 1.0, "amplitude": 0.1, "frequency": 20, "phase": 1}"#,
+        ),
+    );
+    assert_says(&err, "unknown field `phase`, expected one of `kind`");
+    assert_says(&err, "at line 2 column");
+    // A stroke that leaves no room between the walls: the library's refusal as
+    // the scene is built, naming the wall.
+    let err = refused(
+        "stroke.toml",
+        &scene(
+            "n = 100\nsigma = 1.0\nbox = [30.0, 20.0]\ngravity = [0.0, -1.0]",
+            &format!(
+                "[walls.y]\nlower = {{ kind = \"vibrating\", restitution = 1.0, amplitude = 10.0, \
+                 frequency = 1.0 }}\n{lid}"
+            ),
+        ),
+    );
+    assert_says(
+        &err,
+        "walls.y.lower = 10: must be an amplitude that leaves room for a disk between the walls",
+    );
 }
 
 /// The exact P(σ_B), an area integrated over the plain torus, is refused at

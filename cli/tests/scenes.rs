@@ -70,6 +70,7 @@ fn the_shipped_scenes_are_valid() {
         "sheared_gas.toml",
         "driven_gas.toml",
         "shear_band.toml",
+        "vibrated_bed.toml",
     ] {
         let f = scene_file::read(&root.join(name)).unwrap();
         let p = plan::validate(f, None).unwrap_or_else(|e| panic!("{name}: {e}"));
@@ -310,6 +311,79 @@ fn a_heated_column_keeps_its_mass_low_over_a_hot_floor() {
         "{}",
         xyz.lines().nth(1).unwrap()
     );
+}
+
+/// A vibrated bed: disks under gravity over a floor vibrating at Γ = Aω²/g = 3.5,
+/// under an elastic lid. The run writes the walled scenes' outputs; the floor's
+/// work is counted in energy_injected; the density falls off with height above
+/// the floor's stroke and the gas is hottest by the floor, where the energy comes
+/// in; the picture draws the vibrating floor blue.
+#[test]
+fn a_vibrated_bed_is_densest_and_hottest_by_its_floor() {
+    let (a, omega) = (1.0, 3.5f64.sqrt());
+    let (_tmp, out) = run(&format!(
+        "[system]\nn = 150\nsigma = 1.0\nbox = [50.0, 30.0]\nkt = 5.0\nseed = 1\n\
+         thermalise = 5.0\ngravity = [0.0, -1.0]\n\
+         [walls.y]\nlower = {{ kind = \"vibrating\", restitution = 1.0, amplitude = {a}, \
+         frequency = {omega} }}\nupper = {{ kind = \"hard\", restitution = 1.0 }}\n\
+         [restitution]\nmodel = \"contact_velocity\"\nr = 0.8\n\
+         [run]\ncollisions = 100_000\n[sampling]\nat_collisions = [100_000]\n{OUTPUTS}"
+    ));
+    has_files(
+        &out,
+        &[
+            "profiles.csv",
+            "profiles.png",
+            "animation.gif",
+            "temperature.png",
+            "config_ncol0000100000.png",
+            "config_ncol0000100000.xyz",
+            "series.csv",
+        ],
+    );
+    // Slabs 3 sigma high: the floor's stroke (2A = 2) is within the first.
+    let slabs = rows(&out.join("profiles.csv"));
+    assert_eq!(slabs.len(), 10);
+    let disks: f64 = slabs.iter().map(|s| get(s, "disks").unwrap()).sum();
+    assert!((disks - 150.0).abs() < 1e-6, "the slabs hold {disks} disks");
+    let rho: Vec<f64> = slabs.iter().map(|s| get(s, "rho").unwrap()).collect();
+    // Most of the mass in the lowest slabs, thinning out upwards from the densest.
+    let peak = (0..10).max_by(|&a, &b| rho[a].total_cmp(&rho[b])).unwrap();
+    assert!(peak <= 2, "densest slab {peak}: {rho:?}");
+    let (low, high) = (rho[..4].iter().sum::<f64>(), rho[5..].iter().sum::<f64>());
+    assert!(low > 5.0 * high, "density low {low}, high {high}: {rho:?}");
+    assert!(
+        rho[peak..].windows(2).all(|w| w[1] <= w[0] + 2e-3),
+        "{rho:?}"
+    );
+    // The floor heats the gas: the slab on it is hotter than the gas above.
+    let kt: Vec<Option<f64>> = slabs.iter().map(|s| get(s, "kt")).collect();
+    let (floor, above) = (kt[0].unwrap(), kt[2].unwrap());
+    assert!(
+        floor > 1.15 * above,
+        "kT by the floor {floor} against {above} above: {kt:?}"
+    );
+    // The floor's work, counted as it is done.
+    let series = rows(&out.join("series.csv"));
+    let injected: Vec<f64> = series
+        .iter()
+        .map(|r| get(r, "energy_injected").unwrap())
+        .collect();
+    let half = injected[injected.len() / 2];
+    assert!(
+        half > 0.0 && *injected.last().unwrap() > 1.5 * half,
+        "{injected:?}"
+    );
+    // The walled axis is not periodic; the floor's edge is drawn blue.
+    let xyz = fs::read_to_string(out.join("config_ncol0000100000.xyz")).unwrap();
+    assert!(
+        xyz.contains("pbc=\"T F F\""),
+        "{}",
+        xyz.lines().nth(1).unwrap()
+    );
+    let (_, rgb) = png_rgb(&out.join("config_ncol0000100000.png"));
+    let blue = rgb.chunks_exact(3).filter(|c| c == &[31, 119, 180]).count();
+    assert!(blue > 200, "{blue} pixels of the vibrating wall's blue");
 }
 
 /// Elastic disks between thermal walls sliding at ±3: profiles.csv gives the flow
