@@ -139,7 +139,14 @@ impl Restitution {
 /// from the wall's Maxwell flux distribution at temperature kt > 0 (from the
 /// scene's ``drive_seed`` stream); ``Wall.thermal(kt, speed=u)`` is a thermal
 /// wall sliding along itself at u (plane Couette flow between two of them: the
-/// re-emitted tangential velocity has mean u). Checked by ``Simulation(scene)``.
+/// re-emitted tangential velocity has mean u); ``Wall.vibrating(restitution,
+/// amplitude, frequency)`` is a hard wall displaced into the box by
+/// s(t) = A (1 - cos omega t) (at rest on its plane at t = 0, never beyond it),
+/// which reverses a disk's normal velocity relative to itself and scales it by
+/// the restitution (a vibrated bed: such a floor under gravity; the energy it
+/// gives is in ``Simulation.energy_injected``). Hard and thermal walls are
+/// checked by ``Simulation(scene)``; a vibrating wall's values are checked as it
+/// is made.
 #[pyclass(module = "granular", frozen, eq)]
 #[derive(Clone, Copy, PartialEq)]
 pub struct Wall(pub granular::Wall);
@@ -150,7 +157,7 @@ impl Wall {
     #[staticmethod]
     #[pyo3(signature = (restitution=1.0))]
     fn hard(restitution: f64) -> Self {
-        Wall(granular::Wall::Hard { restitution })
+        Wall(granular::Wall::hard(restitution))
     }
     /// A thermal wall at temperature kt > 0, sliding along itself at ``speed``
     /// if given (a finite speed; 0 keeps it still but tracks its traction).
@@ -158,48 +165,89 @@ impl Wall {
     #[pyo3(signature = (kt, speed=None))]
     fn thermal(kt: f64, speed: Option<f64>) -> Self {
         Wall(match speed {
-            None => granular::Wall::Thermal { kt },
-            Some(speed) => granular::Wall::SlidingThermal { kt, speed },
+            None => granular::Wall::thermal(kt),
+            Some(speed) => granular::Wall::sliding_thermal(kt, speed),
         })
     }
-    /// "hard" or "thermal".
+    /// A hard wall vibrating along its normal: normal restitution in [0, 1] in
+    /// the wall's frame, amplitude A > 0 (it moves between its plane and 2A into
+    /// the box) and angular frequency omega > 0, all finite. Checked now, by the
+    /// core's rules for walls: a bad value raises ``SceneError`` (a ValueError)
+    /// naming the parameter, e.g. ``amplitude = -1: must be finite, > 0``. A
+    /// stroke too long for the box is refused by ``Simulation(scene)``.
+    #[staticmethod]
+    fn vibrating(restitution: f64, amplitude: f64, frequency: f64) -> PyResult<Self> {
+        let form = granular::WallForm {
+            kind: "vibrating".into(),
+            restitution: Some(restitution),
+            amplitude: Some(amplitude),
+            frequency: Some(frequency),
+            ..Default::default()
+        };
+        granular::Wall::try_from(form)
+            .map(Wall)
+            .map_err(|e| errors::SceneError::new_err(format!("Wall.vibrating: {e}")))
+    }
+    /// "hard", "thermal" (also when it slides: see ``speed``) or "vibrating".
     #[getter]
     fn kind(&self) -> &'static str {
-        match self.0 {
-            granular::Wall::Hard { .. } => "hard",
-            granular::Wall::Thermal { .. } | granular::Wall::SlidingThermal { .. } => "thermal",
+        match self.0.kind() {
+            "sliding_thermal" => "thermal",
+            kind => kind,
         }
     }
-    /// A hard wall's normal restitution; None for a thermal wall.
+    /// A hard or vibrating wall's normal restitution; None for a thermal wall.
     #[getter]
     fn restitution(&self) -> Option<f64> {
-        match self.0 {
-            granular::Wall::Hard { restitution } => Some(restitution),
-            _ => None,
-        }
+        self.0.restitution()
     }
-    /// A thermal wall's temperature kT; None for a hard wall.
+    /// A thermal wall's temperature kT; None for the other kinds.
     #[getter]
     fn kt(&self) -> Option<f64> {
-        match self.0 {
-            granular::Wall::Hard { .. } => None,
-            granular::Wall::Thermal { kt } | granular::Wall::SlidingThermal { kt, .. } => Some(kt),
-        }
+        self.0.temperature()
     }
     /// A sliding wall's speed; None for a wall that does not slide.
     #[getter]
     fn speed(&self) -> Option<f64> {
-        match self.0 {
-            granular::Wall::SlidingThermal { speed, .. } => Some(speed),
-            _ => None,
-        }
+        self.0.speed()
+    }
+    /// A vibrating wall's amplitude A; None for the other kinds.
+    #[getter]
+    fn amplitude(&self) -> Option<f64> {
+        self.0.amplitude()
+    }
+    /// A vibrating wall's angular frequency omega; None for the other kinds.
+    #[getter]
+    fn frequency(&self) -> Option<f64> {
+        self.0.frequency()
     }
     pub fn __repr__(&self) -> String {
-        match self.0 {
-            granular::Wall::Hard { restitution } => format!("Wall.hard({restitution:?})"),
-            granular::Wall::Thermal { kt } => format!("Wall.thermal({kt:?})"),
-            granular::Wall::SlidingThermal { kt, speed } => {
-                format!("Wall.thermal({kt:?}, speed={speed:?})")
+        let w = self.0;
+        let p = |v: Option<f64>| v.unwrap_or(f64::NAN);
+        match w.kind() {
+            "hard" => format!("Wall.hard({:?})", p(w.restitution())),
+            "thermal" => format!("Wall.thermal({:?})", p(w.temperature())),
+            "sliding_thermal" => {
+                format!(
+                    "Wall.thermal({:?}, speed={:?})",
+                    p(w.temperature()),
+                    p(w.speed())
+                )
+            }
+            "vibrating" => format!(
+                "Wall.vibrating({:?}, {:?}, {:?})",
+                p(w.restitution()),
+                p(w.amplitude()),
+                p(w.frequency())
+            ),
+            // A kind this module does not know yet: its name and parameters.
+            kind => {
+                let values: Vec<String> = w
+                    .parameters()
+                    .iter()
+                    .map(|(name, v)| format!("{name}={v:?}"))
+                    .collect();
+                format!("<Wall {kind} {}>", values.join(", "))
             }
         }
     }

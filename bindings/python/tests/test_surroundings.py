@@ -375,3 +375,100 @@ def test_sliding_walls_drag_the_gas_and_keep_the_momentum_ledger():
     with pytest.raises(granular.SceneError, match="walls.y.upper"):
         granular.Simulation(granular.Scene.lattice(
             100, 0.25, walls_y=(Wall.hard(), Wall.thermal(1.0, speed=math.inf))))
+
+
+def test_a_vibrating_wall_round_trips_through_scene_simulation_and_checkpoint():
+    """Wall.vibrating: its kind, parameters and repr; the other kinds have no
+    amplitude or frequency; the wall round-trips through the scene, the
+    simulation, its checkpoint and pickle."""
+    w = Wall.vibrating(1.0, 0.1, 20.0)
+    assert (w.kind, w.restitution, w.amplitude, w.frequency, w.kt, w.speed) == (
+        "vibrating", 1.0, 0.1, 20.0, None, None)
+    assert repr(w) == "Wall.vibrating(1.0, 0.1, 20.0)"
+    assert w == Wall.vibrating(1.0, 0.1, 20.0) != Wall.vibrating(0.9, 0.1, 20.0)
+    for other in (Wall.hard(0.5), Wall.thermal(2.0), Wall.thermal(1.0, speed=3.0)):
+        assert other.amplitude is None and other.frequency is None
+    assert Wall.thermal(1.0, speed=3.0).kind == "thermal"  # a sliding wall is thermal
+    pair = WallPair(w, Wall.hard())
+    assert repr(pair) == "WallPair(Wall.vibrating(1.0, 0.1, 20.0), Wall.hard(1.0))"
+    scene = granular.Scene.lattice(100, 0.1, seed=2, thermalise=1.0, walls_y=pair,
+                                   gravity=(0.0, -1.0))
+    assert scene.walls_y == pair and "WallPair(Wall.vibrating(1.0, 0.1, 20.0)" in repr(scene)
+    sim = granular.Simulation(scene)
+    assert sim.advance_collisions(500).reached
+    for s in (sim, granular.Simulation.restore(sim.checkpoint()), pickle.loads(pickle.dumps(sim))):
+        assert s.walls_y == pair and s.walls_y.lower.kind == "vibrating"
+
+
+def vibrated_bed(floor, r, seed=1):
+    """200 unit disks in a box 40 wide and 100 tall under g = 1 over `floor`, under
+    an elastic lid, colliding with r (contact velocity)."""
+    return granular.Scene.lattice(
+        200, sigma=1.0, box=(40.0, 100.0), seed=seed, kt=4.0, thermalise=5.0,
+        walls_y=(floor, Wall.hard()), gravity=(0.0, -1.0), restitution=CV(r))
+
+
+# Peak floor speed V = A omega = 2 at Gamma = A omega^2 / g = 3.
+FLOOR = Wall.vibrating(1.0, 4.0 / 3.0, 1.5)
+
+
+def test_a_vibrated_bed_gains_exactly_the_energy_its_floor_injects():
+    """Elastic disks over an elastic vibrating floor: what they gain, kinetic plus
+    potential, is the floor's work (energy_injected) to 1e-9. Inelastic disks: the
+    floor keeps the bed hot (a hard floor lets it cool), and its work grows; the
+    run gives the same bits chunked and restored."""
+    sim = granular.Simulation(vibrated_bed(FLOOR, 1.0))
+    e0 = sim.kinetic_energy + sim.potential_energy
+    assert sim.energy_injected == 0.0
+    for _ in range(4):
+        assert sim.advance_collisions(5000).reached
+        e = sim.kinetic_energy + sim.potential_energy
+        assert e - e0 == pytest.approx(sim.energy_injected, abs=1e-9 * e)
+    assert sim.energy_injected > 0.1 * e0 and sim.counters.walls > 1000
+
+    hot = granular.Simulation(vibrated_bed(FLOOR, 0.9))
+    cold = granular.Simulation(vibrated_bed(Wall.hard(), 0.9))
+    assert hot.advance_collisions(10000).reached
+    half = hot.energy_injected
+    assert hot.advance_collisions(10000).reached and cold.advance_collisions(20000).reached
+    assert 0.0 < half < 0.8 * hot.energy_injected
+    assert hot.kinetic_energy > 5.0 * cold.kinetic_energy, (hot.kinetic_energy, cold.kinetic_energy)
+    assert cold.energy_injected == 0.0
+
+    chunked = granular.Simulation(vibrated_bed(FLOOR, 0.9))
+    assert chunked.advance_collisions(7000).reached
+    chunked = granular.Simulation.restore(chunked.checkpoint())
+    assert chunked.advance_collisions(13000).reached
+    assert chunked.state_hash == hot.state_hash
+    assert chunked.energy_injected == hot.energy_injected
+
+
+@pytest.mark.parametrize("args,message", [
+    ((1.0, -1.0, 20.0),
+     r"^Wall\.vibrating: amplitude = -1: must be finite, > 0 \(a vibrating wall's amplitude A\)$"),
+    ((1.0, 0.1, 0.0),
+     r"^Wall\.vibrating: frequency = 0: must be finite, > 0 \(a vibrating wall's angular frequency\)$"),
+    ((1.5, 0.1, 20.0), r"^Wall\.vibrating: restitution = 1\.5: must be in \[0, 1\]"),
+    ((-0.1, 0.1, 20.0), r"^Wall\.vibrating: restitution = -0\.1: must be in \[0, 1\]"),
+    ((1.0, float("nan"), 20.0), r"^Wall\.vibrating: amplitude = NaN: must be finite"),
+    ((1.0, 0.1, math.inf), r"^Wall\.vibrating: frequency = inf: must be finite"),
+])
+def test_bad_vibrating_walls_raise_value_errors_naming_the_parameter(args, message):
+    with pytest.raises(ValueError, match=message) as raised:
+        Wall.vibrating(*args)
+    assert isinstance(raised.value, granular.SceneError)
+
+
+def test_a_vibrating_wall_needs_its_parameters_and_room_for_its_stroke():
+    with pytest.raises(TypeError):
+        Wall.vibrating(1.0, 0.1)  # no frequency
+    with pytest.raises(TypeError):
+        Wall.vibrating(1.0, "0.1", 20.0)
+    # A stroke 2A = 10 leaves no disk room in a box 10 tall: refused as the
+    # simulation is built, naming the wall.
+    scene = granular.Scene.lattice(50, sigma=1.0, box=(20.0, 10.0), gravity=(0.0, -1.0),
+                                   walls_y=(Wall.vibrating(1.0, 5.0, 1.0), Wall.hard()))
+    with pytest.raises(granular.SceneError,
+                       match=r"^parameter `walls\.y\.lower` = 5 is invalid: allowed an amplitude "
+                             r"that leaves room for a disk between the walls"):
+        granular.Simulation(scene)
