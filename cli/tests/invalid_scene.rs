@@ -616,7 +616,7 @@ fn bad_vibrating_walls_name_the_wall_and_the_parameter() {
     );
     assert_says(
         &err,
-        "walls.y.lower = 10: must be an amplitude that leaves room for a disk between the walls",
+        "walls.y.lower.amplitude = 10: must be an amplitude that leaves room for a disk between the walls",
     );
 }
 
