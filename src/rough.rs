@@ -19,14 +19,20 @@ use crate::error::SceneError;
 use crate::rules;
 use serde::{Deserialize, Serialize};
 
+fn uniform_disk() -> f64 {
+    0.5
+}
+
 /// The roughness of a scene's disks.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Roughness {
     /// Tangential restitution β ∈ [−1, 1]: −1 smooth (no angular state), 0 sticks the
     /// contact points, +1 perfectly rough (elastic in the tangential direction).
     pub beta: f64,
     /// Moment of inertia factor q ∈ (0, 1]: I = q m (σ/2)² (½ for a uniform disk,
-    /// 1 for a ring).
+    /// 1 for a ring). Scene files may leave it out: ½.
+    #[serde(default = "uniform_disk")]
     pub q: f64,
 }
 

@@ -4,7 +4,7 @@
 //! wall, checked by the library as the file is read, as `walls.y.lower: ` and the
 //! library's words: [`crate::scene_file`]).
 
-use crate::scene_file::{self, Colour, Lattice, Model, Render, SceneFile};
+use crate::scene_file::{self, Colour, Lattice, Render, SceneFile};
 use granular::rules;
 use granular::{Arrangement, Restitution, Roughness, Scene, Sizes, Thermostat, Walls};
 use std::fmt::Display;
@@ -223,10 +223,7 @@ fn surroundings(f: &SceneFile) -> Result<Surroundings, String> {
         "0 in a scene with [walls] (Lees-Edwards shear needs both axes periodic)",
     )?;
     // Its ranges are the library's, checked when the scene is built.
-    let thermostat = f.thermostat.as_ref().map(|t| Thermostat {
-        rate: t.rate,
-        strength: t.strength,
-    });
+    let thermostat = f.thermostat;
     Ok(Surroundings {
         walls,
         gravity,
@@ -267,57 +264,15 @@ fn refuse_periodic_only(f: &SceneFile, sur: &Surroundings) -> Result<(), String>
     Ok(())
 }
 
-/// `[restitution]`: the model and exactly the values it takes.
-fn restitution_law(r: &scene_file::RestitutionFile) -> Result<Restitution, String> {
-    let (name, wants): (&str, &[&str]) = match r.model {
-        Model::Elastic => ("elastic", &[]),
-        Model::ContactVelocity => ("contact_velocity", &["r"]),
-        Model::MomentumExchange => ("momentum_exchange", &["r_m"]),
-        Model::Threshold => ("threshold", &["r", "v0"]),
-        Model::Viscoelastic => ("viscoelastic", &["delta"]),
-    };
-    let given = [("r", r.r), ("r_m", r.r_m), ("v0", r.v0), ("delta", r.delta)];
-    let give = if wants.is_empty() {
-        "remove it".to_string()
-    } else {
-        format!(
-            "give {}",
-            wants
-                .iter()
-                .map(|w| format!("`{w}`"))
-                .collect::<Vec<_>>()
-                .join(" and ")
-        )
-    };
-    for (key, v) in given {
-        if v.is_some() && !wants.contains(&key) {
-            return Err(format!(
-                "restitution.{key}: not used by model = \"{name}\" ({give})"
-            ));
-        }
+/// `[restitution]`: the library's form of the law (the model and exactly the
+/// values it takes, checked by the law's rules), its refusals named as the file
+/// writes them.
+fn restitution_law(r: &granular::LawForm) -> Result<Restitution, String> {
+    match r.law() {
+        Ok((law, _)) => Ok(law),
+        Err(granular::LawFormError::Shape(m)) => Err(format!("restitution.{m}")),
+        Err(granular::LawFormError::Range(e)) => Err(library_error(&e)),
     }
-    let value = |key: &str| -> Result<f64, String> {
-        given
-            .iter()
-            .find(|(k, _)| *k == key)
-            .and_then(|(_, v)| *v)
-            .ok_or(format!("restitution.{key}: required by model = \"{name}\""))
-    };
-    let law = match r.model {
-        Model::Elastic => Restitution::Elastic,
-        Model::ContactVelocity => Restitution::ContactVelocity(value("r")?),
-        Model::MomentumExchange => Restitution::MomentumExchange(value("r_m")?),
-        Model::Threshold => Restitution::Threshold {
-            r: value("r")?,
-            v0: value("v0")?,
-        },
-        Model::Viscoelastic => Restitution::Viscoelastic {
-            delta: value("delta")?,
-        },
-    };
-    // The ranges are the library's, checked here before anything is built.
-    law.validate_with_tc(r.tc).map_err(|e| library_error(&e))?;
-    Ok(law)
 }
 
 /// The scene file's key (or the command line's option) of every parameter the
@@ -565,10 +520,7 @@ pub fn validate(f: SceneFile, output: Option<PathBuf>) -> Result<Plan, String> {
 
     // The table as written goes to the library, which checks its ranges (also at
     // beta = -1, smooth); the plan keeps it for rough disks only.
-    let roughness_asked = f.roughness.as_ref().map(|g| Roughness {
-        beta: g.beta,
-        q: g.q,
-    });
+    let roughness_asked = f.roughness;
     let roughness = roughness_asked.filter(Roughness::is_rough);
 
     let run = &f.run;

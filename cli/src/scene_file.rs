@@ -70,8 +70,9 @@ pub struct SceneFile {
     pub output: Option<String>,
     #[serde(deserialize_with = "table")]
     pub system: System,
-    #[serde(default, deserialize_with = "table")]
-    pub restitution: RestitutionFile,
+    /// The collision law: the library's scene-file form of it.
+    #[serde(default, deserialize_with = "law")]
+    pub restitution: granular::LawForm,
     #[serde(deserialize_with = "table")]
     pub run: Run,
     #[serde(default, deserialize_with = "table")]
@@ -83,10 +84,10 @@ pub struct SceneFile {
     pub walls: Option<WallsFile>,
     /// White-noise driving: random velocity kicks at Poisson times.
     #[serde(default, deserialize_with = "optional_table")]
-    pub thermostat: Option<ThermostatFile>,
+    pub thermostat: Option<granular::Thermostat>,
     /// Rough disks: tangential restitution and moment of inertia (smooth without).
     #[serde(default, deserialize_with = "optional_table")]
-    pub roughness: Option<RoughnessFile>,
+    pub roughness: Option<granular::Roughness>,
     /// Fig. 1: N_col(t) for several r_M from the same thermalised start.
     #[serde(default, deserialize_with = "optional_table")]
     pub collision_curves: Option<CollisionCurves>,
@@ -163,6 +164,18 @@ impl<const AXIS: char> WallPairFile<AXIS> {
     }
 }
 
+/// `[restitution]`, as the library's scene schema states it ([`granular::LawForm`],
+/// from a table only), its shape checked here so that a reader points at it (an
+/// unknown model, a value missing or not taken: `restitution.r: required by model
+/// = "contact_velocity"`); its ranges are checked with the rest of the scene.
+fn law<'de, D: Deserializer<'de>>(d: D) -> Result<granular::LawForm, D::Error> {
+    let form: granular::LawForm = table(d)?;
+    match form.law() {
+        Err(granular::LawFormError::Shape(m)) => Err(de::Error::custom(format!("restitution.{m}"))),
+        _ => Ok(form),
+    }
+}
+
 /// One wall, as the library's scene schema states it ([`granular::WallForm`]:
 /// `kind` and its parameters by name, read from a table only) and checked by the
 /// library's rules (`TryFrom<WallForm> for Wall`). The library's refusal names
@@ -181,60 +194,12 @@ fn wall<'de, D: Deserializer<'de>, const AXIS: char, const UPPER: bool>(
     })
 }
 
-/// `[thermostat]`: kicks per disk per unit time and each kick's velocity spread.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ThermostatFile {
-    pub rate: f64,
-    pub strength: f64,
-}
-
-/// `[roughness]`: the disks' tangential restitution β (−1 smooth, +1 perfectly
-/// rough) and moment of inertia factor q (I = q m (σ/2)², ½ for a uniform disk).
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RoughnessFile {
-    pub beta: f64,
-    #[serde(default = "half")]
-    pub q: f64,
-}
-
 #[derive(Debug, Default, Clone, Copy, Deserialize, PartialEq)]
 #[serde(rename_all = "snake_case")]
 pub enum Lattice {
     #[default]
     Square,
     Triangular,
-}
-
-#[derive(Debug, Default, Clone, Copy, Deserialize, PartialEq)]
-#[serde(rename_all = "snake_case")]
-pub enum Model {
-    #[default]
-    Elastic,
-    ContactVelocity,
-    MomentumExchange,
-    /// r above the impact speed v0, elastic below.
-    Threshold,
-    /// Viscoelastic disks: ε(v_n) from the material constant `delta`.
-    Viscoelastic,
-}
-
-/// The collision law: `model` and the values it needs (`r`, `r_m`, `r` and `v0`,
-/// or `delta`), plus the TC model's t_c (0 = off).
-#[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RestitutionFile {
-    #[serde(default)]
-    pub model: Model,
-    pub r: Option<f64>,
-    pub r_m: Option<f64>,
-    /// The threshold law's impact speed below which collisions are elastic.
-    pub v0: Option<f64>,
-    /// The viscoelastic law's δ = A κ^{2/5} (velocity^{-1/5}).
-    pub delta: Option<f64>,
-    #[serde(default)]
-    pub tc: f64,
 }
 
 #[derive(Debug, Deserialize)]
@@ -422,9 +387,6 @@ fn unit_box() -> [f64; 2] {
 }
 fn one() -> f64 {
     1.0
-}
-fn half() -> f64 {
-    0.5
 }
 fn yes() -> bool {
     true

@@ -183,7 +183,11 @@ fn unknown_fields_and_values_are_errors() {
         "model.toml",
         &scene(SYSTEM, "[restitution]\nmodel = \"sticky\""),
     );
-    assert_says(&err, "unknown variant `sticky`");
+    assert_says(
+        &err,
+        "restitution.model = \"sticky\": unknown; the models are \"elastic\"",
+    );
+    assert_says(&err, "7 | [restitution]");
     assert_says(&err, "momentum_exchange");
     let err = refused(
         "missing.toml",

@@ -40,6 +40,7 @@ pub struct Walls {
 /// components are independent Gaussians of standard deviation `strength`. Each disk
 /// then gains energy at the mean rate m · strength² · rate.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Thermostat {
     /// Kicks per disk per unit time (> 0).
     pub rate: f64,
