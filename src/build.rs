@@ -583,7 +583,7 @@ fn assemble<S: Species, W: World>(
         // NoCollisions after the engine's quiet limit, and starts as it is.
         let _ = e.advance(Until::Collisions(collisions), u64::MAX);
         e.law = law;
-        e.restart_clock();
+        e.restart_clock()?;
     }
     if let (Some(w), Some(driven)) = (e.world.get_mut(), driven) {
         // A fixed wall of any kind is met where the elastic one is, so every key

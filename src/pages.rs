@@ -107,6 +107,31 @@ pub(crate) fn huge_zeroed(n: usize) -> Result<Vec<u16>, OutOfMemory> {
     Ok(v)
 }
 
+/// Integers whose all-zero bit pattern is 0: what [`try_zeroed`] may hand out.
+pub(crate) trait Zero: Copy {}
+impl Zero for u32 {}
+impl Zero for u64 {}
+
+/// `n` zeros from a zeroed allocation, as `vec![0; n]` takes them (fresh pages are
+/// not written), but an error instead of an abort when there is no room.
+pub(crate) fn try_zeroed<T: Zero>(n: usize) -> Result<Vec<T>, OutOfMemory> {
+    let no_room = OutOfMemory {
+        bytes: bytes_of::<T>(n),
+    };
+    if n == 0 {
+        return Ok(Vec::new());
+    }
+    let layout = core::alloc::Layout::array::<T>(n).map_err(|_| no_room)?;
+    // SAFETY: `layout` has a nonzero size (T is a nonzero-sized integer).
+    let p = unsafe { alloc::alloc::alloc_zeroed(layout) }.cast::<T>();
+    if p.is_null() {
+        return Err(no_room);
+    }
+    // SAFETY: `p` was allocated by the global allocator with the layout of `n`
+    // T, all initialised (zero is a value of every `Zero` type).
+    Ok(unsafe { Vec::from_raw_parts(p, n, n) })
+}
+
 /// Items collected from an iterator of known length `n` into a [`huge_room`].
 pub(crate) fn huge_collect<T>(
     n: usize,

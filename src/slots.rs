@@ -1,15 +1,15 @@
 //! In-place renumbering of per-disk arrays (used when disks are re-sorted by cell).
 
-use alloc::vec;
-
 /// Moves `v[k]` to `v[slot_of[k]]` for every k, in place (cycle by cycle), with a
-/// temporary bitset of N bits instead of a copy of the array.
-pub(crate) fn permute_in_place<T>(v: &mut [T], slot_of: &[u32]) {
+/// bitset of N bits (`done`, at least ⌈N/64⌉ words, cleared here) instead of a copy
+/// of the array.
+pub(crate) fn permute_in_place<T>(v: &mut [T], slot_of: &[u32], done: &mut [u64]) {
     if v.is_empty() {
         return;
     }
     debug_assert_eq!(v.len(), slot_of.len());
-    let mut done = vec![0u64; v.len().div_ceil(64)];
+    let (done, slot_of) = (&mut done[..v.len().div_ceil(64)], &slot_of[..v.len()]);
+    done.fill(0);
     for start in 0..v.len() {
         if (done[start / 64] >> (start % 64)) & 1 == 1 {
             continue;
@@ -50,7 +50,9 @@ mod tests {
             expected[slot_of[k] as usize] = v[k];
         }
         let mut w = v.clone();
-        permute_in_place(&mut w, &slot_of);
+        // A dirty bitset: the permutation clears what it uses.
+        let mut done = alloc::vec![u64::MAX; n.div_ceil(64) + 1];
+        permute_in_place(&mut w, &slot_of, &mut done);
         assert_eq!(w, expected);
     }
 }

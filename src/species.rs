@@ -22,7 +22,7 @@ pub(crate) trait Species: Clone {
     /// The largest diameter (sets the cell size).
     fn max_diameter(&self) -> f64;
     /// Moves disk k's data to slot `slot_of[k]`.
-    fn permute(&mut self, slot_of: &[u32]);
+    fn permute(&mut self, slot_of: &[u32], done: &mut [u64]);
     /// Heap bytes of per-disk data.
     fn heap_bytes(&self) -> usize;
 }
@@ -63,7 +63,7 @@ impl Species for Mono {
     fn max_diameter(&self) -> f64 {
         self.sigma
     }
-    fn permute(&mut self, _: &[u32]) {}
+    fn permute(&mut self, _: &[u32], _: &mut [u64]) {}
     fn heap_bytes(&self) -> usize {
         0
     }
@@ -114,9 +114,9 @@ impl Species for Poly {
     fn max_diameter(&self) -> f64 {
         self.max_diameter
     }
-    fn permute(&mut self, slot_of: &[u32]) {
-        crate::slots::permute_in_place(&mut self.radius, slot_of);
-        crate::slots::permute_in_place(&mut self.mass, slot_of);
+    fn permute(&mut self, slot_of: &[u32], done: &mut [u64]) {
+        crate::slots::permute_in_place(&mut self.radius, slot_of, done);
+        crate::slots::permute_in_place(&mut self.mass, slot_of, done);
     }
     fn heap_bytes(&self) -> usize {
         (self.radius.len() + self.mass.len()) * 8

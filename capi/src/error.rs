@@ -142,6 +142,11 @@ pub(crate) fn outcome(o: Outcome) -> Result<(), Report> {
             "time stopped progressing without collisions (a disk's cell crossings fell \
              below the time resolution)",
         )),
+        Outcome::OutOfMemory => Err(Report::new(
+            GR_ERR_OUT_OF_MEMORY,
+            "out of memory: the clock's rebase could not get its room (about 4 bytes a \
+             disk and a cell); the state is unchanged and the call may be repeated",
+        )),
         // `Outcome` is non-exhaustive: one added to the core without a status here
         // is reported as such, never as success.
         other => Err(Report::new(

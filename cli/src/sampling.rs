@@ -134,6 +134,8 @@ pub enum End {
     NoCollisions,
     /// Time stopped progressing.
     Stalled,
+    /// The library could not allocate what a clock rebase needs.
+    OutOfMemory,
     /// An early stop of a kind this program does not know (a newer library).
     Other,
 }
@@ -151,6 +153,7 @@ impl End {
             End::Budget => "stopped: event budget exhausted (run.max_events_per_collision)".into(),
             End::NoCollisions => "stopped: no collision can happen any more".into(),
             End::Stalled => "stopped: time stalled".into(),
+            End::OutOfMemory => "stopped: out of memory (the clock's rebase could not get its room)".into(),
             End::Other => "stopped early for a reason this program does not know".into(),
         }
     }
@@ -164,6 +167,7 @@ impl End {
             End::Budget => "budget",
             End::NoCollisions => "no_collisions",
             End::Stalled => "stalled",
+            End::OutOfMemory => "out_of_memory",
             End::Other => "other",
         }
     }
@@ -175,6 +179,7 @@ impl End {
             Outcome::BudgetExhausted => Some(End::Budget),
             Outcome::NoCollisions { .. } => Some(End::NoCollisions),
             Outcome::Stalled => Some(End::Stalled),
+            Outcome::OutOfMemory => Some(End::OutOfMemory),
             // `Outcome` is non-exhaustive: an outcome this program does not know
             // stops the run (the state is consistent either way).
             _ => Some(End::Other),

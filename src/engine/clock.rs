@@ -24,8 +24,11 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
 
     /// Moves every disk to `now` and makes `now` the new local zero, so event times
     /// stay small and their resolution relative. Deterministic: it runs at fixed
-    /// points of the event sequence, never at the host's request.
-    pub fn rebase(&mut self) {
+    /// points of the event sequence, never at the host's request. The room it needs
+    /// is taken first: if it cannot be had, nothing has changed, and the same rebase
+    /// runs when the host continues (so the trajectory keeps its bits).
+    pub fn rebase(&mut self) -> Result<(), OutOfMemory> {
+        let scratch = super::SortScratch::new(self.n(), self.grid.cells())?;
         let now = self.now;
         let n = self.n() as f64;
         let window = self.counters.collisions - self.window_start;
@@ -67,7 +70,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
             le.offset0 = le.rebased(base, continued, lx);
         }
         self.now = R::ZERO;
-        self.sort_by_cell();
+        self.sort_by_cell(scratch);
         for i in 0..self.disks.len() {
             let k = self.event_key(i);
             self.calendar.set_key_only(i, k);
@@ -76,6 +79,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         self.calendar.rebuild(0.0);
         self.events_since_rebase = 0;
         self.counters.rebases += 1;
+        Ok(())
     }
 
     /// How far the local clock may run before a rebase, so that rounding event
@@ -127,8 +131,8 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
     }
 
     /// Makes the present time zero and clears the counters (end of thermalisation).
-    pub fn restart_clock(&mut self) {
-        self.rebase();
+    pub fn restart_clock(&mut self) -> Result<(), OutOfMemory> {
+        self.rebase()?;
         self.base = (0.0, 0.0);
         self.obs = R::ZERO;
         self.obs_abs = 0.0;
@@ -148,5 +152,6 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
                 *t = [[0.0; 2]; 2];
             }
         }
+        Ok(())
     }
 }

@@ -216,6 +216,10 @@ pub enum Outcome {
     /// Time stopped progressing without collisions in a way a clock rebase could
     /// not cure (a disk so fast that cell crossings fall below time resolution).
     Stalled,
+    /// The room a clock rebase needs (about 4 bytes a disk and a cell, for a
+    /// moment) could not be allocated. Nothing changed: the state is consistent,
+    /// and continuing when memory is free gives the same trajectory.
+    OutOfMemory,
 }
 
 /// What an advance call aims at.
@@ -1167,12 +1171,19 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
     /// nearby cache lines instead of scattered ones. Slots are internal; the host's
     /// disk numbers (`ids`) never change. Runs only inside a rebase, so it is part of
     /// the deterministic event sequence.
-    fn sort_by_cell(&mut self) {
+    fn sort_by_cell(&mut self, scratch: SortScratch) {
         let n = self.n();
         let cells = self.grid.cells();
-        let mut start = vec![0u32; cells + 1];
+        let SortScratch {
+            mut start,
+            mut slot_of,
+            mut done,
+        } = scratch;
+        // Slices of known length, so that the passes below index without checks.
+        let (start, slot_of) = (&mut start[..cells + 1], &mut slot_of[..n]);
         // The linear cell index, recomputed in each pass rather than stored: a
-        // rebase's transient memory is `slot_of` alone (4 bytes a disk).
+        // rebase's transient memory is `slot_of` and the counts (4 bytes a disk and
+        // a cell) and a bitset.
         let grid = &self.grid;
         let lin = |c: u32| {
             let (cx, cy) = unpack_cell(c);
@@ -1184,7 +1195,6 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         for c in 0..cells {
             start[c + 1] += start[c];
         }
-        let mut slot_of = vec![0u32; n];
         for (k, &c) in self.cell.iter().enumerate() {
             let l = lin(c);
             slot_of[k] = start[l];
@@ -1196,13 +1206,15 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
                 d.pred.partner = pack_partner(slot_of[j], sx, sy);
             }
         }
-        permute_in_place(&mut self.disks, &slot_of);
-        permute_in_place(&mut self.burst, &slot_of);
-        permute_in_place(&mut self.last_collision, &slot_of);
-        permute_in_place(&mut self.spin, &slot_of);
-        permute_in_place(&mut self.cell, &slot_of);
-        permute_in_place(&mut self.ids, &slot_of);
-        self.species.permute(&slot_of);
+        let done = &mut done[..n.div_ceil(64)];
+        let slot_of = &slot_of[..];
+        permute_in_place(&mut self.disks, &slot_of, done);
+        permute_in_place(&mut self.burst, &slot_of, done);
+        permute_in_place(&mut self.last_collision, &slot_of, done);
+        permute_in_place(&mut self.spin, &slot_of, done);
+        permute_in_place(&mut self.cell, &slot_of, done);
+        permute_in_place(&mut self.ids, &slot_of, done);
+        self.species.permute(&slot_of, done);
         for h in self.head.iter_mut() {
             *h = NONE;
         }
@@ -1270,7 +1282,10 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
                 return (Outcome::BudgetExhausted, last);
             }
             if self.events_since_rebase >= self.rebase_every || self.now > self.rebase_before {
-                self.rebase();
+                if self.rebase().is_err() {
+                    self.observe_present();
+                    return (Outcome::OutOfMemory, last);
+                }
             }
             let next = self.calendar.first();
             let (i, t) = match next {
@@ -1310,7 +1325,10 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
             // at the same events as a longer call does.
             if self.same_time_events > stall_limit {
                 if self.now != R::ZERO {
-                    self.rebase();
+                    if self.rebase().is_err() {
+                        self.observe_present();
+                        return (Outcome::OutOfMemory, last);
+                    }
                     self.same_time_events = 0;
                 } else {
                     self.observe_present();
@@ -1598,6 +1616,26 @@ impl<S: Species, W: World> Engine<S, f64, W> {
             t_scale: self.t_scale,
             window_start: self.window_start,
             same_time_events: 0,
+        })
+    }
+}
+
+/// What re-sorting the disks by cell needs, allocated before a rebase changes
+/// anything, so that an allocation failure leaves the state as it was.
+pub(super) struct SortScratch {
+    start: Vec<u32>,
+    slot_of: Vec<u32>,
+    done: Vec<u64>,
+}
+
+impl SortScratch {
+    /// Zeroed room for `n` disks on a grid of `cells` cells.
+    pub(super) fn new(n: usize, cells: usize) -> Result<SortScratch, OutOfMemory> {
+        use crate::pages::try_zeroed;
+        Ok(SortScratch {
+            start: try_zeroed(cells + 1)?,
+            slot_of: try_zeroed(n)?,
+            done: try_zeroed(n.div_ceil(64))?,
         })
     }
 }

@@ -77,6 +77,13 @@ fn drive(
             })
         };
         let outcome = outcome.map_err(errors::advance)?;
+        if outcome == granular::Outcome::OutOfMemory {
+            // The state is as before the failed rebase: the call may be repeated.
+            return Err(pyo3::exceptions::PyMemoryError::new_err(
+                "out of memory: the clock's rebase could not get its room (about 4 bytes \
+                 a disk and a cell); the state is unchanged and the call may be repeated",
+            ));
+        }
         let chunk = events(after) - events(before);
         done += chunk;
         let finished = match (&target, outcome) {

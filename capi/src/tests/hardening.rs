@@ -679,3 +679,48 @@ fn a_host_under_ulimit_gets_out_of_memory() {
         );
     }
 }
+
+/// A clock rebase that cannot get its room (the cell order's scratch arrays, taken
+/// before anything changes) ends the advance with `GR_ERR_OUT_OF_MEMORY` and the
+/// state untouched: continued when memory is free, the run has the bits of one that
+/// never failed (the rebase's room used to be taken infallibly, aborting the host).
+#[test]
+fn a_rebase_without_room_is_out_of_memory_and_the_run_continues_with_its_bits() {
+    const N: usize = 20_000;
+    const COLLISIONS: u64 = 300_000;
+    let whole = sim(N);
+    let failing = sim(N);
+    let counters = |s: &Sim| {
+        let (mut c, mut x, mut i, mut r) = (0, 0, 0, 0);
+        // SAFETY: a live handle and writable out-parameters.
+        unsafe { ok(gr_counters(s.0, &mut c, &mut x, &mut i, &mut r)) };
+        (c, r)
+    };
+    let hash = |s: &Sim| {
+        let mut h = 0;
+        // SAFETY: as above.
+        unsafe { ok(gr_state_hash(s.0, &mut h)) };
+        h
+    };
+    // SAFETY: live handles.
+    unsafe {
+        ok(gr_advance_collisions(whole.0, COLLISIONS));
+        let (_, rebases_before) = counters(&failing);
+        let before = hash(&failing);
+        fail_allocation(64 << 10, 1);
+        let st = gr_advance_collisions(failing.0, COLLISIONS);
+        fail_allocation(usize::MAX, 0);
+        assert_eq!(st, GR_ERR_OUT_OF_MEMORY, "{}", message());
+        assert!(message().contains("out of memory"), "{}", message());
+        let (done, rebases) = counters(&failing);
+        assert_eq!(rebases, rebases_before, "the failed rebase counted");
+        assert!(
+            done > 0 && done < COLLISIONS,
+            "stopped after {done} collisions"
+        );
+        assert_ne!(hash(&failing), before);
+        ok(gr_advance_collisions(failing.0, COLLISIONS - done));
+    }
+    assert_eq!(counters(&failing).0, counters(&whole).0);
+    assert_eq!(hash(&failing), hash(&whole));
+}

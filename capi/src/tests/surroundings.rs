@@ -335,7 +335,11 @@ fn scenes_from_walled_and_sheared_simulations() {
         let (mut pe1, mut pe2) = (0.0, 0.0);
         ok(gr_potential_energy(sim, &mut pe1));
         ok(gr_potential_energy(again, &mut pe2));
-        assert_eq!(pe1, pe2); // the same positions, and gravity carried over
+        // The same disks, summed in each engine's own (cell) order: equal to rounding.
+        assert!(
+            (pe1 - pe2).abs() <= 1e-14 * pe1.abs(),
+            "{pe1} against {pe2}"
+        ); // the same positions, and gravity carried over
         for h in [again, sim] {
             gr_simulation_destroy(h);
         }
@@ -729,7 +733,11 @@ fn a_vibrated_bed_makes_a_scene_with_its_vibrating_floor() {
         let (mut pe1, mut pe2) = (0.0, 0.0);
         ok(gr_potential_energy(sim, &mut pe1));
         ok(gr_potential_energy(again, &mut pe2));
-        assert_eq!(pe1, pe2);
+        // The same disks, summed in each engine's own (cell) order: equal to rounding.
+        assert!(
+            (pe1 - pe2).abs() <= 1e-14 * pe1.abs(),
+            "{pe1} against {pe2}"
+        );
         ok(gr_advance_collisions(again, 5000));
         let mut inj = 0.0;
         ok(gr_energy_injected(again, &mut inj));
