@@ -541,7 +541,26 @@ fn report(r: Result<trace::Report, Report>, out: *mut GrDivergence) -> Result<()
     let r = r?;
     let (d, status) = match &r.divergence {
         None => (GrDivergence::none(), None),
-        Some(d) => (GrDivergence::of(d), Some(d.to_string())),
+        Some(d) => {
+            let mut m = d.to_string();
+            if let Some(c) = r.last_agreeing_checkpoint {
+                m += &format!("\n  last agreeing checkpoint: after event {c}");
+            }
+            if let Some(t) = &r.tolerance {
+                let largest = t.growth.last().map_or(0.0, |g| g.1);
+                m += &format!(
+                    "\n  with tolerance {:e}: {} leading collisions have the same pairs, their \
+                     largest relative time difference {largest:.3e}, its largest one-collision \
+                     growth {:.3e}",
+                    t.tolerance, t.pairs_agreeing, t.largest_step
+                );
+            }
+            if let Some(e) = r.explanation() {
+                m += "\n";
+                m += &e;
+            }
+            (GrDivergence::of(d), Some(m))
+        }
     };
     // SAFETY: checked non-NULL by the caller; writable per its contract.
     unsafe { out.write(d) };
@@ -574,6 +593,7 @@ pub unsafe extern "C" fn gr_trace_verify_file(path: *const c_char, out: *mut GrD
 fn limit(max_events: u64) -> VerifyOptions {
     VerifyOptions {
         max_events: (max_events > 0).then_some(max_events),
+        ..VerifyOptions::default()
     }
 }
 
@@ -630,6 +650,49 @@ pub unsafe extern "C" fn gr_trace_diff_files_limited(
     max_events: u64,
     out: *mut GrDivergence,
 ) -> i32 {
+    // SAFETY: per the contract.
+    unsafe { diff(a, b, limit(max_events), out) }
+}
+
+/// As `gr_trace_diff_files_limited`, runs of different precisions compared
+/// collision by collision with their times equal up to the relative difference
+/// `tolerance` (relative to the later of the time and the time of the first N/2
+/// collisions); `tolerance` 0: time bits must be equal. The divergence is the
+/// first collision whose pair differs or whose time is beyond the tolerance; the
+/// message (`gr_last_error_message`) says how many leading collisions have the
+/// same pairs and the largest relative time difference over them. A negative or
+/// non-finite `tolerance` is `GR_ERR_INVALID_ARGUMENT`.
+///
+/// # Safety
+/// `a` and `b` must be NUL-terminated strings; `out` a writable `GrDivergence`.
+#[no_mangle]
+pub unsafe extern "C" fn gr_trace_diff_files_tolerance(
+    a: *const c_char,
+    b: *const c_char,
+    max_events: u64,
+    tolerance: f64,
+    out: *mut GrDivergence,
+) -> i32 {
+    if !(tolerance.is_finite() && tolerance >= 0.0) {
+        return guard(|| {
+            Err(Report::invalid(format!(
+                "tolerance {tolerance}: must be a relative time difference >= 0"
+            )))
+        });
+    }
+    let o = VerifyOptions {
+        tolerance: (tolerance > 0.0).then_some(tolerance),
+        ..limit(max_events)
+    };
+    // SAFETY: per the contract.
+    unsafe { diff(a, b, o, out) }
+}
+
+/// The diff behind the `gr_trace_diff_files*` calls.
+///
+/// # Safety
+/// As `gr_trace_diff_files`.
+unsafe fn diff(a: *const c_char, b: *const c_char, o: VerifyOptions, out: *mut GrDivergence) -> i32 {
     guard(|| {
         require(out, "out")?;
         // SAFETY: per the contract.
@@ -637,7 +700,6 @@ pub unsafe extern "C" fn gr_trace_diff_files_limited(
         let (ba, bb) = (read(a)?, read(b)?);
         let ta = Trace::parse(&ba).map_err(|e| trace_error(a, &e))?;
         let tb = Trace::parse(&bb).map_err(|e| trace_error(b, &e))?;
-        let o = limit(max_events);
         // Each checked first on its own, so that a refusal names its file (the
         // diff checks both again, as verify does).
         trace::validate(&ta, &o).map_err(|e| trace_error(a, &e))?;
@@ -648,4 +710,62 @@ pub unsafe extern "C" fn gr_trace_diff_files_limited(
             out,
         )
     })
+}
+
+/// Rewrites the trace file `input` (any trace format this library reads) in the
+/// format it writes, into `output`: the rewrite must hold the same records and
+/// verify with this library with the same verdict as the original, else nothing is
+/// written. A trace already in the current format is copied byte for byte.
+/// `output` is written whole or not at all (a temporary file beside it, renamed
+/// over it); it may not name anything but a regular file or nothing. Returns
+/// `GR_OK`, or an error as `gr_trace_verify_file` (`GR_ERR_IO` also when `output`
+/// cannot be written); a trace that diverges is upgraded too (`GR_OK`: its verdict
+/// is kept).
+///
+/// # Safety
+/// `input` and `output` must be NUL-terminated strings.
+#[no_mangle]
+pub unsafe extern "C" fn gr_trace_upgrade_file(input: *const c_char, output: *const c_char) -> i32 {
+    guard(|| {
+        // SAFETY: per the contract.
+        let (inp, outp) = unsafe { (text(input, "input")?, text(output, "output")?) };
+        let bytes = read(inp)?;
+        let t = Trace::parse(&bytes).map_err(|e| trace_error(inp, &e))?;
+        let u = trace::upgrade(&t, &VerifyOptions::default()).map_err(|e| trace_error(inp, &e))?;
+        write_whole(outp, &u.bytes)
+    })
+}
+
+/// Writes `bytes` to `path` through a temporary beside it, renamed over it; only a
+/// regular file (or nothing) is replaced.
+fn write_whole(path: &str, bytes: &[u8]) -> Result<(), Report> {
+    let io = |e: std::io::Error| Report::new(GR_ERR_IO, format!("{path}: cannot write: {e}"));
+    match std::fs::symlink_metadata(path) {
+        Ok(m) if !m.file_type().is_file() => {
+            return Err(Report::new(
+                GR_ERR_IO,
+                format!("{path}: cannot write: not a regular file (only a regular file is replaced)"),
+            ))
+        }
+        Ok(_) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+        Err(e) => return Err(io(e)),
+    }
+    let dest = std::path::Path::new(path);
+    let name = dest
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .ok_or_else(|| Report::new(GR_ERR_IO, format!("{path}: cannot write: not a file name")))?;
+    let tmp = dest.with_file_name(format!(".{name}.{}.partial", std::process::id()));
+    let written = (|| {
+        let mut f = File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, dest)
+    })();
+    if let Err(e) = written {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(io(e));
+    }
+    Ok(())
 }

@@ -18,10 +18,11 @@ use std::path::{Path, PathBuf};
 pub const USAGE: &str = "\
 usage: granular trace record SCENE -o FILE [--collisions N] [--every-collision | --every-event]
                                     [--hash-every K] [--checkpoint-every M] [--precision P]
-       granular trace verify FILE [--max-events N] [--json]
-       granular trace diff A B [--max-events N] [--json]
+       granular trace verify FILE [--max-events N] [--from EVENT] [--json]
+       granular trace diff A B [--max-events N] [--tolerance REL] [--json]
        granular trace info FILE [--json]
-       granular trace compare-log FILE LOG [--json]
+       granular trace upgrade FILE -o OUT
+       granular trace compare-log FILE LOG [--tolerance REL] [--json]
        granular trace export-log FILE -o OUT
        granular trace export-initial SCENE|FILE -o OUT
        granular trace --help
@@ -34,16 +35,28 @@ verify          replays FILE with this build and compares everything recorded; f
                 checkpoint in it is restored and checked, and its length against what its
                 records account for (its hashes every K events, its checkpoints every M):
                 a longer claim is refused unless --max-events N allows it (a trace longer
-                than N is refused)
-diff            checks both traces as verify does, compares two traces and finds their
-                first divergence
+                than N is refused); --from EVENT replays from the checkpoint recorded
+                after EVENT (a divergence report names the last agreeing one)
+diff            checks both traces as verify does, compares what the runs were asked to do
+                (header and stored scene, field by field), then their trajectories, and
+                finds their first divergence; runs of different precisions are compared
+                collision by collision, with --tolerance REL their times up to a relative
+                difference REL, and the report says how far the pairs agree and how the
+                time difference grew
+upgrade         rewrites FILE (any trace format this build reads) in the format it writes,
+                after checking that the rewrite holds the same records and verifies with
+                the same verdict
 info            the trace's header and length: library version, format, precision, N,
                 detail, K, M, the scene, events, collisions, size
 compare-log     compares LOG, another code's collisions (lines `t i j`, 0-based) from the
-                initial state of FILE (a trace or a scene file), with this build's run
+                initial state of FILE (a trace or a scene file) as export-initial writes
+                it, with this build's run from that state; --tolerance REL: times that
+                differ by up to REL relative are no jump (a log of another precision)
 export-log      writes the collisions a trace recorded (--every-collision or --every-event)
                 as `t i j` lines, the format compare-log reads (times read back exactly)
-export-initial  writes the initial state as text: `N Lx Ly`, then `x y vx vy sigma m` lines (and omega for rough disks)
+export-initial  writes the initial state as text: `N Lx Ly`, then `x y vx vy sigma m` lines (and
+                omega for rough disks), every number in the shortest digits that read
+                back to its bits; compare-log runs from exactly that state
 
 Exit status: 0 the runs agree (or part by chaos only, for compare-log), 1 a divergence
 (reported on stdout), 2 bad input.";
@@ -89,7 +102,7 @@ pub fn run(args: &[OsString], out: &mut dyn Write) -> Result<Ended, String> {
             "--json" => json = true,
             "--every-collision" | "--every-event" => flags.push(a.clone()),
             "-o" | "--output" | "--collisions" | "--hash-every" | "--checkpoint-every"
-            | "--precision" | "--max-events" => {
+            | "--precision" | "--max-events" | "--tolerance" | "--from" => {
                 let v = it
                     .next()
                     .ok_or_else(|| format!("{a} needs a value\n\n{USAGE}"))?;
@@ -114,6 +127,16 @@ pub fn run(args: &[OsString], out: &mut dyn Write) -> Result<Ended, String> {
             .map(|v| {
                 v.parse::<u64>()
                     .map_err(|_| format!("{name} {v:?}: must be a whole number >= 0"))
+            })
+            .transpose()
+    };
+    let tolerance = || -> Result<Option<f64>, String> {
+        opt("--tolerance")
+            .map(|v| match v.parse::<f64>() {
+                Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
+                _ => Err(format!(
+                    "--tolerance {v:?}: must be a relative time difference >= 0 (e.g. 1e-6)"
+                )),
             })
             .transpose()
     };
@@ -169,10 +192,14 @@ pub fn run(args: &[OsString], out: &mut dyn Write) -> Result<Ended, String> {
             let t = parse(&f[0], &bytes)?;
             let o = VerifyOptions {
                 max_events: count("--max-events")?,
+                from: count("--from")?,
+                ..VerifyOptions::default()
             };
             let r = trace::verify_with_options(&t, &o)
                 .map_err(|e| format!("{}: {e}", f[0].display()))?;
-            report(&f[0].display().to_string(), &r, json, out)
+            let name = f[0].display().to_string();
+            let again = |c: u64| format!("granular trace verify {} --from {c}", quote(&name));
+            report(&name, &r, json, &[&again], out)
         }
         "diff" => {
             let f = files(2)?;
@@ -180,6 +207,8 @@ pub fn run(args: &[OsString], out: &mut dyn Write) -> Result<Ended, String> {
             let (ta, tb) = (parse(&f[0], &ba)?, parse(&f[1], &bb)?);
             let o = VerifyOptions {
                 max_events: count("--max-events")?,
+                tolerance: tolerance()?,
+                ..VerifyOptions::default()
             };
             // Each checked on its own first, so that a refusal names its file.
             for (p, t) in [(&f[0], &ta), (&f[1], &tb)] {
@@ -187,10 +216,26 @@ pub fn run(args: &[OsString], out: &mut dyn Write) -> Result<Ended, String> {
             }
             let r = trace::diff_with_options(&ta, &tb, &o)
                 .map_err(|e| format!("{} and {}: {e}", f[0].display(), f[1].display()))?;
+            let (na, nb) = (f[0].display().to_string(), f[1].display().to_string());
+            let again_a = |c: u64| format!("granular trace verify {} --from {c}", quote(&na));
+            // The same checkpoint in the second trace exists only at a common interval.
+            let has_b = |c: u64| {
+                tb.records().any(|r| {
+                    matches!(r, Ok((_, trace::Record::Checkpoint { at, .. })) if at == c)
+                })
+            };
+            let again_b = |c: u64| {
+                if has_b(c) {
+                    format!("granular trace verify {} --from {c}", quote(&nb))
+                } else {
+                    String::new()
+                }
+            };
             report(
-                &format!("{} and {}", f[0].display(), f[1].display()),
+                &format!("{na} and {nb}"),
                 &r,
                 json,
+                &[&again_a, &again_b],
                 out,
             )
         }
@@ -200,7 +245,7 @@ pub fn run(args: &[OsString], out: &mut dyn Write) -> Result<Ended, String> {
             let text = read_text(&f[1])?;
             let log = foreign::parse_log(&text, sim.n())
                 .map_err(|e| format!("{}: {e}", f[1].display()))?;
-            let r = foreign::compare_log(&sim, &log);
+            let r = foreign::compare_log_within(&sim, &log, tolerance()?.unwrap_or(0.0));
             if json {
                 say(
                     out,
@@ -222,6 +267,42 @@ pub fn run(args: &[OsString], out: &mut dyn Write) -> Result<Ended, String> {
             let bytes = read(&f[0])?;
             let t = parse(&f[0], &bytes)?;
             info(&f[0], &t, json, out)
+        }
+        "upgrade" => {
+            let f = files(1)?;
+            let dest =
+                opt("-o").ok_or_else(|| format!("trace upgrade needs -o OUT\n\n{USAGE}"))?;
+            let bytes = read(&f[0])?;
+            let t = parse(&f[0], &bytes)?;
+            let name = f[0].display().to_string();
+            let o = VerifyOptions {
+                max_events: count("--max-events")?,
+                ..VerifyOptions::default()
+            };
+            let u = trace::upgrade(&t, &o).map_err(|e| format!("{name}: {e}"))?;
+            crate::output::atomic::write(Path::new(dest), &u.bytes)?;
+            let how = if u.from == trace::FORMAT_VERSION {
+                "already in it: the copy is byte for byte the same".to_string()
+            } else {
+                format!("rewritten from format {}", u.from)
+            };
+            let verdict = match &u.verdict.divergence {
+                None => "the runs agree, as before".to_string(),
+                Some(d) => format!(
+                    "the same divergence as before, at event {} ({})",
+                    d.event,
+                    d.field.name()
+                ),
+            };
+            say(
+                out,
+                &format!(
+                    "wrote {dest}: trace format {} ({how}), {} bytes; verdict kept: {verdict}\n",
+                    trace::FORMAT_VERSION,
+                    u.bytes.len()
+                ),
+            )?;
+            Ok(Ended::Agree)
         }
         "export-log" => {
             let f = files(1)?;
@@ -402,14 +483,38 @@ fn record(
     Ok(Ended::Agree)
 }
 
-fn report(what: &str, r: &Report, json: bool, out: &mut dyn Write) -> Result<Ended, String> {
+/// A file name as a shell word (quoted when it holds anything but safe characters).
+fn quote(s: &str) -> String {
+    if !s.is_empty()
+        && s
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "/._-+=:,@".contains(c))
+    {
+        s.to_string()
+    } else {
+        format!("'{}'", s.replace('\'', "'\\''"))
+    }
+}
+
+/// `again[k](c)`: the command that replays the k-th trace from its checkpoint after
+/// event c (empty where it has none there).
+fn report(
+    what: &str,
+    r: &Report,
+    json: bool,
+    again: &[&dyn Fn(u64) -> String],
+    out: &mut dyn Write,
+) -> Result<Ended, String> {
+    let commands: Vec<String> = match (&r.divergence, r.last_agreeing_checkpoint) {
+        (Some(_), Some(c)) => again.iter().map(|f| f(c)).filter(|s| !s.is_empty()).collect(),
+        _ => Vec::new(),
+    };
     if json {
+        let mut v = report_json(r);
+        v["replay_from_checkpoint"] = json!(commands);
         say(
             out,
-            &format!(
-                "{}\n",
-                serde_json::to_string_pretty(&report_json(r)).unwrap_or_default()
-            ),
+            &format!("{}\n", serde_json::to_string_pretty(&v).unwrap_or_default()),
         )?;
     } else {
         let mut s = format!(
@@ -419,9 +524,46 @@ fn report(what: &str, r: &Report, json: bool, out: &mut dyn Write) -> Result<End
         for n in &r.notes {
             s += &format!("note: {n}\n");
         }
+        if let Some(t) = &r.tolerance {
+            s += &format!(
+                "with tolerance {:e}: {} leading collisions have the same pairs; largest relative \
+                 time difference over the first k:\n",
+                t.tolerance, t.pairs_agreeing
+            );
+            for (k, m) in &t.growth {
+                s += &format!("  k = {k:>9}  {m:.3e}\n");
+            }
+            s += &format!(
+                "largest one-collision growth: {:.3e} ({})\n",
+                t.largest_step,
+                if t.largest_step > foreign::JUMP {
+                    "a jump: more than chaos explains"
+                } else {
+                    "smooth, as chaos grows"
+                }
+            );
+        }
         match &r.divergence {
             None => s += "the runs agree\n",
-            Some(d) => s += &format!("{d}\n"),
+            Some(d) => {
+                s += &format!("{d}\n");
+                match r.last_agreeing_checkpoint {
+                    Some(c) => {
+                        s += &format!("  last agreeing checkpoint: after event {c}; replay from it:\n");
+                        for cmd in &commands {
+                            s += &format!("    {cmd}\n");
+                        }
+                    }
+                    None if d.event > 0 => {
+                        s += "  last agreeing checkpoint: the initial state (no recorded checkpoint \
+                              agreed before the divergence)\n"
+                    }
+                    None => {}
+                }
+            }
+        }
+        if let Some(e) = r.explanation() {
+            s += &format!("{e}\n");
         }
         say(out, &s)?;
     }
@@ -453,7 +595,7 @@ fn info(path: &Path, t: &Trace<'_>, json: bool, out: &mut dyn Write) -> Result<E
         let v = json!({
             "file": path.display().to_string(),
             "library": h.library,
-            "format": trace::FORMAT_VERSION,
+            "format": t.format_version(),
             "precision": precision,
             "n": sim.n(),
             "detail": detail,
@@ -485,7 +627,7 @@ fn info(path: &Path, t: &Trace<'_>, json: bool, out: &mut dyn Write) -> Result<E
          ({} collision records), {} bytes\n",
         path.display(),
         h.library,
-        trace::FORMAT_VERSION,
+        t.format_version(),
         sim.n(),
         sim.time(),
         every(h.hash_every),
@@ -532,7 +674,23 @@ fn divergence_json(d: &Divergence) -> Value {
 }
 
 fn report_json(r: &Report) -> Value {
+    let explained: Vec<Value> = r
+        .explained
+        .iter()
+        .map(|c| json!({"version": c.version, "affects": c.affects, "reason": c.reason}))
+        .collect();
+    let tolerance = r.tolerance.as_ref().map(|t| {
+        json!({
+            "tolerance": t.tolerance,
+            "pairs_agreeing": t.pairs_agreeing,
+            "growth": t.growth.iter().map(|(k, m)| json!([k, m])).collect::<Vec<_>>(),
+            "largest_step": t.largest_step,
+        })
+    });
     json!({
+        "explained_by": explained,
+        "last_agreeing_checkpoint": r.last_agreeing_checkpoint,
+        "tolerance": tolerance,
         "agree": r.divergence.is_none(),
         "events": r.events,
         "event_records": r.event_records,

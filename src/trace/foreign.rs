@@ -131,6 +131,113 @@ pub fn export_initial(sim: &Simulation) -> String {
     s
 }
 
+/// Reads [`export_initial`]'s text back: the box, the state and, for rough disks,
+/// the angular velocities (every number to the bits written).
+pub fn import_initial(text: &str) -> Result<([f64; 2], crate::State, Option<Vec<f64>>), LogError> {
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let bad = |line: usize, message: String| LogError { line, message };
+    let (k0, first) = lines
+        .next()
+        .ok_or_else(|| bad(0, "the state is empty (no `N Lx Ly` line)".into()))?;
+    let head: Vec<&str> = first.split_whitespace().collect();
+    let num = |line: usize, s: &str, what: &str| -> Result<f64, LogError> {
+        match s.parse::<f64>() {
+            Ok(x) if x.is_finite() => Ok(x),
+            _ => Err(bad(line, format!("{what} {s:?} is not a finite number"))),
+        }
+    };
+    if head.len() != 3 {
+        return Err(bad(k0 + 1, format!("expected `N Lx Ly`, found {:?}", first.trim())));
+    }
+    let n: usize = head[0]
+        .parse()
+        .map_err(|_| bad(k0 + 1, format!("N {:?} is not a whole number", head[0])))?;
+    let box_size = [num(k0 + 1, head[1], "Lx")?, num(k0 + 1, head[2], "Ly")?];
+    let (mut p, mut v, mut d, mut m, mut w) = (
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::new(),
+    );
+    for (k, l) in lines {
+        let f: Vec<&str> = l.split_whitespace().collect();
+        let line = k + 1;
+        if p.len() == n {
+            return Err(bad(line, format!("more than the N = {n} disks of the first line")));
+        }
+        let rough = match f.len() {
+            6 => false,
+            7 => true,
+            c => {
+                return Err(bad(
+                    line,
+                    format!("expected `x y vx vy sigma m` (and omega), found {c} fields"),
+                ))
+            }
+        };
+        if !p.is_empty() && rough != !w.is_empty() {
+            return Err(bad(line, "every disk or none has an angular velocity".into()));
+        }
+        let names = ["x", "y", "vx", "vy", "sigma", "m", "omega"];
+        let x: Vec<f64> = f
+            .iter()
+            .zip(names)
+            .map(|(s, name)| num(line, s, name))
+            .collect::<Result<_, _>>()?;
+        p.push([x[0], x[1]]);
+        v.push([x[2], x[3]]);
+        d.push(x[4]);
+        m.push(x[5]);
+        if rough {
+            w.push(x[6]);
+        }
+    }
+    if p.len() != n {
+        return Err(bad(0, format!("{} disks given, the first line says N = {n}", p.len())));
+    }
+    let one = |x: &[f64]| x.iter().all(|y| y.to_bits() == x[0].to_bits());
+    let (alike_d, alike_m) = (n > 0 && one(&d), n > 0 && one(&m));
+    let state = crate::State {
+        positions: p,
+        velocities: v,
+        diameter: d.first().copied().unwrap_or(0.0),
+        mass: m.first().copied().unwrap_or(0.0),
+        diameters: (!(alike_d && alike_m)).then(|| d.clone()),
+        masses: (!(alike_d && alike_m)).then_some(m),
+    };
+    Ok((box_size, state, (!w.is_empty()).then_some(w)))
+}
+
+/// The simulation another code starts from when given [`export_initial`]'s text
+/// of `sim`: the exported disks, with `sim`'s law, TC duration, roughness and
+/// precision, built afresh (predictions computed from the exported numbers). This
+/// is where [`compare_log`] starts its own run, so that this engine run from the
+/// export agrees with it collision for collision. `None` for a state the text
+/// does not describe: walls, a field, a thermostat or shear.
+pub fn exported_start(sim: &Simulation) -> Option<Simulation> {
+    let bare = sim.walls() == crate::Walls::default()
+        && sim.gravity() == [0.0, 0.0]
+        && sim.thermostat().is_none()
+        && sim.shear_rate() == 0.0;
+    if !bare {
+        return None;
+    }
+    let (box_size, state, spins) = import_initial(&export_initial(sim)).ok()?;
+    let mut scene = crate::Scene::given(box_size, state)
+        .restitution(sim.restitution())
+        .tc(sim.tc())
+        .roughness(sim.roughness())
+        .precision(sim.precision());
+    if let Some(w) = spins {
+        scene = scene.spins(w);
+    }
+    Simulation::new(&scene).ok()
+}
+
 /// A one-collision growth of the time difference beyond this factor of the
 /// largest difference so far is a jump, not chaos (chaos multiplies differences by
 /// about e per collision per particle; see docs/golden-trajectories.md).
@@ -260,8 +367,21 @@ fn time_to_contact(sim: &Simulation, i: usize, j: usize, t: f64) -> f64 {
 }
 
 /// Compares a log with this build's run from `initial` (the state the log starts
-/// from, at the same time origin).
+/// from, at the same time origin) as [`export_initial`] writes it: from
+/// [`exported_start`] where the text describes the state, else from `initial`.
 pub fn compare_log(initial: &Simulation, log: &[LogCollision]) -> LogReport {
+    compare_log_within(initial, log, 0.0)
+}
+
+/// As [`compare_log`], with relative time differences up to `tolerance` taken as
+/// the starting level (a log of another precision starts from its own rounding,
+/// 10⁻⁷ for f32): a difference within it is never a jump, and chaos grows from it.
+/// The agreeing pairs are counted however the times compare.
+pub fn compare_log_within(initial: &Simulation, log: &[LogCollision], tolerance: f64) -> LogReport {
+    let floor = FLOOR.max(tolerance);
+    // The run starts from the state as exported, which the other code was given.
+    let start = exported_start(initial);
+    let initial = start.as_ref().unwrap_or(initial);
     let n = initial.n();
     let reference = reference(initial, log.len());
     let unit = reference
@@ -292,8 +412,9 @@ pub fn compare_log(initial: &Simulation, log: &[LogCollision]) -> LogReport {
         };
         if pair == (a, b) {
             let rel = relative(l.time, tr, unit);
-            let step = rel / m.max(FLOOR);
-            if step > JUMP {
+            let step = rel / m.max(floor);
+            if step > JUMP && verdict == Verdict::Agree {
+                // The first jump is the verdict; the pairs are still counted.
                 verdict = Verdict::Disagreement {
                     event: k,
                     why: Disagreement::TimeJump {
@@ -301,17 +422,18 @@ pub fn compare_log(initial: &Simulation, log: &[LogCollision]) -> LogReport {
                         before: m,
                     },
                 };
-                break;
             }
             largest_step = largest_step.max(step);
             m = m.max(rel);
-            if first_above.is_none() && m > FLOOR {
+            if first_above.is_none() && m > floor {
                 first_above = Some((k, m));
             }
             agreeing = k + 1;
             if agreeing.is_power_of_two() {
                 growth.push((agreeing, m));
             }
+        } else if verdict != Verdict::Agree {
+            break;
         } else {
             // Is the logged collision a contact in this run, to within the
             // difference chaos has built up?
@@ -320,7 +442,7 @@ pub fn compare_log(initial: &Simulation, log: &[LogCollision]) -> LogReport {
                 let _ = s.advance_collisions(k as u64);
             }
             let tau = time_to_contact(&s, pair.0, pair.1, l.time);
-            let allowed = JUMP * m.max(FLOOR) * libm::fabs(tr).max(unit);
+            let allowed = JUMP * m.max(floor) * libm::fabs(tr).max(unit);
             verdict = if libm::fabs(tau) <= allowed {
                 Verdict::Chaos
             } else {

@@ -23,8 +23,39 @@ use alloc::string::{String, ToString};
 use alloc::vec::Vec;
 
 pub(crate) const MAGIC: &[u8; 8] = b"GRTRACE\0";
-/// Bump on any change of the layout or of what a record means.
+/// The format this library writes. Bump on any change of the layout or of what a
+/// record means, and only with a reader for the old version kept in
+/// [`READ_VERSIONS`] (every trace a released version wrote stays readable;
+/// `trace::upgrade` rewrites one in this format).
 pub const FORMAT_VERSION: u32 = 1;
+/// Every format version ever written, each with its own reader ([`Layout::of`]):
+/// 1, written by libgranular 0.2.0, the first version that writes traces.
+pub const READ_VERSIONS: &[u32] = &[1];
+
+/// How one format version lays out its header payload and records: the reader
+/// dispatches on the version field to the layout's own decoders.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Layout {
+    /// Format 1 (libgranular 0.2.0): the header payload and records described at
+    /// the top of this file.
+    V1,
+}
+
+impl Layout {
+    /// The reader of a format version, if this library has one.
+    pub(crate) fn of(version: u32) -> Option<Layout> {
+        match version {
+            1 => Some(Layout::V1),
+            _ => None,
+        }
+    }
+    /// Its version number.
+    pub(crate) fn version(self) -> u32 {
+        match self {
+            Layout::V1 => 1,
+        }
+    }
+}
 /// Records are flushed in blocks of about this many bytes (bounded writer memory).
 pub(crate) const BLOCK_BYTES: usize = 1 << 16;
 /// The largest header or block payload: lengths are 32-bit, so a trace holds
@@ -367,9 +398,9 @@ impl<'a> Cur<'a> {
     }
 }
 
-/// Reads and checks the header: returns it, the initial checkpoint and where the
-/// blocks start.
-pub(crate) fn read_header(b: &[u8]) -> Result<(Header, &[u8], usize), TraceError> {
+/// Reads and checks the header: returns it, the initial checkpoint, where the
+/// blocks start, and the layout of the file's format version.
+pub(crate) fn read_header(b: &[u8]) -> Result<(Header, &[u8], usize, Layout), TraceError> {
     let mut c = Cur {
         b,
         at: 0,
@@ -383,13 +414,11 @@ pub(crate) fn read_header(b: &[u8]) -> Result<(Header, &[u8], usize), TraceError
         ));
     }
     let version = c.u32("the format version")?;
-    if version != FORMAT_VERSION {
-        return Err(TraceError::Version {
-            offset: 8,
-            found: version,
-            supported: FORMAT_VERSION,
-        });
-    }
+    let layout = Layout::of(version).ok_or(TraceError::Version {
+        offset: 8,
+        found: version,
+        supported: FORMAT_VERSION,
+    })?;
     let len = c.u32("the header length")? as usize;
     let payload_start = c.at;
     c.take(len, "the header")?;
@@ -413,15 +442,19 @@ pub(crate) fn read_header(b: &[u8]) -> Result<(Header, &[u8], usize), TraceError
         ),
         e => e,
     };
-    read_payload(b, payload_start, header_end, blocks).map_err(inside)
+    let (h, initial) = match layout {
+        Layout::V1 => read_payload_v1(b, payload_start, header_end),
+    }
+    .map_err(inside)?;
+    Ok((h, initial, blocks, layout))
 }
 
-fn read_payload(
+/// Format 1's header payload.
+fn read_payload_v1(
     b: &[u8],
     payload_start: usize,
     header_end: usize,
-    blocks: usize,
-) -> Result<(Header, &[u8], usize), TraceError> {
+) -> Result<(Header, &[u8]), TraceError> {
     let mut p = Cur {
         b,
         at: payload_start,
@@ -457,7 +490,7 @@ fn read_payload(
         scene,
         initial_hash,
     };
-    Ok((h, initial, blocks))
+    Ok((h, initial))
 }
 
 /// Decodes the records after the header, in order, checking every block's framing
@@ -475,10 +508,11 @@ pub(crate) struct Records<'a> {
     time_bits: u64,
     detail: Detail,
     hash_every: u64,
+    layout: Layout,
 }
 
 impl<'a> Records<'a> {
-    pub(crate) fn new(b: &'a [u8], start: usize, header: &Header) -> Records<'a> {
+    pub(crate) fn new(b: &'a [u8], start: usize, header: &Header, layout: Layout) -> Records<'a> {
         Records {
             b,
             next_block: start,
@@ -490,6 +524,7 @@ impl<'a> Records<'a> {
             time_bits: 0,
             detail: header.detail,
             hash_every: header.hash_every,
+            layout,
         }
     }
 
@@ -541,7 +576,10 @@ impl<'a> Records<'a> {
         let block_end = self.cur_end;
         // The block is whole (its checksum held): a record that runs past its end
         // was written so, not cut off.
-        self.record_in_block().map_err(|e| match e {
+        let decoded = match self.layout {
+            Layout::V1 => self.record_in_block_v1(),
+        };
+        decoded.map_err(|e| match e {
             TraceError::Truncated { what, .. } => TraceError::corrupt(
                 start,
                 alloc::format!(
@@ -552,7 +590,8 @@ impl<'a> Records<'a> {
         })
     }
 
-    fn record_in_block(&mut self) -> Result<(usize, Record<'a>), TraceError> {
+    /// Format 1's records.
+    fn record_in_block_v1(&mut self) -> Result<(usize, Record<'a>), TraceError> {
         let mut c = Cur {
             b: self.b,
             at: self.cur,

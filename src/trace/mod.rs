@@ -33,18 +33,22 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod changes;
 pub mod foreign;
 pub mod format;
 mod recorder;
 mod replay;
+mod upgrade;
 
-pub use format::{Header, Record, FORMAT_VERSION};
+pub use changes::{Change, CHANGES};
+pub use format::{Header, Record, FORMAT_VERSION, READ_VERSIONS};
 #[cfg(feature = "std")]
 pub use recorder::IoSink;
 pub use recorder::{Recorder, Sink};
 pub use replay::{
     diff, diff_with_options, validate, verify, verify_with, verify_with_options, Driver,
 };
+pub use upgrade::{upgrade, Upgrade};
 
 use crate::{CheckpointError, Event, SceneError, Simulation};
 use alloc::string::String;
@@ -89,7 +93,7 @@ impl Default for Options {
 }
 
 /// How [`verify_with_options`] and [`diff_with_options`] may replay.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct VerifyOptions {
     /// The most events a replay may run. `None`: as many as the trace's records
     /// account for ([`Trace::provable_events`]), so that a forged end record cannot
@@ -97,6 +101,30 @@ pub struct VerifyOptions {
     /// not account for the trace's length (a trace recorded without hashes and
     /// checkpoints); a trace longer than `n` is refused.
     pub max_events: Option<u64>,
+    /// The deliberate trajectory changes a divergence is checked against (default
+    /// [`CHANGES`], the library's own table).
+    pub changes: &'static [Change],
+    /// For runs of different precisions (compared collision by collision): the
+    /// relative time difference up to which two collisions with the same pair
+    /// count as the same (relative to the later of the time and the time of the
+    /// first N/2 collisions, as `compare-log` measures it). `None`: time bits must
+    /// be equal.
+    pub tolerance: Option<f64>,
+    /// [`verify_with_options`] only: replay from the checkpoint the trace recorded
+    /// after this event (it must hold one there), comparing what follows. `None`
+    /// or 0: from the initial state.
+    pub from: Option<u64>,
+}
+
+impl Default for VerifyOptions {
+    fn default() -> Self {
+        VerifyOptions {
+            from: None,
+            max_events: None,
+            changes: CHANGES,
+            tolerance: None,
+        }
+    }
 }
 
 /// Why a trace could not be written, read or replayed.
@@ -123,7 +151,8 @@ pub enum TraceError {
         offset: u64,
         /// The version in the file.
         found: u32,
-        /// The version this library reads.
+        /// The version this library writes (it reads every one of
+        /// [`format::READ_VERSIONS`]).
         supported: u32,
     },
     /// A checkpoint inside the trace is rejected by this library.
@@ -174,10 +203,20 @@ impl fmt::Display for TraceError {
                 write!(f, "truncated at byte {offset}: the file ends inside {what}")
             }
             TraceError::Corrupt { offset, message } => write!(f, "corrupt at byte {offset}: {message}"),
-            TraceError::Version { offset, found, supported } => write!(
-                f,
-                "unsupported trace format version {found} at byte {offset} (this library reads version {supported})"
-            ),
+            TraceError::Version { offset, found, supported } => {
+                write!(f, "unsupported trace format version {found} at byte {offset} (this library reads version")?;
+                if format::READ_VERSIONS.len() > 1 {
+                    write!(f, "s")?;
+                }
+                for (k, v) in format::READ_VERSIONS.iter().enumerate() {
+                    write!(f, "{}{v}", if k == 0 { " " } else { ", " })?;
+                }
+                if *found > *supported {
+                    write!(f, "; the trace was written by a later libgranular, which reads it)")
+                } else {
+                    write!(f, ")")
+                }
+            }
             TraceError::Checkpoint { offset, error } => {
                 write!(f, "the checkpoint at byte {offset} is rejected: {error}")
             }
@@ -205,6 +244,8 @@ impl std::error::Error for TraceError {}
 #[derive(Clone, Debug)]
 pub struct Trace<'a> {
     bytes: &'a [u8],
+    /// The reader of the file's format version.
+    layout: format::Layout,
     header: Header,
     initial: &'a [u8],
     blocks: usize,
@@ -224,7 +265,7 @@ impl<'a> Trace<'a> {
     /// block's checksum, every record, and that the trace ends with its end record.
     /// The records are decoded again, lazily, by [`records`](Self::records).
     pub fn parse(bytes: &'a [u8]) -> Result<Trace<'a>, TraceError> {
-        let (header, initial, blocks) = format::read_header(bytes)?;
+        let (header, initial, blocks, layout) = format::read_header(bytes)?;
         let sim = Simulation::restore(initial)
             .map_err(|error| TraceError::Checkpoint { offset: 0, error })?;
         if sim.precision() != header.precision {
@@ -241,6 +282,7 @@ impl<'a> Trace<'a> {
         }
         let mut t = Trace {
             bytes,
+            layout,
             header,
             initial,
             blocks,
@@ -255,7 +297,7 @@ impl<'a> Trace<'a> {
         };
         let mut ended = false;
         let mut seen = 0;
-        for r in format::Records::new(bytes, blocks, &t.header) {
+        for r in format::Records::new(bytes, blocks, &t.header, layout) {
             let (offset, rec) = r?;
             seen += 1;
             match rec {
@@ -283,6 +325,17 @@ impl<'a> Trace<'a> {
         }
         t.records = seen;
         Ok(t)
+    }
+
+    /// The file's format version (one of [`format::READ_VERSIONS`]; this library
+    /// writes [`FORMAT_VERSION`]).
+    pub fn format_version(&self) -> u32 {
+        self.layout.version()
+    }
+
+    /// The file's bytes.
+    pub fn bytes(&self) -> &'a [u8] {
+        self.bytes
     }
 
     /// The header.
@@ -392,7 +445,7 @@ impl<'a> Trace<'a> {
 
     /// The records in order, each with its byte offset.
     pub fn records(&self) -> impl Iterator<Item = Result<(usize, Record<'a>), TraceError>> + '_ {
-        format::Records::new(self.bytes, self.blocks, &self.header)
+        format::Records::new(self.bytes, self.blocks, &self.header, self.layout)
     }
 }
 
@@ -625,12 +678,18 @@ pub struct Divergence {
 
 impl fmt::Display for Divergence {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let at = if self.exact { "at" } else { "by" };
-        write!(f, "first divergence {at} event {}", self.event)?;
-        if let Some(c) = self.collision {
-            write!(f, " (collision {c})")?;
+        let start = self.event == 0;
+        if start {
+            write!(f, "the runs differ from the start: their initial states differ in")?;
+        } else {
+            let at = if self.exact { "at" } else { "by" };
+            write!(f, "first divergence {at} event {}", self.event)?;
+            if let Some(c) = self.collision {
+                write!(f, " (collision {c})")?;
+            }
+            write!(f, ":")?;
         }
-        write!(f, ": {}", self.field.name())?;
+        write!(f, " {}", self.field.name())?;
         if let Some(d) = self.disk {
             write!(f, " of disk {d}")?;
             if let Some(c) = self.component {
@@ -638,7 +697,13 @@ impl fmt::Display for Divergence {
             }
         }
         let side = |f: &mut fmt::Formatter<'_>, name: &str, s: &Seen| -> fmt::Result {
-            write!(f, "\n  {name}: {}", s.kind.name())?;
+            write!(f, "\n  {name}: ")?;
+            match s.kind {
+                EventKind::Unknown if start => write!(f, "the initial state")?,
+                // Only hashes (or a checkpoint) were recorded here, or no event ran.
+                EventKind::Unknown => write!(f, "event not recorded")?,
+                k => write!(f, "{}", k.name())?,
+            }
             match s.disks {
                 [Some(a), Some(b)] => write!(f, " of disks {a} and {b}")?,
                 [Some(a), None] => write!(f, " of disk {a}")?,
@@ -655,13 +720,19 @@ impl fmt::Display for Divergence {
         side(f, "expected", &self.expected)?;
         side(f, "actual  ", &self.actual)?;
         if !self.difference.is_nan() {
-            write!(
-                f,
-                "\n  difference {:e} ({} ulp)",
-                self.difference, self.ulps
-            )?;
+            write!(f, "\n  difference {:e}", self.difference)?;
+            if self.ulps > 0 && self.ulps != u64::MAX {
+                write!(f, " ({} ulp)", self.ulps)?;
+            }
         }
-        write!(f, "\n  last agreeing: after event {}", self.last_agreeing)?;
+        if start {
+            return Ok(());
+        }
+        if self.last_agreeing == 0 {
+            write!(f, "\n  last agreeing: the initial states")?;
+        } else {
+            write!(f, "\n  last agreeing: after event {}", self.last_agreeing)?;
+        }
         if !self.exact {
             write!(
                 f,
@@ -689,6 +760,55 @@ pub struct Report {
     pub divergence: Option<Divergence>,
     /// What else the comparison found worth saying (e.g. different precisions).
     pub notes: alloc::vec::Vec<String>,
+    /// The deliberate trajectory changes ([`CHANGES`]) between the library versions
+    /// of the runs compared (the recording one and this one, for `verify`), when
+    /// they diverge: the divergence is then explained by them.
+    pub explained: alloc::vec::Vec<Change>,
+    /// The last checkpoint (its event) before the divergence at which both runs
+    /// agreed, in the first (or only) trace; `None` where it is the initial state.
+    pub last_agreeing_checkpoint: Option<u64>,
+    /// Runs of different precisions compared with a tolerance: how the relative
+    /// time difference of equal collisions grew.
+    pub tolerance: Option<ToleranceReport>,
+}
+
+/// Runs of different precisions compared collision by collision with a tolerance.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ToleranceReport {
+    /// The tolerance.
+    pub tolerance: f64,
+    /// Leading collisions with the same pairs (whatever their times).
+    pub pairs_agreeing: u64,
+    /// The largest relative time difference over the first k of them, at k = 1, 2,
+    /// 4, … and at `pairs_agreeing`.
+    pub growth: alloc::vec::Vec<(u64, f64)>,
+    /// The largest one-collision growth factor of that difference (from a floor of
+    /// 8 f64 epsilons): chaos grows smoothly, a jump is a real difference.
+    pub largest_step: f64,
+}
+
+impl Report {
+    /// The deliberate trajectory changes that explain the divergence, in words
+    /// (`None` when there are none, or no divergence).
+    pub fn explanation(&self) -> Option<String> {
+        if self.divergence.is_none() || self.explained.is_empty() {
+            return None;
+        }
+        let mut s = String::from(
+            "expected: the trajectories were changed deliberately since the trace was recorded",
+        );
+        for c in &self.explained {
+            s += &alloc::format!(
+                "\n  libgranular {} changed {}: {} (CHANGELOG.md, {})",
+                c.version,
+                c.affects,
+                c.reason,
+                c.version
+            );
+        }
+        s += "\n  re-record the golden with this version once the change is accepted";
+        Some(s)
+    }
 }
 
 /// Units in the last place between two f64 (0 if equal; `u64::MAX` across NaN).

@@ -354,10 +354,17 @@ impl Found {
     }
 }
 
+/// Both sides' values of `field`; their difference, and its ulps, only where the
+/// two are one real quantity (a time, a coordinate, a law's same coefficient): a
+/// difference of disk numbers or significand bits means nothing.
 fn numbers(field: Field, e: &mut Seen, a: &mut Seen, x: f64, y: f64) -> (Field, f64, u64) {
     e.value = x;
     a.value = y;
-    (field, y - x, ulps(x, y))
+    match field {
+        Field::Time | Field::Velocity | Field::Position | Field::Law => (field, y - x, ulps(x, y)),
+        Field::Collisions => (field, y - x, 0),
+        _ => (field, f64::NAN, 0),
+    }
 }
 
 fn compare(e: View<'_>, a: View<'_>) -> Option<Found> {
@@ -394,7 +401,10 @@ fn compare(e: View<'_>, a: View<'_>) -> Option<Found> {
         } else if x.restitution() != y.restitution() {
             let (cx, px, qx) = super::format::law_code(x.restitution());
             let (cy, py, qy) = super::format::law_code(y.restitution());
-            if cx == cy && px.to_bits() == py.to_bits() {
+            if cx != cy {
+                // Two kinds of law: their coefficients are not one quantity.
+                (Field::Law, f64::NAN, 0)
+            } else if px.to_bits() == py.to_bits() {
                 // Only the second parameter (the threshold's v0) differs.
                 let q = |v: Option<f64>| v.unwrap_or(f64::NAN);
                 numbers(Field::Law, &mut se, &mut sa, q(qx), q(qy))
@@ -727,6 +737,10 @@ fn diff_by_collisions(
     let mut sa = collisions_of(a, ca, "first", options)?;
     let mut sb = collisions_of(b, cb, "second", options)?;
     let (na, nb) = (end_collisions(a)?, end_collisions(b)?);
+    if let Some(tol) = options.tolerance {
+        let n = a.initial()?.n();
+        return within_tolerance(&mut sa, &mut sb, na.min(nb), na != nb, n, tol, report);
+    }
     let mut last = 0u64;
     let mut c = 0u64;
     while c < na.min(nb) {
@@ -774,6 +788,105 @@ fn diff_by_collisions(
         let mut d = divergence(last + 1, last, f);
         d.exact = true;
         d.collision = Some(na.min(nb) + 1);
+        report.divergence = Some(d);
+    }
+    Ok(report)
+}
+
+/// [`diff_by_collisions`] with a tolerance: collisions with the same pair count as
+/// the same while their relative time difference is at most `tol` (relative to
+/// the later of the time and the time of the first N/2 collisions, as
+/// `foreign::compare_log` measures it). The report says how far the pairs agree
+/// and how the time difference grew over them; the divergence is the first
+/// collision whose pair differs or whose time is beyond the tolerance.
+#[allow(clippy::too_many_arguments)]
+fn within_tolerance(
+    sa: &mut Collisions<'_, '_, '_>,
+    sb: &mut Collisions<'_, '_, '_>,
+    both: u64,
+    lengths_differ: bool,
+    n: usize,
+    tol: f64,
+    mut report: Report,
+) -> Result<Report, TraceError> {
+    let (mut xa, mut xb) = (Vec::new(), Vec::new());
+    for _ in 0..both {
+        match (sa.next()?, sb.next()?) {
+            (Some(x), Some(y)) => {
+                xa.push(x);
+                xb.push(y);
+            }
+            _ => break,
+        }
+    }
+    let unit = xb
+        .get(n / 2)
+        .or(xb.last())
+        .map_or(1.0, |r| libm::fabs(r.2))
+        .max(f64::MIN_POSITIVE);
+    let floor = super::foreign::FLOOR;
+    let (mut m, mut largest_step) = (0.0f64, 0.0f64);
+    let mut growth = Vec::new();
+    let mut pairs = 0u64;
+    let mut first: Option<(u64, Found, u64)> = None;
+    let mut last = 0u64;
+    for (k, (x, y)) in xa.iter().zip(&xb).enumerate() {
+        let c = k as u64 + 1;
+        let sorted = |ev: Event| {
+            let (p, q) = unordered(&ev);
+            Event::Collision { a: p, b: q }
+        };
+        let v = |ev: Event, time: f64| View {
+            sim: None,
+            event: Some(sorted(ev)),
+            time,
+            known: true,
+            ended: false,
+        };
+        if unordered(&x.1) != unordered(&y.1) {
+            if first.is_none() {
+                first = compare(v(x.1, x.2), v(y.1, y.2)).map(|f| (x.0, f, c));
+            }
+            break;
+        }
+        pairs = c;
+        let rel = libm::fabs(y.2 - x.2) / libm::fabs(y.2).max(unit);
+        largest_step = largest_step.max(rel / m.max(floor));
+        m = m.max(rel);
+        if c.is_power_of_two() {
+            growth.push((c, m));
+        }
+        if first.is_none() {
+            if rel > tol {
+                let mut f = compare(v(x.1, x.2), v(y.1, y.2))
+                    .unwrap_or_else(|| Found::only(Field::Time, Seen::UNKNOWN, Seen::UNKNOWN));
+                f.field = Field::Time;
+                first = Some((x.0, f, c));
+            } else {
+                last = x.0;
+                report.event_records += 1;
+                report.events = x.0;
+            }
+        }
+    }
+    if growth.last().map(|g| g.0) != Some(pairs) && pairs > 0 {
+        growth.push((pairs, m));
+    }
+    report.tolerance = Some(super::ToleranceReport {
+        tolerance: tol,
+        pairs_agreeing: pairs,
+        growth,
+        largest_step,
+    });
+    if let Some((at, f, c)) = first {
+        let mut d = divergence(at, last, f);
+        d.exact = true;
+        d.collision = Some(c);
+        report.divergence = Some(d);
+    } else if lengths_differ || (xa.len() as u64) < both {
+        let mut d = divergence(last + 1, last, ended(Seen::UNKNOWN, Seen::UNKNOWN));
+        d.exact = true;
+        d.collision = Some(xa.len() as u64 + 1);
         report.divergence = Some(d);
     }
     Ok(report)
@@ -913,7 +1026,7 @@ fn validated(t: &Trace<'_>, options: &VerifyOptions) -> Result<Vec<(u64, Control
 /// Replays `trace` with this build and compares everything it recorded, after
 /// [`validate`] with the default options.
 pub fn verify(trace: &Trace<'_>) -> Result<Report, TraceError> {
-    run_verify(trace, None, &VerifyOptions::default())
+    verify_with_options(trace, &VerifyOptions::default())
 }
 
 /// As [`verify`], within the limits of `options`.
@@ -921,7 +1034,14 @@ pub fn verify_with_options(
     trace: &Trace<'_>,
     options: &VerifyOptions,
 ) -> Result<Report, TraceError> {
-    run_verify(trace, None, options)
+    let mut r = run_verify(trace, None, options)?;
+    explain(
+        &mut r,
+        &trace.header().library,
+        super::library_version(),
+        options,
+    );
+    Ok(r)
 }
 
 /// As [`verify`], with `driver` acting on the replay after every event (the host's
@@ -929,7 +1049,15 @@ pub fn verify_with_options(
 /// against a replay without the driver, so it is found at its exact event even
 /// when only hashes were recorded.
 pub fn verify_with(trace: &Trace<'_>, driver: &mut dyn Driver) -> Result<Report, TraceError> {
-    run_verify(trace, Some(driver), &VerifyOptions::default())
+    let options = VerifyOptions::default();
+    let mut r = run_verify(trace, Some(driver), &options)?;
+    explain(
+        &mut r,
+        &trace.header().library,
+        super::library_version(),
+        &options,
+    );
+    Ok(r)
 }
 
 fn new_report() -> Report {
@@ -940,6 +1068,20 @@ fn new_report() -> Report {
         state_hashes: 0,
         divergence: None,
         notes: Vec::new(),
+        explained: Vec::new(),
+        last_agreeing_checkpoint: None,
+        tolerance: None,
+    }
+}
+
+/// Names the deliberate trajectory changes between the libraries of two runs that
+/// diverged.
+fn explain(report: &mut Report, older: &str, newer: &str, options: &VerifyOptions) {
+    if report.divergence.is_some() {
+        report.explained = super::changes::between(older, newer, options.changes)
+            .into_iter()
+            .copied()
+            .collect();
     }
 }
 
@@ -949,20 +1091,28 @@ fn run_verify(
     options: &VerifyOptions,
 ) -> Result<Report, TraceError> {
     let ctl = validated(trace, options)?;
-    let initial = trace.initial_checkpoint();
     let k = trace.header().hash_every;
-    let mut side = Side::start(initial, 0, 0, Chain::START, &ctl, k)?;
-    let mut report = new_report();
-    let mut anchor = Anchor {
-        at: 0,
-        bytes: initial,
-        offset: 0,
-        chain: Chain::START,
+    let mut anchor = match options.from {
+        None | Some(0) => Anchor {
+            at: 0,
+            bytes: trace.initial_checkpoint(),
+            offset: 0,
+            chain: Chain::START,
+        },
+        Some(e) => checkpoint_after(trace, e)?,
     };
-    let mut agree = 0u64;
+    let mut side = Side::start(anchor.bytes, anchor.offset, anchor.at, anchor.chain, &ctl, k)?;
+    let mut report = new_report();
+    let mut agree = anchor.at;
+    let from = anchor.at;
+    report.events = from;
     let detail = trace.header().detail;
     for r in items(trace, detail) {
         let (at, item) = r?;
+        // Everything up to the starting checkpoint is where the replay starts.
+        if (at, item.rank()) <= (from, 2) && from > 0 {
+            continue;
+        }
         let mut seen: Option<Divergence> = None;
         if detail == Detail::Hashes
             && side.events < at
@@ -1024,6 +1174,7 @@ fn run_verify(
         }
         let mut d = seen.unwrap_or_else(|| hash_divergence(at, agree, Field::TraceHash));
         report.events = agree;
+        report.last_agreeing_checkpoint = (anchor.at > 0).then_some(anchor.at);
         // With a driver, the recorded run can be told from the checked one: a
         // replay without the driver must reproduce the record at the divergence.
         if driver.is_some() {
@@ -1060,6 +1211,40 @@ fn run_verify(
         return Ok(report);
     }
     Ok(report)
+}
+
+/// The checkpoint a trace recorded after event `at`, to replay from.
+fn checkpoint_after<'a>(t: &Trace<'a>, at: u64) -> Result<Anchor<'a>, TraceError> {
+    let mut have = Vec::new();
+    for r in t.records() {
+        if let (offset, Record::Checkpoint { at: e, chain, bytes, .. }) = r? {
+            if e == at {
+                return Ok(Anchor {
+                    at,
+                    bytes,
+                    offset,
+                    chain: Chain(chain),
+                });
+            }
+            have.push(e);
+        }
+    }
+    let list = match have.len() {
+        0 => "it holds none (only the initial state, event 0)".to_string(),
+        n if n <= 8 => format!(
+            "its checkpoints are after events {}",
+            have.iter().map(u64::to_string).collect::<Vec<_>>().join(", ")
+        ),
+        n => format!(
+            "its {n} checkpoints are after events {}, {}, … {}",
+            have[0],
+            have[1],
+            have[n - 1]
+        ),
+    };
+    Err(TraceError::Unsupported(format!(
+        "the trace has no checkpoint after event {at} to replay from: {list}"
+    )))
 }
 
 /// The difference between a replay and a recorded item.
@@ -1253,6 +1438,13 @@ pub fn diff_with_options(
     let (ca, cb) = (validated(a, options)?, validated(b, options)?);
     let mut report = diff_traces(a, b, &ca, &cb, options)?;
     law_difference(a, b, &ca, &cb, &mut report);
+    if let Some(c) = report.last_agreeing_checkpoint {
+        // A law difference may place the divergence before the checkpoint found.
+        if report.divergence.as_ref().is_some_and(|d| d.last_agreeing < c) {
+            report.last_agreeing_checkpoint = None;
+        }
+    }
+    explain(&mut report, &a.header().library, &b.header().library, options);
     Ok(report)
 }
 
@@ -1399,6 +1591,13 @@ fn diff_traces(
         .flatten(),
     );
     report.notes.extend(scene_differences(&ha.scene, &hb.scene));
+    if same_precision && options.tolerance.is_some() {
+        report.notes.push(
+            "the tolerance applies to runs of different precisions: runs of one precision \
+             are compared bit for bit"
+                .into(),
+        );
+    }
     if !same_precision {
         return diff_by_collisions(a, b, ca, cb, report, options);
     }
@@ -1536,6 +1735,7 @@ fn diff_traces(
             d.field = Field::Ended;
         }
         report.events = agree;
+        report.last_agreeing_checkpoint = (anchors.0.at > 0).then_some(anchors.0.at);
         let check_a = |s: &Side<'_>| ia_item.as_ref().is_none_or(|i| reproduces(s, i));
         let check_b = |s: &Side<'_>| ib_item.as_ref().is_none_or(|i| reproduces(s, i));
         let (xa, xb) = anchors;
