@@ -254,6 +254,7 @@ fn a_forged_end_claim_is_refused_before_anything_is_replayed() {
     // replays the true trace.
     let limit = |n| trace::VerifyOptions {
         max_events: Some(n),
+        ..Default::default()
     };
     let e = trace::verify_with_options(&forged, &limit(1_000_000)).unwrap_err();
     assert!(e.to_string().contains("limit given is 1000000"), "{e}");
@@ -281,6 +282,7 @@ fn a_trace_without_hashes_needs_an_explicit_limit_past_its_last_record() {
     assert!(e.to_string().contains("no hashes or checkpoints"), "{e}");
     let o = trace::VerifyOptions {
         max_events: Some(t.events()),
+        ..Default::default()
     };
     assert_eq!(trace::verify_with_options(&t, &o).unwrap().divergence, None);
 }

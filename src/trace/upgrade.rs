@@ -83,7 +83,8 @@ fn check(
     };
     let before = super::verify_with_options(trace, &options)?;
     let after = super::verify_with_options(&new, &options)?;
-    if before != after {
+    // Compared as written out: unknown values are NaN, which `==` never equals.
+    if alloc::format!("{before:?}") != alloc::format!("{after:?}") {
         return Err(mismatch("its verdict"));
     }
     Ok(after)
