@@ -543,8 +543,10 @@ fn report(r: Result<trace::Report, Report>, out: *mut GrDivergence) -> Result<()
         None => (GrDivergence::none(), None),
         Some(d) => {
             let mut m = d.to_string();
-            if let Some(c) = r.last_agreeing_checkpoint {
-                m += &format!("\n  last agreeing checkpoint: after event {c}");
+            match r.last_agreeing_checkpoint {
+                Some(0) if d.event > 0 => m += "\n  last agreeing checkpoint: the initial state",
+                Some(c) if c > 0 => m += &format!("\n  last agreeing checkpoint: after event {c}"),
+                _ => {}
             }
             if let Some(t) = &r.tolerance {
                 let largest = t.growth.last().map_or(0.0, |g| g.1);

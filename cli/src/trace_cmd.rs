@@ -506,7 +506,9 @@ fn report(
     out: &mut dyn Write,
 ) -> Result<Ended, String> {
     let commands: Vec<String> = match (&r.divergence, r.last_agreeing_checkpoint) {
-        (Some(_), Some(c)) => again.iter().map(|f| f(c)).filter(|s| !s.is_empty()).collect(),
+        (Some(_), Some(c)) if c > 0 => {
+            again.iter().map(|f| f(c)).filter(|s| !s.is_empty()).collect()
+        }
         _ => Vec::new(),
     };
     if json {
@@ -548,17 +550,17 @@ fn report(
             Some(d) => {
                 s += &format!("{d}\n");
                 match r.last_agreeing_checkpoint {
-                    Some(c) => {
+                    Some(c) if c > 0 => {
                         s += &format!("  last agreeing checkpoint: after event {c}; replay from it:\n");
                         for cmd in &commands {
                             s += &format!("    {cmd}\n");
                         }
                     }
-                    None if d.event > 0 => {
+                    Some(_) if d.event > 0 => {
                         s += "  last agreeing checkpoint: the initial state (no recorded checkpoint \
                               agreed before the divergence)\n"
                     }
-                    None => {}
+                    _ => {}
                 }
             }
         }
@@ -724,6 +726,10 @@ fn log_json(r: &LogReport) -> Value {
         },
     };
     json!({
+        "start": match r.start {
+            foreign::Start::Exported => "exported",
+            foreign::Start::Recorded => "recorded",
+        },
         "n": r.n,
         "logged": r.logged,
         "agreeing": r.agreeing,

@@ -176,12 +176,18 @@ fn compare_log_and_export_initial() {
     let exported = std::fs::read_to_string(&init).unwrap();
     assert_eq!(exported.lines().count(), 401);
     assert_eq!(exported.lines().next(), Some("400 1e0 1e0"));
-    // The engine's run from the trace's initial state, as a log.
+    // The engine's run from the exported state (read back to its bits), as a log.
+    let (size, state, spins) = granular::trace::foreign::import_initial(&exported).unwrap();
+    assert_eq!(spins, None);
     let bytes = std::fs::read(&t).unwrap();
-    let mut sim: Simulation = granular::trace::Trace::parse(&bytes)
+    let recorded: Simulation = granular::trace::Trace::parse(&bytes)
         .unwrap()
         .initial()
         .unwrap();
+    assert_eq!(state.positions, recorded.positions());
+    assert_eq!(state.velocities, recorded.velocities());
+    let scene = granular::Scene::given(size, state).restitution(recorded.restitution());
+    let mut sim = Simulation::new(&scene).unwrap();
     let mut log = Vec::new();
     while log.len() < 2000 {
         if let Some(Event::Collision { a, b }) = sim.step().event {
@@ -212,6 +218,26 @@ fn compare_log_and_export_initial() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["result"]["event"], 100, "{v}");
     assert_eq!(v["result"]["reason"], "time jump", "{v}");
+    let o = granular(&["compare-log", s(&t), s(&same), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["start"], "exported", "{v}");
+    // The engine's run from the trace's own state (its predictions computed during
+    // thermalisation, not from the exported numbers) agrees from that state.
+    let mut own = recorded.clone();
+    let mut own_log = String::new();
+    let mut k = 0;
+    while k < 2000 {
+        if let Some(Event::Collision { a, b }) = own.step().event {
+            own_log += &format!("{:e} {a} {b}\n", own.time());
+            k += 1;
+        }
+    }
+    let p = d.join("own.log");
+    std::fs::write(&p, own_log).unwrap();
+    let o = granular(&["compare-log", s(&t), s(&p), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["result"]["verdict"], "agree", "{v}");
+    assert_eq!(v["start"], "recorded", "{v}");
     let bad = d.join("bad.log");
     std::fs::write(&bad, "# t i j\n0.1 1 2\n0.2 3\n").unwrap();
     let o = granular(&["compare-log", s(&t), s(&bad)]);
@@ -419,4 +445,133 @@ fn export_log_is_read_back_by_compare_log_and_an_empty_log_is_an_error() {
     let o = granular(&["export-log", s(&h), "-o", s(&log)]);
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o.stderr).contains("hashes only"));
+}
+
+fn fixture(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../tests/fixtures/traces")
+        .join(name)
+}
+
+#[test]
+fn the_0_2_0_fixtures_verify_and_upgrade_through_the_command_line() {
+    let d = dir("fixtures");
+    for name in [
+        "periodic-f64-hashes.trace",
+        "walls-gravity-f64-events.trace",
+        "periodic-dd-collisions.trace",
+    ] {
+        let f = fixture(name);
+        let o = granular(&["verify", s(&f)]);
+        assert_eq!(o.status.code(), Some(0), "{name}: {}", text(&o.stderr));
+        assert!(text(&o.stdout).contains("the runs agree"), "{}", text(&o.stdout));
+        let o = granular(&["info", s(&f)]);
+        assert!(
+            text(&o.stdout).contains("recorded by libgranular 0.2.0 (trace format 1)"),
+            "{}",
+            text(&o.stdout)
+        );
+        let up = d.join(name);
+        let o = granular(&["upgrade", s(&f), "-o", s(&up)]);
+        assert_eq!(o.status.code(), Some(0), "{name}: {}", text(&o.stderr));
+        let said = text(&o.stdout);
+        assert!(
+            said.contains("trace format 1 (already in it: the copy is byte for byte the same)")
+                && said.contains("verdict kept: the runs agree"),
+            "{said}"
+        );
+        assert_eq!(std::fs::read(&up).unwrap(), std::fs::read(&f).unwrap());
+        let o = granular(&["verify", s(&up)]);
+        assert_eq!(o.status.code(), Some(0));
+    }
+    // A file that is not a trace is refused, and nothing is written.
+    let not = d.join("not.trace");
+    std::fs::write(&not, b"not a trace").unwrap();
+    let out = d.join("out.trace");
+    let o = granular(&["upgrade", s(&not), "-o", s(&out)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).contains("not.trace"), "{}", text(&o.stderr));
+    assert!(!out.exists());
+}
+
+#[test]
+fn a_divergence_names_the_last_agreeing_checkpoint_and_the_command_that_replays_from_it() {
+    use granular::trace::{format, Record, Trace};
+    let d = dir("from");
+    let bytes = std::fs::read(fixture("periodic-f64-collisions.trace")).unwrap();
+    let t = Trace::parse(&bytes).unwrap();
+    let mut recs: Vec<Record<'_>> = t.records().map(|r| r.unwrap().1).collect();
+    let k = recs
+        .iter()
+        .rposition(|r| matches!(r, Record::Event { .. }))
+        .unwrap();
+    if let Record::Event { time, .. } = &mut recs[k] {
+        *time = f64::from_bits(time.to_bits() ^ 1);
+    }
+    let bad = d.join("bad.trace");
+    std::fs::write(
+        &bad,
+        format::write_trace(t.header(), t.initial_checkpoint(), &recs).unwrap(),
+    )
+    .unwrap();
+    let o = granular(&["verify", s(&bad)]);
+    assert_eq!(o.status.code(), Some(1));
+    let out = text(&o.stdout);
+    let cmd = format!("granular trace verify {} --from 2500", s(&bad));
+    assert!(
+        out.contains("last agreeing checkpoint: after event 2500; replay from it:")
+            && out.contains(&cmd),
+        "{out}"
+    );
+    // The command, run, finds the same divergence.
+    let o = granular(&["verify", s(&bad), "--from", "2500"]);
+    assert_eq!(o.status.code(), Some(1));
+    let again = text(&o.stdout);
+    let first = |s: &str| {
+        s.lines()
+            .find(|l| l.starts_with("first divergence"))
+            .map(str::to_string)
+    };
+    assert_eq!(first(&again), first(&out));
+    assert!(first(&out).is_some(), "{out}");
+    let o = granular(&["verify", s(&bad), "--from", "7"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o.stderr).contains("no checkpoint after event 7 to replay from"),
+        "{}",
+        text(&o.stderr)
+    );
+}
+
+#[test]
+fn diff_across_precisions_within_a_tolerance_says_how_far_the_pairs_agree() {
+    let (a, b) = (
+        fixture("periodic-f64-collisions.trace"),
+        fixture("periodic-dd-collisions.trace"),
+    );
+    let o = granular(&["diff", s(&a), s(&b), "--tolerance", "1e-9"]);
+    let out = text(&o.stdout);
+    assert!(out.contains("with tolerance 1e-9: "), "{out}");
+    let pairs: u64 = out
+        .split("with tolerance 1e-9: ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap();
+    assert!(pairs > 100, "{out}");
+    assert!(out.contains("(smooth, as chaos grows)"), "{out}");
+    let o = granular(&["diff", s(&a), s(&b), "--tolerance", "-1"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o.stderr).contains("--tolerance \"-1\""), "{}", text(&o.stderr));
+    // compare-log of an f32 log: the pairs are counted whatever the times do.
+    let d = dir("tolerance");
+    let log = d.join("f32.log");
+    let f32 = fixture("periodic-f32-collisions.trace");
+    assert_eq!(granular(&["export-log", s(&f32), "-o", s(&log)]).status.code(), Some(0));
+    let o = granular(&["compare-log", s(&a), s(&log), "--tolerance", "1e-6"]);
+    let out = text(&o.stdout);
+    assert_eq!(o.status.code(), Some(0), "{out}");
+    let agreeing: u64 = out.split(' ').next().unwrap().parse().unwrap();
+    assert!(agreeing > 100, "{out}");
+    assert!(out.contains("verdict: consistent with rounding chaos"), "{out}");
 }

@@ -286,9 +286,21 @@ pub enum Verdict {
     },
 }
 
+/// Where this build's run of a log comparison starts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Start {
+    /// From the state as [`export_initial`] writes it ([`exported_start`]).
+    Exported,
+    /// From the state itself (a trace's initial state: its predictions, computed
+    /// during thermalisation, carry roundings the exported numbers do not).
+    Recorded,
+}
+
 /// The comparison of a log with this build's run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LogReport {
+    /// Where this build's run started.
+    pub start: Start,
     /// N.
     pub n: usize,
     /// Collisions in the log.
@@ -378,10 +390,34 @@ pub fn compare_log(initial: &Simulation, log: &[LogCollision]) -> LogReport {
 /// 10⁻⁷ for f32): a difference within it is never a jump, and chaos grows from it.
 /// The agreeing pairs are counted however the times compare.
 pub fn compare_log_within(initial: &Simulation, log: &[LogCollision], tolerance: f64) -> LogReport {
+    // The other code was given the state as exported; a log of this engine's own
+    // recorded run (`export-log`) starts from the state itself, whose predictions
+    // were computed before the clock was restarted. Both are tried where they
+    // differ, and the one that agrees longer (then closer) is reported, named.
+    let own = compare_from(initial, log, tolerance, Start::Recorded);
+    match exported_start(initial) {
+        Some(e) if e.state_hash() != initial.state_hash() => {
+            let exported = compare_from(&e, log, tolerance, Start::Exported);
+            // Longer agreement, then the smaller time difference over it.
+            let last = |r: &LogReport| r.growth.last().map_or(0.0, |g| g.1);
+            let better = exported.agreeing > own.agreeing
+                || (exported.agreeing == own.agreeing && last(&exported) <= last(&own));
+            if better {
+                exported
+            } else {
+                own
+            }
+        }
+        Some(_) => LogReport {
+            start: Start::Exported,
+            ..own
+        },
+        None => own,
+    }
+}
+
+fn compare_from(initial: &Simulation, log: &[LogCollision], tolerance: f64, start: Start) -> LogReport {
     let floor = FLOOR.max(tolerance);
-    // The run starts from the state as exported, which the other code was given.
-    let start = exported_start(initial);
-    let initial = start.as_ref().unwrap_or(initial);
     let n = initial.n();
     let reference = reference(initial, log.len());
     let unit = reference
@@ -470,6 +506,7 @@ pub fn compare_log_within(initial: &Simulation, log: &[LogCollision], tolerance:
         _ => f64::NAN,
     };
     LogReport {
+        start,
         n,
         logged: log.len(),
         agreeing,
@@ -487,6 +524,14 @@ impl core::fmt::Display for LogReport {
             f,
             "{} of {} logged collisions agree pair for pair ({:.2} collisions per particle, N = {})",
             self.agreeing, self.logged, self.per_particle, self.n
+        )?;
+        writeln!(
+            f,
+            "this build's run from {}",
+            match self.start {
+                Start::Exported => "the initial state as exported (export-initial's numbers)",
+                Start::Recorded => "the recorded initial state (as export-log's collisions start)",
+            }
         )?;
         writeln!(
             f,

@@ -712,7 +712,9 @@ impl fmt::Display for Divergence {
             if s.time.is_finite() {
                 write!(f, " at t = {:e}", s.time)?;
             }
-            if !s.value.is_nan() {
+            // (A differing time is the event's time, shown already.)
+            let shown = self.field == Field::Time && s.value.to_bits() == s.time.to_bits();
+            if !s.value.is_nan() && !shown {
                 write!(f, ", {} = {:e}", self.field.name(), s.value)?;
             }
             Ok(())
@@ -764,8 +766,10 @@ pub struct Report {
     /// of the runs compared (the recording one and this one, for `verify`), when
     /// they diverge: the divergence is then explained by them.
     pub explained: alloc::vec::Vec<Change>,
-    /// The last checkpoint (its event) before the divergence at which both runs
-    /// agreed, in the first (or only) trace; `None` where it is the initial state.
+    /// At a divergence of runs of one precision: the last checkpoint (its event;
+    /// 0 for the initial state) at which both runs agreed, in the first (or only)
+    /// trace, where a replay can restart ([`VerifyOptions::from`]). `None`
+    /// without a divergence, and across precisions (no state is shared).
     pub last_agreeing_checkpoint: Option<u64>,
     /// Runs of different precisions compared with a tolerance: how the relative
     /// time difference of equal collisions grew.

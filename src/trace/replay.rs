@@ -1174,7 +1174,7 @@ fn run_verify(
         }
         let mut d = seen.unwrap_or_else(|| hash_divergence(at, agree, Field::TraceHash));
         report.events = agree;
-        report.last_agreeing_checkpoint = (anchor.at > 0).then_some(anchor.at);
+        report.last_agreeing_checkpoint = Some(anchor.at);
         // With a driver, the recorded run can be told from the checked one: a
         // replay without the driver must reproduce the record at the divergence.
         if driver.is_some() {
@@ -1438,10 +1438,10 @@ pub fn diff_with_options(
     let (ca, cb) = (validated(a, options)?, validated(b, options)?);
     let mut report = diff_traces(a, b, &ca, &cb, options)?;
     law_difference(a, b, &ca, &cb, &mut report);
-    if let Some(c) = report.last_agreeing_checkpoint {
+    if let (Some(c), Some(d)) = (report.last_agreeing_checkpoint, &report.divergence) {
         // A law difference may place the divergence before the checkpoint found.
-        if report.divergence.as_ref().is_some_and(|d| d.last_agreeing < c) {
-            report.last_agreeing_checkpoint = None;
+        if d.last_agreeing < c {
+            report.last_agreeing_checkpoint = Some(0);
         }
     }
     explain(&mut report, &a.header().library, &b.header().library, options);
@@ -1557,9 +1557,13 @@ fn diff_traces(
     if !same_precision {
         report.notes.push(format!(
             "the traces differ in precision ({} and {} significand bits): their states are never \
-             equal bit for bit, so the runs are compared collision by collision (pairs and time bits)",
+             equal bit for bit, so the runs are compared collision by collision ({})",
             ha.precision.significand_bits(),
-            hb.precision.significand_bits()
+            hb.precision.significand_bits(),
+            match options.tolerance {
+                Some(t) => format!("pairs, and times to a relative difference of {t:e}"),
+                None => "pairs and time bits".into(),
+            }
         ));
     }
     if ha.library != hb.library {
@@ -1735,7 +1739,7 @@ fn diff_traces(
             d.field = Field::Ended;
         }
         report.events = agree;
-        report.last_agreeing_checkpoint = (anchors.0.at > 0).then_some(anchors.0.at);
+        report.last_agreeing_checkpoint = Some(anchors.0.at);
         let check_a = |s: &Side<'_>| ia_item.as_ref().is_none_or(|i| reproduces(s, i));
         let check_b = |s: &Side<'_>| ib_item.as_ref().is_none_or(|i| reproduces(s, i));
         let (xa, xb) = anchors;
