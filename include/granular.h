@@ -2106,6 +2106,37 @@ int32_t gr_trace_diff_files(const char *a, const char *b, GrDivergence *out);
  */
 int32_t gr_trace_diff_files_limited(const char *a, const char *b, uint64_t max_events, GrDivergence *out);
 
+/**
+ * As `gr_trace_diff_files_limited`, runs of different precisions compared
+ * collision by collision with their times equal up to the relative difference
+ * `tolerance` (relative to the later of the time and the time of the first N/2
+ * collisions); `tolerance` 0: time bits must be equal. The divergence is the
+ * first collision whose pair differs or whose time is beyond the tolerance; the
+ * message (`gr_last_error_message`) says how many leading collisions have the
+ * same pairs and the largest relative time difference over them. A negative or
+ * non-finite `tolerance` is `GR_ERR_INVALID_ARGUMENT`.
+ *
+ * # Safety
+ * `a` and `b` must be NUL-terminated strings; `out` a writable `GrDivergence`.
+ */
+int32_t gr_trace_diff_files_tolerance(const char *a, const char *b, uint64_t max_events, double tolerance, GrDivergence *out);
+
+/**
+ * Rewrites the trace file `input` (any trace format this library reads) in the
+ * format it writes, into `output`: the rewrite must hold the same records and
+ * verify with this library with the same verdict as the original, else nothing is
+ * written. A trace already in the current format is copied byte for byte.
+ * `output` is written whole or not at all (a temporary file beside it, renamed
+ * over it); it may not name anything but a regular file or nothing. Returns
+ * `GR_OK`, or an error as `gr_trace_verify_file` (`GR_ERR_IO` also when `output`
+ * cannot be written); a trace that diverges is upgraded too (`GR_OK`: its verdict
+ * is kept).
+ *
+ * # Safety
+ * `input` and `output` must be NUL-terminated strings.
+ */
+int32_t gr_trace_upgrade_file(const char *input, const char *output);
+
 #ifdef __cplusplus
 }  // extern "C"
 #endif  // __cplusplus

@@ -341,3 +341,75 @@ fn diff_refuses_what_verify_refuses_naming_the_file() {
     let (vst, _) = verify(&bad);
     assert_eq!(vst, st, "verify and diff refuse alike");
 }
+
+fn fixture(name: &str) -> std::path::PathBuf {
+    std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../tests/fixtures/traces")
+        .join(name)
+}
+
+#[test]
+fn a_0_2_0_fixture_verifies_and_upgrades_to_the_same_bytes() {
+    let d = dir();
+    for name in ["periodic-f64-collisions.trace", "sheared-f64-events.trace"] {
+        let f = fixture(name);
+        let (st, div) = verify(&f);
+        assert_eq!(st, GR_OK, "{name}: {}", message());
+        assert_eq!(div.field, GR_FIELD_NONE);
+        let out = d.join(format!("up-{name}"));
+        let (i, o) = (c(&f), c(&out));
+        ok(unsafe { gr_trace_upgrade_file(i.as_ptr(), o.as_ptr()) });
+        assert_eq!(std::fs::read(&out).unwrap(), std::fs::read(&f).unwrap());
+        assert_eq!(verify(&out).0, GR_OK);
+    }
+    // Bad input: statuses and messages naming the file, nothing written.
+    let bad = d.join("up-bad.trace");
+    std::fs::write(&bad, b"GRTRACE\0\x02\0\0\0").unwrap();
+    let out = d.join("up-none.trace");
+    let (i, o) = (c(&bad), c(&out));
+    assert_eq!(
+        unsafe { gr_trace_upgrade_file(i.as_ptr(), o.as_ptr()) },
+        GR_ERR_TRACE_VERSION
+    );
+    let m = message();
+    assert!(m.contains("up-bad.trace") && m.contains("format version 2"), "{m}");
+    assert!(!out.exists());
+    assert_eq!(
+        unsafe { gr_trace_upgrade_file(std::ptr::null(), o.as_ptr()) },
+        GR_ERR_NULL_POINTER
+    );
+    // Only a regular file is replaced.
+    let f = c(&fixture("periodic-f64-hashes.trace"));
+    let dirp = c(&d);
+    assert_eq!(
+        unsafe { gr_trace_upgrade_file(f.as_ptr(), dirp.as_ptr()) },
+        GR_ERR_IO
+    );
+}
+
+#[test]
+fn a_diff_across_precisions_within_a_tolerance_goes_past_the_first_collision() {
+    let (a, b) = (
+        c(&fixture("periodic-f64-collisions.trace")),
+        c(&fixture("periodic-dd-collisions.trace")),
+    );
+    let mut out = std::mem::MaybeUninit::<GrDivergence>::uninit();
+    let st = unsafe { gr_trace_diff_files(a.as_ptr(), b.as_ptr(), out.as_mut_ptr()) };
+    assert_eq!(st, GR_DIVERGED);
+    let exact = unsafe { out.assume_init() }.collision;
+    let st = unsafe {
+        gr_trace_diff_files_tolerance(a.as_ptr(), b.as_ptr(), 0, 1e-9, out.as_mut_ptr())
+    };
+    let m = message();
+    assert_eq!(st, GR_DIVERGED, "{m}");
+    let within = unsafe { out.assume_init() };
+    assert!(within.collision > 10 * exact, "{} vs {exact}", within.collision);
+    assert!(m.contains("leading collisions have the same pairs"), "{m}");
+    for bad in [-1.0, f64::NAN, f64::INFINITY] {
+        let st = unsafe {
+            gr_trace_diff_files_tolerance(a.as_ptr(), b.as_ptr(), 0, bad, out.as_mut_ptr())
+        };
+        assert_eq!(st, GR_ERR_INVALID_ARGUMENT);
+        assert!(message().contains("tolerance"), "{}", message());
+    }
+}
