@@ -354,14 +354,16 @@ impl Found {
     }
 }
 
-/// Both sides' values of `field`; their difference, and its ulps, only where the
-/// two are one real quantity (a time, a coordinate, a law's same coefficient): a
-/// difference of disk numbers or significand bits means nothing.
+/// Both sides' values of `field`; their difference where the two are one quantity
+/// (not disk numbers or significand bits), and its ulps only for what the run
+/// computes (a time, a coordinate): a law's coefficient is a setting, whose ulp
+/// distance says nothing.
 fn numbers(field: Field, e: &mut Seen, a: &mut Seen, x: f64, y: f64) -> (Field, f64, u64) {
     e.value = x;
     a.value = y;
     match field {
-        Field::Time | Field::Velocity | Field::Position | Field::Law => (field, y - x, ulps(x, y)),
+        Field::Time | Field::Velocity | Field::Position => (field, y - x, ulps(x, y)),
+        Field::Law => (field, y - x, 0),
         Field::Collisions => (field, y - x, 0),
         _ => (field, f64::NAN, 0),
     }
@@ -1531,7 +1533,6 @@ fn law_difference(
         if !x.is_nan() && !y.is_nan() {
             (f.expected.value, f.actual.value) = (x, y);
             f.difference = y - x;
-            f.ulps = ulps(x, y);
         }
     }
     let mut d = divergence(event, last_agreeing, f);
