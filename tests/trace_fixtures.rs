@@ -41,7 +41,12 @@ fn the_fixtures_of_0_2_0_read_and_verify_with_this_build() {
         assert_eq!(t.format_version(), 1, "{}", f.name);
         assert_eq!(t.header().library, "0.2.0", "{}", f.name);
         assert_eq!(t.header().detail, f.options.detail, "{}", f.name);
-        assert_eq!(t.header().precision, f.scene.options.precision, "{}", f.name);
+        assert_eq!(
+            t.header().precision,
+            f.scene.options.precision,
+            "{}",
+            f.name
+        );
         let r = trace::verify(&t).unwrap_or_else(|e| panic!("{}: {e}", f.name));
         // A divergence is allowed only where a deliberate change explains it.
         if let Some(d) = &r.divergence {
@@ -51,7 +56,11 @@ fn the_fixtures_of_0_2_0_read_and_verify_with_this_build() {
                 f.name
             );
         }
-        assert!(r.state_hashes >= 1, "{}: the end's state hash is compared", f.name);
+        assert!(
+            r.state_hashes >= 1,
+            "{}: the end's state hash is compared",
+            f.name
+        );
     }
 }
 
@@ -92,10 +101,7 @@ fn an_upgrade_keeps_every_fixture_and_its_verdict() {
 }
 
 /// The records of a trace, and the trace written again with `edit` applied.
-fn forged(
-    bytes: &[u8],
-    edit: impl FnOnce(&mut trace::Header, &mut Vec<Record<'_>>),
-) -> Vec<u8> {
+fn forged(bytes: &[u8], edit: impl FnOnce(&mut trace::Header, &mut Vec<Record<'_>>)) -> Vec<u8> {
     let t = Trace::parse(bytes).unwrap();
     let mut h = t.header().clone();
     let mut recs: Vec<Record<'_>> = t.records().map(|r| r.unwrap().1).collect();
@@ -119,10 +125,17 @@ fn an_upgrade_keeps_a_divergence() {
     let t = Trace::parse(&bad).unwrap();
     let u = trace::upgrade(&t, &VerifyOptions::default()).unwrap();
     assert_eq!(u.bytes, bad);
-    let d = u.verdict.divergence.clone().expect("the tampered hash diverges");
+    let d = u
+        .verdict
+        .divergence
+        .clone()
+        .expect("the tampered hash diverges");
     assert_eq!((d.event, d.field), (1000, Field::TraceHash));
     // (Compared as written out: unknown values are NaN.)
-    assert_eq!(format!("{:?}", trace::verify(&t).unwrap()), format!("{:?}", u.verdict));
+    assert_eq!(
+        format!("{:?}", trace::verify(&t).unwrap()),
+        format!("{:?}", u.verdict)
+    );
 }
 
 static CHANGED_IN_0_2_0: &[Change] = &[Change {
@@ -165,7 +178,10 @@ fn a_divergence_a_deliberate_change_explains_is_named_with_its_version_and_reaso
     assert_eq!(d.field, Field::Time);
     assert_eq!(r.explained, CHANGED_IN_0_2_0.to_vec());
     let e = r.explanation().unwrap();
-    assert!(e.contains("libgranular 0.2.0 changed every scene: a test's planted change"), "{e}");
+    assert!(
+        e.contains("libgranular 0.2.0 changed every scene: a test's planted change"),
+        "{e}"
+    );
     // A change after this library, or none, explains nothing.
     for table in [CHANGED_LATER, &[]] {
         let r = trace::verify_with_options(&t, &with(table)).unwrap();
@@ -174,8 +190,8 @@ fn a_divergence_a_deliberate_change_explains_is_named_with_its_version_and_reaso
     }
     // The same trace recorded by this version: its divergence is not explained.
     let own = forged(&bytes, |h, _| h.library = "0.2.0".into());
-    let r = trace::verify_with_options(&Trace::parse(&own).unwrap(), &with(CHANGED_IN_0_2_0))
-        .unwrap();
+    let r =
+        trace::verify_with_options(&Trace::parse(&own).unwrap(), &with(CHANGED_IN_0_2_0)).unwrap();
     assert!(r.divergence.is_some() && r.explained.is_empty());
     // diff: the two runs' libraries straddle the change.
     let good = read("periodic-f64-collisions.trace");
@@ -187,7 +203,11 @@ fn a_divergence_a_deliberate_change_explains_is_named_with_its_version_and_reaso
     .unwrap();
     assert!(r.divergence.is_some());
     assert_eq!(r.explained, CHANGED_IN_0_2_0.to_vec());
-    assert!(r.notes.iter().any(|n| n.contains("0.1.9 and 0.2.0")), "{:?}", r.notes);
+    assert!(
+        r.notes.iter().any(|n| n.contains("0.1.9 and 0.2.0")),
+        "{:?}",
+        r.notes
+    );
 }
 
 #[test]
@@ -205,8 +225,9 @@ fn a_replay_restarts_from_a_recorded_checkpoint() {
     assert!(part.event_records < whole.event_records && part.event_records > 0);
     let e = trace::verify_with_options(&t, &from(2400)).unwrap_err();
     assert!(
-        e.to_string()
-            .contains("no checkpoint after event 2400 to replay from: its checkpoints are after events 2500"),
+        e.to_string().contains(
+            "no checkpoint after event 2400 to replay from: its checkpoints are after events 2500"
+        ),
         "{e}"
     );
     // A divergence after the checkpoint names it, and the replay from it finds the
@@ -222,9 +243,14 @@ fn a_replay_restarts_from_a_recorded_checkpoint() {
     });
     let t = Trace::parse(&bad).unwrap();
     let r = trace::verify(&t).unwrap();
-    let c = r.last_agreeing_checkpoint.expect("a checkpoint agreed before the end");
+    let c = r
+        .last_agreeing_checkpoint
+        .expect("a checkpoint agreed before the end");
     let again = trace::verify_with_options(&t, &from(c)).unwrap();
-    assert_eq!(format!("{:?}", again.divergence), format!("{:?}", r.divergence));
+    assert_eq!(
+        format!("{:?}", again.divergence),
+        format!("{:?}", r.divergence)
+    );
     assert_eq!(again.last_agreeing_checkpoint, Some(c));
 }
 
@@ -236,8 +262,14 @@ fn initial_states_that_differ_are_reported_as_such_and_disks_carry_no_ulps() {
     let d = r.divergence.unwrap();
     assert_eq!(d.event, 0);
     let s = d.to_string();
-    assert!(s.starts_with("the runs differ from the start: their initial states differ in"), "{s}");
-    assert!(!s.contains("last agreeing") && !s.contains("unknown"), "{s}");
+    assert!(
+        s.starts_with("the runs differ from the start: their initial states differ in"),
+        "{s}"
+    );
+    assert!(
+        !s.contains("last agreeing") && !s.contains("unknown"),
+        "{s}"
+    );
     assert!(s.contains("expected: the initial state"), "{s}");
     // Pairs that differ: disk numbers, not a quantity with ulps.
     let moved = forged(&a, |_, recs| {
@@ -281,7 +313,11 @@ fn runs_of_two_precisions_agree_within_a_tolerance_until_chaos_parts_their_pairs
         t.pairs_agreeing
     );
     // The difference grows smoothly, as chaos does: no one-collision jump.
-    assert!(t.largest_step < granular::trace::foreign::JUMP, "{}", t.largest_step);
+    assert!(
+        t.largest_step < granular::trace::foreign::JUMP,
+        "{}",
+        t.largest_step
+    );
     let growth: Vec<f64> = t.growth.iter().map(|g| g.1).collect();
     assert!(growth.windows(2).all(|w| w[0] <= w[1]), "{growth:?}");
     // Until the pairs part (or a time leaves the tolerance).

@@ -694,7 +694,12 @@ pub unsafe extern "C" fn gr_trace_diff_files_tolerance(
 ///
 /// # Safety
 /// As `gr_trace_diff_files`.
-unsafe fn diff(a: *const c_char, b: *const c_char, o: VerifyOptions, out: *mut GrDivergence) -> i32 {
+unsafe fn diff(
+    a: *const c_char,
+    b: *const c_char,
+    o: VerifyOptions,
+    out: *mut GrDivergence,
+) -> i32 {
     guard(|| {
         require(out, "out")?;
         // SAFETY: per the contract.
@@ -746,7 +751,9 @@ fn write_whole(path: &str, bytes: &[u8]) -> Result<(), Report> {
         Ok(m) if !m.file_type().is_file() => {
             return Err(Report::new(
                 GR_ERR_IO,
-                format!("{path}: cannot write: not a regular file (only a regular file is replaced)"),
+                format!(
+                    "{path}: cannot write: not a regular file (only a regular file is replaced)"
+                ),
             ))
         }
         Ok(_) => {}

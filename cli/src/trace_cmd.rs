@@ -220,9 +220,8 @@ pub fn run(args: &[OsString], out: &mut dyn Write) -> Result<Ended, String> {
             let again_a = |c: u64| format!("granular trace verify {} --from {c}", quote(&na));
             // The same checkpoint in the second trace exists only at a common interval.
             let has_b = |c: u64| {
-                tb.records().any(|r| {
-                    matches!(r, Ok((_, trace::Record::Checkpoint { at, .. })) if at == c)
-                })
+                tb.records()
+                    .any(|r| matches!(r, Ok((_, trace::Record::Checkpoint { at, .. })) if at == c))
             };
             let again_b = |c: u64| {
                 if has_b(c) {
@@ -270,8 +269,7 @@ pub fn run(args: &[OsString], out: &mut dyn Write) -> Result<Ended, String> {
         }
         "upgrade" => {
             let f = files(1)?;
-            let dest =
-                opt("-o").ok_or_else(|| format!("trace upgrade needs -o OUT\n\n{USAGE}"))?;
+            let dest = opt("-o").ok_or_else(|| format!("trace upgrade needs -o OUT\n\n{USAGE}"))?;
             let bytes = read(&f[0])?;
             let t = parse(&f[0], &bytes)?;
             let name = f[0].display().to_string();
@@ -486,8 +484,7 @@ fn record(
 /// A file name as a shell word (quoted when it holds anything but safe characters).
 fn quote(s: &str) -> String {
     if !s.is_empty()
-        && s
-            .chars()
+        && s.chars()
             .all(|c| c.is_ascii_alphanumeric() || "/._-+=:,@".contains(c))
     {
         s.to_string()
@@ -506,9 +503,11 @@ fn report(
     out: &mut dyn Write,
 ) -> Result<Ended, String> {
     let commands: Vec<String> = match (&r.divergence, r.last_agreeing_checkpoint) {
-        (Some(_), Some(c)) if c > 0 => {
-            again.iter().map(|f| f(c)).filter(|s| !s.is_empty()).collect()
-        }
+        (Some(_), Some(c)) if c > 0 => again
+            .iter()
+            .map(|f| f(c))
+            .filter(|s| !s.is_empty())
+            .collect(),
         _ => Vec::new(),
     };
     if json {
@@ -551,13 +550,16 @@ fn report(
                 s += &format!("{d}\n");
                 match r.last_agreeing_checkpoint {
                     Some(c) if c > 0 => {
-                        s += &format!("  last agreeing checkpoint: after event {c}; replay from it:\n");
+                        s += &format!(
+                            "  last agreeing checkpoint: after event {c}; replay from it:\n"
+                        );
                         for cmd in &commands {
                             s += &format!("    {cmd}\n");
                         }
                     }
                     Some(_) if d.event > 0 => {
-                        s += "  last agreeing checkpoint: the initial state (no recorded checkpoint \
+                        s +=
+                            "  last agreeing checkpoint: the initial state (no recorded checkpoint \
                               agreed before the divergence)\n"
                     }
                     _ => {}

@@ -47,16 +47,30 @@ fn the_recipe_records_verifies_fails_loudly_and_re_blesses_with_the_diff_first()
     // Before anything is recorded: bad input, saying what to do.
     let o = golden(&d, &["verify"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(text(&o.stderr).contains("run ./golden.sh record"), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stderr).contains("run ./golden.sh record"),
+        "{}",
+        text(&o.stderr)
+    );
 
     let o = golden(&d, &["record"]);
     assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
     let g = d.join("goldens/cooling.trace");
-    assert!(text(&o.stdout).contains("20000 collisions"), "{}", text(&o.stdout));
+    assert!(
+        text(&o.stdout).contains("20000 collisions"),
+        "{}",
+        text(&o.stdout)
+    );
     let recorded = std::fs::read(&g).unwrap();
 
     let o = golden(&d, &["verify"]);
-    assert_eq!(o.status.code(), Some(0), "{}{}", text(&o.stdout), text(&o.stderr));
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}{}",
+        text(&o.stdout),
+        text(&o.stderr)
+    );
     assert!(text(&o.stdout).contains("the runs agree"));
     assert!(text(&o.stdout).contains("all 1 goldens agree with this build"));
 
@@ -91,7 +105,11 @@ fn the_recipe_records_verifies_fails_loudly_and_re_blesses_with_the_diff_first()
     std::fs::write(&g, &cut).unwrap();
     let o = golden(&d, &["verify"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(text(&o.stderr).contains("goldens/cooling.trace: truncated at byte"), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stderr).contains("goldens/cooling.trace: truncated at byte"),
+        "{}",
+        text(&o.stderr)
+    );
     std::fs::write(&g, &recorded).unwrap();
 
     // Bless without a change: the diff says the runs agree, the golden stays.
@@ -113,7 +131,9 @@ fn the_recipe_records_verifies_fails_loudly_and_re_blesses_with_the_diff_first()
     assert!(diff_at < blessed_at, "{out}");
     // The law is part of the initial state: the runs differ from the start.
     assert!(
-        out.contains("the runs differ from the start: their initial states differ in collision law"),
+        out.contains(
+            "the runs differ from the start: their initial states differ in collision law"
+        ),
         "{out}"
     );
     assert!(!out.contains("ulp"), "{out}");

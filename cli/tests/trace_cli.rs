@@ -464,7 +464,11 @@ fn the_0_2_0_fixtures_verify_and_upgrade_through_the_command_line() {
         let f = fixture(name);
         let o = granular(&["verify", s(&f)]);
         assert_eq!(o.status.code(), Some(0), "{name}: {}", text(&o.stderr));
-        assert!(text(&o.stdout).contains("the runs agree"), "{}", text(&o.stdout));
+        assert!(
+            text(&o.stdout).contains("the runs agree"),
+            "{}",
+            text(&o.stdout)
+        );
         let o = granular(&["info", s(&f)]);
         assert!(
             text(&o.stdout).contains("recorded by libgranular 0.2.0 (trace format 1)"),
@@ -562,16 +566,28 @@ fn diff_across_precisions_within_a_tolerance_says_how_far_the_pairs_agree() {
     assert!(out.contains("(smooth, as chaos grows)"), "{out}");
     let o = granular(&["diff", s(&a), s(&b), "--tolerance", "-1"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(text(&o.stderr).contains("--tolerance \"-1\""), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stderr).contains("--tolerance \"-1\""),
+        "{}",
+        text(&o.stderr)
+    );
     // compare-log of an f32 log: the pairs are counted whatever the times do.
     let d = dir("tolerance");
     let log = d.join("f32.log");
     let f32 = fixture("periodic-f32-collisions.trace");
-    assert_eq!(granular(&["export-log", s(&f32), "-o", s(&log)]).status.code(), Some(0));
+    assert_eq!(
+        granular(&["export-log", s(&f32), "-o", s(&log)])
+            .status
+            .code(),
+        Some(0)
+    );
     let o = granular(&["compare-log", s(&a), s(&log), "--tolerance", "1e-6"]);
     let out = text(&o.stdout);
     assert_eq!(o.status.code(), Some(0), "{out}");
     let agreeing: u64 = out.split(' ').next().unwrap().parse().unwrap();
     assert!(agreeing > 100, "{out}");
-    assert!(out.contains("verdict: consistent with rounding chaos"), "{out}");
+    assert!(
+        out.contains("verdict: consistent with rounding chaos"),
+        "{out}"
+    );
 }

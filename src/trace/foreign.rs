@@ -150,7 +150,10 @@ pub fn import_initial(text: &str) -> Result<([f64; 2], crate::State, Option<Vec<
         }
     };
     if head.len() != 3 {
-        return Err(bad(k0 + 1, format!("expected `N Lx Ly`, found {:?}", first.trim())));
+        return Err(bad(
+            k0 + 1,
+            format!("expected `N Lx Ly`, found {:?}", first.trim()),
+        ));
     }
     let n: usize = head[0]
         .parse()
@@ -167,7 +170,10 @@ pub fn import_initial(text: &str) -> Result<([f64; 2], crate::State, Option<Vec<
         let f: Vec<&str> = l.split_whitespace().collect();
         let line = k + 1;
         if p.len() == n {
-            return Err(bad(line, format!("more than the N = {n} disks of the first line")));
+            return Err(bad(
+                line,
+                format!("more than the N = {n} disks of the first line"),
+            ));
         }
         let rough = match f.len() {
             6 => false,
@@ -180,7 +186,10 @@ pub fn import_initial(text: &str) -> Result<([f64; 2], crate::State, Option<Vec<
             }
         };
         if !p.is_empty() && rough != !w.is_empty() {
-            return Err(bad(line, "every disk or none has an angular velocity".into()));
+            return Err(bad(
+                line,
+                "every disk or none has an angular velocity".into(),
+            ));
         }
         let names = ["x", "y", "vx", "vy", "sigma", "m", "omega"];
         let x: Vec<f64> = f
@@ -197,7 +206,10 @@ pub fn import_initial(text: &str) -> Result<([f64; 2], crate::State, Option<Vec<
         }
     }
     if p.len() != n {
-        return Err(bad(0, format!("{} disks given, the first line says N = {n}", p.len())));
+        return Err(bad(
+            0,
+            format!("{} disks given, the first line says N = {n}", p.len()),
+        ));
     }
     let one = |x: &[f64]| x.iter().all(|y| y.to_bits() == x[0].to_bits());
     let (alike_d, alike_m) = (n > 0 && one(&d), n > 0 && one(&m));
@@ -416,7 +428,12 @@ pub fn compare_log_within(initial: &Simulation, log: &[LogCollision], tolerance:
     }
 }
 
-fn compare_from(initial: &Simulation, log: &[LogCollision], tolerance: f64, start: Start) -> LogReport {
+fn compare_from(
+    initial: &Simulation,
+    log: &[LogCollision],
+    tolerance: f64,
+    start: Start,
+) -> LogReport {
     let floor = FLOOR.max(tolerance);
     let n = initial.n();
     let reference = reference(initial, log.len());

@@ -202,8 +202,14 @@ impl fmt::Display for TraceError {
             TraceError::Truncated { offset, what } => {
                 write!(f, "truncated at byte {offset}: the file ends inside {what}")
             }
-            TraceError::Corrupt { offset, message } => write!(f, "corrupt at byte {offset}: {message}"),
-            TraceError::Version { offset, found, supported } => {
+            TraceError::Corrupt { offset, message } => {
+                write!(f, "corrupt at byte {offset}: {message}")
+            }
+            TraceError::Version {
+                offset,
+                found,
+                supported,
+            } => {
                 write!(f, "unsupported trace format version {found} at byte {offset} (this library reads version")?;
                 if format::READ_VERSIONS.len() > 1 {
                     write!(f, "s")?;
@@ -212,7 +218,10 @@ impl fmt::Display for TraceError {
                     write!(f, "{}{v}", if k == 0 { " " } else { ", " })?;
                 }
                 if *found > *supported {
-                    write!(f, "; the trace was written by a later libgranular, which reads it)")
+                    write!(
+                        f,
+                        "; the trace was written by a later libgranular, which reads it)"
+                    )
                 } else {
                     write!(f, ")")
                 }
@@ -220,7 +229,9 @@ impl fmt::Display for TraceError {
             TraceError::Checkpoint { offset, error } => {
                 write!(f, "the checkpoint at byte {offset} is rejected: {error}")
             }
-            TraceError::Law { offset, error } => write!(f, "the law change at byte {offset} is rejected: {error}"),
+            TraceError::Law { offset, error } => {
+                write!(f, "the law change at byte {offset} is rejected: {error}")
+            }
             TraceError::Unproven {
                 offset,
                 claimed,
@@ -680,7 +691,10 @@ impl fmt::Display for Divergence {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let start = self.event == 0;
         if start {
-            write!(f, "the runs differ from the start: their initial states differ in")?;
+            write!(
+                f,
+                "the runs differ from the start: their initial states differ in"
+            )?;
         } else {
             let at = if self.exact { "at" } else { "by" };
             write!(f, "first divergence {at} event {}", self.event)?;

@@ -1103,7 +1103,14 @@ fn run_verify(
         },
         Some(e) => checkpoint_after(trace, e)?,
     };
-    let mut side = Side::start(anchor.bytes, anchor.offset, anchor.at, anchor.chain, &ctl, k)?;
+    let mut side = Side::start(
+        anchor.bytes,
+        anchor.offset,
+        anchor.at,
+        anchor.chain,
+        &ctl,
+        k,
+    )?;
     let mut report = new_report();
     let mut agree = anchor.at;
     let from = anchor.at;
@@ -1219,7 +1226,16 @@ fn run_verify(
 fn checkpoint_after<'a>(t: &Trace<'a>, at: u64) -> Result<Anchor<'a>, TraceError> {
     let mut have = Vec::new();
     for r in t.records() {
-        if let (offset, Record::Checkpoint { at: e, chain, bytes, .. }) = r? {
+        if let (
+            offset,
+            Record::Checkpoint {
+                at: e,
+                chain,
+                bytes,
+                ..
+            },
+        ) = r?
+        {
             if e == at {
                 return Ok(Anchor {
                     at,
@@ -1235,7 +1251,10 @@ fn checkpoint_after<'a>(t: &Trace<'a>, at: u64) -> Result<Anchor<'a>, TraceError
         0 => "it holds none (only the initial state, event 0)".to_string(),
         n if n <= 8 => format!(
             "its checkpoints are after events {}",
-            have.iter().map(u64::to_string).collect::<Vec<_>>().join(", ")
+            have.iter()
+                .map(u64::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
         ),
         n => format!(
             "its {n} checkpoints are after events {}, {}, … {}",
@@ -1446,7 +1465,12 @@ pub fn diff_with_options(
             report.last_agreeing_checkpoint = Some(0);
         }
     }
-    explain(&mut report, &a.header().library, &b.header().library, options);
+    explain(
+        &mut report,
+        &a.header().library,
+        &b.header().library,
+        options,
+    );
     Ok(report)
 }
 

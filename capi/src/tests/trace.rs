@@ -372,7 +372,10 @@ fn a_0_2_0_fixture_verifies_and_upgrades_to_the_same_bytes() {
         GR_ERR_TRACE_VERSION
     );
     let m = message();
-    assert!(m.contains("up-bad.trace") && m.contains("format version 2"), "{m}");
+    assert!(
+        m.contains("up-bad.trace") && m.contains("format version 2"),
+        "{m}"
+    );
     assert!(!out.exists());
     assert_eq!(
         unsafe { gr_trace_upgrade_file(std::ptr::null(), o.as_ptr()) },
@@ -397,13 +400,16 @@ fn a_diff_across_precisions_within_a_tolerance_goes_past_the_first_collision() {
     let st = unsafe { gr_trace_diff_files(a.as_ptr(), b.as_ptr(), out.as_mut_ptr()) };
     assert_eq!(st, GR_DIVERGED);
     let exact = unsafe { out.assume_init() }.collision;
-    let st = unsafe {
-        gr_trace_diff_files_tolerance(a.as_ptr(), b.as_ptr(), 0, 1e-9, out.as_mut_ptr())
-    };
+    let st =
+        unsafe { gr_trace_diff_files_tolerance(a.as_ptr(), b.as_ptr(), 0, 1e-9, out.as_mut_ptr()) };
     let m = message();
     assert_eq!(st, GR_DIVERGED, "{m}");
     let within = unsafe { out.assume_init() };
-    assert!(within.collision > 10 * exact, "{} vs {exact}", within.collision);
+    assert!(
+        within.collision > 10 * exact,
+        "{} vs {exact}",
+        within.collision
+    );
     assert!(m.contains("leading collisions have the same pairs"), "{m}");
     for bad in [-1.0, f64::NAN, f64::INFINITY] {
         let st = unsafe {
