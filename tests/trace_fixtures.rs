@@ -334,3 +334,64 @@ fn runs_of_two_precisions_agree_within_a_tolerance_until_chaos_parts_their_pairs
     let r = trace::diff_with_options(&ta, &tb, &tight).unwrap();
     assert_eq!(r.divergence.unwrap().collision, Some(first));
 }
+
+#[test]
+fn an_export_reads_back_exactly_and_a_run_from_it_has_the_recorded_runs_hash() {
+    use granular::trace::foreign::{self, Exported};
+    use granular::trace::{Detail, Options, Recorder};
+    use granular::{Scene, Simulation};
+    // Rough disks: the angular velocities are exported too.
+    let bytes = read("rough-f64-collisions.trace");
+    let sim = Trace::parse(&bytes).unwrap().initial().unwrap();
+    let text = foreign::export_initial(&sim);
+    let e = foreign::import_initial(&text).unwrap();
+    assert_eq!(e.state.positions, sim.positions());
+    assert_eq!(e.state.velocities, sim.velocities());
+    assert_eq!(e.spins.as_deref(), Some(&sim.spins()[..]));
+    assert_eq!(e.box_size, sim.box_size());
+    // A golden recorded from the exported state; the same engine started from that
+    // golden's own export, run as long, ends with the recorded state hash.
+    let start = foreign::exported_start(&sim).unwrap();
+    let o = Options {
+        detail: Detail::Hashes,
+        hash_every: 100,
+        checkpoint_every: 0,
+    };
+    let mut rec = Recorder::new(start, o, "from the export", Vec::new()).unwrap();
+    rec.advance_collisions(1000).unwrap();
+    let (end, bytes) = rec.finish().unwrap();
+    let golden = Trace::parse(&bytes).unwrap();
+    let Exported {
+        box_size,
+        state,
+        spins,
+    } = foreign::import_initial(&foreign::export_initial(&golden.initial().unwrap())).unwrap();
+    let scene = Scene::given(box_size, state)
+        .restitution(sim.restitution())
+        .roughness(sim.roughness())
+        .spins(spins.unwrap());
+    let mut again = Simulation::new(&scene).unwrap();
+    assert_eq!(again.state_hash(), golden.header().initial_hash);
+    again.advance_collisions(1000);
+    assert_eq!(again.state_hash(), end.state_hash());
+    // Bad text: the line and what is wrong.
+    for (bad, what) in [
+        ("", "the state is empty"),
+        (
+            "2 1e0 1e0\n0.5 0.5 0 0 0.1 1\n",
+            "1 disks given, the first line says N = 2",
+        ),
+        (
+            "1 1e0 1e0\n0.5 0.5 0 x 0.1 1\n",
+            "line 2: vy \"x\" is not a finite number",
+        ),
+        ("1 1e0\n", "line 1: expected `N Lx Ly`"),
+        (
+            "1 1 1\n0.5 0.5 0 0 0.1\n",
+            "line 2: expected `x y vx vy sigma m` (and omega), found 5",
+        ),
+    ] {
+        let e = foreign::import_initial(bad).unwrap_err();
+        assert!(e.to_string().contains(what), "{e}");
+    }
+}

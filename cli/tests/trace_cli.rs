@@ -177,7 +177,11 @@ fn compare_log_and_export_initial() {
     assert_eq!(exported.lines().count(), 401);
     assert_eq!(exported.lines().next(), Some("400 1e0 1e0"));
     // The engine's run from the exported state (read back to its bits), as a log.
-    let (size, state, spins) = granular::trace::foreign::import_initial(&exported).unwrap();
+    let granular::trace::foreign::Exported {
+        box_size: size,
+        state,
+        spins,
+    } = granular::trace::foreign::import_initial(&exported).unwrap();
     assert_eq!(spins, None);
     let bytes = std::fs::read(&t).unwrap();
     let recorded: Simulation = granular::trace::Trace::parse(&bytes)

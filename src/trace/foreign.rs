@@ -131,9 +131,20 @@ pub fn export_initial(sim: &Simulation) -> String {
     s
 }
 
+/// [`export_initial`]'s text, read back by [`import_initial`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Exported {
+    /// The box.
+    pub box_size: [f64; 2],
+    /// The disks.
+    pub state: crate::State,
+    /// The angular velocities, for rough disks.
+    pub spins: Option<Vec<f64>>,
+}
+
 /// Reads [`export_initial`]'s text back: the box, the state and, for rough disks,
 /// the angular velocities (every number to the bits written).
-pub fn import_initial(text: &str) -> Result<([f64; 2], crate::State, Option<Vec<f64>>), LogError> {
+pub fn import_initial(text: &str) -> Result<Exported, LogError> {
     let mut lines = text
         .lines()
         .enumerate()
@@ -185,7 +196,7 @@ pub fn import_initial(text: &str) -> Result<([f64; 2], crate::State, Option<Vec<
                 ))
             }
         };
-        if !p.is_empty() && rough != !w.is_empty() {
+        if !p.is_empty() && rough == w.is_empty() {
             return Err(bad(
                 line,
                 "every disk or none has an angular velocity".into(),
@@ -221,7 +232,11 @@ pub fn import_initial(text: &str) -> Result<([f64; 2], crate::State, Option<Vec<
         diameters: (!(alike_d && alike_m)).then(|| d.clone()),
         masses: (!(alike_d && alike_m)).then_some(m),
     };
-    Ok((box_size, state, (!w.is_empty()).then_some(w)))
+    Ok(Exported {
+        box_size,
+        state,
+        spins: (!w.is_empty()).then_some(w),
+    })
 }
 
 /// The simulation another code starts from when given [`export_initial`]'s text
@@ -238,7 +253,11 @@ pub fn exported_start(sim: &Simulation) -> Option<Simulation> {
     if !bare {
         return None;
     }
-    let (box_size, state, spins) = import_initial(&export_initial(sim)).ok()?;
+    let Exported {
+        box_size,
+        state,
+        spins,
+    } = import_initial(&export_initial(sim)).ok()?;
     let mut scene = crate::Scene::given(box_size, state)
         .restitution(sim.restitution())
         .tc(sim.tc())
