@@ -358,7 +358,10 @@ fn an_export_reads_back_exactly_and_a_run_from_it_has_the_recorded_runs_hash() {
         checkpoint_every: 0,
     };
     let mut rec = Recorder::new(start, o, "from the export", Vec::new()).unwrap();
-    rec.advance_collisions(1000).unwrap();
+    assert_eq!(
+        rec.advance_collisions(1000).unwrap(),
+        granular::Outcome::Reached
+    );
     let (end, bytes) = rec.finish().unwrap();
     let golden = Trace::parse(&bytes).unwrap();
     let Exported {
@@ -372,7 +375,7 @@ fn an_export_reads_back_exactly_and_a_run_from_it_has_the_recorded_runs_hash() {
         .spins(spins.unwrap());
     let mut again = Simulation::new(&scene).unwrap();
     assert_eq!(again.state_hash(), golden.header().initial_hash);
-    again.advance_collisions(1000);
+    assert_eq!(again.advance_collisions(1000), granular::Outcome::Reached);
     assert_eq!(again.state_hash(), end.state_hash());
     // Bad text: the line and what is wrong.
     for (bad, what) in [
