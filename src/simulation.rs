@@ -297,6 +297,20 @@ impl Simulation {
         with!(self, e => e.in_host_order(|k| e.species.mass(k)))
     }
 
+    /// Writes the masses into `out` (N of them, in the host's order) without
+    /// allocating; `false`, writing nothing, if `out` does not hold exactly N.
+    pub fn masses_into(&self, out: &mut [f64]) -> bool {
+        if out.len() != self.n() {
+            return false;
+        }
+        with!(self, e => {
+            for (k, &id) in e.ids.iter().enumerate() {
+                out[id as usize] = e.species.mass(k);
+            }
+        });
+        true
+    }
+
     /// Calls `f` once per disk with its state at the observation time (as
     /// [`positions`](Self::positions), [`velocities`](Self::velocities),
     /// [`diameters`](Self::diameters) and [`spins`](Self::spins) give it), in the

@@ -516,7 +516,9 @@ pub unsafe extern "C" fn gr_masses(
     unsafe {
         with_sim(sim, |s| {
             output(buf, len, written, "buf", s.sim.n(), |out| {
-                out.copy_from_slice(&s.sim.masses())
+                // Straight into the host's buffer: no copy of N masses to allocate.
+                let whole = s.sim.masses_into(out);
+                debug_assert!(whole);
             })
         })
     }

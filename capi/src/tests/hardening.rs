@@ -618,6 +618,7 @@ fn failed_allocations_are_out_of_memory_not_aborts() {
         ok(gr_positions(s.0, buf.as_mut_ptr(), 2 * N, &mut w));
         ok(gr_velocities(s.0, buf.as_mut_ptr(), 2 * N, &mut w));
         ok(gr_diameters(s.0, buf.as_mut_ptr(), N, &mut w));
+        ok(gr_masses(s.0, buf.as_mut_ptr(), N, &mut w));
         assert_eq!(FAIL.with(|f| f.get().1), 1, "a state copy allocated");
         fail_allocation(usize::MAX, 0);
         // An observable's copy of the state and its cell list.
