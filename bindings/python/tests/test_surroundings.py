@@ -465,10 +465,10 @@ def test_a_vibrating_wall_needs_its_parameters_and_room_for_its_stroke():
     with pytest.raises(TypeError):
         Wall.vibrating(1.0, "0.1", 20.0)
     # A stroke 2A = 10 leaves no disk room in a box 10 tall: refused as the
-    # simulation is built, naming the wall.
+    # simulation is built, naming the wall's amplitude.
     scene = granular.Scene.lattice(50, sigma=1.0, box=(20.0, 10.0), gravity=(0.0, -1.0),
                                    walls_y=(Wall.vibrating(1.0, 5.0, 1.0), Wall.hard()))
     with pytest.raises(granular.SceneError,
-                       match=r"^parameter `walls\.y\.lower` = 5 is invalid: allowed an amplitude "
+                       match=r"^parameter `walls\.y\.lower\.amplitude` = 5 is invalid: allowed an amplitude "
                              r"that leaves room for a disk between the walls"):
         granular.Simulation(scene)
