@@ -252,8 +252,8 @@ pub(crate) fn build(scene: &Scene) -> Result<Simulation, SceneError> {
     Ok(Simulation::from_body(body))
 }
 
-/// The general engine of a scene with surroundings: with a field (parabolic flights)
-/// or without.
+/// The general engine of a scene with surroundings: with moving walls (which have
+/// the field too), with a field (parabolic flights), or without.
 #[allow(clippy::too_many_arguments)]
 fn general_body<S: Species>(
     species: S,
@@ -262,7 +262,7 @@ fn general_body<S: Species>(
     law: Law,
     spin: (Option<Rough>, Vec<f64>),
     o: &EngineOptions,
-    [lx, ly]: [f64; 2],
+    size: [f64; 2],
     start: Start,
     thermalise: f64,
 ) -> Result<Body, SceneError>
@@ -271,46 +271,56 @@ where
         + From<Engine<S, f64, General<true>>>
         + From<Engine<S, f64, General<true, true>>>,
 {
-    Ok(if world.moving_walls {
-        assemble(
+    #[allow(clippy::too_many_arguments)]
+    fn body<S: Species, W: World>(
+        species: S,
+        world: W,
+        law: Law,
+        spin: (Option<Rough>, Vec<f64>),
+        o: &EngineOptions,
+        [lx, ly]: [f64; 2],
+        start: Start,
+        thermalise: f64,
+    ) -> Result<Body, SceneError>
+    where
+        Body: From<Engine<S, f64, W>>,
+    {
+        Ok(assemble(species, world, law, spin, o, lx, ly, start, thermalise)?.into())
+    }
+    if world.moving_walls() {
+        body(
             species,
             General::<true, true>(world),
             law,
             spin,
             o,
-            lx,
-            ly,
+            size,
             start,
             thermalise,
-        )?
-        .into()
+        )
     } else if field {
-        assemble(
+        body(
             species,
             General::<true>(world),
             law,
             spin,
             o,
-            lx,
-            ly,
+            size,
             start,
             thermalise,
-        )?
-        .into()
+        )
     } else {
-        assemble(
+        body(
             species,
             General::<false>(world),
             law,
             spin,
             o,
-            lx,
-            ly,
+            size,
             start,
             thermalise,
-        )?
-        .into()
-    })
+        )
+    }
 }
 
 /// What the scene's implied scales are measured against.
@@ -589,7 +599,7 @@ fn assemble<S: Species, W: World>(
         // A fixed wall of any kind is met where the elastic one is, so every key
         // stands; a moving wall is not (it rises off its plane from time zero).
         *w = driven;
-        let moving = w.moving_walls;
+        let moving = w.moving_walls();
         if let Some(le) = w.shear {
             // The shear flow starts with its profile: every disk predicted afresh.
             let (rate, half) = (le.rate, 0.5 * e.grid.ly);

@@ -853,7 +853,7 @@ fn read_common<R: Real>(r: &mut Rd) -> Result<Common<R>, CheckpointError> {
 fn read_world_of<Wo: World>(r: &mut Rd) -> Result<(Surroundings, [u64; 3]), CheckpointError> {
     let w = read_world(r)?;
     invalid(
-        w.0.moving_walls == Wo::MOVING,
+        w.0.moving_walls() == Wo::MOVING,
         "the world kind does not match its walls",
     )?;
     Ok(w)

@@ -181,7 +181,7 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
                 }
             }
             // Clear of a moving wall where it is at the disk's own time.
-            if let Some(w) = world.filter(|w| w.moving_walls) {
+            if let Some(w) = world.filter(|w| w.moving_walls()) {
                 let t = self.absolute(d.t);
                 for (axis, c, l) in [(0, d.x.to_f64(), lx), (1, d.y.to_f64(), ly)] {
                     let Some(p) = w.walls_of(axis) else { continue };

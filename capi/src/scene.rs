@@ -623,6 +623,23 @@ pub unsafe extern "C" fn gr_scene_set_walls(
     }
 }
 
+/// The walls of `axis` (`GR_AXIS_X` or `GR_AXIS_Y`), which must have been given
+/// (`gr_scene_set_walls`), for the setters that change how they move.
+fn walled_axis(s: &mut SceneState, axis: i32) -> Result<&mut WallPair, Report> {
+    let pair = match axis {
+        GR_AXIS_X => &mut s.walls.x,
+        GR_AXIS_Y => &mut s.walls.y,
+        _ => {
+            return Err(Report::invalid(format!(
+                "axis {axis} is unknown: use GR_AXIS_X or GR_AXIS_Y"
+            )))
+        }
+    };
+    pair.as_mut().ok_or_else(|| {
+        Report::invalid("the axis is periodic: give it walls with gr_scene_set_walls first")
+    })
+}
+
 /// Makes the thermal walls of `axis` slide along themselves, the lower at
 /// `lower_speed` and the upper at `upper_speed` (plane Couette flow): each re-emits
 /// disks from the Maxwell flux distribution in its own frame, so their tangential
@@ -643,20 +660,7 @@ pub unsafe extern "C" fn gr_scene_set_wall_speeds(
     // SAFETY: per the contract.
     unsafe {
         with_scene(scene, |s| {
-            let pair = match axis {
-                GR_AXIS_X => &mut s.walls.x,
-                GR_AXIS_Y => &mut s.walls.y,
-                _ => {
-                    return Err(Report::invalid(format!(
-                        "axis {axis} is unknown: use GR_AXIS_X or GR_AXIS_Y"
-                    )))
-                }
-            };
-            let Some(p) = pair.as_mut() else {
-                return Err(Report::invalid(
-                    "the axis is periodic: give it walls with gr_scene_set_walls first",
-                ));
-            };
+            let p = walled_axis(s, axis)?;
             let slide = |end: &'static str, wall: Wall, speed: f64| -> Result<Wall, Report> {
                 let speed = rule(&rules::WALL_SPEED, end, speed)?;
                 match wall.temperature() {
@@ -707,20 +711,7 @@ pub unsafe extern "C" fn gr_scene_set_wall_vibration(
     // SAFETY: per the contract.
     unsafe {
         with_scene(scene, |s| {
-            let pair = match axis {
-                GR_AXIS_X => &mut s.walls.x,
-                GR_AXIS_Y => &mut s.walls.y,
-                _ => {
-                    return Err(Report::invalid(format!(
-                        "axis {axis} is unknown: use GR_AXIS_X or GR_AXIS_Y"
-                    )))
-                }
-            };
-            let Some(p) = pair.as_mut() else {
-                return Err(Report::invalid(
-                    "the axis is periodic: give it walls with gr_scene_set_walls first",
-                ));
-            };
+            let p = walled_axis(s, axis)?;
             let vibrate = |end: &'static str,
                            wall: Wall,
                            (a_name, amplitude): (&'static str, f64),
@@ -741,13 +732,9 @@ pub unsafe extern "C" fn gr_scene_set_wall_vibration(
                     })?;
                     rule(&rules::WALL_FREQUENCY, f_name, frequency)?;
                 }
-                // Hard walls, vibrating or not, take a motion and keep their
-                // restitution; the others stay as they are, and still.
-                let hard = match wall.kind() {
-                    "hard" | "vibrating" => wall.restitution(),
-                    _ => None,
-                };
-                match hard {
+                // Hard walls, vibrating or not (the kinds with a restitution), take
+                // a motion and keep it; the others stay as they are, and still.
+                match wall.restitution() {
                     Some(r) if amplitude == 0.0 => Ok(Wall::hard(r)),
                     Some(r) => Ok(Wall::vibrating(r, amplitude, frequency)),
                     None if amplitude == 0.0 => Ok(wall),

@@ -1208,13 +1208,13 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
         }
         let done = &mut done[..n.div_ceil(64)];
         let slot_of = &slot_of[..];
-        permute_in_place(&mut self.disks, &slot_of, done);
-        permute_in_place(&mut self.burst, &slot_of, done);
-        permute_in_place(&mut self.last_collision, &slot_of, done);
-        permute_in_place(&mut self.spin, &slot_of, done);
-        permute_in_place(&mut self.cell, &slot_of, done);
-        permute_in_place(&mut self.ids, &slot_of, done);
-        self.species.permute(&slot_of, done);
+        permute_in_place(&mut self.disks, slot_of, done);
+        permute_in_place(&mut self.burst, slot_of, done);
+        permute_in_place(&mut self.last_collision, slot_of, done);
+        permute_in_place(&mut self.spin, slot_of, done);
+        permute_in_place(&mut self.cell, slot_of, done);
+        permute_in_place(&mut self.ids, slot_of, done);
+        self.species.permute(slot_of, done);
         for h in self.head.iter_mut() {
             *h = NONE;
         }
@@ -1281,11 +1281,12 @@ impl<S: Species, R: Real, W: World> Engine<S, R, W> {
                 self.observe_present();
                 return (Outcome::BudgetExhausted, last);
             }
-            if self.events_since_rebase >= self.rebase_every || self.now > self.rebase_before {
-                if self.rebase().is_err() {
-                    self.observe_present();
-                    return (Outcome::OutOfMemory, last);
-                }
+            // A rebase that cannot get its room changes nothing: report it.
+            if (self.events_since_rebase >= self.rebase_every || self.now > self.rebase_before)
+                && self.rebase().is_err()
+            {
+                self.observe_present();
+                return (Outcome::OutOfMemory, last);
             }
             let next = self.calendar.first();
             let (i, t) = match next {

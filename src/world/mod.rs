@@ -139,9 +139,6 @@ pub(crate) struct Surroundings {
     /// 1 upper]` (the drag of the gas on it, along the wall), kept only when a wall
     /// slides: other scenes carry, hash and checkpoint nothing for it.
     pub traction: Option<[[f64; 2]; 2]>,
-    /// Whether a wall moves (its contacts are searched for, not solved): derived
-    /// from `walls`, never stored.
-    pub moving_walls: bool,
 }
 
 /// What a disk does next, other than colliding with another disk.
@@ -179,10 +176,6 @@ impl Surroundings {
             heat: [[0.0; 2]; 2],
             stress: [0.0; 3],
             traction: slides.then_some([[0.0; 2]; 2]),
-            moving_walls: [walls.x, walls.y]
-                .into_iter()
-                .flatten()
-                .any(|p| p.lower.stroke().is_some() || p.upper.stroke().is_some()),
         }
     }
 
@@ -208,7 +201,11 @@ impl Surroundings {
     /// next to an end cell never reaches a moving wall (so only the end cells
     /// search for its contact). The build widens the cells until they fit.
     pub fn check_strokes(&self, g: &crate::grid::Grid, dmax: f64) -> Result<(), SceneError> {
-        for axis in 0..2 {
+        const AMPLITUDE: [[&str; 2]; 2] = [
+            ["walls.x.lower.amplitude", "walls.x.upper.amplitude"],
+            ["walls.y.lower.amplitude", "walls.y.upper.amplitude"],
+        ];
+        for (axis, names) in AMPLITUDE.iter().enumerate() {
             let Some(p) = self.walls_of(axis) else {
                 continue;
             };
@@ -225,12 +222,8 @@ impl Surroundings {
                 let room = reach(p.lower) + reach(p.upper) + dmax < l;
                 let in_cell = m == 1 || stroke.reach() + 0.5 * dmax < w - skin;
                 if !(room && in_cell) {
-                    const AMPLITUDE: [[&str; 2]; 2] = [
-                        ["walls.x.lower.amplitude", "walls.x.upper.amplitude"],
-                        ["walls.y.lower.amplitude", "walls.y.upper.amplitude"],
-                    ];
                     return Err(SceneError::InvalidParameter {
-                        name: AMPLITUDE[axis][end],
+                        name: names[end],
                         value: stroke.amplitude,
                         allowed: if room {
                             "an amplitude A whose stroke 2A stays within the wall's end cell (cells at least 4A + sigma wide)"
@@ -242,6 +235,12 @@ impl Surroundings {
             }
         }
         Ok(())
+    }
+
+    /// Whether a wall moves (its contacts are searched for, not solved; such a
+    /// scene runs the `MOVING` engine).
+    pub fn moving_walls(&self) -> bool {
+        self.largest_amplitude() > 0.0
     }
 
     /// The largest amplitude of a moving wall (0 without one).
@@ -350,7 +349,6 @@ impl Surroundings {
         };
         s.thermostat = None;
         s.shear = None;
-        s.moving_walls = false;
         s
     }
 }

@@ -2,12 +2,6 @@
 //! tangential one kept (elastic under the TC rule).
 
 use super::{Incoming, Outgoing};
-use crate::error::SceneError;
-use crate::rules;
-
-pub(super) fn check(name: &'static str, restitution: f64) -> Result<(), SceneError> {
-    rules::WALL_RESTITUTION.check(name, restitution).map(|_| ())
-}
 
 pub(super) fn respond(restitution: f64, c: Incoming) -> Outgoing {
     let e = if c.tc_elastic { 1.0 } else { restitution };

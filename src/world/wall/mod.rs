@@ -1,12 +1,13 @@
-//! The wall kinds. Each kind lives in one file beside this one: its parameters and
-//! their rules, its response to a disk that touches it, and what it may give a disk
-//! (for the clock's speed bound). This file registers them: the [`Wall`] type, its
-//! codes, and the dispatch from a wall to its kind.
+//! The wall kinds. Each kind lives in one file beside this one: its response to a
+//! disk that touches it, what it may give a disk (for the clock's speed bound), and
+//! for a moving wall the search for its contact. This file registers them: the
+//! [`Wall`] type, each kind's code, name, parameters and their rules, and the
+//! dispatch from a wall to its kind.
 //!
 //! # Adding a wall kind
-//! One file (`mykind.rs`: `check`, `respond`, `gain`, and `contact` if the wall
-//! moves), then here: a variant of [`Wall`], a code and a row in [`KINDS`], and an
-//! arm in each `match` below. The hash, the checkpoint, the scene files (the
+//! One file (`mykind.rs`: `respond`, `gain`, and `contact` if the wall moves),
+//! then here: a variant of [`Wall`], a row in [`KINDS`] (code, name, parameters
+//! and their rules), and an arm in each `match` below. The hash, the checkpoint, the scene files (the
 //! [`WallForm`] names), the messages and the accessors walk the parameter list, so
 //! nothing else changes; the C ABI, the command line and Python read walls through
 //! the accessors and the parameter list only.
@@ -24,6 +25,7 @@ pub(crate) const CONTACT_TOLERANCE: f64 = 64.0 * f64::EPSILON;
 
 use crate::error::SceneError;
 use crate::random::Random;
+use crate::rules::{self, Rule};
 use serde::{Deserialize, Serialize};
 
 /// One flat wall, normal to its axis, touched by a disk when its centre is σᵢ/2 away
@@ -77,12 +79,13 @@ pub enum Wall {
 }
 
 /// A wall kind's registration: its code in checkpoints and hashes, its name in
-/// scene files and messages, and its parameters' names, in the order of
-/// [`Wall::parameters`].
+/// scene files and messages, and its parameters' names and rules, in the order of
+/// [`Wall::parameters`]: every surface and every restore checks a wall through them.
 pub(crate) struct Kind {
     pub code: u32,
     pub name: &'static str,
     pub parameters: &'static [&'static str],
+    pub rules: &'static [Rule],
     /// The first checkpoint format that knows the kind.
     pub since_format: u32,
 }
@@ -93,24 +96,32 @@ pub(crate) const KINDS: [Kind; 4] = [
         code: 0,
         name: "hard",
         parameters: &["restitution"],
+        rules: &[rules::WALL_RESTITUTION],
         since_format: 0,
     },
     Kind {
         code: 1,
         name: "thermal",
         parameters: &["kt"],
+        rules: &[rules::WALL_TEMPERATURE],
         since_format: 0,
     },
     Kind {
         code: 2,
         name: "sliding_thermal",
         parameters: &["kt", "speed"],
+        rules: &[rules::WALL_TEMPERATURE, rules::WALL_SPEED],
         since_format: 6,
     },
     Kind {
         code: 3,
         name: "vibrating",
         parameters: &["restitution", "amplitude", "frequency"],
+        rules: &[
+            rules::WALL_RESTITUTION,
+            rules::WALL_AMPLITUDE,
+            rules::WALL_FREQUENCY,
+        ],
         since_format: 7,
     },
 ];
@@ -310,18 +321,13 @@ impl Wall {
         }
     }
 
-    /// Each parameter against its rule; `name` is the wall's (`walls.y.lower`).
+    /// Each parameter against its kind's rule; `name` is the wall's (`walls.y.lower`).
     pub(crate) fn check(&self, name: &'static str) -> Result<(), SceneError> {
-        match *self {
-            Wall::Hard { restitution } => hard::check(name, restitution),
-            Wall::Thermal { kt } => thermal::check(name, kt),
-            Wall::SlidingThermal { kt, speed } => sliding::check(name, kt, speed),
-            Wall::Vibrating {
-                restitution,
-                amplitude,
-                frequency,
-            } => vibrating::check(name, restitution, amplitude, frequency),
+        let rules = self.registration().rules;
+        for (rule, &v) in rules.iter().zip(self.parameters().values()) {
+            rule.check(name, v)?;
         }
+        Ok(())
     }
 
     /// The wall's response to a disk that touches it. Thermal walls draw from
@@ -471,20 +477,14 @@ impl TryFrom<WallForm> for Wall {
                 .get(key)
                 .ok_or_else(|| format!("{key}: required by kind = \"{file_name}\""))?;
         }
-        let wall = Wall::from_code(kind.code, &values[..kind.parameters.len()])
-            .ok_or_else(|| String::from("wall: wrong number of parameters"))?;
-        wall.check("wall").map_err(|e| match e {
-            SceneError::InvalidParameter { value, allowed, .. } => {
-                // Which parameter: the first the rules refuse.
-                let bad = wall
-                    .parameters()
-                    .iter()
-                    .find(|&(_, v)| v.to_bits() == value.to_bits())
-                    .map_or("wall", |(n, _)| n);
-                format!("{bad} = {value}: must be {allowed}")
+        let values = &values[..kind.parameters.len()];
+        for ((key, rule), &v) in kind.parameters.iter().zip(kind.rules).zip(values) {
+            if !rule.allows(v) {
+                return Err(format!("{key} = {v}: must be {}", rule.allowed));
             }
-            other => format!("{other}"),
-        })?;
+        }
+        let wall = Wall::from_code(kind.code, values)
+            .ok_or_else(|| String::from("wall: wrong number of parameters"))?;
         Ok(wall)
     }
 }
@@ -511,4 +511,55 @@ pub(crate) fn wall_name(axis: usize, end: usize) -> &'static str {
         ["walls.x.lower", "walls.x.upper"],
         ["walls.y.lower", "walls.y.upper"],
     ][axis & 1][end & 1]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn form(kind: &str) -> WallForm {
+        WallForm {
+            kind: kind.into(),
+            ..WallForm::default()
+        }
+    }
+
+    #[test]
+    fn a_refused_value_is_named_by_its_own_key() {
+        // restitution = 0 is allowed and amplitude = 0 is not: the message names the
+        // amplitude even though the two values are equal.
+        let f = WallForm {
+            restitution: Some(0.0),
+            amplitude: Some(0.0),
+            frequency: Some(1.0),
+            ..form("vibrating")
+        };
+        let e = Wall::try_from(f).unwrap_err();
+        assert!(e.starts_with("amplitude = 0: must be finite, > 0"), "{e}");
+        let f = WallForm {
+            kt: Some(1.0),
+            speed: Some(f64::NAN),
+            ..form("thermal")
+        };
+        assert!(Wall::try_from(f).unwrap_err().starts_with("speed = NaN"));
+    }
+
+    #[test]
+    fn every_kind_has_a_rule_per_parameter_and_round_trips_its_form() {
+        for k in &KINDS {
+            assert_eq!(k.parameters.len(), k.rules.len(), "{}", k.name);
+        }
+        for w in [
+            Wall::hard(0.9),
+            Wall::thermal(2.0),
+            Wall::sliding_thermal(1.0, -0.5),
+            Wall::vibrating(1.0, 0.1, 20.0),
+        ] {
+            assert_eq!(Wall::try_from(WallForm::from(w)), Ok(w));
+            assert_eq!(w.check("wall"), Ok(()));
+        }
+        assert!(Wall::vibrating(1.0, -0.1, 20.0)
+            .check("walls.y.lower")
+            .is_err());
+    }
 }

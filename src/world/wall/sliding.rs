@@ -3,14 +3,7 @@
 //! two of them). The drag of the gas on it is the traction the engine keeps.
 
 use super::{thermal, Incoming, Outgoing};
-use crate::error::SceneError;
 use crate::random::Random;
-use crate::rules;
-
-pub(super) fn check(name: &'static str, kt: f64, speed: f64) -> Result<(), SceneError> {
-    rules::WALL_TEMPERATURE.check(name, kt)?;
-    rules::WALL_SPEED.check(name, speed).map(|_| ())
-}
 
 pub(super) fn respond(kt: f64, speed: f64, c: Incoming, random: &mut Random) -> Outgoing {
     let (normal, tangential) = thermal::reemit(random, kt, c.mass);

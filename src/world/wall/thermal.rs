@@ -2,9 +2,7 @@
 //! distribution at its temperature, whatever the disk brought.
 
 use super::{Incoming, Outgoing};
-use crate::error::SceneError;
 use crate::random::Random;
-use crate::rules;
 
 /// A disk re-emitted by a thermal wall at temperature kT: (normal speed away from
 /// the wall, tangential velocity). The normal speed has the flux density
@@ -16,10 +14,6 @@ pub(crate) fn reemit(random: &mut Random, kt: f64, mass: f64) -> (f64, f64) {
     let vn = crate::math::sqrt(-2.0 * s2 * libm::log(random.uniform()));
     let (g, _) = random.gaussian_pair();
     (vn, g * crate::math::sqrt(s2))
-}
-
-pub(super) fn check(name: &'static str, kt: f64) -> Result<(), SceneError> {
-    rules::WALL_TEMPERATURE.check(name, kt).map(|_| ())
 }
 
 pub(super) fn respond(kt: f64, c: Incoming, random: &mut Random) -> Outgoing {

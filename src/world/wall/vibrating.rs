@@ -18,8 +18,6 @@
 //! (no contact was passed to get there).
 
 use super::{Incoming, Outgoing};
-use crate::error::SceneError;
-use crate::rules;
 
 /// Steps of one search before it hands back a continuation.
 pub(crate) const MAX_STEPS: u32 = 64;
@@ -117,17 +115,6 @@ pub(crate) fn contact(q: f64, u: f64, a: f64, w: Stroke, t0: f64, horizon: f64, 
         }
     }
     Found::Continue(s)
-}
-
-pub(super) fn check(
-    name: &'static str,
-    restitution: f64,
-    amplitude: f64,
-    frequency: f64,
-) -> Result<(), SceneError> {
-    rules::WALL_RESTITUTION.check(name, restitution)?;
-    rules::WALL_AMPLITUDE.check(name, amplitude)?;
-    rules::WALL_FREQUENCY.check(name, frequency).map(|_| ())
 }
 
 /// The hard wall's law in the wall's frame: the relative normal velocity reversed
